@@ -1,0 +1,242 @@
+/*
+ * vecino.h - the public C API of vecino, an exact ray tracer for CSG solids
+ * bounded by quadric surfaces.
+ *
+ * Life of a scene:
+ *   vc_scene_new()                      caller frees with vc_scene_destroy()
+ *   vc_scene_parse() or the builder     (vc_sphere(), vc_csg(), vc_object()...)
+ *   vc_scene_compile()                  freezes it; parse() compiles by itself
+ *   vc_render() into a vc_framebuffer   the caller owns every pixel buffer
+ *   vc_write_png() / vc_write_exr()
+ *
+ * Every fallible call returns a vc_status; VC_OK is 0.  The library prints
+ * nothing, never exits, and keeps no global state: a compiled scene is
+ * read-only and may be rendered from several threads at once.  The last
+ * error of a scene (message, file, line, column) stays on its handle.
+ */
+#ifndef VECINO_H
+#define VECINO_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define VC_VERSION "0.1.0"
+
+typedef enum vc_status {
+	VC_OK = 0,
+	VC_ERR_SYNTAX,  /* the scene text is malformed */
+	VC_ERR_NOMEM,   /* an allocation failed */
+	VC_ERR_IO,      /* reading or writing a file failed */
+	VC_ERR_RANGE,   /* a value is out of its domain (radius <= 0, NaN...) */
+	VC_ERR_MISUSE,  /* the call does not fit the handle's state */
+	VC_ERR_LIMIT    /* a size or depth limit of vecino was exceeded */
+} vc_status;
+
+/* A static English phrase for a status; never NULL. */
+const char *vc_status_str(vc_status status);
+
+/* ---- scenes ------------------------------------------------------------ */
+
+typedef struct vc_scene vc_scene;
+
+/* Allocator hook in the style of Lua's lua_Alloc: nsize == 0 frees ptr and
+ * returns NULL; otherwise behaves as realloc(ptr, nsize).  osize is the old
+ * size (0 for a new block). */
+typedef void *(*vc_alloc_fn)(void *ud, void *ptr, size_t osize, size_t nsize);
+
+/* A new empty scene, or NULL when memory is short.  Caller frees it with
+ * vc_scene_destroy().  The _with_allocator form routes every allocation the
+ * scene and its renders make through alloc. */
+vc_scene *vc_scene_new(void);
+vc_scene *vc_scene_new_with_allocator(vc_alloc_fn alloc, void *ud);
+
+/* Frees the scene and everything it owns; NULL is a harmless no-op. */
+void vc_scene_destroy(vc_scene *scene);
+
+/* The last error recorded on the scene.  Strings are valid until the next
+ * call on the scene or its destruction.  line and col are 1-based, 0 when
+ * the error has no place in a text. */
+typedef struct vc_error {
+	vc_status status;
+	const char *message;  /* without the place; "" after success */
+	const char *file;     /* the name given to the parser, or "" */
+	int line, col;
+} vc_error;
+const vc_error *vc_scene_error(const vc_scene *scene);
+
+/* Record an error on the scene (used by front ends such as the parser);
+ * returns status.  message is copied. */
+vc_status vc_scene_fail(vc_scene *scene, vc_status status, const char *file,
+                        int line, int col, const char *message);
+
+/* Parse scene text (the language of lang/GRAMMAR.md) into an empty scene
+ * and compile it.  name is used in error places ("<stdin>" by convention).
+ * On failure the scene keeps the error and must only be destroyed. */
+vc_status vc_scene_parse(vc_scene *scene, const char *text, size_t len,
+                         const char *name);
+vc_status vc_scene_parse_file(vc_scene *scene, FILE *file, const char *name);
+
+/* ---- building a scene without text ------------------------------------- */
+
+/* A solid under construction: an index into its scene, valid for the
+ * scene's life.  A solid may be used any number of times (by reference). */
+typedef int32_t vc_solid;
+typedef int32_t vc_material;
+#define VC_NO_MATERIAL ((vc_material)-1)
+
+typedef enum vc_op { VC_UNION, VC_INTERSECTION, VC_DIFFERENCE } vc_op;
+
+/* Primitives.  Radii must be > 0 (a cone may have one radius 0), lengths
+ * non-zero, every number finite; otherwise VC_ERR_RANGE. */
+vc_status vc_sphere(vc_scene *s, const double center[3], double radius,
+                    vc_solid *out);
+vc_status vc_cylinder(vc_scene *s, const double from[3], const double to[3],
+                      double radius, vc_solid *out);
+vc_status vc_cone(vc_scene *s, const double from[3], const double to[3],
+                  double radius_from, double radius_to, vc_solid *out);
+vc_status vc_box(vc_scene *s, const double lo[3], const double hi[3],
+                 vc_solid *out);
+/* The half-space of points p with dot(normal, p) <= offset. */
+vc_status vc_halfspace(vc_scene *s, const double normal[3], double offset,
+                       vc_solid *out);
+
+/* CSG.  vc_csg_n takes n >= 1 children; a difference is the first child
+ * minus all the others. */
+vc_status vc_csg(vc_scene *s, vc_op op, vc_solid a, vc_solid b,
+                 vc_solid *out);
+vc_status vc_csg_n(vc_scene *s, vc_op op, const vc_solid *kids, size_t n,
+                   vc_solid *out);
+
+/* Transforms make a new solid; the original stays usable.  Rotation angles
+ * are degrees about the x, then y, then z axis (right-handed). m is a
+ * row-major 3x4 affine map, p' = M p + t, and must be invertible. */
+vc_status vc_translate(vc_scene *s, vc_solid a, const double v[3],
+                       vc_solid *out);
+vc_status vc_rotate(vc_scene *s, vc_solid a, const double degrees[3],
+                    vc_solid *out);
+vc_status vc_scale(vc_scene *s, vc_solid a, const double factors[3],
+                   vc_solid *out);
+vc_status vc_transform(vc_scene *s, vc_solid a, const double m[12],
+                       vc_solid *out);
+
+/* Materials: colour (linear RGB albedo), ambient and diffuse factors. */
+vc_status vc_material_new(vc_scene *s, const double color[3], double ambient,
+                          double diffuse, vc_material *out);
+/* A solid painted with a material; materials painted deeper inside win. */
+vc_status vc_paint(vc_scene *s, vc_solid a, vc_material m, vc_solid *out);
+
+/* Adds a solid to what is rendered; the scene is the union of its objects.
+ * m may be VC_NO_MATERIAL (the default material: grey 0.8). */
+vc_status vc_object(vc_scene *s, vc_solid a, vc_material m);
+
+/* Settings.  Each has a default, so a scene needs to state none of them:
+ * image 640x480; camera framing every bounded object from the (1,-1.5,1)
+ * direction with z up and fov 40; a light at the eye when none is given;
+ * background 0.1 0.1 0.12; ambient 0.1; shadows off. */
+vc_status vc_set_image(vc_scene *s, int width, int height);
+vc_status vc_set_camera(vc_scene *s, const double eye[3],
+                        const double target[3], const double up[3],
+                        double fov_degrees);
+vc_status vc_add_light(vc_scene *s, const double position[3],
+                       const double color[3]);
+vc_status vc_set_background(vc_scene *s, const double color[3]);
+vc_status vc_set_ambient(vc_scene *s, double intensity);
+vc_status vc_set_shadows(vc_scene *s, int on);
+
+/* Freezes the scene: expands solids into flat node arrays, merges
+ * coincident surfaces, computes envelopes, rebalances long CSG chains,
+ * fills defaults.  Settings may still change afterwards (image size and
+ * camera through the setters); geometry may not. */
+vc_status vc_scene_compile(vc_scene *s);
+
+/* Counts of a compiled scene. */
+typedef struct vc_info {
+	int64_t primitives;
+	int64_t surfaces;                        /* as declared */
+	int64_t planes, spheres, cylinders, cones;
+	int64_t distinct_surfaces;               /* after merging coincident ones */
+	int64_t csg_nodes;                       /* union/intersection/difference */
+	int64_t objects, lights, materials;
+	int64_t depth;                           /* of the compiled tree */
+	int width, height;
+	double eye[3], target[3], up[3], fov;    /* the camera in effect */
+	double center[3], radius;                /* envelope of the bounded part */
+	double tolerance;                        /* the coincidence tolerance */
+} vc_info;
+vc_status vc_scene_info(const vc_scene *s, vc_info *out);
+
+/* The primary ray of pixel (x, y), 0-based from the top-left, through the
+ * pixel's centre; dir has unit length.  The mapping is documented in
+ * vecino(5). */
+vc_status vc_pixel_ray(const vc_scene *s, double x, double y,
+                       double origin[3], double dir[3]);
+
+/* ---- rendering --------------------------------------------------------- */
+
+/* Pixel buffers, row-major from the top-left, all owned by the caller.
+ * rgba (4 floats a pixel, linear light) is required; an AOV is produced
+ * only when its pointer is non-NULL. */
+typedef struct vc_framebuffer {
+	int width, height;
+	float *rgba;
+	float *depth;   /* distance from the eye along the ray, +inf on a miss */
+	float *normal;  /* 3 floats: world-space outward unit normal, 0 on a miss */
+	int32_t *id;    /* surface ID, -1 on a miss */
+} vc_framebuffer;
+
+typedef struct vc_render_options {
+	int threads;   /* 0: OpenMP's default */
+	int shadows;   /* -1: as the scene says; 0 off; 1 on */
+	int tile;      /* tile side in pixels; 0: the default */
+} vc_render_options;
+void vc_render_options_default(vc_render_options *opt);
+
+/* Work counters of one render, summed over threads; identical at any
+ * thread count. */
+typedef struct vc_stats {
+	uint64_t pixels;
+	uint64_t rays;             /* primary rays traced */
+	uint64_t shadow_rays;
+	uint64_t envelope_tests;   /* ray-sphere and point-sphere envelope tests */
+	uint64_t surface_tests;    /* ray-surface intersections */
+	uint64_t inclusion_tests;  /* point classifications against the tree */
+	double seconds;            /* wall-clock time of the render */
+	int threads;               /* threads actually used */
+} vc_stats;
+
+/* Renders the compiled scene into fb, whose size must match the scene's
+ * image size.  stats may be NULL. */
+vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
+                    const vc_framebuffer *fb, vc_stats *stats);
+
+/* ---- writing images ---------------------------------------------------- */
+
+/* A byte sink: returns 0 on success, non-zero to abort the write. */
+typedef int (*vc_write_fn)(void *ctx, const void *data, size_t len);
+
+#define VC_PNG_16BIT 1u  /* 16-bit linear PNG instead of 8-bit sRGB */
+
+/* PNG of fb's rgba.  The path form writes a temporary file beside path and
+ * renames it over path only on success: path is never left truncated. */
+vc_status vc_write_png(const char *path, const vc_framebuffer *fb,
+                       unsigned flags);
+vc_status vc_write_png_to(vc_write_fn write, void *ctx,
+                          const vc_framebuffer *fb, unsigned flags);
+
+/* OpenEXR, half RGBA, plus Z (float), N.X N.Y N.Z (half) and id (float,
+ * exact for IDs below 2^24, -1 on a miss) for each AOV buffer of fb that is
+ * non-NULL.  Same file safety as PNG. */
+vc_status vc_write_exr(const char *path, const vc_framebuffer *fb,
+                       unsigned flags);
+vc_status vc_write_exr_to(vc_write_fn write, void *ctx,
+                          const vc_framebuffer *fb, unsigned flags);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
