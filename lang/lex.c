@@ -1,0 +1,312 @@
+/*
+ * lex.c - the lexer of the scene language: names, reserved words, numbers,
+ * the three punctuation tokens and comments, with a line and a byte column
+ * for every token.
+ */
+#include <locale.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "lex.h"
+
+/* Sorted: the index of a word plus LEX_FIRST_RESERVED is its kind. */
+static const char *const reserved[] = {
+	"ambient", "background", "box", "camera", "center", "color", "cone",
+	"cylinder", "difference", "diffuse", "eye", "fov", "from", "image",
+	"intersection", "light", "material", "max", "min", "normal", "object",
+	"off", "offset", "on", "plane", "position", "radius", "rotate", "scale",
+	"shadows", "solid", "sphere", "target", "to", "translate", "union", "up"
+};
+
+#define NRESERVED ((int)(sizeof reserved / sizeof reserved[0]))
+
+/* The C library's ctype functions depend on the locale; the language is
+ * defined over ASCII bytes. */
+static int is_digit(int c) { return c >= '0' && c <= '9'; }
+static int is_alpha(int c)
+{
+	return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
+}
+static int is_alnum(int c) { return is_alpha(c) || is_digit(c); }
+static int is_space(int c)
+{
+	return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v'
+	    || c == '\f';
+}
+
+const char *lex_reserved_word(int kind)
+{
+	if (kind < LEX_FIRST_RESERVED || kind > LEX_LAST_RESERVED)
+		return NULL;
+	return reserved[kind - LEX_FIRST_RESERVED];
+}
+
+/* The kind of the identifier text[0 .. len-1]: a reserved word or TK_NAME. */
+static int word_kind(const char *text, size_t len)
+{
+	int lo = 0, hi = NRESERVED - 1;
+	while (lo <= hi) {
+		int mid = (lo + hi) / 2;
+		const char *w = reserved[mid];
+		size_t wlen = strlen(w);
+		int c = memcmp(text, w, len < wlen ? len : wlen);
+		if (c == 0)
+			c = len < wlen ? -1 : len > wlen;
+		if (c == 0)
+			return LEX_FIRST_RESERVED + mid;
+		if (c < 0)
+			hi = mid - 1;
+		else
+			lo = mid + 1;
+	}
+	return TK_NAME;
+}
+
+char *lex_show_text(const char *text, size_t len, char *buf, size_t size)
+{
+	if (len > LEX_SHOW_MAX)
+		snprintf(buf, size, "'%.*s...'", LEX_SHOW_MAX - 3, text);
+	else
+		snprintf(buf, size, "'%.*s'", (int)len, text);
+	return buf;
+}
+
+char *lex_show(const lex_token *t, char *buf, size_t size)
+{
+	if (t->kind == TK_EOF) {
+		snprintf(buf, size, "<eof>");
+		return buf;
+	}
+	return lex_show_text(t->text, t->len, buf, size);
+}
+
+/* Records an error at (line, col) and leaves an end-of-input token in
+ * *t so that a caller ignoring the status still stops. */
+static vc_status lex_error(lex_state *ls, lex_token *t, vc_status st,
+                           int line, int col, const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(ls->err_msg, sizeof ls->err_msg, fmt, ap);
+	va_end(ap);
+	ls->status = st;
+	ls->err_line = line;
+	ls->err_col = col;
+	t->kind = TK_EOF;
+	t->text = "";
+	t->len = 0;
+	ls->p = ls->end;
+	return st;
+}
+
+/* Whether s[0 .. n-1] has the shape of a number:
+ *   [sign] (digits ["." {digit}] | "." digits) [("e"|"E") [sign] digits] */
+static int number_shape(const char *s, size_t n)
+{
+	size_t i = 0, mant = 0;
+	if (i < n && (s[i] == '+' || s[i] == '-'))
+		i++;
+	while (i < n && is_digit(s[i]))
+		i++, mant++;
+	if (i < n && s[i] == '.') {
+		i++;
+		while (i < n && is_digit(s[i]))
+			i++, mant++;
+	}
+	if (mant == 0)
+		return 0;
+	if (i < n && (s[i] == 'e' || s[i] == 'E')) {
+		size_t exp = 0;
+		i++;
+		if (i < n && (s[i] == '+' || s[i] == '-'))
+			i++;
+		while (i < n && is_digit(s[i]))
+			i++, exp++;
+		if (exp == 0)
+			return 0;
+	}
+	return i == n;
+}
+
+/* Converts the number token *t (already of the right shape) with strtod.
+ * strtod reads the decimal point of the current locale: when the host
+ * program set one other than '.', retry with it in place of the '.'. */
+static vc_status convert_number(lex_state *ls, lex_token *t)
+{
+	if (t->len + 1 > ls->bufsize) {
+		size_t n = ls->bufsize ? ls->bufsize : 64;
+		while (n < t->len + 1)
+			n *= 2;
+		char *b = realloc(ls->buf, n);
+		if (!b)
+			return lex_error(ls, t, VC_ERR_NOMEM, t->line, t->col,
+			                 "not enough memory");
+		ls->buf = b;
+		ls->bufsize = n;
+	}
+	memcpy(ls->buf, t->text, t->len);
+	ls->buf[t->len] = '\0';
+	char *endp;
+	double v = strtod(ls->buf, &endp);
+	if (endp != ls->buf + t->len) {
+		char *dot = strchr(ls->buf, '.');
+		const char *dp = localeconv()->decimal_point;
+		if (dot && dp && dp[0] && !dp[1])
+			*dot = dp[0];
+		v = strtod(ls->buf, &endp);
+	}
+	if (endp != ls->buf + t->len) {
+		char shown[LEX_SHOW_MAX + 3];
+		return lex_error(ls, t, VC_ERR_SYNTAX, t->line, t->col,
+		                 "malformed number near %s",
+		                 lex_show(t, shown, sizeof shown));
+	}
+	if (isinf(v))
+		return lex_error(ls, t, VC_ERR_RANGE, t->line, t->col,
+		                 "number out of range");
+	t->num = v;
+	return VC_OK;
+}
+
+/* Whether a number starts at p: a digit, or a "." followed by a digit,
+ * either of them after one sign. */
+static int number_start(const char *p, const char *end)
+{
+	if (p < end && (*p == '+' || *p == '-'))
+		p++;
+	if (p < end && is_digit((unsigned char)*p))
+		return 1;
+	return p + 1 < end && p[0] == '.' && is_digit((unsigned char)p[1]);
+}
+
+/* Reads one token into *t. */
+static vc_status read_token(lex_state *ls, lex_token *t)
+{
+	const char *p = ls->p, *end = ls->end;
+	t->num = 0;
+	for (;;) {
+		/* skip blanks and comments */
+		while (p < end && is_space((unsigned char)*p)) {
+			if (*p == '\n') {
+				ls->line++;
+				ls->linestart = p + 1;
+			}
+			p++;
+		}
+		if (p < end && *p == '#') {
+			/* A comment may hold any byte but NUL (UTF-8 prose). */
+			while (p < end && *p != '\n') {
+				if (*p == '\0')
+					return lex_error(ls, t, VC_ERR_SYNTAX, ls->line,
+					                 (int)(p - ls->linestart) + 1,
+					                 "unexpected character '\\x00'");
+				p++;
+			}
+			continue;
+		}
+		break;
+	}
+	t->text = p;
+	t->line = ls->line;
+	t->col = (int)(p - ls->linestart) + 1;
+	if (p == end) {
+		t->kind = TK_EOF;
+		t->text = "";
+		t->len = 0;
+		ls->p = p;
+		return VC_OK;
+	}
+	unsigned char c = (unsigned char)*p;
+	if (c == '{' || c == '}' || c == '=') {
+		t->kind = c == '{' ? TK_LBRACE : c == '}' ? TK_RBRACE : TK_EQUALS;
+		t->len = 1;
+		ls->p = p + 1;
+		return VC_OK;
+	}
+	if (is_alpha(c)) {
+		const char *q = p + 1;
+		while (q < end && is_alnum((unsigned char)*q))
+			q++;
+		t->len = (size_t)(q - p);
+		t->kind = word_kind(p, t->len);
+		ls->p = q;
+		return VC_OK;
+	}
+	if (number_start(p, end)) {
+		/* Take the longest run that could belong to a number, as Lua
+		 * does, so that "3x" or "1.2.3" is one malformed token rather
+		 * than a number followed by something. */
+		const char *q = p + 1;
+		while (q < end) {
+			unsigned char d = (unsigned char)*q;
+			if (is_alnum(d) || d == '.')
+				q++;
+			else if ((d == '+' || d == '-') && (q[-1] == 'e' || q[-1] == 'E'))
+				q++;
+			else
+				break;
+		}
+		t->kind = TK_NUMBER;
+		t->len = (size_t)(q - p);
+		ls->p = q;
+		if (!number_shape(p, t->len)) {
+			char shown[LEX_SHOW_MAX + 3];
+			return lex_error(ls, t, VC_ERR_SYNTAX, t->line, t->col,
+			                 "malformed number near %s",
+			                 lex_show(t, shown, sizeof shown));
+		}
+		return convert_number(ls, t);
+	}
+	if (c < 0x20 || c >= 0x7f)
+		return lex_error(ls, t, VC_ERR_SYNTAX, t->line, t->col,
+		                 "unexpected character '\\x%02x'", (unsigned)c);
+	return lex_error(ls, t, VC_ERR_SYNTAX, t->line, t->col,
+	                 "unexpected character '%c'", c);
+}
+
+vc_status lex_init(lex_state *ls, const char *text, size_t len)
+{
+	memset(ls, 0, sizeof *ls);
+	if (!text)
+		text = "";
+	ls->p = text;
+	ls->end = text + len;
+	ls->linestart = text;
+	ls->line = 1;
+	ls->status = VC_OK;
+	return lex_next(ls);
+}
+
+void lex_free(lex_state *ls)
+{
+	free(ls->buf);
+	ls->buf = NULL;
+	ls->bufsize = 0;
+}
+
+vc_status lex_next(lex_state *ls)
+{
+	if (ls->status != VC_OK)
+		return ls->status;
+	if (ls->has_ahead) {
+		ls->t = ls->ahead;
+		ls->has_ahead = 0;
+		return VC_OK;
+	}
+	return read_token(ls, &ls->t);
+}
+
+vc_status lex_lookahead(lex_state *ls)
+{
+	if (ls->status != VC_OK)
+		return ls->status;
+	if (ls->has_ahead)
+		return VC_OK;
+	vc_status st = read_token(ls, &ls->ahead);
+	if (st == VC_OK)
+		ls->has_ahead = 1;
+	return st;
+}

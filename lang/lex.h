@@ -1,0 +1,124 @@
+/*
+ * lex.h - the lexer of the scene language (lang/GRAMMAR.md).
+ *
+ * The lexer turns a byte string into tokens on demand: the current token
+ * and at most one token of lookahead.  Tokens point into the text, which
+ * the caller keeps alive and unchanged while the lexer is used.  The lexer
+ * allocates only a scratch buffer for number conversion (plain malloc,
+ * released by lex_free); it records no error anywhere but in its own state.
+ */
+#ifndef VC_LEX_H
+#define VC_LEX_H
+
+#include <stddef.h>
+
+#include "vecino.h"
+
+/* Token kinds.  The reserved words come in the alphabetical order of their
+ * spelling (lex_reserved_word() maps them back to their text). */
+enum lex_kind {
+	TK_EOF = 0,
+	TK_LBRACE,        /* { */
+	TK_RBRACE,        /* } */
+	TK_EQUALS,        /* = */
+	TK_NUMBER,
+	TK_NAME,          /* an identifier that is not a reserved word */
+	TK_AMBIENT,       /* first reserved word */
+	TK_BACKGROUND,
+	TK_BOX,
+	TK_CAMERA,
+	TK_CENTER,
+	TK_COLOR,
+	TK_CONE,
+	TK_CYLINDER,
+	TK_DIFFERENCE,
+	TK_DIFFUSE,
+	TK_EYE,
+	TK_FOV,
+	TK_FROM,
+	TK_IMAGE,
+	TK_INTERSECTION,
+	TK_LIGHT,
+	TK_MATERIAL,
+	TK_MAX,
+	TK_MIN,
+	TK_NORMAL,
+	TK_OBJECT,
+	TK_OFF,
+	TK_OFFSET,
+	TK_ON,
+	TK_PLANE,
+	TK_POSITION,
+	TK_RADIUS,
+	TK_ROTATE,
+	TK_SCALE,
+	TK_SHADOWS,
+	TK_SOLID,
+	TK_SPHERE,
+	TK_TARGET,
+	TK_TO,
+	TK_TRANSLATE,
+	TK_UNION,
+	TK_UP              /* last reserved word */
+};
+
+#define LEX_FIRST_RESERVED TK_AMBIENT
+#define LEX_LAST_RESERVED  TK_UP
+
+/* The longest token text shown in a message; longer ones are cut to
+ * LEX_SHOW_MAX - 3 bytes followed by "...". */
+#define LEX_SHOW_MAX 32
+
+typedef struct lex_token {
+	int kind;             /* enum lex_kind */
+	const char *text;     /* into the source; "" at the end of input */
+	size_t len;
+	int line, col;        /* 1-based; col counts bytes, a tab is one */
+	double num;           /* the value of a TK_NUMBER */
+} lex_token;
+
+typedef struct lex_state {
+	const char *p, *end;      /* the unread rest of the text */
+	const char *linestart;    /* the first byte of the current line */
+	int line;
+	lex_token t;              /* the current token */
+	lex_token ahead;          /* the lookahead, when has_ahead */
+	int has_ahead;
+	char *buf;                /* scratch for strtod, malloc'ed */
+	size_t bufsize;
+	/* the last error, set when a function returns other than VC_OK */
+	vc_status status;
+	int err_line, err_col;
+	char err_msg[96];
+} lex_state;
+
+/* Starts reading text[0 .. len-1] (NUL bytes in it are errors, not its
+ * end) and reads the first token into ls->t.  The state needs lex_free()
+ * afterwards whatever the result. */
+vc_status lex_init(lex_state *ls, const char *text, size_t len);
+
+/* Releases the scratch buffer; the state may not be used afterwards. */
+void lex_free(lex_state *ls);
+
+/* Makes the next token current.  On an error ls->t is left as an end of
+ * input token, and ls->status, err_line, err_col and err_msg tell what and
+ * where; the error repeats on every later call. */
+vc_status lex_next(lex_state *ls);
+
+/* Reads the token after the current one into ls->ahead without consuming
+ * it (repeated calls read it once). */
+vc_status lex_lookahead(lex_state *ls);
+
+/* The spelling of a reserved word kind, or NULL for other kinds. */
+const char *lex_reserved_word(int kind);
+
+/* Writes the token as messages show it: <eof> at the end of input, the
+ * text between single quotes otherwise, cut as LEX_SHOW_MAX says.  buf
+ * should have room for LEX_SHOW_MAX + 3 bytes; the result is always
+ * NUL-terminated.  Returns buf. */
+char *lex_show(const lex_token *t, char *buf, size_t size);
+
+/* As lex_show, for any byte string (names in messages). */
+char *lex_show_text(const char *text, size_t len, char *buf, size_t size);
+
+#endif

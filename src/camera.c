@@ -1,0 +1,47 @@
+/*
+ * camera.c - the pinhole camera.  w = normalize(target - eye),
+ * u = normalize(w x up), v = u x w, h = tan(fov / 2), a = W / H;
+ * pixel (x, y) looks along normalize(w + sx u + sy v) with
+ * sx = (2 (x + 0.5) / W - 1) h a and sy = (1 - 2 (y + 0.5) / H) h.
+ */
+#include <math.h>
+
+#include "camera.h"
+#include "vec.h"
+
+void cam_setup(const vc_scene *s, int width, int height, cam_basis *c)
+{
+	v3_copy(c->eye, s->cam.eye);
+	v3_sub(c->w, s->cam.target, s->cam.eye);
+	v3_normalize(c->w);
+	v3_cross(c->u, c->w, s->cam.up);
+	v3_normalize(c->u);
+	v3_cross(c->v, c->u, c->w);
+	double h = tan(s->cam.fov * (3.14159265358979323846 / 360.0));
+	c->sy = h;
+	c->sx = h * (double)width / (double)height;
+	c->width = width;
+	c->height = height;
+}
+
+void cam_ray(const cam_basis *c, double x, double y, double origin[3],
+             double dir[3])
+{
+	double sx = (2 * (x + 0.5) / c->width - 1) * c->sx;
+	double sy = (1 - 2 * (y + 0.5) / c->height) * c->sy;
+	v3_copy(origin, c->eye);
+	v3_madd(dir, c->w, sx, c->u);
+	v3_madd(dir, dir, sy, c->v);
+	v3_normalize(dir);
+}
+
+VC_API vc_status vc_pixel_ray(const vc_scene *s, double x, double y,
+                              double origin[3], double dir[3])
+{
+	if (!s || !origin || !dir || !s->compiled)
+		return VC_ERR_MISUSE;
+	cam_basis c;
+	cam_setup(s, s->width, s->height, &c);
+	cam_ray(&c, x, y, origin, dir);
+	return VC_OK;
+}

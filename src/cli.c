@@ -1,0 +1,439 @@
+/*
+ * cli.c - the vecino command: scene text in (a file or standard input),
+ * a picture out (a file or standard output).  The only file that knows
+ * every stage; it is not part of the library.
+ *
+ * Exit status: 0 success, 1 scene or I/O error, 2 usage.
+ */
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "vecino.h"
+
+enum { EXIT_USAGE = 2 };
+enum { FMT_AUTO, FMT_PNG, FMT_EXR };
+enum {
+	OPT_FORMAT = 256, OPT_SHADOWS, OPT_NO_SHADOWS, OPT_AOV, OPT_INFO,
+	OPT_STATS, OPT_THREADS, OPT_TILE, OPT_HELP, OPT_VERSION, OPT_PNG16,
+	OPT_EYE, OPT_TARGET, OPT_UP, OPT_FOV
+};
+
+typedef struct options {
+	const char *scene;      /* path, or NULL / "-" for standard input */
+	const char *out;
+	int format;
+	int width, height;
+	int shadows;            /* -1 as the scene says */
+	int aov_z, aov_normal, aov_id;
+	int info, stats, png16;
+	int threads, tile;
+	double eye[3], target[3], up[3], fov;
+	int have_eye, have_target, have_up, have_fov;
+} options;
+
+static const char usage_text[] =
+"usage: vecino [options] [scene.scn | -]\n"
+"Ray-traces a CSG scene exactly; reads standard input when the scene is\n"
+"'-' or absent.\n"
+"\n"
+"  -o, --output FILE    write the picture to FILE ('-': standard output)\n"
+"  -W, --width N        image width, overriding the scene's\n"
+"  -H, --height N       image height, overriding the scene's\n"
+"      --format FMT     png or exr (default: from FILE's extension)\n"
+"      --png16          16-bit linear PNG instead of 8-bit sRGB\n"
+"      --aov LIST       extra EXR channels: z, normal, id (comma-separated)\n"
+"      --shadows        cast shadows, whatever the scene says\n"
+"      --no-shadows     cast no shadows, whatever the scene says\n"
+"      --eye X,Y,Z      camera position, overriding the scene's\n"
+"      --target X,Y,Z   point looked at\n"
+"      --up X,Y,Z       camera up direction\n"
+"      --fov DEG        vertical field of view in degrees\n"
+"      --threads N      render with N threads (default: all cores)\n"
+"      --tile N         tile side in pixels (default 32)\n"
+"      --info           print the scene's counts and exit\n"
+"      --stats          print work counters and times on standard error\n"
+"  -h, --help           print this help and exit\n"
+"      --version        print the version and exit\n"
+"\n"
+"Exit status: 0 success, 1 scene or I/O error, 2 usage error.\n";
+
+static int usage_error(const char *fmt, const char *arg)
+{
+	fprintf(stderr, "vecino: ");
+	fprintf(stderr, fmt, arg);
+	fprintf(stderr, "\nTry 'vecino --help' for more information.\n");
+	return EXIT_USAGE;
+}
+
+static int parse_int(const char *s, int lo, int hi, int *out)
+{
+	char *end;
+	errno = 0;
+	long v = strtol(s, &end, 10);
+	if (errno || end == s || *end || v < lo || v > hi)
+		return 0;
+	*out = (int)v;
+	return 1;
+}
+
+static int parse_double(const char *s, double *out)
+{
+	char *end;
+	errno = 0;
+	double v = strtod(s, &end);
+	if (errno || end == s || *end || !isfinite(v))
+		return 0;
+	*out = v;
+	return 1;
+}
+
+static int parse_vec3(const char *s, double v[3])
+{
+	char buf[256];
+	if (strlen(s) >= sizeof buf)
+		return 0;
+	strcpy(buf, s);
+	char *save = NULL, *tok = strtok_r(buf, ",", &save);
+	for (int i = 0; i < 3; i++) {
+		if (!tok || !parse_double(tok, &v[i]))
+			return 0;
+		tok = strtok_r(NULL, ",", &save);
+	}
+	return tok == NULL;
+}
+
+static int parse_aov(const char *list, options *o)
+{
+	char buf[256];
+	if (strlen(list) >= sizeof buf)
+		return 0;
+	strcpy(buf, list);
+	char *save = NULL;
+	for (char *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
+		if (!strcmp(t, "z") || !strcmp(t, "depth"))
+			o->aov_z = 1;
+		else if (!strcmp(t, "normal") || !strcmp(t, "n"))
+			o->aov_normal = 1;
+		else if (!strcmp(t, "id"))
+			o->aov_id = 1;
+		else
+			return 0;
+	}
+	return 1;
+}
+
+/* Returns -1 to go on, or an exit status. */
+static int parse_args(int argc, char **argv, options *o)
+{
+	static const struct option longopts[] = {
+		{ "output", required_argument, NULL, 'o' },
+		{ "width", required_argument, NULL, 'W' },
+		{ "height", required_argument, NULL, 'H' },
+		{ "format", required_argument, NULL, OPT_FORMAT },
+		{ "png16", no_argument, NULL, OPT_PNG16 },
+		{ "aov", required_argument, NULL, OPT_AOV },
+		{ "shadows", no_argument, NULL, OPT_SHADOWS },
+		{ "no-shadows", no_argument, NULL, OPT_NO_SHADOWS },
+		{ "eye", required_argument, NULL, OPT_EYE },
+		{ "target", required_argument, NULL, OPT_TARGET },
+		{ "up", required_argument, NULL, OPT_UP },
+		{ "fov", required_argument, NULL, OPT_FOV },
+		{ "threads", required_argument, NULL, OPT_THREADS },
+		{ "tile", required_argument, NULL, OPT_TILE },
+		{ "info", no_argument, NULL, OPT_INFO },
+		{ "stats", no_argument, NULL, OPT_STATS },
+		{ "help", no_argument, NULL, 'h' },
+		{ "version", no_argument, NULL, OPT_VERSION },
+		{ NULL, 0, NULL, 0 }
+	};
+	int c;
+	opterr = 0;
+	while ((c = getopt_long(argc, argv, ":o:W:H:h", longopts, NULL)) != -1) {
+		switch (c) {
+		case 'o': o->out = optarg; break;
+		case 'W':
+			if (!parse_int(optarg, 1, 1 << 20, &o->width))
+				return usage_error("bad width '%s'", optarg);
+			break;
+		case 'H':
+			if (!parse_int(optarg, 1, 1 << 20, &o->height))
+				return usage_error("bad height '%s'", optarg);
+			break;
+		case OPT_FORMAT:
+			if (!strcmp(optarg, "png"))
+				o->format = FMT_PNG;
+			else if (!strcmp(optarg, "exr"))
+				o->format = FMT_EXR;
+			else
+				return usage_error("unknown format '%s' (png or exr)", optarg);
+			break;
+		case OPT_PNG16: o->png16 = 1; break;
+		case OPT_AOV:
+			if (!parse_aov(optarg, o))
+				return usage_error("bad AOV list '%s' (z, normal, id)", optarg);
+			break;
+		case OPT_SHADOWS: o->shadows = 1; break;
+		case OPT_NO_SHADOWS: o->shadows = 0; break;
+		case OPT_EYE:
+			if (!parse_vec3(optarg, o->eye))
+				return usage_error("bad --eye '%s' (X,Y,Z)", optarg);
+			o->have_eye = 1;
+			break;
+		case OPT_TARGET:
+			if (!parse_vec3(optarg, o->target))
+				return usage_error("bad --target '%s' (X,Y,Z)", optarg);
+			o->have_target = 1;
+			break;
+		case OPT_UP:
+			if (!parse_vec3(optarg, o->up))
+				return usage_error("bad --up '%s' (X,Y,Z)", optarg);
+			o->have_up = 1;
+			break;
+		case OPT_FOV:
+			if (!parse_double(optarg, &o->fov) || !(o->fov > 0 && o->fov < 180))
+				return usage_error("bad --fov '%s' (degrees in (0, 180))", optarg);
+			o->have_fov = 1;
+			break;
+		case OPT_THREADS:
+			if (!parse_int(optarg, 1, 1024, &o->threads))
+				return usage_error("bad thread count '%s'", optarg);
+			break;
+		case OPT_TILE:
+			if (!parse_int(optarg, 1, 1 << 16, &o->tile))
+				return usage_error("bad tile size '%s'", optarg);
+			break;
+		case OPT_INFO: o->info = 1; break;
+		case OPT_STATS: o->stats = 1; break;
+		case 'h': fputs(usage_text, stdout); return 0;
+		case OPT_VERSION: printf("vecino %s\n", VC_VERSION); return 0;
+		case ':': return usage_error("option '%s' needs a value", argv[optind - 1]);
+		default: return usage_error("unknown option '%s'", argv[optind - 1]);
+		}
+	}
+	if (optind < argc)
+		o->scene = argv[optind++];
+	if (optind < argc)
+		return usage_error("more than one scene given ('%s')", argv[optind]);
+	if (o->aov_z + o->aov_normal + o->aov_id && o->format == FMT_PNG)
+		return usage_error("%s", "AOVs need the exr format");
+	return -1;
+}
+
+static int ends_with(const char *s, const char *suffix)
+{
+	size_t n = strlen(s), k = strlen(suffix);
+	return n >= k && strcasecmp(s + n - k, suffix) == 0;
+}
+
+static int stdout_sink(void *ctx, const void *data, size_t len)
+{
+	(void)ctx;
+	return fwrite(data, 1, len, stdout) == len ? 0 : -1;
+}
+
+static void print_info(const vc_info *in)
+{
+	printf("primitives %lld\n", (long long)in->primitives);
+	printf("surfaces %lld\n", (long long)in->surfaces);
+	printf("planes %lld\n", (long long)in->planes);
+	printf("spheres %lld\n", (long long)in->spheres);
+	printf("cylinders %lld\n", (long long)in->cylinders);
+	printf("cones %lld\n", (long long)in->cones);
+	printf("distinct_surfaces %lld\n", (long long)in->distinct_surfaces);
+	printf("csg_nodes %lld\n", (long long)in->csg_nodes);
+	printf("tree_depth %lld\n", (long long)in->depth);
+	printf("objects %lld\n", (long long)in->objects);
+	printf("lights %lld\n", (long long)in->lights);
+	printf("materials %lld\n", (long long)in->materials);
+	printf("image %d %d\n", in->width, in->height);
+	printf("eye %.9g %.9g %.9g\n", in->eye[0], in->eye[1], in->eye[2]);
+	printf("target %.9g %.9g %.9g\n", in->target[0], in->target[1], in->target[2]);
+	printf("up %.9g %.9g %.9g\n", in->up[0], in->up[1], in->up[2]);
+	printf("fov %.9g\n", in->fov);
+	printf("bounds %.9g %.9g %.9g %.9g\n", in->center[0], in->center[1],
+	       in->center[2], in->radius);
+	printf("tolerance %.3g\n", in->tolerance);
+}
+
+static void print_stats(const vc_stats *st, int w, int h, double write_s)
+{
+	double px = (double)st->pixels;
+	fprintf(stderr, "vecino: %dx%d, %d thread%s\n", w, h, st->threads,
+	        st->threads == 1 ? "" : "s");
+	fprintf(stderr, "  render seconds    %.4f\n", st->seconds);
+	fprintf(stderr, "  write seconds     %.4f\n", write_s);
+	fprintf(stderr, "  pixels            %llu\n", (unsigned long long)st->pixels);
+	fprintf(stderr, "  primary rays      %llu\n", (unsigned long long)st->rays);
+	fprintf(stderr, "  shadow rays       %llu\n", (unsigned long long)st->shadow_rays);
+	fprintf(stderr, "  envelope tests    %llu (%.2f per pixel)\n",
+	        (unsigned long long)st->envelope_tests, st->envelope_tests / px);
+	fprintf(stderr, "  surface tests     %llu (%.2f per pixel)\n",
+	        (unsigned long long)st->surface_tests, st->surface_tests / px);
+	fprintf(stderr, "  inclusion tests   %llu (%.2f per pixel)\n",
+	        (unsigned long long)st->inclusion_tests, st->inclusion_tests / px);
+}
+
+static int report_scene_error(const vc_scene *s, vc_status st)
+{
+	const vc_error *e = vc_scene_error(s);
+	if (e && e->line > 0)
+		fprintf(stderr, "%s:%d:%d: %s\n", e->file, e->line, e->col, e->message);
+	else
+		fprintf(stderr, "vecino: %s\n",
+		        e && e->message[0] ? e->message : vc_status_str(st));
+	return 1;
+}
+
+static int apply_camera(vc_scene *s, const options *o)
+{
+	if (!(o->have_eye || o->have_target || o->have_up || o->have_fov))
+		return VC_OK;
+	vc_info in;
+	vc_scene_info(s, &in);
+	return vc_set_camera(s, o->have_eye ? o->eye : in.eye,
+	                     o->have_target ? o->target : in.target,
+	                     o->have_up ? o->up : in.up,
+	                     o->have_fov ? o->fov : in.fov);
+}
+
+int main(int argc, char **argv)
+{
+	options o;
+	memset(&o, 0, sizeof o);
+	o.shadows = -1;
+	int rc = parse_args(argc, argv, &o);
+	if (rc >= 0)
+		return rc;
+
+	/* decide the output before doing any work */
+	int format = o.format;
+	if (!o.info) {
+		if (!o.out) {
+			if (isatty(STDOUT_FILENO))
+				return usage_error("%s", "no output: give -o FILE (or -o - for standard output)");
+			o.out = "-";
+		}
+		if (format == FMT_AUTO) {
+			if (!strcmp(o.out, "-") || ends_with(o.out, ".png"))
+				format = FMT_PNG;
+			else if (ends_with(o.out, ".exr"))
+				format = FMT_EXR;
+			else
+				return usage_error("cannot tell the format of '%s': use --format png|exr", o.out);
+		}
+		if (format == FMT_PNG && (o.aov_z || o.aov_normal || o.aov_id))
+			return usage_error("%s", "AOVs need the exr format");
+	}
+
+	vc_scene *s = vc_scene_new();
+	if (!s) {
+		fprintf(stderr, "vecino: out of memory\n");
+		return 1;
+	}
+	const char *name = "<stdin>";
+	FILE *in = stdin;
+	if (o.scene && strcmp(o.scene, "-") != 0) {
+		name = o.scene;
+		in = fopen(o.scene, "rb");
+		if (!in) {
+			fprintf(stderr, "vecino: cannot open '%s': %s\n", o.scene, strerror(errno));
+			vc_scene_destroy(s);
+			return 1;
+		}
+	}
+	vc_status st = vc_scene_parse_file(s, in, name);
+	if (in != stdin)
+		fclose(in);
+	if (!st && (o.width || o.height)) {
+		vc_info info;
+		vc_scene_info(s, &info);
+		st = vc_set_image(s, o.width ? o.width : info.width,
+		                  o.height ? o.height : info.height);
+	}
+	if (!st)
+		st = apply_camera(s, &o);
+	if (st) {
+		rc = report_scene_error(s, st);
+		vc_scene_destroy(s);
+		return rc;
+	}
+
+	vc_info info;
+	vc_scene_info(s, &info);
+	if (o.info) {
+		print_info(&info);
+		vc_scene_destroy(s);
+		return 0;
+	}
+
+	size_t npx = (size_t)info.width * (size_t)info.height;
+	vc_framebuffer fb;
+	memset(&fb, 0, sizeof fb);
+	fb.width = info.width;
+	fb.height = info.height;
+	fb.rgba = malloc(sizeof(float) * 4 * npx);
+	if (o.aov_z)
+		fb.depth = malloc(sizeof(float) * npx);
+	if (o.aov_normal)
+		fb.normal = malloc(sizeof(float) * 3 * npx);
+	if (o.aov_id)
+		fb.id = malloc(sizeof(int32_t) * npx);
+	rc = 0;
+	if (!fb.rgba || (o.aov_z && !fb.depth) || (o.aov_normal && !fb.normal) ||
+	    (o.aov_id && !fb.id)) {
+		fprintf(stderr, "vecino: out of memory for a %dx%d image\n",
+		        info.width, info.height);
+		rc = 1;
+		goto done;
+	}
+
+	vc_render_options ro;
+	vc_render_options_default(&ro);
+	ro.threads = o.threads;
+	ro.shadows = o.shadows;
+	ro.tile = o.tile;
+	vc_stats stats;
+	st = vc_render(s, &ro, &fb, &stats);
+	if (st) {
+		fprintf(stderr, "vecino: render failed: %s\n", vc_status_str(st));
+		rc = 1;
+		goto done;
+	}
+
+	struct timespec w0, w1;
+	clock_gettime(CLOCK_MONOTONIC, &w0);
+	unsigned flags = o.png16 ? VC_PNG_16BIT : 0;
+	if (!strcmp(o.out, "-")) {
+		st = format == FMT_EXR ? vc_write_exr_to(stdout_sink, NULL, &fb, 0)
+		                       : vc_write_png_to(stdout_sink, NULL, &fb, flags);
+		if (!st && fflush(stdout) != 0)
+			st = VC_ERR_IO;
+	} else {
+		st = format == FMT_EXR ? vc_write_exr(o.out, &fb, 0)
+		                       : vc_write_png(o.out, &fb, flags);
+	}
+	clock_gettime(CLOCK_MONOTONIC, &w1);
+	if (st) {
+		fprintf(stderr, "vecino: cannot write '%s': %s\n",
+		        strcmp(o.out, "-") ? o.out : "<stdout>", vc_status_str(st));
+		rc = 1;
+		goto done;
+	}
+	if (o.stats)
+		print_stats(&stats, info.width, info.height,
+		            (w1.tv_sec - w0.tv_sec) + 1e-9 * (w1.tv_nsec - w0.tv_nsec));
+done:
+	free(fb.rgba);
+	free(fb.depth);
+	free(fb.normal);
+	free(fb.id);
+	vc_scene_destroy(s);
+	return rc;
+}

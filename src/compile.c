@@ -1,0 +1,598 @@
+/*
+ * compile.c - from the builder's records to the flat arrays the renderer
+ * reads: every object's solid is expanded with its transforms and
+ * materials pushed down to the primitives; same-operation chains are
+ * flattened and rebuilt as balanced trees split by position (so 10,000
+ * spheres in one union form a hierarchy of envelopes); coincident surfaces
+ * are merged (merge.c); defaults are filled in.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "envelope.h"
+#include "merge.h"
+#include "quadric.h"
+#include "vec.h"
+
+/* An expanded tree node, before flattening. */
+typedef struct enode {
+	uint8_t op;           /* enum node_op */
+	int32_t a, b;         /* children, or a = prim for N_LEAF */
+} enode;
+
+typedef struct expand_item {
+	int32_t bn;           /* builder node */
+	int32_t xf;           /* index into the matrix list, -1 = identity */
+	int32_t mat;
+	int32_t dst;          /* enode to fill */
+} expand_item;
+
+typedef struct build {
+	vc_scene *s;
+	enode *en;        int32_t nen, capen;
+	expand_item *stk; int32_t nstk, capstk;
+	double *xf;       int32_t nxf, capxf;   /* 12 doubles per matrix */
+	surface *rawsurf; int32_t nraw, capraw;
+	surfref *refs;    int32_t capref;
+	prim *prims;      int32_t capprim;
+	sphere_env *penv; int32_t cappenv;
+	node *nodes;      int32_t capnodes;
+} build;
+
+#define GROW(b, arr, cap, need) \
+	vc__grow((b)->s, (void **)&(b)->arr, &(b)->cap, (need), sizeof *(b)->arr)
+
+static vc_status nomem(build *b)
+{
+	return vc_scene_fail(b->s, VC_ERR_NOMEM, NULL, 0, 0, "out of memory");
+}
+
+/* ---- primitives --------------------------------------------------------- */
+
+static vc_status add_ref(build *b, const surface *sf, int32_t pi)
+{
+	vc_scene *s = b->s;
+	if (!GROW(b, rawsurf, capraw, b->nraw + 1) ||
+	    !GROW(b, refs, capref, s->nrefs + 1))
+		return nomem(b);
+	b->rawsurf[b->nraw] = *sf;
+	s->declared[sf->kind]++;
+	b->refs[s->nrefs].surf = b->nraw++;
+	b->refs[s->nrefs].sign = 1;
+	s->nrefs++;
+	b->prims[pi].count++;
+	return VC_OK;
+}
+
+/* The half-space a.q + b <= 0 in primitive space. */
+static vc_status add_plane(build *b, int32_t pi, double ax, double ay,
+                           double az, double off, const double inv[12])
+{
+	double a[3] = { ax, ay, az };
+	surface sf;
+	quad_plane_from_local(&sf, a, off, inv);
+	return add_ref(b, &sf, pi);
+}
+
+static vc_status add_axial_caps(build *b, int32_t pi, const double f[3],
+                                const double w[3], double len,
+                                const double inv[12])
+{
+	/* -w.(q - f) <= 0 and w.(q - f) - len <= 0 */
+	vc_status st = add_plane(b, pi, -w[0], -w[1], -w[2], v3_dot(w, f), inv);
+	if (st)
+		return st;
+	return add_plane(b, pi, w[0], w[1], w[2], -v3_dot(w, f) - len, inv);
+}
+
+/* An orthonormal frame u, v around the unit axis w. */
+static void axis_frame(const double w[3], double u[3], double v[3])
+{
+	double t[3] = { 1, 0, 0 };
+	if (fabs(w[0]) > 0.6)
+		v3_set(t, 0, 1, 0);
+	v3_cross(u, t, w);
+	v3_normalize(u);
+	v3_cross(v, w, u);
+}
+
+/* Builds the prim-space -> canonical map with rows ku, kv, kw (already
+ * scaled) about origin f, plus kz0 added to the third coordinate, and
+ * composes it after inv (world -> prim space). */
+static void axial_map(double out[12], const double ku[3], const double kv[3],
+                      const double kw[3], const double f[3], double kz0,
+                      const double inv[12])
+{
+	double k[12] = {
+		ku[0], ku[1], ku[2], -v3_dot(ku, f),
+		kv[0], kv[1], kv[2], -v3_dot(kv, f),
+		kw[0], kw[1], kw[2], -v3_dot(kw, f) + kz0,
+	};
+	m34_mul(out, k, inv);
+}
+
+static vc_status make_prim(build *b, const bnode *bn, const double *m,
+                           int32_t mat, int32_t *out)
+{
+	vc_scene *s = b->s;
+	double id[12], inv[12];
+	if (!m) {
+		m34_identity(id);
+		m = id;
+	}
+	if (!m34_invert(inv, m))
+		return vc_scene_fail(s, VC_ERR_RANGE, NULL, 0, 0,
+		                     "transform is singular (zero scale?)");
+	if (!GROW(b, prims, capprim, s->nprims + 1) ||
+	    !GROW(b, penv, cappenv, s->nprims + 1))
+		return nomem(b);
+	int32_t pi = s->nprims++;
+	prim *p = &b->prims[pi];
+	p->first = s->nrefs;
+	p->count = 0;
+	p->material = mat;
+	p->kind = bn->kind;
+	sphere_env *env = &b->penv[pi];
+	const double *q = bn->p;
+	vc_status st = VC_OK;
+	surface sf;
+
+	switch (bn->kind) {
+	case B_SPHERE: {
+		double k[12] = { 1 / q[3], 0, 0, -q[0] / q[3],
+		                 0, 1 / q[3], 0, -q[1] / q[3],
+		                 0, 0, 1 / q[3], -q[2] / q[3] };
+		double w2l[12];
+		m34_mul(w2l, k, inv);
+		quad_make(&sf, SURF_SPHERE, w2l);
+		st = add_ref(b, &sf, pi);
+		m34_point(env->c, m, q);
+		env->r = q[3] * m34_norm2(m);
+		break;
+	}
+	case B_CYLINDER:
+	case B_CONE: {
+		const double *f = q, *t = q + 3;
+		double w[3], u[3], v[3];
+		v3_sub(w, t, f);
+		double len = v3_normalize(w);
+		axis_frame(w, u, v);
+		double r0 = q[6], r1 = bn->kind == B_CONE ? q[7] : q[6];
+		double ku[3], kv[3], kw[3], w2l[12];
+		if (bn->kind == B_CYLINDER) {
+			v3_scale(ku, u, 1 / r0);
+			v3_scale(kv, v, 1 / r0);
+			v3_scale(kw, w, 1 / len);
+			axial_map(w2l, ku, kv, kw, f, 0, inv);
+			quad_make(&sf, SURF_CYLINDER, w2l);
+		} else {
+			/* z' = r0 + (r1 - r0) s / len: the radius at axial
+			 * distance s, so the cone is x'^2 + y'^2 = z'^2 */
+			v3_scale(kw, w, (r1 - r0) / len);
+			axial_map(w2l, u, v, kw, f, r0, inv);
+			quad_make(&sf, SURF_CONE, w2l);
+		}
+		st = add_ref(b, &sf, pi);
+		if (!st)
+			st = add_axial_caps(b, pi, f, w, len, inv);
+		double e0[3], e1[3], a0[3], b0[3], a1[3], b1[3];
+		m34_point(e0, m, f);
+		m34_point(e1, m, t);
+		m34_vector(a0, m, u); m34_vector(b0, m, v);
+		v3_scale(a1, a0, r1); v3_scale(b1, b0, r1);
+		v3_scale(a0, a0, r0); v3_scale(b0, b0, r0);
+		*env = env_two_ellipses(e0, a0, b0, e1, a1, b1);
+		break;
+	}
+	case B_BOX: {
+		for (int i = 0; i < 3 && !st; i++) {
+			double ax[3] = { 0, 0, 0 };
+			ax[i] = 1;
+			st = add_plane(b, pi, -ax[0], -ax[1], -ax[2], q[i], inv);
+			if (!st)
+				st = add_plane(b, pi, ax[0], ax[1], ax[2], -q[3 + i], inv);
+		}
+		double c[3] = { (q[0] + q[3]) / 2, (q[1] + q[4]) / 2, (q[2] + q[5]) / 2 };
+		m34_point(env->c, m, c);
+		env->r = 0;
+		for (int i = 0; i < 8; i++) {
+			double k[3] = { q[(i & 1) ? 3 : 0], q[(i & 2) ? 4 : 1],
+			                q[(i & 4) ? 5 : 2] }, wk[3];
+			m34_point(wk, m, k);
+			env->r = fmax(env->r, v3_dist(wk, env->c));
+		}
+		break;
+	}
+	default: { /* B_HALFSPACE: n.q - d <= 0 */
+		st = add_plane(b, pi, q[0], q[1], q[2], -q[3], inv);
+		v3_set(env->c, 0, 0, 0);
+		env->r = INFINITY;
+		break;
+	}
+	}
+	*out = pi;
+	return st;
+}
+
+/* ---- expansion: builder DAG -> tree with primitives --------------------- */
+
+static vc_status new_enode(build *b, int32_t *out)
+{
+	if (!GROW(b, en, capen, b->nen + 1))
+		return nomem(b);
+	memset(&b->en[b->nen], 0, sizeof(enode));
+	*out = b->nen++;
+	return VC_OK;
+}
+
+static vc_status push_item(build *b, int32_t bn, int32_t xf, int32_t mat,
+                           int32_t dst)
+{
+	if (!GROW(b, stk, capstk, b->nstk + 1))
+		return nomem(b);
+	expand_item it = { bn, xf, mat, dst };
+	b->stk[b->nstk++] = it;
+	return VC_OK;
+}
+
+/* Expands one solid iteratively (chains may be 10,000 deep) into the enode
+ * at dst. */
+static vc_status expand(build *b, int32_t solid, int32_t mat, int32_t dst)
+{
+	vc_scene *s = b->s;
+	vc_status st = push_item(b, solid, -1, mat, dst);
+	while (!st && b->nstk > 0) {
+		expand_item it = b->stk[--b->nstk];
+		const bnode *bn = &s->bn[it.bn];
+		switch (bn->kind) {
+		case B_XFORM: {
+			if (!GROW(b, xf, capxf, (b->nxf + 1) * 12))
+				return nomem(b);
+			double *m = &b->xf[b->nxf * 12];
+			if (it.xf < 0)
+				memcpy(m, bn->p, sizeof(double) * 12);
+			else
+				m34_mul(m, &b->xf[it.xf * 12], bn->p);
+			st = push_item(b, bn->a, b->nxf++, it.mat, it.dst);
+			break;
+		}
+		case B_PAINT:
+			st = push_item(b, bn->a, it.xf, bn->material, it.dst);
+			break;
+		case B_CSG: {
+			int32_t l, r;
+			if ((st = new_enode(b, &l)) || (st = new_enode(b, &r)))
+				break;
+			enode *e = &b->en[it.dst];
+			e->op = bn->op == VC_UNION ? N_UNION :
+			        bn->op == VC_INTERSECTION ? N_INTERSECTION : N_DIFFERENCE;
+			e->a = l;
+			e->b = r;
+			s->csg_nodes++;
+			if (!(st = push_item(b, bn->b, it.xf, it.mat, r)))
+				st = push_item(b, bn->a, it.xf, it.mat, l);
+			break;
+		}
+		default: {
+			int32_t pi = -1;
+			st = make_prim(b, bn, it.xf < 0 ? NULL : &b->xf[it.xf * 12],
+			               it.mat, &pi);
+			b->en[it.dst].op = N_LEAF;
+			b->en[it.dst].a = pi;
+			break;
+		}
+		}
+	}
+	return st;
+}
+
+/* ---- emission: flattened, balanced, post-order --------------------------- */
+
+static vc_status emit_node(build *b, uint8_t op, int32_t l, int32_t r,
+                           sphere_env env, int32_t *out)
+{
+	vc_scene *s = b->s;
+	if (!GROW(b, nodes, capnodes, s->nnodes + 1))
+		return nomem(b);
+	node *n = &b->nodes[s->nnodes];
+	n->op = op;
+	n->left = l;
+	n->right = r;
+	n->env = env;
+	*out = s->nnodes++;
+	return VC_OK;
+}
+
+static sphere_env combine(uint8_t op, sphere_env a, sphere_env b)
+{
+	if (op == N_UNION)
+		return env_union(a, b);
+	if (op == N_INTERSECTION)
+		return env_intersection(a, b);
+	return a;
+}
+
+typedef struct keyed {
+	double key;
+	int32_t id;
+} keyed;
+
+static int cmp_keyed(const void *x, const void *y)
+{
+	const keyed *a = x, *b = y;
+	if (a->key != b->key)
+		return a->key < b->key ? -1 : 1;
+	return (a->id > b->id) - (a->id < b->id);
+}
+
+/* A balanced tree of operation op over the emitted nodes ids[0..n), split
+ * at the median of the longest extent of their envelope centres. */
+static vc_status balance(build *b, uint8_t op, int32_t *ids, int32_t n,
+                         keyed *scratch, int32_t *out)
+{
+	if (n == 1) {
+		*out = ids[0];
+		return VC_OK;
+	}
+	double lo[3] = { INFINITY, INFINITY, INFINITY };
+	double hi[3] = { -INFINITY, -INFINITY, -INFINITY };
+	for (int32_t i = 0; i < n; i++)
+		for (int k = 0; k < 3; k++) {
+			lo[k] = fmin(lo[k], b->nodes[ids[i]].env.c[k]);
+			hi[k] = fmax(hi[k], b->nodes[ids[i]].env.c[k]);
+		}
+	int axis = 0;
+	for (int k = 1; k < 3; k++)
+		if (hi[k] - lo[k] > hi[axis] - lo[axis])
+			axis = k;
+	for (int32_t i = 0; i < n; i++) {
+		scratch[i].key = b->nodes[ids[i]].env.c[axis];
+		scratch[i].id = ids[i];
+	}
+	qsort(scratch, (size_t)n, sizeof *scratch, cmp_keyed);
+	for (int32_t i = 0; i < n; i++)
+		ids[i] = scratch[i].id;
+	int32_t h = n / 2, l, r;
+	vc_status st = balance(b, op, ids, h, scratch, &l);
+	if (!st)
+		st = balance(b, op, ids + h, n - h, scratch, &r);
+	if (!st)
+		st = emit_node(b, op, l, r,
+		               combine(op, b->nodes[l].env, b->nodes[r].env), out);
+	return st;
+}
+
+static vc_status emit(build *b, int32_t e, int32_t *out);
+
+/* A growable int32_t list in scene memory. */
+typedef struct ilist {
+	int32_t *v;
+	int32_t n, cap;
+} ilist;
+
+static bool ilist_push(vc_scene *s, ilist *l, int32_t x)
+{
+	if (!vc__grow(s, (void **)&l->v, &l->cap, l->n + 1, sizeof(int32_t)))
+		return false;
+	l->v[l->n++] = x;
+	return true;
+}
+
+static void ilist_free(vc_scene *s, ilist *l)
+{
+	vc__free(s, l->v, sizeof(int32_t) * (size_t)l->cap);
+}
+
+/* Emits the operands of the maximal same-op group under roots and
+ * combines them: bounded ones in a balanced tree, unbounded ones folded on
+ * top.  Operands are found with an explicit stack. */
+static vc_status emit_group(build *b, uint8_t op, const int32_t *roots,
+                            int32_t nroots, int32_t *out)
+{
+	vc_scene *s = b->s;
+	ilist stack = { 0 }, terms = { 0 }, bounded = { 0 }, unbounded = { 0 };
+	vc_status st = VC_OK;
+	for (int32_t i = nroots - 1; i >= 0 && !st; i--)
+		if (!ilist_push(s, &stack, roots[i]))
+			st = nomem(b);
+	while (!st && stack.n > 0) {
+		int32_t e = stack.v[--stack.n];
+		if (b->en[e].op == op) {
+			if (!ilist_push(s, &stack, b->en[e].b) ||
+			    !ilist_push(s, &stack, b->en[e].a))
+				st = nomem(b);
+		} else if (!ilist_push(s, &terms, e)) {
+			st = nomem(b);
+		}
+	}
+	for (int32_t i = 0; i < terms.n && !st; i++) {
+		int32_t id;
+		if ((st = emit(b, terms.v[i], &id)))
+			break;
+		ilist *to = b->nodes[id].env.r == INFINITY ? &unbounded : &bounded;
+		if (!ilist_push(s, to, id))
+			st = nomem(b);
+	}
+	int32_t acc = -1;
+	keyed *scratch = NULL;
+	if (!st && bounded.n > 0) {
+		scratch = vc__alloc(s, sizeof(keyed) * (size_t)bounded.n);
+		st = scratch ? balance(b, op, bounded.v, bounded.n, scratch, &acc)
+		             : nomem(b);
+		vc__free(s, scratch, sizeof(keyed) * (size_t)bounded.n);
+	}
+	for (int32_t i = 0; i < unbounded.n && !st; i++) {
+		int32_t u = unbounded.v[i];
+		if (acc < 0)
+			acc = u;
+		else
+			st = emit_node(b, op, acc, u,
+			               combine(op, b->nodes[acc].env, b->nodes[u].env),
+			               &acc);
+	}
+	ilist_free(s, &stack);
+	ilist_free(s, &terms);
+	ilist_free(s, &bounded);
+	ilist_free(s, &unbounded);
+	*out = acc;
+	return st;
+}
+
+/* Emits enode e, returning the final node index.  Recursion happens only
+ * where the operation changes, so chains cost no C stack. */
+static vc_status emit(build *b, int32_t e, int32_t *out)
+{
+	const enode *en = &b->en[e];
+	if (en->op == N_LEAF)
+		return emit_node(b, N_LEAF, en->a, -1, b->penv[en->a], out);
+	if (en->op != N_DIFFERENCE)
+		return emit_group(b, en->op, &e, 1, out);
+	/* ((A - B) - C) - D = A - (B u C u D) */
+	ilist subs = { 0 };
+	vc_status st = VC_OK;
+	while (!st && b->en[e].op == N_DIFFERENCE) {
+		if (!ilist_push(b->s, &subs, b->en[e].b))
+			st = nomem(b);
+		e = b->en[e].a;
+	}
+	/* subtrahends in the order written: innermost first */
+	for (int32_t i = 0, j = subs.n - 1; i < j; i++, j--) {
+		int32_t t = subs.v[i];
+		subs.v[i] = subs.v[j];
+		subs.v[j] = t;
+	}
+	int32_t left = -1, right = -1;
+	if (!st)
+		st = emit(b, e, &left);
+	if (!st)
+		st = emit_group(b, N_UNION, subs.v, subs.n, &right);
+	ilist_free(b->s, &subs);
+	if (!st)
+		st = emit_node(b, N_DIFFERENCE, left, right, b->nodes[left].env, out);
+	return st;
+}
+
+/* ---- the whole compile --------------------------------------------------- */
+
+static void default_camera(vc_scene *s)
+{
+	if (s->cam.set)
+		return;
+	double dir[3] = { 1, -1.5, 1 }, up[3] = { 0, 0, 1 };
+	v3_normalize(dir);
+	double fov = 40;
+	double aspect = (double)s->width / s->height;
+	double half = fov / 2 * (3.14159265358979323846 / 180);
+	/* the narrower of the two fields of view must hold the sphere */
+	double hfov = atan(tan(half) * aspect);
+	double dist = 1.05 * s->bounds.r / sin(fmin(half, hfov));
+	double eye[3];
+	v3_madd(eye, s->bounds.c, dist, dir);
+	v3_copy(s->cam.eye, eye);
+	v3_copy(s->cam.target, s->bounds.c);
+	v3_copy(s->cam.up, up);
+	s->cam.fov = fov;
+}
+
+static void compute_depth(vc_scene *s)
+{
+	int32_t *d = vc__alloc(s, sizeof(int32_t) * (size_t)s->nnodes);
+	int32_t best = 0;
+	for (int32_t i = 0; i < s->nnodes; i++) {
+		const node *n = &s->nodes[i];
+		int32_t v = 1;
+		if (d && n->op != N_LEAF) {
+			int32_t l = d[n->left], r = d[n->right];
+			v = 1 + (l > r ? l : r);
+		}
+		if (d)
+			d[i] = v;
+		if (v > best)
+			best = v;
+	}
+	/* without scratch memory, fall back to a safe bound */
+	s->depth = d ? best : s->nnodes;
+	vc__free(s, d, sizeof(int32_t) * (size_t)s->nnodes);
+}
+
+vc_status vc__compile(vc_scene *s)
+{
+	build b;
+	memset(&b, 0, sizeof b);
+	b.s = s;
+	memset(s->declared, 0, sizeof s->declared);
+	s->csg_nodes = 0;
+	vc_status st = VC_OK;
+
+	/* the scene is the union of its objects */
+	int32_t *roots = vc__alloc(s, sizeof(int32_t) * (size_t)s->nobj);
+	if (!roots)
+		st = nomem(&b);
+	for (int32_t i = 0; i < s->nobj && !st; i++) {
+		if (!(st = new_enode(&b, &roots[i])))
+			st = expand(&b, s->obj[i].solid, s->obj[i].material, roots[i]);
+	}
+	s->refs = b.refs;
+	s->prims = b.prims;
+	int32_t root = -1;
+	if (!st)
+		st = emit_group(&b, N_UNION, roots, s->nobj, &root);
+	vc__free(s, roots, sizeof(int32_t) * (size_t)s->nobj);
+	s->nodes = b.nodes;
+	if (!st && root != s->nnodes - 1)
+		st = vc_scene_fail(s, VC_ERR_MISUSE, NULL, 0, 0, "internal: root is not last");
+
+	/* the bounded part's envelope and the tolerance */
+	sphere_env bounds = { { 0, 0, 0 }, -1 };
+	for (int32_t i = 0; i < s->nprims && !st; i++)
+		if (env_bounded(&b.penv[i]))
+			bounds = env_union(bounds, b.penv[i]);
+	if (bounds.r < 0) {
+		v3_set(bounds.c, 0, 0, 0);
+		bounds.r = 1;
+	}
+	if (bounds.r == 0)
+		bounds.r = 1e-300;
+	s->bounds = bounds;
+	s->tol = 1e-9 * bounds.r + 256 * 2.220446049250313e-16 *
+	         (v3_len(bounds.c) + bounds.r);
+
+	if (!st)
+		st = merge_surfaces(s, b.rawsurf, b.nraw, b.penv);
+
+	vc__free(s, b.en, sizeof(enode) * (size_t)b.capen);
+	vc__free(s, b.stk, sizeof(expand_item) * (size_t)b.capstk);
+	vc__free(s, b.xf, sizeof(double) * (size_t)b.capxf);
+	vc__free(s, b.rawsurf, sizeof(surface) * (size_t)b.capraw);
+	vc__free(s, b.penv, sizeof(sphere_env) * (size_t)b.cappenv);
+	/* the scene frees its arrays by their counts: shrink them to fit, or
+	 * on failure free them here by their capacities */
+	if (!st) {
+		void *p = vc__realloc(s, s->refs, sizeof(surfref) * (size_t)b.capref,
+		                      sizeof(surfref) * (size_t)s->nrefs);
+		if (p) { s->refs = p; b.capref = s->nrefs; } else st = nomem(&b);
+	}
+	if (!st) {
+		void *p = vc__realloc(s, s->prims, sizeof(prim) * (size_t)b.capprim,
+		                      sizeof(prim) * (size_t)s->nprims);
+		if (p) { s->prims = p; b.capprim = s->nprims; } else st = nomem(&b);
+	}
+	if (!st) {
+		void *p = vc__realloc(s, s->nodes, sizeof(node) * (size_t)b.capnodes,
+		                      sizeof(node) * (size_t)s->nnodes);
+		if (p) { s->nodes = p; b.capnodes = s->nnodes; } else st = nomem(&b);
+	}
+	if (st) {
+		vc__free(s, s->refs, sizeof(surfref) * (size_t)b.capref);
+		vc__free(s, s->prims, sizeof(prim) * (size_t)b.capprim);
+		vc__free(s, s->nodes, sizeof(node) * (size_t)b.capnodes);
+		s->refs = NULL; s->prims = NULL; s->nodes = NULL;
+		s->nrefs = s->nprims = s->nnodes = 0;
+	}
+	if (!st) {
+		compute_depth(s);
+		default_camera(s);
+	}
+	return st;
+}

@@ -1,0 +1,299 @@
+/*
+ * csg.c - the exact algorithm of PAPER.md sections 2-3: rays against
+ * surfaces, points against the CSG tree, both pruned by the envelopes.
+ * Tree walks are loops over explicit stacks sized by the tree's depth, so
+ * deep trees cost no C stack.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "csg.h"
+#include "quadric.h"
+#include "vec.h"
+
+struct csg_frame {
+	int32_t node;
+	uint8_t phase;   /* 0: left pending, 1: right pending */
+	uint8_t left;    /* the left child's mask */
+};
+
+vc_status csg_scratch_init(const vc_scene *s, csg_scratch *w)
+{
+	memset(w, 0, sizeof *w);
+	size_t depth = (size_t)s->depth;
+	w->cand = vc__alloc(s, sizeof(cand) * 2 * (size_t)s->nsurf);
+	w->stack = vc__alloc(s, sizeof(int32_t) * (depth + 2));
+	w->frames = vc__alloc(s, sizeof(struct csg_frame) * (depth + 1));
+	w->stamp = vc__alloc(s, sizeof(uint32_t) * (size_t)s->nsurf);
+	if (!w->cand || !w->stack || !w->frames || !w->stamp) {
+		csg_scratch_free(s, w);
+		return VC_ERR_NOMEM;
+	}
+	memset(w->stamp, 0, sizeof(uint32_t) * (size_t)s->nsurf);
+	return VC_OK;
+}
+
+void csg_scratch_free(const vc_scene *s, csg_scratch *w)
+{
+	size_t depth = (size_t)s->depth;
+	vc__free(s, w->cand, sizeof(cand) * 2 * (size_t)s->nsurf);
+	vc__free(s, w->stack, sizeof(int32_t) * (depth + 2));
+	vc__free(s, w->frames, sizeof(struct csg_frame) * (depth + 1));
+	vc__free(s, w->stamp, sizeof(uint32_t) * (size_t)s->nsurf);
+	memset(w, 0, sizeof *w);
+}
+
+/* A new stamp for the next ray; the stamps are reset when it wraps. */
+static void next_ray(const vc_scene *s, csg_scratch *w)
+{
+	if (++w->ray == 0) {
+		memset(w->stamp, 0, sizeof(uint32_t) * (size_t)s->nsurf);
+		w->ray = 1;
+	}
+}
+
+static bool point_in_env(const vc_scene *s, csg_scratch *w, const node *n,
+                         const double p[3])
+{
+	if (n->env.r == INFINITY)
+		return true;
+	if (n->env.r < 0)
+		return false;
+	w->count.envelope_tests++;
+	double r = n->env.r + s->tol, q[3];
+	v3_sub(q, p, n->env.c);
+	return v3_dot(q, q) <= r * r;
+}
+
+/* Whether the ray meets the envelope somewhere in [tmin, tmax]; d is of
+ * unit length.  The distance of the centre from the line is computed
+ * directly, so a far-away ray does not lose it to cancellation. */
+static bool ray_in_env(const vc_scene *s, csg_scratch *w, const node *n,
+                       const double o[3], const double d[3], double tmin,
+                       double tmax)
+{
+	if (n->env.r == INFINITY)
+		return true;
+	if (n->env.r < 0)
+		return false;
+	w->count.envelope_tests++;
+	double oc[3], perp[3];
+	v3_sub(oc, n->env.c, o);
+	double tc = v3_dot(oc, d);
+	v3_madd(perp, oc, -tc, d);
+	double r = n->env.r + s->tol;
+	double h2 = r * r - v3_dot(perp, perp);
+	if (h2 < 0)
+		return false;
+	double h = sqrt(h2);
+	return tc + h >= tmin && tc - h <= tmax;
+}
+
+static unsigned prim_classify(const vc_scene *s, const prim *pr,
+                              const double p[3], int32_t on)
+{
+	unsigned mask = 3;
+	for (int32_t k = 0; k < pr->count && mask; k++) {
+		const surfref *r = &s->refs[pr->first + k];
+		if (r->surf == on) {
+			mask &= r->sign > 0 ? 1u : 2u;
+		} else {
+			double f = quad_eval(&s->surf[r->surf], p);
+			if (!(r->sign > 0 ? f <= 0 : f >= 0))
+				mask = 0;
+		}
+	}
+	return mask;
+}
+
+unsigned csg_classify(const vc_scene *s, csg_scratch *w, const double p[3],
+                      int32_t on)
+{
+	struct csg_frame *st = w->frames;
+	int32_t sp = 0, n = s->nnodes - 1;
+	unsigned val;
+	w->count.inclusion_tests++;
+	for (;;) {
+		const node *nd = &s->nodes[n];
+		if (!point_in_env(s, w, nd, p)) {
+			val = 0;
+		} else if (nd->op == N_LEAF) {
+			val = prim_classify(s, &s->prims[nd->left], p, on);
+		} else {
+			st[sp].node = n;
+			st[sp].phase = 0;
+			sp++;
+			n = nd->left;
+			continue;
+		}
+		/* hand val up until a frame needs its right child */
+		for (;;) {
+			if (sp == 0)
+				return val;
+			struct csg_frame *f = &st[sp - 1];
+			const node *pn = &s->nodes[f->node];
+			if (f->phase == 0) {
+				/* short cuts: nothing on the right can change these */
+				if ((pn->op == N_UNION && val == 3) ||
+				    (pn->op != N_UNION && val == 0)) {
+					sp--;
+					continue;
+				}
+				f->left = (uint8_t)val;
+				f->phase = 1;
+				n = pn->right;
+				break;
+			}
+			unsigned l = f->left;
+			if (pn->op == N_UNION)
+				val = l | val;
+			else if (pn->op == N_INTERSECTION)
+				val = l & val;
+			else
+				val = l & ~val & 3u;
+			sp--;
+		}
+	}
+}
+
+int32_t csg_surface_cands(const vc_scene *s, csg_scratch *w, int32_t surf,
+                          const double o[3], const double d[3], double tmin,
+                          double tmax, cand *cands, int32_t n)
+{
+	double t[2];
+	w->count.surface_tests++;
+	int k = quad_roots(&s->surf[surf], o, d, t);
+	for (int i = 0; i < k; i++) {
+		/* a tangent ray's double root is one point */
+		if (i == 1 && t[1] == t[0])
+			break;
+		if (t[i] > tmin && t[i] < tmax) {
+			cands[n].t = t[i];
+			cands[n].surf = surf;
+			n++;
+		}
+	}
+	return n;
+}
+
+static int cmp_cand(const void *x, const void *y)
+{
+	const cand *a = x, *b = y;
+	if (a->t != b->t)
+		return a->t < b->t ? -1 : 1;
+	return (a->surf > b->surf) - (a->surf < b->surf);
+}
+
+static void sort_cands(cand *c, int32_t n)
+{
+	if (n > 24) {
+		qsort(c, (size_t)n, sizeof *c, cmp_cand);
+		return;
+	}
+	for (int32_t i = 1; i < n; i++) {
+		cand x = c[i];
+		int32_t j = i;
+		while (j > 0 && cmp_cand(&x, &c[j - 1]) < 0) {
+			c[j] = c[j - 1];
+			j--;
+		}
+		c[j] = x;
+	}
+}
+
+bool csg_resolve(const vc_scene *s, csg_scratch *w, const double o[3],
+                 const double d[3], cand *cands, int32_t n, csg_hit *hit)
+{
+	sort_cands(cands, n);
+	for (int32_t i = 0; i < n; i++) {
+		double p[3];
+		v3_madd(p, o, cands[i].t, d);
+		unsigned m = csg_classify(s, w, p, cands[i].surf);
+		if (m == 1 || m == 2) {
+			hit->t = cands[i].t;
+			hit->surf = cands[i].surf;
+			hit->side = (uint8_t)m;
+			return true;
+		}
+	}
+	return false;
+}
+
+bool csg_first_hit(const vc_scene *s, csg_scratch *w, const double o[3],
+                   const double d[3], double tmin, double tmax, csg_hit *hit)
+{
+	int32_t sp = 0, n = 0;
+	next_ray(s, w);
+	w->stack[sp++] = s->nnodes - 1;
+	while (sp > 0) {
+		const node *nd = &s->nodes[w->stack[--sp]];
+		if (!ray_in_env(s, w, nd, o, d, tmin, tmax))
+			continue;
+		if (nd->op != N_LEAF) {
+			w->stack[sp++] = nd->right;
+			w->stack[sp++] = nd->left;
+			continue;
+		}
+		const prim *pr = &s->prims[nd->left];
+		for (int32_t k = 0; k < pr->count; k++) {
+			int32_t sf = s->refs[pr->first + k].surf;
+			if (w->stamp[sf] == w->ray)
+				continue;
+			w->stamp[sf] = w->ray;
+			n = csg_surface_cands(s, w, sf, o, d, tmin, tmax, w->cand, n);
+		}
+	}
+	return csg_resolve(s, w, o, d, w->cand, n, hit);
+}
+
+bool csg_blocked(const vc_scene *s, csg_scratch *w, const double p[3],
+                 const double d[3], double tmax, int32_t from)
+{
+	int32_t sp = 0;
+	double tmin = s->tol;
+	next_ray(s, w);
+	w->stack[sp++] = s->nnodes - 1;
+	while (sp > 0) {
+		const node *nd = &s->nodes[w->stack[--sp]];
+		if (!ray_in_env(s, w, nd, p, d, 0, tmax))
+			continue;
+		if (nd->op != N_LEAF) {
+			w->stack[sp++] = nd->right;
+			w->stack[sp++] = nd->left;
+			continue;
+		}
+		const prim *pr = &s->prims[nd->left];
+		for (int32_t k = 0; k < pr->count; k++) {
+			int32_t sf = s->refs[pr->first + k].surf;
+			if (w->stamp[sf] == w->ray)
+				continue;
+			w->stamp[sf] = w->ray;
+			double t[2];
+			w->count.surface_tests++;
+			int nr = quad_roots(&s->surf[sf], p, d, t);
+			int skip = -1;
+			if (sf == from && nr > 0)  /* the root at p itself */
+				skip = (nr == 2 && fabs(t[1]) < fabs(t[0])) ? 1 : 0;
+			for (int i = 0; i < nr; i++) {
+				if (i == skip || !(t[i] > tmin && t[i] < tmax))
+					continue;
+				double q[3];
+				v3_madd(q, p, t[i], d);
+				unsigned m = csg_classify(s, w, q, sf);
+				if (m == 1 || m == 2)
+					return true;
+			}
+		}
+	}
+	return false;
+}
+
+void csg_normal(const vc_scene *s, const csg_hit *hit, const double p[3],
+                double n[3])
+{
+	quad_gradient(&s->surf[hit->surf], p, n);
+	v3_normalize(n);
+	if (hit->side == 2)
+		v3_scale(n, n, -1);
+}

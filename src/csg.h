@@ -1,0 +1,71 @@
+/* csg.h - inclusion, the exact first hit, and shadow any-hit queries. */
+#ifndef VC_CSG_H
+#define VC_CSG_H
+
+#include "internal.h"
+
+/* A ray-surface intersection waiting for the inclusion test. */
+typedef struct cand {
+	double t;
+	int32_t surf;
+} cand;
+
+/* Work counted by one thread. */
+typedef struct csg_count {
+	uint64_t envelope_tests, surface_tests, inclusion_tests;
+} csg_count;
+
+/* Per-thread scratch, sized for one scene, allocated once per render. */
+typedef struct csg_scratch {
+	cand *cand;          /* room for every root of every surface */
+	int32_t *stack;      /* ray traversal, depth + 2 */
+	struct csg_frame *frames;  /* inclusion traversal, depth + 1 */
+	uint32_t *stamp;     /* per surface: the last ray that intersected it */
+	uint32_t ray;
+	csg_count count;
+} csg_scratch;
+
+typedef struct csg_hit {
+	double t;
+	int32_t surf;
+	uint8_t side;        /* 1: the solid is on f <= 0; 2: on f >= 0 */
+} csg_hit;
+
+vc_status csg_scratch_init(const vc_scene *s, csg_scratch *w);
+void csg_scratch_free(const vc_scene *s, csg_scratch *w);
+
+/* Point membership of p against the whole tree, pruned by envelopes.  on
+ * is the surface p is known to lie on (-1: none), whose half-space is
+ * taken both ways: bit 0 of the result is "inside" with p counted in that
+ * half-space, bit 1 with p counted out.  So 3 = in, 0 = out, 1 or 2 = on
+ * the boundary. */
+unsigned csg_classify(const vc_scene *s, csg_scratch *w, const double p[3],
+                      int32_t on);
+
+/* The paper's heavy algorithm: every surface whose envelopes the ray
+ * crosses, roots in (tmin, tmax), sorted, the first on the boundary. */
+bool csg_first_hit(const vc_scene *s, csg_scratch *w, const double o[3],
+                   const double d[3], double tmin, double tmax, csg_hit *hit);
+
+/* Sorts cands[0..n) by distance and takes the first point the inclusion
+ * test puts on the boundary. */
+bool csg_resolve(const vc_scene *s, csg_scratch *w, const double o[3],
+                 const double d[3], cand *cands, int32_t n, csg_hit *hit);
+
+/* Appends to cands the roots of surface surf in (tmin, tmax); returns the
+ * new count. */
+int32_t csg_surface_cands(const vc_scene *s, csg_scratch *w, int32_t surf,
+                          const double o[3], const double d[3],
+                          double tmin, double tmax, cand *cands, int32_t n);
+
+/* Whether the segment from a point on surface from (p, towards d of unit
+ * length) to distance tmax crosses the solid's boundary: the shadow test.
+ * The root of from that is p itself is left out instead of offsetting p. */
+bool csg_blocked(const vc_scene *s, csg_scratch *w, const double p[3],
+                 const double d[3], double tmax, int32_t from);
+
+/* The outward unit normal at a hit point. */
+void csg_normal(const vc_scene *s, const csg_hit *hit, const double p[3],
+                double n[3]);
+
+#endif

@@ -1,0 +1,144 @@
+/*
+ * internal.h - the scene's data layout, shared by the library's modules and
+ * hidden from its users.  A compiled scene is a handful of flat arrays that
+ * refer to each other by int32_t index (see src/README.md).
+ */
+#ifndef VC_INTERNAL_H
+#define VC_INTERNAL_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "vecino.h"
+
+/* The library is built with -fvisibility=hidden: only definitions marked
+ * VC_API are exported from libvecino.so. */
+#define VC_API __attribute__((visibility("default")))
+
+/* ---- what the builder records (before compile) ------------------------- */
+
+enum bkind {
+	B_SPHERE, B_CYLINDER, B_CONE, B_BOX, B_HALFSPACE, /* primitives */
+	B_CSG, B_XFORM, B_PAINT
+};
+
+typedef struct bnode {
+	uint8_t kind;
+	uint8_t op;          /* vc_op, for B_CSG */
+	int32_t a, b;        /* children (B_CSG: both; B_XFORM/B_PAINT: a) */
+	int32_t material;    /* B_PAINT */
+	double p[12];        /* primitive parameters, or the B_XFORM matrix */
+} bnode;
+
+typedef struct bobject {
+	int32_t solid, material;
+} bobject;
+
+/* ---- what compile produces ---------------------------------------------- */
+
+enum surf_kind { SURF_PLANE, SURF_SPHERE, SURF_CYLINDER, SURF_CONE };
+
+/* One quadric surface.  Its solid side (the half-space) is f <= 0.
+ * A plane is kept in world space with a unit normal, f(p) = n.p - d, so f is
+ * a signed distance.  The others keep the world->local affine map in which
+ * they are canonical: sphere x2+y2+z2-1, cylinder x2+y2-1, cone x2+y2-z2. */
+typedef struct surface {
+	uint8_t kind;
+	int32_t prim;        /* the first primitive bounded by it: its material */
+	double n[3], d;      /* plane */
+	double m[12];        /* world -> local, row-major 3x4 */
+} surface;
+
+/* A primitive's reference to one of its bounding surfaces: the half-space
+ * used is f <= 0 when sign > 0 and f >= 0 when sign < 0 (merged coincident
+ * surfaces may face the other way). */
+typedef struct surfref {
+	int32_t surf;
+	int32_t sign;
+} surfref;
+
+typedef struct prim {
+	int32_t first, count;  /* range in scene->refs */
+	int32_t material;
+	uint8_t kind;          /* enum bkind of the primitive */
+} prim;
+
+enum node_op { N_LEAF, N_UNION, N_INTERSECTION, N_DIFFERENCE };
+
+/* A bounding sphere; r = INFINITY for an unbounded node, r < 0 when the
+ * node is provably empty. */
+typedef struct sphere_env {
+	double c[3], r;
+} sphere_env;
+
+/* CSG node in post-order: children have smaller indices than parents and
+ * the root is last.  A leaf's left is its primitive's index. */
+typedef struct node {
+	uint8_t op;
+	int32_t left, right;
+	sphere_env env;
+} node;
+
+typedef struct material {
+	float color[3];
+	float ambient, diffuse;
+} material;
+
+typedef struct light {
+	double pos[3];
+	float color[3];
+} light;
+
+typedef struct camera {
+	double eye[3], target[3], up[3], fov;
+	bool set;
+} camera;
+
+struct vc_scene {
+	vc_alloc_fn alloc;
+	void *ud;
+
+	/* the error kept on the handle */
+	vc_error err;
+	char *err_msg, *err_file;
+
+	/* builder */
+	bnode *bn;     int32_t nbn, capbn;
+	bobject *obj;  int32_t nobj, capobj;
+	material *mat; int32_t nmat, capmat;
+	light *lights; int32_t nlights, caplights;
+	camera cam;
+	int width, height;
+	float background[3];
+	float ambient;
+	bool shadows;
+
+	/* compiled */
+	bool compiled;
+	surface *surf;  int32_t nsurf;
+	surfref *refs;  int32_t nrefs;
+	prim *prims;    int32_t nprims;
+	node *nodes;    int32_t nnodes;   /* root is nodes[nnodes - 1] */
+	int32_t depth;                    /* of the node tree, root = 1 */
+	int64_t declared[4];              /* surfaces by enum surf_kind */
+	int64_t csg_nodes;
+	sphere_env bounds;                /* envelope of the bounded part */
+	double tol;                       /* the coincidence tolerance */
+	int32_t default_material;
+};
+
+/* Allocation through the scene's hook. */
+void *vc__alloc(const vc_scene *s, size_t n);
+void *vc__realloc(const vc_scene *s, void *p, size_t old, size_t n);
+void vc__free(const vc_scene *s, void *p, size_t n);
+
+/* Grows *arr (of *cap elements of size elem) to hold at least need;
+ * false when memory is short. */
+bool vc__grow(const vc_scene *s, void **arr, int32_t *cap, int32_t need,
+              size_t elem);
+
+/* Builds the flat arrays from the builder's records (compile.c). */
+vc_status vc__compile(vc_scene *s);
+
+#endif

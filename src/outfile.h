@@ -1,0 +1,34 @@
+/*
+ * outfile.h - safe replacement of an output file: the image writers write
+ * into a new temporary file beside the destination and rename it over the
+ * destination only when every byte has reached the file, so a failed or
+ * interrupted write never leaves the destination truncated.
+ */
+#ifndef VC_OUTFILE_H
+#define VC_OUTFILE_H
+
+#include <stddef.h>
+
+#include "vecino.h"
+
+typedef struct out_file {
+	const char *path;  /* the destination, borrowed from the caller */
+	char *tmp;         /* the temporary file's name, owned */
+	int fd;            /* -1 once closed */
+	int failed;        /* a write failed: the file must not be committed */
+} out_file;
+
+/* Creates a new, empty temporary file in path's directory.  On VC_OK the
+ * caller must end with out_finish(); on failure nothing is left behind. */
+vc_status out_open(out_file *of, const char *path);
+
+/* A vc_write_fn sink appending to the temporary file; ctx is an out_file. */
+int out_write(void *ctx, const void *data, size_t len);
+
+/* Ends the write begun by out_open().  When status is VC_OK and every write
+ * succeeded, flushes the file to disk and renames it over the destination;
+ * otherwise (or if that fails) removes the temporary file and leaves the
+ * destination untouched.  Returns the status of the whole write. */
+vc_status out_finish(out_file *of, vc_status status);
+
+#endif

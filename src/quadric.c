@@ -1,0 +1,124 @@
+/*
+ * quadric.c - ray-surface roots for planes, spheres, cylinders and cones.
+ * Quadrics are solved in their canonical frame, where the coefficients are
+ * small and well scaled whatever the scene's size and position.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "quadric.h"
+#include "vec.h"
+
+/* Roots of a t^2 + b t + c = 0 without cancellation: q = -(b + sign(b)
+ * sqrt(disc)) / 2, roots q/a and c/q. */
+static int solve_quadratic(double a, double b, double c, double t[2])
+{
+	double disc = b * b - 4 * a * c;
+	if (disc < 0 || !isfinite(disc))
+		return 0;
+	double sq = sqrt(disc);
+	double q = -0.5 * (b + (b >= 0 ? sq : -sq));
+	if (a == 0) {
+		/* linear: b t + c = 0, and q = -b */
+		if (q == 0)
+			return 0;
+		t[0] = c / q;
+		return 1;
+	}
+	if (q == 0) {
+		/* b == 0 and disc == 0: then c == 0 and the double root is 0 */
+		t[0] = t[1] = 0;
+		return 2;
+	}
+	double r0 = q / a, r1 = c / q;
+	if (r0 <= r1) {
+		t[0] = r0; t[1] = r1;
+	} else {
+		t[0] = r1; t[1] = r0;
+	}
+	return 2;
+}
+
+int quad_roots(const surface *s, const double o[3], const double d[3],
+               double t[2])
+{
+	if (s->kind == SURF_PLANE) {
+		double den = v3_dot(s->n, d);
+		if (den == 0)
+			return 0;
+		t[0] = (s->d - v3_dot(s->n, o)) / den;
+		return 1;
+	}
+	double lo[3], ld[3];
+	m34_point(lo, s->m, o);
+	m34_vector(ld, s->m, d);
+	double a, b, c;
+	switch (s->kind) {
+	case SURF_SPHERE:
+		a = v3_dot(ld, ld);
+		b = 2 * v3_dot(lo, ld);
+		c = v3_dot(lo, lo) - 1;
+		break;
+	case SURF_CYLINDER:
+		a = ld[0] * ld[0] + ld[1] * ld[1];
+		b = 2 * (lo[0] * ld[0] + lo[1] * ld[1]);
+		c = lo[0] * lo[0] + lo[1] * lo[1] - 1;
+		break;
+	default: /* SURF_CONE */
+		a = ld[0] * ld[0] + ld[1] * ld[1] - ld[2] * ld[2];
+		b = 2 * (lo[0] * ld[0] + lo[1] * ld[1] - lo[2] * ld[2]);
+		c = lo[0] * lo[0] + lo[1] * lo[1] - lo[2] * lo[2];
+		break;
+	}
+	return solve_quadratic(a, b, c, t);
+}
+
+double quad_eval(const surface *s, const double p[3])
+{
+	if (s->kind == SURF_PLANE)
+		return v3_dot(s->n, p) - s->d;
+	double q[3];
+	m34_point(q, s->m, p);
+	switch (s->kind) {
+	case SURF_SPHERE: return q[0] * q[0] + q[1] * q[1] + q[2] * q[2] - 1;
+	case SURF_CYLINDER: return q[0] * q[0] + q[1] * q[1] - 1;
+	default: return q[0] * q[0] + q[1] * q[1] - q[2] * q[2];
+	}
+}
+
+void quad_gradient(const surface *s, const double p[3], double g[3])
+{
+	if (s->kind == SURF_PLANE) {
+		v3_copy(g, s->n);
+		return;
+	}
+	double q[3], lg[3];
+	m34_point(q, s->m, p);
+	switch (s->kind) {
+	case SURF_SPHERE: v3_set(lg, 2 * q[0], 2 * q[1], 2 * q[2]); break;
+	case SURF_CYLINDER: v3_set(lg, 2 * q[0], 2 * q[1], 0); break;
+	default: v3_set(lg, 2 * q[0], 2 * q[1], -2 * q[2]); break;
+	}
+	m34_tvector(g, s->m, lg);
+}
+
+void quad_plane_from_local(surface *s, const double a[3], double b,
+                           const double inv[12])
+{
+	/* a.(inv p) + b = (inv^T a).p + (a.t_inv + b) */
+	double n[3];
+	m34_tvector(n, inv, a);
+	double off = a[0] * inv[3] + a[1] * inv[7] + a[2] * inv[11] + b;
+	double len = v3_len(n);
+	memset(s, 0, sizeof *s);
+	s->kind = SURF_PLANE;
+	v3_scale(s->n, n, 1.0 / len);
+	s->d = -off / len;
+}
+
+void quad_make(surface *s, int kind, const double world_to_local[12])
+{
+	memset(s, 0, sizeof *s);
+	s->kind = (uint8_t)kind;
+	memcpy(s->m, world_to_local, sizeof s->m);
+}

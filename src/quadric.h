@@ -1,0 +1,29 @@
+/* quadric.h - one surface: ray roots, implicit value, gradient. */
+#ifndef VC_QUADRIC_H
+#define VC_QUADRIC_H
+
+#include "internal.h"
+
+/* The roots t of o + t d on surface s, ascending, in the surface's own
+ * frame by the stable quadratic form; returns how many (0, 1 or 2).  A
+ * tangent ray gives its double root twice. */
+int quad_roots(const surface *s, const double o[3], const double d[3],
+               double t[2]);
+
+/* f(p): <= 0 on the surface's solid side; a signed distance for planes. */
+double quad_eval(const surface *s, const double p[3]);
+
+/* The world-space gradient of f at p (not normalised): it points out of
+ * the solid side. */
+void quad_gradient(const surface *s, const double p[3], double g[3]);
+
+/* Makes a plane surface from the half-space a.q + b <= 0 of local points q,
+ * mapped to the world by p = M q.  inv is the inverse of M. */
+void quad_plane_from_local(surface *s, const double a[3], double b,
+                           const double inv[12]);
+
+/* Makes a quadric surface of the given kind whose canonical frame is
+ * reached from the world by the map world_to_local. */
+void quad_make(surface *s, int kind, const double world_to_local[12]);
+
+#endif

@@ -1,0 +1,582 @@
+/*
+ * scene.c - the scene handle: allocation, the error kept on it, and the
+ * public builder that the parsers and C programs use alike.  The builder
+ * only records; compile.c turns the records into flat arrays.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h"
+#include "vec.h"
+
+static void *default_alloc(void *ud, void *ptr, size_t osize, size_t nsize)
+{
+	(void)ud; (void)osize;
+	if (nsize == 0) {
+		free(ptr);
+		return NULL;
+	}
+	return realloc(ptr, nsize);
+}
+
+void *vc__alloc(const vc_scene *s, size_t n)
+{
+	return s->alloc(s->ud, NULL, 0, n ? n : 1);
+}
+
+void *vc__realloc(const vc_scene *s, void *p, size_t old, size_t n)
+{
+	return s->alloc(s->ud, p, old, n ? n : 1);
+}
+
+void vc__free(const vc_scene *s, void *p, size_t n)
+{
+	if (p)
+		s->alloc(s->ud, p, n, 0);
+}
+
+bool vc__grow(const vc_scene *s, void **arr, int32_t *cap, int32_t need,
+              size_t elem)
+{
+	if (need <= *cap)
+		return true;
+	if (need > INT32_MAX / 2)
+		return false;
+	int32_t ncap = *cap ? *cap : 8;
+	while (ncap < need)
+		ncap *= 2;
+	if ((size_t)ncap > SIZE_MAX / elem)
+		return false;
+	void *p = vc__realloc(s, *arr, (size_t)*cap * elem, (size_t)ncap * elem);
+	if (!p)
+		return false;
+	*arr = p;
+	*cap = ncap;
+	return true;
+}
+
+VC_API vc_scene *vc_scene_new_with_allocator(vc_alloc_fn alloc, void *ud)
+{
+	if (!alloc)
+		alloc = default_alloc;
+	vc_scene *s = alloc(ud, NULL, 0, sizeof *s);
+	if (!s)
+		return NULL;
+	memset(s, 0, sizeof *s);
+	s->alloc = alloc;
+	s->ud = ud;
+	s->err.message = "";
+	s->err.file = "";
+	s->width = 640;
+	s->height = 480;
+	s->background[0] = 0.1f;
+	s->background[1] = 0.1f;
+	s->background[2] = 0.12f;
+	s->ambient = 0.1f;
+	s->default_material = -1;
+	return s;
+}
+
+VC_API vc_scene *vc_scene_new(void)
+{
+	return vc_scene_new_with_allocator(NULL, NULL);
+}
+
+static void free_compiled(vc_scene *s)
+{
+	vc__free(s, s->surf, sizeof(surface) * (size_t)s->nsurf);
+	vc__free(s, s->refs, sizeof(surfref) * (size_t)s->nrefs);
+	vc__free(s, s->prims, sizeof(prim) * (size_t)s->nprims);
+	vc__free(s, s->nodes, sizeof(node) * (size_t)s->nnodes);
+	s->surf = NULL; s->refs = NULL; s->prims = NULL; s->nodes = NULL;
+	s->nsurf = s->nrefs = s->nprims = s->nnodes = 0;
+}
+
+static void free_error(vc_scene *s)
+{
+	if (s->err_msg)
+		vc__free(s, s->err_msg, strlen(s->err_msg) + 1);
+	if (s->err_file)
+		vc__free(s, s->err_file, strlen(s->err_file) + 1);
+	s->err_msg = s->err_file = NULL;
+}
+
+VC_API void vc_scene_destroy(vc_scene *s)
+{
+	if (!s)
+		return;
+	free_compiled(s);
+	free_error(s);
+	vc__free(s, s->bn, sizeof(bnode) * (size_t)s->capbn);
+	vc__free(s, s->obj, sizeof(bobject) * (size_t)s->capobj);
+	vc__free(s, s->mat, sizeof(material) * (size_t)s->capmat);
+	vc__free(s, s->lights, sizeof(light) * (size_t)s->caplights);
+	s->alloc(s->ud, s, sizeof *s, 0);
+}
+
+VC_API const vc_error *vc_scene_error(const vc_scene *s)
+{
+	return s ? &s->err : NULL;
+}
+
+static char *dup_string(vc_scene *s, const char *text)
+{
+	size_t n = strlen(text) + 1;
+	char *p = vc__alloc(s, n);
+	if (p)
+		memcpy(p, text, n);
+	return p;
+}
+
+VC_API vc_status vc_scene_fail(vc_scene *s, vc_status status, const char *file,
+                               int line, int col, const char *message)
+{
+	if (!s)
+		return status;
+	free_error(s);
+	s->err.status = status;
+	s->err.line = line;
+	s->err.col = col;
+	s->err_msg = dup_string(s, message ? message : vc_status_str(status));
+	s->err_file = dup_string(s, file ? file : "");
+	/* Out of memory while recording an error: keep a static text. */
+	s->err.message = s->err_msg ? s->err_msg : vc_status_str(status);
+	s->err.file = s->err_file ? s->err_file : "";
+	return status;
+}
+
+static vc_status fail(vc_scene *s, vc_status st, const char *msg)
+{
+	return vc_scene_fail(s, st, NULL, 0, 0, msg);
+}
+
+/* ---- recording solids -------------------------------------------------- */
+
+static vc_status check_building(vc_scene *s)
+{
+	if (!s)
+		return VC_ERR_MISUSE;
+	if (s->compiled)
+		return fail(s, VC_ERR_MISUSE, "the scene is compiled: geometry is frozen");
+	return VC_OK;
+}
+
+static vc_status push_node(vc_scene *s, const bnode *b, vc_solid *out)
+{
+	if (!out)
+		return fail(s, VC_ERR_MISUSE, "no place for the result");
+	if (!vc__grow(s, (void **)&s->bn, &s->capbn, s->nbn + 1, sizeof(bnode)))
+		return fail(s, VC_ERR_NOMEM, "out of memory");
+	s->bn[s->nbn] = *b;
+	*out = s->nbn++;
+	return VC_OK;
+}
+
+static bool valid_solid(const vc_scene *s, vc_solid a)
+{
+	return a >= 0 && a < s->nbn;
+}
+
+static bool all_finite(const double *v, int n)
+{
+	for (int i = 0; i < n; i++)
+		if (!isfinite(v[i]))
+			return false;
+	return true;
+}
+
+static vc_status prim_node(vc_scene *s, uint8_t kind, const double *p, int np,
+                           vc_solid *out)
+{
+	vc_status st = check_building(s);
+	if (st)
+		return st;
+	if (!all_finite(p, np))
+		return fail(s, VC_ERR_RANGE, "every number must be finite");
+	bnode b;
+	memset(&b, 0, sizeof b);
+	b.kind = kind;
+	b.a = b.b = -1;
+	b.material = -1;
+	memcpy(b.p, p, sizeof(double) * (size_t)np);
+	return push_node(s, &b, out);
+}
+
+VC_API vc_status vc_sphere(vc_scene *s, const double center[3], double radius,
+                           vc_solid *out)
+{
+	if (!s || !center)
+		return VC_ERR_MISUSE;
+	if (!(radius > 0))
+		return fail(s, VC_ERR_RANGE, "sphere: radius must be > 0");
+	double p[4] = { center[0], center[1], center[2], radius };
+	return prim_node(s, B_SPHERE, p, 4, out);
+}
+
+VC_API vc_status vc_cylinder(vc_scene *s, const double from[3],
+                             const double to[3], double radius, vc_solid *out)
+{
+	if (!s || !from || !to)
+		return VC_ERR_MISUSE;
+	if (!(radius > 0))
+		return fail(s, VC_ERR_RANGE, "cylinder: radius must be > 0");
+	if (from[0] == to[0] && from[1] == to[1] && from[2] == to[2])
+		return fail(s, VC_ERR_RANGE, "cylinder: 'from' and 'to' are the same point");
+	double p[7] = { from[0], from[1], from[2], to[0], to[1], to[2], radius };
+	return prim_node(s, B_CYLINDER, p, 7, out);
+}
+
+VC_API vc_status vc_cone(vc_scene *s, const double from[3], const double to[3],
+                         double r0, double r1, vc_solid *out)
+{
+	if (!s || !from || !to)
+		return VC_ERR_MISUSE;
+	if (!(r0 >= 0 && r1 >= 0) || (r0 == 0 && r1 == 0))
+		return fail(s, VC_ERR_RANGE,
+		            "cone: radii must be >= 0 and not both 0");
+	if (from[0] == to[0] && from[1] == to[1] && from[2] == to[2])
+		return fail(s, VC_ERR_RANGE, "cone: 'from' and 'to' are the same point");
+	if (r0 == r1)  /* a cone with equal radii is a cylinder */
+		return vc_cylinder(s, from, to, r0, out);
+	double p[8] = { from[0], from[1], from[2], to[0], to[1], to[2], r0, r1 };
+	return prim_node(s, B_CONE, p, 8, out);
+}
+
+VC_API vc_status vc_box(vc_scene *s, const double lo[3], const double hi[3],
+                        vc_solid *out)
+{
+	if (!s || !lo || !hi)
+		return VC_ERR_MISUSE;
+	for (int i = 0; i < 3; i++)
+		if (!(lo[i] < hi[i]))
+			return fail(s, VC_ERR_RANGE, "box: 'min' must be below 'max' on every axis");
+	double p[6] = { lo[0], lo[1], lo[2], hi[0], hi[1], hi[2] };
+	return prim_node(s, B_BOX, p, 6, out);
+}
+
+VC_API vc_status vc_halfspace(vc_scene *s, const double normal[3], double offset,
+                              vc_solid *out)
+{
+	if (!s || !normal)
+		return VC_ERR_MISUSE;
+	if (!(v3_len(normal) > 0))
+		return fail(s, VC_ERR_RANGE, "plane: normal must be non-zero");
+	double p[4] = { normal[0], normal[1], normal[2], offset };
+	return prim_node(s, B_HALFSPACE, p, 4, out);
+}
+
+VC_API vc_status vc_csg(vc_scene *s, vc_op op, vc_solid a, vc_solid b,
+                        vc_solid *out)
+{
+	vc_status st = check_building(s);
+	if (st)
+		return st;
+	if (op != VC_UNION && op != VC_INTERSECTION && op != VC_DIFFERENCE)
+		return fail(s, VC_ERR_MISUSE, "unknown CSG operation");
+	if (!valid_solid(s, a) || !valid_solid(s, b))
+		return fail(s, VC_ERR_MISUSE, "no such solid");
+	bnode n;
+	memset(&n, 0, sizeof n);
+	n.kind = B_CSG;
+	n.op = (uint8_t)op;
+	n.a = a;
+	n.b = b;
+	n.material = -1;
+	return push_node(s, &n, out);
+}
+
+VC_API vc_status vc_csg_n(vc_scene *s, vc_op op, const vc_solid *kids, size_t n,
+                          vc_solid *out)
+{
+	vc_status st = check_building(s);
+	if (st)
+		return st;
+	if (!kids || n == 0 || !out)
+		return fail(s, VC_ERR_MISUSE, "a CSG operation needs at least one solid");
+	/* A left chain: compile rebalances it into a hierarchy. */
+	vc_solid acc = kids[0];
+	if (!valid_solid(s, acc))
+		return fail(s, VC_ERR_MISUSE, "no such solid");
+	for (size_t i = 1; i < n; i++) {
+		st = vc_csg(s, op, acc, kids[i], &acc);
+		if (st)
+			return st;
+	}
+	*out = acc;
+	return VC_OK;
+}
+
+VC_API vc_status vc_transform(vc_scene *s, vc_solid a, const double m[12],
+                              vc_solid *out)
+{
+	vc_status st = check_building(s);
+	if (st)
+		return st;
+	if (!m || !valid_solid(s, a))
+		return fail(s, VC_ERR_MISUSE, "no such solid");
+	if (!all_finite(m, 12))
+		return fail(s, VC_ERR_RANGE, "every number must be finite");
+	double inv[12];
+	if (!m34_invert(inv, m))
+		return fail(s, VC_ERR_RANGE, "transform is singular (zero scale?)");
+	bnode n;
+	memset(&n, 0, sizeof n);
+	n.kind = B_XFORM;
+	n.a = a;
+	n.b = -1;
+	n.material = -1;
+	memcpy(n.p, m, sizeof(double) * 12);
+	return push_node(s, &n, out);
+}
+
+VC_API vc_status vc_translate(vc_scene *s, vc_solid a, const double v[3],
+                              vc_solid *out)
+{
+	if (!s || !v)
+		return VC_ERR_MISUSE;
+	double m[12];
+	m34_identity(m);
+	m[3] = v[0]; m[7] = v[1]; m[11] = v[2];
+	return vc_transform(s, a, m, out);
+}
+
+VC_API vc_status vc_scale(vc_scene *s, vc_solid a, const double k[3],
+                          vc_solid *out)
+{
+	if (!s || !k)
+		return VC_ERR_MISUSE;
+	if (k[0] == 0 || k[1] == 0 || k[2] == 0)
+		return fail(s, VC_ERR_RANGE, "scale: factors must be non-zero");
+	double m[12] = { k[0], 0, 0, 0,  0, k[1], 0, 0,  0, 0, k[2], 0 };
+	return vc_transform(s, a, m, out);
+}
+
+/* Exact values at multiples of 90 degrees, so that rotated boxes keep
+ * their faces exactly axis-aligned and coincident faces stay coincident. */
+static void sincos_deg(double deg, double *sn, double *cs)
+{
+	double r = fmod(deg, 360.0);
+	if (r < 0)
+		r += 360.0;
+	if (r == 0) { *sn = 0; *cs = 1; return; }
+	if (r == 90) { *sn = 1; *cs = 0; return; }
+	if (r == 180) { *sn = 0; *cs = -1; return; }
+	if (r == 270) { *sn = -1; *cs = 0; return; }
+	double t = r * (3.14159265358979323846 / 180.0);
+	*sn = sin(t);
+	*cs = cos(t);
+}
+
+VC_API vc_status vc_rotate(vc_scene *s, vc_solid a, const double deg[3],
+                           vc_solid *out)
+{
+	if (!s || !deg)
+		return VC_ERR_MISUSE;
+	if (!all_finite(deg, 3))
+		return fail(s, VC_ERR_RANGE, "every number must be finite");
+	double sx, cx, sy, cy, sz, cz;
+	sincos_deg(deg[0], &sx, &cx);
+	sincos_deg(deg[1], &sy, &cy);
+	sincos_deg(deg[2], &sz, &cz);
+	double rx[12] = { 1, 0, 0, 0,  0, cx, -sx, 0,  0, sx, cx, 0 };
+	double ry[12] = { cy, 0, sy, 0,  0, 1, 0, 0,  -sy, 0, cy, 0 };
+	double rz[12] = { cz, -sz, 0, 0,  sz, cz, 0, 0,  0, 0, 1, 0 };
+	double m[12];
+	m34_mul(m, ry, rx);
+	m34_mul(m, rz, m);
+	return vc_transform(s, a, m, out);
+}
+
+static bool valid_material(const vc_scene *s, vc_material m)
+{
+	return m == VC_NO_MATERIAL || (m >= 0 && m < s->nmat);
+}
+
+VC_API vc_status vc_material_new(vc_scene *s, const double color[3],
+                                 double ambient, double diffuse, vc_material *out)
+{
+	if (!s || !color || !out)
+		return VC_ERR_MISUSE;
+	if (!v3_finite(color) || !isfinite(ambient) || !isfinite(diffuse))
+		return fail(s, VC_ERR_RANGE, "every number must be finite");
+	if (color[0] < 0 || color[1] < 0 || color[2] < 0 || ambient < 0 || diffuse < 0)
+		return fail(s, VC_ERR_RANGE, "material: values must be >= 0");
+	if (!vc__grow(s, (void **)&s->mat, &s->capmat, s->nmat + 1, sizeof(material)))
+		return fail(s, VC_ERR_NOMEM, "out of memory");
+	material *m = &s->mat[s->nmat];
+	for (int i = 0; i < 3; i++)
+		m->color[i] = (float)color[i];
+	m->ambient = (float)ambient;
+	m->diffuse = (float)diffuse;
+	*out = s->nmat++;
+	return VC_OK;
+}
+
+VC_API vc_status vc_paint(vc_scene *s, vc_solid a, vc_material m, vc_solid *out)
+{
+	vc_status st = check_building(s);
+	if (st)
+		return st;
+	if (!valid_solid(s, a) || !valid_material(s, m))
+		return fail(s, VC_ERR_MISUSE, "no such solid or material");
+	bnode n;
+	memset(&n, 0, sizeof n);
+	n.kind = B_PAINT;
+	n.a = a;
+	n.b = -1;
+	n.material = m;
+	return push_node(s, &n, out);
+}
+
+VC_API vc_status vc_object(vc_scene *s, vc_solid a, vc_material m)
+{
+	vc_status st = check_building(s);
+	if (st)
+		return st;
+	if (!valid_solid(s, a) || !valid_material(s, m))
+		return fail(s, VC_ERR_MISUSE, "no such solid or material");
+	if (!vc__grow(s, (void **)&s->obj, &s->capobj, s->nobj + 1, sizeof(bobject)))
+		return fail(s, VC_ERR_NOMEM, "out of memory");
+	s->obj[s->nobj].solid = a;
+	s->obj[s->nobj].material = m;
+	s->nobj++;
+	return VC_OK;
+}
+
+/* ---- settings ------------------------------------------------------------ */
+
+VC_API vc_status vc_set_image(vc_scene *s, int w, int h)
+{
+	if (!s)
+		return VC_ERR_MISUSE;
+	if (w <= 0 || h <= 0)
+		return fail(s, VC_ERR_RANGE, "image size must be positive");
+	if ((int64_t)w * h > ((int64_t)1 << 28))
+		return fail(s, VC_ERR_LIMIT, "image too large (limit 2^28 pixels)");
+	s->width = w;
+	s->height = h;
+	return VC_OK;
+}
+
+VC_API vc_status vc_set_camera(vc_scene *s, const double eye[3],
+                               const double target[3], const double up[3],
+                               double fov)
+{
+	if (!s || !eye || !target || !up)
+		return VC_ERR_MISUSE;
+	if (!v3_finite(eye) || !v3_finite(target) || !v3_finite(up) || !isfinite(fov))
+		return fail(s, VC_ERR_RANGE, "every number must be finite");
+	if (!(fov > 0 && fov < 180))
+		return fail(s, VC_ERR_RANGE, "camera: fov must be between 0 and 180 degrees");
+	double w[3], c[3];
+	v3_sub(w, target, eye);
+	if (!(v3_normalize(w) > 0))
+		return fail(s, VC_ERR_RANGE, "camera: eye and target are the same point");
+	double u[3];
+	v3_copy(u, up);
+	if (!(v3_normalize(u) > 0))
+		return fail(s, VC_ERR_RANGE, "camera: up must be non-zero");
+	v3_cross(c, w, u);
+	if (!(v3_len(c) > 1e-9))
+		return fail(s, VC_ERR_RANGE, "camera: up is parallel to the view direction");
+	v3_copy(s->cam.eye, eye);
+	v3_copy(s->cam.target, target);
+	v3_copy(s->cam.up, up);
+	s->cam.fov = fov;
+	s->cam.set = true;
+	return VC_OK;
+}
+
+VC_API vc_status vc_add_light(vc_scene *s, const double pos[3],
+                              const double color[3])
+{
+	if (!s || !pos || !color)
+		return VC_ERR_MISUSE;
+	if (!v3_finite(pos) || !v3_finite(color))
+		return fail(s, VC_ERR_RANGE, "every number must be finite");
+	if (color[0] < 0 || color[1] < 0 || color[2] < 0)
+		return fail(s, VC_ERR_RANGE, "light: color must be >= 0");
+	if (!vc__grow(s, (void **)&s->lights, &s->caplights, s->nlights + 1,
+	              sizeof(light)))
+		return fail(s, VC_ERR_NOMEM, "out of memory");
+	light *l = &s->lights[s->nlights++];
+	v3_copy(l->pos, pos);
+	for (int i = 0; i < 3; i++)
+		l->color[i] = (float)color[i];
+	return VC_OK;
+}
+
+VC_API vc_status vc_set_background(vc_scene *s, const double color[3])
+{
+	if (!s || !color)
+		return VC_ERR_MISUSE;
+	if (!v3_finite(color) || color[0] < 0 || color[1] < 0 || color[2] < 0)
+		return fail(s, VC_ERR_RANGE, "background: color must be finite and >= 0");
+	for (int i = 0; i < 3; i++)
+		s->background[i] = (float)color[i];
+	return VC_OK;
+}
+
+VC_API vc_status vc_set_ambient(vc_scene *s, double a)
+{
+	if (!s)
+		return VC_ERR_MISUSE;
+	if (!isfinite(a) || a < 0)
+		return fail(s, VC_ERR_RANGE, "ambient must be finite and >= 0");
+	s->ambient = (float)a;
+	return VC_OK;
+}
+
+VC_API vc_status vc_set_shadows(vc_scene *s, int on)
+{
+	if (!s)
+		return VC_ERR_MISUSE;
+	s->shadows = on != 0;
+	return VC_OK;
+}
+
+VC_API vc_status vc_scene_compile(vc_scene *s)
+{
+	vc_status st = check_building(s);
+	if (st)
+		return st;
+	if (s->nobj == 0)
+		return fail(s, VC_ERR_MISUSE, "scene has no objects");
+	st = vc__compile(s);
+	if (st) {
+		free_compiled(s);
+		return st;
+	}
+	s->compiled = true;
+	return VC_OK;
+}
+
+VC_API vc_status vc_scene_info(const vc_scene *s, vc_info *out)
+{
+	if (!s || !out || !s->compiled)
+		return VC_ERR_MISUSE;
+	memset(out, 0, sizeof *out);
+	out->primitives = s->nprims;
+	out->planes = s->declared[SURF_PLANE];
+	out->spheres = s->declared[SURF_SPHERE];
+	out->cylinders = s->declared[SURF_CYLINDER];
+	out->cones = s->declared[SURF_CONE];
+	out->surfaces = out->planes + out->spheres + out->cylinders + out->cones;
+	out->distinct_surfaces = s->nsurf;
+	out->csg_nodes = s->csg_nodes;
+	out->objects = s->nobj;
+	out->lights = s->nlights;
+	out->materials = s->nmat;
+	out->depth = s->depth;
+	out->width = s->width;
+	out->height = s->height;
+	v3_copy(out->eye, s->cam.eye);
+	v3_copy(out->target, s->cam.target);
+	v3_copy(out->up, s->cam.up);
+	out->fov = s->cam.fov;
+	v3_copy(out->center, s->bounds.c);
+	out->radius = s->bounds.r;
+	out->tolerance = s->tol;
+	return VC_OK;
+}

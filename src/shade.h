@@ -1,0 +1,24 @@
+/* shade.h - one level of shading, as in the paper. */
+#ifndef VC_SHADE_H
+#define VC_SHADE_H
+
+#include "csg.h"
+
+typedef struct shade_ctx {
+	const light *lights;
+	int32_t nlights;
+	light headlight;     /* used when the scene has no light */
+	bool shadows;
+	uint64_t shadow_rays;
+} shade_ctx;
+
+void shade_setup(const vc_scene *s, bool shadows, shade_ctx *c);
+
+/* The colour of a hit at p with outward normal n, seen along dir: ambient
+ * plus Lambert diffuse from each light, shadow rays only when shadows are
+ * on and the light faces the surface. */
+void shade_hit(const vc_scene *s, csg_scratch *w, shade_ctx *c,
+               const csg_hit *hit, const double p[3], const double n[3],
+               const double dir[3], float rgb[3]);
+
+#endif

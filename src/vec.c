@@ -1,0 +1,87 @@
+/* vec.c - the affine-map helpers of vec.h that are too big to inline. */
+#include <math.h>
+
+#include "vec.h"
+
+void m34_identity(double m[12])
+{
+	for (int i = 0; i < 12; i++)
+		m[i] = (i % 5 == 0) ? 1.0 : 0.0;
+}
+
+void m34_mul(double r[12], const double a[12], const double b[12])
+{
+	double t[12];
+	for (int i = 0; i < 3; i++) {
+		for (int j = 0; j < 4; j++) {
+			double v = (j == 3) ? a[i * 4 + 3] : 0.0;
+			for (int k = 0; k < 3; k++)
+				v += a[i * 4 + k] * b[k * 4 + j];
+			t[i * 4 + j] = v;
+		}
+	}
+	for (int i = 0; i < 12; i++)
+		r[i] = t[i];
+}
+
+int m34_invert(double r[12], const double m[12])
+{
+	double a = m[0], b = m[1], c = m[2];
+	double d = m[4], e = m[5], f = m[6];
+	double g = m[8], h = m[9], i = m[10];
+	double A = e * i - f * h, B = f * g - d * i, C = d * h - e * g;
+	double det = a * A + b * B + c * C;
+	/* Relative test: a map that squashes space by 1e-300 is singular for
+	 * every purpose here, whatever its absolute scale. */
+	double scale = fabs(a) + fabs(b) + fabs(c) + fabs(d) + fabs(e) + fabs(f) +
+	               fabs(g) + fabs(h) + fabs(i);
+	if (!(fabs(det) > 1e-300) || !isfinite(det) ||
+	    fabs(det) <= 1e-14 * scale * scale * scale / 27.0)
+		return 0;
+	double k = 1.0 / det;
+	double t[12];
+	t[0] = A * k;  t[1] = (c * h - b * i) * k;  t[2] = (b * f - c * e) * k;
+	t[4] = B * k;  t[5] = (a * i - c * g) * k;  t[6] = (c * d - a * f) * k;
+	t[8] = C * k;  t[9] = (b * g - a * h) * k;  t[10] = (a * e - b * d) * k;
+	for (int row = 0; row < 3; row++) {
+		const double *q = &t[row * 4];
+		t[row * 4 + 3] = -(q[0] * m[3] + q[1] * m[7] + q[2] * m[11]);
+	}
+	for (int j = 0; j < 12; j++)
+		r[j] = t[j];
+	return 1;
+}
+
+double m34_norm2(const double m[12])
+{
+	/* Largest eigenvalue of S = L^T L by the trigonometric method for
+	 * symmetric 3x3 matrices. */
+	double s[3][3];
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++)
+			s[i][j] = m[i] * m[j] + m[4 + i] * m[4 + j] +
+			          m[8 + i] * m[8 + j];
+	double p1 = s[0][1] * s[0][1] + s[0][2] * s[0][2] + s[1][2] * s[1][2];
+	double q = (s[0][0] + s[1][1] + s[2][2]) / 3.0;
+	double lmax;
+	if (p1 == 0) {
+		lmax = fmax(s[0][0], fmax(s[1][1], s[2][2]));
+	} else {
+		double p2 = (s[0][0] - q) * (s[0][0] - q) +
+		            (s[1][1] - q) * (s[1][1] - q) +
+		            (s[2][2] - q) * (s[2][2] - q) + 2 * p1;
+		double p = sqrt(p2 / 6.0);
+		double b[3][3];
+		for (int i = 0; i < 3; i++)
+			for (int j = 0; j < 3; j++)
+				b[i][j] = (s[i][j] - (i == j ? q : 0)) / p;
+		double detb = b[0][0] * (b[1][1] * b[2][2] - b[1][2] * b[2][1]) -
+		              b[0][1] * (b[1][0] * b[2][2] - b[1][2] * b[2][0]) +
+		              b[0][2] * (b[1][0] * b[2][1] - b[1][1] * b[2][0]);
+		double r = fmax(-1.0, fmin(1.0, detb / 2.0));
+		lmax = q + 2 * p * cos(acos(r) / 3.0);
+		/* the trace bounds the largest eigenvalue of a PSD matrix */
+		lmax = fmin(lmax * (1 + 1e-12) + 1e-300, 3 * q);
+	}
+	return sqrt(lmax) * (1 + 1e-12);
+}

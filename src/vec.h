@@ -1,0 +1,100 @@
+/* vec.h - small inline vector and affine-map helpers, in double. */
+#ifndef VC_VEC_H
+#define VC_VEC_H
+
+#include <math.h>
+
+static inline void v3_set(double r[3], double x, double y, double z)
+{
+	r[0] = x; r[1] = y; r[2] = z;
+}
+static inline void v3_copy(double r[3], const double a[3])
+{
+	r[0] = a[0]; r[1] = a[1]; r[2] = a[2];
+}
+static inline void v3_add(double r[3], const double a[3], const double b[3])
+{
+	r[0] = a[0] + b[0]; r[1] = a[1] + b[1]; r[2] = a[2] + b[2];
+}
+static inline void v3_sub(double r[3], const double a[3], const double b[3])
+{
+	r[0] = a[0] - b[0]; r[1] = a[1] - b[1]; r[2] = a[2] - b[2];
+}
+static inline void v3_scale(double r[3], const double a[3], double k)
+{
+	r[0] = a[0] * k; r[1] = a[1] * k; r[2] = a[2] * k;
+}
+/* r = a + k b */
+static inline void v3_madd(double r[3], const double a[3], double k,
+                           const double b[3])
+{
+	r[0] = a[0] + k * b[0]; r[1] = a[1] + k * b[1]; r[2] = a[2] + k * b[2];
+}
+static inline double v3_dot(const double a[3], const double b[3])
+{
+	return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+static inline void v3_cross(double r[3], const double a[3], const double b[3])
+{
+	double x = a[1] * b[2] - a[2] * b[1];
+	double y = a[2] * b[0] - a[0] * b[2];
+	double z = a[0] * b[1] - a[1] * b[0];
+	r[0] = x; r[1] = y; r[2] = z;
+}
+static inline double v3_len(const double a[3])
+{
+	return sqrt(v3_dot(a, a));
+}
+static inline double v3_dist(const double a[3], const double b[3])
+{
+	double d[3];
+	v3_sub(d, a, b);
+	return v3_len(d);
+}
+/* Normalises a in place; returns its former length (0 leaves it alone). */
+static inline double v3_normalize(double a[3])
+{
+	double l = v3_len(a);
+	if (l > 0)
+		v3_scale(a, a, 1.0 / l);
+	return l;
+}
+static inline int v3_finite(const double a[3])
+{
+	return isfinite(a[0]) && isfinite(a[1]) && isfinite(a[2]);
+}
+
+/* Affine maps are row-major 3x4: p' = M p + t, t in column 3. */
+static inline void m34_point(double r[3], const double m[12], const double p[3])
+{
+	double x = m[0] * p[0] + m[1] * p[1] + m[2] * p[2] + m[3];
+	double y = m[4] * p[0] + m[5] * p[1] + m[6] * p[2] + m[7];
+	double z = m[8] * p[0] + m[9] * p[1] + m[10] * p[2] + m[11];
+	r[0] = x; r[1] = y; r[2] = z;
+}
+static inline void m34_vector(double r[3], const double m[12], const double v[3])
+{
+	double x = m[0] * v[0] + m[1] * v[1] + m[2] * v[2];
+	double y = m[4] * v[0] + m[5] * v[1] + m[6] * v[2];
+	double z = m[8] * v[0] + m[9] * v[1] + m[10] * v[2];
+	r[0] = x; r[1] = y; r[2] = z;
+}
+/* r = transpose(linear part of m) v: how normals go back from local space */
+static inline void m34_tvector(double r[3], const double m[12], const double v[3])
+{
+	double x = m[0] * v[0] + m[4] * v[1] + m[8] * v[2];
+	double y = m[1] * v[0] + m[5] * v[1] + m[9] * v[2];
+	double z = m[2] * v[0] + m[6] * v[1] + m[10] * v[2];
+	r[0] = x; r[1] = y; r[2] = z;
+}
+
+void m34_identity(double m[12]);
+/* r = a b (apply b first) */
+void m34_mul(double r[12], const double a[12], const double b[12]);
+/* Inverse of an affine map; returns 0 when it is singular. */
+int m34_invert(double r[12], const double m[12]);
+/* Largest singular value of the linear part (an upper bound, tight to
+ * about 1e-12 relative). */
+double m34_norm2(const double m[12]);
+
+#endif
