@@ -189,12 +189,73 @@ typedef struct vc_framebuffer {
 	int32_t *id;    /* surface ID, -1 on a miss */
 } vc_framebuffer;
 
+/* A successive-doubling schedule (PAPER.md section 8): x levels of
+ * neighbourhood + inclusion, then y of neighbourhood only, then z of
+ * interpolation.  {0, 0, 0} is the exact renderer on every pixel.  The
+ * coarse lattice of each tile has a stride of 2^(x+y+z) pixels. */
+typedef struct vc_schedule {
+	int inclusion, neighbour, interpolate;
+} vc_schedule;
+
+#define VC_MAX_LEVELS 10  /* x + y + z at most */
+
+/* Parses a three-digit code "xyz" such as "222"; VC_ERR_RANGE for
+ * anything else or when x + y + z > VC_MAX_LEVELS. */
+vc_status vc_schedule_parse(const char *code, vc_schedule *out);
+
+/* What the coarsest level of a tile saw, for a schedule policy. */
+typedef struct vc_tile_view {
+	int x, y, width, height;   /* the tile in the image */
+	int levels;                /* x + y + z of the base schedule */
+	int points;                /* coarse points traced */
+	int background;            /* of which missed everything */
+	int surfaces;              /* distinct surfaces the others hit */
+} vc_tile_view;
+
+/* Picks a tile's schedule once its coarse level is traced.  The result
+ * must have the same x + y + z as the base schedule (the coarse level is
+ * already fixed); otherwise the base schedule is used. */
+typedef vc_schedule (*vc_policy_fn)(void *ctx, const vc_tile_view *tile);
+
+/* The rule behind `--schedule auto` (documented in vecino(1)): a tile
+ * whose coarse points all missed keeps the inclusion check on every level
+ * (its rule for all-background neighbourhoods is exact); a tile that saw
+ * one surface and no background takes one inclusion level and then the
+ * neighbourhood algorithm; any other tile keeps the inclusion check on all
+ * but its last two levels. */
+vc_schedule vc_policy_auto(void *ctx, const vc_tile_view *tile);
+
 typedef struct vc_render_options {
-	int threads;   /* 0: OpenMP's default */
-	int shadows;   /* -1: as the scene says; 0 off; 1 on */
-	int tile;      /* tile side in pixels; 0: the default */
+	int threads;            /* 0: OpenMP's default */
+	int shadows;            /* -1: as the scene says; 0 off; 1 on */
+	int tile;               /* tile side in pixels; 0: the default (64, or
+	                           2^levels when that is larger) */
+	vc_schedule schedule;   /* {0,0,0}: exact on every pixel */
+	vc_policy_fn policy;    /* NULL: schedule for every tile */
+	void *policy_ctx;
 } vc_render_options;
 void vc_render_options_default(vc_render_options *opt);
+
+/* The algorithms a point can be computed by. */
+enum {
+	VC_ALG_EXACT,          /* the heavy algorithm */
+	VC_ALG_INCLUSION,      /* vecindad-inclusion */
+	VC_ALG_NEIGHBOUR,      /* vecindad */
+	VC_ALG_INTERPOLATE,    /* interpolacion */
+	VC_ALG_COUNT
+};
+
+/* Work of one doubling level; level 0 is the coarse lattice. */
+typedef struct vc_level_stats {
+	uint64_t points[VC_ALG_COUNT];  /* points computed by each algorithm */
+	uint64_t surface_tests;
+	uint64_t inclusion_tests;
+	uint64_t envelope_tests;
+	uint64_t retraces;              /* exact re-traces (section 7, 2.4) */
+	uint64_t background_traces;     /* exact traces of points whose
+	                                   neighbours all missed */
+	uint64_t shadow_rays;
+} vc_level_stats;
 
 /* Work counters of one render, summed over threads; identical at any
  * thread count. */
@@ -205,8 +266,12 @@ typedef struct vc_stats {
 	uint64_t envelope_tests;   /* ray-sphere and point-sphere envelope tests */
 	uint64_t surface_tests;    /* ray-surface intersections */
 	uint64_t inclusion_tests;  /* point classifications against the tree */
+	uint64_t retraces;         /* exact re-traces inside doubling levels */
 	double seconds;            /* wall-clock time of the render */
 	int threads;               /* threads actually used */
+	int tile;                  /* tile side used */
+	int levels;                /* doubling levels: x + y + z */
+	vc_level_stats level[VC_MAX_LEVELS + 1];
 } vc_stats;
 
 /* Renders the compiled scene into fb, whose size must match the scene's

@@ -22,8 +22,11 @@ enum { FMT_AUTO, FMT_PNG, FMT_EXR };
 enum {
 	OPT_FORMAT = 256, OPT_SHADOWS, OPT_NO_SHADOWS, OPT_AOV, OPT_INFO,
 	OPT_STATS, OPT_THREADS, OPT_TILE, OPT_HELP, OPT_VERSION, OPT_PNG16,
-	OPT_EYE, OPT_TARGET, OPT_UP, OPT_FOV
+	OPT_EYE, OPT_TARGET, OPT_UP, OPT_FOV, OPT_SCHEDULE
 };
+
+/* Levels of `--schedule auto`: its coarse lattice has a stride of 32. */
+enum { AUTO_LEVELS = 5 };
 
 typedef struct options {
 	const char *scene;      /* path, or NULL / "-" for standard input */
@@ -34,6 +37,8 @@ typedef struct options {
 	int aov_z, aov_normal, aov_id;
 	int info, stats, png16;
 	int threads, tile;
+	vc_schedule schedule;
+	int auto_schedule;
 	double eye[3], target[3], up[3], fov;
 	int have_eye, have_target, have_up, have_fov;
 } options;
@@ -55,6 +60,10 @@ static const char usage_text[] =
 "      --target X,Y,Z   point looked at\n"
 "      --up X,Y,Z       camera up direction\n"
 "      --fov DEG        vertical field of view in degrees\n"
+"      --schedule XYZ   successive doubling: X levels of neighbourhood +\n"
+"                       inclusion, Y of neighbourhood, Z of interpolation\n"
+"                       (default 000: every pixel exact); 'auto' picks\n"
+"                       each tile's from its coarse level\n"
 "      --threads N      render with N threads (default: all cores)\n"
 "      --tile N         tile side in pixels (default 32)\n"
 "      --info           print the scene's counts and exit\n"
@@ -145,6 +154,7 @@ static int parse_args(int argc, char **argv, options *o)
 		{ "target", required_argument, NULL, OPT_TARGET },
 		{ "up", required_argument, NULL, OPT_UP },
 		{ "fov", required_argument, NULL, OPT_FOV },
+		{ "schedule", required_argument, NULL, OPT_SCHEDULE },
 		{ "threads", required_argument, NULL, OPT_THREADS },
 		{ "tile", required_argument, NULL, OPT_TILE },
 		{ "info", no_argument, NULL, OPT_INFO },
@@ -201,6 +211,17 @@ static int parse_args(int argc, char **argv, options *o)
 				return usage_error("bad --fov '%s' (degrees in (0, 180))", optarg);
 			o->have_fov = 1;
 			break;
+		case OPT_SCHEDULE:
+			if (!strcmp(optarg, "auto")) {
+				o->auto_schedule = 1;
+				o->schedule.inclusion = AUTO_LEVELS;
+				o->schedule.neighbour = o->schedule.interpolate = 0;
+			} else if (vc_schedule_parse(optarg, &o->schedule) != VC_OK) {
+				return usage_error("bad schedule '%s': three digits xyz with x+y+z <= 10, or 'auto'", optarg);
+			} else {
+				o->auto_schedule = 0;
+			}
+			break;
 		case OPT_THREADS:
 			if (!parse_int(optarg, 1, 1024, &o->threads))
 				return usage_error("bad thread count '%s'", optarg);
@@ -223,6 +244,12 @@ static int parse_args(int argc, char **argv, options *o)
 		return usage_error("more than one scene given ('%s')", argv[optind]);
 	if (o->aov_z + o->aov_normal + o->aov_id && o->format == FMT_PNG)
 		return usage_error("%s", "AOVs need the exr format");
+	int levels = o->schedule.inclusion + o->schedule.neighbour + o->schedule.interpolate;
+	if (o->tile && levels > 0 && (1 << (levels - 1)) >= o->tile) {
+		char msg[64];
+		snprintf(msg, sizeof msg, "%d", 1 << (levels - 1));
+		return usage_error("a schedule of that many levels needs tiles larger than %s pixels", msg);
+	}
 	return -1;
 }
 
@@ -262,11 +289,14 @@ static void print_info(const vc_info *in)
 	printf("tolerance %.3g\n", in->tolerance);
 }
 
+static const char *alg_name[VC_ALG_COUNT] = { "exact", "incl", "neigh", "interp" };
+
 static void print_stats(const vc_stats *st, int w, int h, double write_s)
 {
 	double px = (double)st->pixels;
-	fprintf(stderr, "vecino: %dx%d, %d thread%s\n", w, h, st->threads,
-	        st->threads == 1 ? "" : "s");
+	fprintf(stderr, "vecino: %dx%d, %d thread%s, tile %d, %d doubling level%s\n",
+	        w, h, st->threads, st->threads == 1 ? "" : "s", st->tile,
+	        st->levels, st->levels == 1 ? "" : "s");
 	fprintf(stderr, "  render seconds    %.4f\n", st->seconds);
 	fprintf(stderr, "  write seconds     %.4f\n", write_s);
 	fprintf(stderr, "  pixels            %llu\n", (unsigned long long)st->pixels);
@@ -278,6 +308,27 @@ static void print_stats(const vc_stats *st, int w, int h, double write_s)
 	        (unsigned long long)st->surface_tests, st->surface_tests / px);
 	fprintf(stderr, "  inclusion tests   %llu (%.2f per pixel)\n",
 	        (unsigned long long)st->inclusion_tests, st->inclusion_tests / px);
+	fprintf(stderr, "  exact re-traces   %llu\n", (unsigned long long)st->retraces);
+	if (st->levels == 0)
+		return;
+	fprintf(stderr, "  level stride %8s %8s %8s %8s %10s %10s %8s %8s %7s\n",
+	        alg_name[0], alg_name[1], alg_name[2], alg_name[3],
+	        "surface", "inclusion", "retrace", "bgtrace", "surf/pt");
+	for (int l = 0; l <= st->levels; l++) {
+		const vc_level_stats *ls = &st->level[l];
+		uint64_t pts = 0;
+		for (int k = 0; k < VC_ALG_COUNT; k++)
+			pts += ls->points[k];
+		fprintf(stderr, "  %5d %6d %8llu %8llu %8llu %8llu %10llu %10llu %8llu %8llu %7.2f\n",
+		        l, 1 << (st->levels - l),
+		        (unsigned long long)ls->points[0], (unsigned long long)ls->points[1],
+		        (unsigned long long)ls->points[2], (unsigned long long)ls->points[3],
+		        (unsigned long long)ls->surface_tests,
+		        (unsigned long long)ls->inclusion_tests,
+		        (unsigned long long)ls->retraces,
+		        (unsigned long long)ls->background_traces,
+		        pts ? (double)ls->surface_tests / (double)pts : 0.0);
+	}
 }
 
 static int report_scene_error(const vc_scene *s, vc_status st)
@@ -399,6 +450,9 @@ int main(int argc, char **argv)
 	ro.threads = o.threads;
 	ro.shadows = o.shadows;
 	ro.tile = o.tile;
+	ro.schedule = o.schedule;
+	if (o.auto_schedule)
+		ro.policy = vc_policy_auto;
 	vc_stats stats;
 	st = vc_render(s, &ro, &fb, &stats);
 	if (st) {

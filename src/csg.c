@@ -185,7 +185,7 @@ static int cmp_cand(const void *x, const void *y)
 	return (a->surf > b->surf) - (a->surf < b->surf);
 }
 
-static void sort_cands(cand *c, int32_t n)
+void csg_sort_cands(cand *c, int32_t n)
 {
 	if (n > 24) {
 		qsort(c, (size_t)n, sizeof *c, cmp_cand);
@@ -205,7 +205,7 @@ static void sort_cands(cand *c, int32_t n)
 bool csg_resolve(const vc_scene *s, csg_scratch *w, const double o[3],
                  const double d[3], cand *cands, int32_t n, csg_hit *hit)
 {
-	sort_cands(cands, n);
+	csg_sort_cands(cands, n);
 	for (int32_t i = 0; i < n; i++) {
 		double p[3];
 		v3_madd(p, o, cands[i].t, d);

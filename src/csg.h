@@ -52,6 +52,10 @@ bool csg_first_hit(const vc_scene *s, csg_scratch *w, const double o[3],
 bool csg_resolve(const vc_scene *s, csg_scratch *w, const double o[3],
                  const double d[3], cand *cands, int32_t n, csg_hit *hit);
 
+/* Sorts candidates by distance, then surface ID (a total order, so the
+ * result does not depend on the order they were found in). */
+void csg_sort_cands(cand *c, int32_t n);
+
 /* Appends to cands the roots of surface surf in (tmin, tmax); returns the
  * new count. */
 int32_t csg_surface_cands(const vc_scene *s, csg_scratch *w, int32_t surf,

@@ -10,10 +10,11 @@
 #include "vec.h"
 
 /* Roots of a t^2 + b t + c = 0 without cancellation: q = -(b + sign(b)
- * sqrt(disc)) / 2, roots q/a and c/q. */
-static int solve_quadratic(double a, double b, double c, double t[2])
+ * sqrt(disc)) / 2, roots q/a and c/q.  disc = b^2 - 4ac comes from the
+ * caller, computed without cancellation. */
+static int solve_quadratic(double a, double b, double c, double disc,
+                           double t[2])
 {
-	double disc = b * b - 4 * a * c;
 	if (disc < 0 || !isfinite(disc))
 		return 0;
 	double sq = sqrt(disc);
@@ -52,25 +53,36 @@ int quad_roots(const surface *s, const double o[3], const double d[3],
 	double lo[3], ld[3];
 	m34_point(lo, s->m, o);
 	m34_vector(ld, s->m, d);
-	double a, b, c;
+	/* b^2 - 4ac by Lagrange's identity, (lo.ld)^2 - (lo.lo)(ld.ld) =
+	 * -|lo x ld|^2 (with the cone's signs), from the components w_ij =
+	 * lo_i ld_j - lo_j ld_i: the squares of b and 4ac cancel when the
+	 * origin is far from the surface (a unit sphere at distance 1e8 lost
+	 * every digit of its discriminant), their difference does not. */
+	double w01 = lo[0] * ld[1] - lo[1] * ld[0];
+	double w02 = lo[0] * ld[2] - lo[2] * ld[0];
+	double w12 = lo[1] * ld[2] - lo[2] * ld[1];
+	double a, b, c, disc;
 	switch (s->kind) {
 	case SURF_SPHERE:
 		a = v3_dot(ld, ld);
 		b = 2 * v3_dot(lo, ld);
 		c = v3_dot(lo, lo) - 1;
+		disc = 4 * (a - (w01 * w01 + w02 * w02 + w12 * w12));
 		break;
 	case SURF_CYLINDER:
 		a = ld[0] * ld[0] + ld[1] * ld[1];
 		b = 2 * (lo[0] * ld[0] + lo[1] * ld[1]);
 		c = lo[0] * lo[0] + lo[1] * lo[1] - 1;
+		disc = 4 * (a - w01 * w01);
 		break;
 	default: /* SURF_CONE */
 		a = ld[0] * ld[0] + ld[1] * ld[1] - ld[2] * ld[2];
 		b = 2 * (lo[0] * ld[0] + lo[1] * ld[1] - lo[2] * ld[2]);
 		c = lo[0] * lo[0] + lo[1] * lo[1] - lo[2] * lo[2];
+		disc = 4 * (w02 * w02 + w12 * w12 - w01 * w01);
 		break;
 	}
-	return solve_quadratic(a, b, c, t);
+	return solve_quadratic(a, b, c, disc, t);
 }
 
 double quad_eval(const surface *s, const double p[3])

@@ -1,76 +1,118 @@
 /*
  * render.c - the OpenMP driver: the image is split into square tiles, each
- * an independent sub-image (PAPER.md section 9), handed out dynamically to
- * the threads.  Every thread owns its scratch, allocated once before the
- * parallel region; counters are per thread and summed at the end, so they
- * are the same at any thread count.
+ * an independent sub-image with its own doubling pyramid (PAPER.md
+ * section 9), handed out dynamically to the threads.  Every thread owns
+ * its scratch, allocated once before the parallel region; counters are
+ * per thread and summed at the end, so they are the same at any thread
+ * count, and so is every output byte.
  */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include <omp.h>
 
-#include "camera.h"
-#include "csg.h"
-#include "shade.h"
+#include "tile.h"
 #include "vec.h"
 
-#define DEFAULT_TILE 32
-
-typedef struct worker {
-	csg_scratch w;
-	shade_ctx shade;
-	uint64_t rays;
-} worker;
+#define DEFAULT_TILE 64
 
 VC_API void vc_render_options_default(vc_render_options *opt)
 {
 	if (!opt)
 		return;
-	opt->threads = 0;
+	memset(opt, 0, sizeof *opt);
 	opt->shadows = -1;
-	opt->tile = 0;
 }
 
-static void put_pixel(const vc_framebuffer *fb, size_t i, const float rgb[3],
-                      double depth, const double n[3], int32_t id)
+VC_API vc_status vc_schedule_parse(const char *code, vc_schedule *out)
 {
-	float *px = &fb->rgba[4 * i];
-	px[0] = rgb[0];
-	px[1] = rgb[1];
-	px[2] = rgb[2];
-	px[3] = 1.0f;
-	if (fb->depth)
-		fb->depth[i] = (float)depth;
-	if (fb->normal) {
-		fb->normal[3 * i] = (float)n[0];
-		fb->normal[3 * i + 1] = (float)n[1];
-		fb->normal[3 * i + 2] = (float)n[2];
+	if (!code || !out)
+		return VC_ERR_MISUSE;
+	if (strlen(code) != 3)
+		return VC_ERR_RANGE;
+	int v[3];
+	for (int i = 0; i < 3; i++) {
+		if (code[i] < '0' || code[i] > '9')
+			return VC_ERR_RANGE;
+		v[i] = code[i] - '0';
 	}
-	if (fb->id)
-		fb->id[i] = id;
+	if (v[0] + v[1] + v[2] > VC_MAX_LEVELS)
+		return VC_ERR_RANGE;
+	out->inclusion = v[0];
+	out->neighbour = v[1];
+	out->interpolate = v[2];
+	return VC_OK;
 }
 
-/* Traces one pixel exactly and stores what fb asks for. */
-static void trace_pixel(const vc_scene *s, worker *wk, const cam_basis *cam,
-                        const vc_framebuffer *fb, int x, int y)
+VC_API vc_schedule vc_policy_auto(void *ctx, const vc_tile_view *t)
 {
-	double o[3], d[3];
-	cam_ray(cam, x, y, o, d);
-	wk->rays++;
-	csg_hit hit;
-	size_t i = (size_t)y * (size_t)fb->width + (size_t)x;
-	if (!csg_first_hit(s, &wk->w, o, d, s->tol, INFINITY, &hit)) {
-		static const double zero[3] = { 0, 0, 0 };
-		put_pixel(fb, i, s->background, INFINITY, zero, -1);
-		return;
+	(void)ctx;
+	int k = t->levels;
+	vc_schedule sc = { k, 0, 0 };
+	if (t->surfaces == 0)
+		return sc;
+	if (t->surfaces == 1 && t->background == 0) {
+		sc.inclusion = k > 0 ? 1 : 0;
+		sc.neighbour = k - sc.inclusion;
+		return sc;
 	}
-	double p[3], n[3];
-	float rgb[3];
-	v3_madd(p, o, hit.t, d);
-	csg_normal(s, &hit, p, n);
-	shade_hit(s, &wk->w, &wk->shade, &hit, p, n, d, rgb);
-	put_pixel(fb, i, rgb, hit.t, n, hit.surf);
+	sc.neighbour = k < 2 ? 0 : 2;
+	sc.inclusion = k - sc.neighbour;
+	return sc;
+}
+
+static void free_worker(const vc_scene *s, worker *wk)
+{
+	csg_scratch_free(s, &wk->w);
+	vc__free(s, wk->id, sizeof(int32_t) * wk->cap);
+	vc__free(s, wk->scratch, sizeof(int32_t) * wk->cap);
+	vc__free(s, wk->side, wk->cap);
+	vc__free(s, wk->gen, wk->cap);
+}
+
+static vc_status init_worker(const vc_scene *s, worker *wk, int tile,
+                             bool shadows)
+{
+	memset(wk, 0, sizeof *wk);
+	vc_status st = csg_scratch_init(s, &wk->w);
+	if (st)
+		return st;
+	shade_setup(s, shadows, &wk->shade);
+	wk->cap = (size_t)tile * (size_t)tile;
+	wk->id = vc__alloc(s, sizeof(int32_t) * wk->cap);
+	wk->scratch = vc__alloc(s, sizeof(int32_t) * wk->cap);
+	wk->side = vc__alloc(s, wk->cap);
+	wk->gen = vc__alloc(s, wk->cap);
+	if (!wk->id || !wk->scratch || !wk->side || !wk->gen) {
+		free_worker(s, wk);
+		return VC_ERR_NOMEM;
+	}
+	return VC_OK;
+}
+
+static void sum_stats(const worker *wk, int n, int levels, vc_stats *st)
+{
+	for (int i = 0; i < n; i++) {
+		st->rays += wk[i].rays;
+		st->shadow_rays += wk[i].shade.shadow_rays;
+		st->envelope_tests += wk[i].w.count.envelope_tests;
+		st->surface_tests += wk[i].w.count.surface_tests;
+		st->inclusion_tests += wk[i].w.count.inclusion_tests;
+		for (int l = 0; l <= levels; l++) {
+			const vc_level_stats *a = &wk[i].level[l];
+			vc_level_stats *b = &st->level[l];
+			for (int k = 0; k < VC_ALG_COUNT; k++)
+				b->points[k] += a->points[k];
+			b->surface_tests += a->surface_tests;
+			b->inclusion_tests += a->inclusion_tests;
+			b->envelope_tests += a->envelope_tests;
+			b->retraces += a->retraces;
+			b->background_traces += a->background_traces;
+			b->shadow_rays += a->shadow_rays;
+			st->retraces += a->retraces;
+		}
+	}
 }
 
 VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
@@ -85,8 +127,19 @@ VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
 		return VC_ERR_MISUSE;
 	if (fb->width != s->width || fb->height != s->height)
 		return VC_ERR_MISUSE;
+	const vc_schedule *sc = &opt->schedule;
+	if (sc->inclusion < 0 || sc->neighbour < 0 || sc->interpolate < 0)
+		return VC_ERR_RANGE;
+	int levels = sc->inclusion + sc->neighbour + sc->interpolate;
+	if (levels > VC_MAX_LEVELS)
+		return VC_ERR_RANGE;
+	int tile = opt->tile;
+	if (tile <= 0)
+		tile = (1 << levels) > DEFAULT_TILE ? 1 << levels : DEFAULT_TILE;
+	/* the first doubling must create points: stride 2^(levels-1) < tile */
+	if (levels > 0 && (1 << (levels - 1)) >= tile)
+		return VC_ERR_RANGE;
 	int threads = opt->threads > 0 ? opt->threads : omp_get_max_threads();
-	int tile = opt->tile > 0 ? opt->tile : DEFAULT_TILE;
 	bool shadows = opt->shadows < 0 ? s->shadows : opt->shadows != 0;
 
 	worker *wk = vc__alloc(s, sizeof(worker) * (size_t)threads);
@@ -94,21 +147,26 @@ VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
 		return VC_ERR_NOMEM;
 	int ready = 0;
 	vc_status st = VC_OK;
-	for (; ready < threads; ready++) {
-		memset(&wk[ready], 0, sizeof(worker));
-		if ((st = csg_scratch_init(s, &wk[ready].w)))
+	for (; ready < threads; ready++)
+		if ((st = init_worker(s, &wk[ready], tile, shadows)))
 			break;
-		shade_setup(s, shadows, &wk[ready].shade);
-	}
 	if (st) {
 		for (int i = 0; i < ready; i++)
-			csg_scratch_free(s, &wk[i].w);
+			free_worker(s, &wk[i]);
 		vc__free(s, wk, sizeof(worker) * (size_t)threads);
 		return st;
 	}
 
-	cam_basis cam;
-	cam_setup(s, fb->width, fb->height, &cam);
+	tile_job job;
+	job.s = s;
+	job.fb = fb;
+	cam_setup(s, fb->width, fb->height, &job.cam);
+	job.schedule = *sc;
+	job.policy = opt->policy;
+	job.policy_ctx = opt->policy_ctx;
+	job.tile = tile;
+	job.eye_inside = csg_classify(s, &wk[0].w, job.cam.eye, -1) == 3;
+	memset(&wk[0].w.count, 0, sizeof wk[0].w.count);
 	int ntx = (fb->width + tile - 1) / tile;
 	int nty = (fb->height + tile - 1) / tile;
 	long ntiles = (long)ntx * nty;
@@ -122,11 +180,9 @@ VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
 #pragma omp for schedule(dynamic)
 		for (long t = 0; t < ntiles; t++) {
 			int x0 = (int)(t % ntx) * tile, y0 = (int)(t / ntx) * tile;
-			int x1 = x0 + tile < fb->width ? x0 + tile : fb->width;
-			int y1 = y0 + tile < fb->height ? y0 + tile : fb->height;
-			for (int y = y0; y < y1; y++)
-				for (int x = x0; x < x1; x++)
-					trace_pixel(s, me, &cam, fb, x, y);
+			int w = x0 + tile < fb->width ? tile : fb->width - x0;
+			int h = y0 + tile < fb->height ? tile : fb->height - y0;
+			dbl_tile(&job, me, x0, y0, w, h);
 		}
 	}
 	double t1 = omp_get_wtime();
@@ -134,18 +190,14 @@ VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
 	if (stats) {
 		memset(stats, 0, sizeof *stats);
 		stats->pixels = (uint64_t)fb->width * (uint64_t)fb->height;
-		for (int i = 0; i < threads; i++) {
-			stats->rays += wk[i].rays;
-			stats->shadow_rays += wk[i].shade.shadow_rays;
-			stats->envelope_tests += wk[i].w.count.envelope_tests;
-			stats->surface_tests += wk[i].w.count.surface_tests;
-			stats->inclusion_tests += wk[i].w.count.inclusion_tests;
-		}
+		sum_stats(wk, threads, levels, stats);
 		stats->seconds = t1 - t0;
 		stats->threads = used;
+		stats->tile = tile;
+		stats->levels = levels;
 	}
 	for (int i = 0; i < threads; i++)
-		csg_scratch_free(s, &wk[i].w);
+		free_worker(s, &wk[i]);
 	vc__free(s, wk, sizeof(worker) * (size_t)threads);
 	return VC_OK;
 }

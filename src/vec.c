@@ -54,34 +54,48 @@ int m34_invert(double r[12], const double m[12])
 
 double m34_norm2(const double m[12])
 {
-	/* Largest eigenvalue of S = L^T L by the trigonometric method for
-	 * symmetric 3x3 matrices. */
+	/* Largest eigenvalue of S = L^T L by cyclic Jacobi rotations.  The
+	 * closed (trigonometric) form loses half the digits when the two
+	 * largest eigenvalues nearly coincide, and can then fall below the
+	 * true value by 1e-9 relative; Jacobi keeps every eigenvalue within a
+	 * few ulps of the largest whatever their spacing. */
 	double s[3][3];
 	for (int i = 0; i < 3; i++)
 		for (int j = 0; j < 3; j++)
 			s[i][j] = m[i] * m[j] + m[4 + i] * m[4 + j] +
 			          m[8 + i] * m[8 + j];
-	double p1 = s[0][1] * s[0][1] + s[0][2] * s[0][2] + s[1][2] * s[1][2];
-	double q = (s[0][0] + s[1][1] + s[2][2]) / 3.0;
-	double lmax;
-	if (p1 == 0) {
-		lmax = fmax(s[0][0], fmax(s[1][1], s[2][2]));
-	} else {
-		double p2 = (s[0][0] - q) * (s[0][0] - q) +
-		            (s[1][1] - q) * (s[1][1] - q) +
-		            (s[2][2] - q) * (s[2][2] - q) + 2 * p1;
-		double p = sqrt(p2 / 6.0);
-		double b[3][3];
-		for (int i = 0; i < 3; i++)
-			for (int j = 0; j < 3; j++)
-				b[i][j] = (s[i][j] - (i == j ? q : 0)) / p;
-		double detb = b[0][0] * (b[1][1] * b[2][2] - b[1][2] * b[2][1]) -
-		              b[0][1] * (b[1][0] * b[2][2] - b[1][2] * b[2][0]) +
-		              b[0][2] * (b[1][0] * b[2][1] - b[1][1] * b[2][0]);
-		double r = fmax(-1.0, fmin(1.0, detb / 2.0));
-		lmax = q + 2 * p * cos(acos(r) / 3.0);
-		/* the trace bounds the largest eigenvalue of a PSD matrix */
-		lmax = fmin(lmax * (1 + 1e-12) + 1e-300, 3 * q);
+	for (int sweep = 0; sweep < 16; sweep++) {
+		double off = s[0][1] * s[0][1] + s[0][2] * s[0][2] +
+		             s[1][2] * s[1][2];
+		double dia = s[0][0] * s[0][0] + s[1][1] * s[1][1] +
+		             s[2][2] * s[2][2];
+		if (!(off > 1e-36 * dia))
+			break;
+		for (int p = 0; p < 2; p++)
+			for (int q = p + 1; q < 3; q++) {
+				if (s[p][q] == 0)
+					continue;
+				/* the rotation that zeroes s[p][q], by its smaller
+				 * angle (Rutishauser's form) */
+				double th = (s[q][q] - s[p][p]) / (2 * s[p][q]);
+				double t = 1 / (fabs(th) + sqrt(th * th + 1));
+				if (th < 0)
+					t = -t;
+				if (!isfinite(th))
+					t = 0.5 / th;
+				double c = 1 / sqrt(t * t + 1), sn = t * c;
+				for (int k = 0; k < 3; k++) {
+					double x = s[k][p], y = s[k][q];
+					s[k][p] = c * x - sn * y;
+					s[k][q] = sn * x + c * y;
+				}
+				for (int k = 0; k < 3; k++) {
+					double x = s[p][k], y = s[q][k];
+					s[p][k] = c * x - sn * y;
+					s[q][k] = sn * x + c * y;
+				}
+			}
 	}
+	double lmax = fmax(0.0, fmax(s[0][0], fmax(s[1][1], s[2][2])));
 	return sqrt(lmax) * (1 + 1e-12);
 }

@@ -1,0 +1,428 @@
+/*
+ * doubling.c - successive doubling within one tile (PAPER.md sections
+ * 4-8).
+ *
+ * Lattice.  With k = x + y + z levels, the coarse points of a w x h tile
+ * are the columns C(2^k) = { multiples of 2^k below w } u { w - 1 } times
+ * the rows R(2^k) likewise: the last row and column are always coarse, so
+ * any size works.  Halving the stride from 2h to h adds the columns
+ * N(h) = { odd multiples of h } \ { w - 1 } (and rows likewise); then
+ *   step 1 computes N_c(h) x N_r(h) from the four diagonal neighbours,
+ *   step 2 computes N_c(h) x R(2h) and C(2h) x N_r(h) from the four cross
+ *          neighbours,
+ * where a neighbour coordinate past the last row or column is clamped to
+ * it, and a neighbour not computed by an earlier step is left out (at the
+ * tile's border, or beside the clamped last row).  Every pixel is computed
+ * exactly once, always with its own final pixel ray.
+ *
+ * Entering: vecindad-inclusion accepts its first boundary candidate only
+ * if the ray enters the solid there (leaves it, when the eye is inside a
+ * solid); otherwise it re-traces.  The paper accepts any boundary point,
+ * which on a convex solid can take the far side of a surface that a
+ * neighbour saw from the front; with the rule, a convex solid comes out
+ * exact.
+ *
+ * Background neighbourhoods, a rule the paper does not give: when every
+ * neighbour missed, vecindad-inclusion traces the point exactly (it costs
+ * envelope tests only when nothing is there, and it cannot skip a small
+ * solid); vecindad and interpolation take background.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "tile.h"
+#include "vec.h"
+
+#define GEN_NONE 0xFF
+
+static const double zero3[3] = { 0, 0, 0 };
+
+static void put_pixel(const vc_framebuffer *fb, size_t i, const float rgb[3],
+                      double depth, const double n[3], int32_t id)
+{
+	float *px = &fb->rgba[4 * i];
+	px[0] = rgb[0];
+	px[1] = rgb[1];
+	px[2] = rgb[2];
+	px[3] = 1.0f;
+	if (fb->depth)
+		fb->depth[i] = (float)depth;
+	if (fb->normal) {
+		fb->normal[3 * i] = (float)n[0];
+		fb->normal[3 * i + 1] = (float)n[1];
+		fb->normal[3 * i + 2] = (float)n[2];
+	}
+	if (fb->id)
+		fb->id[i] = id;
+}
+
+/* Where a point of the tile lives: in the tile's arrays and in fb. */
+typedef struct where {
+	int li;        /* index in the tile */
+	size_t gi;     /* index in the image */
+	int x, y;      /* image coordinates */
+} where;
+
+static void store_miss(const tile_job *job, worker *wk, const where *at)
+{
+	put_pixel(job->fb, at->gi, job->s->background, INFINITY, zero3, -1);
+	wk->id[at->li] = -1;
+	wk->side[at->li] = 0;
+}
+
+/* Stores a hit whose point p and outward normal n are known. */
+static void store_hit_at(const tile_job *job, worker *wk, const where *at,
+                         const double p[3], const double n[3],
+                         const double d[3], const csg_hit *hit)
+{
+	float rgb[3];
+	shade_hit(job->s, &wk->w, &wk->shade, hit, p, n, d, rgb);
+	put_pixel(job->fb, at->gi, rgb, hit->t, n, hit->surf);
+	wk->id[at->li] = hit->surf;
+	wk->side[at->li] = hit->side;
+}
+
+static void store_hit(const tile_job *job, worker *wk, const where *at,
+                      const double o[3], const double d[3], const csg_hit *hit)
+{
+	double p[3], n[3];
+	v3_madd(p, o, hit->t, d);
+	csg_normal(job->s, hit, p, n);
+	store_hit_at(job, wk, at, p, n, d, hit);
+}
+
+/* The heavy algorithm for one point. */
+static void trace_exact(const tile_job *job, worker *wk, const where *at,
+                        const double o[3], const double d[3])
+{
+	csg_hit hit;
+	if (csg_first_hit(job->s, &wk->w, o, d, job->s->tol, INFINITY, &hit))
+		store_hit(job, wk, at, o, d, &hit);
+	else
+		store_miss(job, wk, at);
+}
+
+/* The distinct surfaces among the neighbours, with the side each was hit
+ * from; returns how many. */
+static int neighbour_surfaces(const worker *wk, const int *nb, int nn,
+                              int32_t surf[4], uint8_t side[4])
+{
+	int ns = 0;
+	for (int i = 0; i < nn; i++) {
+		int32_t id = wk->id[nb[i]];
+		if (id < 0)
+			continue;
+		int j = 0;
+		while (j < ns && surf[j] != id)
+			j++;
+		if (j == ns) {
+			surf[ns] = id;
+			side[ns] = wk->side[nb[i]];
+			ns++;
+		}
+	}
+	return ns;
+}
+
+/* vecindad-inclusion and vecindad (section 8). */
+static void trace_neighbours(const tile_job *job, worker *wk, const where *at,
+                             const int *nb, int nn, bool inclusion,
+                             vc_level_stats *ls)
+{
+	const vc_scene *s = job->s;
+	double o[3], d[3];
+	cam_ray(&job->cam, at->x, at->y, o, d);
+	wk->rays++;
+	int32_t surf[4];
+	uint8_t side[4];
+	int ns = neighbour_surfaces(wk, nb, nn, surf, side);
+	if (ns == 0) {
+		if (inclusion) {
+			ls->background_traces++;
+			trace_exact(job, wk, at, o, d);
+		} else {
+			store_miss(job, wk, at);
+		}
+		return;
+	}
+	cand *c = wk->w.cand;
+	int32_t n = 0;
+	for (int i = 0; i < ns; i++)
+		n = csg_surface_cands(s, &wk->w, surf[i], o, d, s->tol, INFINITY, c, n);
+	csg_hit hit;
+	if (inclusion) {
+		/* Seen from outside every solid, the first boundary point is
+		 * where the ray enters one (from inside, where it leaves): a
+		 * first boundary candidate that does the opposite shows that
+		 * the true first hit is on a surface no neighbour saw. */
+		if (csg_resolve(s, &wk->w, o, d, c, n, &hit)) {
+			double p[3], nr[3];
+			v3_madd(p, o, hit.t, d);
+			csg_normal(s, &hit, p, nr);
+			if ((v3_dot(nr, d) < 0) != job->eye_inside) {
+				store_hit_at(job, wk, at, p, nr, d, &hit);
+				return;
+			}
+		}
+		/* an accident (section 7, 2.4) */
+		ls->retraces++;
+		trace_exact(job, wk, at, o, d);
+		return;
+	}
+	/* the nearest point whose normal, oriented as the neighbour saw its
+	 * surface, faces the viewer */
+	csg_sort_cands(c, n);
+	for (int32_t i = 0; i < n; i++) {
+		int k = 0;
+		while (surf[k] != c[i].surf)
+			k++;
+		hit.t = c[i].t;
+		hit.surf = c[i].surf;
+		hit.side = side[k];
+		double p[3], g[3];
+		v3_madd(p, o, hit.t, d);
+		csg_normal(s, &hit, p, g);
+		if (v3_dot(g, d) < 0) {
+			store_hit(job, wk, at, o, d, &hit);
+			return;
+		}
+	}
+	store_miss(job, wk, at);
+}
+
+/* interpolacion: no ray.  Colour is the mean of the neighbours'; the
+ * surface ID is the most common among them (the first on a tie), and
+ * depth and normal are averaged over the neighbours that share it. */
+static void interpolate(const tile_job *job, worker *wk, const where *at,
+                        const int *nb, const size_t *gnb, int nn)
+{
+	const vc_framebuffer *fb = job->fb;
+	int best = 0, best_count = 0;
+	for (int i = 0; i < nn; i++) {
+		int count = 0;
+		for (int j = 0; j < nn; j++)
+			count += wk->id[nb[j]] == wk->id[nb[i]];
+		if (count > best_count) {
+			best = i;
+			best_count = count;
+		}
+	}
+	int32_t id = wk->id[nb[best]];
+	float rgb[3] = { 0, 0, 0 };
+	double depth = 0, n[3] = { 0, 0, 0 };
+	for (int i = 0; i < nn; i++) {
+		const float *px = &fb->rgba[4 * gnb[i]];
+		for (int k = 0; k < 3; k++)
+			rgb[k] += px[k] / (float)nn;
+		if (wk->id[nb[i]] != id)
+			continue;
+		if (fb->depth)
+			depth += fb->depth[gnb[i]] / best_count;
+		if (fb->normal)
+			for (int k = 0; k < 3; k++)
+				n[k] += fb->normal[3 * gnb[i] + k];
+	}
+	if (id < 0)
+		depth = INFINITY;
+	else
+		v3_normalize(n);
+	put_pixel(fb, at->gi, rgb, depth, n, id);
+	wk->id[at->li] = id;
+	wk->side[at->li] = wk->side[nb[best]];
+}
+
+static void snapshot(const worker *wk, vc_level_stats *t)
+{
+	t->surface_tests = wk->w.count.surface_tests;
+	t->inclusion_tests = wk->w.count.inclusion_tests;
+	t->envelope_tests = wk->w.count.envelope_tests;
+	t->shadow_rays = wk->shade.shadow_rays;
+}
+
+static void add_since(const worker *wk, const vc_level_stats *t0,
+                      vc_level_stats *ls)
+{
+	ls->surface_tests += wk->w.count.surface_tests - t0->surface_tests;
+	ls->inclusion_tests += wk->w.count.inclusion_tests - t0->inclusion_tests;
+	ls->envelope_tests += wk->w.count.envelope_tests - t0->envelope_tests;
+	ls->shadow_rays += wk->shade.shadow_rays - t0->shadow_rays;
+}
+
+/* The tile being built and the step in progress. */
+typedef struct pyramid {
+	const tile_job *job;
+	worker *wk;
+	int x0, y0, w, h;
+	int alg;              /* VC_ALG_* of the current level */
+	uint8_t step;         /* gen value written by the current step */
+	vc_level_stats *ls;
+} pyramid;
+
+static void compute(pyramid *py, int x, int y, const int dx[4],
+                    const int dy[4])
+{
+	worker *wk = py->wk;
+	const tile_job *job = py->job;
+	int nb[4], nn = 0;
+	size_t gnb[4];
+	for (int i = 0; i < 4; i++) {
+		int nx = x + dx[i], ny = y + dy[i];
+		if (nx < 0 || ny < 0)
+			continue;
+		if (nx >= py->w)
+			nx = py->w - 1;
+		if (ny >= py->h)
+			ny = py->h - 1;
+		int li = ny * py->w + nx;
+		if (wk->gen[li] >= py->step)
+			continue;
+		nb[nn] = li;
+		gnb[nn] = (size_t)(py->y0 + ny) * (size_t)job->fb->width +
+		          (size_t)(py->x0 + nx);
+		nn++;
+	}
+	where at;
+	at.x = py->x0 + x;
+	at.y = py->y0 + y;
+	at.li = y * py->w + x;
+	at.gi = (size_t)at.y * (size_t)job->fb->width + (size_t)at.x;
+	wk->gen[at.li] = py->step;
+	py->ls->points[py->alg]++;
+	if (py->alg == VC_ALG_INTERPOLATE)
+		interpolate(job, wk, &at, nb, gnb, nn);
+	else
+		trace_neighbours(job, wk, &at, nb, nn, py->alg == VC_ALG_INCLUSION,
+		                 py->ls);
+}
+
+/* Whether coordinate c of an axis of length n is in C(s). */
+static bool on_lattice(int c, int n, int s)
+{
+	return c % s == 0 || c == n - 1;
+}
+
+/* One halving, from stride 2h to h. */
+static void double_level(pyramid *py, int h)
+{
+	static const int diag_x[4] = { -1, 1, -1, 1 }, diag_y[4] = { -1, -1, 1, 1 };
+	static const int cross_x[4] = { 0, -1, 1, 0 }, cross_y[4] = { -1, 0, 0, 1 };
+	int dx[4], dy[4];
+	int w = py->w, hh = py->h;
+	for (int i = 0; i < 4; i++) {
+		dx[i] = diag_x[i] * h;
+		dy[i] = diag_y[i] * h;
+	}
+	/* step 1: centres of the 2x2 blocks */
+	for (int y = h; y < hh - 1; y += 2 * h)
+		for (int x = h; x < w - 1; x += 2 * h)
+			compute(py, x, y, dx, dy);
+	py->step++;
+	for (int i = 0; i < 4; i++) {
+		dx[i] = cross_x[i] * h;
+		dy[i] = cross_y[i] * h;
+	}
+	/* step 2: the rest of the new points, row by row */
+	for (int y = 0; y < hh; y++) {
+		bool row_new = y % (2 * h) == h && y != hh - 1;
+		bool row_old = on_lattice(y, hh, 2 * h);
+		if (!row_new && !row_old)
+			continue;
+		if (row_old) {
+			/* new columns on an old row */
+			for (int x = h; x < w - 1; x += 2 * h)
+				compute(py, x, y, dx, dy);
+		} else {
+			/* old columns on a new row */
+			for (int x = 0; x < w; x++)
+				if (on_lattice(x, w, 2 * h))
+					compute(py, x, y, dx, dy);
+		}
+	}
+	py->step++;
+}
+
+static int cmp_i32(const void *a, const void *b)
+{
+	int32_t x = *(const int32_t *)a, y = *(const int32_t *)b;
+	return (x > y) - (x < y);
+}
+
+/* Traces the coarse lattice exactly and describes it for a policy. */
+static void coarse_level(pyramid *py, int stride, vc_tile_view *view)
+{
+	const tile_job *job = py->job;
+	worker *wk = py->wk;
+	int n = 0;
+	for (int y = 0; y < py->h; y++) {
+		if (!on_lattice(y, py->h, stride))
+			continue;
+		for (int x = 0; x < py->w; x++) {
+			if (!on_lattice(x, py->w, stride))
+				continue;
+			where at;
+			at.x = py->x0 + x;
+			at.y = py->y0 + y;
+			at.li = y * py->w + x;
+			at.gi = (size_t)at.y * (size_t)job->fb->width + (size_t)at.x;
+			double o[3], d[3];
+			cam_ray(&job->cam, at.x, at.y, o, d);
+			wk->rays++;
+			trace_exact(job, wk, &at, o, d);
+			wk->gen[at.li] = 0;
+			py->ls->points[VC_ALG_EXACT]++;
+			n++;
+		}
+	}
+	memset(view, 0, sizeof *view);
+	view->x = py->x0;
+	view->y = py->y0;
+	view->width = py->w;
+	view->height = py->h;
+	view->points = n;
+	if (!job->policy)
+		return;
+	/* distinct surfaces: sort a copy of the coarse IDs */
+	int32_t *ids = wk->scratch;
+	int m = 0;
+	for (int y = 0; y < py->h; y++)
+		for (int x = 0; x < py->w; x++)
+			if (wk->gen[y * py->w + x] == 0)
+				ids[m++] = wk->id[y * py->w + x];
+	qsort(ids, (size_t)m, sizeof *ids, cmp_i32);
+	for (int i = 0; i < m; i++) {
+		if (ids[i] < 0)
+			view->background++;
+		else if (i == 0 || ids[i] != ids[i - 1])
+			view->surfaces++;
+	}
+}
+
+void dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
+{
+	vc_schedule sc = job->schedule;
+	int k = sc.inclusion + sc.neighbour + sc.interpolate;
+	memset(wk->gen, GEN_NONE, (size_t)w * (size_t)h);
+	pyramid py = { job, wk, x0, y0, w, h, VC_ALG_EXACT, 1, &wk->level[0] };
+	vc_level_stats t0;
+	snapshot(wk, &t0);
+	vc_tile_view view;
+	coarse_level(&py, 1 << k, &view);
+	add_since(wk, &t0, &wk->level[0]);
+	if (job->policy) {
+		view.levels = k;
+		vc_schedule p = job->policy(job->policy_ctx, &view);
+		if (p.inclusion >= 0 && p.neighbour >= 0 && p.interpolate >= 0 &&
+		    p.inclusion + p.neighbour + p.interpolate == k)
+			sc = p;
+	}
+	for (int l = 1; l <= k; l++) {
+		py.alg = l <= sc.inclusion ? VC_ALG_INCLUSION :
+		         l <= sc.inclusion + sc.neighbour ? VC_ALG_NEIGHBOUR :
+		         VC_ALG_INTERPOLATE;
+		py.ls = &wk->level[l];
+		snapshot(wk, &t0);
+		double_level(&py, 1 << (k - l));
+		add_since(wk, &t0, py.ls);
+	}
+}

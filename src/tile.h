@@ -1,0 +1,39 @@
+/* tile.h - what a thread needs to render tiles: shared by the driver
+ * (render.c) and the doubling pyramid (doubling.c). */
+#ifndef VC_TILE_H
+#define VC_TILE_H
+
+#include "camera.h"
+#include "csg.h"
+#include "shade.h"
+
+/* Per-thread state, allocated once per render. */
+typedef struct worker {
+	csg_scratch w;
+	shade_ctx shade;
+	uint64_t rays;
+	vc_level_stats level[VC_MAX_LEVELS + 1];
+	/* the tile's pyramid: surface ID, the side of the solid at the hit,
+	 * and the step that computed each point; tile * tile entries */
+	int32_t *id, *scratch;
+	uint8_t *side, *gen;
+	size_t cap;
+} worker;
+
+/* One render's read-only inputs. */
+typedef struct tile_job {
+	const vc_scene *s;
+	const vc_framebuffer *fb;
+	cam_basis cam;
+	vc_schedule schedule;
+	vc_policy_fn policy;
+	void *policy_ctx;
+	int tile;
+	bool eye_inside;      /* whether the eye is inside the solid */
+} tile_job;
+
+/* Renders the tile at (x0, y0) of size w x h with its own doubling
+ * pyramid. */
+void dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h);
+
+#endif
