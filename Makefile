@@ -36,7 +36,7 @@ CLI_OBJ := $(BUILD)/obj/src/cli.o
 TEST_SRC := $(sort $(wildcard tests/test_*.c))
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 
-.PHONY: all deps demo test check unit cli-test clean install uninstall lint-man
+.PHONY: all deps demo test check clean lint-man bench
 all: $(BUILD)/vecino $(BUILD)/libvecino.a $(BUILD)/libvecino.so
 
 $(BUILD)/obj/%.o: %.c
@@ -58,6 +58,13 @@ $(BUILD)/tests/%: tests/%.c $(BUILD)/libvecino.a tests/testutil.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -fvisibility=default -o $@ $< \
 	    $(BUILD)/libvecino.a $(CMOCKA_LIBS) $(LDLIBS)
+
+$(BUILD)/bench: tests/bench/bench.c $(BUILD)/libvecino.a
+	$(CC) $(CPPFLAGS) $(CFLAGS) -o $@ $< $(BUILD)/libvecino.a $(LDLIBS)
+
+# Speed against error: every schedule on every scene (tests/bench/).
+bench: all $(BUILD)/bench
+	$(BUILD)/bench -s 321x321,1920x1080 -o tests/bench/results.csv scenes/*.scn
 
 deps:
 	@sh .ci/install-deps

@@ -254,6 +254,8 @@ typedef struct vc_level_stats {
 	uint64_t retraces;              /* exact re-traces (section 7, 2.4) */
 	uint64_t background_traces;     /* exact traces of points whose
 	                                   neighbours all missed */
+	uint64_t occluded;              /* points where a solid no neighbour
+	                                   saw hid the neighbours' surface */
 	uint64_t shadow_rays;
 } vc_level_stats;
 

@@ -247,6 +247,51 @@ bool csg_first_hit(const vc_scene *s, csg_scratch *w, const double o[3],
 	return csg_resolve(s, w, o, d, w->cand, n, hit);
 }
 
+/* Whether primitive pr bounds surface surf with the solid on side. */
+static bool bounds_on_side(const vc_scene *s, const prim *pr, int32_t surf,
+                           unsigned side)
+{
+	for (int32_t k = 0; k < pr->count; k++) {
+		const surfref *r = &s->refs[pr->first + k];
+		if (r->surf == surf && (r->sign > 0) == (side == 1))
+			return true;
+	}
+	return false;
+}
+
+bool csg_first_hit_unknown(const vc_scene *s, csg_scratch *w, const double o[3],
+                           const double d[3], double tmin, const csg_hit *front,
+                           const int32_t *known, int nknown, csg_hit *hit)
+{
+	int32_t sp = 0, n = 0;
+	double tmax = front->t;
+	next_ray(s, w);
+	for (int i = 0; i < nknown; i++)
+		w->stamp[known[i]] = w->ray;
+	w->stack[sp++] = s->nnodes - 1;
+	while (sp > 0) {
+		const node *nd = &s->nodes[w->stack[--sp]];
+		if (!ray_in_env(s, w, nd, o, d, tmin, tmax))
+			continue;
+		if (nd->op != N_LEAF) {
+			w->stack[sp++] = nd->right;
+			w->stack[sp++] = nd->left;
+			continue;
+		}
+		const prim *pr = &s->prims[nd->left];
+		if (bounds_on_side(s, pr, front->surf, front->side))
+			continue;
+		for (int32_t k = 0; k < pr->count; k++) {
+			int32_t sf = s->refs[pr->first + k].surf;
+			if (w->stamp[sf] == w->ray)
+				continue;
+			w->stamp[sf] = w->ray;
+			n = csg_surface_cands(s, w, sf, o, d, tmin, tmax, w->cand, n);
+		}
+	}
+	return csg_resolve(s, w, o, d, w->cand, n, hit);
+}
+
 bool csg_blocked(const vc_scene *s, csg_scratch *w, const double p[3],
                  const double d[3], double tmax, int32_t from)
 {

@@ -62,6 +62,16 @@ int32_t csg_surface_cands(const vc_scene *s, csg_scratch *w, int32_t surf,
                           const double o[3], const double d[3],
                           double tmin, double tmax, cand *cands, int32_t n);
 
+/* The guard of vecindad-inclusion against a solid in front of the
+ * surface its neighbours saw (the paper's pathological case): the first
+ * boundary point before front->t on the surfaces not in known[0..nknown),
+ * found through the envelopes.  Primitives that bound front's surface on
+ * the side of the solid are skipped: being convex, such a primitive is
+ * entered at front, so the ray is outside it before. */
+bool csg_first_hit_unknown(const vc_scene *s, csg_scratch *w, const double o[3],
+                           const double d[3], double tmin, const csg_hit *front,
+                           const int32_t *known, int nknown, csg_hit *hit);
+
 /* Whether the segment from a point on surface from (p, towards d of unit
  * length) to distance tmax crosses the solid's boundary: the shadow test.
  * The root of from that is p itself is left out instead of offsetting p. */

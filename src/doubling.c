@@ -157,6 +157,13 @@ static void trace_neighbours(const tile_job *job, worker *wk, const where *at,
 		 * first boundary candidate that does the opposite shows that
 		 * the true first hit is on a surface no neighbour saw. */
 		if (csg_resolve(s, &wk->w, o, d, c, n, &hit)) {
+			/* a solid nobody saw, in front of the hit? */
+			csg_hit nearer;
+			if (csg_first_hit_unknown(s, &wk->w, o, d, s->tol, &hit, surf,
+			                          ns, &nearer)) {
+				ls->occluded++;
+				hit = nearer;
+			}
 			double p[3], nr[3];
 			v3_madd(p, o, hit.t, d);
 			csg_normal(s, &hit, p, nr);

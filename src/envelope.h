@@ -2,6 +2,8 @@
 #ifndef VC_ENVELOPE_H
 #define VC_ENVELOPE_H
 
+#include <math.h>
+
 #include "internal.h"
 
 /* The minimal sphere enclosing both. */

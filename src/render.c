@@ -109,6 +109,7 @@ static void sum_stats(const worker *wk, int n, int levels, vc_stats *st)
 			b->envelope_tests += a->envelope_tests;
 			b->retraces += a->retraces;
 			b->background_traces += a->background_traces;
+			b->occluded += a->occluded;
 			b->shadow_rays += a->shadow_rays;
 			st->retraces += a->retraces;
 		}

@@ -247,24 +247,39 @@ static void hole_found_by_inclusion(void **state)
 	vc_scene_destroy(s);
 }
 
-/* Fig. 13-14, today's behaviour: with the pole between coarse columns,
- * vecindad-inclusion misses it entirely (the wall's crossing passes the
- * inclusion test); the exact renderer sees it. */
+/* Fig. 13-14, today's behaviour.  With the pole between coarse columns,
+ * the points either side of it see only the wall, and the wall's crossing
+ * passes the inclusion test: the paper's vecindad-inclusion misses the
+ * pole.  vecino's guard (csg_first_hit_unknown: surfaces of solids no
+ * neighbour saw, whose envelopes lie in front of the hit) finds it, so
+ * 600 is exact here; vecindad (060), which has no guard, still loses it. */
 static void pathological_pole(void **state)
 {
 	(void)state;
 	vc_scene *s = scene(pole_scene);
-	image ex, vi;
+	image ex, vi, v;
 	render(s, "000", 1, 0, 129, 129, &ex);
-	render(s, "600", 1, 0, 129, 129, &vi);
+	render(s, "600", 1, 129, 129, 129, &vi);
+	render(s, "060", 1, 129, 129, 129, &v);
+	int32_t wall = ex.fb.id[129 * 64 + 10];
 	size_t pole = 0;
 	for (size_t i = 0; i < npix(&ex); i++)
-		pole += ex.fb.id[i] >= 0 && ex.fb.id[i] != ex.fb.id[129 * 64 + 10];
+		pole += ex.fb.id[i] >= 0 && ex.fb.id[i] != wall;
 	assert_true(pole > 100);
-	/* every pole pixel is wrong, nothing else is */
-	assert_int_equal(wrong_ids(&vi, &ex), pole);
+	/* no coarse point (stride 64: columns 0, 64, 128) is on the pole */
+	for (int y = 0; y < 129; y += 64)
+		for (int x = 0; x < 129; x += 64)
+			assert_int_equal(ex.fb.id[y * 129 + x], wall);
+	assert_int_equal(wrong_ids(&vi, &ex), 0);
+	uint64_t occluded = 0;
+	for (int l = 1; l <= vi.st.levels; l++)
+		occluded += vi.st.level[l].occluded;
+	assert_true(occluded > 0);
+	/* vecindad: every pole pixel is wrong, and nothing else */
+	assert_int_equal(wrong_ids(&v, &ex), pole);
 	free_image(&ex);
 	free_image(&vi);
+	free_image(&v);
 	vc_scene_destroy(s);
 }
 
