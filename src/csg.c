@@ -334,6 +334,15 @@ bool csg_blocked(const vc_scene *s, csg_scratch *w, const double p[3],
 	return false;
 }
 
+int32_t csg_owner(const vc_scene *s, const csg_hit *hit, const double p[3])
+{
+	int32_t a = s->owner_first[hit->surf], b = s->owner_first[hit->surf + 1];
+	for (int32_t i = a; b - a > 1 && i < b; i++)
+		if (prim_classify(s, &s->prims[s->owners[i]], p, hit->surf))
+			return s->owners[i];
+	return s->owners[a];
+}
+
 void csg_normal(const vc_scene *s, const csg_hit *hit, const double p[3],
                 double n[3])
 {

@@ -78,6 +78,10 @@ bool csg_first_hit_unknown(const vc_scene *s, csg_scratch *w, const double o[3],
 bool csg_blocked(const vc_scene *s, csg_scratch *w, const double p[3],
                  const double d[3], double tmax, int32_t from);
 
+/* The primitive whose face the hit at p is on: the first of the surface's
+ * primitives whose other half-spaces hold p (merged surfaces are shared). */
+int32_t csg_owner(const vc_scene *s, const csg_hit *hit, const double p[3]);
+
 /* The outward unit normal at a hit point. */
 void csg_normal(const vc_scene *s, const csg_hit *hit, const double p[3],
                 double n[3]);

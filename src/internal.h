@@ -45,7 +45,6 @@ enum surf_kind { SURF_PLANE, SURF_SPHERE, SURF_CYLINDER, SURF_CONE };
  * they are canonical: sphere x2+y2+z2-1, cylinder x2+y2-1, cone x2+y2-z2. */
 typedef struct surface {
 	uint8_t kind;
-	int32_t prim;        /* the first primitive bounded by it: its material */
 	double n[3], d;      /* plane */
 	double m[12];        /* world -> local, row-major 3x4 */
 } surface;
@@ -120,6 +119,8 @@ struct vc_scene {
 	surfref *refs;  int32_t nrefs;
 	prim *prims;    int32_t nprims;
 	node *nodes;    int32_t nnodes;   /* root is nodes[nnodes - 1] */
+	int32_t *owners;                  /* primitives bounded by each surface: */
+	int32_t *owner_first;             /* owners[owner_first[i] .. [i + 1]) */
 	int32_t depth;                    /* of the node tree, root = 1 */
 	int64_t declared[4];              /* surfaces by enum surf_kind */
 	int64_t csg_nodes;

@@ -175,6 +175,32 @@ static int cmp_left(const void *x, const void *y)
 	return (a[1] > b[1]) - (a[1] < b[1]);
 }
 
+/* The primitives of each surface, in declaration order, so that a face
+ * of a merged surface takes the material of the primitive it is on. */
+static vc_status index_owners(vc_scene *s)
+{
+	s->owner_first = vc__alloc(s, sizeof(int32_t) * ((size_t)s->nsurf + 1));
+	s->owners = vc__alloc(s, sizeof(int32_t) * (size_t)s->nrefs);
+	if (!s->owner_first || !s->owners)
+		return vc_scene_fail(s, VC_ERR_NOMEM, NULL, 0, 0, "out of memory");
+	memset(s->owner_first, 0, sizeof(int32_t) * ((size_t)s->nsurf + 1));
+	for (int32_t k = 0; k < s->nrefs; k++)
+		s->owner_first[s->refs[k].surf + 1]++;
+	for (int32_t i = 0; i < s->nsurf; i++)
+		s->owner_first[i + 1] += s->owner_first[i];
+	for (int32_t p = 0; p < s->nprims; p++)
+		for (int32_t k = 0; k < s->prims[p].count; k++) {
+			int32_t sf = s->refs[s->prims[p].first + k].surf;
+			/* fill from the front: owner_first[sf] is the cursor,
+			 * shifted back below */
+			s->owners[s->owner_first[sf]++] = p;
+		}
+	for (int32_t i = s->nsurf; i > 0; i--)
+		s->owner_first[i] = s->owner_first[i - 1];
+	s->owner_first[0] = 0;
+	return VC_OK;
+}
+
 vc_status merge_surfaces(vc_scene *s, const surface *raw, int32_t nraw,
                          const sphere_env *penv)
 {
@@ -240,10 +266,8 @@ vc_status merge_surfaces(vc_scene *s, const surface *raw, int32_t nraw,
 	}
 	s->nsurf = nsurf;
 	for (int32_t i = 0; i < nraw; i++)
-		if (m.parent[i] == i) {
+		if (m.parent[i] == i)
 			s->surf[newid[i]] = raw[i];
-			s->surf[newid[i]].prim = m.owner[i];
-		}
 	for (int32_t k = 0; k < s->nrefs; k++) {
 		int sg;
 		int32_t raw_i = s->refs[k].surf;
@@ -251,6 +275,7 @@ vc_status merge_surfaces(vc_scene *s, const surface *raw, int32_t nraw,
 		s->refs[k].surf = newid[raw_i];
 		s->refs[k].sign *= sg;
 	}
+	st = index_owners(s);
 out:
 	vc__free(s, m.parent, sizeof(int32_t) * (size_t)nraw);
 	vc__free(s, m.parity, sizeof(int8_t) * (size_t)nraw);

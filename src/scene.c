@@ -89,7 +89,10 @@ static void free_compiled(vc_scene *s)
 	vc__free(s, s->refs, sizeof(surfref) * (size_t)s->nrefs);
 	vc__free(s, s->prims, sizeof(prim) * (size_t)s->nprims);
 	vc__free(s, s->nodes, sizeof(node) * (size_t)s->nnodes);
+	vc__free(s, s->owners, sizeof(int32_t) * (size_t)s->nrefs);
+	vc__free(s, s->owner_first, sizeof(int32_t) * ((size_t)s->nsurf + 1));
 	s->surf = NULL; s->refs = NULL; s->prims = NULL; s->nodes = NULL;
+	s->owners = NULL; s->owner_first = NULL;
 	s->nsurf = s->nrefs = s->nprims = s->nnodes = 0;
 }
 

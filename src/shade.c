@@ -28,7 +28,7 @@ void shade_hit(const vc_scene *s, csg_scratch *w, shade_ctx *c,
                const csg_hit *hit, const double p[3], const double n[3],
                const double dir[3], float rgb[3])
 {
-	int32_t mi = s->prims[s->surf[hit->surf].prim].material;
+	int32_t mi = s->prims[csg_owner(s, hit, p)].material;
 	const material *m = mi >= 0 ? &s->mat[mi] : &default_material;
 	double ns[3];
 	v3_copy(ns, n);
