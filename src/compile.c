@@ -37,6 +37,7 @@ typedef struct build {
 	surfref *refs;    int32_t capref;
 	prim *prims;      int32_t capprim;
 	sphere_env *penv; int32_t cappenv;
+	int32_t negated;  /* depth of right sides of differences being emitted */
 	node *nodes;      int32_t capnodes;
 } build;
 
@@ -444,8 +445,10 @@ static vc_status emit_group(build *b, uint8_t op, const int32_t *roots,
 static vc_status emit(build *b, int32_t e, int32_t *out)
 {
 	const enode *en = &b->en[e];
-	if (en->op == N_LEAF)
+	if (en->op == N_LEAF) {
+		b->prims[en->a].positive = b->negated == 0;
 		return emit_node(b, N_LEAF, en->a, -1, b->penv[en->a], out);
+	}
 	if (en->op != N_DIFFERENCE)
 		return emit_group(b, en->op, &e, 1, out);
 	/* ((A - B) - C) - D = A - (B u C u D) */
@@ -465,8 +468,10 @@ static vc_status emit(build *b, int32_t e, int32_t *out)
 	int32_t left = -1, right = -1;
 	if (!st)
 		st = emit(b, e, &left);
+	b->negated++;
 	if (!st)
 		st = emit_group(b, N_UNION, subs.v, subs.n, &right);
+	b->negated--;
 	ilist_free(b->s, &subs);
 	if (!st)
 		st = emit_node(b, N_DIFFERENCE, left, right, b->nodes[left].env, out);

@@ -23,7 +23,7 @@ vc_status csg_scratch_init(const vc_scene *s, csg_scratch *w)
 	memset(w, 0, sizeof *w);
 	size_t depth = (size_t)s->depth;
 	w->cand = vc__alloc(s, sizeof(cand) * 2 * (size_t)s->nsurf);
-	w->stack = vc__alloc(s, sizeof(int32_t) * (depth + 2));
+	w->stack = vc__alloc(s, sizeof(int32_t) * (depth + 2 + (size_t)s->nprims));
 	w->frames = vc__alloc(s, sizeof(struct csg_frame) * (depth + 1));
 	w->stamp = vc__alloc(s, sizeof(uint32_t) * (size_t)s->nsurf);
 	if (!w->cand || !w->stack || !w->frames || !w->stamp) {
@@ -38,7 +38,7 @@ void csg_scratch_free(const vc_scene *s, csg_scratch *w)
 {
 	size_t depth = (size_t)s->depth;
 	vc__free(s, w->cand, sizeof(cand) * 2 * (size_t)s->nsurf);
-	vc__free(s, w->stack, sizeof(int32_t) * (depth + 2));
+	vc__free(s, w->stack, sizeof(int32_t) * (depth + 2 + (size_t)s->nprims));
 	vc__free(s, w->frames, sizeof(struct csg_frame) * (depth + 1));
 	vc__free(s, w->stamp, sizeof(uint32_t) * (size_t)s->nsurf);
 	memset(w, 0, sizeof *w);
@@ -259,11 +259,29 @@ static bool bounds_on_side(const vc_scene *s, const prim *pr, int32_t surf,
 	return false;
 }
 
+/* Intersects the surfaces of leaf pr not yet stamped for this ray. */
+static int32_t leaf_cands(const vc_scene *s, csg_scratch *w, const prim *pr,
+                          const double o[3], const double d[3], double tmin,
+                          double tmax, int32_t n)
+{
+	for (int32_t k = 0; k < pr->count; k++) {
+		int32_t sf = s->refs[pr->first + k].surf;
+		if (w->stamp[sf] == w->ray)
+			continue;
+		w->stamp[sf] = w->ray;
+		n = csg_surface_cands(s, w, sf, o, d, tmin, tmax, w->cand, n);
+	}
+	return n;
+}
+
 bool csg_first_hit_unknown(const vc_scene *s, csg_scratch *w, const double o[3],
                            const double d[3], double tmin, const csg_hit *front,
-                           const int32_t *known, int nknown, csg_hit *hit)
+                           const int32_t *known, int nknown,
+                           bool eye_in_positive, csg_hit *hit)
 {
-	int32_t sp = 0, n = 0;
+	int32_t sp = 0, n = 0, nneg = 0;
+	int32_t *neg = w->stack + s->depth + 2;  /* negative leaves to try */
+	bool entered = false;
 	double tmax = front->t;
 	next_ray(s, w);
 	for (int i = 0; i < nknown; i++)
@@ -281,15 +299,32 @@ bool csg_first_hit_unknown(const vc_scene *s, csg_scratch *w, const double o[3],
 		const prim *pr = &s->prims[nd->left];
 		if (bounds_on_side(s, pr, front->surf, front->side))
 			continue;
-		for (int32_t k = 0; k < pr->count; k++) {
-			int32_t sf = s->refs[pr->first + k].surf;
-			if (w->stamp[sf] == w->ray)
-				continue;
-			w->stamp[sf] = w->ray;
-			n = csg_surface_cands(s, w, sf, o, d, tmin, tmax, w->cand, n);
+		if (!pr->positive) {
+			neg[nneg++] = nd->left;
+			continue;
+		}
+		int32_t n0 = n;
+		n = leaf_cands(s, w, pr, o, d, tmin, tmax, n);
+		/* entered before front: a root on the primitive's closure */
+		for (int32_t i = n0; i < n && !entered; i++) {
+			double p[3];
+			v3_madd(p, o, w->cand[i].t, d);
+			entered = prim_classify(s, pr, p, w->cand[i].surf) != 0;
 		}
 	}
+	if (!entered && !eye_in_positive)
+		return false;
+	for (int32_t i = 0; i < nneg; i++)
+		n = leaf_cands(s, w, &s->prims[neg[i]], o, d, tmin, tmax, n);
 	return csg_resolve(s, w, o, d, w->cand, n, hit);
+}
+
+bool csg_in_positive(const vc_scene *s, const double p[3])
+{
+	for (int32_t i = 0; i < s->nprims; i++)
+		if (s->prims[i].positive && prim_classify(s, &s->prims[i], p, -1))
+			return true;
+	return false;
 }
 
 bool csg_blocked(const vc_scene *s, csg_scratch *w, const double p[3],

@@ -18,7 +18,8 @@ typedef struct csg_count {
 /* Per-thread scratch, sized for one scene, allocated once per render. */
 typedef struct csg_scratch {
 	cand *cand;          /* room for every root of every surface */
-	int32_t *stack;      /* ray traversal, depth + 2 */
+	int32_t *stack;      /* ray traversal, depth + 2, then a list of up
+	                        to nprims leaves */
 	struct csg_frame *frames;  /* inclusion traversal, depth + 1 */
 	uint32_t *stamp;     /* per surface: the last ray that intersected it */
 	uint32_t ray;
@@ -65,12 +66,21 @@ int32_t csg_surface_cands(const vc_scene *s, csg_scratch *w, int32_t surf,
 /* The guard of vecindad-inclusion against a solid in front of the
  * surface its neighbours saw (the paper's pathological case): the first
  * boundary point before front->t on the surfaces not in known[0..nknown),
- * found through the envelopes.  Primitives that bound front's surface on
- * the side of the solid are skipped: being convex, such a primitive is
- * entered at front, so the ray is outside it before. */
+ * found through the envelopes.  Two facts keep it cheap:
+ *  - a primitive that bounds front's surface on the solid's side is
+ *    entered at front (primitives are convex): the ray is outside it
+ *    before, so it is skipped;
+ *  - the solid lies inside the union of its positive primitives (those
+ *    not under the right side of a difference), so unless the eye is in
+ *    one (eye_in_positive) or the ray meets one before front (a root on
+ *    its closure), nothing is in front and the others are not tried. */
 bool csg_first_hit_unknown(const vc_scene *s, csg_scratch *w, const double o[3],
                            const double d[3], double tmin, const csg_hit *front,
-                           const int32_t *known, int nknown, csg_hit *hit);
+                           const int32_t *known, int nknown,
+                           bool eye_in_positive, csg_hit *hit);
+
+/* Whether p is inside one of the positive primitives. */
+bool csg_in_positive(const vc_scene *s, const double p[3]);
 
 /* Whether the segment from a point on surface from (p, towards d of unit
  * length) to distance tmax crosses the solid's boundary: the shadow test.

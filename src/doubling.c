@@ -160,7 +160,7 @@ static void trace_neighbours(const tile_job *job, worker *wk, const where *at,
 			/* a solid nobody saw, in front of the hit? */
 			csg_hit nearer;
 			if (csg_first_hit_unknown(s, &wk->w, o, d, s->tol, &hit, surf,
-			                          ns, &nearer)) {
+			                          ns, job->eye_in_positive, &nearer)) {
 				ls->occluded++;
 				hit = nearer;
 			}

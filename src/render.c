@@ -168,6 +168,7 @@ VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
 	job.tile = tile;
 	job.eye_inside = csg_classify(s, &wk[0].w, job.cam.eye, -1) == 3;
 	memset(&wk[0].w.count, 0, sizeof wk[0].w.count);
+	job.eye_in_positive = csg_in_positive(s, job.cam.eye);
 	int ntx = (fb->width + tile - 1) / tile;
 	int nty = (fb->height + tile - 1) / tile;
 	long ntiles = (long)ntx * nty;

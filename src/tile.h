@@ -30,6 +30,7 @@ typedef struct tile_job {
 	void *policy_ctx;
 	int tile;
 	bool eye_inside;      /* whether the eye is inside the solid */
+	bool eye_in_positive; /* ... or inside one of its positive primitives */
 } tile_job;
 
 /* Renders the tile at (x0, y0) of size w x h with its own doubling
