@@ -68,7 +68,7 @@ typedef struct block_param {
 /* What a block of keyword-value pairs accepts, and the defaults. */
 typedef struct block_spec {
 	int kind;                  /* the keyword opening the construct */
-	block_param param[4];      /* ended by tok 0 */
+	block_param param[5];      /* ended by tok 0 */
 	double defaults[10];       /* the values of all params, in order */
 } block_spec;
 
@@ -107,7 +107,7 @@ static const block_spec spec_plane = {
 	{ 0, 0, 1, 0 }
 };
 
-/* Top-level settings that may be given once, as bits of P->settings. */
+/* The top-level settings that may be given once (P->setting_line). */
 enum { SET_IMAGE, SET_BACKGROUND, SET_AMBIENT, SET_SHADOWS, SET_CAMERA, NSET };
 
 typedef struct parser {
@@ -245,6 +245,21 @@ static int is_word(int kind)
 {
 	return kind == TK_NAME
 	    || (kind >= LEX_FIRST_RESERVED && kind <= LEX_LAST_RESERVED);
+}
+
+/* A word that has no business in a block: reported as "unexpected 'w' in
+ * <block>".  Words that can only start a statement are left out: in a
+ * block they most likely mean a forgotten '}', so the block ends there
+ * and the missing brace is reported against its opener. */
+static int is_stray(int kind)
+{
+	switch (kind) {
+	case TK_IMAGE: case TK_BACKGROUND: case TK_SHADOWS: case TK_CAMERA:
+	case TK_LIGHT: case TK_SOLID: case TK_OBJECT:
+		return 0;
+	default:
+		return is_word(kind);
+	}
 }
 
 static int is_item(int kind)
@@ -538,7 +553,7 @@ static NOINLINE vc_status param_block(parser *P, const block_spec *spec,
 		} else if (with_items && is_item(t->kind)) {
 			if ((st = item(P, base)) != VC_OK)
 				return st;
-		} else if (is_word(t->kind)) {
+		} else if (is_stray(t->kind)) {
 			return unexpected(P, spec->kind, NULL, 0);
 		} else {
 			break;
@@ -637,7 +652,7 @@ static vc_status csg(parser *P)
 				st = push_kid(P, P->result);
 		} else if (is_item(k)) {
 			st = item(P, ibase);
-		} else if (is_word(k)) {
+		} else if (is_stray(k)) {
 			st = unexpected(P, kind, NULL, 0);
 		} else {
 			break;
@@ -686,7 +701,7 @@ static NOINLINE vc_status reference(parser *P, int with_block)
 	while (is_item(P->ls.t.kind))
 		if ((st = item(P, base)) != VC_OK)
 			return st;
-	if (is_word(P->ls.t.kind))
+	if (is_stray(P->ls.t.kind))
 		return unexpected(P, TK_NAME, name.text, name.len);
 	if ((st = check_match(P, oline, ocol)) != VC_OK)
 		return st;
@@ -935,7 +950,7 @@ static vc_status stat_object(parser *P)
 		while (is_item(P->ls.t.kind))
 			if ((st = item(P, base)) != VC_OK)
 				return st;
-		if (is_word(P->ls.t.kind))
+		if (is_stray(P->ls.t.kind))
 			return unexpected(P, TK_OBJECT, NULL, 0);
 		if ((st = check_match(P, oline, ocol)) != VC_OK
 		    || (st = apply_items(P, base, &m)) != VC_OK)

@@ -34,12 +34,24 @@ typedef struct merger {
 static int32_t find(merger *m, int32_t i, int *sign)
 {
 	int sg = 1;
-	while (m->parent[i] != i) {
-		sg *= m->parity[i];
-		i = m->parent[i];
+	int32_t r = i;
+	while (m->parent[r] != r) {
+		sg *= m->parity[r];
+		r = m->parent[r];
+	}
+	/* compress the path: every node on it now points at the root, with
+	 * its parity relative to the root */
+	int s = sg;
+	while (m->parent[i] != r && i != r) {
+		int32_t next = m->parent[i];
+		int ps = m->parity[i];
+		m->parent[i] = r;
+		m->parity[i] = (int8_t)s;
+		s *= ps;
+		i = next;
 	}
 	*sign = sg;
-	return i;
+	return r;
 }
 
 static void unite(merger *m, int32_t a, int32_t b, int sign)
@@ -161,6 +173,9 @@ static void compare_prims(merger *m, int32_t p, int32_t q)
 		for (int32_t j = 0; j < pq->count; j++) {
 			int32_t a = m->s->refs[pp->first + i].surf;
 			int32_t b = m->s->refs[pq->first + j].surf;
+			int sa, sb;
+			if (find(m, a, &sa) == find(m, b, &sb))
+				continue;  /* already one surface */
 			int sign = same_surface(m, a, b);
 			if (sign)
 				unite(m, a, b, sign);
