@@ -15,17 +15,17 @@
 static int solve_quadratic(double a, double b, double c, double disc,
                            double t[2])
 {
+	if (a == 0) {
+		/* linear: b t + c = 0 (disc equals b^2 only up to rounding) */
+		if (b == 0 || !isfinite(b) || !isfinite(c))
+			return 0;
+		t[0] = -c / b;
+		return 1;
+	}
 	if (disc < 0 || !isfinite(disc))
 		return 0;
 	double sq = sqrt(disc);
 	double q = -0.5 * (b + (b >= 0 ? sq : -sq));
-	if (a == 0) {
-		/* linear: b t + c = 0, and q = -b */
-		if (q == 0)
-			return 0;
-		t[0] = c / q;
-		return 1;
-	}
 	if (q == 0) {
 		/* b == 0 and disc == 0: then c == 0 and the double root is 0 */
 		t[0] = t[1] = 0;

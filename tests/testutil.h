@@ -33,4 +33,66 @@ static inline double tu_uniform(uint64_t *state, double lo, double hi)
 	return lo + (hi - lo) * tu_rand(state);
 }
 
+/* A uniformly random rotation (row-major 3x3 inside a 3x4 map with zero
+ * translation), from a normalised random quaternion. */
+static inline void tu_rotation(uint64_t *state, double m[12])
+{
+	double q[4], n2;
+	do {
+		for (int i = 0; i < 4; i++)
+			q[i] = tu_uniform(state, -1, 1);
+		n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+	} while (n2 > 1 || n2 < 1e-3);
+	double k = 1 / sqrt(n2), w = q[0] * k, x = q[1] * k, y = q[2] * k,
+	       z = q[3] * k;
+	double r[12] = {
+		1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y), 0,
+		2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x), 0,
+		2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y), 0,
+	};
+	for (int i = 0; i < 12; i++)
+		m[i] = r[i];
+}
+
+/* A random affine map R1 diag(s) R2 + t with |s_i| in [smin, smax]
+ * (sometimes negative: a reflection) and |t_i| <= tmax.  The scales are
+ * returned in s (may be NULL). */
+static inline void tu_affine(uint64_t *state, double m[12], double smin,
+                             double smax, double tmax, double s[3])
+{
+	double r1[12], r2[12], k[3];
+	tu_rotation(state, r1);
+	tu_rotation(state, r2);
+	for (int i = 0; i < 3; i++) {
+		k[i] = tu_uniform(state, smin, smax);
+		if (tu_rand(state) < 0.2)
+			k[i] = -k[i];
+		if (s)
+			s[i] = k[i];
+	}
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++) {
+			double v = 0;
+			for (int l = 0; l < 3; l++)
+				v += r1[i * 4 + l] * k[l] * r2[l * 4 + j];
+			m[i * 4 + j] = v;
+		}
+	for (int i = 0; i < 3; i++)
+		m[i * 4 + 3] = tu_uniform(state, -tmax, tmax);
+}
+
+/* A uniformly random unit vector. */
+static inline void tu_unit(uint64_t *state, double v[3])
+{
+	double n2;
+	do {
+		for (int i = 0; i < 3; i++)
+			v[i] = tu_uniform(state, -1, 1);
+		n2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+	} while (n2 > 1 || n2 < 1e-4);
+	double k = 1 / sqrt(n2);
+	for (int i = 0; i < 3; i++)
+		v[i] *= k;
+}
+
 #endif
