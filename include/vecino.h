@@ -34,7 +34,8 @@ typedef enum vc_status {
 	VC_ERR_IO,      /* reading or writing a file failed */
 	VC_ERR_RANGE,   /* a value is out of its domain (radius <= 0, NaN...) */
 	VC_ERR_MISUSE,  /* the call does not fit the handle's state */
-	VC_ERR_LIMIT    /* a size or depth limit of vecino was exceeded */
+	VC_ERR_LIMIT,   /* a size or depth limit of vecino was exceeded */
+	VC_ERR_CANCELLED /* the caller's progress callback asked to stop */
 } vc_status;
 
 /* A static English phrase for a status; never NULL. */
@@ -233,6 +234,12 @@ typedef struct vc_render_options {
 	vc_schedule schedule;   /* {0,0,0}: exact on every pixel */
 	vc_policy_fn policy;    /* NULL: schedule for every tile */
 	void *policy_ctx;
+	/* Called after each finished tile, one call at a time (from any of
+	 * the render's threads), with the tiles done and their total; a
+	 * non-zero return stops the render with VC_ERR_CANCELLED, leaving
+	 * the framebuffer partly written.  NULL: no calls. */
+	int (*progress)(void *ctx, long done, long total);
+	void *progress_ctx;
 } vc_render_options;
 void vc_render_options_default(vc_render_options *opt);
 

@@ -172,7 +172,8 @@ VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
 	int ntx = (fb->width + tile - 1) / tile;
 	int nty = (fb->height + tile - 1) / tile;
 	long ntiles = (long)ntx * nty;
-	int used = 1;
+	int used = 1, cancel = 0;
+	long done = 0;
 	double t0 = omp_get_wtime();
 #pragma omp parallel num_threads(threads)
 	{
@@ -181,10 +182,25 @@ VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
 		used = omp_get_num_threads();
 #pragma omp for schedule(dynamic)
 		for (long t = 0; t < ntiles; t++) {
+			int stop;
+#pragma omp atomic read
+			stop = cancel;
+			if (stop)
+				continue;  /* an OpenMP loop cannot break */
 			int x0 = (int)(t % ntx) * tile, y0 = (int)(t / ntx) * tile;
 			int w = x0 + tile < fb->width ? tile : fb->width - x0;
 			int h = y0 + tile < fb->height ? tile : fb->height - y0;
 			dbl_tile(&job, me, x0, y0, w, h);
+			if (opt->progress) {
+#pragma omp critical(vc_progress)
+				{
+					done++;
+					if (opt->progress(opt->progress_ctx, done, ntiles)) {
+#pragma omp atomic write
+						cancel = 1;
+					}
+				}
+			}
 		}
 	}
 	double t1 = omp_get_wtime();
@@ -201,5 +217,5 @@ VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
 	for (int i = 0; i < threads; i++)
 		free_worker(s, &wk[i]);
 	vc__free(s, wk, sizeof(worker) * (size_t)threads);
-	return VC_OK;
+	return cancel ? VC_ERR_CANCELLED : VC_OK;
 }

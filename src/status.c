@@ -11,6 +11,7 @@ VC_API const char *vc_status_str(vc_status status)
 	case VC_ERR_RANGE: return "value out of range";
 	case VC_ERR_MISUSE: return "API misuse";
 	case VC_ERR_LIMIT: return "limit exceeded";
+	case VC_ERR_CANCELLED: return "cancelled";
 	}
 	return "unknown status";
 }
