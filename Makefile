@@ -1,16 +1,17 @@
 # vecino - build, test, demo.  `make` builds build/vecino and both libraries.
-# SANITIZE=1 builds into build/san with ASan + UBSan; WERROR=1 adds -Werror.
+# SANITIZE=1 builds into build/san with ASan + UBSan; WERROR=1 adds -Werror;
+# BUILD=dir builds elsewhere.
 
 CC      ?= cc
 PREFIX  ?= /usr/local
 SOVER   := 0
 
 ifeq ($(SANITIZE),1)
-BUILD   := build/san
+BUILD   ?= build/san
 SANFLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 OPT     := -O1 -g
 else
-BUILD   := build
+BUILD   ?= build
 SANFLAGS :=
 OPT     := -O2 -g
 endif
