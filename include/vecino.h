@@ -273,7 +273,8 @@ typedef struct vc_stats {
 	uint64_t rays;             /* primary rays traced */
 	uint64_t shadow_rays;
 	uint64_t envelope_tests;   /* ray-sphere and point-sphere envelope tests */
-	uint64_t surface_tests;    /* ray-surface intersections */
+	uint64_t surface_tests;    /* ray-surface intersections of primary rays */
+	uint64_t shadow_surface_tests;  /* ... of shadow rays */
 	uint64_t inclusion_tests;  /* point classifications against the tree */
 	uint64_t retraces;         /* exact re-traces inside doubling levels */
 	double seconds;            /* wall-clock time of the render */

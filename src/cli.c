@@ -306,6 +306,8 @@ static void print_stats(const vc_stats *st, int w, int h, double write_s)
 	        (unsigned long long)st->envelope_tests, st->envelope_tests / px);
 	fprintf(stderr, "  surface tests     %llu (%.2f per pixel)\n",
 	        (unsigned long long)st->surface_tests, st->surface_tests / px);
+	fprintf(stderr, "  shadow surface    %llu (%.2f per pixel)\n",
+	        (unsigned long long)st->shadow_surface_tests, st->shadow_surface_tests / px);
 	fprintf(stderr, "  inclusion tests   %llu (%.2f per pixel)\n",
 	        (unsigned long long)st->inclusion_tests, st->inclusion_tests / px);
 	fprintf(stderr, "  exact re-traces   %llu\n", (unsigned long long)st->retraces);

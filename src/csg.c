@@ -350,7 +350,7 @@ bool csg_blocked(const vc_scene *s, csg_scratch *w, const double p[3],
 				continue;
 			w->stamp[sf] = w->ray;
 			double t[2];
-			w->count.surface_tests++;
+			w->count.shadow_surface_tests++;
 			int nr = quad_roots(&s->surf[sf], p, d, t);
 			int skip = -1;
 			if (sf == from && nr > 0)  /* the root at p itself */

@@ -13,6 +13,7 @@ typedef struct cand {
 /* Work counted by one thread. */
 typedef struct csg_count {
 	uint64_t envelope_tests, surface_tests, inclusion_tests;
+	uint64_t shadow_surface_tests;  /* of shadow rays, apart */
 } csg_count;
 
 /* Per-thread scratch, sized for one scene, allocated once per render. */

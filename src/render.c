@@ -98,6 +98,7 @@ static void sum_stats(const worker *wk, int n, int levels, vc_stats *st)
 		st->shadow_rays += wk[i].shade.shadow_rays;
 		st->envelope_tests += wk[i].w.count.envelope_tests;
 		st->surface_tests += wk[i].w.count.surface_tests;
+		st->shadow_surface_tests += wk[i].w.count.shadow_surface_tests;
 		st->inclusion_tests += wk[i].w.count.inclusion_tests;
 		for (int l = 0; l <= levels; l++) {
 			const vc_level_stats *a = &wk[i].level[l];
