@@ -5,6 +5,13 @@
 CC      ?= cc
 PREFIX  ?= /usr/local
 SOVER   := 0
+# `make install` puts files under $(DESTDIR) + these; each may be set.
+VERSION := $(shell sed -n 's/^.define VC_VERSION "\(.*\)"/\1/p' include/vecino.h)
+BINDIR  = $(PREFIX)/bin
+LIBDIR  = $(PREFIX)/lib
+INCLUDEDIR = $(PREFIX)/include
+MANDIR  = $(PREFIX)/share/man
+PKGCONFIGDIR = $(LIBDIR)/pkgconfig
 
 ifeq ($(SANITIZE),1)
 BUILD   ?= build/san
@@ -63,9 +70,18 @@ $(BUILD)/tests/%: tests/%.c $(BUILD)/libvecino.a tests/testutil.h
 $(BUILD)/bench: tests/bench/bench.c $(BUILD)/libvecino.a
 	$(CC) $(CPPFLAGS) $(CFLAGS) -o $@ $< $(BUILD)/libvecino.a $(LDLIBS)
 
-# Speed against error: every schedule on every scene (tests/bench/).
+# Speed against error (tests/bench/): the paper's five objects with every
+# schedule code of Table 2 and auto, at 321x321 and 1920x1080, at 1 and 2
+# threads, and the growth families; writes results.md, results.csv and
+# speed_error.png there.  BENCH_RUNS renders per median.
+BENCH_RUNS ?= 3
+BENCH_SCENES ?= $(sort $(wildcard scenes/paper/*.scn))
 bench: all $(BUILD)/bench
-	$(BUILD)/bench -s 321x321,1920x1080 -o tests/bench/results.csv scenes/*.scn
+	@sh .ci/install-deps gnuplot-nox
+	$(BUILD)/bench -r $(BENCH_RUNS) -t 1,2 -s 321x321,1920x1080 -n 10000 \
+	    -d tests/bench $(BENCH_SCENES)
+	gnuplot tests/bench/speed_error.gp
+	@echo "wrote tests/bench/results.md, results.csv, speed_error.png"
 
 deps:
 	@sh .ci/install-deps
@@ -79,6 +95,8 @@ check: all $(TEST_BIN)
 	    VECINO_SRC=$(CURDIR) $$t; done
 	VECINO=$(BUILD)/vecino sh tests/test_cli.sh
 	@if [ "$(SANITIZE)" != 1 ]; then sh tests/test_symbols.sh $(BUILD)/libvecino.so; fi
+	VECINO=$(BUILD)/vecino sh tests/test_cli_extra.sh
+	$(MAKE) --no-print-directory embed-test
 	@echo "all tests passed"
 
 demo: deps
@@ -89,6 +107,57 @@ demo: deps
 
 lint-man:
 	mandoc -Tlint -Wwarning man/vecino.1 man/vecino.3 man/vecino.5
+
+# ---- install: PREFIX, DESTDIR and the *DIR variables above ----------------
+.PHONY: install uninstall embed-test
+install: all
+	sed -e 's|@prefix@|$(PREFIX)|' \
+	    -e 's|@libdir@|$(patsubst $(PREFIX)/%,$${prefix}/%,$(LIBDIR))|' \
+	    -e 's|@includedir@|$(patsubst $(PREFIX)/%,$${prefix}/%,$(INCLUDEDIR))|' \
+	    -e 's|@version@|$(VERSION)|' vecino.pc.in >$(BUILD)/vecino.pc
+	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) \
+	    $(DESTDIR)$(PKGCONFIGDIR) $(DESTDIR)$(INCLUDEDIR) \
+	    $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man3 $(DESTDIR)$(MANDIR)/man5
+	install -m 755 $(BUILD)/vecino $(DESTDIR)$(BINDIR)/vecino
+	install -m 644 $(BUILD)/libvecino.a $(DESTDIR)$(LIBDIR)/libvecino.a
+	install -m 755 $(BUILD)/libvecino.so $(DESTDIR)$(LIBDIR)/libvecino.so.$(VERSION)
+	ln -sf libvecino.so.$(VERSION) $(DESTDIR)$(LIBDIR)/libvecino.so.$(SOVER)
+	ln -sf libvecino.so.$(VERSION) $(DESTDIR)$(LIBDIR)/libvecino.so
+	install -m 644 $(BUILD)/vecino.pc $(DESTDIR)$(PKGCONFIGDIR)/vecino.pc
+	install -m 644 include/vecino.h $(DESTDIR)$(INCLUDEDIR)/vecino.h
+	install -m 644 man/vecino.1 $(DESTDIR)$(MANDIR)/man1/vecino.1
+	install -m 644 man/vecino.3 $(DESTDIR)$(MANDIR)/man3/vecino.3
+	install -m 644 man/vecino.5 $(DESTDIR)$(MANDIR)/man5/vecino.5
+
+uninstall:
+	rm -f $(DESTDIR)$(BINDIR)/vecino $(DESTDIR)$(LIBDIR)/libvecino.a \
+	    $(DESTDIR)$(LIBDIR)/libvecino.so.$(VERSION) \
+	    $(DESTDIR)$(LIBDIR)/libvecino.so.$(SOVER) \
+	    $(DESTDIR)$(LIBDIR)/libvecino.so $(DESTDIR)$(PKGCONFIGDIR)/vecino.pc \
+	    $(DESTDIR)$(INCLUDEDIR)/vecino.h $(DESTDIR)$(MANDIR)/man1/vecino.1 \
+	    $(DESTDIR)$(MANDIR)/man3/vecino.3 $(DESTDIR)$(MANDIR)/man5/vecino.5
+
+# The C API as a program outside the tree sees it: a DESTDIR install into
+# $(STAGE), tests/embed/embed.c compiled with the flags of the staged
+# vecino.pc and run against the staged shared library; then uninstall.
+STAGE = $(abspath $(BUILD))/stage
+embed-test: all
+	rm -rf $(STAGE)
+	$(MAKE) --no-print-directory install DESTDIR=$(STAGE)
+	@set -e; flags=$$(PKG_CONFIG_PATH=$(STAGE)$(PKGCONFIGDIR) \
+	    PKG_CONFIG_SYSROOT_DIR=$(STAGE) pkg-config --cflags --libs vecino); \
+	echo "$(CC) $(WARN) $(OPT) $(SANFLAGS) -o $(BUILD)/embed tests/embed/embed.c $$flags"; \
+	$(CC) $(WARN) $(OPT) $(SANFLAGS) -o $(BUILD)/embed tests/embed/embed.c $$flags
+	STAGE=$(STAGE) BINDIR=$(BINDIR) LIBDIR=$(LIBDIR) INCLUDEDIR=$(INCLUDEDIR) \
+	    MANDIR=$(MANDIR) PKGCONFIGDIR=$(PKGCONFIGDIR) VERSION=$(VERSION) \
+	    SOVER=$(SOVER) EMBED=$(BUILD)/embed sh tests/test_embed.sh
+	$(MAKE) --no-print-directory uninstall DESTDIR=$(STAGE)
+	@left=$$(find $(STAGE) ! -type d); if [ -n "$$left" ]; then \
+	    echo "FAIL - make uninstall left:" $$left; exit 1; fi; \
+	echo "ok   - make uninstall removes every installed file"
+
+# `make fuzz`: the libFuzzer targets of tests/fuzz (clang, ASan + UBSan).
+include tests/fuzz/fuzz.mk
 
 clean:
 	rm -rf build out
