@@ -193,16 +193,26 @@ typedef struct vc_framebuffer {
 /* A successive-doubling schedule (PAPER.md section 8): x levels of
  * neighbourhood + inclusion, then y of neighbourhood only, then z of
  * interpolation.  {0, 0, 0} is the exact renderer on every pixel.  The
- * coarse lattice of each tile has a stride of 2^(x+y+z) pixels. */
+ * coarse lattice of each tile has a stride of 2^levels pixels.
+ *
+ * vecino adds a fourth algorithm, adaptive interpolation (w levels, run
+ * after the x inclusion levels and before the y neighbourhood ones): a
+ * point whose neighbours agree on surface, side and lit lights is
+ * interpolated; any other point is computed by neighbourhood + inclusion. */
 typedef struct vc_schedule {
 	int inclusion, neighbour, interpolate;
+	int adaptive;
 } vc_schedule;
 
-#define VC_MAX_LEVELS 10  /* x + y + z at most */
+#define VC_MAX_LEVELS 10  /* x + y + z + w at most */
 
-/* Parses a three-digit code "xyz" such as "222"; VC_ERR_RANGE for
- * anything else or when x + y + z > VC_MAX_LEVELS. */
+/* Parses a code "xyz" such as "222" (the paper's), or "xyzw" with w levels
+ * of adaptive interpolation; VC_ERR_RANGE for anything else or when the
+ * levels add up to more than VC_MAX_LEVELS. */
 vc_status vc_schedule_parse(const char *code, vc_schedule *out);
+
+/* x + y + z + w: the number of doubling levels. */
+int vc_schedule_levels(const vc_schedule *sc);
 
 /* What the coarsest level of a tile saw, for a schedule policy. */
 typedef struct vc_tile_view {
@@ -220,10 +230,9 @@ typedef vc_schedule (*vc_policy_fn)(void *ctx, const vc_tile_view *tile);
 
 /* The rule behind `--schedule auto` (documented in vecino(1)): a tile
  * whose coarse points all missed keeps the inclusion check on every level
- * (its rule for all-background neighbourhoods is exact); a tile that saw
- * one surface and no background takes one inclusion level and then the
- * neighbourhood algorithm; any other tile keeps the inclusion check on all
- * but its last two levels. */
+ * (its rule for all-background neighbourhoods is exact); any other tile
+ * takes one level of neighbourhood + inclusion and then adaptive
+ * interpolation, which traces only where neighbours disagree. */
 vc_schedule vc_policy_auto(void *ctx, const vc_tile_view *tile);
 
 typedef struct vc_render_options {
@@ -249,6 +258,7 @@ enum {
 	VC_ALG_INCLUSION,      /* vecindad-inclusion */
 	VC_ALG_NEIGHBOUR,      /* vecindad */
 	VC_ALG_INTERPOLATE,    /* interpolacion */
+	VC_ALG_ADAPTIVE,       /* adaptive interpolation (vecino's) */
 	VC_ALG_COUNT
 };
 
@@ -263,6 +273,7 @@ typedef struct vc_level_stats {
 	                                   neighbours all missed */
 	uint64_t occluded;              /* points where a solid no neighbour
 	                                   saw hid the neighbours' surface */
+	uint64_t adaptive_traced;       /* adaptive points that were traced */
 	uint64_t shadow_rays;
 } vc_level_stats;
 

@@ -18,6 +18,7 @@
 #include "vecino.h"
 
 enum { EXIT_USAGE = 2 };
+enum { STATS_NONE, STATS_TEXT, STATS_JSON };
 enum { FMT_AUTO, FMT_PNG, FMT_EXR };
 enum {
 	OPT_FORMAT = 256, OPT_SHADOWS, OPT_NO_SHADOWS, OPT_AOV, OPT_INFO,
@@ -35,7 +36,8 @@ typedef struct options {
 	int width, height;
 	int shadows;            /* -1 as the scene says */
 	int aov_z, aov_normal, aov_id;
-	int info, stats, png16;
+	int info, stats, png16;  /* stats: STATS_NONE, _TEXT or _JSON */
+	int quiet;              /* no progress bar */
 	int threads, tile;
 	vc_schedule schedule;
 	int auto_schedule;
@@ -67,7 +69,10 @@ static const char usage_text[] =
 "      --threads N      render with N threads (default: all cores)\n"
 "      --tile N         tile side in pixels (default 32)\n"
 "      --info           print the scene's counts and exit\n"
-"      --stats          print work counters and times on standard error\n"
+"      --stats[=FMT]    print work counters and times on standard error,\n"
+"                       as text (the default) or json\n"
+"  -q, --quiet          draw no progress bar (drawn only when standard\n"
+"                       error is a terminal)\n"
 "  -h, --help           print this help and exit\n"
 "      --version        print the version and exit\n"
 "\n"
@@ -158,14 +163,15 @@ static int parse_args(int argc, char **argv, options *o)
 		{ "threads", required_argument, NULL, OPT_THREADS },
 		{ "tile", required_argument, NULL, OPT_TILE },
 		{ "info", no_argument, NULL, OPT_INFO },
-		{ "stats", no_argument, NULL, OPT_STATS },
+		{ "stats", optional_argument, NULL, OPT_STATS },
+		{ "quiet", no_argument, NULL, 'q' },
 		{ "help", no_argument, NULL, 'h' },
 		{ "version", no_argument, NULL, OPT_VERSION },
 		{ NULL, 0, NULL, 0 }
 	};
 	int c;
 	opterr = 0;
-	while ((c = getopt_long(argc, argv, ":o:W:H:h", longopts, NULL)) != -1) {
+	while ((c = getopt_long(argc, argv, ":o:W:H:hq", longopts, NULL)) != -1) {
 		switch (c) {
 		case 'o': o->out = optarg; break;
 		case 'W':
@@ -231,7 +237,15 @@ static int parse_args(int argc, char **argv, options *o)
 				return usage_error("bad tile size '%s'", optarg);
 			break;
 		case OPT_INFO: o->info = 1; break;
-		case OPT_STATS: o->stats = 1; break;
+		case OPT_STATS:
+			if (!optarg || !strcmp(optarg, "text"))
+				o->stats = STATS_TEXT;
+			else if (!strcmp(optarg, "json"))
+				o->stats = STATS_JSON;
+			else
+				return usage_error("unknown --stats format '%s' (text or json)", optarg);
+			break;
+		case 'q': o->quiet = 1; break;
 		case 'h': fputs(usage_text, stdout); return 0;
 		case OPT_VERSION: printf("vecino %s\n", VC_VERSION); return 0;
 		case ':': return usage_error("option '%s' needs a value", argv[optind - 1]);
@@ -331,6 +345,135 @@ static void print_stats(const vc_stats *st, int w, int h, double write_s)
 		        (unsigned long long)ls->background_traces,
 		        pts ? (double)ls->surface_tests / (double)pts : 0.0);
 	}
+}
+
+/* One JSON object on a line: every counter of vc_stats under its field's
+ * name, the image size and the write time beside them, and "level" the
+ * table of vc_level_stats from the coarse lattice (0) to the last level. */
+static void print_stats_json(const vc_stats *st, int w, int h, double write_s)
+{
+	fprintf(stderr, "{\"width\":%d,\"height\":%d,\"threads\":%d,\"tile\":%d,"
+	        "\"levels\":%d,\"seconds\":%.6f,\"write_seconds\":%.6f,"
+	        "\"pixels\":%llu,\"rays\":%llu,\"shadow_rays\":%llu,"
+	        "\"envelope_tests\":%llu,\"surface_tests\":%llu,"
+	        "\"shadow_surface_tests\":%llu,\"inclusion_tests\":%llu,"
+	        "\"retraces\":%llu,\"level\":[",
+	        w, h, st->threads, st->tile, st->levels, st->seconds, write_s,
+	        (unsigned long long)st->pixels, (unsigned long long)st->rays,
+	        (unsigned long long)st->shadow_rays,
+	        (unsigned long long)st->envelope_tests,
+	        (unsigned long long)st->surface_tests,
+	        (unsigned long long)st->shadow_surface_tests,
+	        (unsigned long long)st->inclusion_tests,
+	        (unsigned long long)st->retraces);
+	for (int l = 0; l <= st->levels && l <= VC_MAX_LEVELS; l++) {
+		const vc_level_stats *ls = &st->level[l];
+		fprintf(stderr, "%s{\"level\":%d,\"stride\":%d,\"points\":{"
+		        "\"exact\":%llu,\"inclusion\":%llu,\"neighbour\":%llu,"
+		        "\"interpolate\":%llu},\"surface_tests\":%llu,"
+		        "\"inclusion_tests\":%llu,\"envelope_tests\":%llu,"
+		        "\"retraces\":%llu,\"background_traces\":%llu,"
+		        "\"occluded\":%llu,\"adaptive_traced\":%llu,"
+		        "\"shadow_rays\":%llu}",
+		        l ? "," : "", l, 1 << (st->levels - l),
+		        (unsigned long long)ls->points[VC_ALG_EXACT],
+		        (unsigned long long)ls->points[VC_ALG_INCLUSION],
+		        (unsigned long long)ls->points[VC_ALG_NEIGHBOUR],
+		        (unsigned long long)ls->points[VC_ALG_INTERPOLATE],
+		        (unsigned long long)ls->surface_tests,
+		        (unsigned long long)ls->inclusion_tests,
+		        (unsigned long long)ls->envelope_tests,
+		        (unsigned long long)ls->retraces,
+		        (unsigned long long)ls->background_traces,
+		        (unsigned long long)ls->occluded,
+		        (unsigned long long)ls->adaptive_traced,
+		        (unsigned long long)ls->shadow_rays);
+	}
+	fprintf(stderr, "]}\n");
+}
+
+/* ---- the progress bar -------------------------------------------------- */
+
+/* A line on standard error, redrawn in place ("\r") at most every
+ * BAR_PERIOD seconds, and wiped when the render ends, so that nothing of
+ * it stays on the terminal.  It uses no terminal escape sequences. */
+enum { BAR_CELLS = 20 };
+#define BAR_PERIOD 0.1
+
+typedef struct progress {
+	int bar;                /* draw it: stderr is a terminal, no --quiet */
+	struct timespec start;  /* of the render */
+	double last;            /* seconds from start to the last redraw; < 0
+	                           before the first */
+	int shown;              /* characters of the line now on the terminal */
+} progress;
+
+static double seconds_since(const struct timespec *t0)
+{
+	struct timespec t;
+	clock_gettime(CLOCK_MONOTONIC, &t);
+	return (double)(t.tv_sec - t0->tv_sec) + 1e-9 * (double)(t.tv_nsec - t0->tv_nsec);
+}
+
+/* "m:ss", or "h:mm:ss" from an hour on. */
+static void format_duration(char *buf, size_t size, double seconds)
+{
+	long s = seconds > 0 && seconds < 1e9 ? (long)(seconds + 0.5) : 0;
+	if (s >= 3600)
+		snprintf(buf, size, "%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
+	else
+		snprintf(buf, size, "%ld:%02ld", s / 60, s % 60);
+}
+
+/* Redraws the bar for done of total tiles, unless the last redraw is less
+ * than BAR_PERIOD old; the last tile is always drawn. */
+static void bar_draw(progress *p, long done, long total)
+{
+	double now = seconds_since(&p->start);
+	if (done < total && p->last >= 0 && now - p->last < BAR_PERIOD)
+		return;
+	p->last = now;
+
+	char cells[BAR_CELLS + 1], elapsed[24], left[24], line[160];
+	int full = total > 0 ? (int)((double)BAR_CELLS * (double)done / (double)total) : 0;
+	for (int i = 0; i < BAR_CELLS; i++)
+		cells[i] = i < full ? '#' : '.';
+	cells[BAR_CELLS] = '\0';
+	format_duration(elapsed, sizeof elapsed, now);
+	/* the remaining tiles at the mean time of those done so far */
+	format_duration(left, sizeof left,
+	                done > 0 ? now * (double)(total - done) / (double)done : 0);
+	int n = snprintf(line, sizeof line, "[%s] %3d%% %ld/%ld tiles, %s elapsed, ~%s left",
+	                 cells, total > 0 ? (int)(100 * done / total) : 100, done,
+	                 total, elapsed, left);
+	if (n < 0)
+		return;
+	if (n >= (int)sizeof line)
+		n = (int)sizeof line - 1;
+	/* blanks over what is left of a longer previous line */
+	fprintf(stderr, "\r%s%*s", line, p->shown > n ? p->shown - n : 0, "");
+	if (n > p->shown)
+		p->shown = n;
+}
+
+/* Wipes the bar off its line, leaving the cursor at the line's start. */
+static void bar_clear(progress *p)
+{
+	if (p->shown > 0)
+		fprintf(stderr, "\r%*s\r", p->shown, "");
+	p->shown = 0;
+}
+
+/* The render's progress callback (vc_render_options.progress), called
+ * after each finished tile, one call at a time: the one place where the
+ * CLI acts between tiles.  Draws the bar; a non-zero return would cancel
+ * the render (VC_ERR_CANCELLED). */
+static int on_progress(void *ctx, long done, long total)
+{
+	progress *p = ctx;
+	if (p->bar)
+		bar_draw(p, done, total);
+	return 0;
 }
 
 static int report_scene_error(const vc_scene *s, vc_status st)
@@ -455,8 +598,16 @@ int main(int argc, char **argv)
 	ro.schedule = o.schedule;
 	if (o.auto_schedule)
 		ro.policy = vc_policy_auto;
+	progress pr;
+	memset(&pr, 0, sizeof pr);
+	pr.bar = !o.quiet && isatty(STDERR_FILENO);
+	pr.last = -1;
+	clock_gettime(CLOCK_MONOTONIC, &pr.start);
+	ro.progress = on_progress;
+	ro.progress_ctx = &pr;
 	vc_stats stats;
 	st = vc_render(s, &ro, &fb, &stats);
+	bar_clear(&pr);
 	if (st) {
 		fprintf(stderr, "vecino: render failed: %s\n", vc_status_str(st));
 		rc = 1;
@@ -482,9 +633,11 @@ int main(int argc, char **argv)
 		rc = 1;
 		goto done;
 	}
-	if (o.stats)
-		print_stats(&stats, info.width, info.height,
-		            (w1.tv_sec - w0.tv_sec) + 1e-9 * (w1.tv_nsec - w0.tv_nsec));
+	double write_s = (w1.tv_sec - w0.tv_sec) + 1e-9 * (w1.tv_nsec - w0.tv_nsec);
+	if (o.stats == STATS_TEXT)
+		print_stats(&stats, info.width, info.height, write_s);
+	else if (o.stats == STATS_JSON)
+		print_stats_json(&stats, info.width, info.height, write_s);
 done:
 	free(fb.rgba);
 	free(fb.depth);

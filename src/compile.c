@@ -480,6 +480,9 @@ static vc_status emit(build *b, int32_t e, int32_t *out)
 
 /* ---- the whole compile --------------------------------------------------- */
 
+/* How far from the origin the bounded part of a scene may reach. */
+#define SCENE_EXTENT 1e100
+
 static void default_camera(vc_scene *s)
 {
 	if (s->cam.set)
@@ -562,6 +565,12 @@ vc_status vc__compile(vc_scene *s)
 	s->bounds = bounds;
 	s->tol = 1e-9 * bounds.r + 256 * 2.220446049250313e-16 *
 	         (v3_len(bounds.c) + bounds.r);
+	/* Farther out, the default camera would stand at infinity and the
+	 * squares of coordinates overflow. */
+	if (!st && !(v3_len(bounds.c) + bounds.r <= SCENE_EXTENT))
+		st = vc_scene_fail(s, VC_ERR_RANGE, NULL, 0, 0,
+		                   "scene too large: its bounded solids must lie "
+		                   "within 1e100 of the origin");
 
 	if (!st)
 		st = merge_surfaces(s, b.rawsurf, b.nraw, b.penv);

@@ -69,6 +69,7 @@ static void store_miss(const tile_job *job, worker *wk, const where *at)
 	put_pixel(job->fb, at->gi, job->s->background, INFINITY, zero3, -1);
 	wk->id[at->li] = -1;
 	wk->side[at->li] = 0;
+	wk->lit[at->li] = 0;
 }
 
 /* Stores a hit whose point p and outward normal n are known. */
@@ -77,7 +78,7 @@ static void store_hit_at(const tile_job *job, worker *wk, const where *at,
                          const double d[3], const csg_hit *hit)
 {
 	float rgb[3];
-	shade_hit(job->s, &wk->w, &wk->shade, hit, p, n, d, rgb);
+	wk->lit[at->li] = shade_hit(job->s, &wk->w, &wk->shade, hit, p, n, d, rgb);
 	put_pixel(job->fb, at->gi, rgb, hit->t, n, hit->surf);
 	wk->id[at->li] = hit->surf;
 	wk->side[at->li] = hit->side;
@@ -237,6 +238,21 @@ static void interpolate(const tile_job *job, worker *wk, const where *at,
 	put_pixel(fb, at->gi, rgb, depth, n, id);
 	wk->id[at->li] = id;
 	wk->side[at->li] = wk->side[nb[best]];
+	wk->lit[at->li] = wk->lit[nb[best]];
+}
+
+/* Adaptive interpolation: interpolate where every neighbour saw the same
+ * surface from the same side with the same lights, trace with the
+ * neighbourhood and inclusion where they disagree or missed. */
+static bool uniform(const worker *wk, const int *nb, int nn)
+{
+	if (nn < 2 || wk->id[nb[0]] < 0)
+		return false;
+	for (int i = 1; i < nn; i++)
+		if (wk->id[nb[i]] != wk->id[nb[0]] || wk->side[nb[i]] != wk->side[nb[0]] ||
+		    wk->lit[nb[i]] != wk->lit[nb[0]])
+			return false;
+	return true;
 }
 
 static void snapshot(const worker *wk, vc_level_stats *t)
@@ -296,11 +312,15 @@ static void compute(pyramid *py, int x, int y, const int dx[4],
 	at.gi = (size_t)at.y * (size_t)job->fb->width + (size_t)at.x;
 	wk->gen[at.li] = py->step;
 	py->ls->points[py->alg]++;
-	if (py->alg == VC_ALG_INTERPOLATE)
+	if (py->alg == VC_ALG_INTERPOLATE ||
+	    (py->alg == VC_ALG_ADAPTIVE && uniform(wk, nb, nn))) {
 		interpolate(job, wk, &at, nb, gnb, nn);
-	else
-		trace_neighbours(job, wk, &at, nb, nn, py->alg == VC_ALG_INCLUSION,
+	} else {
+		if (py->alg == VC_ALG_ADAPTIVE)
+			py->ls->adaptive_traced++;
+		trace_neighbours(job, wk, &at, nb, nn, py->alg != VC_ALG_NEIGHBOUR,
 		                 py->ls);
+	}
 }
 
 /* Whether coordinate c of an axis of length n is in C(s). */
@@ -408,7 +428,7 @@ static void coarse_level(pyramid *py, int stride, vc_tile_view *view)
 void dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
 {
 	vc_schedule sc = job->schedule;
-	int k = sc.inclusion + sc.neighbour + sc.interpolate;
+	int k = vc_schedule_levels(&sc);
 	memset(wk->gen, GEN_NONE, (size_t)w * (size_t)h);
 	pyramid py = { job, wk, x0, y0, w, h, VC_ALG_EXACT, 1, &wk->level[0] };
 	vc_level_stats t0;
@@ -420,12 +440,13 @@ void dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
 		view.levels = k;
 		vc_schedule p = job->policy(job->policy_ctx, &view);
 		if (p.inclusion >= 0 && p.neighbour >= 0 && p.interpolate >= 0 &&
-		    p.inclusion + p.neighbour + p.interpolate == k)
+		    p.adaptive >= 0 && vc_schedule_levels(&p) == k)
 			sc = p;
 	}
 	for (int l = 1; l <= k; l++) {
 		py.alg = l <= sc.inclusion ? VC_ALG_INCLUSION :
-		         l <= sc.inclusion + sc.neighbour ? VC_ALG_NEIGHBOUR :
+		         l <= sc.inclusion + sc.adaptive ? VC_ALG_ADAPTIVE :
+		         l <= sc.inclusion + sc.adaptive + sc.neighbour ? VC_ALG_NEIGHBOUR :
 		         VC_ALG_INTERPOLATE;
 		py.ls = &wk->level[l];
 		snapshot(wk, &t0);

@@ -6,6 +6,7 @@
 #ifndef VC_INTERNAL_H
 #define VC_INTERNAL_H
 
+#include <float.h>
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -80,6 +81,11 @@ typedef struct node {
 	int32_t left, right;
 	sphere_env env;
 } node;
+
+/* The largest colour value stored or shaded; larger ones saturate.  Half
+ * the largest float, so that the means interpolation takes of such values
+ * stay finite: every pixel a render writes is finite. */
+#define VC_COLOR_MAX (FLT_MAX / 2)
 
 typedef struct material {
 	float color[3];

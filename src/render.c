@@ -29,36 +29,38 @@ VC_API vc_status vc_schedule_parse(const char *code, vc_schedule *out)
 {
 	if (!code || !out)
 		return VC_ERR_MISUSE;
-	if (strlen(code) != 3)
+	size_t n = strlen(code);
+	if (n != 3 && n != 4)
 		return VC_ERR_RANGE;
-	int v[3];
-	for (int i = 0; i < 3; i++) {
+	int v[4] = { 0, 0, 0, 0 };
+	for (size_t i = 0; i < n; i++) {
 		if (code[i] < '0' || code[i] > '9')
 			return VC_ERR_RANGE;
 		v[i] = code[i] - '0';
 	}
-	if (v[0] + v[1] + v[2] > VC_MAX_LEVELS)
+	if (v[0] + v[1] + v[2] + v[3] > VC_MAX_LEVELS)
 		return VC_ERR_RANGE;
 	out->inclusion = v[0];
 	out->neighbour = v[1];
 	out->interpolate = v[2];
+	out->adaptive = v[3];
 	return VC_OK;
+}
+
+VC_API int vc_schedule_levels(const vc_schedule *sc)
+{
+	return sc ? sc->inclusion + sc->neighbour + sc->interpolate + sc->adaptive : 0;
 }
 
 VC_API vc_schedule vc_policy_auto(void *ctx, const vc_tile_view *t)
 {
 	(void)ctx;
 	int k = t->levels;
-	vc_schedule sc = { k, 0, 0 };
-	if (t->surfaces == 0)
+	vc_schedule sc = { k, 0, 0, 0 };
+	if (t->surfaces == 0 || k == 0)
 		return sc;
-	if (t->surfaces == 1 && t->background == 0) {
-		sc.inclusion = k > 0 ? 1 : 0;
-		sc.neighbour = k - sc.inclusion;
-		return sc;
-	}
-	sc.neighbour = k < 2 ? 0 : 2;
-	sc.inclusion = k - sc.neighbour;
+	sc.inclusion = 1;
+	sc.adaptive = k - 1;
 	return sc;
 }
 
@@ -67,6 +69,7 @@ static void free_worker(const vc_scene *s, worker *wk)
 	csg_scratch_free(s, &wk->w);
 	vc__free(s, wk->id, sizeof(int32_t) * wk->cap);
 	vc__free(s, wk->scratch, sizeof(int32_t) * wk->cap);
+	vc__free(s, wk->lit, sizeof(uint32_t) * wk->cap);
 	vc__free(s, wk->side, wk->cap);
 	vc__free(s, wk->gen, wk->cap);
 }
@@ -82,9 +85,10 @@ static vc_status init_worker(const vc_scene *s, worker *wk, int tile,
 	wk->cap = (size_t)tile * (size_t)tile;
 	wk->id = vc__alloc(s, sizeof(int32_t) * wk->cap);
 	wk->scratch = vc__alloc(s, sizeof(int32_t) * wk->cap);
+	wk->lit = vc__alloc(s, sizeof(uint32_t) * wk->cap);
 	wk->side = vc__alloc(s, wk->cap);
 	wk->gen = vc__alloc(s, wk->cap);
-	if (!wk->id || !wk->scratch || !wk->side || !wk->gen) {
+	if (!wk->id || !wk->scratch || !wk->lit || !wk->side || !wk->gen) {
 		free_worker(s, wk);
 		return VC_ERR_NOMEM;
 	}
@@ -111,6 +115,7 @@ static void sum_stats(const worker *wk, int n, int levels, vc_stats *st)
 			b->retraces += a->retraces;
 			b->background_traces += a->background_traces;
 			b->occluded += a->occluded;
+			b->adaptive_traced += a->adaptive_traced;
 			b->shadow_rays += a->shadow_rays;
 			st->retraces += a->retraces;
 		}
@@ -130,9 +135,10 @@ VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
 	if (fb->width != s->width || fb->height != s->height)
 		return VC_ERR_MISUSE;
 	const vc_schedule *sc = &opt->schedule;
-	if (sc->inclusion < 0 || sc->neighbour < 0 || sc->interpolate < 0)
+	if (sc->inclusion < 0 || sc->neighbour < 0 || sc->interpolate < 0 ||
+	    sc->adaptive < 0)
 		return VC_ERR_RANGE;
-	int levels = sc->inclusion + sc->neighbour + sc->interpolate;
+	int levels = vc_schedule_levels(sc);
 	if (levels > VC_MAX_LEVELS)
 		return VC_ERR_RANGE;
 	int tile = opt->tile;

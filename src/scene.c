@@ -154,6 +154,13 @@ static vc_status fail(vc_scene *s, vc_status st, const char *msg)
 	return vc_scene_fail(s, st, NULL, 0, 0, msg);
 }
 
+/* A colour value (finite, >= 0) as stored: a double beyond the float range
+ * would become infinite, so it saturates at VC_COLOR_MAX. */
+static float color_value(double v)
+{
+	return v < VC_COLOR_MAX ? (float)v : (float)VC_COLOR_MAX;
+}
+
 /* ---- recording solids -------------------------------------------------- */
 
 static vc_status check_building(vc_scene *s)
@@ -409,9 +416,9 @@ VC_API vc_status vc_material_new(vc_scene *s, const double color[3],
 		return fail(s, VC_ERR_NOMEM, "out of memory");
 	material *m = &s->mat[s->nmat];
 	for (int i = 0; i < 3; i++)
-		m->color[i] = (float)color[i];
-	m->ambient = (float)ambient;
-	m->diffuse = (float)diffuse;
+		m->color[i] = color_value(color[i]);
+	m->ambient = color_value(ambient);
+	m->diffuse = color_value(diffuse);
 	*out = s->nmat++;
 	return VC_OK;
 }
@@ -506,7 +513,7 @@ VC_API vc_status vc_add_light(vc_scene *s, const double pos[3],
 	light *l = &s->lights[s->nlights++];
 	v3_copy(l->pos, pos);
 	for (int i = 0; i < 3; i++)
-		l->color[i] = (float)color[i];
+		l->color[i] = color_value(color[i]);
 	return VC_OK;
 }
 
@@ -517,7 +524,7 @@ VC_API vc_status vc_set_background(vc_scene *s, const double color[3])
 	if (!v3_finite(color) || color[0] < 0 || color[1] < 0 || color[2] < 0)
 		return fail(s, VC_ERR_RANGE, "background: color must be finite and >= 0");
 	for (int i = 0; i < 3; i++)
-		s->background[i] = (float)color[i];
+		s->background[i] = color_value(color[i]);
 	return VC_OK;
 }
 
@@ -527,7 +534,7 @@ VC_API vc_status vc_set_ambient(vc_scene *s, double a)
 		return VC_ERR_MISUSE;
 	if (!isfinite(a) || a < 0)
 		return fail(s, VC_ERR_RANGE, "ambient must be finite and >= 0");
-	s->ambient = (float)a;
+	s->ambient = color_value(a);
 	return VC_OK;
 }
 

@@ -24,10 +24,11 @@ void shade_setup(const vc_scene *s, bool shadows, shade_ctx *c)
 	c->shadow_rays = 0;
 }
 
-void shade_hit(const vc_scene *s, csg_scratch *w, shade_ctx *c,
-               const csg_hit *hit, const double p[3], const double n[3],
-               const double dir[3], float rgb[3])
+uint32_t shade_hit(const vc_scene *s, csg_scratch *w, shade_ctx *c,
+                   const csg_hit *hit, const double p[3], const double n[3],
+                   const double dir[3], float rgb[3])
 {
+	uint32_t lit = 0;
 	int32_t mi = s->prims[csg_owner(s, hit, p)].material;
 	const material *m = mi >= 0 ? &s->mat[mi] : &default_material;
 	double ns[3];
@@ -52,7 +53,12 @@ void shade_hit(const vc_scene *s, csg_scratch *w, shade_ctx *c,
 		}
 		for (int i = 0; i < 3; i++)
 			acc[i] += m->diffuse * ndl * l->color[i];
+		lit |= 1u << (k % 32);
 	}
-	for (int i = 0; i < 3; i++)
-		rgb[i] = (float)(acc[i] * m->color[i]);
+	/* Saturate: bright materials and lights may overflow a float. */
+	for (int i = 0; i < 3; i++) {
+		double v = acc[i] * m->color[i];
+		rgb[i] = v < VC_COLOR_MAX ? (float)v : (float)VC_COLOR_MAX;
+	}
+	return lit;
 }

@@ -16,9 +16,10 @@ void shade_setup(const vc_scene *s, bool shadows, shade_ctx *c);
 
 /* The colour of a hit at p with outward normal n, seen along dir: ambient
  * plus Lambert diffuse from each light, shadow rays only when shadows are
- * on and the light faces the surface. */
-void shade_hit(const vc_scene *s, csg_scratch *w, shade_ctx *c,
-               const csg_hit *hit, const double p[3], const double n[3],
-               const double dir[3], float rgb[3]);
+ * on and the light faces the surface.  Returns the lights that reach the
+ * point, light k as bit k mod 32. */
+uint32_t shade_hit(const vc_scene *s, csg_scratch *w, shade_ctx *c,
+                   const csg_hit *hit, const double p[3], const double n[3],
+                   const double dir[3], float rgb[3]);
 
 #endif

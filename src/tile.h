@@ -16,6 +16,7 @@ typedef struct worker {
 	/* the tile's pyramid: surface ID, the side of the solid at the hit,
 	 * and the step that computed each point; tile * tile entries */
 	int32_t *id, *scratch;
+	uint32_t *lit;       /* the lights reaching each point (shade_hit) */
 	uint8_t *side, *gen;
 	size_t cap;
 } worker;

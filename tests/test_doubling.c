@@ -379,7 +379,11 @@ static void schedule_codes(void **state)
 	assert_int_equal(sc.neighbour, 2);
 	assert_int_equal(sc.interpolate, 3);
 	assert_int_equal(vc_schedule_parse("12", &sc), VC_ERR_RANGE);
-	assert_int_equal(vc_schedule_parse("1234", &sc), VC_ERR_RANGE);
+	assert_int_equal(vc_schedule_parse("12345", &sc), VC_ERR_RANGE);
+	assert_int_equal(vc_schedule_parse("1234", &sc), VC_OK);
+	assert_int_equal(sc.adaptive, 4);
+	assert_int_equal(vc_schedule_levels(&sc), 10);
+	assert_int_equal(vc_schedule_parse("1235", &sc), VC_ERR_RANGE);
 	assert_int_equal(vc_schedule_parse("a00", &sc), VC_ERR_RANGE);
 	assert_int_equal(vc_schedule_parse("955", &sc), VC_ERR_RANGE);
 	assert_int_equal(vc_schedule_parse("a5", &sc), VC_ERR_RANGE);
@@ -403,14 +407,14 @@ static vc_schedule fixed_policy(void *ctx, const vc_tile_view *t)
 {
 	int *calls = ctx;
 	(*calls)++;
-	vc_schedule sc = { 0, t->levels, 0 };
+	vc_schedule sc = { 0, t->levels, 0, 0 };
 	return sc;
 }
 
 static vc_schedule bad_policy(void *ctx, const vc_tile_view *t)
 {
 	(void)ctx;
-	vc_schedule sc = { t->levels + 1, 0, 0 };
+	vc_schedule sc = { t->levels + 1, 0, 0, 0 };
 	return sc;
 }
 
@@ -459,18 +463,16 @@ static void auto_policy_rule(void **state)
 	t.points = 9;
 	t.background = 9;
 	vc_schedule sc = vc_policy_auto(NULL, &t);
-	assert_true(sc.inclusion == 5 && sc.neighbour == 0 && sc.interpolate == 0);
+	assert_true(sc.inclusion == 5 && sc.adaptive == 0 && sc.neighbour == 0 &&
+	            sc.interpolate == 0);
 	t.background = 0;
 	t.surfaces = 1;
 	sc = vc_policy_auto(NULL, &t);
-	assert_true(sc.inclusion == 1 && sc.neighbour == 4);
+	assert_true(sc.inclusion == 1 && sc.adaptive == 4 && sc.neighbour == 0);
 	t.surfaces = 3;
-	sc = vc_policy_auto(NULL, &t);
-	assert_true(sc.inclusion == 3 && sc.neighbour == 2);
-	t.surfaces = 1;
 	t.background = 2;
 	sc = vc_policy_auto(NULL, &t);
-	assert_true(sc.inclusion == 3 && sc.neighbour == 2);
+	assert_true(sc.inclusion == 1 && sc.adaptive == 4);
 }
 
 /* Interpolation: no ray at all, colour between its neighbours'. */
