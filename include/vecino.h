@@ -82,6 +82,17 @@ vc_status vc_scene_parse(vc_scene *scene, const char *text, size_t len,
                          const char *name);
 vc_status vc_scene_parse_file(vc_scene *scene, FILE *file, const char *name);
 
+/* Read OpenSCAD's CSG export (`openscad -o model.csg model.scad`; the
+ * constructs and their mapping are in lang/GRAMMAR.md, "OpenSCAD input")
+ * into an empty scene and compile it.  Colours are taken as sRGB and
+ * converted to linear albedo; the camera is set as OpenSCAD's preview with
+ * --viewall --autocenter frames the model (vc_set_camera() may change it
+ * afterwards).  Errors, names and ownership as for vc_scene_parse(). */
+vc_status vc_scene_parse_openscad(vc_scene *scene, const char *text,
+                                  size_t len, const char *name);
+vc_status vc_scene_parse_openscad_file(vc_scene *scene, FILE *file,
+                                       const char *name);
+
 /* ---- building a scene without text ------------------------------------- */
 
 /* A solid under construction: an index into its scene, valid for the
@@ -274,6 +285,8 @@ typedef struct vc_level_stats {
 	uint64_t occluded;              /* points where a solid no neighbour
 	                                   saw hid the neighbours' surface */
 	uint64_t adaptive_traced;       /* adaptive points that were traced */
+	uint64_t empty_tiles;           /* tiles whose rays all miss every
+	                                   envelope: background without rays */
 	uint64_t shadow_rays;
 } vc_level_stats;
 

@@ -8,6 +8,7 @@
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -62,12 +63,13 @@ static const char usage_text[] =
 "      --target X,Y,Z   point looked at\n"
 "      --up X,Y,Z       camera up direction\n"
 "      --fov DEG        vertical field of view in degrees\n"
-"      --schedule XYZ   successive doubling: X levels of neighbourhood +\n"
-"                       inclusion, Y of neighbourhood, Z of interpolation\n"
+"      --schedule XYZ[W] successive doubling: X levels of neighbourhood +\n"
+"                       inclusion, Y of neighbourhood, Z of interpolation,\n"
+"                       W of adaptive interpolation (after the X levels)\n"
 "                       (default 000: every pixel exact); 'auto' picks\n"
 "                       each tile's from its coarse level\n"
 "      --threads N      render with N threads (default: all cores)\n"
-"      --tile N         tile side in pixels (default 32)\n"
+"      --tile N         tile side in pixels (default 64, or 2^levels)\n"
 "      --info           print the scene's counts and exit\n"
 "      --stats[=FMT]    print work counters and times on standard error,\n"
 "                       as text (the default) or json\n"
@@ -222,8 +224,9 @@ static int parse_args(int argc, char **argv, options *o)
 				o->auto_schedule = 1;
 				o->schedule.inclusion = AUTO_LEVELS;
 				o->schedule.neighbour = o->schedule.interpolate = 0;
+				o->schedule.adaptive = 0;
 			} else if (vc_schedule_parse(optarg, &o->schedule) != VC_OK) {
-				return usage_error("bad schedule '%s': three digits xyz with x+y+z <= 10, or 'auto'", optarg);
+				return usage_error("bad schedule '%s': digits xyz or xyzw adding up to at most 10, or 'auto'", optarg);
 			} else {
 				o->auto_schedule = 0;
 			}
@@ -258,7 +261,7 @@ static int parse_args(int argc, char **argv, options *o)
 		return usage_error("more than one scene given ('%s')", argv[optind]);
 	if (o->aov_z + o->aov_normal + o->aov_id && o->format == FMT_PNG)
 		return usage_error("%s", "AOVs need the exr format");
-	int levels = o->schedule.inclusion + o->schedule.neighbour + o->schedule.interpolate;
+	int levels = vc_schedule_levels(&o->schedule);
 	if (o->tile && levels > 0 && (1 << (levels - 1)) >= o->tile) {
 		char msg[64];
 		snprintf(msg, sizeof msg, "%d", 1 << (levels - 1));
@@ -303,7 +306,7 @@ static void print_info(const vc_info *in)
 	printf("tolerance %.3g\n", in->tolerance);
 }
 
-static const char *alg_name[VC_ALG_COUNT] = { "exact", "incl", "neigh", "interp" };
+static const char *alg_name[VC_ALG_COUNT] = { "exact", "incl", "neigh", "interp", "adapt" };
 
 static void print_stats(const vc_stats *st, int w, int h, double write_s)
 {
@@ -327,18 +330,19 @@ static void print_stats(const vc_stats *st, int w, int h, double write_s)
 	fprintf(stderr, "  exact re-traces   %llu\n", (unsigned long long)st->retraces);
 	if (st->levels == 0)
 		return;
-	fprintf(stderr, "  level stride %8s %8s %8s %8s %10s %10s %8s %8s %7s\n",
-	        alg_name[0], alg_name[1], alg_name[2], alg_name[3],
+	fprintf(stderr, "  level stride %8s %8s %8s %8s %8s %10s %10s %8s %8s %7s\n",
+	        alg_name[0], alg_name[1], alg_name[2], alg_name[3], alg_name[4],
 	        "surface", "inclusion", "retrace", "bgtrace", "surf/pt");
 	for (int l = 0; l <= st->levels; l++) {
 		const vc_level_stats *ls = &st->level[l];
 		uint64_t pts = 0;
 		for (int k = 0; k < VC_ALG_COUNT; k++)
 			pts += ls->points[k];
-		fprintf(stderr, "  %5d %6d %8llu %8llu %8llu %8llu %10llu %10llu %8llu %8llu %7.2f\n",
+		fprintf(stderr, "  %5d %6d %8llu %8llu %8llu %8llu %8llu %10llu %10llu %8llu %8llu %7.2f\n",
 		        l, 1 << (st->levels - l),
 		        (unsigned long long)ls->points[0], (unsigned long long)ls->points[1],
 		        (unsigned long long)ls->points[2], (unsigned long long)ls->points[3],
+		        (unsigned long long)ls->points[4],
 		        (unsigned long long)ls->surface_tests,
 		        (unsigned long long)ls->inclusion_tests,
 		        (unsigned long long)ls->retraces,
@@ -347,47 +351,70 @@ static void print_stats(const vc_stats *st, int w, int h, double write_s)
 	}
 }
 
-/* One JSON object on a line: every counter of vc_stats under its field's
- * name, the image size and the write time beside them, and "level" the
- * table of vc_level_stats from the coarse lattice (0) to the last level. */
+/* The uint64_t counters of vc_stats and of vc_level_stats (beside its
+ * points[]) by name, for the JSON report: a field added to vecino.h is
+ * one line here (tests/test_cli_extra.sh checks that none is missing). */
+typedef struct counter {
+	const char *name;
+	size_t offset;
+} counter;
+
+static const counter stats_counter[] = {
+	{ "pixels", offsetof(vc_stats, pixels) },
+	{ "rays", offsetof(vc_stats, rays) },
+	{ "shadow_rays", offsetof(vc_stats, shadow_rays) },
+	{ "envelope_tests", offsetof(vc_stats, envelope_tests) },
+	{ "surface_tests", offsetof(vc_stats, surface_tests) },
+	{ "shadow_surface_tests", offsetof(vc_stats, shadow_surface_tests) },
+	{ "inclusion_tests", offsetof(vc_stats, inclusion_tests) },
+	{ "retraces", offsetof(vc_stats, retraces) },
+};
+
+static const counter level_counter[] = {
+	{ "surface_tests", offsetof(vc_level_stats, surface_tests) },
+	{ "inclusion_tests", offsetof(vc_level_stats, inclusion_tests) },
+	{ "envelope_tests", offsetof(vc_level_stats, envelope_tests) },
+	{ "retraces", offsetof(vc_level_stats, retraces) },
+	{ "background_traces", offsetof(vc_level_stats, background_traces) },
+	{ "occluded", offsetof(vc_level_stats, occluded) },
+	{ "adaptive_traced", offsetof(vc_level_stats, adaptive_traced) },
+	{ "empty_tiles", offsetof(vc_level_stats, empty_tiles) },
+	{ "shadow_rays", offsetof(vc_level_stats, shadow_rays) },
+};
+
+static const char *const json_alg[VC_ALG_COUNT] = {
+	"exact", "inclusion", "neighbour", "interpolate", "adaptive"
+};
+
+static void print_counters(const void *base, const counter *c, size_t n)
+{
+	for (size_t i = 0; i < n; i++) {
+		uint64_t v;
+		memcpy(&v, (const char *)base + c[i].offset, sizeof v);
+		fprintf(stderr, ",\"%s\":%llu", c[i].name, (unsigned long long)v);
+	}
+}
+
+/* One JSON object on one line: every field of vc_stats under its name,
+ * the image size and the write time beside them; "level" holds one
+ * object per level of vc_stats.level, from the coarse lattice (0) on. */
 static void print_stats_json(const vc_stats *st, int w, int h, double write_s)
 {
 	fprintf(stderr, "{\"width\":%d,\"height\":%d,\"threads\":%d,\"tile\":%d,"
-	        "\"levels\":%d,\"seconds\":%.6f,\"write_seconds\":%.6f,"
-	        "\"pixels\":%llu,\"rays\":%llu,\"shadow_rays\":%llu,"
-	        "\"envelope_tests\":%llu,\"surface_tests\":%llu,"
-	        "\"shadow_surface_tests\":%llu,\"inclusion_tests\":%llu,"
-	        "\"retraces\":%llu,\"level\":[",
-	        w, h, st->threads, st->tile, st->levels, st->seconds, write_s,
-	        (unsigned long long)st->pixels, (unsigned long long)st->rays,
-	        (unsigned long long)st->shadow_rays,
-	        (unsigned long long)st->envelope_tests,
-	        (unsigned long long)st->surface_tests,
-	        (unsigned long long)st->shadow_surface_tests,
-	        (unsigned long long)st->inclusion_tests,
-	        (unsigned long long)st->retraces);
+	        "\"levels\":%d,\"seconds\":%.6f,\"write_seconds\":%.6f",
+	        w, h, st->threads, st->tile, st->levels, st->seconds, write_s);
+	print_counters(st, stats_counter, sizeof stats_counter / sizeof stats_counter[0]);
+	fprintf(stderr, ",\"level\":[");
 	for (int l = 0; l <= st->levels && l <= VC_MAX_LEVELS; l++) {
 		const vc_level_stats *ls = &st->level[l];
-		fprintf(stderr, "%s{\"level\":%d,\"stride\":%d,\"points\":{"
-		        "\"exact\":%llu,\"inclusion\":%llu,\"neighbour\":%llu,"
-		        "\"interpolate\":%llu},\"surface_tests\":%llu,"
-		        "\"inclusion_tests\":%llu,\"envelope_tests\":%llu,"
-		        "\"retraces\":%llu,\"background_traces\":%llu,"
-		        "\"occluded\":%llu,\"adaptive_traced\":%llu,"
-		        "\"shadow_rays\":%llu}",
-		        l ? "," : "", l, 1 << (st->levels - l),
-		        (unsigned long long)ls->points[VC_ALG_EXACT],
-		        (unsigned long long)ls->points[VC_ALG_INCLUSION],
-		        (unsigned long long)ls->points[VC_ALG_NEIGHBOUR],
-		        (unsigned long long)ls->points[VC_ALG_INTERPOLATE],
-		        (unsigned long long)ls->surface_tests,
-		        (unsigned long long)ls->inclusion_tests,
-		        (unsigned long long)ls->envelope_tests,
-		        (unsigned long long)ls->retraces,
-		        (unsigned long long)ls->background_traces,
-		        (unsigned long long)ls->occluded,
-		        (unsigned long long)ls->adaptive_traced,
-		        (unsigned long long)ls->shadow_rays);
+		fprintf(stderr, "%s{\"level\":%d,\"stride\":%d,\"points\":{",
+		        l ? "," : "", l, 1 << (st->levels - l));
+		for (int k = 0; k < VC_ALG_COUNT; k++)
+			fprintf(stderr, "%s\"%s\":%llu", k ? "," : "", json_alg[k],
+			        (unsigned long long)ls->points[k]);
+		fputc('}', stderr);
+		print_counters(ls, level_counter, sizeof level_counter / sizeof level_counter[0]);
+		fputc('}', stderr);
 	}
 	fprintf(stderr, "]}\n");
 }

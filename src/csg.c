@@ -319,6 +319,46 @@ bool csg_first_hit_unknown(const vc_scene *s, csg_scratch *w, const double o[3],
 	return csg_resolve(s, w, o, d, w->cand, n, hit);
 }
 
+/* Whether sphere e meets the cone: the angle from the axis to the centre
+ * is at most the half-angle plus the sphere's angular radius. */
+static bool env_meets_cone(const vc_scene *s, csg_scratch *w, const node *n,
+                           const double apex[3], const double axis[3],
+                           double cos_half)
+{
+	if (n->env.r == INFINITY)
+		return true;
+	if (n->env.r < 0)
+		return false;
+	w->count.envelope_tests++;
+	double v[3];
+	v3_sub(v, n->env.c, apex);
+	double dist = v3_len(v), r = n->env.r + s->tol;
+	if (dist <= r)
+		return true;
+	double cos_t = v3_dot(v, axis) / dist;
+	double th = acos(fmax(-1.0, fmin(1.0, cos_t)));
+	double half = acos(fmax(-1.0, fmin(1.0, cos_half)));
+	/* a little slack for the rounding of both angles */
+	return th <= half + asin(r / dist) + 1e-9;
+}
+
+bool csg_cone_meets(const vc_scene *s, csg_scratch *w, const double apex[3],
+                    const double axis[3], double cos_half)
+{
+	int32_t sp = 0;
+	w->stack[sp++] = s->nnodes - 1;
+	while (sp > 0) {
+		const node *nd = &s->nodes[w->stack[--sp]];
+		if (!env_meets_cone(s, w, nd, apex, axis, cos_half))
+			continue;
+		if (nd->op == N_LEAF)
+			return true;
+		w->stack[sp++] = nd->right;
+		w->stack[sp++] = nd->left;
+	}
+	return false;
+}
+
 bool csg_in_positive(const vc_scene *s, const double p[3])
 {
 	for (int32_t i = 0; i < s->nprims; i++)

@@ -80,6 +80,12 @@ bool csg_first_hit_unknown(const vc_scene *s, csg_scratch *w, const double o[3],
                            const int32_t *known, int nknown,
                            bool eye_in_positive, csg_hit *hit);
 
+/* Whether some leaf envelope meets the cone of rays from apex around the
+ * unit axis with half-angle acos(cos_half): false means every ray in the
+ * cone misses the solid (a whole tile of background, without a ray). */
+bool csg_cone_meets(const vc_scene *s, csg_scratch *w, const double apex[3],
+                    const double axis[3], double cos_half);
+
 /* Whether p is inside one of the positive primitives. */
 bool csg_in_positive(const vc_scene *s, const double p[3]);
 

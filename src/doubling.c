@@ -425,8 +425,37 @@ static void coarse_level(pyramid *py, int stride, vc_tile_view *view)
 	}
 }
 
+/* Whether every ray of the tile misses every leaf envelope: then the tile
+ * is background for certain and needs no ray at all. */
+static bool tile_is_empty(const tile_job *job, worker *wk, int x0, int y0,
+                          int w, int h)
+{
+	double o[3], corner[4][3], axis[3] = { 0, 0, 0 };
+	for (int k = 0; k < 4; k++) {
+		cam_ray(&job->cam, x0 + (k & 1 ? w - 1 : 0), y0 + (k & 2 ? h - 1 : 0),
+		        o, corner[k]);
+		v3_add(axis, axis, corner[k]);
+	}
+	v3_normalize(axis);
+	double cos_half = 1;
+	for (int k = 0; k < 4; k++)
+		cos_half = fmin(cos_half, v3_dot(axis, corner[k]));
+	return !csg_cone_meets(job->s, &wk->w, o, axis, cos_half);
+}
+
 void dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
 {
+	if (tile_is_empty(job, wk, x0, y0, w, h)) {
+		for (int y = 0; y < h; y++)
+			for (int x = 0; x < w; x++) {
+				size_t gi = (size_t)(y0 + y) * (size_t)job->fb->width +
+				            (size_t)(x0 + x);
+				put_pixel(job->fb, gi, job->s->background, INFINITY, zero3, -1);
+			}
+		wk->level[0].points[VC_ALG_EXACT] += (uint64_t)w * (uint64_t)h;
+		wk->level[0].empty_tiles++;
+		return;
+	}
 	vc_schedule sc = job->schedule;
 	int k = vc_schedule_levels(&sc);
 	memset(wk->gen, GEN_NONE, (size_t)w * (size_t)h);

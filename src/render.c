@@ -116,6 +116,7 @@ static void sum_stats(const worker *wk, int n, int levels, vc_stats *st)
 			b->background_traces += a->background_traces;
 			b->occluded += a->occluded;
 			b->adaptive_traced += a->adaptive_traced;
+			b->empty_tiles += a->empty_tiles;
 			b->shadow_rays += a->shadow_rays;
 			st->retraces += a->retraces;
 		}

@@ -436,7 +436,9 @@ static void policies(void **state)
 	o.policy = fixed_policy;
 	o.policy_ctx = &calls;
 	assert_int_equal(vc_render(s, &o, &a.fb, &a.st), VC_OK);
-	assert_int_equal(calls, 4 * 2);
+	/* tiles whose rays all miss every envelope need no policy */
+	assert_true(a.st.level[0].empty_tiles < 4 * 2);
+	assert_int_equal(calls, 4 * 2 - (int)a.st.level[0].empty_tiles);
 	o.policy = NULL;
 	o.schedule.inclusion = 0;
 	o.schedule.neighbour = 4;
