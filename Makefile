@@ -94,6 +94,7 @@ check: all $(TEST_BIN)
 	@set -e; for t in $(TEST_BIN); do echo "== $$t"; \
 	    VECINO_SRC=$(CURDIR) $$t; done
 	VECINO=$(BUILD)/vecino sh tests/test_cli.sh
+	VECINO=$(BUILD)/vecino sh tests/test_paper.sh
 	@if [ "$(SANITIZE)" != 1 ]; then sh tests/test_symbols.sh $(BUILD)/libvecino.so; fi
 	VECINO=$(BUILD)/vecino sh tests/test_cli_extra.sh
 	$(MAKE) --no-print-directory embed-test
