@@ -222,7 +222,8 @@ typedef struct vc_schedule {
  * levels add up to more than VC_MAX_LEVELS. */
 vc_status vc_schedule_parse(const char *code, vc_schedule *out);
 
-/* x + y + z + w: the number of doubling levels. */
+/* x + y + z + w: the number of doubling levels (clamped to the range of
+ * int, so that absurd counts cannot overflow); 0 for NULL. */
 int vc_schedule_levels(const vc_schedule *sc);
 
 /* What the coarsest level of a tile saw, for a schedule policy. */

@@ -3,11 +3,13 @@
  * a picture out (a file or standard output).  The only file that knows
  * every stage; it is not part of the library.
  *
- * Exit status: 0 success, 1 scene or I/O error, 2 usage.
+ * Exit status: 0 success, 1 scene or I/O error, 2 usage, 128 + the
+ * signal's number when SIGINT or SIGTERM interrupted it.
  */
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
+#include <signal.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -21,10 +23,12 @@
 enum { EXIT_USAGE = 2 };
 enum { STATS_NONE, STATS_TEXT, STATS_JSON };
 enum { FMT_AUTO, FMT_PNG, FMT_EXR };
+enum { IN_AUTO, IN_SCN, IN_OPENSCAD };  /* the scene parser */
 enum {
 	OPT_FORMAT = 256, OPT_SHADOWS, OPT_NO_SHADOWS, OPT_AOV, OPT_INFO,
 	OPT_STATS, OPT_THREADS, OPT_TILE, OPT_HELP, OPT_VERSION, OPT_PNG16,
-	OPT_EYE, OPT_TARGET, OPT_UP, OPT_FOV, OPT_SCHEDULE
+	OPT_EYE, OPT_TARGET, OPT_UP, OPT_FOV, OPT_SCHEDULE,
+	OPT_INPUT_FORMAT
 };
 
 /* Levels of `--schedule auto`: its coarse lattice has a stride of 32. */
@@ -34,6 +38,7 @@ typedef struct options {
 	const char *scene;      /* path, or NULL / "-" for standard input */
 	const char *out;
 	int format;
+	int input;              /* IN_AUTO: from the scene's extension */
 	int width, height;
 	int shadows;            /* -1 as the scene says */
 	int aov_z, aov_normal, aov_id;
@@ -47,14 +52,17 @@ typedef struct options {
 } options;
 
 static const char usage_text[] =
-"usage: vecino [options] [scene.scn | -]\n"
+"usage: vecino [options] [scene.scn | model.csg | -]\n"
 "Ray-traces a CSG scene exactly; reads standard input when the scene is\n"
-"'-' or absent.\n"
+"'-' or absent.  A .csg file is OpenSCAD's CSG export.\n"
 "\n"
 "  -o, --output FILE    write the picture to FILE ('-': standard output)\n"
 "  -W, --width N        image width, overriding the scene's\n"
 "  -H, --height N       image height, overriding the scene's\n"
-"      --format FMT     png or exr (default: from FILE's extension)\n"
+"      --format FMT     png or exr (default: from FILE's extension); scn or\n"
+"                       openscad: the same as --input-format FMT\n"
+"      --input-format F scn or openscad (default: openscad for a .csg\n"
+"                       scene, scn otherwise, and for standard input)\n"
 "      --png16          16-bit linear PNG instead of 8-bit sRGB\n"
 "      --aov LIST       extra EXR channels: z, normal, id (comma-separated)\n"
 "      --shadows        cast shadows, whatever the scene says\n"
@@ -153,6 +161,7 @@ static int parse_args(int argc, char **argv, options *o)
 		{ "width", required_argument, NULL, 'W' },
 		{ "height", required_argument, NULL, 'H' },
 		{ "format", required_argument, NULL, OPT_FORMAT },
+		{ "input-format", required_argument, NULL, OPT_INPUT_FORMAT },
 		{ "png16", no_argument, NULL, OPT_PNG16 },
 		{ "aov", required_argument, NULL, OPT_AOV },
 		{ "shadows", no_argument, NULL, OPT_SHADOWS },
@@ -184,13 +193,25 @@ static int parse_args(int argc, char **argv, options *o)
 			if (!parse_int(optarg, 1, 1 << 20, &o->height))
 				return usage_error("bad height '%s'", optarg);
 			break;
-		case OPT_FORMAT:
+		case OPT_FORMAT:  /* png and exr are written, scn and openscad read */
 			if (!strcmp(optarg, "png"))
 				o->format = FMT_PNG;
 			else if (!strcmp(optarg, "exr"))
 				o->format = FMT_EXR;
+			else if (!strcmp(optarg, "scn"))
+				o->input = IN_SCN;
+			else if (!strcmp(optarg, "openscad"))
+				o->input = IN_OPENSCAD;
 			else
-				return usage_error("unknown format '%s' (png or exr)", optarg);
+				return usage_error("unknown format '%s' (png, exr, scn or openscad)", optarg);
+			break;
+		case OPT_INPUT_FORMAT:
+			if (!strcmp(optarg, "scn"))
+				o->input = IN_SCN;
+			else if (!strcmp(optarg, "openscad"))
+				o->input = IN_OPENSCAD;
+			else
+				return usage_error("unknown input format '%s' (scn or openscad)", optarg);
 			break;
 		case OPT_PNG16: o->png16 = 1; break;
 		case OPT_AOV:
@@ -358,33 +379,38 @@ typedef struct counter {
 	const char *name;
 	size_t offset;
 } counter;
+#define COUNTER(type, field) { #field, offsetof(type, field) }
 
 static const counter stats_counter[] = {
-	{ "pixels", offsetof(vc_stats, pixels) },
-	{ "rays", offsetof(vc_stats, rays) },
-	{ "shadow_rays", offsetof(vc_stats, shadow_rays) },
-	{ "envelope_tests", offsetof(vc_stats, envelope_tests) },
-	{ "surface_tests", offsetof(vc_stats, surface_tests) },
-	{ "shadow_surface_tests", offsetof(vc_stats, shadow_surface_tests) },
-	{ "inclusion_tests", offsetof(vc_stats, inclusion_tests) },
-	{ "retraces", offsetof(vc_stats, retraces) },
+	COUNTER(vc_stats, pixels),
+	COUNTER(vc_stats, rays),
+	COUNTER(vc_stats, shadow_rays),
+	COUNTER(vc_stats, envelope_tests),
+	COUNTER(vc_stats, surface_tests),
+	COUNTER(vc_stats, shadow_surface_tests),
+	COUNTER(vc_stats, inclusion_tests),
+	COUNTER(vc_stats, retraces),
 };
 
 static const counter level_counter[] = {
-	{ "surface_tests", offsetof(vc_level_stats, surface_tests) },
-	{ "inclusion_tests", offsetof(vc_level_stats, inclusion_tests) },
-	{ "envelope_tests", offsetof(vc_level_stats, envelope_tests) },
-	{ "retraces", offsetof(vc_level_stats, retraces) },
-	{ "background_traces", offsetof(vc_level_stats, background_traces) },
-	{ "occluded", offsetof(vc_level_stats, occluded) },
-	{ "adaptive_traced", offsetof(vc_level_stats, adaptive_traced) },
-	{ "empty_tiles", offsetof(vc_level_stats, empty_tiles) },
-	{ "shadow_rays", offsetof(vc_level_stats, shadow_rays) },
+	COUNTER(vc_level_stats, surface_tests),
+	COUNTER(vc_level_stats, inclusion_tests),
+	COUNTER(vc_level_stats, envelope_tests),
+	COUNTER(vc_level_stats, retraces),
+	COUNTER(vc_level_stats, background_traces),
+	COUNTER(vc_level_stats, occluded),
+	COUNTER(vc_level_stats, adaptive_traced),
+	COUNTER(vc_level_stats, empty_tiles),
+	COUNTER(vc_level_stats, shadow_rays),
 };
 
-static const char *const json_alg[VC_ALG_COUNT] = {
+/* The keys of points[]: the VC_ALG_ constants in lower case, one each
+ * (the typedef fails to compile when an algorithm is added or removed). */
+static const char *const json_alg[] = {
 	"exact", "inclusion", "neighbour", "interpolate", "adaptive"
 };
+typedef char json_alg_is_complete[
+	sizeof json_alg / sizeof json_alg[0] == VC_ALG_COUNT ? 1 : -1];
 
 static void print_counters(const void *base, const counter *c, size_t n)
 {
@@ -493,14 +519,77 @@ static void bar_clear(progress *p)
 
 /* The render's progress callback (vc_render_options.progress), called
  * after each finished tile, one call at a time: the one place where the
- * CLI acts between tiles.  Draws the bar; a non-zero return would cancel
- * the render (VC_ERR_CANCELLED). */
+ * CLI acts between tiles, set for every render (bar or not).  Draws the
+ * bar; returning non-zero cancels the render with VC_ERR_CANCELLED, so
+ * this is where a request to stop (an interrupt) is to be answered. */
 static int on_progress(void *ctx, long done, long total)
 {
 	progress *p = ctx;
 	if (p->bar)
 		bar_draw(p, done, total);
 	return 0;
+}
+
+/* ---- interruption ------------------------------------------------------ */
+
+/* SIGINT or SIGTERM, once one has come; 0 before. */
+static volatile sig_atomic_t interrupted;
+
+static void on_signal(int sig)
+{
+	interrupted = sig;
+}
+
+/* Catches SIGINT and SIGTERM, so that a render stops between tiles and
+ * nothing is written; the signals stay ignored when they were ignored at
+ * start (a background job of a script).  No SA_RESTART: a read of the
+ * scene that a signal breaks ends at once. */
+static void catch_signals(void)
+{
+	static const int sigs[] = { SIGINT, SIGTERM };
+	for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
+		struct sigaction sa, old;
+		if (sigaction(sigs[i], NULL, &old) == 0 && old.sa_handler == SIG_IGN)
+			continue;
+		memset(&sa, 0, sizeof sa);
+		sa.sa_handler = on_signal;
+		sigemptyset(&sa.sa_mask);
+		sigaction(sigs[i], &sa, NULL);
+	}
+}
+
+/* Holds (hold != 0) or releases SIGINT and SIGTERM in this thread: held
+ * while the picture is written, so that the write ends whole or never
+ * begins and no system call of it fails with EINTR. */
+static void hold_signals(int hold)
+{
+	sigset_t set;
+	sigemptyset(&set);
+	sigaddset(&set, SIGINT);
+	sigaddset(&set, SIGTERM);
+	pthread_sigmask(hold ? SIG_BLOCK : SIG_UNBLOCK, &set, NULL);
+}
+
+/* The message and exit status of an interrupted run. */
+static int report_interrupt(const char *written)
+{
+	const char *name = interrupted == SIGINT ? "SIGINT" : "SIGTERM";
+	if (written)
+		fprintf(stderr, "vecino: interrupted by %s after '%s' was written\n",
+		        name, written);
+	else
+		fprintf(stderr, "vecino: interrupted by %s; nothing written\n", name);
+	return 128 + interrupted;
+}
+
+/* The progress callback of the render: stops it once a signal has come
+ * (a non-zero return cancels), and otherwise leaves the call to
+ * on_progress. */
+static int check_interrupt(void *ctx, long done, long total)
+{
+	if (interrupted)
+		return 1;
+	return on_progress(ctx, done, total);
 }
 
 static int report_scene_error(const vc_scene *s, vc_status st)
@@ -555,6 +644,7 @@ int main(int argc, char **argv)
 			return usage_error("%s", "AOVs need the exr format");
 	}
 
+	catch_signals();
 	vc_scene *s = vc_scene_new();
 	if (!s) {
 		fprintf(stderr, "vecino: out of memory\n");
@@ -571,7 +661,11 @@ int main(int argc, char **argv)
 			return 1;
 		}
 	}
-	vc_status st = vc_scene_parse_file(s, in, name);
+	int input = o.input;
+	if (input == IN_AUTO)
+		input = o.scene && ends_with(o.scene, ".csg") ? IN_OPENSCAD : IN_SCN;
+	vc_status st = input == IN_OPENSCAD ? vc_scene_parse_openscad_file(s, in, name)
+	                                    : vc_scene_parse_file(s, in, name);
 	if (in != stdin)
 		fclose(in);
 	if (!st && (o.width || o.height)) {
@@ -582,6 +676,10 @@ int main(int argc, char **argv)
 	}
 	if (!st)
 		st = apply_camera(s, &o);
+	if (interrupted) {
+		vc_scene_destroy(s);
+		return report_interrupt(NULL);
+	}
 	if (st) {
 		rc = report_scene_error(s, st);
 		vc_scene_destroy(s);
@@ -601,6 +699,22 @@ int main(int argc, char **argv)
 	memset(&fb, 0, sizeof fb);
 	fb.width = info.width;
 	fb.height = info.height;
+	/* Over-committed memory would let malloc succeed and the render die
+	 * later: refuse a framebuffer (with about 16 bytes a pixel for the
+	 * encoder) larger than the machine's memory before allocating it. */
+	size_t per_px = sizeof(float) * 4 + 16 + (o.aov_z ? sizeof(float) : 0) +
+	                (o.aov_normal ? 3 * sizeof(float) : 0) +
+	                (o.aov_id ? sizeof(int32_t) : 0);
+	double need = (double)npx * (double)per_px;
+	long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+	if (pages > 0 && page > 0 && need > (double)pages * (double)page) {
+		fprintf(stderr, "vecino: a %dx%d image needs about %.1f GiB, more "
+		        "than the %.1f GiB of memory here\n", info.width, info.height,
+		        need / 1073741824.0,
+		        (double)pages * (double)page / 1073741824.0);
+		rc = 1;
+		goto done;
+	}
 	fb.rgba = malloc(sizeof(float) * 4 * npx);
 	if (o.aov_z)
 		fb.depth = malloc(sizeof(float) * npx);
@@ -630,11 +744,15 @@ int main(int argc, char **argv)
 	pr.bar = !o.quiet && isatty(STDERR_FILENO);
 	pr.last = -1;
 	clock_gettime(CLOCK_MONOTONIC, &pr.start);
-	ro.progress = on_progress;
+	ro.progress = check_interrupt;
 	ro.progress_ctx = &pr;
 	vc_stats stats;
 	st = vc_render(s, &ro, &fb, &stats);
 	bar_clear(&pr);
+	if (interrupted) {
+		rc = report_interrupt(NULL);
+		goto done;
+	}
 	if (st) {
 		fprintf(stderr, "vecino: render failed: %s\n", vc_status_str(st));
 		rc = 1;
@@ -642,6 +760,12 @@ int main(int argc, char **argv)
 	}
 
 	struct timespec w0, w1;
+	hold_signals(1);
+	if (interrupted) {
+		hold_signals(0);
+		rc = report_interrupt(NULL);
+		goto done;
+	}
 	clock_gettime(CLOCK_MONOTONIC, &w0);
 	unsigned flags = o.png16 ? VC_PNG_16BIT : 0;
 	if (!strcmp(o.out, "-")) {
@@ -654,10 +778,15 @@ int main(int argc, char **argv)
 		                       : vc_write_png(o.out, &fb, flags);
 	}
 	clock_gettime(CLOCK_MONOTONIC, &w1);
+	hold_signals(0);  /* a signal held during the write arrives here */
 	if (st) {
 		fprintf(stderr, "vecino: cannot write '%s': %s\n",
 		        strcmp(o.out, "-") ? o.out : "<stdout>", vc_status_str(st));
 		rc = 1;
+		goto done;
+	}
+	if (interrupted) {
+		rc = report_interrupt(strcmp(o.out, "-") ? o.out : "<stdout>");
 		goto done;
 	}
 	double write_s = (w1.tv_sec - w0.tv_sec) + 1e-9 * (w1.tv_nsec - w0.tv_nsec);

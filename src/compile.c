@@ -37,7 +37,6 @@ typedef struct build {
 	surfref *refs;    int32_t capref;
 	prim *prims;      int32_t capprim;
 	sphere_env *penv; int32_t cappenv;
-	int32_t negated;  /* depth of right sides of differences being emitted */
 	node *nodes;      int32_t capnodes;
 } build;
 
@@ -445,10 +444,8 @@ static vc_status emit_group(build *b, uint8_t op, const int32_t *roots,
 static vc_status emit(build *b, int32_t e, int32_t *out)
 {
 	const enode *en = &b->en[e];
-	if (en->op == N_LEAF) {
-		b->prims[en->a].positive = b->negated == 0;
+	if (en->op == N_LEAF)
 		return emit_node(b, N_LEAF, en->a, -1, b->penv[en->a], out);
-	}
 	if (en->op != N_DIFFERENCE)
 		return emit_group(b, en->op, &e, 1, out);
 	/* ((A - B) - C) - D = A - (B u C u D) */
@@ -468,10 +465,8 @@ static vc_status emit(build *b, int32_t e, int32_t *out)
 	int32_t left = -1, right = -1;
 	if (!st)
 		st = emit(b, e, &left);
-	b->negated++;
 	if (!st)
 		st = emit_group(b, N_UNION, subs.v, subs.n, &right);
-	b->negated--;
 	ilist_free(b->s, &subs);
 	if (!st)
 		st = emit_node(b, N_DIFFERENCE, left, right, b->nodes[left].env, out);
@@ -501,6 +496,49 @@ static void default_camera(vc_scene *s)
 	v3_copy(s->cam.target, s->bounds.c);
 	v3_copy(s->cam.up, up);
 	s->cam.fov = fov;
+}
+
+/* Marks the covering primitives, whose union holds the solid: both sides
+ * of a union, the smaller side of an intersection (X n Y lies in either),
+ * the left side of a difference.  A top-down walk with an explicit stack
+ * (the tree may be deep). */
+static vc_status mark_covering(vc_scene *s)
+{
+	int32_t *stack = vc__alloc(s, sizeof(int32_t) * (size_t)s->nnodes);
+	uint8_t *cover = vc__alloc(s, (size_t)s->nnodes);
+	if (!stack || !cover) {
+		vc__free(s, stack, sizeof(int32_t) * (size_t)s->nnodes);
+		vc__free(s, cover, (size_t)s->nnodes);
+		return vc_scene_fail(s, VC_ERR_NOMEM, NULL, 0, 0, "out of memory");
+	}
+	int32_t sp = 0;
+	stack[sp++] = s->nnodes - 1;
+	cover[s->nnodes - 1] = 1;
+	while (sp > 0) {
+		int32_t i = stack[--sp];
+		const node *n = &s->nodes[i];
+		if (n->op == N_LEAF) {
+			s->prims[n->left].positive = cover[i];
+			continue;
+		}
+		uint8_t l = cover[i], r = cover[i];
+		if (n->op == N_DIFFERENCE) {
+			r = 0;
+		} else if (n->op == N_INTERSECTION) {
+			/* keep the side with the smaller envelope (bounded wins) */
+			if (s->nodes[n->left].env.r <= s->nodes[n->right].env.r)
+				r = 0;
+			else
+				l = 0;
+		}
+		cover[n->left] = l;
+		cover[n->right] = r;
+		stack[sp++] = n->left;
+		stack[sp++] = n->right;
+	}
+	vc__free(s, stack, sizeof(int32_t) * (size_t)s->nnodes);
+	vc__free(s, cover, (size_t)s->nnodes);
+	return VC_OK;
 }
 
 static void compute_depth(vc_scene *s)
@@ -604,6 +642,8 @@ vc_status vc__compile(vc_scene *s)
 		s->refs = NULL; s->prims = NULL; s->nodes = NULL;
 		s->nrefs = s->nprims = s->nnodes = 0;
 	}
+	if (!st)
+		st = mark_covering(s);
 	if (!st) {
 		compute_depth(s);
 		default_camera(s);

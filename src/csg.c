@@ -26,7 +26,8 @@ vc_status csg_scratch_init(const vc_scene *s, csg_scratch *w)
 	w->stack = vc__alloc(s, sizeof(int32_t) * (depth + 2 + (size_t)s->nprims));
 	w->frames = vc__alloc(s, sizeof(struct csg_frame) * (depth + 1));
 	w->stamp = vc__alloc(s, sizeof(uint32_t) * (size_t)s->nsurf);
-	if (!w->cand || !w->stack || !w->frames || !w->stamp) {
+	w->cand_at = vc__alloc(s, sizeof(int32_t) * (size_t)s->nsurf);
+	if (!w->cand || !w->stack || !w->frames || !w->stamp || !w->cand_at) {
 		csg_scratch_free(s, w);
 		return VC_ERR_NOMEM;
 	}
@@ -41,6 +42,7 @@ void csg_scratch_free(const vc_scene *s, csg_scratch *w)
 	vc__free(s, w->stack, sizeof(int32_t) * (depth + 2 + (size_t)s->nprims));
 	vc__free(s, w->frames, sizeof(struct csg_frame) * (depth + 1));
 	vc__free(s, w->stamp, sizeof(uint32_t) * (size_t)s->nsurf);
+	vc__free(s, w->cand_at, sizeof(int32_t) * (size_t)s->nsurf);
 	memset(w, 0, sizeof *w);
 }
 
@@ -220,33 +222,6 @@ bool csg_resolve(const vc_scene *s, csg_scratch *w, const double o[3],
 	return false;
 }
 
-bool csg_first_hit(const vc_scene *s, csg_scratch *w, const double o[3],
-                   const double d[3], double tmin, double tmax, csg_hit *hit)
-{
-	int32_t sp = 0, n = 0;
-	next_ray(s, w);
-	w->stack[sp++] = s->nnodes - 1;
-	while (sp > 0) {
-		const node *nd = &s->nodes[w->stack[--sp]];
-		if (!ray_in_env(s, w, nd, o, d, tmin, tmax))
-			continue;
-		if (nd->op != N_LEAF) {
-			w->stack[sp++] = nd->right;
-			w->stack[sp++] = nd->left;
-			continue;
-		}
-		const prim *pr = &s->prims[nd->left];
-		for (int32_t k = 0; k < pr->count; k++) {
-			int32_t sf = s->refs[pr->first + k].surf;
-			if (w->stamp[sf] == w->ray)
-				continue;
-			w->stamp[sf] = w->ray;
-			n = csg_surface_cands(s, w, sf, o, d, tmin, tmax, w->cand, n);
-		}
-	}
-	return csg_resolve(s, w, o, d, w->cand, n, hit);
-}
-
 /* Whether primitive pr bounds surface surf with the solid on side. */
 static bool bounds_on_side(const vc_scene *s, const prim *pr, int32_t surf,
                            unsigned side)
@@ -259,7 +234,8 @@ static bool bounds_on_side(const vc_scene *s, const prim *pr, int32_t surf,
 	return false;
 }
 
-/* Intersects the surfaces of leaf pr not yet stamped for this ray. */
+/* Intersects the surfaces of leaf pr not yet stamped for this ray,
+ * noting where each one's roots start in w->cand. */
 static int32_t leaf_cands(const vc_scene *s, csg_scratch *w, const prim *pr,
                           const double o[3], const double d[3], double tmin,
                           double tmax, int32_t n)
@@ -269,23 +245,49 @@ static int32_t leaf_cands(const vc_scene *s, csg_scratch *w, const prim *pr,
 		if (w->stamp[sf] == w->ray)
 			continue;
 		w->stamp[sf] = w->ray;
+		w->cand_at[sf] = n;
 		n = csg_surface_cands(s, w, sf, o, d, tmin, tmax, w->cand, n);
 	}
 	return n;
 }
 
-bool csg_first_hit_unknown(const vc_scene *s, csg_scratch *w, const double o[3],
-                           const double d[3], double tmin, const csg_hit *front,
-                           const int32_t *known, int nknown,
-                           bool eye_in_positive, csg_hit *hit)
+/* Whether the ray meets leaf pr: a root of one of its surfaces, gathered
+ * for this ray by whichever leaf came first, on pr's closure.  Surfaces
+ * stamped before gathering began (known ones) have no roots noted and
+ * are passed over: their roots were judged already. */
+static bool leaf_met(const vc_scene *s, csg_scratch *w, const prim *pr,
+                     const double o[3], const double d[3], int32_t n)
+{
+	for (int32_t k = 0; k < pr->count; k++) {
+		int32_t sf = s->refs[pr->first + k].surf;
+		int32_t at = w->cand_at[sf];
+		if (at < 0)
+			continue;
+		for (int32_t i = at; i < n && w->cand[i].surf == sf; i++) {
+			double p[3];
+			v3_madd(p, o, w->cand[i].t, d);
+			if (prim_classify(s, pr, p, sf) != 0)
+				return true;
+		}
+	}
+	return false;
+}
+
+/* Gathers into w->cand the roots in (tmin, tmax) of every leaf whose
+ * envelope the ray meets, but the leaves bounding front's surface on the
+ * solid's side (front may be NULL) and surfaces already stamped for this
+ * ray.  The solid lies inside the union of its positive primitives, so
+ * unless the ray starts inside one (origin_in_positive), leaves under the
+ * right side of a difference are tried only once the ray is seen to meet
+ * a positive primitive (a root on its closure); when it meets none, false:
+ * the ray misses the solid there. */
+static bool gather(const vc_scene *s, csg_scratch *w, const double o[3],
+                   const double d[3], double tmin, double tmax,
+                   const csg_hit *front, bool origin_in_positive, int32_t *count)
 {
 	int32_t sp = 0, n = 0, nneg = 0;
-	int32_t *neg = w->stack + s->depth + 2;  /* negative leaves to try */
-	bool entered = false;
-	double tmax = front->t;
-	next_ray(s, w);
-	for (int i = 0; i < nknown; i++)
-		w->stamp[known[i]] = w->ray;
+	int32_t *neg = w->stack + s->depth + 2;
+	bool entered = origin_in_positive;
 	w->stack[sp++] = s->nnodes - 1;
 	while (sp > 0) {
 		const node *nd = &s->nodes[w->stack[--sp]];
@@ -297,25 +299,55 @@ bool csg_first_hit_unknown(const vc_scene *s, csg_scratch *w, const double o[3],
 			continue;
 		}
 		const prim *pr = &s->prims[nd->left];
-		if (bounds_on_side(s, pr, front->surf, front->side))
+		if (front && bounds_on_side(s, pr, front->surf, front->side))
 			continue;
 		if (!pr->positive) {
 			neg[nneg++] = nd->left;
 			continue;
 		}
-		int32_t n0 = n;
 		n = leaf_cands(s, w, pr, o, d, tmin, tmax, n);
-		/* entered before front: a root on the primitive's closure */
-		for (int32_t i = n0; i < n && !entered; i++) {
-			double p[3];
-			v3_madd(p, o, w->cand[i].t, d);
-			entered = prim_classify(s, pr, p, w->cand[i].surf) != 0;
-		}
+		if (!entered)
+			entered = leaf_met(s, w, pr, o, d, n);
 	}
-	if (!entered && !eye_in_positive)
+	*count = n;
+	if (!entered)
 		return false;
 	for (int32_t i = 0; i < nneg; i++)
 		n = leaf_cands(s, w, &s->prims[neg[i]], o, d, tmin, tmax, n);
+	*count = n;
+	return true;
+}
+
+bool csg_first_hit_primary(const vc_scene *s, csg_scratch *w, const double o[3],
+                           const double d[3], double tmin, double tmax,
+                           bool origin_in_positive, csg_hit *hit)
+{
+	int32_t n;
+	next_ray(s, w);
+	if (!gather(s, w, o, d, tmin, tmax, NULL, origin_in_positive, &n))
+		return false;
+	return csg_resolve(s, w, o, d, w->cand, n, hit);
+}
+
+bool csg_first_hit(const vc_scene *s, csg_scratch *w, const double o[3],
+                   const double d[3], double tmin, double tmax, csg_hit *hit)
+{
+	return csg_first_hit_primary(s, w, o, d, tmin, tmax, true, hit);
+}
+
+bool csg_first_hit_unknown(const vc_scene *s, csg_scratch *w, const double o[3],
+                           const double d[3], double tmin, const csg_hit *front,
+                           const int32_t *known, int nknown,
+                           bool eye_in_positive, csg_hit *hit)
+{
+	int32_t n;
+	next_ray(s, w);
+	for (int i = 0; i < nknown; i++) {
+		w->stamp[known[i]] = w->ray;
+		w->cand_at[known[i]] = -1;
+	}
+	if (!gather(s, w, o, d, tmin, front->t, front, eye_in_positive, &n))
+		return false;
 	return csg_resolve(s, w, o, d, w->cand, n, hit);
 }
 

@@ -23,6 +23,7 @@ typedef struct csg_scratch {
 	                        to nprims leaves */
 	struct csg_frame *frames;  /* inclusion traversal, depth + 1 */
 	uint32_t *stamp;     /* per surface: the last ray that intersected it */
+	int32_t *cand_at;    /* per surface: where its roots for that ray are */
 	uint32_t ray;
 	csg_count count;
 } csg_scratch;
@@ -48,6 +49,14 @@ unsigned csg_classify(const vc_scene *s, csg_scratch *w, const double p[3],
  * crosses, roots in (tmin, tmax), sorted, the first on the boundary. */
 bool csg_first_hit(const vc_scene *s, csg_scratch *w, const double o[3],
                    const double d[3], double tmin, double tmax, csg_hit *hit);
+
+/* The same for a ray that may start outside every positive primitive
+ * (origin_in_positive false), as primary rays do when the eye is outside
+ * them: then a ray that meets no positive primitive is known to miss
+ * without trying the primitives under differences. */
+bool csg_first_hit_primary(const vc_scene *s, csg_scratch *w, const double o[3],
+                           const double d[3], double tmin, double tmax,
+                           bool origin_in_positive, csg_hit *hit);
 
 /* Sorts cands[0..n) by distance and takes the first point the inclusion
  * test puts on the boundary. */

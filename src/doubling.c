@@ -98,7 +98,8 @@ static void trace_exact(const tile_job *job, worker *wk, const where *at,
                         const double o[3], const double d[3])
 {
 	csg_hit hit;
-	if (csg_first_hit(job->s, &wk->w, o, d, job->s->tol, INFINITY, &hit))
+	if (csg_first_hit_primary(job->s, &wk->w, o, d, job->s->tol, INFINITY,
+	                          job->eye_in_positive, &hit))
 		store_hit(job, wk, at, o, d, &hit);
 	else
 		store_miss(job, wk, at);

@@ -62,8 +62,8 @@ typedef struct prim {
 	int32_t first, count;  /* range in scene->refs */
 	int32_t material;
 	uint8_t kind;          /* enum bkind of the primitive */
-	uint8_t positive;      /* never under the right side of a difference:
-	                          the solid lies inside the union of these */
+	uint8_t positive;      /* covering: the solid lies inside the union of
+	                          these (compile.c, mark_covering) */
 } prim;
 
 enum node_op { N_LEAF, N_UNION, N_INTERSECTION, N_DIFFERENCE };

@@ -6,6 +6,7 @@
  * per thread and summed at the end, so they are the same at any thread
  * count, and so is every output byte.
  */
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -49,7 +50,13 @@ VC_API vc_status vc_schedule_parse(const char *code, vc_schedule *out)
 
 VC_API int vc_schedule_levels(const vc_schedule *sc)
 {
-	return sc ? sc->inclusion + sc->neighbour + sc->interpolate + sc->adaptive : 0;
+	if (!sc)
+		return 0;
+	/* Summed wide and clamped: a caller's or a policy's huge counts must
+	 * read as too many levels, not overflow. */
+	long long n = (long long)sc->inclusion + sc->neighbour + sc->interpolate
+	            + sc->adaptive;
+	return n > INT_MAX ? INT_MAX : n < INT_MIN ? INT_MIN : (int)n;
 }
 
 VC_API vc_schedule vc_policy_auto(void *ctx, const vc_tile_view *t)
@@ -200,7 +207,7 @@ VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
 			int h = y0 + tile < fb->height ? tile : fb->height - y0;
 			dbl_tile(&job, me, x0, y0, w, h);
 			if (opt->progress) {
-#pragma omp critical(vc_progress)
+#pragma omp critical
 				{
 					done++;
 					if (opt->progress(opt->progress_ctx, done, ntiles)) {

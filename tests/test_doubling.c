@@ -524,6 +524,49 @@ static void shadows_only_where_traced(void **state)
 	vc_scene_destroy(s);
 }
 
+/* The covering shortcut of primary rays (csg_first_hit_primary: a ray
+ * that meets no covering primitive misses, without trying the others)
+ * changes nothing: every pixel of every scene in scenes/ agrees with the
+ * plain exact hit. */
+static void covering_shortcut_is_exact(void **state)
+{
+	(void)state;
+	static const char *files[] = {
+		"scenes/bottle.scn", "scenes/boxes.scn", "scenes/cones.scn",
+		"scenes/cylinders.scn", "scenes/holes.scn", "scenes/shadows.scn",
+		"scenes/spheres.scn", "scenes/paper/ansi.scn", "scenes/paper/botella.scn",
+		"scenes/paper/decaucho.scn", "scenes/paper/dif_cilin.scn",
+		"scenes/paper/empaque.scn",
+	};
+	for (size_t k = 0; k < sizeof files / sizeof files[0]; k++) {
+		FILE *f = fopen(files[k], "rb");
+		if (!f)
+			fail_msg("cannot open %s (run from the repository's root)", files[k]);
+		vc_scene *s = vc_scene_new();
+		assert_int_equal(vc_scene_parse_file(s, f, files[k]), VC_OK);
+		fclose(f);
+		assert_int_equal(vc_set_image(s, 160, 120), VC_OK);
+		cam_basis cam;
+		cam_setup(s, 160, 120, &cam);
+		csg_scratch w;
+		assert_int_equal(csg_scratch_init(s, &w), VC_OK);
+		bool inside = csg_in_positive(s, cam.eye);
+		for (int y = 0; y < 120; y++)
+			for (int x = 0; x < 160; x++) {
+				double o[3], d[3];
+				cam_ray(&cam, x, y, o, d);
+				csg_hit a, b;
+				bool ha = csg_first_hit(s, &w, o, d, s->tol, INFINITY, &a);
+				bool hb = csg_first_hit_primary(s, &w, o, d, s->tol, INFINITY,
+				                                inside, &b);
+				if (ha != hb || (ha && (a.surf != b.surf || a.t != b.t)))
+					fail_msg("%s pixel %d,%d differs", files[k], x, y);
+			}
+		csg_scratch_free(s, &w);
+		vc_scene_destroy(s);
+	}
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -539,6 +582,7 @@ int main(void)
 		cmocka_unit_test(auto_policy_rule),
 		cmocka_unit_test(interpolation_casts_no_rays),
 		cmocka_unit_test(shadows_only_where_traced),
+		cmocka_unit_test(covering_shortcut_is_exact),
 	};
 	return cmocka_run_group_tests_name("doubling", tests, NULL, NULL);
 }
