@@ -240,11 +240,13 @@ typedef struct vc_tile_view {
  * already fixed); otherwise the base schedule is used. */
 typedef vc_schedule (*vc_policy_fn)(void *ctx, const vc_tile_view *tile);
 
-/* The rule behind `--schedule auto` (documented in vecino(1)): a tile
- * whose coarse points all missed keeps the inclusion check on every level
- * (its rule for all-background neighbourhoods is exact); any other tile
- * takes one level of neighbourhood + inclusion and then adaptive
- * interpolation, which traces only where neighbours disagree. */
+/* The rule behind `--schedule auto` (documented in vecino(1)), meant for
+ * VC_AUTO_LEVELS levels: a tile whose coarse points all missed keeps the
+ * inclusion check on every level (its rule for all-background
+ * neighbourhoods is exact); any other tile takes all but two levels of
+ * neighbourhood + inclusion and then two of adaptive interpolation, which
+ * traces only where neighbours disagree. */
+#define VC_AUTO_LEVELS 4
 vc_schedule vc_policy_auto(void *ctx, const vc_tile_view *tile);
 
 typedef struct vc_render_options {

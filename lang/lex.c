@@ -164,9 +164,12 @@ static vc_status convert_number(lex_state *ls, lex_token *t)
 		                 "malformed number near %s",
 		                 lex_show(t, shown, sizeof shown));
 	}
-	if (isinf(v))
+	if (isinf(v)) {
+		char shown[LEX_SHOW_MAX + 3];
 		return lex_error(ls, t, VC_ERR_RANGE, t->line, t->col,
-		                 "number out of range");
+		                 "number out of range near %s",
+		                 lex_show(t, shown, sizeof shown));
+	}
 	t->num = v;
 	return VC_OK;
 }

@@ -1254,14 +1254,41 @@ static NOINLINE vc_status measure_background(osc_parser *P, int32_t ci)
 	return VC_OK;
 }
 
+/* Combines the kids P->kid[base ..] with op into P->result (nothing when
+ * there are none) and drops them. */
+static NOINLINE vc_status combine(osc_parser *P, const osc_node *nd, vc_op op,
+                                  size_t base)
+{
+	const size_t n = P->nkid - base;
+	vc_status st;
+	if (n == 0) {
+		set_nothing(P);
+		return VC_OK;
+	}
+	osc_box b = P->kidbox[base];
+	for (size_t i = base + 1; i < P->nkid; i++) {
+		if (op == VC_UNION)
+			box_union(&b, &P->kidbox[i]);
+		else if (op == VC_INTERSECTION)
+			box_intersect(&b, &P->kidbox[i]);
+	}
+	vc_solid s = P->kid[base];
+	if (!P->ghost && n > 1
+	    && (st = vc_csg_n(P->scene, op, P->kid + base, n, &s)) != VC_OK)
+		return relay(P, st, nd);
+	P->nkid = base;
+	set_result(P, s, &b);
+	return VC_OK;
+}
+
 /* Builds the children of nd that are part of the model onto the kid
  * stack and combines them with op (union, difference, intersection as
  * vc_op) into P->result.  A child that is nothing is the empty set, as in
  * OpenSCAD: a union leaves it out, a difference whose first child it is
  * and an intersection holding it are nothing; so is a node without
- * children.  '%' and '*' children are not in the list at all. */
-static NOINLINE vc_status children(osc_parser *P, const osc_node *nd,
-                                   vc_op op)
+ * children.  '%' and '*' children are not in the list at all.
+ * On the recursive path: a small frame. */
+static vc_status children(osc_parser *P, const osc_node *nd, vc_op op)
 {
 	const size_t base = P->nkid;
 	int first = 1, empty = 0;
@@ -1285,110 +1312,131 @@ static NOINLINE vc_status children(osc_parser *P, const osc_node *nd,
 	}
 	if (empty)
 		P->nkid = base;
-	const size_t n = P->nkid - base;
-	if (n == 0) {
-		set_nothing(P);
-		return VC_OK;
-	}
-	osc_box b = P->kidbox[base];
-	for (size_t i = base + 1; i < P->nkid; i++) {
-		if (op == VC_UNION)
-			box_union(&b, &P->kidbox[i]);
-		else if (op == VC_INTERSECTION)
-			box_intersect(&b, &P->kidbox[i]);
-	}
-	vc_solid s = P->kid[base];
-	if (!P->ghost && n > 1
-	    && (st = vc_csg_n(P->scene, op, P->kid + base, n, &s)) != VC_OK)
-		return relay(P, st, nd);
-	P->nkid = base;
-	set_result(P, s, &b);
+	return combine(P, nd, op, base);
+}
+
+/* multmatrix, before its children: its matrix m and the world matrix of
+ * its children pushed on P->xf, 24 doubles (m, then the world's). */
+static NOINLINE vc_status multmatrix_begin(osc_parser *P, const osc_node *nd)
+{
+	double m[12], w[12];
+	vc_status st;
+	if ((st = get_matrix(P, nd, m)) != VC_OK)
+		return st;
+	size_t size = P->xfsize;
+	if (!grow((void **)&P->xf, &size, 12 * (P->nxf + 2), sizeof *P->xf))
+		return no_memory(P);
+	P->xfsize = size;
+	mat_mul(w, world(P), m);
+	memcpy(P->xf + 12 * P->nxf, m, sizeof m);
+	memcpy(P->xf + 12 * (P->nxf + 1), w, sizeof w);
+	P->nxf += 2;
 	return VC_OK;
+}
+
+/* multmatrix, after its children: pops the matrices and moves the
+ * result. */
+static NOINLINE vc_status multmatrix_end(osc_parser *P, const osc_node *nd)
+{
+	P->nxf -= 2;
+	const double *m = P->xf + 12 * P->nxf;
+	vc_status st;
+	if (P->has && !P->ghost
+	    && (st = vc_transform(P->scene, P->result, m, &P->result)) != VC_OK)
+		return error_at(P, st, nd->line, nd->col,
+		                "multmatrix: the matrix is singular");
+	return VC_OK;
+}
+
+/* color, before its children: the material it paints with, or
+ * VC_NO_MATERIAL.  OpenSCAD's outermost colour wins: inside a painting
+ * color(), the others are plain unions. */
+static NOINLINE vc_status color_begin(osc_parser *P, const osc_node *nd,
+                                      vc_material *mat)
+{
+	double lin[3];
+	int paint;
+	vc_status st;
+	*mat = VC_NO_MATERIAL;
+	if ((st = get_color(P, nd, lin, &paint)) != VC_OK)
+		return st;
+	if (!paint || P->painted > 0 || P->ghost)
+		return VC_OK;
+	if ((st = vc_material_new(P->scene, lin, 1, 1, mat)) != VC_OK)
+		return relay(P, st, nd);
+	return VC_OK;
+}
+
+static NOINLINE vc_status unsupported(osc_parser *P, const osc_node *nd)
+{
+	char shown[LEX_SHOW_MAX + 3];
+	return error_at(P, VC_ERR_SYNTAX, nd->line, nd->col,
+	                "unsupported OpenSCAD construct %s%s",
+	                lex_show_text(nd->name, nd->len, shown, sizeof shown),
+	                scad_transform(nd) ? SCAD_HINT : "");
+}
+
+static NOINLINE vc_status no_children(osc_parser *P, const osc_node *nd)
+{
+	const osc_node *c = &P->node[nd->child];
+	return error_at(P, VC_ERR_SYNTAX, c->line, c->col,
+	                NAMEF ": unexpected children", NAMEA(nd));
+}
+
+static NOINLINE vc_status bind_none(osc_parser *P, const osc_node *nd)
+{
+	int32_t v[OSC_MAXPARAM];
+	return bind(P, nd, &params_none, v);
 }
 
 /* A node and everything under it, into P->result and P->resbox.  Inside
  * '%' (P->ghost) nothing is built and a construct vecino does not support
- * counts as the union of its children, for the box. */
+ * counts as the union of its children, for the box.  On the recursive
+ * path: a small frame, the work in the helpers. */
 static vc_status build(osc_parser *P, int32_t ni)
 {
 	const osc_node *nd = &P->node[ni];
 	const int kind = construct(nd);
 	vc_status st;
-	if (++P->depth > OSC_MAXDEPTH)  /* cannot happen: parsed as deep */
-		return error_at(P, VC_ERR_LIMIT, nd->line, nd->col,
-		                "nesting too deep (limit %d)", OSC_MAXDEPTH);
-	if (kind == K_OTHER && !P->ghost) {
-		char shown[LEX_SHOW_MAX + 3];
-		return error_at(P, VC_ERR_SYNTAX, nd->line, nd->col,
-		                "unsupported OpenSCAD construct %s%s",
-		                lex_show_text(nd->name, nd->len, shown, sizeof shown),
-		                scad_transform(nd) ? SCAD_HINT : "");
-	}
+	if (kind == K_OTHER && !P->ghost)
+		return unsupported(P, nd);
 	if ((kind == K_SPHERE || kind == K_CUBE || kind == K_CYLINDER)
 	    && nd->child >= 0)
-		return error_at(P, VC_ERR_SYNTAX, P->node[nd->child].line,
-		                P->node[nd->child].col, NAMEF ": unexpected children",
-		                NAMEA(nd));
+		return no_children(P, nd);
 	switch (kind) {
-	case K_SPHERE:   st = build_sphere(P, nd); break;
-	case K_CUBE:     st = build_cube(P, nd); break;
-	case K_CYLINDER: st = build_cylinder(P, nd); break;
-	case K_MULTMATRIX: {
-		double m[12], w[12];
-		if ((st = get_matrix(P, nd, m)) != VC_OK)
-			break;
-		size_t size = P->xfsize;
-		if (!grow((void **)&P->xf, &size, 12 * (P->nxf + 1), sizeof *P->xf)) {
-			st = no_memory(P);
-			break;
-		}
-		P->xfsize = size;
-		mat_mul(w, world(P), m);
-		memcpy(P->xf + 12 * P->nxf++, w, sizeof w);
-		st = children(P, nd, VC_UNION);
-		P->nxf--;
-		if (st == VC_OK && P->has && !P->ghost
-		    && (st = vc_transform(P->scene, P->result, m, &P->result)) != VC_OK)
-			st = error_at(P, st, nd->line, nd->col,
-			              "multmatrix: the matrix is singular");
-		break;
-	}
+	case K_SPHERE:   return build_sphere(P, nd);
+	case K_CUBE:     return build_cube(P, nd);
+	case K_CYLINDER: return build_cylinder(P, nd);
+	case K_MULTMATRIX:
+		if ((st = multmatrix_begin(P, nd)) != VC_OK)
+			return st;
+		if ((st = children(P, nd, VC_UNION)) != VC_OK)
+			return st;
+		return multmatrix_end(P, nd);
 	case K_COLOR: {
-		/* OpenSCAD's outermost colour wins: inside a painting color(),
-		 * the others are plain unions. */
-		double lin[3];
-		int paint;
 		vc_material mat;
-		if ((st = get_color(P, nd, lin, &paint)) != VC_OK)
-			break;
-		paint = paint && P->painted == 0;
-		P->painted += paint;
+		if ((st = color_begin(P, nd, &mat)) != VC_OK)
+			return st;
+		P->painted += mat != VC_NO_MATERIAL;
 		st = children(P, nd, VC_UNION);
-		P->painted -= paint;
-		if (st != VC_OK || !paint || !P->has || P->ghost)
-			break;
-		if ((st = vc_material_new(P->scene, lin, 1, 1, &mat)) != VC_OK
-		    || (st = vc_paint(P->scene, P->result, mat, &P->result)) != VC_OK)
-			st = relay(P, st, nd);
-		break;
+		P->painted -= mat != VC_NO_MATERIAL;
+		if (st != VC_OK || mat == VC_NO_MATERIAL || !P->has)
+			return st;
+		if ((st = vc_paint(P->scene, P->result, mat, &P->result)) != VC_OK)
+			return relay(P, st, nd);
+		return VC_OK;
 	}
 	case K_UNION:
 	case K_DIFFERENCE:
-	case K_INTERSECTION: {
-		int32_t v[OSC_MAXPARAM];
-		if ((st = bind(P, nd, &params_none, v)) != VC_OK)
-			break;
-		st = children(P, nd, kind == K_UNION ? VC_UNION
-		                     : kind == K_DIFFERENCE ? VC_DIFFERENCE
-		                     : VC_INTERSECTION);
-		break;
-	}
+	case K_INTERSECTION:
+		if ((st = bind_none(P, nd)) != VC_OK)
+			return st;
+		return children(P, nd, kind == K_UNION ? VC_UNION
+		                       : kind == K_DIFFERENCE ? VC_DIFFERENCE
+		                       : VC_INTERSECTION);
 	default:  /* unsupported, inside '%' */
-		st = children(P, nd, VC_UNION);
-		break;
+		return children(P, nd, VC_UNION);
 	}
-	P->depth--;
-	return st;
 }
 
 /* The model's solids as objects, in the order written: the '!' node, or

@@ -31,8 +31,7 @@ enum {
 	OPT_INPUT_FORMAT
 };
 
-/* Levels of `--schedule auto`: its coarse lattice has a stride of 32. */
-enum { AUTO_LEVELS = 5 };
+
 
 typedef struct options {
 	const char *scene;      /* path, or NULL / "-" for standard input */
@@ -243,7 +242,7 @@ static int parse_args(int argc, char **argv, options *o)
 		case OPT_SCHEDULE:
 			if (!strcmp(optarg, "auto")) {
 				o->auto_schedule = 1;
-				o->schedule.inclusion = AUTO_LEVELS;
+				o->schedule.inclusion = VC_AUTO_LEVELS;
 				o->schedule.neighbour = o->schedule.interpolate = 0;
 				o->schedule.adaptive = 0;
 			} else if (vc_schedule_parse(optarg, &o->schedule) != VC_OK) {

@@ -244,10 +244,16 @@ static void interpolate(const tile_job *job, worker *wk, const where *at,
 
 /* Adaptive interpolation: interpolate where every neighbour saw the same
  * surface from the same side with the same lights, trace with the
- * neighbourhood and inclusion where they disagree or missed. */
-static bool uniform(const worker *wk, const int *nb, int nn)
+ * neighbourhood and inclusion where they disagree.  Where every neighbour
+ * missed, interpolate background only when the neighbours are at most
+ * ADAPTIVE_BG_SPACING pixels away (a solid hidden between them is then a
+ * sliver), and trace farther apart. */
+#ifndef ADAPTIVE_BG_SPACING
+#define ADAPTIVE_BG_SPACING 2
+#endif
+static bool uniform(const worker *wk, const int *nb, int nn, int h)
 {
-	if (nn < 2 || wk->id[nb[0]] < 0)
+	if (nn < 2 || (wk->id[nb[0]] < 0 && h > ADAPTIVE_BG_SPACING))
 		return false;
 	for (int i = 1; i < nn; i++)
 		if (wk->id[nb[i]] != wk->id[nb[0]] || wk->side[nb[i]] != wk->side[nb[0]] ||
@@ -279,6 +285,7 @@ typedef struct pyramid {
 	worker *wk;
 	int x0, y0, w, h;
 	int alg;              /* VC_ALG_* of the current level */
+	int spacing;          /* its neighbours are this many pixels away */
 	uint8_t step;         /* gen value written by the current step */
 	vc_level_stats *ls;
 } pyramid;
@@ -314,7 +321,7 @@ static void compute(pyramid *py, int x, int y, const int dx[4],
 	wk->gen[at.li] = py->step;
 	py->ls->points[py->alg]++;
 	if (py->alg == VC_ALG_INTERPOLATE ||
-	    (py->alg == VC_ALG_ADAPTIVE && uniform(wk, nb, nn))) {
+	    (py->alg == VC_ALG_ADAPTIVE && uniform(wk, nb, nn, py->spacing))) {
 		interpolate(job, wk, &at, nb, gnb, nn);
 	} else {
 		if (py->alg == VC_ALG_ADAPTIVE)
@@ -337,6 +344,7 @@ static void double_level(pyramid *py, int h)
 	static const int cross_x[4] = { 0, -1, 1, 0 }, cross_y[4] = { -1, 0, 0, 1 };
 	int dx[4], dy[4];
 	int w = py->w, hh = py->h;
+	py->spacing = h;
 	for (int i = 0; i < 4; i++) {
 		dx[i] = diag_x[i] * h;
 		dy[i] = diag_y[i] * h;
@@ -460,7 +468,7 @@ void dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
 	vc_schedule sc = job->schedule;
 	int k = vc_schedule_levels(&sc);
 	memset(wk->gen, GEN_NONE, (size_t)w * (size_t)h);
-	pyramid py = { job, wk, x0, y0, w, h, VC_ALG_EXACT, 1, &wk->level[0] };
+	pyramid py = { job, wk, x0, y0, w, h, VC_ALG_EXACT, 0, 1, &wk->level[0] };
 	vc_level_stats t0;
 	snapshot(wk, &t0);
 	vc_tile_view view;

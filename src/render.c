@@ -66,8 +66,8 @@ VC_API vc_schedule vc_policy_auto(void *ctx, const vc_tile_view *t)
 	vc_schedule sc = { k, 0, 0, 0 };
 	if (t->surfaces == 0 || k == 0)
 		return sc;
-	sc.inclusion = 1;
-	sc.adaptive = k - 1;
+	sc.adaptive = k < 2 ? k : 2;
+	sc.inclusion = k - sc.adaptive;
 	return sc;
 }
 

@@ -66,7 +66,7 @@ static void render(vc_scene *s, const char *code, int threads, int tile,
 	o.threads = threads;
 	o.tile = tile;
 	if (!strcmp(code, "auto")) {
-		o.schedule.inclusion = 5;
+		o.schedule.inclusion = VC_AUTO_LEVELS;
 		o.policy = vc_policy_auto;
 	} else {
 		assert_int_equal(vc_schedule_parse(code, &o.schedule), VC_OK);
@@ -461,20 +461,23 @@ static void auto_policy_rule(void **state)
 	(void)state;
 	vc_tile_view t;
 	memset(&t, 0, sizeof t);
-	t.levels = 5;
+	t.levels = 4;
 	t.points = 9;
 	t.background = 9;
 	vc_schedule sc = vc_policy_auto(NULL, &t);
-	assert_true(sc.inclusion == 5 && sc.adaptive == 0 && sc.neighbour == 0 &&
+	assert_true(sc.inclusion == 4 && sc.adaptive == 0 && sc.neighbour == 0 &&
 	            sc.interpolate == 0);
 	t.background = 0;
 	t.surfaces = 1;
 	sc = vc_policy_auto(NULL, &t);
-	assert_true(sc.inclusion == 1 && sc.adaptive == 4 && sc.neighbour == 0);
+	assert_true(sc.inclusion == 2 && sc.adaptive == 2 && sc.neighbour == 0);
 	t.surfaces = 3;
 	t.background = 2;
 	sc = vc_policy_auto(NULL, &t);
-	assert_true(sc.inclusion == 1 && sc.adaptive == 4);
+	assert_true(sc.inclusion == 2 && sc.adaptive == 2);
+	t.levels = 1;
+	sc = vc_policy_auto(NULL, &t);
+	assert_true(sc.inclusion == 0 && sc.adaptive == 1);
 }
 
 /* Interpolation: no ray at all, colour between its neighbours'. */

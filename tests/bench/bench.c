@@ -28,7 +28,6 @@
 #define MAX_SIZES 4
 #define MAX_THREADS 4
 #define MAX_ROWS 4096
-#define AUTO_LEVELS 5
 
 typedef struct row {
 	char scene[64];
@@ -89,7 +88,7 @@ static int set_options(const char *code, vc_render_options *o, int threads)
 	vc_render_options_default(o);
 	o->threads = threads;
 	if (!strcmp(code, "auto")) {
-		o->schedule.inclusion = AUTO_LEVELS;
+		o->schedule.inclusion = VC_AUTO_LEVELS;
 		o->policy = vc_policy_auto;
 		return 1;
 	}
@@ -154,6 +153,9 @@ static int measure(const vc_scene *s, const char *name, const char *code,
 	vc_stats st;
 	if (runs > 64)
 		runs = 64;
+	/* one render untimed: the first touches fresh pages */
+	if (vc_render(s, &o, &f->fb, &st) != VC_OK)
+		return 0;
 	for (int i = 0; i < runs; i++) {
 		if (vc_render(s, &o, &f->fb, &st) != VC_OK)
 			return 0;
