@@ -2,11 +2,12 @@
  * doubling.c - successive doubling within one tile (PAPER.md sections
  * 4-8).
  *
- * Lattice.  With k = x + y + z levels, the coarse points of a w x h tile
- * are the columns C(2^k) = { multiples of 2^k below w } u { w - 1 } times
- * the rows R(2^k) likewise: the last row and column are always coarse, so
- * any size works.  Halving the stride from 2h to h adds the columns
- * N(h) = { odd multiples of h } \ { w - 1 } (and rows likewise); then
+ * Lattice.  With k levels (x + y + z + w of the schedule), the coarse
+ * points of a w x h tile are the columns C(2^k) = { multiples of 2^k
+ * below w } u { w - 1 } times the rows R(2^k) likewise: the last row and
+ * column are always coarse, so any size works.  Halving the stride from
+ * 2h to h adds the columns N(h) = { odd multiples of h } \ { w - 1 } (and
+ * rows likewise); then
  *   step 1 computes N_c(h) x N_r(h) from the four diagonal neighbours,
  *   step 2 computes N_c(h) x R(2h) and C(2h) x N_r(h) from the four cross
  *          neighbours,
@@ -22,10 +23,26 @@
  * neighbour saw from the front; with the rule, a convex solid comes out
  * exact.
  *
+ * The guard: once vecindad-inclusion has its point, it looks through the
+ * envelopes for a solid no neighbour saw in front of it
+ * (csg_first_hit_unknown), which settles the paper's pathological case
+ * (Fig. 13-14) at the price of envelope tests and, near other solids, a
+ * few surface tests.
+ *
  * Background neighbourhoods, a rule the paper does not give: when every
  * neighbour missed, vecindad-inclusion traces the point exactly (it costs
  * envelope tests only when nothing is there, and it cannot skip a small
  * solid); vecindad and interpolation take background.
+ *
+ * Adaptive interpolation, vecino's fourth algorithm: a point whose
+ * neighbours agree on surface, side and lit lights is interpolated, any
+ * other is computed by vecindad-inclusion; all-background neighbourhoods
+ * are interpolated only at the last levels (see uniform()).  It loses
+ * what lies wholly between the points of its first level, as
+ * interpolation does, and nothing else.
+ *
+ * Empty tiles: a tile whose cone of rays meets no leaf envelope is
+ * background without a ray, whatever the schedule.
  */
 #include <math.h>
 #include <stdlib.h>
