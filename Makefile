@@ -44,7 +44,7 @@ CLI_OBJ := $(BUILD)/obj/src/cli.o
 TEST_SRC := $(sort $(wildcard tests/test_*.c))
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 
-.PHONY: all deps demo test check clean lint-man bench
+.PHONY: all deps demo test check clean lint-man bench bench-peer
 all: $(BUILD)/vecino $(BUILD)/libvecino.a $(BUILD)/libvecino.so
 
 $(BUILD)/obj/%.o: %.c
@@ -82,6 +82,11 @@ bench: all $(BUILD)/bench
 	    -d tests/bench $(BENCH_SCENES)
 	gnuplot tests/bench/speed_error.gp
 	@echo "wrote tests/bench/results.md, results.csv, speed_error.png"
+
+# vecino against POV-Ray on the paper's objects (tests/bench/peer.sh).
+bench-peer: all
+	@sh .ci/install-deps povray imagemagick bc
+	VECINO=$(BUILD)/vecino sh tests/bench/peer.sh tests/bench
 
 deps:
 	@sh .ci/install-deps
