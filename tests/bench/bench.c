@@ -14,6 +14,8 @@
  * usage: bench [-r runs] [-t threads,...] [-s WxH,...] [-c codes]
  *              [-g growth-size] [-n max-growth] [-d outdir] scene.scn...
  * Writes outdir/results.csv, outdir/results.md, outdir/speed_error.dat.
+ *        bench -T tile,... [-r runs] [-s WxH] [-c codes] scene.scn...
+ * measures the tile sizes instead and prints a markdown table.
  */
 #include <math.h>
 #include <stdbool.h>
@@ -83,10 +85,13 @@ static double median(double *t, int n)
 	return n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
 }
 
+static int tile_side;  /* 0: the default */
+
 static int set_options(const char *code, vc_render_options *o, int threads)
 {
 	vc_render_options_default(o);
 	o->threads = threads;
+	o->tile = tile_side;
 	if (!strcmp(code, "auto")) {
 		o->schedule.inclusion = VC_AUTO_LEVELS;
 		o->policy = vc_policy_auto;
@@ -567,6 +572,43 @@ static int split(char *s, char **out, int max)
 	return n;
 }
 
+/* Render time and work of each code at each tile side, summed over the
+ * scenes, at the first size and the first thread count. */
+static int tile_study(const plan *p, char *tiles_arg)
+{
+	char *parts[16];
+	int nt = split(tiles_arg, parts, 16), w = p->sizes[0][0], h = p->sizes[0][1];
+	printf("| schedule | tile | seconds (sum over scenes) | surf/px (mean) | incl/px (mean) |\n"
+	       "|---|---|---|---|---|\n");
+	for (int c = -1; c < p->ncodes; c++) {
+		const char *code = c < 0 ? "000" : p->codes[c];
+		for (int t = 0; t < nt; t++) {
+			tile_side = atoi(parts[t]);
+			double secs = 0, surf = 0, incl = 0;
+			for (int k = 0; k < p->nscenes; k++) {
+				vc_scene *s = vc_scene_new();
+				FILE *in = fopen(p->scenes[k], "rb");
+				frame f;
+				row r;
+				if (!s || !in || vc_scene_parse_file(s, in, p->scenes[k]) != VC_OK ||
+				    vc_set_image(s, w, h) != VC_OK || !frame_alloc(&f, w, h) ||
+				    !measure(s, p->scenes[k], code, p->threads[0], p->runs, &f, &r)) {
+					fprintf(stderr, "bench: %s %s tile %d failed\n", p->scenes[k], code, tile_side);
+					return 1;
+				}
+				fclose(in);
+				secs += r.seconds;
+				surf += r.surf_px / p->nscenes;
+				incl += r.incl_px / p->nscenes;
+				frame_free(&f);
+				vc_scene_destroy(s);
+			}
+			printf("| %s | %d | %.4f | %.3f | %.3f |\n", code, tile_side, secs, surf, incl);
+		}
+	}
+	return 0;
+}
+
 int main(int argc, char **argv)
 {
 	plan p;
@@ -577,6 +619,7 @@ int main(int argc, char **argv)
 	const char *outdir = "tests/bench";
 	p.growth_w = 640;
 	p.growth_h = 360;
+	char tiles_buf[128] = "";
 	int i = 1;
 	for (; i < argc && argv[i][0] == '-'; i += 2) {
 		if (i + 1 >= argc) {
@@ -590,6 +633,7 @@ int main(int argc, char **argv)
 		else if (!strcmp(argv[i], "-c")) snprintf(codes_buf, sizeof codes_buf, "%s", v);
 		else if (!strcmp(argv[i], "-d")) outdir = v;
 		else if (!strcmp(argv[i], "-n")) p.growth_max = atoi(v);
+		else if (!strcmp(argv[i], "-T")) snprintf(tiles_buf, sizeof tiles_buf, "%s", v);
 		else if (!strcmp(argv[i], "-g")) {
 			if (sscanf(v, "%dx%d", &p.growth_w, &p.growth_h) != 2)
 				return 2;
@@ -621,6 +665,8 @@ int main(int argc, char **argv)
 		return 2;
 	}
 
+	if (tiles_buf[0])
+		return tile_study(&p, tiles_buf);
 	for (int k = 0; k < p.nscenes; k++) {
 		vc_scene *s = vc_scene_new();
 		FILE *in = fopen(p.scenes[k], "rb");
