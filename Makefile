@@ -1,6 +1,7 @@
 # vecino - build, test, demo.  `make` builds build/vecino and both libraries.
-# SANITIZE=1 builds into build/san with ASan + UBSan; WERROR=1 adds -Werror;
-# BUILD=dir builds elsewhere.
+# SANITIZE=1 builds into build/san with ASan + UBSan, SANITIZE=thread into
+# build/tsan with TSan (CC=clang, libomp: see `make race`); WERROR=1 adds
+# -Werror; BUILD=dir builds elsewhere.
 
 CC      ?= cc
 PREFIX  ?= /usr/local
@@ -16,6 +17,10 @@ PKGCONFIGDIR = $(LIBDIR)/pkgconfig
 ifeq ($(SANITIZE),1)
 BUILD   ?= build/san
 SANFLAGS := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+OPT     := -O1 -g
+else ifeq ($(SANITIZE),thread)
+BUILD   ?= build/tsan
+SANFLAGS := -fsanitize=thread -fno-omit-frame-pointer
 OPT     := -O1 -g
 else
 BUILD   ?= build
@@ -44,7 +49,7 @@ CLI_OBJ := $(BUILD)/obj/src/cli.o
 TEST_SRC := $(sort $(wildcard tests/test_*.c))
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 
-.PHONY: all deps demo test check clean lint-man bench bench-peer
+.PHONY: all deps demo test check clean lint-man bench bench-peer hard-report
 all: $(BUILD)/vecino $(BUILD)/libvecino.a $(BUILD)/libvecino.so
 
 $(BUILD)/obj/%.o: %.c
@@ -66,6 +71,16 @@ $(BUILD)/tests/%: tests/%.c $(BUILD)/libvecino.a tests/testutil.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -fvisibility=default -o $@ $< \
 	    $(BUILD)/libvecino.a $(CMOCKA_LIBS) $(LDLIBS)
+
+# test_alloc fails the N-th allocation, the library's own malloc calls too.
+$(BUILD)/tests/test_alloc: LDLIBS += -Wl,--wrap=malloc,--wrap=realloc,--wrap=calloc
+
+$(BUILD)/hard: tests/hard/hard.c $(BUILD)/libvecino.a
+	$(CC) $(CPPFLAGS) $(CFLAGS) -o $@ $< $(BUILD)/libvecino.a $(LDLIBS)
+
+# The hard cases' wrong pixels per case and schedule (tests/hard/).
+hard-report: $(BUILD)/hard
+	$(BUILD)/hard --report
 
 $(BUILD)/bench: tests/bench/bench.c $(BUILD)/libvecino.a
 	$(CC) $(CPPFLAGS) $(CFLAGS) -o $@ $< $(BUILD)/libvecino.a $(LDLIBS)
@@ -95,10 +110,12 @@ deps:
 test: deps
 	$(MAKE) check
 
-check: all $(TEST_BIN)
+check: all $(TEST_BIN) $(BUILD)/hard
 	@set -e; for t in $(TEST_BIN); do echo "== $$t"; \
 	    VECINO_SRC=$(CURDIR) $$t; done
+	$(BUILD)/hard
 	VECINO=$(BUILD)/vecino sh tests/test_cli.sh
+	VECINO=$(BUILD)/vecino sh tests/test_badinput.sh
 	VECINO=$(BUILD)/vecino sh tests/test_paper.sh
 	@if [ "$(SANITIZE)" != 1 ]; then sh tests/test_symbols.sh $(BUILD)/libvecino.so; fi
 	VECINO=$(BUILD)/vecino sh tests/test_cli_extra.sh
@@ -164,6 +181,46 @@ embed-test: all
 
 # `make fuzz`: the libFuzzer targets of tests/fuzz (clang, ASan + UBSan).
 include tests/fuzz/fuzz.mk
+
+# ---- race: the OpenMP driver under ThreadSanitizer ---------------------------
+# TSan cannot see GCC's libgomp synchronise, so this builds with clang and
+# LLVM's libomp (libomp-dev) into $(BUILD)/tsan.  LLVM's Archer tool
+# (libarcher.so, loaded by libomp) tells TSan what the OpenMP constructs
+# order, and TSan ignores the accesses of the libraries it did not
+# instrument (libomp's own bookkeeping among them), as Archer asks.  The
+# tests that render at several thread counts run, and the CLI with 3
+# threads; a deliberate race in a parallel loop is reported by this setup.
+.PHONY: race memcheck
+ARCHER ?= $(firstword $(wildcard /usr/lib/llvm-*/lib/libarcher.so))
+TSAN_ENV = TSAN_OPTIONS="halt_on_error=1 ignore_noninstrumented_modules=1" \
+           $(if $(ARCHER),OMP_TOOL_LIBRARIES=$(ARCHER))
+ifeq ($(SANITIZE),thread)
+race: $(BUILD)/vecino $(BUILD)/tests/test_render $(BUILD)/tests/test_doubling
+	@set -e; for t in test_render test_doubling; do \
+	    echo "== $(BUILD)/tests/$$t (TSan)"; \
+	    $(TSAN_ENV) VECINO_SRC=$(CURDIR) $(BUILD)/tests/$$t; done
+	$(TSAN_ENV) $(BUILD)/vecino -q --threads 3 --tile 40 --schedule 222 \
+	    -W 200 -H 150 scenes/holes.scn -o $(BUILD)/race.png
+	@echo "race: no data race reported"
+else
+race:
+	$(MAKE) --no-print-directory race SANITIZE=thread CC=clang BUILD=$(BUILD)/tsan
+endif
+
+# ---- memcheck: valgrind over a subset of the plain build -------------------
+VALGRIND = valgrind -q --error-exitcode=1 --leak-check=full \
+           --show-leak-kinds=definite,indirect \
+           --errors-for-leak-kinds=definite,indirect
+memcheck: $(BUILD)/vecino $(BUILD)/tests/test_parse $(BUILD)/tests/test_png_exr \
+          $(BUILD)/tests/test_doubling
+	@set -e; for t in test_parse test_png_exr test_doubling; do \
+	    echo "== valgrind $(BUILD)/tests/$$t"; \
+	    VECINO_SRC=$(CURDIR) $(VALGRIND) $(BUILD)/tests/$$t >/dev/null; done
+	$(VALGRIND) $(BUILD)/vecino -q --threads 2 --schedule 222 --shadows \
+	    -W 96 -H 72 scenes/bottle.scn -o $(BUILD)/memcheck.png
+	$(VALGRIND) $(BUILD)/vecino -q --threads 1 --aov z,normal,id \
+	    -W 64 -H 48 scenes/holes.scn -o $(BUILD)/memcheck.exr
+	@echo "memcheck: valgrind found no error"
 
 clean:
 	rm -rf build out

@@ -237,7 +237,9 @@ typedef struct vc_tile_view {
 
 /* Picks a tile's schedule once its coarse level is traced.  The result
  * must have the same x + y + z as the base schedule (the coarse level is
- * already fixed); otherwise the base schedule is used. */
+ * already fixed); otherwise the base schedule is used.  It is called from
+ * the render's threads, several at a time: whatever it changes through
+ * ctx needs its own synchronisation. */
 typedef vc_schedule (*vc_policy_fn)(void *ctx, const vc_tile_view *tile);
 
 /* The rule behind `--schedule auto` (documented in vecino(1)), meant for
@@ -324,7 +326,10 @@ typedef int (*vc_write_fn)(void *ctx, const void *data, size_t len);
 #define VC_PNG_16BIT 1u  /* 16-bit linear PNG instead of 8-bit sRGB */
 
 /* PNG of fb's rgba.  The path form writes a temporary file beside path and
- * renames it over path only on success: path is never left truncated. */
+ * renames it over path only on success: path is never left truncated.  A
+ * symbolic link is followed (the file it names is replaced, the link
+ * stays); a path that is not a regular file (/dev/null, a FIFO) is
+ * written into directly. */
 vc_status vc_write_png(const char *path, const vc_framebuffer *fb,
                        unsigned flags);
 vc_status vc_write_png_to(vc_write_fn write, void *ctx,

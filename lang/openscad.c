@@ -12,9 +12,10 @@
  * solids.  Subtrees marked '*' or '%' are not part of the model, so what
  * they hold (even a construct vecino refuses) never fails the read; '%'
  * parts are still walked, without building anything, because OpenSCAD
- * frames them too.  The builder gathers the model's axis-aligned bounding
- * box on the way for the default camera, which is OpenSCAD's preview
- * camera after --viewall --autocenter.
+ * frames them too.  The builder keeps each node's box as OpenSCAD bounds
+ * it, and a last walk (frame_node) gathers the box OpenSCAD's preview
+ * frames, for the default camera: OpenSCAD's after --viewall
+ * --autocenter.
  *
  * Errors go through vc_scene_fail() with the place of the offending token
  * (syntax) or of the construct's name (values, unsupported constructs).
@@ -67,6 +68,7 @@ typedef struct osc_node {
 	unsigned mods;       /* MOD_* */
 	int32_t arg, nargs;  /* its arguments: arg[arg .. arg + nargs - 1] */
 	int32_t child, next; /* first child, next sibling; -1 for none */
+	int32_t tail;        /* last child, while parsing */
 } osc_node;
 
 typedef struct osc_arg {
@@ -93,8 +95,12 @@ typedef struct osc_box {
 	double lo[3], hi[3];
 } osc_box;
 
-/* What a built node is: a solid, or nothing at all (an empty group), which
- * its parent leaves out as if it were not written. */
+/* The state of a node after building: built to a solid (inside '%', to
+ * the box of one), and walked by frame_node() as a root of its own. */
+enum { NS_SOLID = 1, NS_ROOTED = 2 };
+
+/* What a built node is: a solid, or nothing at all (what an empty group
+ * is: the empty set). */
 #define NOTHING ((vc_solid)-1)
 
 typedef struct osc_parser {
@@ -111,16 +117,21 @@ typedef struct osc_parser {
 	osc_arg *arg;   size_t narg, argsize;
 	osc_value *val; size_t nval, valsize;
 	int depth, vdepth;            /* of nested calls, of nested vectors */
+	int32_t vres;                 /* the value the last value rule read */
 	int disabled;                 /* open '*' subtrees while parsing */
 	int32_t root;                 /* the first '!' node, or -1 */
 	/* builder */
 	vc_solid *kid; osc_box *kidbox; size_t nkid, kidsize;
 	double *xf; size_t nxf, xfsize;  /* world matrices, 12 doubles each */
 	int ghost;                    /* > 0 inside '%': boxes only, no errors */
-	int painted;                  /* > 0 inside a color() that paints */
+	int32_t painter;              /* the color() node that paints, or -1 */
+	vc_material paint;            /* with this */
 	int has;                      /* whether the last built node is a solid */
 	vc_solid result;              /* which one (NOTHING inside '%') */
-	osc_box resbox;               /* and its box */
+	osc_box resbox;               /* and its box, as OpenSCAD bounds it */
+	osc_box *nbox;                /* each built node's resbox */
+	uint8_t *nstate;              /* each node: NS_* */
+	int64_t fvisits;              /* frame_node() calls so far */
 	osc_box frame;                /* everything OpenSCAD would frame */
 	int64_t objects;
 } osc_parser;
@@ -312,8 +323,9 @@ static int convert_number(const char *text, size_t len, double *out)
 	return 1;
 }
 
-/* Reads the next token into P->t. */
-static vc_status next(osc_parser *P)
+/* Reads the next token into P->t.  Kept out of line: the recursive
+ * parser calls it, and its buffers would swell their frames. */
+static NOINLINE vc_status next(osc_parser *P)
 {
 	osc_token *t = &P->t;
 	vc_status st;
@@ -475,8 +487,8 @@ static int grow(void **arr, size_t *size, size_t need, size_t elem)
 	return 1;
 }
 
-/* A new value of kind at the current token; its index in *out. */
-static vc_status new_value(osc_parser *P, int kind, int32_t *out)
+/* A new value of kind at the current token; its index in P->vres. */
+static NOINLINE vc_status new_value(osc_parser *P, int kind)
 {
 	if (!grow((void **)&P->val, &P->valsize, P->nval + 1, sizeof *P->val))
 		return no_memory(P);
@@ -487,7 +499,7 @@ static vc_status new_value(osc_parser *P, int kind, int32_t *out)
 	v->line = P->t.line;
 	v->col = P->t.col;
 	v->first = v->next = -1;
-	*out = (int32_t)P->nval++;
+	P->vres = (int32_t)P->nval++;
 	return VC_OK;
 }
 
@@ -498,28 +510,28 @@ static void end_value(osc_parser *P, int32_t vi)
 	v->len = (size_t)(P->prev_end - v->text);
 }
 
-static vc_status value(osc_parser *P, int32_t *out);
+static vc_status value(osc_parser *P);
 
 /* vector = "[" [ value { "," value } [ "," ] ] "]" .
  * range  = "[" value ":" value [ ":" value ] "]" .
- * Elements are chained through their next field. */
-static NOINLINE vc_status vector(osc_parser *P, int32_t vi)
+ * Elements are chained through their next field.  On the recursive
+ * path, as value() is. */
+static vc_status vector(osc_parser *P, int32_t vi)
 {
 	const int line = P->t.line, col = P->t.col;
 	int32_t last = -1;
+	int sep = OT_COMMA;
 	vc_status st;
 	if ((st = next(P)) != VC_OK)
 		return st;
-	int sep = OT_COMMA;
 	while (!check(P, OT_RBRACKET)) {
-		int32_t e;
-		if ((st = value(P, &e)) != VC_OK)
+		if ((st = value(P)) != VC_OK)
 			return st;
 		if (last < 0)
-			P->val[vi].first = e;
+			P->val[vi].first = P->vres;
 		else
-			P->val[last].next = e;
-		last = e;
+			P->val[last].next = P->vres;
+		last = P->vres;
 		if (++P->val[vi].n == 1 && check(P, OT_COLON)) {
 			P->val[vi].kind = V_RANGE;
 			sep = OT_COLON;
@@ -552,18 +564,15 @@ static int word_value(osc_value *v, const osc_token *t, double sign)
 	}
 }
 
-/* value = [ "+" | "-" ] ( NUMBER | "inf" | "nan" ) | "true" | "false"
- *       | "undef" | STRING | vector | range .
- * When word is not NULL, the value is that word, already consumed. */
-static vc_status value_at(osc_parser *P, const osc_token *word, int32_t *out)
+/* A value that is not a vector, into P->vres.  When word is not NULL, the
+ * value is that word, already consumed. */
+static NOINLINE vc_status scalar(osc_parser *P, const osc_token *word)
 {
 	vc_status st;
-	if (++P->vdepth > OSC_MAXDEPTH)
-		return error_at(P, VC_ERR_LIMIT, P->t.line, P->t.col,
-		                "nesting too deep (limit %d)", OSC_MAXDEPTH);
-	if ((st = new_value(P, V_NUMBER, out)) != VC_OK)
+	if ((st = new_value(P, V_NUMBER)) != VC_OK)
 		return st;
-	osc_value *v = &P->val[*out];
+	const int32_t vi = P->vres;
+	osc_value *v = &P->val[vi];
 	if (word) {
 		v->text = word->text;
 		v->line = word->line;
@@ -580,38 +589,49 @@ static vc_status value_at(osc_parser *P, const osc_token *word, int32_t *out)
 			sign = check(P, OT_MINUS) ? -1 : 1;
 			if ((st = next(P)) != VC_OK)
 				return st;
-			v = &P->val[*out];
 			if (!check(P, OT_NUMBER) && !check_word(P, "inf")
 			    && !check_word(P, "nan"))
 				return error_near(P, "number expected");
 		}
-		if (check(P, OT_NUMBER)) {
+		if (check(P, OT_NUMBER))
 			v->num = sign * P->t.num;
-		} else if (check(P, OT_NAME) && word_value(v, &P->t, sign)) {
-			/* taken */
-		} else if (check(P, OT_STRING)) {
+		else if (check(P, OT_STRING))
 			v->kind = V_STRING;
-		} else if (check(P, OT_LBRACKET)) {
-			v->kind = V_VECTOR;
-			if ((st = vector(P, *out)) != VC_OK)
-				return st;
-			end_value(P, *out);
-			P->vdepth--;
-			return VC_OK;
-		} else {
+		else if (!check(P, OT_NAME) || !word_value(v, &P->t, sign))
 			return error_near(P, "value expected");
-		}
 		if ((st = next(P)) != VC_OK)
 			return st;
 	}
-	end_value(P, *out);
-	P->vdepth--;
+	end_value(P, vi);
+	P->vres = vi;
 	return VC_OK;
 }
 
-static vc_status value(osc_parser *P, int32_t *out)
+static NOINLINE vc_status too_deep(osc_parser *P)
 {
-	return value_at(P, NULL, out);
+	return error_at(P, VC_ERR_LIMIT, P->t.line, P->t.col,
+	                "nesting too deep (limit %d)", OSC_MAXDEPTH);
+}
+
+/* value = [ "+" | "-" ] ( NUMBER | "inf" | "nan" ) | "true" | "false"
+ *       | "undef" | STRING | vector | range .
+ * Its index in P->vres. */
+static vc_status value(osc_parser *P)
+{
+	vc_status st;
+	if (++P->vdepth > OSC_MAXDEPTH)
+		return too_deep(P);
+	if (!check(P, OT_LBRACKET)) {
+		st = scalar(P, NULL);
+	} else if ((st = new_value(P, V_VECTOR)) == VC_OK) {
+		const int32_t vi = P->vres;
+		if ((st = vector(P, vi)) == VC_OK) {
+			end_value(P, vi);
+			P->vres = vi;
+		}
+	}
+	P->vdepth--;
+	return st;
 }
 
 /* arguments = [ argument { "," argument } [ "," ] ] .
@@ -639,8 +659,9 @@ static NOINLINE vc_status arguments(osc_parser *P, int32_t ni)
 				word = &name;
 			}
 		}
-		if ((st = value_at(P, word, &a.value)) != VC_OK)
+		if ((st = word ? scalar(P, word) : value(P)) != VC_OK)
 			return st;
+		a.value = P->vres;
 		P->arg[P->narg++] = a;
 		P->node[ni].nargs++;
 		if (!check(P, OT_COMMA))
@@ -667,9 +688,9 @@ static int scad_word(const osc_token *t)
 
 #define SCAD_HINT " (vecino reads OpenSCAD's CSG export: openscad -o model.csg model.scad)"
 
-/* A new node for the call at the current name, last child of parent. */
-static vc_status new_node(osc_parser *P, int32_t parent, int32_t *last,
-                          unsigned mods, int32_t *out)
+/* A new node for the call at the current name, last child of parent;
+ * its index in P->nnode - 1. */
+static NOINLINE vc_status new_node(osc_parser *P, int32_t parent, unsigned mods)
 {
 	if (!grow((void **)&P->node, &P->nodesize, P->nnode + 1, sizeof *P->node))
 		return no_memory(P);
@@ -681,82 +702,92 @@ static vc_status new_node(osc_parser *P, int32_t parent, int32_t *last,
 	nd->col = P->t.col;
 	nd->mods = mods;
 	nd->arg = nd->nargs = 0;
-	nd->child = nd->next = -1;
-	if (*last < 0)
-		P->node[parent].child = ni;
+	nd->child = nd->next = nd->tail = -1;
+	osc_node *pa = &P->node[parent];
+	if (pa->tail < 0)
+		pa->child = ni;
 	else
-		P->node[*last].next = ni;
-	*last = ni;
-	*out = ni;
+		P->node[pa->tail].next = ni;
+	pa->tail = ni;
+	if ((mods & MOD_ROOT) && P->disabled == 0 && P->root < 0)
+		P->root = ni;
 	return VC_OK;
+}
+
+/* What may not start a statement: "unexpected 't'", or after modifiers
+ * "name expected"; a word of the .scad language. */
+static NOINLINE vc_status bad_statement(osc_parser *P, unsigned mods)
+{
+	char shown[LEX_SHOW_MAX + 3];
+	if (check(P, OT_NAME))
+		return error_at(P, VC_ERR_SYNTAX, P->t.line, P->t.col,
+		                "unsupported OpenSCAD construct %s" SCAD_HINT,
+		                show_token(&P->t, shown, sizeof shown));
+	if (mods)
+		return error_near(P, "name expected");
+	return error_at(P, VC_ERR_SYNTAX, P->t.line, P->t.col, "unexpected %s",
+	                show_token(&P->t, shown, sizeof shown));
+}
+
+static unsigned modifier(int kind)
+{
+	return kind == OT_BANG ? MOD_ROOT : kind == OT_HASH ? MOD_HIGHLIGHT
+	     : kind == OT_PERCENT ? MOD_BACKGROUND
+	     : kind == OT_STAR ? MOD_DISABLE : 0;
+}
+
+/* The call of node ni from its name to its ')'. */
+static NOINLINE vc_status call(osc_parser *P, int32_t ni)
+{
+	vc_status st;
+	if ((st = next(P)) != VC_OK)
+		return st;
+	const int line = P->t.line, col = P->t.col;
+	if (!check(P, OT_LPAREN))
+		return error_near(P, "'(' expected");
+	if ((st = next(P)) != VC_OK || (st = arguments(P, ni)) != VC_OK)
+		return st;
+	return check_match(P, OT_RPAREN, line, col);
 }
 
 /* statement = ";" | { modifier } call ( ";" | "{" { statement } "}"
  *                                     | statement ) .
  * modifier  = "!" | "#" | "%" | "*" .
  * call      = NAME "(" arguments ")" .
- * The statement becomes the last child of parent; *last is the parent's
- * last child so far. */
-static vc_status statement(osc_parser *P, int32_t parent, int32_t *last)
+ * The statement becomes the last child of parent.  On the recursive
+ * path: a small frame, the work in the helpers. */
+static vc_status statement(osc_parser *P, int32_t parent)
 {
-	unsigned mods = 0;
+	unsigned mods = 0, m;
 	vc_status st;
 	if (check(P, OT_SEMI))
 		return next(P);
 	if (++P->depth > OSC_MAXDEPTH)
-		return error_at(P, VC_ERR_LIMIT, P->t.line, P->t.col,
-		                "nesting too deep (limit %d)", OSC_MAXDEPTH);
-	for (;;) {
-		int k = P->t.kind;
-		unsigned m = k == OT_BANG ? MOD_ROOT : k == OT_HASH ? MOD_HIGHLIGHT
-		           : k == OT_PERCENT ? MOD_BACKGROUND
-		           : k == OT_STAR ? MOD_DISABLE : 0;
-		if (!m)
-			break;
+		return too_deep(P);
+	while ((m = modifier(P->t.kind)) != 0) {
 		mods |= m;
 		if ((st = next(P)) != VC_OK)
 			return st;
 	}
-	if (!check(P, OT_NAME)) {
-		if (mods)
-			return error_near(P, "name expected");
-		char shown[LEX_SHOW_MAX + 3];
-		return error_at(P, VC_ERR_SYNTAX, P->t.line, P->t.col,
-		                "unexpected %s", show_token(&P->t, shown, sizeof shown));
-	}
-	if (scad_word(&P->t)) {
-		char shown[LEX_SHOW_MAX + 3];
-		return error_at(P, VC_ERR_SYNTAX, P->t.line, P->t.col,
-		                "unsupported OpenSCAD construct %s" SCAD_HINT,
-		                show_token(&P->t, shown, sizeof shown));
-	}
-	int32_t ni = -1;
-	if ((st = new_node(P, parent, last, mods, &ni)) != VC_OK)
+	if (!check(P, OT_NAME) || scad_word(&P->t))
+		return bad_statement(P, mods);
+	if ((st = new_node(P, parent, mods)) != VC_OK)
 		return st;
-	if ((mods & MOD_ROOT) && P->disabled == 0 && P->root < 0)
-		P->root = ni;
-	if ((st = next(P)) != VC_OK)
+	const int32_t ni = (int32_t)P->nnode - 1;
+	if ((st = call(P, ni)) != VC_OK)
 		return st;
-	const int pline = P->t.line, pcol = P->t.col;
-	if (!check(P, OT_LPAREN))
-		return error_near(P, "'(' expected");
-	if ((st = next(P)) != VC_OK || (st = arguments(P, ni)) != VC_OK
-	    || (st = check_match(P, OT_RPAREN, pline, pcol)) != VC_OK)
-		return st;
-	int32_t clast = -1;
 	P->disabled += (mods & MOD_DISABLE) != 0;
 	if (check(P, OT_SEMI)) {
 		st = next(P);
 	} else if (check(P, OT_LBRACE)) {
-		const int bline = P->t.line, bcol = P->t.col;
+		const int line = P->t.line, col = P->t.col;
 		st = next(P);
 		while (st == VC_OK && !check(P, OT_RBRACE) && !check(P, OT_EOF))
-			st = statement(P, ni, &clast);
+			st = statement(P, ni);
 		if (st == VC_OK)
-			st = check_match(P, OT_RBRACE, bline, bcol);
-	} else if (check(P, OT_NAME) || check(P, OT_BANG) || check(P, OT_HASH)
-	           || check(P, OT_PERCENT) || check(P, OT_STAR)) {
-		st = statement(P, ni, &clast);
+			st = check_match(P, OT_RBRACE, line, col);
+	} else if (check(P, OT_NAME) || modifier(P->t.kind)) {
+		st = statement(P, ni);
 	} else {
 		st = error_near(P, "';' expected");
 	}
@@ -768,9 +799,8 @@ static vc_status statement(osc_parser *P, int32_t parent, int32_t *last)
 /* file = { statement } EOF . */
 static vc_status file_rule(osc_parser *P)
 {
-	int32_t last = -1;
 	while (!check(P, OT_EOF)) {
-		vc_status st = statement(P, 0, &last);
+		vc_status st = statement(P, 0);
 		if (st != VC_OK)
 			return st;
 	}
@@ -796,14 +826,6 @@ static int box_valid(const osc_box *b)
 	return 1;
 }
 
-static void box_add_point(osc_box *b, const double p[3], const double e[3])
-{
-	for (int i = 0; i < 3; i++) {
-		b->lo[i] = fmin(b->lo[i], p[i] - e[i]);
-		b->hi[i] = fmax(b->hi[i], p[i] + e[i]);
-	}
-}
-
 static void box_union(osc_box *b, const osc_box *c)
 {
 	for (int i = 0; i < 3; i++) {
@@ -818,6 +840,13 @@ static void box_intersect(osc_box *b, const osc_box *c)
 		b->lo[i] = fmax(b->lo[i], c->lo[i]);
 		b->hi[i] = fmin(b->hi[i], c->hi[i]);
 	}
+}
+
+/* Whether the box holds a point (OpenSCAD's boxes touch when they share
+ * a face, and then count as intersecting). */
+static int box_some(const osc_box *b)
+{
+	return b->lo[0] <= b->hi[0] && b->lo[1] <= b->hi[1] && b->lo[2] <= b->hi[2];
 }
 
 /* r = a b for row-major 3x4 affine maps (r may not alias). */
@@ -846,16 +875,105 @@ static const double *world(const osc_parser *P)
 	return P->xf + 12 * (P->nxf - 1);
 }
 
-/* The box of the disc of radius r at height z on the local z axis, under
- * the world matrix: centre c, axes a = M(r,0,0), b = M(0,r,0); its extent
- * along axis i is sqrt(a_i^2 + b_i^2). */
-static void box_add_disc(osc_box *b, const double m[12], double z, double r)
+/* ---- OpenSCAD's framing ------------------------------------------------
+ *
+ * OpenSCAD's preview frames the bounding box of the products of its
+ * normalised CSG tree (intersections of primitives minus primitives): the
+ * union of the boxes of each product's intersected, not subtracted,
+ * primitives, after pruning the products whose parts' boxes are disjoint.
+ * A primitive's box is that of its mesh in its own frame, carried to the
+ * world by its matrix corner by corner; the mesh is what $fn, $fa and $fs
+ * make of it, so these functions redo OpenSCAD's tessellation counts, for
+ * the box only.  '#' and '%' parts are framed as models of their own.
+ * The builder computes each node's box bottom-up as OpenSCAD's CSG nodes
+ * do (a union's the union of its children's, an intersection's the
+ * intersection, a difference's its first child's); frame_node() then
+ * walks the tree top-down. */
+
+/* sin and cos of degrees, exact at multiples of 90 as OpenSCAD's are. */
+static double sin_deg(double a)
 {
-	double c[3], e[3];
-	mat_point(c, m, 0, 0, z);
-	for (int i = 0; i < 3; i++)
-		e[i] = r * hypot(m[i * 4], m[i * 4 + 1]);
-	box_add_point(b, c, e);
+	a = fmod(a, 360);
+	if (a < 0)
+		a += 360;
+	if (a == 0 || a == 180)
+		return 0;
+	if (a == 90)
+		return 1;
+	if (a == 270)
+		return -1;
+	return sin(a * (3.14159265358979323846 / 180));
+}
+
+static double cos_deg(double a)
+{
+	return sin_deg(a + 90);
+}
+
+/* The value of the special variable name ($fn...) written on the node,
+ * or def. */
+static double special(const osc_parser *P, const osc_node *nd,
+                      const char *name, double def)
+{
+	const size_t len = strlen(name);
+	for (int32_t k = nd->nargs - 1; k >= 0; k--) {
+		const osc_arg *a = &P->arg[nd->arg + k];
+		const osc_value *v = &P->val[a->value];
+		if (a->name && a->len == len && memcmp(a->name, name, len) == 0)
+			return v->kind == V_NUMBER ? v->num : def;
+	}
+	return def;
+}
+
+/* How many sides OpenSCAD gives a circle of radius r (at least 3, and
+ * kept below a billion here). */
+static int fragments(const osc_parser *P, const osc_node *nd, double r)
+{
+	const double fn = special(P, nd, "$fn", 0);
+	const double fa = fmax(special(P, nd, "$fa", 12), 0.01);
+	const double fs = fmax(special(P, nd, "$fs", 2), 0.01);
+	double n;
+	if (r < 0x1p-20 || !isfinite(fn))
+		return 3;
+	if (fn > 0)
+		n = fn >= 3 ? floor(fn) : 3;
+	else
+		n = ceil(fmax(fmin(360 / fa, r * 2 * 3.14159265358979323846 / fs), 5));
+	return n < 1e9 ? (int)n : 1000000000;
+}
+
+/* The extremes of cos and sin over the n vertices of OpenSCAD's circle,
+ * at angles 360 j / n: ext = { min cos, max cos, min sin, max sin }; the
+ * vertex nearest an axis is the extreme along it. */
+static void circle_extremes(int n, double ext[4])
+{
+	static const double target[4] = { 0.5, 0, 0.75, 0.25 };
+	for (int k = 0; k < 4; k++) {
+		double t = target[k] * n, best = k & 1 ? -2 : 2;
+		for (double j = floor(t); j <= ceil(t); j++) {
+			double a = 360 * j / n;
+			double c = k < 2 ? cos_deg(a) : sin_deg(a);
+			best = k & 1 ? fmax(best, c) : fmin(best, c);
+		}
+		ext[k] = best;
+	}
+}
+
+/* The local box lo..hi carried to the world by the matrix of the node
+ * being built, corner by corner. */
+static void frame_box(const osc_parser *P, const double lo[3],
+                      const double hi[3], osc_box *b)
+{
+	box_empty(b);
+	for (int k = 0; k < 8; k++) {
+		double p[3];
+		mat_point(p, P->xf + 12 * (P->nxf - 1), k & 1 ? hi[0] : lo[0],
+		          k & 2 ? hi[1] : lo[1], k & 4 ? hi[2] : lo[2]);
+		for (int i = 0; i < 3; i++) {
+			b->lo[i] = fmin(b->lo[i], p[i]);
+			b->hi[i] = fmax(b->hi[i], p[i]);
+		}
+	}
 }
 
 /* ---- arguments ----------------------------------------------------------- */
@@ -1017,15 +1135,17 @@ static NOINLINE vc_status build_sphere(osc_parser *P, const osc_node *nd)
 	if (!(r > 0))
 		return error_at(P, VC_ERR_RANGE, nd->line, nd->col,
 		                "sphere: radius must be > 0");
+	/* OpenSCAD's mesh: (n + 1) / 2 rings of n vertices, ring i at the
+	 * polar angle 180 (i + 0.5) / rings */
+	const int n = fragments(P, nd, r), rings = (n + 1) / 2;
+	double ext[4], lo[3], hi[3];
+	const double rr = r * sin_deg(180 * (rings / 2 + 0.5) / rings);
+	circle_extremes(n, ext);
+	lo[0] = rr * ext[0], hi[0] = rr * ext[1];
+	lo[1] = rr * ext[2], hi[1] = rr * ext[3];
+	hi[2] = r * cos_deg(90.0 / rings), lo[2] = -hi[2];
 	osc_box b;
-	double e[3], c[3];
-	const double *m = world(P);
-	box_empty(&b);
-	mat_point(c, m, 0, 0, 0);
-	for (int i = 0; i < 3; i++)
-		e[i] = r * sqrt(m[i * 4] * m[i * 4] + m[i * 4 + 1] * m[i * 4 + 1]
-		                + m[i * 4 + 2] * m[i * 4 + 2]);
-	box_add_point(&b, c, e);
+	frame_box(P, lo, hi, &b);
 	vc_solid s = NOTHING;
 	const double o[3] = { 0, 0, 0 };
 	if (!P->ghost && (st = vc_sphere(P->scene, o, r, &s)) != VC_OK)
@@ -1062,14 +1182,7 @@ static NOINLINE vc_status build_cube(osc_parser *P, const osc_node *nd)
 		hi[i] = center ? size[i] / 2 : size[i];
 	}
 	osc_box b;
-	const double zero[3] = { 0, 0, 0 };
-	box_empty(&b);
-	for (int k = 0; k < 8; k++) {
-		double p[3];
-		mat_point(p, world(P), k & 1 ? hi[0] : lo[0], k & 2 ? hi[1] : lo[1],
-		          k & 4 ? hi[2] : lo[2]);
-		box_add_point(&b, p, zero);
-	}
+	frame_box(P, lo, hi, &b);
 	vc_solid s = NOTHING;
 	if (!P->ghost && (st = vc_box(P->scene, lo, hi, &s)) != VC_OK)
 		return relay(P, st, nd);
@@ -1117,10 +1230,16 @@ static NOINLINE vc_status build_cylinder(osc_parser *P, const osc_node *nd)
 		                "cylinder: radii must be >= 0 and not both 0");
 	double from[3] = { 0, 0, center ? -h / 2 : 0 };
 	double to[3] = { 0, 0, center ? h / 2 : h };
+	/* OpenSCAD's mesh: two circles of n vertices, n from the larger
+	 * radius */
+	const double rmax = fmax(r1, r2);
+	double ext[4], lo[3], hi[3];
+	circle_extremes(fragments(P, nd, rmax), ext);
+	lo[0] = rmax * ext[0], hi[0] = rmax * ext[1];
+	lo[1] = rmax * ext[2], hi[1] = rmax * ext[3];
+	lo[2] = from[2], hi[2] = to[2];
 	osc_box b;
-	box_empty(&b);
-	box_add_disc(&b, world(P), from[2], r1);
-	box_add_disc(&b, world(P), to[2], r2);
+	frame_box(P, lo, hi, &b);
 	vc_solid s = NOTHING;
 	if (!P->ghost) {
 		st = r1 == r2 ? vc_cylinder(P->scene, from, to, r1, &s)
@@ -1225,7 +1344,7 @@ static int scad_transform(const osc_node *nd)
 	return 0;
 }
 
-static vc_status push_kid(osc_parser *P, vc_solid s, const osc_box *b)
+static NOINLINE vc_status push_kid(osc_parser *P, vc_solid s, const osc_box *b)
 {
 	size_t size = P->kidsize;
 	if (!grow((void **)&P->kid, &size, P->nkid + 1, sizeof *P->kid))
@@ -1249,8 +1368,8 @@ static NOINLINE vc_status measure_background(osc_parser *P, int32_t ci)
 	P->ghost--;
 	if (st == VC_ERR_NOMEM)
 		return st;
-	if (st == VC_OK && P->has)
-		box_union(&P->frame, &P->resbox);
+	if (st != VC_OK)
+		P->nstate[ci] = 0;  /* not framed */
 	return VC_OK;
 }
 
@@ -1348,22 +1467,36 @@ static NOINLINE vc_status multmatrix_end(osc_parser *P, const osc_node *nd)
 	return VC_OK;
 }
 
-/* color, before its children: the material it paints with, or
- * VC_NO_MATERIAL.  OpenSCAD's outermost colour wins: inside a painting
- * color(), the others are plain unions. */
-static NOINLINE vc_status color_begin(osc_parser *P, const osc_node *nd,
-                                      vc_material *mat)
+/* color, before its children: when it paints, the material in P->paint
+ * and P->painter = ni.  OpenSCAD's outermost colour wins: inside a
+ * painting color(), the others are plain unions, so one material is
+ * pending at a time. */
+static NOINLINE vc_status color_begin(osc_parser *P, int32_t ni)
 {
+	const osc_node *nd = &P->node[ni];
 	double lin[3];
 	int paint;
 	vc_status st;
-	*mat = VC_NO_MATERIAL;
 	if ((st = get_color(P, nd, lin, &paint)) != VC_OK)
 		return st;
-	if (!paint || P->painted > 0 || P->ghost)
+	if (!paint || P->painter >= 0 || P->ghost)
 		return VC_OK;
-	if ((st = vc_material_new(P->scene, lin, 1, 1, mat)) != VC_OK)
+	if ((st = vc_material_new(P->scene, lin, 1, 1, &P->paint)) != VC_OK)
 		return relay(P, st, nd);
+	P->painter = ni;
+	return VC_OK;
+}
+
+/* color, after its children: paints the result if it is the painter. */
+static NOINLINE vc_status color_end(osc_parser *P, int32_t ni)
+{
+	vc_status st;
+	if (P->painter != ni)
+		return VC_OK;
+	P->painter = -1;
+	if (P->has && (st = vc_paint(P->scene, P->result, P->paint,
+	                             &P->result)) != VC_OK)
+		return relay(P, st, &P->node[ni]);
 	return VC_OK;
 }
 
@@ -1404,38 +1537,126 @@ static vc_status build(osc_parser *P, int32_t ni)
 	    && nd->child >= 0)
 		return no_children(P, nd);
 	switch (kind) {
-	case K_SPHERE:   return build_sphere(P, nd);
-	case K_CUBE:     return build_cube(P, nd);
-	case K_CYLINDER: return build_cylinder(P, nd);
+	case K_SPHERE:   st = build_sphere(P, nd); break;
+	case K_CUBE:     st = build_cube(P, nd); break;
+	case K_CYLINDER: st = build_cylinder(P, nd); break;
 	case K_MULTMATRIX:
-		if ((st = multmatrix_begin(P, nd)) != VC_OK)
-			return st;
-		if ((st = children(P, nd, VC_UNION)) != VC_OK)
-			return st;
-		return multmatrix_end(P, nd);
-	case K_COLOR: {
-		vc_material mat;
-		if ((st = color_begin(P, nd, &mat)) != VC_OK)
-			return st;
-		P->painted += mat != VC_NO_MATERIAL;
-		st = children(P, nd, VC_UNION);
-		P->painted -= mat != VC_NO_MATERIAL;
-		if (st != VC_OK || mat == VC_NO_MATERIAL || !P->has)
-			return st;
-		if ((st = vc_paint(P->scene, P->result, mat, &P->result)) != VC_OK)
-			return relay(P, st, nd);
-		return VC_OK;
-	}
+		if ((st = multmatrix_begin(P, nd)) == VC_OK
+		    && (st = children(P, nd, VC_UNION)) == VC_OK)
+			st = multmatrix_end(P, nd);
+		break;
+	case K_COLOR:
+		if ((st = color_begin(P, ni)) == VC_OK
+		    && (st = children(P, nd, VC_UNION)) == VC_OK)
+			st = color_end(P, ni);
+		break;
 	case K_UNION:
 	case K_DIFFERENCE:
 	case K_INTERSECTION:
-		if ((st = bind_none(P, nd)) != VC_OK)
-			return st;
-		return children(P, nd, kind == K_UNION ? VC_UNION
-		                       : kind == K_DIFFERENCE ? VC_DIFFERENCE
-		                       : VC_INTERSECTION);
+		if ((st = bind_none(P, nd)) == VC_OK)
+			st = children(P, nd, kind == K_UNION ? VC_UNION
+			                     : kind == K_DIFFERENCE ? VC_DIFFERENCE
+			                     : VC_INTERSECTION);
+		break;
 	default:  /* unsupported, inside '%' */
-		return children(P, nd, VC_UNION);
+		st = children(P, nd, VC_UNION);
+		break;
+	}
+	if (st == VC_OK) {
+		P->nstate[ni] = P->has ? NS_SOLID : 0;
+		P->nbox[ni] = P->resbox;
+	}
+	return st;
+}
+
+/* The kids of a node that are part of the model and were built to
+ * solids, from ci on: the next one, or -1. */
+static int32_t model_kid(const osc_parser *P, int32_t ci)
+{
+	while (ci >= 0 && ((P->node[ci].mods & (MOD_DISABLE | MOD_BACKGROUND))
+	                   || !(P->nstate[ci] & NS_SOLID)))
+		ci = P->node[ci].next;
+	return ci;
+}
+
+static const osc_box box_all = {
+	{ -HUGE_VAL, -HUGE_VAL, -HUGE_VAL }, { HUGE_VAL, HUGE_VAL, HUGE_VAL }
+};
+
+static int box_is_all(const osc_box *b)
+{
+	return memcmp(b, &box_all, sizeof *b) == 0;
+}
+
+/* Adds to P->frame what OpenSCAD frames of the built node ni: its
+ * primitives that are intersected, not subtracted (odd: an odd number of
+ * difference right-hand sides above, from the root of the walk), and
+ * whose box meets ctx, the box of what they are intersected with in
+ * their product; a subtracted difference p - (A - B) is (p - A) + (p * B),
+ * so B counts again.  The '%' parts, and the '#' parts where the walk
+ * would not count them whole, are walked once more as roots of their own.
+ * The walk stops after 8 calls a node (plus 100000): far more than any
+ * model needs, but it keeps nested '#' parts in subtracted positions from
+ * making it quadratic.  On the recursive path: a small frame. */
+static void frame_node(osc_parser *P, int32_t ni, const osc_box *ctx, int odd)
+{
+	const osc_node *nd = &P->node[ni];
+	const int kind = construct(nd);
+	osc_box c;
+	if (++P->fvisits > 8 * (int64_t)P->nnode + 100000)
+		return;
+	if ((nd->mods & MOD_HIGHLIGHT) && (odd || !box_is_all(ctx))
+	    && !(P->nstate[ni] & NS_ROOTED)) {
+		P->nstate[ni] |= NS_ROOTED;
+		frame_node(P, ni, &box_all, 0);
+	}
+	for (int32_t ci = nd->child; ci >= 0; ci = P->node[ci].next) {
+		const unsigned m = P->node[ci].mods;
+		if ((m & MOD_BACKGROUND) && !(m & MOD_DISABLE)
+		    && (P->nstate[ci] & NS_SOLID) && !(P->nstate[ci] & NS_ROOTED)) {
+			P->nstate[ci] |= NS_ROOTED;
+			frame_node(P, ci, &box_all, 0);
+		}
+	}
+	switch (kind) {
+	case K_SPHERE:
+	case K_CUBE:
+	case K_CYLINDER:
+		c = P->nbox[ni];
+		box_intersect(&c, ctx);
+		if (!odd && box_some(&c))
+			box_union(&P->frame, &P->nbox[ni]);
+		return;
+	case K_INTERSECTION:
+		c = *ctx;
+		if (!odd)
+			for (int32_t ci = model_kid(P, nd->child); ci >= 0;
+			     ci = model_kid(P, P->node[ci].next))
+				box_intersect(&c, &P->nbox[ci]);
+		if (!box_some(&c))
+			return;
+		for (int32_t ci = model_kid(P, nd->child); ci >= 0;
+		     ci = model_kid(P, P->node[ci].next))
+			frame_node(P, ci, &c, odd);
+		return;
+	case K_DIFFERENCE: {
+		const int32_t first = model_kid(P, nd->child);
+		if (first < 0)
+			return;
+		frame_node(P, first, ctx, odd);
+		c = *ctx;
+		if (!odd)
+			box_intersect(&c, &P->nbox[first]);
+		for (int32_t ci = model_kid(P, P->node[first].next); ci >= 0;
+		     ci = model_kid(P, P->node[ci].next))
+			frame_node(P, ci, &c, !odd);
+		return;
+	}
+	default:  /* unions, and what moves or paints */
+		for (int32_t ci = model_kid(P, nd->child); ci >= 0;
+		     ci = model_kid(P, P->node[ci].next))
+			frame_node(P, ci, ctx, odd);
+		return;
 	}
 }
 
@@ -1450,6 +1671,10 @@ static vc_status build_model(osc_parser *P)
 	memcpy(P->xf, id, sizeof id);
 	P->nxf = 1;
 	box_empty(&P->frame);
+	P->nbox = malloc(P->nnode * sizeof *P->nbox);
+	P->nstate = calloc(P->nnode, sizeof *P->nstate);
+	if (!P->nbox || !P->nstate)
+		return no_memory(P);
 	for (int32_t ni = P->root >= 0 ? P->root : P->node[0].child; ni >= 0;
 	     ni = P->root >= 0 ? -1 : P->node[ni].next) {
 		const unsigned mods = P->root >= 0 ? 0 : P->node[ni].mods;
@@ -1464,7 +1689,6 @@ static vc_status build_model(osc_parser *P)
 			return st;
 		if (!P->has)
 			continue;
-		box_union(&P->frame, &P->resbox);
 		if ((st = vc_object(P->scene, P->result, VC_NO_MATERIAL)) != VC_OK)
 			return relay(P, st, &P->node[ni]);
 		P->objects++;
@@ -1472,6 +1696,12 @@ static vc_status build_model(osc_parser *P)
 	if (P->objects == 0)
 		return error_at(P, VC_ERR_SYNTAX, P->t.line, P->t.col,
 		                "model has no solids");
+	/* what OpenSCAD frames: the model, and the '%' parts at the top */
+	for (int32_t ni = P->root >= 0 ? P->root : P->node[0].child; ni >= 0;
+	     ni = P->root >= 0 ? -1 : P->node[ni].next)
+		if ((P->root >= 0 || !(P->node[ni].mods & MOD_DISABLE))
+		    && (P->nstate[ni] & NS_SOLID))
+			frame_node(P, ni, &box_all, 0);
 	return VC_OK;
 }
 
@@ -1530,6 +1760,7 @@ VC_API vc_status vc_scene_parse_openscad(vc_scene *scene, const char *text,
 	P.linestart = P.p;
 	P.line = 1;
 	P.root = -1;
+	P.painter = -1;
 	P.result = NOTHING;
 	P.t.kind = OT_NAME;  /* not the end yet: next() reads the first token */
 	P.t.text = P.p;
@@ -1539,7 +1770,7 @@ VC_API vc_status vc_scene_parse_openscad(vc_scene *scene, const char *text,
 		st = vc_scene_fail(scene, VC_ERR_NOMEM, file, 0, 0, "out of memory");
 	} else {
 		memset(P.node, 0, sizeof *P.node);
-		P.node[0].child = P.node[0].next = -1;
+		P.node[0].child = P.node[0].next = P.node[0].tail = -1;
 		P.nnode = 1;
 		if ((st = next(&P)) == VC_OK && (st = file_rule(&P)) == VC_OK)
 			st = build_model(&P);
@@ -1553,6 +1784,8 @@ VC_API vc_status vc_scene_parse_openscad(vc_scene *scene, const char *text,
 	free(P.val);
 	free(P.kid);
 	free(P.kidbox);
+	free(P.nbox);
+	free(P.nstate);
 	free(P.xf);
 	return st;
 }

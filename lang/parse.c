@@ -587,7 +587,10 @@ static NOINLINE vc_status primitive(parser *P, const block_spec *spec)
 	if ((st = param_block(P, spec, v, &seen, 1)) != VC_OK)
 		return st;
 	const char *bad = NULL;
-	int same = v[0] == v[3] && v[1] == v[4] && v[2] == v[5];
+	/* from = to; only cylinders and cones have both (a sphere or a plane
+	 * leaves v[4] and v[5] unset) */
+	int same = (spec->kind == TK_CYLINDER || spec->kind == TK_CONE) &&
+	           v[0] == v[3] && v[1] == v[4] && v[2] == v[5];
 	switch (spec->kind) {
 	case TK_SPHERE:
 		if (!(v[3] > 0))

@@ -363,8 +363,6 @@ static vc_status balance(build *b, uint8_t op, int32_t *ids, int32_t n,
 	return st;
 }
 
-static vc_status emit(build *b, int32_t e, int32_t *out);
-
 /* A growable int32_t list in scene memory. */
 typedef struct ilist {
 	int32_t *v;
@@ -384,14 +382,13 @@ static void ilist_free(vc_scene *s, ilist *l)
 	vc__free(s, l->v, sizeof(int32_t) * (size_t)l->cap);
 }
 
-/* Emits the operands of the maximal same-op group under roots and
- * combines them: bounded ones in a balanced tree, unbounded ones folded on
- * top.  Operands are found with an explicit stack. */
-static vc_status emit_group(build *b, uint8_t op, const int32_t *roots,
-                            int32_t nroots, int32_t *out)
+/* Appends to terms the operands of the maximal same-op group under roots,
+ * left to right, found with an explicit stack. */
+static vc_status flatten(build *b, uint8_t op, const int32_t *roots,
+                         int32_t nroots, ilist *terms)
 {
 	vc_scene *s = b->s;
-	ilist stack = { 0 }, terms = { 0 }, bounded = { 0 }, unbounded = { 0 };
+	ilist stack = { 0 };
 	vc_status st = VC_OK;
 	for (int32_t i = nroots - 1; i >= 0 && !st; i--)
 		if (!ilist_push(s, &stack, roots[i]))
@@ -402,74 +399,161 @@ static vc_status emit_group(build *b, uint8_t op, const int32_t *roots,
 			if (!ilist_push(s, &stack, b->en[e].b) ||
 			    !ilist_push(s, &stack, b->en[e].a))
 				st = nomem(b);
-		} else if (!ilist_push(s, &terms, e)) {
+		} else if (!ilist_push(s, terms, e)) {
 			st = nomem(b);
 		}
 	}
-	for (int32_t i = 0; i < terms.n && !st; i++) {
-		int32_t id;
-		if ((st = emit(b, terms.v[i], &id)))
-			break;
-		ilist *to = b->nodes[id].env.r == INFINITY ? &unbounded : &bounded;
-		if (!ilist_push(s, to, id))
-			st = nomem(b);
-	}
+	ilist_free(s, &stack);
+	return st;
+}
+
+/* An operation being emitted: a same-op group whose operands are emitted
+ * one after the other, or a difference A - (B u C u ...), whose minuend is
+ * emitted before the group of its subtrahends. */
+typedef struct eframe {
+	bool diff;
+	uint8_t op;        /* a group's operation */
+	int32_t next;      /* group: the next operand; difference: 0, then 1
+	                      once the minuend is emitted */
+	int32_t left;      /* difference: the minuend's node */
+	ilist terms;       /* group: operands; difference: subtrahends */
+	ilist bounded, unbounded;  /* group: the emitted operands */
+} eframe;
+
+static void eframe_free(vc_scene *s, eframe *f)
+{
+	ilist_free(s, &f->terms);
+	ilist_free(s, &f->bounded);
+	ilist_free(s, &f->unbounded);
+}
+
+/* Combines a group's emitted operands: bounded ones in a balanced tree,
+ * unbounded ones folded on top. */
+static vc_status finish_group(build *b, eframe *f, int32_t *out)
+{
+	vc_scene *s = b->s;
+	vc_status st = VC_OK;
 	int32_t acc = -1;
-	keyed *scratch = NULL;
-	if (!st && bounded.n > 0) {
-		scratch = vc__alloc(s, sizeof(keyed) * (size_t)bounded.n);
-		st = scratch ? balance(b, op, bounded.v, bounded.n, scratch, &acc)
+	if (f->bounded.n > 0) {
+		keyed *scratch = vc__alloc(s, sizeof(keyed) * (size_t)f->bounded.n);
+		st = scratch ? balance(b, f->op, f->bounded.v, f->bounded.n, scratch,
+		                       &acc)
 		             : nomem(b);
-		vc__free(s, scratch, sizeof(keyed) * (size_t)bounded.n);
+		vc__free(s, scratch, sizeof(keyed) * (size_t)f->bounded.n);
 	}
-	for (int32_t i = 0; i < unbounded.n && !st; i++) {
-		int32_t u = unbounded.v[i];
+	for (int32_t i = 0; i < f->unbounded.n && !st; i++) {
+		int32_t u = f->unbounded.v[i];
 		if (acc < 0)
 			acc = u;
 		else
-			st = emit_node(b, op, acc, u,
-			               combine(op, b->nodes[acc].env, b->nodes[u].env),
+			st = emit_node(b, f->op, acc, u,
+			               combine(f->op, b->nodes[acc].env, b->nodes[u].env),
 			               &acc);
 	}
-	ilist_free(s, &stack);
-	ilist_free(s, &terms);
-	ilist_free(s, &bounded);
-	ilist_free(s, &unbounded);
 	*out = acc;
 	return st;
 }
 
-/* Emits enode e, returning the final node index.  Recursion happens only
- * where the operation changes, so chains cost no C stack. */
-static vc_status emit(build *b, int32_t e, int32_t *out)
+/* Pushes a frame for the group of operation op under roots. */
+static vc_status push_group(build *b, eframe **fr, int32_t *nfr, int32_t *cap,
+                            uint8_t op, const int32_t *roots, int32_t nroots)
 {
-	const enode *en = &b->en[e];
-	if (en->op == N_LEAF)
-		return emit_node(b, N_LEAF, en->a, -1, b->penv[en->a], out);
-	if (en->op != N_DIFFERENCE)
-		return emit_group(b, en->op, &e, 1, out);
-	/* ((A - B) - C) - D = A - (B u C u D) */
-	ilist subs = { 0 };
-	vc_status st = VC_OK;
-	while (!st && b->en[e].op == N_DIFFERENCE) {
-		if (!ilist_push(b->s, &subs, b->en[e].b))
-			st = nomem(b);
-		e = b->en[e].a;
+	if (!vc__grow(b->s, (void **)fr, cap, *nfr + 1, sizeof(eframe)))
+		return nomem(b);
+	eframe *f = &(*fr)[(*nfr)++];
+	memset(f, 0, sizeof *f);
+	f->op = op;
+	return flatten(b, op, roots, nroots, &f->terms);
+}
+
+/* Emits the group of operation op under roots, returning the final node
+ * index.  Nodes come out in post-order: every operand of a group, left to
+ * right, before the group's own nodes; a difference's minuend, then its
+ * subtrahends, then the difference.  The walk keeps its frames in scene
+ * memory, so neither chains nor alternating operations 20,000 deep cost
+ * C stack. */
+static vc_status emit_group(build *b, uint8_t op, const int32_t *roots,
+                            int32_t nroots, int32_t *out)
+{
+	vc_scene *s = b->s;
+	eframe *fr = NULL;
+	int32_t nfr = 0, cap = 0, result = -1, pending = -1;
+	bool have = false;  /* result is a finished operand of the top frame */
+	vc_status st = push_group(b, &fr, &nfr, &cap, op, roots, nroots);
+	while (!st) {
+		if (pending >= 0) {
+			/* start an operand: a leaf, a difference or another group */
+			int32_t e = pending;
+			const enode *en = &b->en[e];
+			pending = -1;
+			if (en->op == N_LEAF) {
+				st = emit_node(b, N_LEAF, en->a, -1, b->penv[en->a], &result);
+				have = true;
+			} else if (en->op != N_DIFFERENCE) {
+				st = push_group(b, &fr, &nfr, &cap, en->op, &e, 1);
+			} else if (!vc__grow(s, (void **)&fr, &cap, nfr + 1, sizeof(eframe))) {
+				st = nomem(b);
+			} else {
+				/* ((A - B) - C) - D = A - (B u C u D), subtrahends in
+				 * the order written: innermost first */
+				eframe *f = &fr[nfr++];
+				memset(f, 0, sizeof *f);
+				f->diff = true;
+				while (!st && b->en[e].op == N_DIFFERENCE) {
+					if (!ilist_push(s, &f->terms, b->en[e].b))
+						st = nomem(b);
+					e = b->en[e].a;
+				}
+				for (int32_t i = 0, j = f->terms.n - 1; i < j; i++, j--) {
+					int32_t t = f->terms.v[i];
+					f->terms.v[i] = f->terms.v[j];
+					f->terms.v[j] = t;
+				}
+				pending = e;
+			}
+			continue;
+		}
+		eframe *f = &fr[nfr - 1];
+		if (f->diff && have) {
+			have = false;
+			if (f->next == 0) {
+				/* the minuend is done: now the union of the subtrahends */
+				f->left = result;
+				f->next = 1;
+				ilist subs = f->terms;
+				st = push_group(b, &fr, &nfr, &cap, N_UNION, subs.v, subs.n);
+			} else {
+				st = emit_node(b, N_DIFFERENCE, f->left, result,
+				               b->nodes[f->left].env, &result);
+				eframe_free(s, f);
+				nfr--;
+				have = true;
+			}
+			continue;
+		}
+		if (have) {
+			have = false;
+			ilist *to = b->nodes[result].env.r == INFINITY ? &f->unbounded
+			                                               : &f->bounded;
+			if (!ilist_push(s, to, result))
+				st = nomem(b);
+			continue;
+		}
+		if (f->next < f->terms.n) {
+			pending = f->terms.v[f->next++];
+			continue;
+		}
+		st = finish_group(b, f, &result);
+		eframe_free(s, f);
+		nfr--;
+		if (nfr == 0)
+			break;
+		have = true;
 	}
-	/* subtrahends in the order written: innermost first */
-	for (int32_t i = 0, j = subs.n - 1; i < j; i++, j--) {
-		int32_t t = subs.v[i];
-		subs.v[i] = subs.v[j];
-		subs.v[j] = t;
-	}
-	int32_t left = -1, right = -1;
-	if (!st)
-		st = emit(b, e, &left);
-	if (!st)
-		st = emit_group(b, N_UNION, subs.v, subs.n, &right);
-	ilist_free(b->s, &subs);
-	if (!st)
-		st = emit_node(b, N_DIFFERENCE, left, right, b->nodes[left].env, out);
+	while (nfr > 0)
+		eframe_free(s, &fr[--nfr]);
+	vc__free(s, fr, sizeof(eframe) * (size_t)cap);
+	*out = result;
 	return st;
 }
 
@@ -636,6 +720,11 @@ vc_status vc__compile(vc_scene *s)
 		if (p) { s->nodes = p; b.capnodes = s->nnodes; } else st = nomem(&b);
 	}
 	if (st) {
+		/* the owner index is sized by nrefs and nsurf: free it while
+		 * they still hold */
+		vc__free(s, s->owners, sizeof(int32_t) * (size_t)s->nrefs);
+		vc__free(s, s->owner_first, sizeof(int32_t) * ((size_t)s->nsurf + 1));
+		s->owners = NULL; s->owner_first = NULL;
 		vc__free(s, s->refs, sizeof(surfref) * (size_t)b.capref);
 		vc__free(s, s->prims, sizeof(prim) * (size_t)b.capprim);
 		vc__free(s, s->nodes, sizeof(node) * (size_t)b.capnodes);

@@ -453,7 +453,22 @@ int32_t csg_owner(const vc_scene *s, const csg_hit *hit, const double p[3])
 void csg_normal(const vc_scene *s, const csg_hit *hit, const double p[3],
                 double n[3])
 {
-	quad_gradient(&s->surf[hit->surf], p, n);
+	const surface *sf = &s->surf[hit->surf];
+	quad_gradient(sf, p, n);
+	if (sf->kind == SURF_CONE) {
+		/* Within the tolerance of the apex the gradient vanishes (a ray
+		 * down the axis gets exactly 0) or points where rounding puts
+		 * it: take the axis there, out of the apex, away from the nappe
+		 * z' >= 0 that cone primitives use; it lies in the cone of
+		 * outward normals at the apex. */
+		const double *m = sf->m;
+		double q[3], k2 = 0;
+		m34_point(q, m, p);
+		for (int i = 0; i < 12; i++)
+			k2 += i % 4 == 3 ? 0 : m[i] * m[i];
+		if (v3_dot(q, q) <= s->tol * s->tol * k2)
+			v3_set(n, -m[8], -m[9], -m[10]);
+	}
 	v3_normalize(n);
 	if (hit->side == 2)
 		v3_scale(n, n, -1);

@@ -108,7 +108,8 @@ bool csg_blocked(const vc_scene *s, csg_scratch *w, const double p[3],
  * primitives whose other half-spaces hold p (merged surfaces are shared). */
 int32_t csg_owner(const vc_scene *s, const csg_hit *hit, const double p[3]);
 
-/* The outward unit normal at a hit point. */
+/* The outward unit normal at a hit point; within the tolerance of a
+ * cone's apex, the cone's axis pointing out of the apex. */
 void csg_normal(const vc_scene *s, const csg_hit *hit, const double p[3],
                 double n[3]);
 

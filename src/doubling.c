@@ -63,8 +63,10 @@ static void put_pixel(const vc_framebuffer *fb, size_t i, const float rgb[3],
 	px[1] = rgb[1];
 	px[2] = rgb[2];
 	px[3] = 1.0f;
+	/* A hit farther than a float reaches keeps a finite depth: +inf
+	 * means a miss. */
 	if (fb->depth)
-		fb->depth[i] = (float)depth;
+		fb->depth[i] = id >= 0 && depth > FLT_MAX ? FLT_MAX : (float)depth;
 	if (fb->normal) {
 		fb->normal[3 * i] = (float)n[0];
 		fb->normal[3 * i + 1] = (float)n[1];
@@ -197,7 +199,8 @@ static void trace_neighbours(const tile_job *job, worker *wk, const where *at,
 		return;
 	}
 	/* the nearest point whose normal, oriented as the neighbour saw its
-	 * surface, faces the viewer */
+	 * surface, faces the viewer (faces away from an eye inside the
+	 * solid, whose rays first leave it) */
 	csg_sort_cands(c, n);
 	for (int32_t i = 0; i < n; i++) {
 		int k = 0;
@@ -209,7 +212,7 @@ static void trace_neighbours(const tile_job *job, worker *wk, const where *at,
 		double p[3], g[3];
 		v3_madd(p, o, hit.t, d);
 		csg_normal(s, &hit, p, g);
-		if (v3_dot(g, d) < 0) {
+		if ((v3_dot(g, d) < 0) != job->eye_inside) {
 			store_hit(job, wk, at, o, d, &hit);
 			return;
 		}

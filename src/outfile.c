@@ -1,9 +1,13 @@
 /* outfile.c - temporary file + rename, shared by the PNG and EXR writers. */
+/* realpath() is XSI, beyond the POSIX base the build asks for. */
+#define _XOPEN_SOURCE 700
+
 #include <errno.h>
 #include <fcntl.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -52,22 +56,51 @@ static void out_random_name(char *dst, unsigned attempt)
  * any other new file. */
 vc_status out_open(out_file *of, const char *path)
 {
+	const char *dest;
+	struct stat sb;
 	size_t n;
 	unsigned attempt;
 
 	of->path = path;
+	of->real = NULL;
 	of->tmp = NULL;
 	of->fd = -1;
+	of->direct = 0;
 	of->failed = 0;
 	if (path == NULL || path[0] == '\0')
 		return VC_ERR_MISUSE;
-	n = strlen(path);
+	if (stat(path, &sb) == 0) {
+		/* Renaming over a device, a FIFO or a link to one (/dev/null,
+		 * /dev/stdout on a pipe) would replace it: write into it. */
+		if (!S_ISREG(sb.st_mode)) {
+			of->fd = open(path, O_WRONLY | O_NOCTTY | O_CLOEXEC);
+			if (of->fd < 0)
+				return VC_ERR_IO;
+			of->direct = 1;
+			return VC_OK;
+		}
+		/* A regular file, perhaps behind links: the temporary file
+		 * goes beside the file itself, which the rename replaces;
+		 * the links stay. */
+		of->real = realpath(path, NULL);
+		if (of->real == NULL)
+			return VC_ERR_IO;
+	} else if (lstat(path, &sb) == 0) {
+		/* A dangling link (/dev/stdout with standard output closed):
+		 * not ours to replace. */
+		return VC_ERR_IO;
+	}
+	dest = of->real != NULL ? of->real : path;
+	n = strlen(dest);
 	if (n > SIZE_MAX - sizeof OUT_SUFFIX - OUT_RANDOM)
-		return VC_ERR_MISUSE;
+		goto fail;
 	of->tmp = malloc(n + sizeof OUT_SUFFIX + OUT_RANDOM);
-	if (of->tmp == NULL)
+	if (of->tmp == NULL) {
+		free(of->real);
+		of->real = NULL;
 		return VC_ERR_NOMEM;
-	memcpy(of->tmp, path, n);
+	}
+	memcpy(of->tmp, dest, n);
 	memcpy(of->tmp + n, OUT_SUFFIX, sizeof OUT_SUFFIX - 1);
 	for (attempt = 0; attempt < OUT_TRIES; attempt++) {
 		out_random_name(of->tmp + n + sizeof OUT_SUFFIX - 1, attempt);
@@ -80,6 +113,9 @@ vc_status out_open(out_file *of, const char *path)
 	}
 	free(of->tmp);
 	of->tmp = NULL;
+fail:
+	free(of->real);
+	of->real = NULL;
 	return VC_ERR_IO;
 }
 
@@ -108,6 +144,18 @@ int out_write(void *ctx, const void *data, size_t len)
 
 vc_status out_finish(out_file *of, vc_status status)
 {
+	if (of->direct) {
+		/* Nothing to commit or remove: the bytes went where they go. */
+		if (status == VC_OK && of->failed)
+			status = VC_ERR_IO;
+		if (close(of->fd) != 0 && status == VC_OK)
+			status = VC_ERR_IO;
+		of->fd = -1;
+		of->direct = 0;
+		free(of->real);
+		of->real = NULL;
+		return status;
+	}
 	if (of->tmp == NULL)
 		return status != VC_OK ? status : VC_ERR_MISUSE;
 	if (status == VC_OK && of->failed)
@@ -121,11 +169,14 @@ vc_status out_finish(out_file *of, vc_status status)
 	if (close(of->fd) != 0 && status == VC_OK)
 		status = VC_ERR_IO;
 	of->fd = -1;
-	if (status == VC_OK && rename(of->tmp, of->path) != 0)
+	if (status == VC_OK &&
+	    rename(of->tmp, of->real != NULL ? of->real : of->path) != 0)
 		status = VC_ERR_IO;
 	if (status != VC_OK)
 		(void)unlink(of->tmp);
 	free(of->tmp);
 	of->tmp = NULL;
+	free(of->real);
+	of->real = NULL;
 	return status;
 }

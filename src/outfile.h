@@ -2,7 +2,10 @@
  * outfile.h - safe replacement of an output file: the image writers write
  * into a new temporary file beside the destination and rename it over the
  * destination only when every byte has reached the file, so a failed or
- * interrupted write never leaves the destination truncated.
+ * interrupted write never leaves the destination truncated.  A symbolic
+ * link is followed: the file it names is replaced, the link stays.  A
+ * destination that is not a regular file (a device such as /dev/null, a
+ * FIFO) is written straight into: renaming over it would replace it.
  */
 #ifndef VC_OUTFILE_H
 #define VC_OUTFILE_H
@@ -13,8 +16,12 @@
 
 typedef struct out_file {
 	const char *path;  /* the destination, borrowed from the caller */
-	char *tmp;         /* the temporary file's name, owned */
+	char *real;        /* path with its links resolved, owned; NULL when
+	                      path does not exist yet */
+	char *tmp;         /* the temporary file's name, owned; NULL when
+	                      writing straight into the destination */
 	int fd;            /* -1 once closed */
+	int direct;        /* writing straight into a non-regular file */
 	int failed;        /* a write failed: the file must not be committed */
 } out_file;
 

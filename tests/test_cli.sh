@@ -455,6 +455,59 @@ else
 	bad "a new output's mode follows the umask (exit $rc, mode '$mode')"
 fi
 
+# ---- OpenSCAD input ---------------------------------------------------------
+
+csg=$root/tests/openscad/csg.csg
+run --info "$csg"
+if [ "$rc" -eq 0 ] && grep -qx 'primitives 12' "$T/stdout" && grep -qx 'fov 22.5' "$T/stdout"; then
+	ok "a .csg file is read as OpenSCAD's export, with OpenSCAD's camera"
+else
+	bad "a .csg file is read as OpenSCAD's export, with OpenSCAD's camera (exit $rc)"
+fi
+cp "$csg" "$T/upper.CSG"
+run --info "$T/upper.CSG"
+if [ "$rc" -eq 0 ] && grep -qx 'primitives 12' "$T/stdout"; then
+	ok "the .csg extension is matched in either case"
+else
+	bad "the .csg extension is matched in either case (exit $rc)"
+fi
+run_in "$csg" --format openscad -W 64 -H 48 -o -
+if [ "$rc" -eq 0 ] && [ "$(hexbytes "$T/stdout" 0 8)" = 89504e470d0a1a0a ]; then
+	ok "--format openscad reads standard input and the picture goes out as PNG"
+else
+	bad "--format openscad reads standard input and the picture goes out as PNG (exit $rc)"
+fi
+rm -f "$T/osc.exr"
+run_in "$csg" --input-format openscad --format exr -W 64 -H 48 -o "$T/osc.exr"
+if [ "$rc" -eq 0 ] && is_exr "$T/osc.exr"; then
+	ok "--input-format openscad with --format exr: input and output formats apart"
+else
+	bad "--input-format openscad with --format exr: input and output formats apart (exit $rc)"
+fi
+run_in "$csg" --info
+if [ "$rc" -eq 1 ] && grep -qx "<stdin>:1:1: unexpected 'difference'" "$T/stderr"; then
+	ok "standard input is the scene language unless told otherwise"
+else
+	bad "standard input is the scene language unless told otherwise (exit $rc)"
+fi
+run --input-format scn --info "$csg"
+expect_rc 1 "--input-format scn reads a .csg file as the scene language"
+printf 'cube(1);\nhull() { cube(1); }\n' >"$T/bad.csg"
+run --info "$T/bad.csg"
+if [ "$rc" -eq 1 ] && grep -qx "$T/bad.csg:2:1: unsupported OpenSCAD construct 'hull'" "$T/stderr"; then
+	ok "an unsupported OpenSCAD construct is reported at its place"
+else
+	bad "an unsupported OpenSCAD construct is reported at its place (exit $rc)"
+fi
+run --input-format png "$csg"
+expect_rc 2 "--input-format png is a usage error"
+run --info --eye 10,-10,10 --fov 30 "$csg"
+if [ "$rc" -eq 0 ] && grep -qx 'eye 10 -10 10' "$T/stdout" && grep -qx 'fov 30' "$T/stdout"; then
+	ok "--eye and --fov override OpenSCAD's camera"
+else
+	bad "--eye and --fov override OpenSCAD's camera (exit $rc)"
+fi
+
 # ---- the scenes of scenes/ ------------------------------------------------
 
 nscenes=0

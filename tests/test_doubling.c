@@ -406,6 +406,8 @@ static void schedule_codes(void **state)
 static vc_schedule fixed_policy(void *ctx, const vc_tile_view *t)
 {
 	int *calls = ctx;
+	/* several threads ask at once */
+#pragma omp atomic
 	(*calls)++;
 	vc_schedule sc = { 0, t->levels, 0, 0 };
 	return sc;

@@ -1,0 +1,50 @@
+/*
+ * fuzz_parse.c - libFuzzer target for the scene language: the fuzz bytes
+ * are a scene text (NUL bytes and all), parsed into a fresh scene and, on
+ * success, asked for its counts and one pixel ray.  Any fault, leak or
+ * undefined behaviour is a finding; a rejected text is not.  Build and run
+ * with `make fuzz` (tests/fuzz/fuzz.mk).
+ */
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "vecino.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+/* A failed check: abort() is a crash to libFuzzer, which saves the input. */
+#ifndef FUZZ_CHECK
+#define FUZZ_CHECK(c) do { if (!(c)) abort(); } while (0)
+#endif
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+	vc_scene *s = vc_scene_new();
+	if (!s)
+		return 0;
+	vc_status st = vc_scene_parse(s, (const char *)data, size, "fuzz.scn");
+	const vc_error *e = vc_scene_error(s);
+	FUZZ_CHECK(e != NULL && e->status == st);
+	FUZZ_CHECK(e->message != NULL && e->file != NULL);
+	if (st != VC_OK) {
+		/* One clear message; a place unless the whole text is at fault
+		 * (too large) or the compiler failed after the parse. */
+		FUZZ_CHECK(e->message[0] != '\0');
+		FUZZ_CHECK(e->line >= 0 && e->col >= 0);
+		FUZZ_CHECK(strlen(e->message) < 256);
+	} else {
+		vc_info in;
+		FUZZ_CHECK(vc_scene_info(s, &in) == VC_OK);
+		FUZZ_CHECK(in.objects >= 1 && in.width >= 1 && in.height >= 1);
+		FUZZ_CHECK(isfinite(in.fov) && in.fov > 0 && in.fov < 180);
+		double o[3], d[3];
+		FUZZ_CHECK(vc_pixel_ray(s, 0.5 * in.width, 0.5 * in.height, o, d)
+		           == VC_OK);
+		FUZZ_CHECK(isfinite(o[0]) && isfinite(o[1]) && isfinite(o[2]));
+		FUZZ_CHECK(isfinite(d[0]) && isfinite(d[1]) && isfinite(d[2]));
+	}
+	vc_scene_destroy(s);
+	return 0;
+}

@@ -1,0 +1,897 @@
+/*
+ * test_openscad.c - the reader of OpenSCAD's CSG export (lang/openscad.c).
+ * Every model of tests/openscad/ (written as .scad, exported to .csg by
+ * OpenSCAD 2021.01) is checked against hand-worked counts, and the ones
+ * with a .scn twin (the same solids in vecino's language, in the same
+ * order) pixel by pixel against it: surface IDs equal and depths equal
+ * within 1e-9 relative along double-precision rays, and in the rendered
+ * id and depth buffers too (float depths: within 1e-6).  The exact twins
+ * agree bit for bit today.
+ * Then the camera (OpenSCAD's framing, box by box), colours, the number
+ * forms, the FILE* entry point, allocation failures, the nesting limit,
+ * and the exact message and place of each error.
+ */
+#include <stdlib.h>
+#include <string.h>
+
+#include "testutil.h"
+#include "vecino.h"
+#include "csg.h"       /* csg_first_hit: depths in double precision */
+
+#define PI 3.14159265358979323846
+
+/* ---- helpers ------------------------------------------------------------- */
+
+/* tests/openscad/name under $VECINO_SRC (the repository; "." when
+ * unset), read whole; caller frees. */
+static char *read_model(const char *name, size_t *len)
+{
+	const char *root = getenv("VECINO_SRC");
+	char path[1024];
+	snprintf(path, sizeof path, "%s/tests/openscad/%s", root ? root : ".",
+	         name);
+	FILE *f = fopen(path, "rb");
+	if (!f)
+		fail_msg("cannot open %s (set VECINO_SRC to the repository)", path);
+	char *buf = NULL;
+	size_t n = 0, cap = 0, got;
+	do {
+		if (n == cap) {
+			cap = cap ? 2 * cap : 4096;
+			buf = realloc(buf, cap + 1);
+			assert_non_null(buf);
+		}
+		got = fread(buf + n, 1, cap - n, f);
+		n += got;
+	} while (got > 0);
+	fclose(f);
+	buf[n] = '\0';
+	*len = n;
+	return buf;
+}
+
+static vc_scene *parse_text(const char *text, size_t len, const char *name,
+                            int openscad)
+{
+	vc_scene *s = vc_scene_new();
+	assert_non_null(s);
+	vc_status st = openscad ? vc_scene_parse_openscad(s, text, len, name)
+	                        : vc_scene_parse(s, text, len, name);
+	if (st != VC_OK) {
+		const vc_error *e = vc_scene_error(s);
+		fail_msg("%s:%d:%d: %s (status %d)", e->file, e->line, e->col,
+		         e->message, (int)st);
+	}
+	return s;
+}
+
+/* The model tests/openscad/name, parsed by the reader its extension
+ * says. */
+static vc_scene *load(const char *name)
+{
+	size_t len;
+	char *text = read_model(name, &len);
+	size_t n = strlen(name);
+	vc_scene *s = parse_text(text, len, name,
+	                         n > 4 && strcmp(name + n - 4, ".csg") == 0);
+	free(text);
+	return s;
+}
+
+static vc_scene *osc(const char *text)
+{
+	return parse_text(text, strlen(text), "t.csg", 1);
+}
+
+static void info_of(const vc_scene *s, vc_info *in)
+{
+	assert_int_equal(vc_scene_info(s, in), VC_OK);
+}
+
+/* Expects exactly this error from the text. */
+static void osc_err_len(const char *text, size_t len, vc_status status,
+                        int line, int col, const char *message)
+{
+	vc_scene *s = vc_scene_new();
+	assert_non_null(s);
+	vc_status st = vc_scene_parse_openscad(s, text, len, "t.csg");
+	const vc_error *e = vc_scene_error(s);
+	if (st != status || e->status != status || e->line != line
+	    || e->col != col || strcmp(e->message, message) != 0
+	    || strcmp(e->file, "t.csg") != 0)
+		fail_msg("text: %.200s\n  got      %d %s:%d:%d: %s\n"
+		         "  expected %d t.csg:%d:%d: %s",
+		         text, (int)st, e->file, e->line, e->col, e->message,
+		         (int)status, line, col, message);
+	vc_scene_destroy(s);
+}
+
+static void osc_err(const char *text, vc_status status, int line, int col,
+                    const char *message)
+{
+	osc_err_len(text, strlen(text), status, line, col, message);
+}
+
+/* ---- counts ---------------------------------------------------------- */
+
+typedef struct expect_counts {
+	const char *file;
+	int64_t primitives, planes, spheres, cylinders, cones, csg_nodes;
+	int64_t objects, materials;
+} expect_counts;
+
+/* Worked by hand from the .scad files: a cube is 6 planes, a cylinder or
+ * a cone its quadric and 2 caps (an apex keeps its cap plane); a CSG
+ * operation of n solids is n - 1 nodes; one object per top-level node
+ * that is a solid; one material per painting color(). */
+static const expect_counts model_counts[] = {
+	/* 2 spheres, 3 cubes, 3 cylinders (one positional), 3 cones (two
+	 * with an apex) */
+	{ "primitives.csg", 11, 3 * 6 + 6 * 2, 2, 3, 3, 0, 11, 0 },
+	/* 3 cubes, 2 spheres (one scaled), a cone, a mirrored cylinder */
+	{ "transforms.csg", 7, 3 * 6 + 2 * 2, 2, 1, 1, 0, 7, 0 },
+	{ "shear.csg", 2, 6 + 2, 0, 1, 0, 0, 2, 0 },
+	/* box - (shell) - hole: 2 + 1 nodes; a 3-way intersection: 2; a union
+	 * of 2 (the empty group left out): 1; a group of one 3-way
+	 * difference: 2 */
+	{ "csg.csg", 12, 2 * 6 + 7 * 2, 3, 6, 1, 8, 4, 0 },
+	/* 4 cubes, 2 spheres, a cylinder; materials: red, the blue sphere's,
+	 * the green cylinder's, orange (its blue sphere is inside it: the
+	 * outer colour wins), white; the unknown name paints nothing */
+	{ "color.csg", 7, 4 * 6 + 2, 2, 1, 0, 1, 6, 5 },
+	/* the cube, the '#' sphere, cube - '#' cylinder ('%' sphere and '*'
+	 * sphere left out), the intersection of a sphere alone */
+	{ "modifiers.csg", 5, 2 * 6 + 2, 2, 1, 0, 1, 4, 0 },
+	{ "root.csg", 2, 6 + 2, 0, 1, 0, 1, 1, 0 },
+	/* cube; union { group, sphere } = the sphere; difference { group,
+	 * cube } and intersection { cube, group } are empty; difference {
+	 * cube, group } = the cube; group alone is nothing */
+	{ "empty.csg", 3, 2 * 6, 1, 0, 0, 0, 3, 0 },
+};
+
+static void test_counts(void **state)
+{
+	(void)state;
+	for (size_t i = 0; i < sizeof model_counts / sizeof model_counts[0]; i++) {
+		const expect_counts *x = &model_counts[i];
+		vc_scene *s = load(x->file);
+		vc_info in;
+		info_of(s, &in);
+		if (in.primitives != x->primitives || in.planes != x->planes
+		    || in.spheres != x->spheres || in.cylinders != x->cylinders
+		    || in.cones != x->cones || in.csg_nodes != x->csg_nodes
+		    || in.objects != x->objects || in.materials != x->materials
+		    || in.surfaces != x->planes + x->spheres + x->cylinders + x->cones
+		    || in.lights != 0)
+			fail_msg("%s: primitives %lld planes %lld spheres %lld "
+			         "cylinders %lld cones %lld csg %lld objects %lld "
+			         "materials %lld", x->file, (long long)in.primitives,
+			         (long long)in.planes, (long long)in.spheres,
+			         (long long)in.cylinders, (long long)in.cones,
+			         (long long)in.csg_nodes, (long long)in.objects,
+			         (long long)in.materials);
+		vc_scene_destroy(s);
+	}
+}
+
+/* ---- against the .scn twins ---------------------------------------------- */
+
+/* Traces the same rays in both scenes: for every pixel of a 64 x 48 grid,
+ * IDs equal and depths within rel relative, except on at most maxdiff
+ * pixels where the IDs may differ (silhouettes, when the two models are
+ * not exactly the same). */
+static void compare_rays(vc_scene *a, vc_scene *b, double rel, int maxdiff,
+                         const char *what)
+{
+	vc_info ia, ib;
+	info_of(a, &ia);
+	info_of(b, &ib);
+	csg_scratch wa, wb;
+	memset(&wa, 0, sizeof wa);
+	memset(&wb, 0, sizeof wb);
+	assert_int_equal(csg_scratch_init(a, &wa), VC_OK);
+	assert_int_equal(csg_scratch_init(b, &wb), VC_OK);
+	int hits = 0, diff = 0;
+	for (int y = 0; y < 48; y++) {
+		for (int x = 0; x < 64; x++) {
+			double o[3], d[3];
+			assert_int_equal(vc_pixel_ray(a, (x + 0.5) * ia.width / 64.0 - 0.5,
+			                              (y + 0.5) * ia.height / 48.0 - 0.5,
+			                              o, d), VC_OK);
+			csg_hit ha, hb;
+			bool fa = csg_first_hit(a, &wa, o, d, ia.tolerance, INFINITY, &ha);
+			bool fb = csg_first_hit(b, &wb, o, d, ib.tolerance, INFINITY, &hb);
+			if (fa != fb || (fa && ha.surf != hb.surf)) {
+				if (++diff > maxdiff)
+					fail_msg("%s: pixel %d %d: hit %d surface %d vs %d %d",
+					         what, x, y, fa, fa ? ha.surf : -1, fb,
+					         fb ? hb.surf : -1);
+				continue;
+			}
+			if (!fa)
+				continue;
+			hits++;
+			if (!(fabs(ha.t - hb.t) <= rel * fmax(ha.t, hb.t)))
+				fail_msg("%s: pixel %d %d: depth %.17g vs %.17g", what, x, y,
+				         ha.t, hb.t);
+		}
+	}
+	if (hits < 50)
+		fail_msg("%s: only %d of the rays hit", what, hits);
+	csg_scratch_free(a, &wa);
+	csg_scratch_free(b, &wb);
+}
+
+typedef struct buffers {
+	vc_framebuffer fb;
+} buffers;
+
+static void render(vc_scene *s, buffers *b, int w, int h)
+{
+	size_t n = (size_t)w * (size_t)h;
+	memset(b, 0, sizeof *b);
+	b->fb.width = w;
+	b->fb.height = h;
+	b->fb.rgba = calloc(4 * n, sizeof(float));
+	b->fb.depth = calloc(n, sizeof(float));
+	b->fb.id = calloc(n, sizeof(int32_t));
+	assert_true(b->fb.rgba && b->fb.depth && b->fb.id);
+	assert_int_equal(vc_set_image(s, w, h), VC_OK);
+	vc_render_options opt;
+	vc_render_options_default(&opt);
+	assert_int_equal(vc_render(s, &opt, &b->fb, NULL), VC_OK);
+}
+
+static void buffers_free(buffers *b)
+{
+	free(b->fb.rgba);
+	free(b->fb.depth);
+	free(b->fb.id);
+}
+
+/* The rendered id and depth buffers (depths are floats: rel is at least
+ * their precision). */
+static void compare_renders(vc_scene *a, vc_scene *b, double rel, int maxdiff,
+                            const char *what)
+{
+	buffers ba, bb;
+	render(a, &ba, 160, 120);
+	render(b, &bb, 160, 120);
+	int diff = 0;
+	for (int i = 0; i < 160 * 120; i++) {
+		float da = ba.fb.depth[i], db = bb.fb.depth[i];
+		if (ba.fb.id[i] != bb.fb.id[i]) {
+			if (++diff > maxdiff)
+				fail_msg("%s: pixel %d: id %d vs %d", what, i,
+				         (int)ba.fb.id[i], (int)bb.fb.id[i]);
+			continue;
+		}
+		if (ba.fb.id[i] >= 0 && !(fabs(da - db) <= rel * fmax(da, db)))
+			fail_msg("%s: pixel %d: depth %.9g vs %.9g", what, i, da, db);
+	}
+	buffers_free(&ba);
+	buffers_free(&bb);
+}
+
+/* The .csg model and its .scn twin seen by the .csg's camera (OpenSCAD's
+ * framing; the twin has vecino's own). */
+static void compare_twins(const char *base, double rel, int maxdiff)
+{
+	char csg[64], scn[64];
+	snprintf(csg, sizeof csg, "%s.csg", base);
+	snprintf(scn, sizeof scn, "%s.scn", base);
+	vc_scene *a = load(csg), *b = load(scn);
+	vc_info ia, ib;
+	info_of(a, &ia);
+	info_of(b, &ib);
+	assert_int_equal(ia.primitives, ib.primitives);
+	assert_int_equal(ia.surfaces, ib.surfaces);
+	assert_int_equal(ia.distinct_surfaces, ib.distinct_surfaces);
+	assert_int_equal(ia.csg_nodes, ib.csg_nodes);
+	assert_int_equal(vc_set_camera(b, ia.eye, ia.target, ia.up, ia.fov), VC_OK);
+	compare_rays(a, b, rel, maxdiff, base);
+	compare_renders(a, b, rel < 1e-6 ? 1e-6 : rel, maxdiff, base);
+	vc_scene_destroy(a);
+	vc_scene_destroy(b);
+}
+
+static void test_twin_primitives(void **state)
+{
+	(void)state;
+	compare_twins("primitives", 1e-9, 0);
+}
+
+static void test_twin_csg(void **state)
+{
+	(void)state;
+	compare_twins("csg", 1e-9, 0);
+}
+
+static void test_twin_modifiers(void **state)
+{
+	(void)state;
+	compare_twins("modifiers", 1e-9, 0);
+}
+
+static void test_twin_root(void **state)
+{
+	(void)state;
+	compare_twins("root", 1e-9, 0);
+}
+
+static void test_twin_empty(void **state)
+{
+	(void)state;
+	compare_twins("empty", 1e-9, 0);
+}
+
+/* OpenSCAD writes matrices with 6 significant digits: the rotations by
+ * 30, 45 and 60 degrees are off in the 7th digit, so the depths agree to
+ * 1e-5 (2e-6 measured) and a silhouette pixel may see another surface
+ * (none does today). */
+static void test_twin_transforms(void **state)
+{
+	(void)state;
+	compare_twins("transforms", 1e-5, 4);
+}
+
+/* ---- camera -------------------------------------------------------------- */
+
+/* OpenSCAD's view (rotation 55, 0, 25; fov 22.5) of the box [lo, hi]
+ * after --viewall --autocenter. */
+static void expect_camera(const vc_scene *s, const double lo[3],
+                          const double hi[3], double eps)
+{
+	vc_info in;
+	info_of(s, &in);
+	double c[3], r = 0, deg = PI / 180;
+	for (int i = 0; i < 3; i++) {
+		c[i] = (lo[i] + hi[i]) / 2;
+		r += (hi[i] - lo[i]) * (hi[i] - lo[i]);
+	}
+	r = sqrt(r) / 2;
+	double dist = r / sin(11.25 * deg);
+	double dir[3] = { sin(25 * deg) * cos(35 * deg),
+	                  -cos(25 * deg) * cos(35 * deg), sin(35 * deg) };
+	for (int i = 0; i < 3; i++) {
+		assert_near(in.target[i], c[i], eps);
+		assert_near(in.eye[i], c[i] + dist * dir[i], eps * 10);
+	}
+	assert_near(in.up[0], 0, 0);
+	assert_near(in.up[1], 0, 0);
+	assert_near(in.up[2], 1, 0);
+	assert_near(in.fov, 22.5, 0);
+}
+
+/* The export of translate([x, y, z]). */
+#define MOVE(x, y, z) "multmatrix([[1, 0, 0, " #x "], [0, 1, 0, " #y "], " \
+	"[0, 0, 1, " #z "], [0, 0, 0, 1]]) "
+
+static void test_camera(void **state)
+{
+	(void)state;
+	vc_scene *s = osc("cube(size = [2, 2, 2], center = false);");
+	expect_camera(s, (double[]){ 0, 0, 0 }, (double[]){ 2, 2, 2 }, 1e-12);
+	vc_scene_destroy(s);
+
+	/* the box of OpenSCAD's mesh: sphere(1) with the default $fa = 12,
+	 * $fs = 2 has 5 sides and 3 rings, at 30, 90 and 150 degrees */
+	s = osc("sphere($fn = 0, $fa = 12, $fs = 2, r = 1);");
+	const double c144 = cos(144 * PI / 180), s72 = sin(72 * PI / 180),
+	             c30 = cos(30 * PI / 180);
+	expect_camera(s, (double[]){ c144, -s72, -c30 }, (double[]){ 1, s72, c30 },
+	              1e-12);
+	vc_scene_destroy(s);
+
+	/* ... carried by the matrix corner by corner, as OpenSCAD does: $fn = 8
+	 * makes the local box [-a, a]^3, a = cos 22.5 degrees, and a turn by
+	 * 45 degrees widens it */
+	s = osc("multmatrix([[0.707107, -0.707107, 0, 0], [0.707107, 0.707107, 0, 0], "
+	        "[0, 0, 1, 0], [0, 0, 0, 1]]) { sphere($fn = 8, r = 1); }");
+	const double a = cos(22.5 * PI / 180), w = 2 * 0.707107 * a;
+	expect_camera(s, (double[]){ -w, -w, -a }, (double[]){ w, w, a }, 1e-12);
+	vc_scene_destroy(s);
+
+	/* $fs: a circle of radius 2 gets ceil(2 pi 2 / 2) = 7 sides */
+	s = osc("cylinder($fn = 0, $fa = 12, $fs = 2, h = 1, r1 = 2, r2 = 2);");
+	const double c7 = 2 * cos(3 * 2 * PI / 7), s7 = 2 * sin(2 * 2 * PI / 7);
+	expect_camera(s, (double[]){ c7, -s7, 0 }, (double[]){ 2, s7, 1 }, 1e-12);
+	vc_scene_destroy(s);
+	/* $fa: 360 / 30 = 12 sides, the radius 100 asking for more */
+	s = osc("cylinder($fn = 0, $fa = 30, $fs = 2, h = 1, r1 = 100, r2 = 0);");
+	expect_camera(s, (double[]){ -100, -100, 0 }, (double[]){ 100, 100, 1 }, 1e-12);
+	vc_scene_destroy(s);
+	/* any $fn of 3 or more wins; absurd ones are cut short */
+	s = osc("cylinder($fn = 3, $fa = 30, $fs = 2, h = 1, r = 1);\n"
+	        MOVE(0, 0, 5) "cylinder($fn = 1e300, $fs = 0, $fa = -1, h = 1, r = 1);");
+	expect_camera(s, (double[]){ -1, -1, 0 }, (double[]){ 1, 1, 6 }, 1e-9);
+	vc_scene_destroy(s);
+
+	/* cones and cylinders: the box of their two circles */
+	s = osc("cylinder(h = 2, r1 = 1, r2 = 0, center = true, $fn = 4);");
+	expect_camera(s, (double[]){ -1, -1, -1 }, (double[]){ 1, 1, 1 }, 1e-12);
+	vc_scene_destroy(s);
+	s = osc("multmatrix([[1, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]]) "
+	        "cylinder(h = 3, r1 = 0.5, r2 = 1, $fn = 4);");
+	expect_camera(s, (double[]){ -1, -3, -1 }, (double[]){ 1, 0, 1 }, 1e-12);
+	vc_scene_destroy(s);
+
+	/* OpenSCAD frames the '%' parts too, though they are not drawn */
+	s = osc("cube(1);\n%" MOVE(5, 0, 0) "cube(1);");
+	expect_camera(s, (double[]){ 0, 0, 0 }, (double[]){ 6, 1, 1 }, 1e-12);
+	vc_info in;
+	info_of(s, &in);
+	assert_int_equal(in.objects, 1);
+	vc_scene_destroy(s);
+
+	/* every part of an intersection counts (its products' boxes are
+	 * unions), subtracted parts do not */
+	const double b = 3 * cos(45 * PI / 180);
+	s = osc("intersection() { cube(4); sphere(3, $fn = 4); }\n"
+	        "difference() { cube(1); sphere(5); }");
+	expect_camera(s, (double[]){ -b, -b, -b }, (double[]){ 4, 4, 4 }, 1e-12);
+	vc_scene_destroy(s);
+
+	/* what a subtracted difference subtracts is intersected again, unless
+	 * it misses the first child's box; a '#' part counts on its own */
+	s = osc("difference() { cube(4); difference() { sphere(9, $fn = 4); "
+	        MOVE(20, 0, 0) "cube(1); " MOVE(3, 0, 0) "cube([3, 1, 1]); } }");
+	expect_camera(s, (double[]){ 0, 0, 0 }, (double[]){ 6, 4, 4 }, 1e-12);
+	vc_scene_destroy(s);
+	s = osc("difference() { cube(2); #" MOVE(8, 0, 0) "cube(1); }");
+	expect_camera(s, (double[]){ 0, 0, 0 }, (double[]){ 9, 2, 2 }, 1e-12);
+	vc_scene_destroy(s);
+
+	/* an intersection of parts whose boxes are disjoint is pruned; with
+	 * nothing left to frame, vecino's envelope is looked at */
+	s = osc("intersection() { cube(1); " MOVE(5, 0, 0) "cube(1); }");
+	info_of(s, &in);
+	assert_near(in.fov, 22.5, 0);
+	for (int i = 0; i < 3; i++)
+		assert_near(in.target[i], in.center[i], 1e-12);
+	vc_scene_destroy(s);
+	s = osc("intersection() { cube(1); " MOVE(5, 0, 0) "cube(1); }\n"
+	        MOVE(0, 3, 0) "cube(1);");
+	expect_camera(s, (double[]){ 0, 3, 0 }, (double[]){ 1, 4, 1 }, 1e-12);
+	vc_scene_destroy(s);
+}
+
+/* ---- colours ------------------------------------------------------------- */
+
+static double lin(double c)
+{
+	return c <= 0.04045 ? c / 12.92 : pow((c + 0.055) / 1.055, 2.4);
+}
+
+/* The rgba of the two scenes, seen from the first's camera. */
+static void compare_rgba(vc_scene *a, vc_scene *b)
+{
+	vc_info ia;
+	info_of(a, &ia);
+	assert_int_equal(vc_set_camera(b, ia.eye, ia.target, ia.up, ia.fov), VC_OK);
+	buffers ba, bb;
+	render(a, &ba, 64, 48);
+	render(b, &bb, 64, 48);
+	int lit = 0;
+	for (int i = 0; i < 64 * 48; i++) {
+		lit += ba.fb.id[i] >= 0;
+		for (int k = 0; k < 4; k++)
+			if (ba.fb.rgba[4 * i + k] != bb.fb.rgba[4 * i + k])
+				fail_msg("pixel %d channel %d: %.9g vs %.9g", i, k,
+				         ba.fb.rgba[4 * i + k], bb.fb.rgba[4 * i + k]);
+	}
+	assert_true(lit > 100);
+	buffers_free(&ba);
+	buffers_free(&bb);
+}
+
+static void test_colors(void **state)
+{
+	(void)state;
+	char scn[256];
+	/* sRGB to linear; alpha ignored */
+	vc_scene *a = osc("color([0.5, 0.25, 1, 0.3]) { sphere(r = 1); }");
+	snprintf(scn, sizeof scn, "object sphere { color %.17g %.17g %.17g }",
+	         lin(0.5), lin(0.25), lin(1));
+	vc_scene *b = parse_text(scn, strlen(scn), "t.scn", 0);
+	compare_rgba(a, b);
+	vc_scene_destroy(a);
+	vc_scene_destroy(b);
+
+	/* clamped to [0, 1]; a 3-vector; the alpha argument */
+	a = osc("color(c = [2, -0.5, 0.02], alpha = 0.5) sphere(1);");
+	snprintf(scn, sizeof scn, "object sphere { color 1 0 %.17g }", lin(0.02));
+	b = parse_text(scn, strlen(scn), "t.scn", 0);
+	compare_rgba(a, b);
+	vc_scene_destroy(a);
+	vc_scene_destroy(b);
+
+	/* [-1, -1, -1] (an unknown name), undef and no argument: no paint */
+	static const char *const none[] = {
+		"color([-1, -1, -1, 1]) { sphere(r = 1); }",
+		"color(undef) sphere(1);",
+		"color() sphere(1);",
+	};
+	for (size_t i = 0; i < 3; i++) {
+		a = osc(none[i]);
+		b = parse_text("object sphere { }", 17, "t.scn", 0);
+		vc_info in;
+		info_of(a, &in);
+		assert_int_equal(in.materials, 0);
+		compare_rgba(a, b);
+		vc_scene_destroy(a);
+		vc_scene_destroy(b);
+	}
+
+	/* the outermost colour wins, as in OpenSCAD */
+	a = osc("color([1, 0, 0, 1]) { union() { cube(1); color([0, 0, 1, 1]) "
+	        "sphere(0.75); } }");
+	b = parse_text("object union { box { } sphere { radius 0.75 } color 1 0 0 }",
+	               59, "t.scn", 0);
+	compare_rgba(a, b);
+	vc_scene_destroy(a);
+	vc_scene_destroy(b);
+}
+
+/* ---- numbers, syntax forms, entry points --------------------------------- */
+
+static void test_forms(void **state)
+{
+	(void)state;
+	/* the numbers OpenSCAD writes, and others */
+	vc_scene *s = osc("multmatrix([[1, 0, 0, 1e-05], [0, 1, 0, -0], "
+	                  "[0, 0, 1, 1E+2], [0, 0, 0, 1]]) { sphere(r = 2.5e-1); }\n"
+	                  "multmatrix([[1, 0, 0, -.5], [0, 1, 0, 5.], [0, 0, 1, +2], "
+	                  "[0, 0, 0, 1]]) sphere(d = 1e-1);");
+	vc_info in;
+	info_of(s, &in);
+	assert_int_equal(in.spheres, 2);
+	vc_scene_destroy(s);
+	s = osc("sphere(r = 0.25);");
+	vc_scene_destroy(s);
+
+	/* center = true/false, and positional arguments */
+	s = osc("cube(size = 2, center = true);");
+	info_of(s, &in);
+	for (int i = 0; i < 3; i++)
+		assert_near(in.target[i], 0, 1e-15);
+	vc_scene_destroy(s);
+	s = osc("cube(2, false);");
+	info_of(s, &in);
+	for (int i = 0; i < 3; i++)
+		assert_near(in.target[i], 1, 1e-15);
+	vc_scene_destroy(s);
+
+	/* comments, blanks, trailing commas, empty statements, special
+	 * variables, a child without braces, undef for a default */
+	s = osc("/* a model */ ;\n"
+	        "// a line\n"
+	        "group ( ) { ; multmatrix ( m = [ [1,0,0,0] , [0,1,0,0] , [0,0,1,0] , "
+	        "[0,0,0,1] , ] , ) cube ( size = [1, 2, 3], center = false, $fn = 3,"
+	        " ) ; }\r\n"
+	        "cylinder($fn = 0, $fa = 12, $fs = 2, $t = 0.5, h = 1, r = undef);\n"
+	        "*hull() { polyhedron(points = [[0, 0, 0]], faces = [[0]]); }\n"
+	        "%text(text = \"a \\\"b\\\"\\n\", size = 10, halign = \"left\");\n"
+	        "%linear_extrude(height = 3, scale = [1, 1]) circle(r = 1);\n");
+	info_of(s, &in);
+	assert_int_equal(in.objects, 2);
+	assert_int_equal(in.primitives, 2);
+	assert_int_equal(in.cylinders, 1);
+	vc_scene_destroy(s);
+
+	/* cylinder radii: r for both, d wins over r, r1/r2 over r, d1/d2
+	 * over r1/r2; equal radii make a cylinder, unequal a cone */
+	static const struct { const char *text; int64_t cyl, cone; } cyls[] = {
+		{ "cylinder(h = 1, r = 2);", 1, 0 },
+		{ "cylinder(h = 1, r = 2, d = 2);", 1, 0 },
+		{ "cylinder(h = 1, r = 1, r2 = 2);", 0, 1 },
+		{ "cylinder(h = 1, r1 = 1, r2 = 2, d2 = 2);", 1, 0 },
+		{ "cylinder(h = 1, d1 = 2, d2 = 0);", 0, 1 },
+		{ "cylinder();", 1, 0 },
+	};
+	for (size_t i = 0; i < sizeof cyls / sizeof cyls[0]; i++) {
+		s = osc(cyls[i].text);
+		info_of(s, &in);
+		if (in.cylinders != cyls[i].cyl || in.cones != cyls[i].cone)
+			fail_msg("%s: %lld cylinders, %lld cones", cyls[i].text,
+			         (long long)in.cylinders, (long long)in.cones);
+		vc_scene_destroy(s);
+	}
+
+	/* sphere(d) wins over r; the defaults of sphere() and cube() */
+	const double h = cos(45 * PI / 180);
+	s = osc("sphere(r = 5, d = 2, $fn = 4);");
+	expect_camera(s, (double[]){ -h, -h, -h }, (double[]){ h, h, h }, 1e-12);
+	vc_scene_destroy(s);
+	s = osc("sphere($fn = 4);");
+	expect_camera(s, (double[]){ -h, -h, -h }, (double[]){ h, h, h }, 1e-12);
+	vc_scene_destroy(s);
+	s = osc("cube();");
+	expect_camera(s, (double[]){ 0, 0, 0 }, (double[]){ 1, 1, 1 }, 1e-12);
+	vc_scene_destroy(s);
+
+	/* a root inside a '*' subtree is not one */
+	s = osc("*union() { !sphere(1); } cube(1);");
+	info_of(s, &in);
+	assert_int_equal(in.planes, 6);
+	vc_scene_destroy(s);
+	/* a root inside a '%' subtree is */
+	s = osc("cube(1); %union() { !sphere(1); }");
+	info_of(s, &in);
+	assert_int_equal(in.spheres, 1);
+	assert_int_equal(in.planes, 0);
+	vc_scene_destroy(s);
+}
+
+static void test_file_entry(void **state)
+{
+	(void)state;
+	const char *root = getenv("VECINO_SRC");
+	char path[1024];
+	snprintf(path, sizeof path, "%s/tests/openscad/csg.csg", root ? root : ".");
+	FILE *f = fopen(path, "rb");
+	assert_non_null(f);
+	vc_scene *s = vc_scene_new();
+	assert_int_equal(vc_scene_parse_openscad_file(s, f, "csg.csg"), VC_OK);
+	fclose(f);
+	vc_info in;
+	info_of(s, &in);
+	assert_int_equal(in.primitives, 12);
+	vc_scene_destroy(s);
+
+	s = vc_scene_new();
+	assert_int_equal(vc_scene_parse_openscad_file(s, NULL, "x"), VC_ERR_MISUSE);
+	vc_scene_destroy(s);
+	assert_int_equal(vc_scene_parse_openscad(NULL, "", 0, "x"), VC_ERR_MISUSE);
+	assert_int_equal(vc_scene_parse_openscad_file(NULL, stdin, "x"),
+	                 VC_ERR_MISUSE);
+	s = vc_scene_new();
+	assert_int_equal(vc_scene_parse_openscad(s, NULL, 3, NULL), VC_ERR_MISUSE);
+	assert_string_equal(vc_scene_error(s)->file, "<string>");
+	vc_scene_destroy(s);
+
+	/* a text with a NUL byte in it is not cut short there */
+	osc_err_len("cube(1);\0", 9, VC_ERR_SYNTAX, 1, 9,
+	            "unexpected character '\\x00'");
+}
+
+/* ---- allocation failures ------------------------------------------------- */
+
+typedef struct fail_alloc {
+	long left;  /* allocations before the first failure */
+} fail_alloc;
+
+static void *failing_alloc(void *ud, void *ptr, size_t osize, size_t nsize)
+{
+	fail_alloc *fa = ud;
+	(void)osize;
+	if (nsize == 0) {
+		free(ptr);
+		return NULL;
+	}
+	if (fa->left-- <= 0)
+		return NULL;
+	return realloc(ptr, nsize);
+}
+
+static void test_alloc_failures(void **state)
+{
+	(void)state;
+	size_t len;
+	char *text = read_model("color.csg", &len);
+	for (long n = 0;; n++) {
+		fail_alloc fa = { n };
+		vc_scene *s = vc_scene_new_with_allocator(failing_alloc, &fa);
+		if (!s)
+			continue;
+		vc_status st = vc_scene_parse_openscad(s, text, len, "color.csg");
+		if (st == VC_OK) {
+			vc_info in;
+			info_of(s, &in);
+			assert_int_equal(in.materials, 5);
+			vc_scene_destroy(s);
+			assert_true(n > 10);
+			break;
+		}
+		if (st != VC_ERR_NOMEM || vc_scene_error(s)->status != VC_ERR_NOMEM)
+			fail_msg("allocation %ld: status %d: %s", n, (int)st,
+			         vc_scene_error(s)->message);
+		vc_scene_destroy(s);
+		assert_true(n < 100000);
+	}
+	free(text);
+}
+
+/* ---- limits -------------------------------------------------------------- */
+
+/* head, n pieces, mid, n tails, end; caller frees. */
+static char *repeat(const char *head, const char *piece, const char *mid,
+                    const char *tail, size_t n, const char *end)
+{
+	size_t lh = strlen(head), lp = strlen(piece), lm = strlen(mid),
+	       lt = strlen(tail), le = strlen(end);
+	char *s = malloc(lh + (lp + lt) * n + lm + le + 1), *p = s;
+	assert_non_null(s);
+	memcpy(p, head, lh), p += lh;
+	for (size_t i = 0; i < n; i++)
+		memcpy(p, piece, lp), p += lp;
+	memcpy(p, mid, lm), p += lm;
+	for (size_t i = 0; i < n; i++)
+		memcpy(p, tail, lt), p += lt;
+	memcpy(p, end, le + 1);
+	return s;
+}
+
+static void test_limits(void **state)
+{
+	(void)state;
+	/* 20000 nested calls: fine, and each may have vectors 20000 deep */
+	char *t = repeat("", "group(){", "cube(1);", "}", 19999, "");
+	vc_scene *s = osc(t);
+	vc_info in;
+	info_of(s, &in);
+	assert_int_equal(in.primitives, 1);
+	vc_scene_destroy(s);
+	free(t);
+	t = repeat("cube(", "[", "", "]", 20000, ");");
+	osc_err(t, VC_ERR_SYNTAX, 1, 6, "cube: 'size' must be a number or "
+	        "[x, y, z] near '[[[[[[[[[[[[[[[[[[[[[[[[[[[[[...'");
+	free(t);
+	/* one more is refused at the call or the vector beyond the limit */
+	t = repeat("", "group(){", "cube(1);", "}", 20000, "");
+	osc_err(t, VC_ERR_LIMIT, 1, 8 * 20000 + 1, "nesting too deep (limit 20000)");
+	free(t);
+	t = repeat("cube(", "[", "", "]", 20001, ");");
+	osc_err(t, VC_ERR_LIMIT, 1, 6 + 20000, "nesting too deep (limit 20000)");
+	free(t);
+}
+
+/* ---- errors -------------------------------------------------------------- */
+
+#define SCAD_HINT " (vecino reads OpenSCAD's CSG export: openscad -o model.csg model.scad)"
+
+static void test_errors(void **state)
+{
+	(void)state;
+	static const struct {
+		const char *text;
+		vc_status st;
+		int line, col;
+		const char *msg;
+	} cases[] = {
+		/* constructs vecino cannot render exactly */
+		{ "hull() { cube(1); }", VC_ERR_SYNTAX, 1, 1,
+		  "unsupported OpenSCAD construct 'hull'" },
+		{ "cube(1);\n  linear_extrude(height = 3) circle(1);", VC_ERR_SYNTAX,
+		  2, 3, "unsupported OpenSCAD construct 'linear_extrude'" },
+		{ "union() { cube(1); minkowski() { cube(1); sphere(1); } }",
+		  VC_ERR_SYNTAX, 1, 20, "unsupported OpenSCAD construct 'minkowski'" },
+		{ "difference() { cube(2); %sphere(1); polyhedron(points = [], "
+		  "faces = []); }", VC_ERR_SYNTAX, 1, 37,
+		  "unsupported OpenSCAD construct 'polyhedron'" },
+		{ "render(convexity = 1) cube(1);", VC_ERR_SYNTAX, 1, 1,
+		  "unsupported OpenSCAD construct 'render'" },
+		{ "import(file = \"a.stl\");", VC_ERR_SYNTAX, 1, 1,
+		  "unsupported OpenSCAD construct 'import'" },
+		/* .scad sources */
+		{ "translate([1, 0, 0]) cube(1);", VC_ERR_SYNTAX, 1, 1,
+		  "unsupported OpenSCAD construct 'translate'" SCAD_HINT },
+		{ "module foo() { }", VC_ERR_SYNTAX, 1, 1,
+		  "unsupported OpenSCAD construct 'module'" SCAD_HINT },
+		{ "cube(1);\nfor (i = [0:2]) cube(i);", VC_ERR_SYNTAX, 2, 1,
+		  "unsupported OpenSCAD construct 'for'" SCAD_HINT },
+		/* numbers */
+		{ "cube(1.2.3);", VC_ERR_SYNTAX, 1, 6, "malformed number near '1.2.3'" },
+		{ "cube(3x);", VC_ERR_SYNTAX, 1, 6, "malformed number near '3x'" },
+		{ "cube(size = 1e);", VC_ERR_SYNTAX, 1, 13, "malformed number near '1e'" },
+		{ "cube(1e999);", VC_ERR_RANGE, 1, 6, "number out of range near '1e999'" },
+		{ "cube(-[1, 2, 3]);", VC_ERR_SYNTAX, 1, 7, "number expected near '['" },
+		{ "cube(- - 1);", VC_ERR_SYNTAX, 1, 8, "number expected near '-'" },
+		/* brackets */
+		{ "cube([1, 2, 3);", VC_ERR_SYNTAX, 1, 14, "']' expected near ')'" },
+		{ "cube([1,\n2,\n3);", VC_ERR_SYNTAX, 3, 2,
+		  "']' expected (to close '[' at line 1 col 6) near ')'" },
+		{ "cube(1;", VC_ERR_SYNTAX, 1, 7, "')' expected near ';'" },
+		{ "cube(size = [1, 2, 3],\n  center = true", VC_ERR_SYNTAX, 2, 16,
+		  "')' expected (to close '(' at line 1 col 5) near <eof>" },
+		{ "multmatrix([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]) {\n"
+		  "  cube(1);\n", VC_ERR_SYNTAX, 3, 1,
+		  "'}' expected (to close '{' at line 1 col 70) near <eof>" },
+		{ "group() { cube(1); ]", VC_ERR_SYNTAX, 1, 20, "unexpected ']'" },
+		{ "cube([1:2:]);", VC_ERR_SYNTAX, 1, 11, "value expected near ']'" },
+		/* statements */
+		{ "cube(1)", VC_ERR_SYNTAX, 1, 8, "';' expected near <eof>" },
+		{ "cube(1) = 2;", VC_ERR_SYNTAX, 1, 9, "';' expected near '='" },
+		{ "cube 1;", VC_ERR_SYNTAX, 1, 6, "'(' expected near '1'" },
+		{ "x = 3;", VC_ERR_SYNTAX, 1, 3, "'(' expected near '='" },
+		{ "cube(size = );", VC_ERR_SYNTAX, 1, 13, "value expected near ')'" },
+		{ "cube(size = foo);", VC_ERR_SYNTAX, 1, 13, "value expected near 'foo'" },
+		{ "cube(1); )", VC_ERR_SYNTAX, 1, 10, "unexpected ')'" },
+		{ "% ;", VC_ERR_SYNTAX, 1, 3, "name expected near ';'" },
+		{ "sphere(1) { cube(1); }", VC_ERR_SYNTAX, 1, 13,
+		  "sphere: unexpected children" },
+		/* characters, strings, comments */
+		{ "cube(1); @", VC_ERR_SYNTAX, 1, 10, "unexpected character '@'" },
+		{ "cube(1); \x01", VC_ERR_SYNTAX, 1, 10, "unexpected character '\\x01'" },
+		{ "cube(1); \xc3\xa9", VC_ERR_SYNTAX, 1, 10, "unexpected character '\\xc3'" },
+		{ "cube(1);\n/* open\n", VC_ERR_SYNTAX, 2, 1, "unfinished comment" },
+		{ "text(\"abc);", VC_ERR_SYNTAX, 1, 6, "unfinished string" },
+		/* arguments */
+		{ "sphere(r = 0);", VC_ERR_RANGE, 1, 1, "sphere: radius must be > 0" },
+		{ "sphere(d = -2);", VC_ERR_RANGE, 1, 1, "sphere: radius must be > 0" },
+		{ "sphere(r = -nan);", VC_ERR_RANGE, 1, 12,
+		  "sphere: 'r' must be finite near '-nan'" },
+		{ "sphere(r = true);", VC_ERR_SYNTAX, 1, 12,
+		  "sphere: 'r' must be a number near 'true'" },
+		{ "cube(size = [1, 2]);", VC_ERR_SYNTAX, 1, 13,
+		  "cube: 'size' must be a number or [x, y, z] near '[1, 2]'" },
+		{ "cube(size = [inf, inf, inf]);", VC_ERR_SYNTAX, 1, 13,
+		  "cube: 'size' must be a number or [x, y, z] near '[inf, inf, inf]'" },
+		{ "cube([1, 0, 1]);", VC_ERR_RANGE, 1, 1,
+		  "cube: size must be > 0 on every axis" },
+		{ "cube(1, center = 1);", VC_ERR_SYNTAX, 1, 18,
+		  "cube: 'center' must be true or false near '1'" },
+		{ "cylinder(h = 1, r1 = 0, r2 = 0);", VC_ERR_RANGE, 1, 1,
+		  "cylinder: radii must be >= 0 and not both 0" },
+		{ "cylinder(h = 1, r1 = -1, r2 = 1);", VC_ERR_RANGE, 1, 1,
+		  "cylinder: radii must be >= 0 and not both 0" },
+		{ "cylinder(h = -1, r = 1);", VC_ERR_RANGE, 1, 1,
+		  "cylinder: height must be > 0" },
+		{ "sphere(r = 1, foo = 2);", VC_ERR_SYNTAX, 1, 15,
+		  "sphere: unknown argument 'foo'" },
+		{ "sphere(1, 2);", VC_ERR_SYNTAX, 1, 11,
+		  "sphere: too many arguments near '2'" },
+		{ "sphere(1, r = 2);", VC_ERR_SYNTAX, 1, 11,
+		  "sphere: argument 'r' given twice" },
+		{ "union(a = 1) cube(1);", VC_ERR_SYNTAX, 1, 7,
+		  "union: unknown argument 'a'" },
+		{ "group(1) cube(1);", VC_ERR_SYNTAX, 1, 7,
+		  "group: too many arguments near '1'" },
+		{ "color(\"red\") cube(1);", VC_ERR_SYNTAX, 1, 7,
+		  "color: colour names are not supported, only [r, g, b, a] near '\"red\"'" },
+		{ "color([1, 0]) cube(1);", VC_ERR_SYNTAX, 1, 7,
+		  "color: 'c' must be [r, g, b] or [r, g, b, a] near '[1, 0]'" },
+		{ "multmatrix([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 1, 1]]) "
+		  "cube(1);", VC_ERR_RANGE, 1, 55,
+		  "multmatrix: the last row must be [0, 0, 0, 1] near '[0, 0, 1, 1]'" },
+		{ "multmatrix([[1, 0, 0], [0, 1, 0]]) cube(1);", VC_ERR_SYNTAX, 1, 12,
+		  "multmatrix: 'm' must be a 4x4 matrix of finite numbers near "
+		  "'[[1, 0, 0], [0, 1, 0]]'" },
+		{ "multmatrix([[1, 0, 0, 0], [0, 0, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]) "
+		  "cube(1);", VC_ERR_RANGE, 1, 1, "multmatrix: the matrix is singular" },
+		/* nothing left */
+		{ "", VC_ERR_SYNTAX, 1, 1, "model has no solids" },
+		{ "group();\n", VC_ERR_SYNTAX, 2, 1, "model has no solids" },
+		{ "%cube(1); *cube(2); intersection() { cube(1); group(); }",
+		  VC_ERR_SYNTAX, 1, 57, "model has no solids" },
+	};
+	for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++)
+		osc_err(cases[i].text, cases[i].st, cases[i].line, cases[i].col,
+		        cases[i].msg);
+
+	/* inside '%' and '*' anything parseable goes, even a bad argument */
+	vc_scene *s = osc("%hull() { cube(1); } *minkowski(); %sphere(r = -1);\n"
+	                  "%color(\"red\") cube(1); cube(1);");
+	vc_scene_destroy(s);
+}
+
+int main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_counts),
+		cmocka_unit_test(test_twin_primitives),
+		cmocka_unit_test(test_twin_csg),
+		cmocka_unit_test(test_twin_modifiers),
+		cmocka_unit_test(test_twin_root),
+		cmocka_unit_test(test_twin_empty),
+		cmocka_unit_test(test_twin_transforms),
+		cmocka_unit_test(test_camera),
+		cmocka_unit_test(test_colors),
+		cmocka_unit_test(test_forms),
+		cmocka_unit_test(test_file_entry),
+		cmocka_unit_test(test_alloc_failures),
+		cmocka_unit_test(test_limits),
+		cmocka_unit_test(test_errors),
+	};
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
