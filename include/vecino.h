@@ -243,11 +243,11 @@ typedef struct vc_tile_view {
 typedef vc_schedule (*vc_policy_fn)(void *ctx, const vc_tile_view *tile);
 
 /* The rule behind `--schedule auto` (documented in vecino(1)), meant for
- * VC_AUTO_LEVELS levels: a tile whose coarse points all missed keeps the
- * inclusion check on every level (its rule for all-background
- * neighbourhoods is exact); any other tile takes all but two levels of
- * neighbourhood + inclusion and then two of adaptive interpolation, which
- * traces only where neighbours disagree. */
+ * VC_AUTO_LEVELS levels: neighbourhood + inclusion on every level but the
+ * last two, then adaptive interpolation, which traces only where
+ * neighbours disagree (2002); a tile whose coarse points saw an edge
+ * (several surfaces, or a surface and background) keeps the inclusion
+ * check one level longer (3001). */
 #define VC_AUTO_LEVELS 4
 vc_schedule vc_policy_auto(void *ctx, const vc_tile_view *tile);
 

@@ -63,10 +63,10 @@ VC_API vc_schedule vc_policy_auto(void *ctx, const vc_tile_view *t)
 {
 	(void)ctx;
 	int k = t->levels;
-	vc_schedule sc = { k, 0, 0, 0 };
-	if (t->surfaces == 0 || k == 0)
-		return sc;
-	sc.adaptive = k < 2 ? k : 2;
+	vc_schedule sc = { 0, 0, 0, 0 };
+	/* edges in view: keep the inclusion check one level longer */
+	bool edges = t->surfaces > 1 || (t->surfaces == 1 && t->background > 0);
+	sc.adaptive = k < 2 ? k : edges ? 1 : 2;
 	sc.inclusion = k - sc.adaptive;
 	return sc;
 }

@@ -262,8 +262,10 @@ reject "-W 16385 on a 16384x16384 scene" \
 # 1 GiB address-space limit a 16384x16384 image (4 GiB of RGBA) fails
 # before any rendering.  Sanitizer builds need more address space than
 # any such limit to start at all: then this is skipped.
-if (ulimit -v 1048576 && "$VECINO" --version) >/dev/null 2>&1; then
+if sh -c 'ulimit -v 1048576 && exec "$0" --version' "$VECINO" >/dev/null 2>&1
+then
 	text 'object sphere {}'
+	# shellcheck disable=SC3045  # not POSIX, but the probe above ran it
 	(ulimit -v 1048576 && exec "$VECINO" -W 16384 -H 16384 - \
 		-o "$T/out/new.png" <"$T/in" >"$T/stdout" 2>"$T/stderr")
 	rc=$?

@@ -467,16 +467,19 @@ static void auto_policy_rule(void **state)
 	t.points = 9;
 	t.background = 9;
 	vc_schedule sc = vc_policy_auto(NULL, &t);
-	assert_true(sc.inclusion == 4 && sc.adaptive == 0 && sc.neighbour == 0 &&
+	assert_true(sc.inclusion == 2 && sc.adaptive == 2 && sc.neighbour == 0 &&
 	            sc.interpolate == 0);
 	t.background = 0;
 	t.surfaces = 1;
 	sc = vc_policy_auto(NULL, &t);
-	assert_true(sc.inclusion == 2 && sc.adaptive == 2 && sc.neighbour == 0);
+	assert_true(sc.inclusion == 2 && sc.adaptive == 2);
 	t.surfaces = 3;
+	sc = vc_policy_auto(NULL, &t);
+	assert_true(sc.inclusion == 3 && sc.adaptive == 1);
+	t.surfaces = 1;
 	t.background = 2;
 	sc = vc_policy_auto(NULL, &t);
-	assert_true(sc.inclusion == 2 && sc.adaptive == 2);
+	assert_true(sc.inclusion == 3 && sc.adaptive == 1);
 	t.levels = 1;
 	sc = vc_policy_auto(NULL, &t);
 	assert_true(sc.inclusion == 0 && sc.adaptive == 1);
