@@ -6,6 +6,8 @@
  * Exit status: 0 success, 1 scene or I/O error, 2 usage, 128 + the
  * signal's number when SIGINT or SIGTERM interrupted it.
  */
+/* madvise and MADV_HUGEPAGE are not POSIX: the CLI is not the library */
+#define _DEFAULT_SOURCE
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
@@ -15,6 +17,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/mman.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -296,6 +299,25 @@ static int ends_with(const char *s, const char *suffix)
 	return n >= k && strcasecmp(s + n - k, suffix) == 0;
 }
 
+/* A pixel buffer.  A large one is aligned to and advised as huge pages
+ * where the kernel offers them: on a virtual machine, first-touch page
+ * faults on a 4 KiB-paged 1920x1080 float image cost more than tracing
+ * it with doubling. */
+static void *alloc_pixels(size_t bytes)
+{
+	const size_t huge = (size_t)2 << 20;
+	void *p = NULL;
+	if (bytes < huge)
+		return malloc(bytes);
+	size_t rounded = (bytes + huge - 1) / huge * huge;
+	if (posix_memalign(&p, huge, rounded) != 0)
+		return NULL;
+#ifdef MADV_HUGEPAGE
+	madvise(p, rounded, MADV_HUGEPAGE);
+#endif
+	return p;
+}
+
 static int stdout_sink(void *ctx, const void *data, size_t len)
 {
 	(void)ctx;
@@ -534,15 +556,29 @@ static int on_progress(void *ctx, long done, long total)
 /* SIGINT or SIGTERM, once one has come; 0 before. */
 static volatile sig_atomic_t interrupted;
 
+/* Set when the render begins.  Before, vecino only reads, parses and
+ * compiles, which cannot stop half way, and has nothing open for writing:
+ * a signal ends it at once.  From then on a signal only sets interrupted,
+ * which the render polls between tiles and the write waits for. */
+static volatile sig_atomic_t deferred;
+
 static void on_signal(int sig)
 {
+	static const char on_int[] = "vecino: interrupted by SIGINT; nothing written\n";
+	static const char on_term[] = "vecino: interrupted by SIGTERM; nothing written\n";
 	interrupted = sig;
+	if (deferred)
+		return;
+	/* write() and _exit() are async-signal-safe; stdio is not */
+	ssize_t w = sig == SIGINT ? write(STDERR_FILENO, on_int, sizeof on_int - 1)
+	                          : write(STDERR_FILENO, on_term, sizeof on_term - 1);
+	(void)w;
+	_exit(128 + sig);
 }
 
 /* Catches SIGINT and SIGTERM, so that a render stops between tiles and
  * nothing is written; the signals stay ignored when they were ignored at
- * start (a background job of a script).  No SA_RESTART: a read of the
- * scene that a signal breaks ends at once. */
+ * start (a background job of a script). */
 static void catch_signals(void)
 {
 	static const int sigs[] = { SIGINT, SIGTERM };
@@ -675,10 +711,6 @@ int main(int argc, char **argv)
 	}
 	if (!st)
 		st = apply_camera(s, &o);
-	if (interrupted) {
-		vc_scene_destroy(s);
-		return report_interrupt(NULL);
-	}
 	if (st) {
 		rc = report_scene_error(s, st);
 		vc_scene_destroy(s);
@@ -714,13 +746,13 @@ int main(int argc, char **argv)
 		rc = 1;
 		goto done;
 	}
-	fb.rgba = malloc(sizeof(float) * 4 * npx);
+	fb.rgba = alloc_pixels(sizeof(float) * 4 * npx);
 	if (o.aov_z)
-		fb.depth = malloc(sizeof(float) * npx);
+		fb.depth = alloc_pixels(sizeof(float) * npx);
 	if (o.aov_normal)
-		fb.normal = malloc(sizeof(float) * 3 * npx);
+		fb.normal = alloc_pixels(sizeof(float) * 3 * npx);
 	if (o.aov_id)
-		fb.id = malloc(sizeof(int32_t) * npx);
+		fb.id = alloc_pixels(sizeof(int32_t) * npx);
 	rc = 0;
 	if (!fb.rgba || (o.aov_z && !fb.depth) || (o.aov_normal && !fb.normal) ||
 	    (o.aov_id && !fb.id)) {
@@ -744,6 +776,7 @@ int main(int argc, char **argv)
 	pr.last = -1;
 	clock_gettime(CLOCK_MONOTONIC, &pr.start);
 	ro.progress = check_interrupt;
+	deferred = 1;  /* from here a signal stops the render between tiles */
 	ro.progress_ctx = &pr;
 	vc_stats stats;
 	st = vc_render(s, &ro, &fb, &stats);

@@ -43,16 +43,59 @@ static uint16_t png_code16(double v)
 	return (uint16_t)(v * 65535.0 + 0.5);
 }
 
+static uint8_t png_srgb8(float v)
+{
+	return png_code8(png_srgb_encode(png_clamp01(v)));
+}
+
+/* step[c] is the least float whose sRGB code is above c, found by
+ * bisection over the bit patterns of the floats in [0, 1] (ordered as
+ * their patterns are), so that the table gives exactly the code the
+ * formula gives, at 8 comparisons a channel instead of a pow(). */
+static void png_srgb_steps(float step[255])
+{
+	for (int c = 0; c < 255; c++) {
+		uint32_t lo = 0, hi = 0x3f800000u;  /* 0.0f .. 1.0f */
+		while (lo < hi) {
+			uint32_t mid = lo + (hi - lo) / 2;
+			float v;
+			memcpy(&v, &mid, sizeof v);
+			if (png_srgb8(v) > c)
+				hi = mid;
+			else
+				lo = mid + 1;
+		}
+		memcpy(&step[c], &lo, sizeof step[c]);
+	}
+}
+
+static uint8_t png_srgb_lookup(const float step[255], float v)
+{
+	if (!(v > 0))
+		return 0;  /* also NaN */
+	int lo = 0, hi = 255;  /* the code is the number of steps <= v */
+	while (lo < hi) {
+		int mid = (lo + hi) / 2;
+		if (step[mid] <= v)
+			lo = mid + 1;
+		else
+			hi = mid;
+	}
+	return (uint8_t)lo;
+}
+
 /* 8-bit: colour sRGB-encoded, alpha straight (not premultiplied) and
  * linear, which is what PNG_FORMAT_RGBA means. */
 static void png_fill8(uint8_t *dst, const float *src, size_t n)
 {
 	size_t i;
 	int c;
+	float step[255];
 
+	png_srgb_steps(step);
 	for (i = 0; i < n; i++, src += 4, dst += 4) {
 		for (c = 0; c < 3; c++)
-			dst[c] = png_code8(png_srgb_encode(png_clamp01(src[c])));
+			dst[c] = png_srgb_lookup(step, src[c]);
 		dst[3] = png_code8(png_clamp01(src[3]));
 	}
 }

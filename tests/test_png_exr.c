@@ -849,10 +849,48 @@ static void test_png_size_limit(void **state)
 	assert_int_equal(m.calls, 0);
 }
 
+/* The 8-bit encoder's sRGB table gives exactly the code of the formula:
+ * a million floats spread over every bit pattern of [0, 1], read back. */
+static void test_png8_table_exact(void **state)
+{
+	(void)state;
+	const int w = 1024, h = 1024;
+	float *rgba = malloc(sizeof(float) * 4 * (size_t)w * h);
+	assert_non_null(rgba);
+	for (uint32_t i = 0; i < (uint32_t)(w * h); i++) {
+		for (int c = 0; c < 3; c++) {
+			uint32_t bits = (uint32_t)(((uint64_t)(3 * i + (uint32_t)c) * 0x3f800000u) /
+			                           (3ull * (uint64_t)w * h));
+			memcpy(&rgba[4 * i + c], &bits, sizeof(float));
+		}
+		rgba[4 * i + 3] = 1;
+	}
+	vc_framebuffer fb = { w, h, rgba, NULL, NULL, NULL };
+	membuf m = { NULL, 0, SIZE_MAX, 0 };
+	assert_int_equal(vc_write_png_to(mem_sink, &m, &fb, 0), VC_OK);
+	png_image img;
+	memset(&img, 0, sizeof img);
+	img.version = PNG_IMAGE_VERSION;
+	assert_true(png_image_begin_read_from_memory(&img, m.data, m.len));
+	img.format = PNG_FORMAT_RGBA;
+	unsigned char *px = malloc(PNG_IMAGE_SIZE(img));
+	assert_non_null(px);
+	assert_true(png_image_finish_read(&img, NULL, px, 0, NULL));
+	for (size_t i = 0; i < (size_t)w * h; i++)
+		for (int c = 0; c < 3; c++)
+			if (px[4 * i + c] != expect8(rgba[4 * i + c]))
+				fail_msg("%.9g: code %d, formula %d", rgba[4 * i + c],
+				         px[4 * i + c], expect8(rgba[4 * i + c]));
+	free(px);
+	free(m.data);
+	free(rgba);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_png8_roundtrip),
+		cmocka_unit_test(test_png8_table_exact),
 		cmocka_unit_test(test_png16_roundtrip),
 		cmocka_unit_test(test_png_sink_matches_file),
 		cmocka_unit_test(test_failing_sink),
