@@ -86,7 +86,8 @@ $(BUILD)/bench: tests/bench/bench.c $(BUILD)/libvecino.a
 	$(CC) $(CPPFLAGS) $(CFLAGS) -o $@ $< $(BUILD)/libvecino.a $(LDLIBS)
 
 # Speed against error (tests/bench/): the paper's five objects with every
-# schedule code of Table 2 and auto, at 321x321 and 1920x1080, at 1 and 2
+# schedule code of Table 2, vecino's 2002 and 3001, and auto, at 321x321 and
+# 1920x1080, at 1 and 2
 # threads, and the growth families; writes results.md, results.csv and
 # speed_error.png there.  BENCH_RUNS renders per median.
 BENCH_RUNS ?= 3

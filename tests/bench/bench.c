@@ -614,7 +614,7 @@ int main(int argc, char **argv)
 	plan p;
 	memset(&p, 0, sizeof p);
 	p.runs = 3;
-	char codes_buf[512] = "600,060,003,222,123,004,114,105,051,015,006,auto";
+	char codes_buf[512] = "600,060,003,222,123,004,114,105,051,015,006,2002,3001,auto";
 	char sizes_buf[128] = "321x321,1920x1080", threads_buf[64] = "0";
 	const char *outdir = "tests/bench";
 	p.growth_w = 640;
