@@ -6,42 +6,9 @@
 # Usage, from the repository root:  VECINO=build/vecino sh tests/test_cli.sh
 # Prints one "ok" or "FAIL" line a case; exits 1 when any case failed.
 
-set -u
-LC_ALL=C
-export LC_ALL
-
-VECINO=${VECINO:-build/vecino}
-case $VECINO in
-*/*) case $VECINO in /*) ;; *) VECINO=$(pwd)/$VECINO ;; esac ;;
-esac
-root=$(cd "$(dirname "$0")/.." && pwd) || exit 1
-
-if ! [ -x "$VECINO" ] && ! command -v "$VECINO" >/dev/null 2>&1; then
-	echo "test_cli.sh: no vecino at '$VECINO' (set VECINO)" >&2
-	exit 1
-fi
-
-T=$(mktemp -d "${TMPDIR:-/tmp}/vecino-cli.XXXXXX") || exit 1
-trap 'rm -rf "$T"' EXIT
-trap 'exit 1' HUP INT PIPE TERM
-
-npass=0
-nfail=0
-
-ok() {
-	npass=$((npass + 1))
-	printf 'ok   - %s\n' "$*"
-}
-
-# A failed case: its line, then the stderr of the last run, indented.
-bad() {
-	nfail=$((nfail + 1))
-	printf 'FAIL - %s\n' "$*"
-	if [ -s "$T/stderr" ]; then
-		sed 's/^/       | /' "$T/stderr"
-	fi
-}
-
+tl_name=test_cli
+need_vecino=1
+. "$(dirname "$0")/testlib.sh"
 # run ARGS...: runs vecino with standard input from /dev/null; sets rc and
 # leaves its output in $T/stdout and $T/stderr.
 run() {
@@ -526,5 +493,4 @@ if [ "$nscenes" -eq 0 ]; then
 	bad "scenes/ holds no *.scn file"
 fi
 
-echo "test_cli.sh: $npass passed, $nfail failed"
-[ "$nfail" -eq 0 ]
+finish

@@ -10,45 +10,9 @@
 # without either the terminal cases are skipped.  Prints one "ok", "FAIL"
 # or "skip" line a case; exits 1 when any case failed.
 
-set -u
-LC_ALL=C
-export LC_ALL
-
-VECINO=${VECINO:-build/vecino}
-case $VECINO in
-*/*) case $VECINO in /*) ;; *) VECINO=$(pwd)/$VECINO ;; esac ;;
-esac
-root=$(cd "$(dirname "$0")/.." && pwd) || exit 1
-
-if ! [ -x "$VECINO" ] && ! command -v "$VECINO" >/dev/null 2>&1; then
-	echo "test_cli_extra.sh: no vecino at '$VECINO' (set VECINO)" >&2
-	exit 1
-fi
-
-T=$(mktemp -d "${TMPDIR:-/tmp}/vecino-cli-extra.XXXXXX") || exit 1
-trap 'rm -rf "$T"' EXIT
-trap 'exit 1' HUP INT PIPE TERM
-
-npass=0
-nfail=0
-
-ok() {
-	npass=$((npass + 1))
-	printf 'ok   - %s\n' "$*"
-}
-
-# A failed case: its line, then the stderr of the last run, indented.
-bad() {
-	nfail=$((nfail + 1))
-	printf 'FAIL - %s\n' "$*"
-	if [ -s "$T/stderr" ]; then
-		sed 's/^/       | /' "$T/stderr"
-	fi
-}
-
-skip() {
-	printf 'skip - %s\n' "$*"
-}
+tl_name=test_cli_extra
+need_vecino=1
+. "$(dirname "$0")/testlib.sh"
 
 # count STRING: how many words in it.
 count() {
@@ -368,5 +332,4 @@ else
 	bad "vecino(5) does not mention:$missing"
 fi
 
-echo "test_cli_extra.sh: $npass passed, $nfail failed"
-[ "$nfail" -eq 0 ]
+finish

@@ -9,11 +9,7 @@
 # LIBDIR, INCLUDEDIR, MANDIR, PKGCONFIGDIR, VERSION and SOVER.  Prints one
 # "ok" or "FAIL" line a case; exits 1 when any case failed.
 
-set -u
-LC_ALL=C
-export LC_ALL
-
-root=$(cd "$(dirname "$0")/.." && pwd) || exit 1
+tl_name=test_embed
 for v in STAGE BINDIR LIBDIR INCLUDEDIR MANDIR PKGCONFIGDIR VERSION SOVER \
          EMBED; do
 	eval "val=\${$v:-}"
@@ -22,23 +18,7 @@ for v in STAGE BINDIR LIBDIR INCLUDEDIR MANDIR PKGCONFIGDIR VERSION SOVER \
 		exit 1
 	fi
 done
-
-T=$(mktemp -d "${TMPDIR:-/tmp}/vecino-embed.XXXXXX") || exit 1
-trap 'rm -rf "$T"' EXIT
-trap 'exit 1' HUP INT PIPE TERM
-
-npass=0
-nfail=0
-
-ok() {
-	npass=$((npass + 1))
-	printf 'ok   - %s\n' "$*"
-}
-
-bad() {
-	nfail=$((nfail + 1))
-	printf 'FAIL - %s\n' "$*"
-}
+. "$(dirname "$0")/testlib.sh"
 
 # hexbytes FILE OFFSET COUNT: those bytes in lower-case hex, no blanks.
 hexbytes() {
@@ -172,5 +152,4 @@ else
 	sed 's/^/       | /' "$T/diff"
 fi
 
-echo "test_embed.sh: $npass passed, $nfail failed"
-[ "$nfail" -eq 0 ]
+finish

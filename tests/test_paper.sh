@@ -6,41 +6,9 @@
 # Usage, from the repository root:  VECINO=build/vecino sh tests/test_paper.sh
 # Prints one "ok" or "FAIL" line a case; exits 1 when any case failed.
 
-set -u
-LC_ALL=C
-export LC_ALL
-
-VECINO=${VECINO:-build/vecino}
-case $VECINO in
-*/*) case $VECINO in /*) ;; *) VECINO=$(pwd)/$VECINO ;; esac ;;
-esac
-root=$(cd "$(dirname "$0")/.." && pwd) || exit 1
-
-if ! [ -x "$VECINO" ] && ! command -v "$VECINO" >/dev/null 2>&1; then
-	echo "test_paper.sh: no vecino at '$VECINO' (set VECINO)" >&2
-	exit 1
-fi
-
-T=$(mktemp -d "${TMPDIR:-/tmp}/vecino-paper.XXXXXX") || exit 1
-trap 'rm -rf "$T"' EXIT
-trap 'exit 1' HUP INT PIPE TERM
-
-npass=0
-nfail=0
-
-ok() {
-	npass=$((npass + 1))
-	printf 'ok   - %s\n' "$*"
-}
-
-bad() {
-	nfail=$((nfail + 1))
-	printf 'FAIL - %s\n' "$*"
-	if [ -s "$T/stderr" ]; then
-		sed 's/^/       | /' "$T/stderr"
-	fi
-}
-
+tl_name=test_paper
+need_vecino=1
+. "$(dirname "$0")/testlib.sh"
 # count NAME: the value of the line "NAME N" of $T/info, empty if none.
 count() {
 	sed -n "s/^$1 \\([0-9][0-9]*\\)\$/\\1/p" "$T/info" | head -n 1
@@ -86,5 +54,4 @@ check decaucho  32     0       4         0
 check dif_cilin  8     4       2         0
 check empaque   86     0       22        0
 
-echo "test_paper.sh: $npass passed, $nfail failed"
-[ "$nfail" -eq 0 ]
+finish
