@@ -104,7 +104,7 @@ static vc_status lex_error(lex_state *ls, lex_token *t, vc_status st,
 
 /* Whether s[0 .. n-1] has the shape of a number:
  *   [sign] (digits ["." {digit}] | "." digits) [("e"|"E") [sign] digits] */
-static int number_shape(const char *s, size_t n)
+int lex_number_shape(const char *s, size_t n)
 {
 	size_t i = 0, mant = 0;
 	if (i < n && (s[i] == '+' || s[i] == '-'))
@@ -255,7 +255,7 @@ static vc_status read_token(lex_state *ls, lex_token *t)
 		t->kind = TK_NUMBER;
 		t->len = (size_t)(q - p);
 		ls->p = q;
-		if (!number_shape(p, t->len)) {
+		if (!lex_number_shape(p, t->len)) {
 			char shown[LEX_SHOW_MAX + 3];
 			return lex_error(ls, t, VC_ERR_SYNTAX, t->line, t->col,
 			                 "malformed number near %s",
@@ -312,4 +312,48 @@ vc_status lex_lookahead(lex_state *ls)
 	if (st == VC_OK)
 		ls->has_ahead = 1;
 	return st;
+}
+
+vc_status lex_read_all(FILE *f, size_t limit, char **out, size_t *len)
+{
+	/* One byte beyond the limit tells a file of exactly the limit from a
+	 * larger one. */
+	const size_t cap_max = limit + 1;
+	char *buf = NULL;
+	size_t n = 0, cap = 0;
+	*out = NULL;
+	*len = 0;
+	for (;;) {
+		if (n == cap) {
+			if (cap == cap_max)
+				break;
+			size_t ncap = cap ? 2 * cap : 65536;
+			if (ncap > cap_max)
+				ncap = cap_max;
+			char *p = realloc(buf, ncap);
+			if (!p) {
+				free(buf);
+				return VC_ERR_NOMEM;
+			}
+			buf = p;
+			cap = ncap;
+		}
+		size_t got = fread(buf + n, 1, cap - n, f);
+		n += got;
+		if (got == 0 || n < cap) {
+			if (ferror(f)) {
+				free(buf);
+				return VC_ERR_IO;
+			}
+			if (feof(f))
+				break;
+		}
+	}
+	if (n > limit) {
+		free(buf);
+		return VC_ERR_LIMIT;
+	}
+	*out = buf;
+	*len = n;
+	return VC_OK;
 }

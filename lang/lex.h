@@ -11,6 +11,7 @@
 #define VC_LEX_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "vecino.h"
 
@@ -120,5 +121,13 @@ char *lex_show(const lex_token *t, char *buf, size_t size);
 
 /* As lex_show, for any byte string (names in messages). */
 char *lex_show_text(const char *text, size_t len, char *buf, size_t size);
+
+/* Whether s[0..n) has the shape of a number: digits with an optional
+ * point and exponent (the sign is read apart). */
+int lex_number_shape(const char *s, size_t n);
+
+/* Reads all of f into a new buffer (caller frees *out), refusing more
+ * than limit bytes: VC_ERR_LIMIT, VC_ERR_NOMEM or VC_ERR_IO. */
+vc_status lex_read_all(FILE *f, size_t limit, char **out, size_t *len);
 
 #endif

@@ -270,32 +270,6 @@ static vc_status skip_blanks(osc_parser *P)
 	return VC_OK;
 }
 
-/* Whether s[0 .. n-1] has the shape of an unsigned number:
- *   (digits ["." {digit}] | "." digits) [("e"|"E") [sign] digits] */
-static int number_shape(const char *s, size_t n)
-{
-	size_t i = 0, mant = 0;
-	while (i < n && is_digit(s[i]))
-		i++, mant++;
-	if (i < n && s[i] == '.') {
-		i++;
-		while (i < n && is_digit(s[i]))
-			i++, mant++;
-	}
-	if (mant == 0)
-		return 0;
-	if (i < n && (s[i] == 'e' || s[i] == 'E')) {
-		size_t exp = 0;
-		i++;
-		if (i < n && (s[i] == '+' || s[i] == '-'))
-			i++;
-		while (i < n && is_digit(s[i]))
-			i++, exp++;
-		if (exp == 0)
-			return 0;
-	}
-	return i == n;
-}
 
 /* The value of the number token text[0 .. len-1] (of the right shape) by
  * strtod, which reads the decimal point of the current locale: when the
@@ -380,7 +354,7 @@ static NOINLINE vc_status next(osc_parser *P)
 		t->len = (size_t)(q - p);
 		P->p = q;
 		char shown[LEX_SHOW_MAX + 3];
-		if (!number_shape(p, t->len))
+		if (!lex_number_shape(p, t->len))
 			return lex_fail(P, VC_ERR_SYNTAX, t->line, t->col,
 			                "malformed number near %s",
 			                lex_show_text(p, t->len, shown, sizeof shown));
@@ -1798,42 +1772,15 @@ VC_API vc_status vc_scene_parse_openscad_file(vc_scene *scene, FILE *f,
 	const char *file = name ? name : "<string>";
 	if (!f)
 		return vc_scene_fail(scene, VC_ERR_MISUSE, file, 0, 0, "no file");
-	/* One byte beyond the limit tells a file of exactly the limit from a
-	 * larger one. */
-	const size_t cap_max = OSC_MAXINPUT + 1;
-	char *buf = NULL;
-	size_t n = 0, cap = 0;
-	for (;;) {
-		if (n == cap) {
-			if (cap == cap_max)
-				break;
-			size_t ncap = cap ? 2 * cap : 65536;
-			if (ncap > cap_max)
-				ncap = cap_max;
-			char *p = realloc(buf, ncap);
-			if (!p) {
-				free(buf);
-				return vc_scene_fail(scene, VC_ERR_NOMEM, file, 0, 0,
-				                     "out of memory");
-			}
-			buf = p;
-			cap = ncap;
-		}
-		size_t got = fread(buf + n, 1, cap - n, f);
-		n += got;
-		if (got == 0) {
-			if (ferror(f)) {
-				free(buf);
-				return vc_scene_fail(scene, VC_ERR_IO, file, 0, 0,
-				                     "cannot read the model");
-			}
-			break;
-		}
-	}
-	vc_status st = n > OSC_MAXINPUT
-	             ? vc_scene_fail(scene, VC_ERR_LIMIT, file, 0, 0,
-	                             "input too large")
-	             : vc_scene_parse_openscad(scene, buf ? buf : "", n, name);
+	char *buf;
+	size_t n;
+	vc_status st = lex_read_all(f, OSC_MAXINPUT, &buf, &n);
+	if (st)
+		return vc_scene_fail(scene, st, file, 0, 0,
+		                     st == VC_ERR_NOMEM ? "out of memory" :
+		                     st == VC_ERR_IO ? "cannot read the model" :
+		                     "input too large");
+	st = vc_scene_parse_openscad(scene, buf ? buf : "", n, name);
 	free(buf);
 	return st;
 }

@@ -1036,48 +1036,15 @@ VC_API vc_status vc_scene_parse_file(vc_scene *scene, FILE *f,
 	const char *file = name ? name : "<string>";
 	if (!f)
 		return vc_scene_fail(scene, VC_ERR_MISUSE, file, 0, 0, "no file");
-	/* One byte beyond the limit tells a file of exactly the limit from a
-	 * larger one. */
-	const size_t cap_max = PARSE_MAXINPUT + 1;
-	char *buf = NULL;
-	size_t n = 0, cap = 0;
-	for (;;) {
-		if (n == cap) {
-			if (cap == cap_max) {
-				free(buf);
-				return vc_scene_fail(scene, VC_ERR_LIMIT, file, 0, 0,
-				                     "input too large");
-			}
-			size_t ncap = cap ? 2 * cap : 65536;
-			if (ncap > cap_max)
-				ncap = cap_max;
-			char *p = realloc(buf, ncap);
-			if (!p) {
-				free(buf);
-				return vc_scene_fail(scene, VC_ERR_NOMEM, file, 0, 0,
-				                     "out of memory");
-			}
-			buf = p;
-			cap = ncap;
-		}
-		size_t got = fread(buf + n, 1, cap - n, f);
-		n += got;
-		if (got == 0 || n < cap) {
-			if (ferror(f)) {
-				free(buf);
-				return vc_scene_fail(scene, VC_ERR_IO, file, 0, 0,
-				                     "cannot read the scene");
-			}
-			if (feof(f))
-				break;
-		}
-	}
-	if (n > PARSE_MAXINPUT) {
-		free(buf);
-		return vc_scene_fail(scene, VC_ERR_LIMIT, file, 0, 0,
+	char *buf;
+	size_t n;
+	vc_status st = lex_read_all(f, PARSE_MAXINPUT, &buf, &n);
+	if (st)
+		return vc_scene_fail(scene, st, file, 0, 0,
+		                     st == VC_ERR_NOMEM ? "out of memory" :
+		                     st == VC_ERR_IO ? "cannot read the scene" :
 		                     "input too large");
-	}
-	vc_status st = vc_scene_parse(scene, buf ? buf : "", n, name);
+	st = vc_scene_parse(scene, buf ? buf : "", n, name);
 	free(buf);
 	return st;
 }

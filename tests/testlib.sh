@@ -1,3 +1,4 @@
+# shellcheck shell=sh
 # testlib.sh - what the shell tests share, sourced by each of them after it
 # sets `tl_name` (its own name, for messages) and, when it runs vecino,
 # `need_vecino=1`.  Gives $root (the repository), $VECINO (absolute),
