@@ -163,7 +163,10 @@ vc_status vc_set_shadows(vc_scene *s, int on);
 /* Freezes the scene: expands solids into flat node arrays, merges
  * coincident surfaces, computes envelopes, rebalances long CSG chains,
  * fills defaults.  Settings may still change afterwards (image size and
- * camera through the setters); geometry may not. */
+ * camera through the setters); geometry may not.  VC_ERR_LIMIT, before
+ * anything is allocated, when the objects hold more than
+ * VC_MAX_PRIMITIVES primitives once every use of a shared solid counts. */
+#define VC_MAX_PRIMITIVES (1 << 20)
 vc_status vc_scene_compile(vc_scene *s);
 
 /* Counts of a compiled scene. */

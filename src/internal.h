@@ -30,6 +30,8 @@ typedef struct bnode {
 	int32_t a, b;        /* children (B_CSG: both; B_XFORM/B_PAINT: a) */
 	int32_t material;    /* B_PAINT */
 	double p[12];        /* primitive parameters, or the B_XFORM matrix */
+	int64_t leaves;      /* primitives once shared solids are expanded,
+	                        at most VC_MAX_PRIMITIVES + 1 */
 } bnode;
 
 typedef struct bobject {

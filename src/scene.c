@@ -172,13 +172,29 @@ static vc_status check_building(vc_scene *s)
 	return VC_OK;
 }
 
+/* a + b, but no more than VC_MAX_PRIMITIVES + 1: enough to tell a scene
+ * too large, and no overflow however often solids are shared. */
+static int64_t add_leaves(int64_t a, int64_t b)
+{
+	int64_t n = a + b;
+	return n > VC_MAX_PRIMITIVES ? VC_MAX_PRIMITIVES + 1 : n;
+}
+
 static vc_status push_node(vc_scene *s, const bnode *b, vc_solid *out)
 {
 	if (!out)
 		return fail(s, VC_ERR_MISUSE, "no place for the result");
 	if (!vc__grow(s, (void **)&s->bn, &s->capbn, s->nbn + 1, sizeof(bnode)))
 		return fail(s, VC_ERR_NOMEM, "out of memory");
-	s->bn[s->nbn] = *b;
+	bnode *n = &s->bn[s->nbn];
+	*n = *b;
+	/* the children are older nodes: their counts are known */
+	if (n->kind == B_CSG)
+		n->leaves = add_leaves(s->bn[n->a].leaves, s->bn[n->b].leaves);
+	else if (n->kind == B_XFORM || n->kind == B_PAINT)
+		n->leaves = s->bn[n->a].leaves;
+	else
+		n->leaves = 1;
 	*out = s->nbn++;
 	return VC_OK;
 }
@@ -553,6 +569,14 @@ VC_API vc_status vc_scene_compile(vc_scene *s)
 		return st;
 	if (s->nobj == 0)
 		return fail(s, VC_ERR_MISUSE, "scene has no objects");
+	/* Shared solids are expanded: a few lines of solids built from
+	 * solids can stand for 2^40 primitives.  Refuse before allocating. */
+	int64_t leaves = 0;
+	for (int32_t i = 0; i < s->nobj; i++)
+		leaves = add_leaves(leaves, s->bn[s->obj[i].solid].leaves);
+	if (leaves > VC_MAX_PRIMITIVES)
+		return fail(s, VC_ERR_LIMIT, "scene too large: more than 1048576 "
+		            "primitives once shared solids are expanded");
 	st = vc__compile(s);
 	if (st) {
 		free_compiled(s);

@@ -258,6 +258,19 @@ reject "-W 100000 -H 100000" "vecino: image too large (limit 2^28 pixels)" \
 reject "-W 16385 on a 16384x16384 scene" \
 	"vecino: image too large (limit 2^28 pixels)" -W 16385 -H 16384
 
+# 41 lines that stand for 2^40 spheres: refused before compiling.
+{
+	echo 'solid a0 = sphere {}'
+	i=1
+	while [ $i -le 40 ]; do
+		echo "solid a$i = union { a$((i - 1))  a$((i - 1)) { translate 1 0 0 } }"
+		i=$((i + 1))
+	done
+	echo 'object a40'
+} >"$T/in"
+reject "2^40 primitives through shared solids" \
+	"vecino: scene too large: more than 1048576 primitives once shared solids are expanded"
+
 # A size within the limit whose framebuffer cannot be allocated: under a
 # 1 GiB address-space limit a 16384x16384 image (4 GiB of RGBA) fails
 # before any rendering.  Sanitizer builds need more address space than
@@ -488,6 +501,37 @@ fi
 start=
 interrupt TERM 143 "SIGTERM during a render"
 interrupt TERM 143 "SIGTERM during a render over an existing output" keep
+
+# A signal while the scene is still being compiled ends vecino at once,
+# with the same message: 32,768 coincident spheres from a 17-line scene
+# take minutes to compile.
+{
+	echo 'solid a0 = sphere {}'
+	i=1
+	while [ $i -le 15 ]; do
+		echo "solid a$i = union { a$((i - 1))  a$((i - 1)) { translate 0.5 0 0 } }"
+		i=$((i + 1))
+	done
+	echo 'object a15'
+} >"$T/slow.scn"
+"$VECINO" "$T/slow.scn" -o "$T/out/slow.png" </dev/null >"$T/stdout" \
+	2>"$T/stderr" &
+bgpid=$!
+sleep 1
+t0=$(date +%s)
+kill -s TERM "$bgpid"
+wait "$bgpid"
+rc=$?
+t1=$(date +%s)
+bgpid=
+want="vecino: interrupted by SIGTERM; nothing written"
+if [ "$rc" -eq 143 ] && [ "$(cat "$T/stderr")" = "$want" ] &&
+   [ $((t1 - t0)) -le 5 ] && ! [ -e "$T/out/slow.png" ] && no_temps "$T/out"
+then
+	ok "SIGTERM while compiling: exit 143 at once, '$want'"
+else
+	bad "SIGTERM while compiling: exit $rc after $((t1 - t0)) s, want 143 at once"
+fi
 
 # SIGINT ignored at start (a background job of a script) stays ignored:
 # the render goes on to its picture.

@@ -584,6 +584,45 @@ static void test_depth_limit(void **state)
 	free(head);
 }
 
+/* Solids made of shared solids count once per use: n doublings stand for
+ * 2^n primitives, refused before compiling beyond VC_MAX_PRIMITIVES (the
+ * count saturates, so 2^62 is no overflow). */
+static void test_expansion_limit(void **state)
+{
+	(void)state;
+	static const char msg[] = "scene too large: more than 1048576 primitives "
+	                          "once shared solids are expanded";
+	static const int doublings[] = { 21, 40, 62 };
+	for (size_t k = 0; k < sizeof doublings / sizeof doublings[0]; k++) {
+		char *text = malloc(64 * 70);
+		assert_non_null(text);
+		size_t n = (size_t)sprintf(text, "solid a0 = sphere {}\n");
+		for (int i = 1; i <= doublings[k]; i++)
+			n += (size_t)sprintf(text + n, "solid a%d = union { a%d a%d "
+			                     "{ translate 1 0 0 } }\n", i, i - 1, i - 1);
+		sprintf(text + n, "object a%d\n", doublings[k]);
+		parse_err(text, VC_ERR_LIMIT, 0, 0, msg);
+		free(text);
+	}
+	/* objects of 2^19, 2^19 and 1 primitives: one more than the limit,
+	 * counted over the objects */
+	vc_scene *s = vc_scene_new();
+	assert_non_null(s);
+	double c[3] = { 0, 0, 0 };
+	vc_solid a;
+	assert_int_equal(vc_sphere(s, c, 1, &a), VC_OK);
+	for (int i = 0; i < 19; i++)
+		assert_int_equal(vc_csg(s, VC_UNION, a, a, &a), VC_OK);
+	assert_int_equal(vc_object(s, a, VC_NO_MATERIAL), VC_OK);
+	assert_int_equal(vc_object(s, a, VC_NO_MATERIAL), VC_OK);
+	vc_solid one;
+	assert_int_equal(vc_sphere(s, c, 2, &one), VC_OK);
+	assert_int_equal(vc_object(s, one, VC_NO_MATERIAL), VC_OK);
+	assert_int_equal(vc_scene_compile(s), VC_ERR_LIMIT);
+	assert_string_equal(vc_scene_error(s)->message, msg);
+	vc_scene_destroy(s);
+}
+
 /* ---- errors -------------------------------------------------------------- */
 
 typedef struct err_case {
@@ -938,6 +977,7 @@ int main(void)
 		cmocka_unit_test(test_paint_and_materials),
 		cmocka_unit_test(test_deep_chain),
 		cmocka_unit_test(test_depth_limit),
+		cmocka_unit_test(test_expansion_limit),
 		cmocka_unit_test(test_errors),
 		cmocka_unit_test(test_error_bytes),
 		cmocka_unit_test(test_names_and_files),

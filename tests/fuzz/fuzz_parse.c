@@ -4,6 +4,12 @@
  * success, asked for its counts and one pixel ray.  Any fault, leak or
  * undefined behaviour is a finding; a rejected text is not.  Build and run
  * with `make fuzz` (tests/fuzz/fuzz.mk).
+ *
+ * The scene allocates from a budget of SCENE_BUDGET bytes.  A few lines of
+ * solids made of solids expand to any number of primitives, and merging
+ * thousands of coincident ones takes minutes: the budget turns those into
+ * quick out-of-memory failures (whose paths get fuzzed too) instead of
+ * timeouts.  No scene of a fuzz input's size needs as much otherwise.
  */
 #include <math.h>
 #include <stdint.h>
@@ -14,6 +20,25 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
+#define SCENE_BUDGET ((size_t)1 << 19)
+
+/* A vc_alloc_fn that fails beyond the budget; ud is the bytes held. */
+static void *budget_alloc(void *ud, void *ptr, size_t osize, size_t nsize)
+{
+	size_t *held = ud;
+	if (nsize == 0) {
+		free(ptr);
+		*held -= osize;
+		return NULL;
+	}
+	if (nsize > osize && nsize - osize > SCENE_BUDGET - *held)
+		return NULL;
+	void *p = realloc(ptr, nsize);
+	if (p)
+		*held = *held - osize + nsize;
+	return p;
+}
+
 /* A failed check: abort() is a crash to libFuzzer, which saves the input. */
 #ifndef FUZZ_CHECK
 #define FUZZ_CHECK(c) do { if (!(c)) abort(); } while (0)
@@ -21,7 +46,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-	vc_scene *s = vc_scene_new();
+	size_t held = 0;
+	vc_scene *s = vc_scene_new_with_allocator(budget_alloc, &held);
 	if (!s)
 		return 0;
 	vc_status st = vc_scene_parse(s, (const char *)data, size, "fuzz.scn");
@@ -46,5 +72,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		FUZZ_CHECK(isfinite(d[0]) && isfinite(d[1]) && isfinite(d[2]));
 	}
 	vc_scene_destroy(s);
+	FUZZ_CHECK(held == 0);  /* every block freed, with its own size */
 	return 0;
 }

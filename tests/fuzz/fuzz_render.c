@@ -31,6 +31,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 #define MAX_SIDE 32
 #define MAX_SOLIDS 48
+/* Primitives a solid may stand for once its shared parts are expanded:
+ * reuse doubles them, and compiling thousands of coincident ones takes
+ * minutes, which would be a timeout rather than a finding. */
+#define MAX_LEAVES 64
 
 /* The fuzz bytes read in order; past the end every byte reads as 0. */
 typedef struct reader {
@@ -149,20 +153,28 @@ static int modify(vc_scene *s, reader *r, vc_solid a, vc_solid *out)
 static int build(vc_scene *s, reader *r)
 {
 	vc_solid stack[MAX_SOLIDS];
+	int leaves[MAX_SOLIDS];  /* of each solid on the stack */
 	int n = 0, steps = 1 + (int)(byte(r) % 24);
 	for (int i = 0; i < steps; i++) {
 		unsigned op = byte(r) % 8;
 		vc_solid out;
 		if (n == 0 || op <= 2) {
-			if (n < MAX_SOLIDS && primitive(s, r, &out))
+			if (n < MAX_SOLIDS && primitive(s, r, &out)) {
+				leaves[n] = 1;
 				stack[n++] = out;
+			}
 		} else if (op <= 4 && n >= 2) {
 			/* a CSG node of the top k solids */
-			int k = 2 + (int)(byte(r) % (unsigned)(n - 1));
+			int k = 2 + (int)(byte(r) % (unsigned)(n - 1)), sum = 0;
 			vc_op cop = (vc_op)(byte(r) % 3);
+			for (int j = n - k; j < n; j++)
+				sum += leaves[j];
+			if (sum > MAX_LEAVES)
+				continue;
 			FUZZ_TRACE("csg %d of the top %d\n", (int)cop, k);
 			if (vc_csg_n(s, cop, stack + n - k, (size_t)k, &out) == VC_OK) {
 				n -= k;
+				leaves[n] = sum;
 				stack[n++] = out;
 			}
 		} else if (op <= 6) {
@@ -170,7 +182,9 @@ static int build(vc_scene *s, reader *r)
 				stack[n - 1] = out;
 		} else if (n < MAX_SOLIDS) {
 			/* the same solid used twice, by reference */
-			stack[n] = stack[byte(r) % (unsigned)n];
+			int j = (int)(byte(r) % (unsigned)n);
+			stack[n] = stack[j];
+			leaves[n] = leaves[j];
 			FUZZ_TRACE("reuse %d\n", stack[n]);
 			n++;
 		}
