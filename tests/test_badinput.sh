@@ -9,41 +9,11 @@
 #   VECINO=build/vecino sh tests/test_badinput.sh
 # Prints one "ok" or "FAIL" line a case; exits 1 when any case failed.
 
-set -u
-LC_ALL=C
-export LC_ALL
-
-VECINO=${VECINO:-build/vecino}
-case $VECINO in
-*/*) case $VECINO in /*) ;; *) VECINO=$(pwd)/$VECINO ;; esac ;;
-esac
-
-if ! [ -x "$VECINO" ] && ! command -v "$VECINO" >/dev/null 2>&1; then
-	echo "test_badinput.sh: no vecino at '$VECINO' (set VECINO)" >&2
-	exit 1
-fi
-
-T=$(mktemp -d "${TMPDIR:-/tmp}/vecino-bad.XXXXXX") || exit 1
+tl_name=test_badinput
+need_vecino=1
+. "$(dirname "$0")/testlib.sh"
 bgpid=
 trap 'if [ -n "$bgpid" ]; then kill "$bgpid" 2>/dev/null; fi; rm -rf "$T"' EXIT
-trap 'exit 1' HUP INT PIPE TERM
-
-npass=0
-nfail=0
-
-ok() {
-	npass=$((npass + 1))
-	printf 'ok   - %s\n' "$*"
-}
-
-# A failed case: its line, then the stderr of the last run, indented.
-bad() {
-	nfail=$((nfail + 1))
-	printf 'FAIL - %s\n' "$*"
-	if [ -s "$T/stderr" ]; then
-		head -c 2000 "$T/stderr" | sed 's/^/       | /'
-	fi
-}
 
 # Whether DIR holds a leftover temporary file of the writers.
 no_temps() {
@@ -549,5 +519,4 @@ else
 	bad "an ignored SIGINT stays ignored: the render completes (exit $rc)"
 fi
 
-echo "test_badinput.sh: $npass passed, $nfail failed"
-[ "$nfail" -eq 0 ]
+finish

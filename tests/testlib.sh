@@ -38,7 +38,7 @@ bad() {
 	nfail=$((nfail + 1))
 	printf 'FAIL - %s\n' "$*"
 	if [ -s "$T/stderr" ]; then
-		sed 's/^/       | /' "$T/stderr"
+		head -c 2000 "$T/stderr" | sed 's/^/       | /'
 	fi
 }
 
