@@ -102,6 +102,21 @@ static vc_status lex_error(lex_state *ls, lex_token *t, vc_status st,
 	return st;
 }
 
+const char *lex_number_run(const char *p, const char *end)
+{
+	const char *q = p + 1;
+	while (q < end) {
+		unsigned char d = (unsigned char)*q;
+		if (is_alnum(d) || d == '.')
+			q++;
+		else if ((d == '+' || d == '-') && (q[-1] == 'e' || q[-1] == 'E'))
+			q++;
+		else
+			break;
+	}
+	return q;
+}
+
 /* Whether s[0 .. n-1] has the shape of a number:
  *   [sign] (digits ["." {digit}] | "." digits) [("e"|"E") [sign] digits] */
 int lex_number_shape(const char *s, size_t n)
@@ -242,16 +257,7 @@ static vc_status read_token(lex_state *ls, lex_token *t)
 		/* Take the longest run that could belong to a number, as Lua
 		 * does, so that "3x" or "1.2.3" is one malformed token rather
 		 * than a number followed by something. */
-		const char *q = p + 1;
-		while (q < end) {
-			unsigned char d = (unsigned char)*q;
-			if (is_alnum(d) || d == '.')
-				q++;
-			else if ((d == '+' || d == '-') && (q[-1] == 'e' || q[-1] == 'E'))
-				q++;
-			else
-				break;
-		}
+		const char *q = lex_number_run(p, end);
 		t->kind = TK_NUMBER;
 		t->len = (size_t)(q - p);
 		ls->p = q;

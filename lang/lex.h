@@ -122,6 +122,10 @@ char *lex_show(const lex_token *t, char *buf, size_t size);
 /* As lex_show, for any byte string (names in messages). */
 char *lex_show_text(const char *text, size_t len, char *buf, size_t size);
 
+/* The end of the longest run from p that could belong to a number (as
+ * Lua takes it), so that "3x" or "1.2.3" is one malformed token. */
+const char *lex_number_run(const char *p, const char *end);
+
 /* Whether s[0..n) has the shape of a number: digits with an optional
  * point and exponent (the sign is read apart). */
 int lex_number_shape(const char *s, size_t n);

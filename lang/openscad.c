@@ -340,16 +340,7 @@ static NOINLINE vc_status next(osc_parser *P)
 	if (is_digit(c) || (c == '.' && p + 1 < end && is_digit((unsigned char)p[1]))) {
 		/* The longest run that could belong to a number, so that "3x"
 		 * or "1.2.3" is one malformed token. */
-		q = p + 1;
-		while (q < end) {
-			unsigned char d = (unsigned char)*q;
-			if (is_alnum(d) || d == '.')
-				q++;
-			else if ((d == '+' || d == '-') && (q[-1] == 'e' || q[-1] == 'E'))
-				q++;
-			else
-				break;
-		}
+		q = lex_number_run(p, end);
 		t->kind = OT_NUMBER;
 		t->len = (size_t)(q - p);
 		P->p = q;

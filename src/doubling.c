@@ -213,7 +213,7 @@ static void trace_neighbours(const tile_job *job, worker *wk, const where *at,
 		v3_madd(p, o, hit.t, d);
 		csg_normal(s, &hit, p, g);
 		if ((v3_dot(g, d) < 0) != job->eye_inside) {
-			store_hit(job, wk, at, o, d, &hit);
+			store_hit_at(job, wk, at, p, g, d, &hit);
 			return;
 		}
 	}

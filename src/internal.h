@@ -136,7 +136,6 @@ struct vc_scene {
 	int64_t csg_nodes;
 	sphere_env bounds;                /* envelope of the bounded part */
 	double tol;                       /* the coincidence tolerance */
-	int32_t default_material;
 };
 
 /* Allocation through the scene's hook. */

@@ -74,7 +74,6 @@ VC_API vc_scene *vc_scene_new_with_allocator(vc_alloc_fn alloc, void *ud)
 	s->background[1] = 0.1f;
 	s->background[2] = 0.12f;
 	s->ambient = 0.1f;
-	s->default_material = -1;
 	return s;
 }
 
