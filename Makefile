@@ -43,9 +43,11 @@ CFLAGS  += $(WARN) $(OPT) -fopenmp -fPIC -fvisibility=hidden $(SANFLAGS) \
            $(EXR_CFLAGS) $(PNG_CFLAGS)
 LDLIBS  := -fopenmp $(SANFLAGS) -lOpenEXRCore-3_1 $(PNG_LIBS) -lm
 
-LIB_SRC := $(sort $(filter-out src/cli.c,$(wildcard src/*.c)) $(wildcard lang/*.c))
+LIB_SRC := $(sort $(wildcard src/*.c) $(wildcard lang/*.c))
 LIB_OBJ := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
-CLI_OBJ := $(BUILD)/obj/src/cli.o
+# The command, apart from the library (src/cli/cli.h lists its files).
+CLI_SRC := $(sort $(wildcard src/cli/*.c))
+CLI_OBJ := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)
 TEST_SRC := $(sort $(wildcard tests/test_*.c))
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 

@@ -84,13 +84,13 @@ else
 	bad "--help exits 0 with a usage line (exit $rc)"
 fi
 
-# Every long option of the getopt_long table in cli.c, and every short one
+# Every long option of the getopt_long table in src/cli/args.c, and every short one
 # of its option string, must appear in the help.
-longs=$(sed -n 's/^[[:space:]]*{ *"\([a-z0-9-]*\)",.*/\1/p' "$root/src/cli.c")
-shorts=$(sed -n 's/.*getopt_long([^"]*"\([^"]*\)".*/\1/p' "$root/src/cli.c" |
+longs=$(sed -n 's/^[[:space:]]*{ *"\([a-z0-9-]*\)",.*/\1/p' "$root/src/cli/args.c")
+shorts=$(sed -n 's/.*getopt_long([^"]*"\([^"]*\)".*/\1/p' "$root/src/cli/args.c" |
          tr -d ':' | fold -w 1)
 if [ -z "$longs" ] || [ -z "$shorts" ]; then
-	bad "--help: cannot read the option table of src/cli.c"
+	bad "--help: cannot read the option table of src/cli/args.c"
 else
 	missing=
 	nlong=0
@@ -104,7 +104,7 @@ else
 		grep -q -- "-$o," "$T/stdout" || missing="$missing -$o"
 	done
 	if [ -z "$missing" ]; then
-		ok "--help lists all $nlong long and $nshort short options of cli.c"
+		ok "--help lists all $nlong long and $nshort short options of src/cli/args.c"
 	else
 		bad "--help does not list:$missing"
 	fi

@@ -2,7 +2,7 @@
 # test_cli_extra.sh - the vecino command in scripts and at a terminal: the
 # progress bar (drawn on a terminal only, silenced by --quiet, at most
 # about ten redraws a second), pipelines through standard input and
-# output, --stats=json, and the man pages covering every option of cli.c
+# output, --stats=json, and the man pages covering every option of src/cli/args.c
 # and every reserved word of the scene language.
 #
 # Usage, from the repository root:  VECINO=build/vecino sh tests/test_cli_extra.sh
@@ -287,11 +287,11 @@ fi
 
 : >"$T/stderr"
 
-# Every long option of cli.c's getopt_long table as 'Fl \-name' in
+# Every long option of src/cli/args.c's getopt_long table as 'Fl \-name' in
 # vecino(1) (mdoc escapes each '-'), and every short one as 'Fl x'.
 man1=$root/man/vecino.1
-longs=$(sed -n 's/^[[:space:]]*{ *"\([a-z0-9-]*\)",.*/\1/p' "$root/src/cli.c")
-shorts=$(sed -n 's/.*getopt_long([^"]*"\([^"]*\)".*/\1/p' "$root/src/cli.c" |
+longs=$(sed -n 's/^[[:space:]]*{ *"\([a-z0-9-]*\)",.*/\1/p' "$root/src/cli/args.c")
+shorts=$(sed -n 's/.*getopt_long([^"]*"\([^"]*\)".*/\1/p' "$root/src/cli/args.c" |
          tr -d ':' | fold -w 1)
 missing=
 for o in $longs; do
@@ -302,10 +302,10 @@ for o in $shorts; do
 	grep -Eq "Fl $o([^a-zA-Z0-9]|\$)" "$man1" || missing="$missing -$o"
 done
 if [ -z "$longs" ]; then
-	bad "cannot read the option table of src/cli.c"
+	bad "cannot read the option table of src/cli/args.c"
 elif [ -z "$missing" ]; then
 	ok "vecino(1) documents all $(count "$longs") long and" \
-	   "$(count "$shorts") short options of cli.c"
+	   "$(count "$shorts") short options of src/cli/args.c"
 else
 	bad "vecino(1) does not document:$missing"
 fi

@@ -1,0 +1,269 @@
+/*
+ * args.c - the command line: getopt_long over the options of vecino(1)
+ * into an options struct, the usage text, and the usage errors (exit 2).
+ */
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include "cli.h"
+
+enum {
+	OPT_FORMAT = 256, OPT_SHADOWS, OPT_NO_SHADOWS, OPT_AOV, OPT_INFO,
+	OPT_STATS, OPT_THREADS, OPT_TILE, OPT_HELP, OPT_VERSION, OPT_PNG16,
+	OPT_EYE, OPT_TARGET, OPT_UP, OPT_FOV, OPT_SCHEDULE,
+	OPT_INPUT_FORMAT
+};
+
+static const char usage_text[] =
+"usage: vecino [options] [scene.scn | model.csg | -]\n"
+"Ray-traces a CSG scene exactly; reads standard input when the scene is\n"
+"'-' or absent.  A .csg file is OpenSCAD's CSG export.\n"
+"\n"
+"  -o, --output FILE    write the picture to FILE ('-': standard output)\n"
+"  -W, --width N        image width, overriding the scene's\n"
+"  -H, --height N       image height, overriding the scene's\n"
+"      --format FMT     png or exr (default: from FILE's extension); scn or\n"
+"                       openscad: the same as --input-format FMT\n"
+"      --input-format F scn or openscad (default: openscad for a .csg\n"
+"                       scene, scn otherwise, and for standard input)\n"
+"      --png16          16-bit linear PNG instead of 8-bit sRGB\n"
+"      --aov LIST       extra EXR channels: z, normal, id (comma-separated)\n"
+"      --shadows        cast shadows, whatever the scene says\n"
+"      --no-shadows     cast no shadows, whatever the scene says\n"
+"      --eye X,Y,Z      camera position, overriding the scene's\n"
+"      --target X,Y,Z   point looked at\n"
+"      --up X,Y,Z       camera up direction\n"
+"      --fov DEG        vertical field of view in degrees\n"
+"      --schedule S     successive doubling: 'auto' (the default) is exact\n"
+"                       doubling, the same picture as 000 (every pixel\n"
+"                       traced) faster; XYZ[W] is the paper's X levels of\n"
+"                       neighbourhood + inclusion, Y of neighbourhood, Z of\n"
+"                       interpolation, W of adaptive interpolation (after\n"
+"                       the X levels), which may lose small features;\n"
+"                       'adaptive' picks 2002 or 3001 per tile\n"
+"      --threads N      render with N threads (default: all cores)\n"
+"      --tile N         tile side in pixels (default 64, or 2^levels)\n"
+"      --info           print the scene's counts and exit\n"
+"      --stats[=FMT]    print work counters and times on standard error,\n"
+"                       as text (the default) or json\n"
+"  -q, --quiet          draw no progress bar (drawn only when standard\n"
+"                       error is a terminal)\n"
+"  -h, --help           print this help and exit\n"
+"      --version        print the version and exit\n"
+"\n"
+"Exit status: 0 success, 1 scene or I/O error, 2 usage error.\n";
+
+int cli_usage_error(const char *fmt, const char *arg)
+{
+	fprintf(stderr, "vecino: ");
+	fprintf(stderr, fmt, arg);
+	fprintf(stderr, "\nTry 'vecino --help' for more information.\n");
+	return EXIT_USAGE;
+}
+
+static int parse_int(const char *s, int lo, int hi, int *out)
+{
+	char *end;
+	errno = 0;
+	long v = strtol(s, &end, 10);
+	if (errno || end == s || *end || v < lo || v > hi)
+		return 0;
+	*out = (int)v;
+	return 1;
+}
+
+static int parse_double(const char *s, double *out)
+{
+	char *end;
+	errno = 0;
+	double v = strtod(s, &end);
+	if (errno || end == s || *end || !isfinite(v))
+		return 0;
+	*out = v;
+	return 1;
+}
+
+static int parse_vec3(const char *s, double v[3])
+{
+	char buf[256];
+	if (strlen(s) >= sizeof buf)
+		return 0;
+	strcpy(buf, s);
+	char *save = NULL, *tok = strtok_r(buf, ",", &save);
+	for (int i = 0; i < 3; i++) {
+		if (!tok || !parse_double(tok, &v[i]))
+			return 0;
+		tok = strtok_r(NULL, ",", &save);
+	}
+	return tok == NULL;
+}
+
+static int parse_aov(const char *list, options *o)
+{
+	char buf[256];
+	if (strlen(list) >= sizeof buf)
+		return 0;
+	strcpy(buf, list);
+	char *save = NULL;
+	for (char *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
+		if (!strcmp(t, "z") || !strcmp(t, "depth"))
+			o->aov_z = 1;
+		else if (!strcmp(t, "normal") || !strcmp(t, "n"))
+			o->aov_normal = 1;
+		else if (!strcmp(t, "id"))
+			o->aov_id = 1;
+		else
+			return 0;
+	}
+	return 1;
+}
+
+int cli_parse_args(int argc, char **argv, options *o)
+{
+	static const struct option longopts[] = {
+		{ "output", required_argument, NULL, 'o' },
+		{ "width", required_argument, NULL, 'W' },
+		{ "height", required_argument, NULL, 'H' },
+		{ "format", required_argument, NULL, OPT_FORMAT },
+		{ "input-format", required_argument, NULL, OPT_INPUT_FORMAT },
+		{ "png16", no_argument, NULL, OPT_PNG16 },
+		{ "aov", required_argument, NULL, OPT_AOV },
+		{ "shadows", no_argument, NULL, OPT_SHADOWS },
+		{ "no-shadows", no_argument, NULL, OPT_NO_SHADOWS },
+		{ "eye", required_argument, NULL, OPT_EYE },
+		{ "target", required_argument, NULL, OPT_TARGET },
+		{ "up", required_argument, NULL, OPT_UP },
+		{ "fov", required_argument, NULL, OPT_FOV },
+		{ "schedule", required_argument, NULL, OPT_SCHEDULE },
+		{ "threads", required_argument, NULL, OPT_THREADS },
+		{ "tile", required_argument, NULL, OPT_TILE },
+		{ "info", no_argument, NULL, OPT_INFO },
+		{ "stats", optional_argument, NULL, OPT_STATS },
+		{ "quiet", no_argument, NULL, 'q' },
+		{ "help", no_argument, NULL, 'h' },
+		{ "version", no_argument, NULL, OPT_VERSION },
+		{ NULL, 0, NULL, 0 }
+	};
+	int c;
+	memset(o, 0, sizeof *o);
+	o->shadows = -1;
+	o->schedule = vc_schedule_default();
+	opterr = 0;
+	while ((c = getopt_long(argc, argv, ":o:W:H:hq", longopts, NULL)) != -1) {
+		switch (c) {
+		case 'o': o->out = optarg; break;
+		case 'W':
+			if (!parse_int(optarg, 1, 1 << 20, &o->width))
+				return cli_usage_error("bad width '%s'", optarg);
+			break;
+		case 'H':
+			if (!parse_int(optarg, 1, 1 << 20, &o->height))
+				return cli_usage_error("bad height '%s'", optarg);
+			break;
+		case OPT_FORMAT:  /* png and exr are written, scn and openscad read */
+			if (!strcmp(optarg, "png"))
+				o->format = FMT_PNG;
+			else if (!strcmp(optarg, "exr"))
+				o->format = FMT_EXR;
+			else if (!strcmp(optarg, "scn"))
+				o->input = IN_SCN;
+			else if (!strcmp(optarg, "openscad"))
+				o->input = IN_OPENSCAD;
+			else
+				return cli_usage_error("unknown format '%s' (png, exr, scn or openscad)", optarg);
+			break;
+		case OPT_INPUT_FORMAT:
+			if (!strcmp(optarg, "scn"))
+				o->input = IN_SCN;
+			else if (!strcmp(optarg, "openscad"))
+				o->input = IN_OPENSCAD;
+			else
+				return cli_usage_error("unknown input format '%s' (scn or openscad)", optarg);
+			break;
+		case OPT_PNG16: o->png16 = 1; break;
+		case OPT_AOV:
+			if (!parse_aov(optarg, o))
+				return cli_usage_error("bad AOV list '%s' (z, normal, id)", optarg);
+			break;
+		case OPT_SHADOWS: o->shadows = 1; break;
+		case OPT_NO_SHADOWS: o->shadows = 0; break;
+		case OPT_EYE:
+			if (!parse_vec3(optarg, o->eye))
+				return cli_usage_error("bad --eye '%s' (X,Y,Z)", optarg);
+			o->have_eye = 1;
+			break;
+		case OPT_TARGET:
+			if (!parse_vec3(optarg, o->target))
+				return cli_usage_error("bad --target '%s' (X,Y,Z)", optarg);
+			o->have_target = 1;
+			break;
+		case OPT_UP:
+			if (!parse_vec3(optarg, o->up))
+				return cli_usage_error("bad --up '%s' (X,Y,Z)", optarg);
+			o->have_up = 1;
+			break;
+		case OPT_FOV:
+			if (!parse_double(optarg, &o->fov) || !(o->fov > 0 && o->fov < 180))
+				return cli_usage_error("bad --fov '%s' (degrees in (0, 180))", optarg);
+			o->have_fov = 1;
+			break;
+		case OPT_SCHEDULE:
+			if (!strcmp(optarg, "adaptive")) {
+				vc_schedule a = { VC_AUTO_LEVELS, 0, 0, 0, 0 };
+				o->auto_schedule = 1;
+				o->schedule = a;
+			} else if (vc_schedule_parse(optarg, &o->schedule) != VC_OK) {
+				return cli_usage_error("bad schedule '%s': 'auto', 'adaptive', or digits xyz or xyzw adding up to at most 10", optarg);
+			} else {
+				o->auto_schedule = 0;
+			}
+			break;
+		case OPT_THREADS:
+			if (!parse_int(optarg, 1, 1024, &o->threads))
+				return cli_usage_error("bad thread count '%s'", optarg);
+			break;
+		case OPT_TILE:
+			if (!parse_int(optarg, 1, 1 << 16, &o->tile))
+				return cli_usage_error("bad tile size '%s'", optarg);
+			break;
+		case OPT_INFO: o->info = 1; break;
+		case OPT_STATS:
+			if (!optarg || !strcmp(optarg, "text"))
+				o->stats = STATS_TEXT;
+			else if (!strcmp(optarg, "json"))
+				o->stats = STATS_JSON;
+			else
+				return cli_usage_error("unknown --stats format '%s' (text or json)", optarg);
+			break;
+		case 'q': o->quiet = 1; break;
+		case 'h': fputs(usage_text, stdout); return 0;
+		case OPT_VERSION: printf("vecino %s\n", VC_VERSION); return 0;
+		case ':': return cli_usage_error("option '%s' needs a value", argv[optind - 1]);
+		default: return cli_usage_error("unknown option '%s'", argv[optind - 1]);
+		}
+	}
+	if (optind < argc)
+		o->scene = argv[optind++];
+	if (optind < argc)
+		return cli_usage_error("more than one scene given ('%s')", argv[optind]);
+	if (o->aov_z + o->aov_normal + o->aov_id && o->format == FMT_PNG)
+		return cli_usage_error("%s", "AOVs need the exr format");
+	int levels = vc_schedule_levels(&o->schedule);
+	if (o->tile && levels > 0 && (1 << (levels - 1)) >= o->tile) {
+		char msg[64];
+		snprintf(msg, sizeof msg, "%d", 1 << (levels - 1));
+		return cli_usage_error("a schedule of that many levels needs tiles larger than %s pixels", msg);
+	}
+	return -1;
+}
+
+int cli_ends_with(const char *s, const char *suffix)
+{
+	size_t n = strlen(s), k = strlen(suffix);
+	return n >= k && strcasecmp(s + n - k, suffix) == 0;
+}

@@ -1,0 +1,111 @@
+/*
+ * cli.h - what the files of the vecino command share.  The command is not
+ * part of the library: it uses the public API (vecino.h) alone, and its
+ * shared names carry cli_ so that none meets an internal name of
+ * libvecino.a, which it links.
+ *
+ * main.c runs the stages in order, each in its own file:
+ *   args.c       the command line -> options (and --help, --version)
+ *   output.c     where the picture goes and in which format; the write
+ *   load.c       the scene text -> a compiled scene with the overrides
+ *   frame.c      the pixel buffers and the render, with its progress bar
+ *   interrupt.c  the termination signals: stop between tiles, hold the write
+ *   report.c     --info and --stats
+ *
+ * A function that can end the run returns 0 to go on, or the exit status
+ * (cli_parse_args() -1 to go on, as --help ends the run with 0).
+ */
+#ifndef VC_CLI_H
+#define VC_CLI_H
+
+#include "vecino.h"
+
+enum { EXIT_USAGE = 2 };
+enum { STATS_NONE, STATS_TEXT, STATS_JSON };
+enum { FMT_AUTO, FMT_PNG, FMT_EXR };
+enum { IN_AUTO, IN_SCN, IN_OPENSCAD };  /* the scene parser */
+
+typedef struct options {
+	const char *scene;      /* path, or NULL / "-" for standard input */
+	const char *out;        /* path, or "-" for standard output */
+	int format;             /* FMT_AUTO until cli_choose_output() */
+	int input;              /* IN_AUTO: from the scene's extension */
+	int width, height;
+	int shadows;            /* -1 as the scene says */
+	int aov_z, aov_normal, aov_id;
+	int info, stats, png16;  /* stats: STATS_NONE, _TEXT or _JSON */
+	int quiet;              /* no progress bar */
+	int threads, tile;
+	vc_schedule schedule;
+	int auto_schedule;
+	double eye[3], target[3], up[3], fov;
+	int have_eye, have_target, have_up, have_fov;
+} options;
+
+/* ---- args.c ------------------------------------------------------------ */
+
+/* Fills o (zeroed first) from the command line; -1 to go on. */
+int cli_parse_args(int argc, char **argv, options *o);
+
+/* Prints "vecino: " fmt (with arg) and the --help hint; returns EXIT_USAGE. */
+int cli_usage_error(const char *fmt, const char *arg);
+
+/* Whether s ends with suffix, ignoring case. */
+int cli_ends_with(const char *s, const char *suffix);
+
+/* ---- output.c ---------------------------------------------------------- */
+
+/* Settles o->out and o->format before any work is done. */
+int cli_choose_output(options *o);
+
+/* Writes fb to o->out in o->format, with the signals held; *seconds gets
+ * the time the write took.  Returns 0, or the exit status. */
+int cli_write(const options *o, const vc_framebuffer *fb, double *seconds);
+
+/* ---- load.c ------------------------------------------------------------ */
+
+/* Reads and compiles the scene, then applies -W, -H and the camera
+ * options.  On 0, *out is the scene (caller destroys it); otherwise the
+ * message is printed, nothing is left to free, and the exit status is
+ * returned. */
+int cli_load_scene(const options *o, vc_scene **out);
+
+/* ---- frame.c ----------------------------------------------------------- */
+
+/* Allocates fb's buffers for a w x h image with o's AOVs, refusing one
+ * larger than the machine's memory.  Returns 0, or 1 with a message; fb is
+ * to be freed with cli_free_frame() either way. */
+int cli_alloc_frame(const options *o, int w, int h, vc_framebuffer *fb);
+void cli_free_frame(vc_framebuffer *fb);
+
+/* Renders s into fb with o's settings; a signal stops it between tiles.
+ * Returns 0, or the exit status with its message printed. */
+int cli_render(const vc_scene *s, const options *o, const vc_framebuffer *fb,
+               vc_stats *stats);
+
+/* ---- interrupt.c ------------------------------------------------------- */
+
+/* Catches SIGINT and SIGTERM: until cli_defer_signals(), one ends the run
+ * at once; after it, one only marks the run as interrupted. */
+void cli_catch_signals(void);
+void cli_defer_signals(void);
+
+/* The signal that interrupted the run, or 0. */
+int cli_interrupted(void);
+
+/* Holds (hold != 0) or releases the caught signals in this thread. */
+void cli_hold_signals(int hold);
+
+/* The message and exit status of an interrupted run; written is the
+ * output already written, or NULL. */
+int cli_report_interrupt(const char *written);
+
+/* ---- report.c ---------------------------------------------------------- */
+
+void cli_print_info(const vc_info *in);
+
+/* The --stats report of o->stats's kind (none, text or json). */
+void cli_print_stats(const options *o, const vc_stats *st, int w, int h,
+                     double write_s);
+
+#endif

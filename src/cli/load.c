@@ -1,0 +1,83 @@
+/*
+ * load.c - the scene: read from a file or standard input by the parser its
+ * extension or --input-format names, then -W, -H and the camera options
+ * applied over what the scene says.
+ */
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+
+static int report_scene_error(const vc_scene *s, vc_status st)
+{
+	const vc_error *e = vc_scene_error(s);
+	if (e && e->line > 0)
+		fprintf(stderr, "%s:%d:%d: %s\n", e->file, e->line, e->col, e->message);
+	else
+		fprintf(stderr, "vecino: %s\n",
+		        e && e->message[0] ? e->message : vc_status_str(st));
+	return 1;
+}
+
+static vc_status apply_camera(vc_scene *s, const options *o)
+{
+	if (!(o->have_eye || o->have_target || o->have_up || o->have_fov))
+		return VC_OK;
+	vc_info in;
+	vc_scene_info(s, &in);
+	return vc_set_camera(s, o->have_eye ? o->eye : in.eye,
+	                     o->have_target ? o->target : in.target,
+	                     o->have_up ? o->up : in.up,
+	                     o->have_fov ? o->fov : in.fov);
+}
+
+/* -W and -H, each over the scene's own when given. */
+static vc_status apply_size(vc_scene *s, const options *o)
+{
+	if (!(o->width || o->height))
+		return VC_OK;
+	vc_info info;
+	vc_scene_info(s, &info);
+	return vc_set_image(s, o->width ? o->width : info.width,
+	                    o->height ? o->height : info.height);
+}
+
+int cli_load_scene(const options *o, vc_scene **out)
+{
+	*out = NULL;
+	vc_scene *s = vc_scene_new();
+	if (!s) {
+		fprintf(stderr, "vecino: out of memory\n");
+		return 1;
+	}
+	const char *name = "<stdin>";
+	FILE *in = stdin;
+	if (o->scene && strcmp(o->scene, "-") != 0) {
+		name = o->scene;
+		in = fopen(o->scene, "rb");
+		if (!in) {
+			fprintf(stderr, "vecino: cannot open '%s': %s\n", o->scene, strerror(errno));
+			vc_scene_destroy(s);
+			return 1;
+		}
+	}
+	int input = o->input;
+	if (input == IN_AUTO)
+		input = o->scene && cli_ends_with(o->scene, ".csg") ? IN_OPENSCAD : IN_SCN;
+	vc_status st = input == IN_OPENSCAD ? vc_scene_parse_openscad_file(s, in, name)
+	                                    : vc_scene_parse_file(s, in, name);
+	if (in != stdin)
+		fclose(in);
+	if (!st)
+		st = apply_size(s, o);
+	if (!st)
+		st = apply_camera(s, o);
+	if (st) {
+		int rc = report_scene_error(s, st);
+		vc_scene_destroy(s);
+		return rc;
+	}
+	*out = s;
+	return 0;
+}

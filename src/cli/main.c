@@ -1,0 +1,50 @@
+/*
+ * main.c - the vecino command: scene text in (a file or standard input),
+ * a picture out (a file or standard output).  The only program that knows
+ * every stage; it is not part of the library (cli.h lists its files).
+ *
+ * Exit status: 0 success, 1 scene or I/O error, 2 usage, 128 + the
+ * signal's number when SIGINT or SIGTERM interrupted it.
+ */
+#include "cli.h"
+
+/* Renders the loaded scene and writes the picture, then the --stats. */
+static int render_and_write(const vc_scene *s, const options *o,
+                            const vc_info *info)
+{
+	vc_framebuffer fb;
+	vc_stats stats;
+	double write_s = 0;
+	int rc = cli_alloc_frame(o, info->width, info->height, &fb);
+	if (!rc)
+		rc = cli_render(s, o, &fb, &stats);
+	if (!rc)
+		rc = cli_write(o, &fb, &write_s);
+	if (!rc)
+		cli_print_stats(o, &stats, info->width, info->height, write_s);
+	cli_free_frame(&fb);
+	return rc;
+}
+
+int main(int argc, char **argv)
+{
+	options o;
+	int rc = cli_parse_args(argc, argv, &o);
+	if (rc >= 0)
+		return rc;
+	/* the output is settled before any work is done */
+	if (!o.info && (rc = cli_choose_output(&o)) != 0)
+		return rc;
+	cli_catch_signals();
+	vc_scene *s;
+	if ((rc = cli_load_scene(&o, &s)) != 0)
+		return rc;
+	vc_info info;
+	vc_scene_info(s, &info);
+	if (o.info)
+		cli_print_info(&info);
+	else
+		rc = render_and_write(s, &o, &info);
+	vc_scene_destroy(s);
+	return rc;
+}
