@@ -43,7 +43,7 @@ CFLAGS  += $(WARN) $(OPT) -fopenmp -fPIC -fvisibility=hidden $(SANFLAGS) \
            $(EXR_CFLAGS) $(PNG_CFLAGS)
 LDLIBS  := -fopenmp $(SANFLAGS) -lOpenEXRCore-3_1 $(PNG_LIBS) -lm
 
-LIB_SRC := $(sort $(wildcard src/*.c) $(wildcard lang/*.c))
+LIB_SRC := $(sort $(wildcard src/*.c) $(wildcard lang/*.c lang/*/*.c))
 LIB_OBJ := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 # The command, apart from the library (src/cli/cli.h lists its files).
 CLI_SRC := $(sort $(wildcard src/cli/*.c))

@@ -23,15 +23,15 @@ static const char *const reserved[] = {
 
 #define NRESERVED ((int)(sizeof reserved / sizeof reserved[0]))
 
-/* The C library's ctype functions depend on the locale; the language is
- * defined over ASCII bytes. */
-static int is_digit(int c) { return c >= '0' && c <= '9'; }
-static int is_alpha(int c)
+/* The C library's ctype functions depend on the locale; the languages
+ * are defined over ASCII bytes. */
+int lex_is_digit(int c) { return c >= '0' && c <= '9'; }
+int lex_is_alpha(int c)
 {
 	return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
 }
-static int is_alnum(int c) { return is_alpha(c) || is_digit(c); }
-static int is_space(int c)
+int lex_is_alnum(int c) { return lex_is_alpha(c) || lex_is_digit(c); }
+int lex_is_space(int c)
 {
 	return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v'
 	    || c == '\f';
@@ -107,7 +107,7 @@ const char *lex_number_run(const char *p, const char *end)
 	const char *q = p + 1;
 	while (q < end) {
 		unsigned char d = (unsigned char)*q;
-		if (is_alnum(d) || d == '.')
+		if (lex_is_alnum(d) || d == '.')
 			q++;
 		else if ((d == '+' || d == '-') && (q[-1] == 'e' || q[-1] == 'E'))
 			q++;
@@ -124,11 +124,11 @@ int lex_number_shape(const char *s, size_t n)
 	size_t i = 0, mant = 0;
 	if (i < n && (s[i] == '+' || s[i] == '-'))
 		i++;
-	while (i < n && is_digit(s[i]))
+	while (i < n && lex_is_digit(s[i]))
 		i++, mant++;
 	if (i < n && s[i] == '.') {
 		i++;
-		while (i < n && is_digit(s[i]))
+		while (i < n && lex_is_digit(s[i]))
 			i++, mant++;
 	}
 	if (mant == 0)
@@ -138,7 +138,7 @@ int lex_number_shape(const char *s, size_t n)
 		i++;
 		if (i < n && (s[i] == '+' || s[i] == '-'))
 			i++;
-		while (i < n && is_digit(s[i]))
+		while (i < n && lex_is_digit(s[i]))
 			i++, exp++;
 		if (exp == 0)
 			return 0;
@@ -195,9 +195,9 @@ static int number_start(const char *p, const char *end)
 {
 	if (p < end && (*p == '+' || *p == '-'))
 		p++;
-	if (p < end && is_digit((unsigned char)*p))
+	if (p < end && lex_is_digit((unsigned char)*p))
 		return 1;
-	return p + 1 < end && p[0] == '.' && is_digit((unsigned char)p[1]);
+	return p + 1 < end && p[0] == '.' && lex_is_digit((unsigned char)p[1]);
 }
 
 /* Reads one token into *t. */
@@ -207,7 +207,7 @@ static vc_status read_token(lex_state *ls, lex_token *t)
 	t->num = 0;
 	for (;;) {
 		/* skip blanks and comments */
-		while (p < end && is_space((unsigned char)*p)) {
+		while (p < end && lex_is_space((unsigned char)*p)) {
 			if (*p == '\n') {
 				ls->line++;
 				ls->linestart = p + 1;
@@ -244,9 +244,9 @@ static vc_status read_token(lex_state *ls, lex_token *t)
 		ls->p = p + 1;
 		return VC_OK;
 	}
-	if (is_alpha(c)) {
+	if (lex_is_alpha(c)) {
 		const char *q = p + 1;
-		while (q < end && is_alnum((unsigned char)*q))
+		while (q < end && lex_is_alnum((unsigned char)*q))
 			q++;
 		t->len = (size_t)(q - p);
 		t->kind = word_kind(p, t->len);
@@ -361,5 +361,43 @@ vc_status lex_read_all(FILE *f, size_t limit, char **out, size_t *len)
 	}
 	*out = buf;
 	*len = n;
+	return VC_OK;
+}
+
+vc_status lex_parse_file(vc_scene *scene, FILE *f, const char *name,
+                         size_t limit, const char *what,
+                         vc_status (*parse)(vc_scene *, const char *, size_t,
+                                            const char *))
+{
+	if (!scene)
+		return VC_ERR_MISUSE;
+	const char *file = name ? name : "<string>";
+	if (!f)
+		return vc_scene_fail(scene, VC_ERR_MISUSE, file, 0, 0, "no file");
+	char *buf;
+	size_t n;
+	vc_status st = lex_read_all(f, limit, &buf, &n);
+	if (st) {
+		char msg[64];
+		snprintf(msg, sizeof msg, "%s%s",
+		         st == VC_ERR_NOMEM ? "out of memory" :
+		         st == VC_ERR_IO ? "cannot read the " : "input too large",
+		         st == VC_ERR_IO ? what : "");
+		return vc_scene_fail(scene, st, file, 0, 0, msg);
+	}
+	st = parse(scene, buf ? buf : "", n, name);
+	free(buf);
+	return st;
+}
+
+vc_status lex_check_input(vc_scene *scene, const char *text, size_t len,
+                          const char *file, size_t limit)
+{
+	if (!text && len)
+		return vc_scene_fail(scene, VC_ERR_MISUSE, file, 0, 0,
+		                     "no text to parse");
+	if (len > limit)
+		return vc_scene_fail(scene, VC_ERR_LIMIT, file, 0, 0,
+		                     "input too large");
 	return VC_OK;
 }

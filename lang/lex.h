@@ -130,8 +130,28 @@ const char *lex_number_run(const char *p, const char *end);
  * point and exponent (the sign is read apart). */
 int lex_number_shape(const char *s, size_t n);
 
+/* Character classes over ASCII bytes, whatever the locale. */
+int lex_is_digit(int c);
+int lex_is_alpha(int c);
+int lex_is_alnum(int c);
+int lex_is_space(int c);
+
 /* Reads all of f into a new buffer (caller frees *out), refusing more
  * than limit bytes: VC_ERR_LIMIT, VC_ERR_NOMEM or VC_ERR_IO. */
 vc_status lex_read_all(FILE *f, size_t limit, char **out, size_t *len);
+
+/* The checks of the entry points on the text they are given: NULL with
+ * a length, or more than limit bytes, recorded on the scene at line 0. */
+vc_status lex_check_input(vc_scene *scene, const char *text, size_t len,
+                          const char *file, size_t limit);
+
+/* The body of the _file entry points: reads all of f (at most limit
+ * bytes), then parse(scene, text, len, name).  A failure to read is
+ * recorded on the scene at line 0, "cannot read the <what>" for an I/O
+ * error.  The text is freed before returning. */
+vc_status lex_parse_file(vc_scene *scene, FILE *f, const char *name,
+                         size_t limit, const char *what,
+                         vc_status (*parse)(vc_scene *, const char *, size_t,
+                                            const char *));
 
 #endif

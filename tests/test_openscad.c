@@ -1,5 +1,5 @@
 /*
- * test_openscad.c - the reader of OpenSCAD's CSG export (lang/openscad.c).
+ * test_openscad.c - the reader of OpenSCAD's CSG export (lang/openscad/).
  * Every model of tests/openscad/ (written as .scad, exported to .csg by
  * OpenSCAD 2021.01) is checked against hand-worked counts, and the ones
  * with a .scn twin (the same solids in vecino's language, in the same

@@ -1,0 +1,528 @@
+/*
+ * build.c - the tree of calls evaluated into solids through the builder
+ * of vecino.h: the primitives, multmatrix, color and the CSG operations,
+ * each node's box kept for the framing (frame.c), and the model's
+ * objects.  Inside '%' subtrees only the boxes are made.
+ */
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "osc.h"
+
+static const osc_params params_sphere = { { "r", "d" }, 1 };
+static const osc_params params_cube = { { "size", "center" }, 2 };
+static const osc_params params_cylinder = {
+	{ "h", "r1", "r2", "center", "r", "d", "d1", "d2" }, 4
+};
+static const osc_params params_multmatrix = { { "m" }, 1 };
+static const osc_params params_color = { { "c", "alpha" }, 2 };
+static const osc_params params_none = { { NULL }, 0 };
+
+static vc_status build(osc_parser *P, int32_t ni);
+
+/* Makes solid s (inside '%', only the box) the result. */
+static void set_result(osc_parser *P, vc_solid s, const osc_box *b)
+{
+	P->has = 1;
+	P->result = P->ghost ? NOTHING : s;
+	P->resbox = *b;
+}
+
+static void set_nothing(osc_parser *P)
+{
+	P->has = 0;
+	P->result = NOTHING;
+	osc_box_empty(&P->resbox);
+}
+
+/* sphere(r = 1 | d): centred at the origin; d wins over r, as in
+ * OpenSCAD. */
+static NOINLINE vc_status build_sphere(osc_parser *P, const osc_node *nd)
+{
+	int32_t v[OSC_MAXPARAM];
+	double r = 1, d = 0;
+	vc_status st;
+	if ((st = osc_bind(P, nd, &params_sphere, v)) != VC_OK
+	    || (st = osc_get_number(P, nd, "r", v[0], &r)) != VC_OK
+	    || (st = osc_get_number(P, nd, "d", v[1], &d)) != VC_OK)
+		return st;
+	if (v[1] >= 0)
+		r = d / 2;
+	if (!(r > 0))
+		return osc_error(P, VC_ERR_RANGE, nd->line, nd->col,
+		                 "sphere: radius must be > 0");
+	/* OpenSCAD's mesh: (n + 1) / 2 rings of n vertices, ring i at the
+	 * polar angle 180 (i + 0.5) / rings */
+	const int n = osc_fragments(P, nd, r), rings = (n + 1) / 2;
+	double ext[4], lo[3], hi[3];
+	const double rr = r * osc_sin_deg(180 * (rings / 2 + 0.5) / rings);
+	osc_circle_extremes(n, ext);
+	lo[0] = rr * ext[0], hi[0] = rr * ext[1];
+	lo[1] = rr * ext[2], hi[1] = rr * ext[3];
+	hi[2] = r * osc_cos_deg(90.0 / rings), lo[2] = -hi[2];
+	osc_box b;
+	osc_frame_box(P, lo, hi, &b);
+	vc_solid s = NOTHING;
+	const double o[3] = { 0, 0, 0 };
+	if (!P->ghost && (st = vc_sphere(P->scene, o, r, &s)) != VC_OK)
+		return osc_relay(P, st, nd);
+	set_result(P, s, &b);
+	return VC_OK;
+}
+
+/* cube(size = 1 | [x, y, z], center = false): [0, size] on each axis, or
+ * centred at the origin. */
+static NOINLINE vc_status build_cube(osc_parser *P, const osc_node *nd)
+{
+	int32_t v[OSC_MAXPARAM];
+	double size[3] = { 1, 1, 1 };
+	int center = 0;
+	vc_status st;
+	if ((st = osc_bind(P, nd, &params_cube, v)) != VC_OK
+	    || (st = osc_get_bool(P, nd, "center", v[1], &center)) != VC_OK)
+		return st;
+	if (v[0] >= 0) {
+		const osc_value *sv = &P->val[v[0]];
+		if (sv->kind == V_NUMBER && isfinite(sv->num))
+			size[0] = size[1] = size[2] = sv->num;
+		else if (!osc_get_numbers(P, v[0], 3, size))
+			return osc_bad_value(P, VC_ERR_SYNTAX, v[0], nd,
+			                     "'size' must be a number or [x, y, z]");
+	}
+	if (!(size[0] > 0 && size[1] > 0 && size[2] > 0))
+		return osc_error(P, VC_ERR_RANGE, nd->line, nd->col,
+		                 "cube: size must be > 0 on every axis");
+	double lo[3], hi[3];
+	for (int i = 0; i < 3; i++) {
+		lo[i] = center ? -size[i] / 2 : 0;
+		hi[i] = center ? size[i] / 2 : size[i];
+	}
+	osc_box b;
+	osc_frame_box(P, lo, hi, &b);
+	vc_solid s = NOTHING;
+	if (!P->ghost && (st = vc_box(P->scene, lo, hi, &s)) != VC_OK)
+		return osc_relay(P, st, nd);
+	set_result(P, s, &b);
+	return VC_OK;
+}
+
+/* cylinder(h = 1, r1 = 1, r2 = 1, center = false, r, d, d1, d2): along z
+ * from 0 to h, or centred; r sets both radii, r1 and r2 win over it, and
+ * each diameter wins over its radius, as in OpenSCAD.  Unequal radii make
+ * a cone; one of them may be 0. */
+static NOINLINE vc_status build_cylinder(osc_parser *P, const osc_node *nd)
+{
+	int32_t v[OSC_MAXPARAM];
+	double h = 1, r1 = 1, r2 = 1, r = 1, d = 2, d1 = 2, d2 = 2;
+	int center = 0;
+	vc_status st;
+	if ((st = osc_bind(P, nd, &params_cylinder, v)) != VC_OK
+	    || (st = osc_get_number(P, nd, "h", v[0], &h)) != VC_OK
+	    || (st = osc_get_number(P, nd, "r1", v[1], &r1)) != VC_OK
+	    || (st = osc_get_number(P, nd, "r2", v[2], &r2)) != VC_OK
+	    || (st = osc_get_bool(P, nd, "center", v[3], &center)) != VC_OK
+	    || (st = osc_get_number(P, nd, "r", v[4], &r)) != VC_OK
+	    || (st = osc_get_number(P, nd, "d", v[5], &d)) != VC_OK
+	    || (st = osc_get_number(P, nd, "d1", v[6], &d1)) != VC_OK
+	    || (st = osc_get_number(P, nd, "d2", v[7], &d2)) != VC_OK)
+		return st;
+	if (v[5] >= 0)
+		r = d / 2;
+	if (v[4] >= 0 || v[5] >= 0) {
+		if (v[1] < 0)
+			r1 = r;
+		if (v[2] < 0)
+			r2 = r;
+	}
+	if (v[6] >= 0)
+		r1 = d1 / 2;
+	if (v[7] >= 0)
+		r2 = d2 / 2;
+	if (!(h > 0))
+		return osc_error(P, VC_ERR_RANGE, nd->line, nd->col,
+		                 "cylinder: height must be > 0");
+	if (!(r1 >= 0 && r2 >= 0) || (r1 == 0 && r2 == 0))
+		return osc_error(P, VC_ERR_RANGE, nd->line, nd->col,
+		                 "cylinder: radii must be >= 0 and not both 0");
+	double from[3] = { 0, 0, center ? -h / 2 : 0 };
+	double to[3] = { 0, 0, center ? h / 2 : h };
+	/* OpenSCAD's mesh: two circles of n vertices, n from the larger
+	 * radius */
+	const double rmax = fmax(r1, r2);
+	double ext[4], lo[3], hi[3];
+	osc_circle_extremes(osc_fragments(P, nd, rmax), ext);
+	lo[0] = rmax * ext[0], hi[0] = rmax * ext[1];
+	lo[1] = rmax * ext[2], hi[1] = rmax * ext[3];
+	lo[2] = from[2], hi[2] = to[2];
+	osc_box b;
+	osc_frame_box(P, lo, hi, &b);
+	vc_solid s = NOTHING;
+	if (!P->ghost) {
+		st = r1 == r2 ? vc_cylinder(P->scene, from, to, r1, &s)
+		              : vc_cone(P->scene, from, to, r1, r2, &s);
+		if (st != VC_OK)
+			return osc_relay(P, st, nd);
+	}
+	set_result(P, s, &b);
+	return VC_OK;
+}
+
+/* multmatrix(m): m is 4x4 row-major, [0, 0, 0, 1] last, applied to column
+ * vectors (p' = M p), which is vc_transform's 3x4 convention with the last
+ * row dropped.  Without m, the identity. */
+static NOINLINE vc_status get_matrix(osc_parser *P, const osc_node *nd,
+                                     double m[12])
+{
+	int32_t v[OSC_MAXPARAM];
+	vc_status st;
+	static const double id[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
+	memcpy(m, id, sizeof id);
+	if ((st = osc_bind(P, nd, &params_multmatrix, v)) != VC_OK || v[0] < 0)
+		return st;
+	const osc_value *mv = &P->val[v[0]];
+	int ok = mv->kind == V_VECTOR && (mv->n == 3 || mv->n == 4);
+	int32_t row = ok ? mv->first : -1;
+	for (int i = 0; i < 3 && ok; i++, row = P->val[row].next)
+		ok = osc_get_numbers(P, row, 4, m + 4 * i);
+	if (!ok)
+		return osc_bad_value(P, VC_ERR_SYNTAX, v[0], nd,
+		                     "'m' must be a 4x4 matrix of finite numbers");
+	double last[4];
+	if (row >= 0 && !(osc_get_numbers(P, row, 4, last) && last[0] == 0
+	                  && last[1] == 0 && last[2] == 0 && last[3] == 1))
+		return osc_bad_value(P, VC_ERR_RANGE, row, nd,
+		                     "the last row must be [0, 0, 0, 1]");
+	return VC_OK;
+}
+
+/* sRGB (OpenSCAD's colours go to the screen unchanged) to linear. */
+static double srgb_to_linear(double c)
+{
+	c = c < 0 ? 0 : c > 1 ? 1 : c;
+	return c <= 0.04045 ? c / 12.92 : pow((c + 0.055) / 1.055, 2.4);
+}
+
+/* color(c = [r, g, b, a], alpha): the linear albedo of the paint in
+ * lin, and *paint 0 for no paint: no c, or the [-1, -1, -1] that OpenSCAD
+ * writes for a colour name it does not know.  Alpha is ignored; the
+ * components are clamped to [0, 1] as on OpenSCAD's screen. */
+static NOINLINE vc_status get_color(osc_parser *P, const osc_node *nd,
+                                    double lin[3], int *paint)
+{
+	int32_t v[OSC_MAXPARAM];
+	double c[4] = { 0, 0, 0, 1 }, alpha = 1;
+	vc_status st;
+	*paint = 0;
+	if ((st = osc_bind(P, nd, &params_color, v)) != VC_OK
+	    || (st = osc_get_number(P, nd, "alpha", v[1], &alpha)) != VC_OK
+	    || v[0] < 0)
+		return st;
+	if (P->val[v[0]].kind == V_STRING)
+		return osc_bad_value(P, VC_ERR_SYNTAX, v[0], nd,
+		                     "colour names are not supported, only [r, g, b, a]");
+	if (!osc_get_numbers(P, v[0], 3, c) && !osc_get_numbers(P, v[0], 4, c))
+		return osc_bad_value(P, VC_ERR_SYNTAX, v[0], nd,
+		                     "'c' must be [r, g, b] or [r, g, b, a]");
+	if (c[0] < 0 && c[1] < 0 && c[2] < 0)
+		return VC_OK;
+	for (int i = 0; i < 3; i++)
+		lin[i] = srgb_to_linear(c[i]);
+	*paint = 1;
+	return VC_OK;
+}
+
+int osc_construct(const osc_node *nd)
+{
+	static const struct { const char *name; int kind; } c[] = {
+		{ "sphere", K_SPHERE }, { "cube", K_CUBE },
+		{ "cylinder", K_CYLINDER }, { "multmatrix", K_MULTMATRIX },
+		{ "color", K_COLOR }, { "union", K_UNION }, { "group", K_UNION },
+		{ "difference", K_DIFFERENCE }, { "intersection", K_INTERSECTION }
+	};
+	for (size_t i = 0; i < sizeof c / sizeof c[0]; i++)
+		if (nd->len == strlen(c[i].name)
+		    && memcmp(nd->name, c[i].name, nd->len) == 0)
+			return c[i].kind;
+	return K_OTHER;
+}
+
+/* Constructs of the OpenSCAD language that its export writes as
+ * multmatrix: seeing them means the file is a .scad source. */
+static int scad_transform(const osc_node *nd)
+{
+	static const char *const w[] = { "mirror", "rotate", "scale", "translate" };
+	for (size_t i = 0; i < sizeof w / sizeof w[0]; i++)
+		if (nd->len == strlen(w[i]) && memcmp(nd->name, w[i], nd->len) == 0)
+			return 1;
+	return 0;
+}
+
+static NOINLINE vc_status push_kid(osc_parser *P, vc_solid s, const osc_box *b)
+{
+	size_t size = P->kidsize;
+	if (!osc_grow((void **)&P->kid, &size, P->nkid + 1, sizeof *P->kid))
+		return osc_no_memory(P);
+	size = P->kidsize;
+	if (!osc_grow((void **)&P->kidbox, &size, P->nkid + 1, sizeof *P->kidbox))
+		return osc_no_memory(P);
+	P->kidsize = size;
+	P->kid[P->nkid] = s;
+	P->kidbox[P->nkid] = *b;
+	P->nkid++;
+	return VC_OK;
+}
+
+/* A '%' child: measured for the framing only.  A child that fails to
+ * measure (a bad argument) is left out of it. */
+static NOINLINE vc_status measure_background(osc_parser *P, int32_t ci)
+{
+	P->ghost++;
+	vc_status st = build(P, ci);
+	P->ghost--;
+	if (st == VC_ERR_NOMEM)
+		return st;
+	if (st != VC_OK)
+		P->nstate[ci] = 0;  /* not framed */
+	return VC_OK;
+}
+
+/* Combines the kids P->kid[base ..] with op into P->result (nothing when
+ * there are none) and drops them. */
+static NOINLINE vc_status combine(osc_parser *P, const osc_node *nd, vc_op op,
+                                  size_t base)
+{
+	const size_t n = P->nkid - base;
+	vc_status st;
+	if (n == 0) {
+		set_nothing(P);
+		return VC_OK;
+	}
+	osc_box b = P->kidbox[base];
+	for (size_t i = base + 1; i < P->nkid; i++) {
+		if (op == VC_UNION)
+			osc_box_union(&b, &P->kidbox[i]);
+		else if (op == VC_INTERSECTION)
+			osc_box_intersect(&b, &P->kidbox[i]);
+	}
+	vc_solid s = P->kid[base];
+	if (!P->ghost && n > 1
+	    && (st = vc_csg_n(P->scene, op, P->kid + base, n, &s)) != VC_OK)
+		return osc_relay(P, st, nd);
+	P->nkid = base;
+	set_result(P, s, &b);
+	return VC_OK;
+}
+
+/* Builds the children of nd that are part of the model onto the kid
+ * stack and combines them with op (union, difference, intersection as
+ * vc_op) into P->result.  A child that is nothing is the empty set, as in
+ * OpenSCAD: a union leaves it out, a difference whose first child it is
+ * and an intersection holding it are nothing; so is a node without
+ * children.  '%' and '*' children are not in the list at all.
+ * On the recursive path: a small frame. */
+static vc_status children(osc_parser *P, const osc_node *nd, vc_op op)
+{
+	const size_t base = P->nkid;
+	int first = 1, empty = 0;
+	vc_status st;
+	for (int32_t ci = nd->child; ci >= 0; ci = P->node[ci].next) {
+		const unsigned mods = P->node[ci].mods;
+		if (mods & MOD_DISABLE)
+			continue;
+		if (mods & MOD_BACKGROUND) {
+			if ((st = measure_background(P, ci)) != VC_OK)
+				return st;
+			continue;
+		}
+		if ((st = build(P, ci)) != VC_OK)
+			return st;
+		if (!P->has && (op == VC_INTERSECTION || (op == VC_DIFFERENCE && first)))
+			empty = 1;
+		first = 0;
+		if (P->has && (st = push_kid(P, P->result, &P->resbox)) != VC_OK)
+			return st;
+	}
+	if (empty)
+		P->nkid = base;
+	return combine(P, nd, op, base);
+}
+
+/* multmatrix, before its children: its matrix m and the world matrix of
+ * its children pushed on P->xf, 24 doubles (m, then the world's). */
+static NOINLINE vc_status multmatrix_begin(osc_parser *P, const osc_node *nd)
+{
+	double m[12], w[12];
+	vc_status st;
+	if ((st = get_matrix(P, nd, m)) != VC_OK)
+		return st;
+	size_t size = P->xfsize;
+	if (!osc_grow((void **)&P->xf, &size, 12 * (P->nxf + 2), sizeof *P->xf))
+		return osc_no_memory(P);
+	P->xfsize = size;
+	osc_mat_mul(w, osc_world(P), m);
+	memcpy(P->xf + 12 * P->nxf, m, sizeof m);
+	memcpy(P->xf + 12 * (P->nxf + 1), w, sizeof w);
+	P->nxf += 2;
+	return VC_OK;
+}
+
+/* multmatrix, after its children: pops the matrices and moves the
+ * result. */
+static NOINLINE vc_status multmatrix_end(osc_parser *P, const osc_node *nd)
+{
+	P->nxf -= 2;
+	const double *m = P->xf + 12 * P->nxf;
+	vc_status st;
+	if (P->has && !P->ghost
+	    && (st = vc_transform(P->scene, P->result, m, &P->result)) != VC_OK)
+		return osc_error(P, st, nd->line, nd->col,
+		                 "multmatrix: the matrix is singular");
+	return VC_OK;
+}
+
+/* color, before its children: when it paints, the material in P->paint
+ * and P->painter = ni.  OpenSCAD's outermost colour wins: inside a
+ * painting color(), the others are plain unions, so one material is
+ * pending at a time. */
+static NOINLINE vc_status color_begin(osc_parser *P, int32_t ni)
+{
+	const osc_node *nd = &P->node[ni];
+	double lin[3];
+	int paint;
+	vc_status st;
+	if ((st = get_color(P, nd, lin, &paint)) != VC_OK)
+		return st;
+	if (!paint || P->painter >= 0 || P->ghost)
+		return VC_OK;
+	if ((st = vc_material_new(P->scene, lin, 1, 1, &P->paint)) != VC_OK)
+		return osc_relay(P, st, nd);
+	P->painter = ni;
+	return VC_OK;
+}
+
+/* color, after its children: paints the result if it is the painter. */
+static NOINLINE vc_status color_end(osc_parser *P, int32_t ni)
+{
+	vc_status st;
+	if (P->painter != ni)
+		return VC_OK;
+	P->painter = -1;
+	if (P->has && (st = vc_paint(P->scene, P->result, P->paint,
+	                             &P->result)) != VC_OK)
+		return osc_relay(P, st, &P->node[ni]);
+	return VC_OK;
+}
+
+static NOINLINE vc_status unsupported(osc_parser *P, const osc_node *nd)
+{
+	char shown[LEX_SHOW_MAX + 3];
+	return osc_error(P, VC_ERR_SYNTAX, nd->line, nd->col,
+	                 "unsupported OpenSCAD construct %s%s",
+	                 lex_show_text(nd->name, nd->len, shown, sizeof shown),
+	                 scad_transform(nd) ? OSC_SCAD_HINT : "");
+}
+
+static NOINLINE vc_status no_children(osc_parser *P, const osc_node *nd)
+{
+	const osc_node *c = &P->node[nd->child];
+	return osc_error(P, VC_ERR_SYNTAX, c->line, c->col,
+	                 NAMEF ": unexpected children", NAMEA(nd));
+}
+
+static NOINLINE vc_status bind_none(osc_parser *P, const osc_node *nd)
+{
+	int32_t v[OSC_MAXPARAM];
+	return osc_bind(P, nd, &params_none, v);
+}
+
+/* A node and everything under it, into P->result and P->resbox.  Inside
+ * '%' (P->ghost) nothing is built and a construct vecino does not support
+ * counts as the union of its children, for the box.  On the recursive
+ * path: a small frame, the work in the helpers. */
+static vc_status build(osc_parser *P, int32_t ni)
+{
+	const osc_node *nd = &P->node[ni];
+	const int kind = osc_construct(nd);
+	vc_status st;
+	if (kind == K_OTHER && !P->ghost)
+		return unsupported(P, nd);
+	if ((kind == K_SPHERE || kind == K_CUBE || kind == K_CYLINDER)
+	    && nd->child >= 0)
+		return no_children(P, nd);
+	switch (kind) {
+	case K_SPHERE:   st = build_sphere(P, nd); break;
+	case K_CUBE:     st = build_cube(P, nd); break;
+	case K_CYLINDER: st = build_cylinder(P, nd); break;
+	case K_MULTMATRIX:
+		if ((st = multmatrix_begin(P, nd)) == VC_OK
+		    && (st = children(P, nd, VC_UNION)) == VC_OK)
+			st = multmatrix_end(P, nd);
+		break;
+	case K_COLOR:
+		if ((st = color_begin(P, ni)) == VC_OK
+		    && (st = children(P, nd, VC_UNION)) == VC_OK)
+			st = color_end(P, ni);
+		break;
+	case K_UNION:
+	case K_DIFFERENCE:
+	case K_INTERSECTION:
+		if ((st = bind_none(P, nd)) == VC_OK)
+			st = children(P, nd, kind == K_UNION ? VC_UNION
+			              : kind == K_DIFFERENCE ? VC_DIFFERENCE
+			              : VC_INTERSECTION);
+		break;
+	default:  /* unsupported, inside '%' */
+		st = children(P, nd, VC_UNION);
+		break;
+	}
+	if (st == VC_OK) {
+		P->nstate[ni] = P->has ? NS_SOLID : 0;
+		P->nbox[ni] = P->resbox;
+	}
+	return st;
+}
+
+/* The kids of a node that are part of the model and were built to
+ * solids, from ci on: the next one, or -1. */
+
+/* The model's solids as objects, in the order written: the '!' node, or
+ * else every top-level node that is not '%' or '*'. */
+vc_status osc_build_model(osc_parser *P)
+{
+	static const double id[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
+	vc_status st;
+	if (!osc_grow((void **)&P->xf, &P->xfsize, 12, sizeof *P->xf))
+		return osc_no_memory(P);
+	memcpy(P->xf, id, sizeof id);
+	P->nxf = 1;
+	osc_box_empty(&P->frame);
+	P->nbox = malloc(P->nnode * sizeof *P->nbox);
+	P->nstate = calloc(P->nnode, sizeof *P->nstate);
+	if (!P->nbox || !P->nstate)
+		return osc_no_memory(P);
+	for (int32_t ni = P->root >= 0 ? P->root : P->node[0].child; ni >= 0;
+	     ni = P->root >= 0 ? -1 : P->node[ni].next) {
+		const unsigned mods = P->root >= 0 ? 0 : P->node[ni].mods;
+		if (mods & MOD_DISABLE)
+			continue;
+		if (mods & MOD_BACKGROUND) {
+			if ((st = measure_background(P, ni)) != VC_OK)
+				return st;
+			continue;
+		}
+		if ((st = build(P, ni)) != VC_OK)
+			return st;
+		if (!P->has)
+			continue;
+		if ((st = vc_object(P->scene, P->result, VC_NO_MATERIAL)) != VC_OK)
+			return osc_relay(P, st, &P->node[ni]);
+		P->objects++;
+	}
+	if (P->objects == 0)
+		return osc_error(P, VC_ERR_SYNTAX, P->t.line, P->t.col,
+		                 "model has no solids");
+	osc_frame_model(P);
+	return VC_OK;
+}

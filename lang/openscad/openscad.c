@@ -1,0 +1,140 @@
+/*
+ * openscad.c - the reader of the CSG tree that OpenSCAD exports
+ * (`openscad -o model.csg model.scad`), described in lang/GRAMMAR.md,
+ * "OpenSCAD input": its entry points and its error reporting.  Like the
+ * scene parser it builds the scene through the public builder of
+ * vecino.h only, then compiles it.
+ *
+ * Two passes.  The parser (read.c) checks the syntax only and reads the
+ * whole text into three flat arrays linked by int32_t index: the calls
+ * (nodes, as a first-child/next-sibling tree under node 0, the file),
+ * their arguments and the argument values.  The builder (build.c) then
+ * walks the model's root (the first node marked '!', or else every
+ * top-level node) and makes the solids.  Subtrees marked '*' or '%' are
+ * not part of the model, so what they hold (even a construct vecino
+ * refuses) never fails the read; '%' parts are still walked, without
+ * building anything, because OpenSCAD frames them too.  The builder keeps
+ * each node's box as OpenSCAD bounds it, and a last walk (frame.c)
+ * gathers the box OpenSCAD's preview frames, for the default camera:
+ * OpenSCAD's after --viewall --autocenter.
+ *
+ * Errors go through vc_scene_fail() with the place of the offending token
+ * (syntax) or of the construct's name (values, unsupported constructs).
+ */
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h"  /* for VC_API only: lang/ uses the public API */
+#include "osc.h"
+
+/* ---- errors -------------------------------------------------------------- */
+
+/* Records an error at a place.  Inside a '%' subtree nothing is recorded
+ * (the subtree is only measured, and a failure leaves it out), except that
+ * a shortage of memory is always reported. */
+NOINLINE vc_status osc_error(osc_parser *P, vc_status st, int line,
+                             int col, const char *fmt, ...)
+{
+	if (P->ghost && st != VC_ERR_NOMEM)
+		return st;
+	char msg[256];
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(msg, sizeof msg, fmt, ap);
+	va_end(ap);
+	return vc_scene_fail(P->scene, st, P->file, line, col, msg);
+}
+
+char *osc_show_token(const osc_token *t, char *buf, size_t size)
+{
+	if (t->kind == OT_EOF) {
+		snprintf(buf, size, "<eof>");
+		return buf;
+	}
+	return lex_show_text(t->text, t->len, buf, size);
+}
+
+/* "<what> near 'token'" at the current token. */
+NOINLINE vc_status osc_error_near(osc_parser *P, const char *what)
+{
+	char shown[LEX_SHOW_MAX + 3];
+	return osc_error(P, VC_ERR_SYNTAX, P->t.line, P->t.col, "%s near %s",
+	                 what, osc_show_token(&P->t, shown, sizeof shown));
+}
+
+NOINLINE vc_status osc_no_memory(osc_parser *P)
+{
+	return osc_error(P, VC_ERR_NOMEM, P->t.line, P->t.col, "out of memory");
+}
+
+/* Puts a builder's failure at a node: the builder recorded its message
+ * without a place.  The message is copied first because recording the new
+ * error releases the old one. */
+NOINLINE vc_status osc_relay(osc_parser *P, vc_status st, const osc_node *nd)
+{
+	char msg[256];
+	const vc_error *e = vc_scene_error(P->scene);
+	const char *m = e && e->message && e->message[0] ? e->message
+	                                                 : vc_status_str(st);
+	snprintf(msg, sizeof msg, "%s", m);
+	return vc_scene_fail(P->scene, st, P->file, nd ? nd->line : 0,
+	                     nd ? nd->col : 0, msg);
+}
+
+/* ---- entry points ------------------------------------------------------- */
+
+VC_API vc_status vc_scene_parse_openscad(vc_scene *scene, const char *text,
+                                         size_t len, const char *name)
+{
+	if (!scene)
+		return VC_ERR_MISUSE;
+	const char *file = name ? name : "<string>";
+	vc_status st = lex_check_input(scene, text, len, file, OSC_MAXINPUT);
+	if (st != VC_OK)
+		return st;
+	osc_parser P;
+	memset(&P, 0, sizeof P);
+	P.scene = scene;
+	P.file = file;
+	P.p = text ? text : "";
+	P.end = P.p + len;
+	P.linestart = P.p;
+	P.line = 1;
+	P.root = -1;
+	P.painter = -1;
+	P.result = NOTHING;
+	P.t.kind = OT_NAME;  /* not the end yet: osc_next() reads the first token */
+	P.t.text = P.p;
+	/* node 0 stands for the file, the parent of the top-level calls */
+	if (!osc_grow((void **)&P.node, &P.nodesize, 1, sizeof *P.node)) {
+		st = vc_scene_fail(scene, VC_ERR_NOMEM, file, 0, 0, "out of memory");
+	} else {
+		memset(P.node, 0, sizeof *P.node);
+		P.node[0].child = P.node[0].next = P.node[0].tail = -1;
+		P.nnode = 1;
+		if ((st = osc_next(&P)) == VC_OK && (st = osc_file_rule(&P)) == VC_OK)
+			st = osc_build_model(&P);
+	}
+	if (st == VC_OK && (st = vc_scene_compile(scene)) != VC_OK)
+		osc_relay(&P, st, NULL);
+	if (st == VC_OK && (st = osc_camera(&P)) != VC_OK)
+		osc_relay(&P, st, NULL);
+	free(P.node);
+	free(P.arg);
+	free(P.val);
+	free(P.kid);
+	free(P.kidbox);
+	free(P.nbox);
+	free(P.nstate);
+	free(P.xf);
+	return st;
+}
+
+VC_API vc_status vc_scene_parse_openscad_file(vc_scene *scene, FILE *f,
+                                              const char *name)
+{
+	return lex_parse_file(scene, f, name, OSC_MAXINPUT, "model",
+	                      vc_scene_parse_openscad);
+}

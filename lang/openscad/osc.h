@@ -1,0 +1,231 @@
+/*
+ * osc.h - what the files of the OpenSCAD reader share (lang/GRAMMAR.md,
+ * "OpenSCAD input"): the reader's state and the tree it reads, and the
+ * functions of each file.  Internal to lang/openscad/; the library's
+ * users see only vc_scene_parse_openscad() and _file() of vecino.h.
+ *
+ *   openscad.c  the entry points and error reporting
+ *   lex.c       the tokens of the .csg text
+ *   read.c      the syntax: the text into the flat tree of calls,
+ *               arguments and values
+ *   args.c      arguments bound to a construct's parameters, and typed
+ *   build.c     the tree evaluated into solids through the builder
+ *   circle.c    OpenSCAD's circles: its fragment counts, for boxes
+ *   frame.c     boxes, world matrices, what OpenSCAD's preview frames,
+ *               and the default camera from it
+ */
+#ifndef VC_OSC_H
+#define VC_OSC_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "vecino.h"
+#include "../lex.h"
+
+
+#define OSC_MAXDEPTH 20000                  /* nested calls; nested vectors */
+#define OSC_MAXINPUT ((size_t)256 << 20)    /* bytes of text */
+#define OSC_MAXPARAM 8                      /* parameters of a construct */
+
+#if defined(__GNUC__)
+#define NOINLINE __attribute__((noinline))
+#else
+#define NOINLINE
+#endif
+
+enum osc_tok {
+	OT_EOF = 0, OT_NAME, OT_NUMBER, OT_STRING,
+	OT_LPAREN, OT_RPAREN, OT_LBRACKET, OT_RBRACKET, OT_LBRACE, OT_RBRACE,
+	OT_COMMA, OT_SEMI, OT_EQUALS, OT_COLON, OT_PLUS, OT_MINUS,
+	OT_BANG, OT_HASH, OT_PERCENT, OT_STAR
+};
+
+typedef struct osc_token {
+	int kind;            /* enum osc_tok */
+	const char *text;    /* into the source; "" at the end of input */
+	size_t len;
+	int line, col;       /* 1-based; col counts bytes */
+	double num;          /* the value of an OT_NUMBER */
+} osc_token;
+
+/* Modifier characters, as bits of osc_node.mods. */
+enum { MOD_ROOT = 1, MOD_HIGHLIGHT = 2, MOD_BACKGROUND = 4, MOD_DISABLE = 8 };
+
+typedef struct osc_node {
+	const char *name;    /* into the source */
+	size_t len;
+	int line, col;       /* of the name */
+	unsigned mods;       /* MOD_* */
+	int32_t arg, nargs;  /* its arguments: arg[arg .. arg + nargs - 1] */
+	int32_t child, next; /* first child, next sibling; -1 for none */
+	int32_t tail;        /* last child, while parsing */
+} osc_node;
+
+typedef struct osc_arg {
+	const char *name;    /* NULL for a positional argument */
+	size_t len;
+	int line, col;       /* of its first token */
+	int32_t value;
+} osc_arg;
+
+enum { V_NUMBER, V_BOOL, V_UNDEF, V_STRING, V_VECTOR, V_RANGE };
+
+typedef struct osc_value {
+	int kind;            /* V_* */
+	const char *text;    /* the value's whole text, for messages */
+	size_t len;
+	int line, col;       /* of its first token */
+	double num;          /* V_NUMBER; 0 or 1 for V_BOOL */
+	int32_t first, n;    /* V_VECTOR, V_RANGE: first element, count */
+	int32_t next;        /* the next element of the enclosing vector */
+} osc_value;
+
+/* An axis-aligned box; empty when lo > hi on some axis. */
+typedef struct osc_box {
+	double lo[3], hi[3];
+} osc_box;
+
+/* The state of a node after building: built to a solid (inside '%', to
+ * the box of one), and walked by frame_node() as a root of its own. */
+enum { NS_SOLID = 1, NS_ROOTED = 2 };
+
+/* What a built node is: a solid, or nothing at all (what an empty group
+ * is: the empty set). */
+#define NOTHING ((vc_solid)-1)
+
+typedef struct osc_parser {
+	vc_scene *scene;
+	const char *file;             /* the name in error places */
+	/* lexer */
+	const char *p, *end;          /* the unread rest of the text */
+	const char *linestart;
+	int line;
+	const char *prev_end;         /* the end of the last token consumed */
+	osc_token t;                  /* the current token */
+	/* the tree */
+	osc_node *node; size_t nnode, nodesize;
+	osc_arg *arg;   size_t narg, argsize;
+	osc_value *val; size_t nval, valsize;
+	int depth, vdepth;            /* of nested calls, of nested vectors */
+	int32_t vres;                 /* the value the last value rule read */
+	int disabled;                 /* open '*' subtrees while parsing */
+	int32_t root;                 /* the first '!' node, or -1 */
+	/* builder */
+	vc_solid *kid; osc_box *kidbox; size_t nkid, kidsize;
+	double *xf; size_t nxf, xfsize;  /* world matrices, 12 doubles each */
+	int ghost;                    /* > 0 inside '%': boxes only, no errors */
+	int32_t painter;              /* the color() node that paints, or -1 */
+	vc_material paint;            /* with this */
+	int has;                      /* whether the last built node is a solid */
+	vc_solid result;              /* which one (NOTHING inside '%') */
+	osc_box resbox;               /* and its box, as OpenSCAD bounds it */
+	osc_box *nbox;                /* each built node's resbox */
+	uint8_t *nstate;              /* each node: NS_* */
+	int64_t fvisits;              /* frame_node() calls so far */
+	osc_box frame;                /* everything OpenSCAD would frame */
+	int64_t objects;
+} osc_parser;
+
+/* What a .scad source instead of a CSG export is told. */
+#define OSC_SCAD_HINT " (vecino reads OpenSCAD's CSG export: openscad -o model.csg model.scad)"
+
+/* The constructs vecino builds (osc_construct). */
+enum { K_SPHERE, K_CUBE, K_CYLINDER, K_MULTMATRIX, K_COLOR, K_UNION,
+       K_DIFFERENCE, K_INTERSECTION, K_OTHER };
+
+/* The parameters of a construct: names in order, the first npos of them
+ * also positional. */
+typedef struct osc_params {
+	const char *name[OSC_MAXPARAM + 1];
+	int npos;
+} osc_params;
+
+/* The node's name, for messages: "cube". */
+#define NAMEF "%.*s"
+#define NAMEA(nd) (int)(nd)->len, (nd)->name
+
+/* ---- openscad.c: errors ----------------------------------------------- */
+
+/* Records an error at a place; inside '%' only a shortage of memory. */
+vc_status osc_error(osc_parser *P, vc_status st, int line, int col,
+                    const char *fmt, ...);
+/* "<what> near 'token'" at the current token. */
+vc_status osc_error_near(osc_parser *P, const char *what);
+vc_status osc_no_memory(osc_parser *P);
+/* Puts a builder's failure at a node (none: line 0). */
+vc_status osc_relay(osc_parser *P, vc_status st, const osc_node *nd);
+/* The token as messages show it. */
+char *osc_show_token(const osc_token *t, char *buf, size_t size);
+
+/* ---- lex.c ------------------------------------------------------------ */
+
+/* Reads the next token into P->t. */
+vc_status osc_next(osc_parser *P);
+int osc_check(const osc_parser *P, int kind);
+/* Whether the current token is the name w. */
+int osc_check_word(const osc_parser *P, const char *w);
+/* Consumes the closer of the opener at (line, col). */
+vc_status osc_check_match(osc_parser *P, int closer, int line, int col);
+
+/* ---- read.c ----------------------------------------------------------- */
+
+/* Grows *arr to hold need elements of elem bytes (at most INT32_MAX);
+ * false when memory is short (the array is then unchanged). */
+int osc_grow(void **arr, size_t *size, size_t need, size_t elem);
+/* file = { statement } EOF: the whole text under node 0. */
+vc_status osc_file_rule(osc_parser *P);
+
+/* ---- args.c ----------------------------------------------------------- */
+
+/* An error about value vi: "<what> near '<value text>'". */
+vc_status osc_bad_value(osc_parser *P, vc_status st, int32_t vi,
+                        const osc_node *nd, const char *what);
+/* The node's arguments bound to ps: out[i] is the value of parameter i,
+ * -1 when not given or undef. */
+vc_status osc_bind(osc_parser *P, const osc_node *nd, const osc_params *ps,
+                   int32_t out[OSC_MAXPARAM]);
+/* A number or a bool parameter: *out is left alone when vi is -1. */
+vc_status osc_get_number(osc_parser *P, const osc_node *nd, const char *pname,
+                         int32_t vi, double *out);
+vc_status osc_get_bool(osc_parser *P, const osc_node *nd, const char *pname,
+                       int32_t vi, int *out);
+/* The numbers of vector vi, when it is a vector of n finite numbers. */
+int osc_get_numbers(const osc_parser *P, int32_t vi, int n, double *out);
+
+/* ---- build.c ---------------------------------------------------------- */
+
+/* The K_* of a node. */
+int osc_construct(const osc_node *nd);
+/* The model's solids as objects, and P->frame from them. */
+vc_status osc_build_model(osc_parser *P);
+
+/* ---- circle.c --------------------------------------------------------- */
+
+/* sin and cos of degrees, exact at multiples of 90. */
+double osc_sin_deg(double a);
+double osc_cos_deg(double a);
+/* How many sides OpenSCAD gives a circle of radius r on node nd. */
+int osc_fragments(const osc_parser *P, const osc_node *nd, double r);
+/* { min cos, max cos, min sin, max sin } over the n vertices of
+ * OpenSCAD's circle. */
+void osc_circle_extremes(int n, double ext[4]);
+
+/* ---- frame.c ---------------------------------------------------------- */
+
+void osc_box_empty(osc_box *b);
+void osc_box_union(osc_box *b, const osc_box *c);
+void osc_box_intersect(osc_box *b, const osc_box *c);
+/* r = a b for row-major 3x4 affine maps (r may not alias). */
+void osc_mat_mul(double r[12], const double a[12], const double b[12]);
+/* The world matrix of the node being built. */
+const double *osc_world(const osc_parser *P);
+/* The local box lo..hi carried to the world, corner by corner. */
+void osc_frame_box(const osc_parser *P, const double lo[3],
+                   const double hi[3], osc_box *b);
+/* Adds to P->frame what OpenSCAD frames of the built model. */
+void osc_frame_model(osc_parser *P);
+/* OpenSCAD's preview camera for P->frame. */
+vc_status osc_camera(osc_parser *P);
+
+#endif

@@ -1,0 +1,200 @@
+/*
+ * solid.c - the solid rules of the scene parser: primitives, CSG blocks
+ * and references to named solids.
+ *
+ * Solids nest as deep as PARSE_MAXDEPTH, so the functions on the
+ * recursive path (parse_solid_expr, csg) keep their frames small: a built
+ * solid travels in P->result, CSG children wait on the shared P->kid
+ * stack and pending transforms and paints on the shared P->item stack,
+ * and everything that needs arrays or buffers lives in leaf functions
+ * kept out of line.
+ */
+#include "parse.h"
+
+static const block_spec spec_sphere = {
+	TK_SPHERE, { { TK_CENTER, 3 }, { TK_RADIUS, 1 } },
+	{ 0, 0, 0, 1 }
+};
+static const block_spec spec_cylinder = {
+	TK_CYLINDER, { { TK_FROM, 3 }, { TK_TO, 3 }, { TK_RADIUS, 1 } },
+	{ 0, 0, 0, 0, 0, 1, 1 }
+};
+static const block_spec spec_cone = {
+	TK_CONE, { { TK_FROM, 3 }, { TK_TO, 3 }, { TK_RADIUS, 2 } },
+	{ 0, 0, 0, 0, 0, 1, 1, 0 }
+};
+static const block_spec spec_box = {
+	TK_BOX, { { TK_MIN, 3 }, { TK_MAX, 3 } },
+	{ 0, 0, 0, 1, 1, 1 }
+};
+static const block_spec spec_plane = {
+	TK_PLANE, { { TK_NORMAL, 3 }, { TK_OFFSET, 1 } },
+	{ 0, 0, 1, 0 }
+};
+
+static vc_status push_kid(parser *P, vc_solid s)
+{
+	if (!parse_grow((void **)&P->kid, &P->kidsize, P->nkid + 1, sizeof *P->kid))
+		return parse_no_memory(P);
+	P->kid[P->nkid++] = s;
+	return VC_OK;
+}
+
+/* sphere   = "sphere" "{" { "center" vec3 | "radius" NUMBER | item } "}" .
+ * cylinder = "cylinder" "{" { "from" vec3 | "to" vec3 | "radius" NUMBER
+ *                           | item } "}" .
+ * cone     = "cone" "{" { "from" vec3 | "to" vec3 | "radius" NUMBER NUMBER
+ *                       | item } "}" .
+ * box      = "box" "{" { "min" vec3 | "max" vec3 | item } "}" .
+ * plane    = "plane" "{" { "normal" vec3 | "offset" NUMBER | item } "}" .
+ * The values are checked here so that the message names what is wrong;
+ * errors in them are reported at the keyword. */
+static NOINLINE vc_status primitive(parser *P, const block_spec *spec)
+{
+	const int line = P->ls.t.line, col = P->ls.t.col;
+	const size_t base = P->nitem;
+	double v[NPARAMS_MAX];
+	unsigned seen;
+	vc_status st;
+	if ((st = parse_next(P)) != VC_OK)
+		return st;
+	if ((st = parse_block(P, spec, v, &seen, 1)) != VC_OK)
+		return st;
+	const char *bad = NULL;
+	/* from = to; only cylinders and cones have both (a sphere or a plane
+	 * leaves v[4] and v[5] unset) */
+	int same = (spec->kind == TK_CYLINDER || spec->kind == TK_CONE) &&
+	           v[0] == v[3] && v[1] == v[4] && v[2] == v[5];
+	switch (spec->kind) {
+	case TK_SPHERE:
+		if (!(v[3] > 0))
+			bad = "sphere: radius must be > 0";
+		else
+			st = vc_sphere(P->scene, v, v[3], &P->result);
+		break;
+	case TK_CYLINDER:
+		if (!(v[6] > 0))
+			bad = "cylinder: radius must be > 0";
+		else if (same)
+			bad = "cylinder: 'from' and 'to' are the same point";
+		else
+			st = vc_cylinder(P->scene, v, v + 3, v[6], &P->result);
+		break;
+	case TK_CONE:
+		if (!(v[6] >= 0 && v[7] >= 0) || (v[6] == 0 && v[7] == 0))
+			bad = "cone: radii must be >= 0 and not both 0";
+		else if (same)
+			bad = "cone: 'from' and 'to' are the same point";
+		else
+			st = vc_cone(P->scene, v, v + 3, v[6], v[7], &P->result);
+		break;
+	case TK_BOX:
+		if (!(v[0] < v[3] && v[1] < v[4] && v[2] < v[5]))
+			bad = "box: 'min' must be below 'max' on every axis";
+		else
+			st = vc_box(P->scene, v, v + 3, &P->result);
+		break;
+	default:  /* TK_PLANE */
+		if (v[0] == 0 && v[1] == 0 && v[2] == 0)
+			bad = "plane: normal must be non-zero";
+		else
+			st = vc_halfspace(P->scene, v, v[3], &P->result);
+		break;
+	}
+	if (bad)
+		return parse_error(P, VC_ERR_RANGE, line, col, "%s", bad);
+	if (st != VC_OK)
+		return parse_relay(P, st, line, col);
+	return parse_apply_items(P, base, NULL);
+}
+
+/* csg = ( "union" | "intersection" | "difference" )
+ *       "{" { solidexpr | item } "}" .
+ * A difference is its first child minus the others.  Items apply to the
+ * combined solid whatever their place among the children. */
+static vc_status csg(parser *P)
+{
+	const int kind = P->ls.t.kind, line = P->ls.t.line, col = P->ls.t.col;
+	const size_t ibase = P->nitem, kbase = P->nkid;
+	vc_status st;
+	if ((st = parse_next(P)) != VC_OK)
+		return st;
+	const int oline = P->ls.t.line, ocol = P->ls.t.col;
+	if ((st = parse_expect(P, TK_LBRACE, "'{'")) != VC_OK)
+		return st;
+	for (;;) {
+		int k = P->ls.t.kind;
+		if (parse_starts_solid(k)) {
+			if ((st = parse_solid_expr(P)) == VC_OK)
+				st = push_kid(P, P->result);
+		} else if (parse_is_item(k)) {
+			st = parse_item(P, ibase);
+		} else if (parse_is_stray(k)) {
+			st = parse_unexpected(P, kind, NULL, 0);
+		} else {
+			break;
+		}
+		if (st != VC_OK)
+			return st;
+	}
+	if ((st = parse_check_match(P, oline, ocol)) != VC_OK)
+		return st;
+	if (P->nkid == kbase)
+		return parse_error(P, VC_ERR_SYNTAX, line, col,
+		                   "'%s' needs at least one solid",
+		                   lex_reserved_word(kind));
+	vc_op op = kind == TK_UNION ? VC_UNION
+	         : kind == TK_INTERSECTION ? VC_INTERSECTION : VC_DIFFERENCE;
+	st = vc_csg_n(P->scene, op, P->kid + kbase, P->nkid - kbase, &P->result);
+	if (st != VC_OK)
+		return parse_relay(P, st, line, col);
+	P->nkid = kbase;
+	return parse_apply_items(P, ibase, NULL);
+}
+
+/* reference = NAME [ "{" { item } "}" ] .
+ * Names are visible from the end of their definition on.  with_block is
+ * 0 in an object statement, whose block is the object's. */
+NOINLINE vc_status parse_reference(parser *P, int with_block)
+{
+	const lex_token name = P->ls.t;
+	const name_entry *e = names_find(&P->solids, name.text, name.len);
+	vc_status st;
+	if (!e) {
+		char shown[LEX_SHOW_MAX + 3];
+		return parse_error(P, VC_ERR_SYNTAX, name.line, name.col,
+		                   "undefined solid %s",
+		                   lex_show(&name, shown, sizeof shown));
+	}
+	P->result = e->value;
+	if ((st = parse_next(P)) != VC_OK)
+		return st;
+	if (!with_block || !parse_check(P, TK_LBRACE))
+		return VC_OK;
+	return parse_item_block(P, TK_NAME, name.text, name.len, NULL);
+}
+
+/* solidexpr = sphere | cylinder | cone | box | plane | csg | reference . */
+vc_status parse_solid_expr(parser *P)
+{
+	vc_status st;
+	if (++P->depth > PARSE_MAXDEPTH)
+		return parse_error(P, VC_ERR_LIMIT, P->ls.t.line, P->ls.t.col,
+		                   "nesting too deep (limit %d)", PARSE_MAXDEPTH);
+	switch (P->ls.t.kind) {
+	case TK_SPHERE:   st = primitive(P, &spec_sphere); break;
+	case TK_CYLINDER: st = primitive(P, &spec_cylinder); break;
+	case TK_CONE:     st = primitive(P, &spec_cone); break;
+	case TK_BOX:      st = primitive(P, &spec_box); break;
+	case TK_PLANE:    st = primitive(P, &spec_plane); break;
+	case TK_UNION:
+	case TK_INTERSECTION:
+	case TK_DIFFERENCE:
+		st = csg(P);
+		break;
+	case TK_NAME:     st = parse_reference(P, 1); break;
+	default:          st = parse_error_near(P, "solid expected"); break;
+	}
+	P->depth--;
+	return st;
+}
