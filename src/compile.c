@@ -6,6 +6,7 @@
  * spheres in one union form a hierarchy of envelopes); coincident surfaces
  * are merged (merge.c); defaults are filled in.
  */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -38,6 +39,8 @@ typedef struct build {
 	prim *prims;      int32_t capprim;
 	sphere_env *penv; int32_t cappenv;
 	node *nodes;      int32_t capnodes;
+	double origin[3];     /* of the frame compiled in, in the world */
+	int32_t root_xf;      /* the world -> frame map in xf, or -1: none */
 } build;
 
 #define GROW(b, arr, cap, need) \
@@ -57,6 +60,7 @@ static vc_status add_ref(build *b, const surface *sf, int32_t pi)
 	    !GROW(b, refs, capref, s->nrefs + 1))
 		return nomem(b);
 	b->rawsurf[b->nraw] = *sf;
+	quad_anchor(&b->rawsurf[b->nraw], b->origin);
 	s->declared[sf->kind]++;
 	b->refs[s->nrefs].surf = b->nraw++;
 	b->refs[s->nrefs].sign = 1;
@@ -65,25 +69,43 @@ static vc_status add_ref(build *b, const surface *sf, int32_t pi)
 	return VC_OK;
 }
 
-/* The half-space a.q + b <= 0 in primitive space. */
+/* The map p -> L (p - af) of the compiled frame into primitive space about
+ * the primitive's anchor point qa, af = M qa being its image in the frame
+ * and L the linear part of inv = M^-1: the primitive's coordinates minus
+ * those of qa.  Maps built on it see only differences of nearby points,
+ * never the large coordinates of a primitive far from the origin, which
+ * would cancel. */
+static void anchored_inv(double out[12], const double inv[12],
+                         const double af[3])
+{
+	double t[3];
+	memcpy(out, inv, sizeof(double) * 12);
+	out[3] = out[7] = out[11] = 0;
+	m34_vector(t, out, af);
+	out[3] = -t[0];
+	out[7] = -t[1];
+	out[11] = -t[2];
+}
+
+/* The half-space a.(q - qa) + beta <= 0 in primitive space, ainv the
+ * anchored map of qa. */
 static vc_status add_plane(build *b, int32_t pi, double ax, double ay,
-                           double az, double off, const double inv[12])
+                           double az, double beta, const double ainv[12])
 {
 	double a[3] = { ax, ay, az };
 	surface sf;
-	quad_plane_from_local(&sf, a, off, inv);
+	quad_plane_from_local(&sf, a, beta, ainv);
 	return add_ref(b, &sf, pi);
 }
 
-static vc_status add_axial_caps(build *b, int32_t pi, const double f[3],
-                                const double w[3], double len,
-                                const double inv[12])
+/* The caps -w.(q - f) <= 0 and w.(q - f) - len <= 0; ainv anchored at f. */
+static vc_status add_axial_caps(build *b, int32_t pi, const double w[3],
+                                double len, const double ainv[12])
 {
-	/* -w.(q - f) <= 0 and w.(q - f) - len <= 0 */
-	vc_status st = add_plane(b, pi, -w[0], -w[1], -w[2], v3_dot(w, f), inv);
+	vc_status st = add_plane(b, pi, -w[0], -w[1], -w[2], 0, ainv);
 	if (st)
 		return st;
-	return add_plane(b, pi, w[0], w[1], w[2], -v3_dot(w, f) - len, inv);
+	return add_plane(b, pi, w[0], w[1], w[2], -len, ainv);
 }
 
 /* An orthonormal frame u, v around the unit axis w. */
@@ -97,26 +119,25 @@ static void axis_frame(const double w[3], double u[3], double v[3])
 	v3_cross(v, w, u);
 }
 
-/* Builds the prim-space -> canonical map with rows ku, kv, kw (already
- * scaled) about origin f, plus kz0 added to the third coordinate, and
- * composes it after inv (world -> prim space). */
+/* Builds the map with rows ku, kv, kw (already scaled) from primitive
+ * space about the axis' start, plus kz0 added to the third coordinate,
+ * composed after ainv (the frame -> primitive space anchored there). */
 static void axial_map(double out[12], const double ku[3], const double kv[3],
-                      const double kw[3], const double f[3], double kz0,
-                      const double inv[12])
+                      const double kw[3], double kz0, const double ainv[12])
 {
 	double k[12] = {
-		ku[0], ku[1], ku[2], -v3_dot(ku, f),
-		kv[0], kv[1], kv[2], -v3_dot(kv, f),
-		kw[0], kw[1], kw[2], -v3_dot(kw, f) + kz0,
+		ku[0], ku[1], ku[2], 0,
+		kv[0], kv[1], kv[2], 0,
+		kw[0], kw[1], kw[2], kz0,
 	};
-	m34_mul(out, k, inv);
+	m34_mul(out, k, ainv);
 }
 
 static vc_status make_prim(build *b, const bnode *bn, const double *m,
                            int32_t mat, int32_t *out)
 {
 	vc_scene *s = b->s;
-	double id[12], inv[12];
+	double id[12], inv[12], ainv[12], af[3];
 	if (!m) {
 		m34_identity(id);
 		m = id;
@@ -140,14 +161,16 @@ static vc_status make_prim(build *b, const bnode *bn, const double *m,
 
 	switch (bn->kind) {
 	case B_SPHERE: {
-		double k[12] = { 1 / q[3], 0, 0, -q[0] / q[3],
-		                 0, 1 / q[3], 0, -q[1] / q[3],
-		                 0, 0, 1 / q[3], -q[2] / q[3] };
+		/* (1/r) (q - centre), anchored at the centre */
+		m34_point(af, m, q);
+		anchored_inv(ainv, inv, af);
+		double k[12] = { 1 / q[3], 0, 0, 0,  0, 1 / q[3], 0, 0,
+		                 0, 0, 1 / q[3], 0 };
 		double w2l[12];
-		m34_mul(w2l, k, inv);
+		m34_mul(w2l, k, ainv);
 		quad_make(&sf, SURF_SPHERE, w2l);
 		st = add_ref(b, &sf, pi);
-		m34_point(env->c, m, q);
+		v3_copy(env->c, af);
 		env->r = q[3] * m34_norm2(m);
 		break;
 	}
@@ -160,24 +183,26 @@ static vc_status make_prim(build *b, const bnode *bn, const double *m,
 		axis_frame(w, u, v);
 		double r0 = q[6], r1 = bn->kind == B_CONE ? q[7] : q[6];
 		double ku[3], kv[3], kw[3], w2l[12];
+		m34_point(af, m, f);
+		anchored_inv(ainv, inv, af);
 		if (bn->kind == B_CYLINDER) {
 			v3_scale(ku, u, 1 / r0);
 			v3_scale(kv, v, 1 / r0);
 			v3_scale(kw, w, 1 / len);
-			axial_map(w2l, ku, kv, kw, f, 0, inv);
+			axial_map(w2l, ku, kv, kw, 0, ainv);
 			quad_make(&sf, SURF_CYLINDER, w2l);
 		} else {
 			/* z' = r0 + (r1 - r0) s / len: the radius at axial
 			 * distance s, so the cone is x'^2 + y'^2 = z'^2 */
 			v3_scale(kw, w, (r1 - r0) / len);
-			axial_map(w2l, u, v, kw, f, r0, inv);
+			axial_map(w2l, u, v, kw, r0, ainv);
 			quad_make(&sf, SURF_CONE, w2l);
 		}
 		st = add_ref(b, &sf, pi);
 		if (!st)
-			st = add_axial_caps(b, pi, f, w, len, inv);
+			st = add_axial_caps(b, pi, w, len, ainv);
 		double e0[3], e1[3], a0[3], b0[3], a1[3], b1[3];
-		m34_point(e0, m, f);
+		v3_copy(e0, af);
 		m34_point(e1, m, t);
 		m34_vector(a0, m, u); m34_vector(b0, m, v);
 		v3_scale(a1, a0, r1); v3_scale(b1, b0, r1);
@@ -186,15 +211,19 @@ static vc_status make_prim(build *b, const bnode *bn, const double *m,
 		break;
 	}
 	case B_BOX: {
+		/* the faces about the centre: lo_i - c_i <= q_i - c_i <= hi_i - c_i */
+		double c[3] = { (q[0] + q[3]) / 2, (q[1] + q[4]) / 2, (q[2] + q[5]) / 2 };
+		m34_point(af, m, c);
+		anchored_inv(ainv, inv, af);
 		for (int i = 0; i < 3 && !st; i++) {
 			double ax[3] = { 0, 0, 0 };
 			ax[i] = 1;
-			st = add_plane(b, pi, -ax[0], -ax[1], -ax[2], q[i], inv);
+			st = add_plane(b, pi, -ax[0], -ax[1], -ax[2], q[i] - c[i], ainv);
 			if (!st)
-				st = add_plane(b, pi, ax[0], ax[1], ax[2], -q[3 + i], inv);
+				st = add_plane(b, pi, ax[0], ax[1], ax[2], c[i] - q[3 + i],
+				               ainv);
 		}
-		double c[3] = { (q[0] + q[3]) / 2, (q[1] + q[4]) / 2, (q[2] + q[5]) / 2 };
-		m34_point(env->c, m, c);
+		v3_copy(env->c, af);
 		env->r = 0;
 		for (int i = 0; i < 8; i++) {
 			double k[3] = { q[(i & 1) ? 3 : 0], q[(i & 2) ? 4 : 1],
@@ -204,8 +233,12 @@ static vc_status make_prim(build *b, const bnode *bn, const double *m,
 		}
 		break;
 	}
-	default: { /* B_HALFSPACE: n.q - d <= 0 */
-		st = add_plane(b, pi, q[0], q[1], q[2], -q[3], inv);
+	default: { /* B_HALFSPACE: n.q - d <= 0, about its point nearest 0 */
+		double qa[3];
+		v3_scale(qa, q, q[3] / v3_dot(q, q));
+		m34_point(af, m, qa);
+		anchored_inv(ainv, inv, af);
+		st = add_plane(b, pi, q[0], q[1], q[2], v3_dot(q, qa) - q[3], ainv);
 		v3_set(env->c, 0, 0, 0);
 		env->r = INFINITY;
 		break;
@@ -241,7 +274,7 @@ static vc_status push_item(build *b, int32_t bn, int32_t xf, int32_t mat,
 static vc_status expand(build *b, int32_t solid, int32_t mat, int32_t dst)
 {
 	vc_scene *s = b->s;
-	vc_status st = push_item(b, solid, -1, mat, dst);
+	vc_status st = push_item(b, solid, b->root_xf, mat, dst);
 	while (!st && b->nstk > 0) {
 		expand_item it = b->stk[--b->nstk];
 		const bnode *bn = &s->bn[it.bn];
@@ -562,6 +595,76 @@ static vc_status emit_group(build *b, uint8_t op, const int32_t *roots,
 /* How far from the origin the bounded part of a scene may reach. */
 #define SCENE_EXTENT 1e100
 
+/* Expands every object into roots[i]. */
+static vc_status expand_objects(build *b, int32_t *roots)
+{
+	vc_status st = VC_OK;
+	for (int32_t i = 0; i < b->s->nobj && !st; i++) {
+		if (!(st = new_enode(b, &roots[i])))
+			st = expand(b, b->s->obj[i].solid, b->s->obj[i].material,
+			            roots[i]);
+	}
+	return st;
+}
+
+/* Forgets an expansion, keeping the memory for the next. */
+static void reset_expansion(build *b)
+{
+	vc_scene *s = b->s;
+	b->nen = b->nstk = b->nxf = b->nraw = 0;
+	s->nrefs = s->nprims = 0;
+	memset(s->declared, 0, sizeof s->declared);
+	s->csg_nodes = 0;
+}
+
+/* The envelope of the bounded primitives (in the frame); the unit sphere
+ * when there are none. */
+static sphere_env bounded_part(const build *b)
+{
+	sphere_env bounds = { { 0, 0, 0 }, -1 };
+	for (int32_t i = 0; i < b->s->nprims; i++)
+		if (env_bounded(&b->penv[i]))
+			bounds = env_union(bounds, b->penv[i]);
+	if (bounds.r < 0) {
+		v3_set(bounds.c, 0, 0, 0);
+		bounds.r = 1;
+	}
+	if (bounds.r == 0)
+		bounds.r = 1e-300;
+	return bounds;
+}
+
+/* Whether a scene of envelope e (in the world) stands so far from the
+ * world origin for its size that it is compiled in a frame of its own,
+ * and that frame's origin: e's centre rounded to a multiple of a power of
+ * two below e's radius, so that nearby coordinates minus the origin are
+ * exact.  Within 16 radii of the origin, the world is the frame: the
+ * coordinates lose at most 4 bits there. */
+static bool far_frame(sphere_env e, double origin[3])
+{
+	v3_set(origin, 0, 0, 0);
+	double c = fmax(fabs(e.c[0]), fmax(fabs(e.c[1]), fabs(e.c[2])));
+	if (!(e.r > 0 && e.r < INFINITY && isfinite(c)) || c <= 16 * e.r)
+		return false;
+	int k = ilogb(e.r) - 2;
+	for (int i = 0; i < 3; i++)
+		origin[i] = ldexp(nearbyint(ldexp(e.c[i], -k)), k);
+	return true;
+}
+
+/* Envelope e of the frame moved to the world, grown by the rounding of its
+ * centre's coordinates there. */
+static sphere_env to_world(sphere_env e, const double origin[3])
+{
+	if (!env_bounded(&e) || (origin[0] == 0 && origin[1] == 0 &&
+	                         origin[2] == 0))
+		return e;
+	v3_add(e.c, e.c, origin);
+	double c = fmax(fabs(e.c[0]), fmax(fabs(e.c[1]), fabs(e.c[2])));
+	e.r += 4 * DBL_EPSILON * c;
+	return e;
+}
+
 static void default_camera(vc_scene *s)
 {
 	if (s->cam.set)
@@ -655,13 +758,31 @@ vc_status vc__compile(vc_scene *s)
 	s->csg_nodes = 0;
 	vc_status st = VC_OK;
 
-	/* the scene is the union of its objects */
+	/* the scene is the union of its objects; expanded in the world, then,
+	 * when it lies far from the world origin for its size, once more in
+	 * a frame centred on it */
 	int32_t *roots = vc__alloc(s, sizeof(int32_t) * (size_t)s->nobj);
+	b.root_xf = -1;
 	if (!roots)
 		st = nomem(&b);
-	for (int32_t i = 0; i < s->nobj && !st; i++) {
-		if (!(st = new_enode(&b, &roots[i])))
-			st = expand(&b, s->obj[i].solid, s->obj[i].material, roots[i]);
+	if (!st)
+		st = expand_objects(&b, roots);
+	sphere_env bounds = bounded_part(&b);
+	if (!st && far_frame(bounds, b.origin)) {
+		reset_expansion(&b);
+		if (!GROW(&b, xf, capxf, 12)) {
+			st = nomem(&b);
+		} else {
+			double *m = b.xf;
+			m34_identity(m);
+			m[3] = -b.origin[0];
+			m[7] = -b.origin[1];
+			m[11] = -b.origin[2];
+			b.nxf = 1;
+			b.root_xf = 0;
+			st = expand_objects(&b, roots);
+			bounds = bounded_part(&b);
+		}
 	}
 	s->refs = b.refs;
 	s->prims = b.prims;
@@ -673,29 +794,24 @@ vc_status vc__compile(vc_scene *s)
 	if (!st && root != s->nnodes - 1)
 		st = vc_scene_fail(s, VC_ERR_MISUSE, NULL, 0, 0, "internal: root is not last");
 
-	/* the bounded part's envelope and the tolerance */
-	sphere_env bounds = { { 0, 0, 0 }, -1 };
-	for (int32_t i = 0; i < s->nprims && !st; i++)
-		if (env_bounded(&b.penv[i]))
-			bounds = env_union(bounds, b.penv[i]);
-	if (bounds.r < 0) {
-		v3_set(bounds.c, 0, 0, 0);
-		bounds.r = 1;
-	}
-	if (bounds.r == 0)
-		bounds.r = 1e-300;
-	s->bounds = bounds;
-	s->tol = 1e-9 * bounds.r + 256 * 2.220446049250313e-16 *
-	         (v3_len(bounds.c) + bounds.r);
+	/* The tolerance, relative to the bounded part's size and to its
+	 * distance from the frame's origin (both in the frame): the same for
+	 * a scene wherever it stands in the world. */
+	v3_copy(s->origin, b.origin);
+	s->tol = 1e-9 * bounds.r + 256 * DBL_EPSILON * (v3_len(bounds.c) + bounds.r);
+	s->bounds = to_world(bounds, b.origin);
 	/* Farther out, the default camera would stand at infinity and the
 	 * squares of coordinates overflow. */
-	if (!st && !(v3_len(bounds.c) + bounds.r <= SCENE_EXTENT))
+	if (!st && !(v3_len(s->bounds.c) + s->bounds.r <= SCENE_EXTENT))
 		st = vc_scene_fail(s, VC_ERR_RANGE, NULL, 0, 0,
 		                   "scene too large: its bounded solids must lie "
 		                   "within 1e100 of the origin");
 
 	if (!st)
 		st = merge_surfaces(s, b.rawsurf, b.nraw, b.penv);
+	/* the renderer takes envelopes in the world */
+	for (int32_t i = 0; i < s->nnodes && !st; i++)
+		s->nodes[i].env = to_world(s->nodes[i].env, b.origin);
 
 	vc__free(s, b.en, sizeof(enode) * (size_t)b.capen);
 	vc__free(s, b.stk, sizeof(expand_item) * (size_t)b.capstk);

@@ -463,7 +463,7 @@ void csg_normal(const vc_scene *s, const csg_hit *hit, const double p[3],
 		 * outward normals at the apex. */
 		const double *m = sf->m;
 		double q[3], k2 = 0;
-		m34_point(q, m, p);
+		quad_local(sf, p, q);
 		for (int i = 0; i < 12; i++)
 			k2 += i % 4 == 3 ? 0 : m[i] * m[i];
 		if (v3_dot(q, q) <= s->tol * s->tol * k2)

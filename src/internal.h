@@ -45,11 +45,23 @@ enum surf_kind { SURF_PLANE, SURF_SPHERE, SURF_CYLINDER, SURF_CONE };
 /* One quadric surface.  Its solid side (the half-space) is f <= 0.
  * A plane is kept in world space with a unit normal, f(p) = n.p - d, so f is
  * a signed distance.  The others keep the world->local affine map in which
- * they are canonical: sphere x2+y2+z2-1, cylinder x2+y2-1, cone x2+y2-z2. */
+ * they are canonical: sphere x2+y2+z2-1, cylinder x2+y2-1, cone x2+y2-z2.
+ *
+ * Those world forms lose digits to cancellation when the scene lies far
+ * from the world origin (n.p and d both near 1e8 for a face 1e-4 long), so
+ * the surface is also anchored at o, the origin of the frame it was
+ * compiled in (near the scene; 0 for a scene near the world origin), and
+ * quadric.c evaluates it on p - o, which is exact for points near the
+ * scene: f(p) = n.(p - o) - rel[0] for a plane, and the local point is
+ * L (p - o) + rel[0..2] for the others (L the linear part of m).  n, d and
+ * m stay the same surface in world terms, rounded. */
 typedef struct surface {
 	uint8_t kind;
 	double n[3], d;      /* plane */
 	double m[12];        /* world -> local, row-major 3x4 */
+	double o[3];         /* the anchor: the compiled frame's origin */
+	double rel[3];       /* plane: rel[0] is d about o; others: the local
+	                        map's translation about o */
 } surface;
 
 /* A primitive's reference to one of its bounding surfaces: the half-space
@@ -136,6 +148,7 @@ struct vc_scene {
 	int64_t csg_nodes;
 	sphere_env bounds;                /* envelope of the bounded part */
 	double tol;                       /* the coincidence tolerance */
+	double origin[3];                 /* of the frame compiled in (world) */
 };
 
 /* Allocation through the scene's hook. */

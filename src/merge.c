@@ -5,7 +5,10 @@
  * kind whose primitives' envelopes touch are the same surface when every
  * sample point of the first, taken over its primitive's face, lies within
  * tol of the second (distance to first order, |f| / |grad f|), where
- * tol = 1e-9 R + 256 eps (|c| + R) for the bounded part's envelope (c, R).
+ * tol = 1e-9 R + 256 eps (|c| + R) for the bounded part's envelope (c, R)
+ * in the frame the scene is compiled in (centred on the scene when it lies
+ * far from the world origin: compile.c), so the rule is the same wherever
+ * the scene stands.  The samples and their tests are taken in that frame.
  * Merged surfaces share one ID, and a point found on that surface is
  * classified with the surface forced both ways in every primitive that
  * uses it, so a box minus a box sharing a face, or two boxes sharing a
@@ -70,7 +73,8 @@ static void unite(merger *m, int32_t a, int32_t b, int sign)
 	}
 }
 
-/* Points on surface sf within the part that primitive envelope e covers. */
+/* Points on surface sf within the part that primitive envelope e covers,
+ * in the compiled frame (relative to the anchor every surface shares). */
 static int samples(const surface *sf, const sphere_env *e, const sphere_env *other,
                    double pts[][3])
 {
@@ -90,7 +94,7 @@ static int samples(const surface *sf, const sphere_env *e, const sphere_env *oth
 		double cc[3] = { 0, 0, 0 };
 		if (env_bounded(c))
 			v3_copy(cc, c->c);
-		v3_madd(p0, cc, -(v3_dot(sf->n, cc) - sf->d), sf->n);
+		v3_madd(p0, cc, -(v3_dot(sf->n, cc) - sf->rel[0]), sf->n);
 		v3_copy(pts[n++], p0);
 		v3_madd(pts[n++], p0, r, u);
 		v3_madd(pts[n++], p0, -r, u);
@@ -98,8 +102,12 @@ static int samples(const surface *sf, const sphere_env *e, const sphere_env *oth
 		v3_madd(pts[n++], p0, -r, v);
 		return n;
 	}
-	double inv[12];
-	if (!m34_invert(inv, sf->m))
+	double fm[12], inv[12];
+	memcpy(fm, sf->m, sizeof fm);
+	fm[3] = sf->rel[0];
+	fm[7] = sf->rel[1];
+	fm[11] = sf->rel[2];
+	if (!m34_invert(inv, fm))
 		return 0;
 	double loc[MAX_SAMPLES][3];
 	if (sf->kind == SURF_SPHERE) {
@@ -118,7 +126,7 @@ static int samples(const surface *sf, const sphere_env *e, const sphere_env *oth
 		 * relative to the canonical frame near the primitive: take the
 		 * local position of the envelope's centre as the middle */
 		double lc[3];
-		m34_point(lc, sf->m, e->c);
+		m34_point(lc, fm, e->c);
 		for (int k = 0; k < 3; k++) {
 			double z = sf->kind == SURF_CYLINDER ? 0.5 * k : lc[2] * (0.5 + 0.5 * k);
 			double r = sf->kind == SURF_CYLINDER ? 1 : fabs(z);
@@ -154,15 +162,15 @@ static int same_surface(const merger *m, int32_t a, int32_t b)
 		return 0;
 	for (int i = 0; i < n; i++) {
 		double g[3];
-		quad_gradient(sb, pts[i], g);
+		quad_gradient_rel(sb, pts[i], g);
 		double gl = v3_len(g);
-		double f = quad_eval(sb, pts[i]);
+		double f = quad_eval_rel(sb, pts[i]);
 		if (!(gl > 0) || !(fabs(f) <= tol * gl))
 			return 0;
 	}
 	double ga[3], gb[3];
-	quad_gradient(sa, pts[0], ga);
-	quad_gradient(sb, pts[0], gb);
+	quad_gradient_rel(sa, pts[0], ga);
+	quad_gradient_rel(sb, pts[0], gb);
 	return v3_dot(ga, gb) > 0 ? 1 : -1;
 }
 

@@ -1,7 +1,9 @@
 /*
  * quadric.c - ray-surface roots for planes, spheres, cylinders and cones.
  * Quadrics are solved in their canonical frame, where the coefficients are
- * small and well scaled whatever the scene's size and position.
+ * small and well scaled whatever the scene's size and position, and every
+ * point enters relative to the surface's anchor (internal.h), so that a
+ * scene far from the world origin keeps the digits of its own size.
  */
 #include <math.h>
 #include <string.h>
@@ -40,18 +42,37 @@ static int solve_quadratic(double a, double b, double c, double disc,
 	return 2;
 }
 
+/* The local point L (x) + rel of x, a point relative to the anchor. */
+static void local_rel(const surface *s, const double x[3], double q[3])
+{
+	m34_vector(q, s->m, x);
+	v3_add(q, q, s->rel);
+}
+
+void quad_local(const surface *s, const double p[3], double q[3])
+{
+	double x[3];
+	v3_sub(x, p, s->o);
+	local_rel(s, x, q);
+}
+
 int quad_roots(const surface *s, const double o[3], const double d[3],
                double t[2])
 {
+	/* o - anchor is exact for an origin near the scene, and accurate to
+	 * its own size otherwise: the roots keep the digits of the distance
+	 * from the ray's origin, not of the distance from the world's */
+	double x[3];
+	v3_sub(x, o, s->o);
 	if (s->kind == SURF_PLANE) {
 		double den = v3_dot(s->n, d);
 		if (den == 0)
 			return 0;
-		t[0] = (s->d - v3_dot(s->n, o)) / den;
+		t[0] = (s->rel[0] - v3_dot(s->n, x)) / den;
 		return 1;
 	}
 	double lo[3], ld[3];
-	m34_point(lo, s->m, o);
+	local_rel(s, x, lo);
 	m34_vector(ld, s->m, d);
 	/* b^2 - 4ac by Lagrange's identity, (lo.ld)^2 - (lo.lo)(ld.ld) =
 	 * -|lo x ld|^2 (with the cone's signs), from the components w_ij =
@@ -85,12 +106,12 @@ int quad_roots(const surface *s, const double o[3], const double d[3],
 	return solve_quadratic(a, b, c, disc, t);
 }
 
-double quad_eval(const surface *s, const double p[3])
+double quad_eval_rel(const surface *s, const double x[3])
 {
 	if (s->kind == SURF_PLANE)
-		return v3_dot(s->n, p) - s->d;
+		return v3_dot(s->n, x) - s->rel[0];
 	double q[3];
-	m34_point(q, s->m, p);
+	local_rel(s, x, q);
 	switch (s->kind) {
 	case SURF_SPHERE: return q[0] * q[0] + q[1] * q[1] + q[2] * q[2] - 1;
 	case SURF_CYLINDER: return q[0] * q[0] + q[1] * q[1] - 1;
@@ -98,20 +119,34 @@ double quad_eval(const surface *s, const double p[3])
 	}
 }
 
-void quad_gradient(const surface *s, const double p[3], double g[3])
+double quad_eval(const surface *s, const double p[3])
+{
+	double x[3];
+	v3_sub(x, p, s->o);
+	return quad_eval_rel(s, x);
+}
+
+void quad_gradient_rel(const surface *s, const double x[3], double g[3])
 {
 	if (s->kind == SURF_PLANE) {
 		v3_copy(g, s->n);
 		return;
 	}
 	double q[3], lg[3];
-	m34_point(q, s->m, p);
+	local_rel(s, x, q);
 	switch (s->kind) {
 	case SURF_SPHERE: v3_set(lg, 2 * q[0], 2 * q[1], 2 * q[2]); break;
 	case SURF_CYLINDER: v3_set(lg, 2 * q[0], 2 * q[1], 0); break;
 	default: v3_set(lg, 2 * q[0], 2 * q[1], -2 * q[2]); break;
 	}
 	m34_tvector(g, s->m, lg);
+}
+
+void quad_gradient(const surface *s, const double p[3], double g[3])
+{
+	double x[3];
+	v3_sub(x, p, s->o);
+	quad_gradient_rel(s, x, g);
 }
 
 void quad_plane_from_local(surface *s, const double a[3], double b,
@@ -126,6 +161,7 @@ void quad_plane_from_local(surface *s, const double a[3], double b,
 	s->kind = SURF_PLANE;
 	v3_scale(s->n, n, 1.0 / len);
 	s->d = -off / len;
+	s->rel[0] = s->d;
 }
 
 void quad_make(surface *s, int kind, const double world_to_local[12])
@@ -133,4 +169,21 @@ void quad_make(surface *s, int kind, const double world_to_local[12])
 	memset(s, 0, sizeof *s);
 	s->kind = (uint8_t)kind;
 	memcpy(s->m, world_to_local, sizeof s->m);
+	v3_set(s->rel, s->m[3], s->m[7], s->m[11]);
+}
+
+void quad_anchor(surface *s, const double origin[3])
+{
+	v3_copy(s->o, origin);
+	if (s->kind == SURF_PLANE) {
+		s->rel[0] = s->d;
+		s->d = s->rel[0] + v3_dot(s->n, origin);
+		return;
+	}
+	double lo[3];
+	v3_set(s->rel, s->m[3], s->m[7], s->m[11]);
+	m34_vector(lo, s->m, origin);
+	s->m[3] = s->rel[0] - lo[0];
+	s->m[7] = s->rel[1] - lo[1];
+	s->m[11] = s->rel[2] - lo[2];
 }

@@ -17,13 +17,27 @@ double quad_eval(const surface *s, const double p[3]);
  * the solid side. */
 void quad_gradient(const surface *s, const double p[3], double g[3]);
 
+/* The same at the point s->o + x, given by x: exact for points of the
+ * compiled frame, which share the anchor (merge.c works there). */
+double quad_eval_rel(const surface *s, const double x[3]);
+void quad_gradient_rel(const surface *s, const double x[3], double g[3]);
+
+/* The point p in the surface's canonical frame. */
+void quad_local(const surface *s, const double p[3], double q[3]);
+
 /* Makes a plane surface from the half-space a.q + b <= 0 of local points q,
  * mapped to the world by p = M q.  inv is the inverse of M. */
 void quad_plane_from_local(surface *s, const double a[3], double b,
                            const double inv[12]);
 
 /* Makes a quadric surface of the given kind whose canonical frame is
- * reached from the world by the map world_to_local. */
+ * reached from the world by the map world_to_local.  Both makers anchor
+ * the surface at the world origin. */
 void quad_make(surface *s, int kind, const double world_to_local[12]);
+
+/* Re-anchors a surface made in the frame whose origin is the world point
+ * origin (its maps act on p - origin): it keeps those maps as its exact
+ * form and its world form becomes theirs moved by origin, rounded. */
+void quad_anchor(surface *s, const double origin[3]);
 
 #endif
