@@ -35,13 +35,26 @@ void cam_ray(const cam_basis *c, double x, double y, double origin[3],
 	v3_normalize(dir);
 }
 
+/* The largest pixel coordinate vc_pixel_ray takes: far beyond any image
+ * (at most 2^28 pixels), and still small enough that the image-plane
+ * offsets neither overflow nor drown the view direction entirely. */
+#define PIXEL_LIMIT 1073741824.0  /* 2^30 */
+
 VC_API vc_status vc_pixel_ray(const vc_scene *s, double x, double y,
                               double origin[3], double dir[3])
 {
 	if (!s || !origin || !dir || !s->compiled)
 		return VC_ERR_MISUSE;
+	/* also false for NaN */
+	if (!(fabs(x) <= PIXEL_LIMIT && fabs(y) <= PIXEL_LIMIT))
+		return VC_ERR_RANGE;
 	cam_basis c;
+	double o[3], d[3];
 	cam_setup(s, s->width, s->height, &c);
-	cam_ray(&c, x, y, origin, dir);
+	cam_ray(&c, x, y, o, d);
+	if (!v3_finite(o) || !v3_finite(d) || !(v3_len(d) > 0.5))
+		return VC_ERR_RANGE;
+	v3_copy(origin, o);
+	v3_copy(dir, d);
 	return VC_OK;
 }

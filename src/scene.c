@@ -134,12 +134,17 @@ static char *dup_string(vc_scene *s, const char *text)
 VC_API vc_status vc_scene_fail(vc_scene *s, vc_status status, const char *file,
                                int line, int col, const char *message)
 {
+	/* a code outside the enumeration would read as some other error, or
+	 * as none: it is a misuse of this call */
+	if ((unsigned)status > (unsigned)VC_ERR_CANCELLED)
+		status = VC_ERR_MISUSE;
 	if (!s)
 		return status;
 	free_error(s);
 	s->err.status = status;
-	s->err.line = line;
-	s->err.col = col;
+	/* 0 is "no place"; lines and columns count from 1 */
+	s->err.line = line > 0 ? line : 0;
+	s->err.col = col > 0 ? col : 0;
 	s->err_msg = dup_string(s, message ? message : vc_status_str(status));
 	s->err_file = dup_string(s, file ? file : "");
 	/* Out of memory while recording an error: keep a static text. */
