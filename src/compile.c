@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "compile.h"
 #include "envelope.h"
 #include "merge.h"
 #include "quadric.h"

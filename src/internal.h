@@ -151,7 +151,7 @@ struct vc_scene {
 	double origin[3];                 /* of the frame compiled in (world) */
 };
 
-/* Allocation through the scene's hook. */
+/* Allocation through the scene's hook (alloc.c). */
 void *vc__alloc(const vc_scene *s, size_t n);
 void *vc__realloc(const vc_scene *s, void *p, size_t old, size_t n);
 void vc__free(const vc_scene *s, void *p, size_t n);
@@ -161,7 +161,7 @@ void vc__free(const vc_scene *s, void *p, size_t n);
 bool vc__grow(const vc_scene *s, void **arr, int32_t *cap, int32_t need,
               size_t elem);
 
-/* Builds the flat arrays from the builder's records (compile.c). */
-vc_status vc__compile(vc_scene *s);
+/* Frees the error text kept on the handle (status.c). */
+void vc__error_free(vc_scene *s);
 
 #endif

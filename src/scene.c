@@ -1,12 +1,14 @@
 /*
- * scene.c - the scene handle: allocation, the error kept on it, and the
- * public builder that the parsers and C programs use alike.  The builder
- * only records; compile.c turns the records into flat arrays.
+ * scene.c - the scene handle and the public builder that the parsers and C
+ * programs use alike.  The builder only records; compile.c turns the
+ * records into flat arrays.  The top of the library's layers: it leans on
+ * compile.c, and on alloc.c and status.c below everything.
  */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "compile.h"
 #include "internal.h"
 #include "vec.h"
 
@@ -18,42 +20,6 @@ static void *default_alloc(void *ud, void *ptr, size_t osize, size_t nsize)
 		return NULL;
 	}
 	return realloc(ptr, nsize);
-}
-
-void *vc__alloc(const vc_scene *s, size_t n)
-{
-	return s->alloc(s->ud, NULL, 0, n ? n : 1);
-}
-
-void *vc__realloc(const vc_scene *s, void *p, size_t old, size_t n)
-{
-	return s->alloc(s->ud, p, old, n ? n : 1);
-}
-
-void vc__free(const vc_scene *s, void *p, size_t n)
-{
-	if (p)
-		s->alloc(s->ud, p, n, 0);
-}
-
-bool vc__grow(const vc_scene *s, void **arr, int32_t *cap, int32_t need,
-              size_t elem)
-{
-	if (need <= *cap)
-		return true;
-	if (need > INT32_MAX / 2)
-		return false;
-	int32_t ncap = *cap ? *cap : 8;
-	while (ncap < need)
-		ncap *= 2;
-	if ((size_t)ncap > SIZE_MAX / elem)
-		return false;
-	void *p = vc__realloc(s, *arr, (size_t)*cap * elem, (size_t)ncap * elem);
-	if (!p)
-		return false;
-	*arr = p;
-	*cap = ncap;
-	return true;
 }
 
 VC_API vc_scene *vc_scene_new_with_allocator(vc_alloc_fn alloc, void *ud)
@@ -95,21 +61,12 @@ static void free_compiled(vc_scene *s)
 	s->nsurf = s->nrefs = s->nprims = s->nnodes = 0;
 }
 
-static void free_error(vc_scene *s)
-{
-	if (s->err_msg)
-		vc__free(s, s->err_msg, strlen(s->err_msg) + 1);
-	if (s->err_file)
-		vc__free(s, s->err_file, strlen(s->err_file) + 1);
-	s->err_msg = s->err_file = NULL;
-}
-
 VC_API void vc_scene_destroy(vc_scene *s)
 {
 	if (!s)
 		return;
 	free_compiled(s);
-	free_error(s);
+	vc__error_free(s);
 	vc__free(s, s->bn, sizeof(bnode) * (size_t)s->capbn);
 	vc__free(s, s->obj, sizeof(bobject) * (size_t)s->capobj);
 	vc__free(s, s->mat, sizeof(material) * (size_t)s->capmat);
@@ -120,37 +77,6 @@ VC_API void vc_scene_destroy(vc_scene *s)
 VC_API const vc_error *vc_scene_error(const vc_scene *s)
 {
 	return s ? &s->err : NULL;
-}
-
-static char *dup_string(vc_scene *s, const char *text)
-{
-	size_t n = strlen(text) + 1;
-	char *p = vc__alloc(s, n);
-	if (p)
-		memcpy(p, text, n);
-	return p;
-}
-
-VC_API vc_status vc_scene_fail(vc_scene *s, vc_status status, const char *file,
-                               int line, int col, const char *message)
-{
-	/* a code outside the enumeration would read as some other error, or
-	 * as none: it is a misuse of this call */
-	if ((unsigned)status > (unsigned)VC_ERR_CANCELLED)
-		status = VC_ERR_MISUSE;
-	if (!s)
-		return status;
-	free_error(s);
-	s->err.status = status;
-	/* 0 is "no place"; lines and columns count from 1 */
-	s->err.line = line > 0 ? line : 0;
-	s->err.col = col > 0 ? col : 0;
-	s->err_msg = dup_string(s, message ? message : vc_status_str(status));
-	s->err_file = dup_string(s, file ? file : "");
-	/* Out of memory while recording an error: keep a static text. */
-	s->err.message = s->err_msg ? s->err_msg : vc_status_str(status);
-	s->err.file = s->err_file ? s->err_file : "";
-	return status;
 }
 
 static vc_status fail(vc_scene *s, vc_status st, const char *msg)
