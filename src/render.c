@@ -13,6 +13,7 @@
 
 #include <omp.h>
 
+#include "threads.h"
 #include "tile.h"
 #include "vec.h"
 
@@ -155,7 +156,15 @@ VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
 	/* the first doubling must create points: stride 2^(levels-1) < tile */
 	if (levels > 0 && (1 << (levels - 1)) >= tile)
 		return VC_ERR_RANGE;
+	/* Negative counts and more than VC_THREAD_LIMIT are refused; the rest
+	 * (and OpenMP's default, which OMP_NUM_THREADS may make anything) are
+	 * cut to what the system can start now (threads.c), so that libgomp
+	 * never ends the process for want of a thread. */
+	if (opt->threads < 0 || opt->threads > VC_THREAD_LIMIT)
+		return VC_ERR_RANGE;
 	int threads = opt->threads > 0 ? opt->threads : omp_get_max_threads();
+	threads = thr_startable(threads < VC_THREAD_LIMIT ? threads
+	                                                  : VC_THREAD_LIMIT);
 	bool shadows = opt->shadows < 0 ? s->shadows : opt->shadows != 0;
 
 	worker *wk = vc__alloc(s, sizeof(worker) * (size_t)threads);
