@@ -332,7 +332,11 @@ typedef int (*vc_write_fn)(void *ctx, const void *data, size_t len);
  * renames it over path only on success: path is never left truncated.  A
  * symbolic link is followed (the file it names is replaced, the link
  * stays); a path that is not a regular file (/dev/null, a FIFO) is
- * written into directly. */
+ * written into directly.  An existing file keeps its permission bits, and
+ * its owner and group where the process may set them; one the process may
+ * not write is refused (EACCES), as cp(1) refuses it; other hard links to
+ * it keep the old picture.  On VC_ERR_IO, errno holds the reason of the
+ * system call that failed (0 when none did). */
 vc_status vc_write_png(const char *path, const vc_framebuffer *fb,
                        unsigned flags);
 vc_status vc_write_png_to(vc_write_fn write, void *ctx,

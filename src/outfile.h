@@ -6,6 +6,16 @@
  * link is followed: the file it names is replaced, the link stays.  A
  * destination that is not a regular file (a device such as /dev/null, a
  * FIFO) is written straight into: renaming over it would replace it.
+ *
+ * Replacing an existing file keeps what cp(1) keeps when it writes over
+ * one: its permission bits, and its owner and group where the process may
+ * set them; a file the process may not write (read-only, say) is refused
+ * with EACCES, as cp and the shell's '>' refuse it.  The picture is a new
+ * file all the same: another hard link to the old one keeps the old
+ * picture, as with mv(1) and install(1).
+ *
+ * Every failure with VC_ERR_IO leaves errno at the reason of the system
+ * call that failed (EACCES, ENOENT, ENOSPC, ENAMETOOLONG...).
  */
 #ifndef VC_OUTFILE_H
 #define VC_OUTFILE_H
@@ -23,10 +33,12 @@ typedef struct out_file {
 	int fd;            /* -1 once closed */
 	int direct;        /* writing straight into a non-regular file */
 	int failed;        /* a write failed: the file must not be committed */
+	int err;           /* errno of the first failure, 0 before one */
 } out_file;
 
-/* Creates a new, empty temporary file in path's directory.  On VC_OK the
- * caller must end with out_finish(); on failure nothing is left behind. */
+/* Creates a new, empty temporary file in path's directory, or opens a
+ * destination that is no regular file.  On VC_OK the caller must end with
+ * out_finish(); on failure nothing is left behind. */
 vc_status out_open(out_file *of, const char *path);
 
 /* A vc_write_fn sink appending to the temporary file; ctx is an out_file. */

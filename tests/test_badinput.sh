@@ -12,16 +12,6 @@
 tl_name=test_badinput
 need_vecino=1
 . "$(dirname "$0")/testlib.sh"
-bgpid=
-trap 'if [ -n "$bgpid" ]; then kill "$bgpid" 2>/dev/null; fi; rm -rf "$T"' EXIT
-
-# Whether DIR holds a leftover temporary file of the writers.
-no_temps() {
-	for no_temps_f in "$1"/*.tmp* "$1"/.*.tmp*; do
-		[ -e "$no_temps_f" ] && return 1
-	done
-	return 0
-}
 
 mkdir "$T/out" || exit 1
 printf 'an earlier picture\n' >"$T/keep.orig"
@@ -342,7 +332,7 @@ if [ -c /dev/full ]; then
 		"$VECINO" "$T/small.scn" --format $fmt -o "$T/out/full.png" \
 			</dev/null >"$T/stdout" 2>"$T/stderr"
 		rc=$?
-		want="vecino: cannot write '$T/out/full.png': input/output error"
+		want="vecino: cannot write '$T/out/full.png': No space left on device"
 		if [ "$rc" -eq 1 ] && [ "$(cat "$T/stderr")" = "$want" ] &&
 		   [ -L "$T/out/full.png" ] && [ -c /dev/full ] &&
 		   no_temps "$T/out" && ! ls /dev/full.tmp* >/dev/null 2>&1; then
@@ -356,7 +346,7 @@ if [ -c /dev/full ]; then
 		"$VECINO" "$T/small.scn" --format $fmt -o - </dev/null \
 			>/dev/full 2>"$T/stderr"
 		rc=$?
-		want="vecino: cannot write '<stdout>': input/output error"
+		want="vecino: cannot write '<stdout>': No space left on device"
 		if [ "$rc" -eq 1 ] && [ "$(cat "$T/stderr")" = "$want" ]; then
 			ok "$fmt output on a standard output that is /dev/full: '$want'"
 		else
@@ -392,7 +382,7 @@ cp "$T/keep.orig" "$T/out/keep.png"
 (trap '' XFSZ && ulimit -f 1 && exec "$VECINO" "$T/small.scn" -W 256 -H 256 \
 	--format exr -o "$T/out/keep.png" </dev/null >"$T/stdout" 2>"$T/stderr")
 rc=$?
-want="vecino: cannot write '$T/out/keep.png': input/output error"
+want="vecino: cannot write '$T/out/keep.png': File too large"
 if [ "$rc" -eq 1 ] && [ "$(cat "$T/stderr")" = "$want" ] &&
    cmp -s "$T/out/keep.png" "$T/keep.orig" && no_temps "$T/out"; then
 	ok "a write over the file-size limit: '$want', the old output intact"

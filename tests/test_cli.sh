@@ -24,15 +24,6 @@ run_in() {
 	rc=$?
 }
 
-# hexbytes FILE OFFSET COUNT: those bytes in lower-case hex, no blanks.
-hexbytes() {
-	od -An -tx1 -j"$2" -N"$3" "$1" 2>/dev/null | tr -d ' \n'
-}
-
-is_png() {
-	[ -f "$1" ] && [ "$(hexbytes "$1" 0 8)" = 89504e470d0a1a0a ]
-}
-
 is_exr() {
 	[ -f "$1" ] && [ "$(hexbytes "$1" 0 4)" = 762f3101 ]
 }
@@ -44,14 +35,6 @@ expect_rc() {
 	else
 		bad "$2 (exit $rc, want $1)"
 	fi
-}
-
-# Whether DIR holds a leftover temporary file of the writers.
-no_temps() {
-	for no_temps_f in "$1"/*.tmp* "$1"/.*.tmp*; do
-		[ -e "$no_temps_f" ] && return 1
-	done
-	return 0
 }
 
 : >"$T/null"

@@ -19,15 +19,6 @@ count() {
 	printf '%s\n' "$1" | wc -w | tr -d ' '
 }
 
-# hexbytes FILE OFFSET COUNT: those bytes in lower-case hex, no blanks.
-hexbytes() {
-	od -An -tx1 -j"$2" -N"$3" "$1" 2>/dev/null | tr -d ' \n'
-}
-
-is_png() {
-	[ -f "$1" ] && [ "$(hexbytes "$1" 0 8)" = 89504e470d0a1a0a ]
-}
-
 # run ARGS...: vecino with standard input from /dev/null and no terminal;
 # sets rc, leaves the output in $T/stdout and $T/stderr.
 run() {

@@ -2,8 +2,10 @@
 # testlib.sh - what the shell tests share, sourced by each of them after it
 # sets `tl_name` (its own name, for messages) and, when it runs vecino,
 # `need_vecino=1`.  Gives $root (the repository), $VECINO (absolute),
-# $T (a temporary directory, removed on exit), ok / bad / skip for one
-# line a case, and finish, which prints the count and sets the status.
+# $T (a temporary directory, removed on exit, when a background job whose
+# pid is in $bgpid is killed too), ok / bad / skip for one line a case,
+# finish, which prints the count and sets the status, and the file
+# checks hexbytes, is_png and no_temps.
 set -u
 LC_ALL=C
 export LC_ALL
@@ -22,7 +24,8 @@ if [ "${need_vecino:-0}" = 1 ]; then
 fi
 
 T=$(mktemp -d "${TMPDIR:-/tmp}/vecino-$tl_name.XXXXXX") || exit 1
-trap 'rm -rf "$T"' EXIT
+bgpid=
+trap 'if [ -n "$bgpid" ]; then kill "$bgpid" 2>/dev/null; fi; rm -rf "$T"' EXIT
 trap 'exit 1' HUP INT PIPE TERM
 
 npass=0
@@ -49,4 +52,22 @@ skip() {
 finish() {
 	echo "$tl_name.sh: $npass passed, $nfail failed"
 	[ "$nfail" -eq 0 ]
+}
+
+# hexbytes FILE OFFSET COUNT: those bytes in lower-case hex, no blanks.
+hexbytes() {
+	od -An -tx1 -j"$2" -N"$3" "$1" 2>/dev/null | tr -d ' \n'
+}
+
+# is_png FILE: whether FILE is a regular file that starts as a PNG does.
+is_png() {
+	[ -f "$1" ] && [ "$(hexbytes "$1" 0 8)" = 89504e470d0a1a0a ]
+}
+
+# Whether DIR holds a leftover temporary file of the writers.
+no_temps() {
+	for no_temps_f in "$1"/*.tmp* "$1"/.*.tmp*; do
+		[ -e "$no_temps_f" ] && return 1
+	done
+	return 0
 }

@@ -2,6 +2,7 @@
  * args.c - the command line: getopt_long over the options of vecino(1)
  * into an options struct, the usage text, and the usage errors (exit 2).
  */
+#include <ctype.h>
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
@@ -39,13 +40,11 @@ static const char usage_text[] =
 "      --target X,Y,Z   point looked at\n"
 "      --up X,Y,Z       camera up direction\n"
 "      --fov DEG        vertical field of view in degrees\n"
-"      --schedule S     successive doubling: 'auto' (the default) is exact\n"
-"                       doubling, the same picture as 000 (every pixel\n"
-"                       traced) faster; XYZ[W] is the paper's X levels of\n"
-"                       neighbourhood + inclusion, Y of neighbourhood, Z of\n"
-"                       interpolation, W of adaptive interpolation (after\n"
-"                       the X levels), which may lose small features;\n"
-"                       'adaptive' picks 2002 or 3001 per tile\n"
+"      --schedule XYZ[W] successive doubling: X levels of neighbourhood +\n"
+"                       inclusion, Y of neighbourhood, Z of interpolation,\n"
+"                       W of adaptive interpolation (after the X levels)\n"
+"                       (default 000: every pixel exact); 'auto' picks\n"
+"                       each tile's from its coarse level\n"
 "      --threads N      render with N threads (default: all cores)\n"
 "      --tile N         tile side in pixels (default 64, or 2^levels)\n"
 "      --info           print the scene's counts and exit\n"
@@ -66,9 +65,42 @@ int cli_usage_error(const char *fmt, const char *arg)
 	return EXIT_USAGE;
 }
 
+/* Whether s is a number as vecino(1) writes one: an optional sign, then
+ * digits with an optional fraction (or a fraction alone), then an
+ * optional exponent; no blanks, no hexadecimal, no inf or nan.  With
+ * integer, digits alone. */
+static int is_decimal(const char *s, int integer)
+{
+	const char *p = s;
+	int digits = 0;
+	if (!integer && (*p == '+' || *p == '-'))
+		p++;
+	for (; isdigit((unsigned char)*p); p++)
+		digits++;
+	if (integer)
+		return digits > 0 && *p == '\0';
+	if (*p == '.')
+		for (p++; isdigit((unsigned char)*p); p++)
+			digits++;
+	if (digits == 0)
+		return 0;
+	if (*p == 'e' || *p == 'E') {
+		p++;
+		if (*p == '+' || *p == '-')
+			p++;
+		if (!isdigit((unsigned char)*p))
+			return 0;
+		while (isdigit((unsigned char)*p))
+			p++;
+	}
+	return *p == '\0';
+}
+
 static int parse_int(const char *s, int lo, int hi, int *out)
 {
 	char *end;
+	if (!is_decimal(s, 1))
+		return 0;
 	errno = 0;
 	long v = strtol(s, &end, 10);
 	if (errno || end == s || *end || v < lo || v > hi)
@@ -80,6 +112,8 @@ static int parse_int(const char *s, int lo, int hi, int *out)
 static int parse_double(const char *s, double *out)
 {
 	char *end;
+	if (!is_decimal(s, 0))
+		return 0;
 	errno = 0;
 	double v = strtod(s, &end);
 	if (errno || end == s || *end || !isfinite(v))
@@ -88,29 +122,45 @@ static int parse_double(const char *s, double *out)
 	return 1;
 }
 
+/* Splits a copy of s in buf at every comma into at most max fields, an
+ * empty one included ("1,,2" has three, "" one); returns their count, or
+ * -1 when s does not fit buf or has more fields. */
+static int split_fields(const char *s, char *buf, size_t size, char **field,
+                        int max)
+{
+	int n = 0;
+	if (strlen(s) >= size)
+		return -1;
+	strcpy(buf, s);
+	for (char *p = buf;; ) {
+		char *comma = strchr(p, ',');
+		if (n == max)
+			return -1;
+		field[n++] = p;
+		if (!comma)
+			return n;
+		*comma = '\0';
+		p = comma + 1;
+	}
+}
+
 static int parse_vec3(const char *s, double v[3])
 {
-	char buf[256];
-	if (strlen(s) >= sizeof buf)
+	char buf[256], *field[3];
+	if (split_fields(s, buf, sizeof buf, field, 3) != 3)
 		return 0;
-	strcpy(buf, s);
-	char *save = NULL, *tok = strtok_r(buf, ",", &save);
-	for (int i = 0; i < 3; i++) {
-		if (!tok || !parse_double(tok, &v[i]))
+	for (int i = 0; i < 3; i++)
+		if (!parse_double(field[i], &v[i]))
 			return 0;
-		tok = strtok_r(NULL, ",", &save);
-	}
-	return tok == NULL;
+	return 1;
 }
 
 static int parse_aov(const char *list, options *o)
 {
-	char buf[256];
-	if (strlen(list) >= sizeof buf)
-		return 0;
-	strcpy(buf, list);
-	char *save = NULL;
-	for (char *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
+	char buf[256], *field[sizeof buf / 2];
+	int n = split_fields(list, buf, sizeof buf, field, (int)(sizeof field / sizeof field[0]));
+	for (int i = 0; i < n; i++) {
+		const char *t = field[i];
 		if (!strcmp(t, "z") || !strcmp(t, "depth"))
 			o->aov_z = 1;
 		else if (!strcmp(t, "normal") || !strcmp(t, "n"))
@@ -118,8 +168,20 @@ static int parse_aov(const char *list, options *o)
 		else if (!strcmp(t, "id"))
 			o->aov_id = 1;
 		else
-			return 0;
+			return 0;  /* an empty item too */
 	}
+	return n > 0;
+}
+
+/* scn or openscad, the parser --input-format (or --format) names. */
+static int parse_input(const char *s, options *o)
+{
+	if (!strcmp(s, "scn"))
+		o->input = IN_SCN;
+	else if (!strcmp(s, "openscad"))
+		o->input = IN_OPENSCAD;
+	else
+		return 0;
 	return 1;
 }
 
@@ -152,11 +214,14 @@ int cli_parse_args(int argc, char **argv, options *o)
 	int c;
 	memset(o, 0, sizeof *o);
 	o->shadows = -1;
-	o->schedule = vc_schedule_default();
 	opterr = 0;
 	while ((c = getopt_long(argc, argv, ":o:W:H:hq", longopts, NULL)) != -1) {
 		switch (c) {
-		case 'o': o->out = optarg; break;
+		case 'o':
+			if (!*optarg)
+				return cli_usage_error("%s", "empty output file name (give -o - for standard output)");
+			o->out = optarg;
+			break;
 		case 'W':
 			if (!parse_int(optarg, 1, 1 << 20, &o->width))
 				return cli_usage_error("bad width '%s'", optarg);
@@ -170,19 +235,11 @@ int cli_parse_args(int argc, char **argv, options *o)
 				o->format = FMT_PNG;
 			else if (!strcmp(optarg, "exr"))
 				o->format = FMT_EXR;
-			else if (!strcmp(optarg, "scn"))
-				o->input = IN_SCN;
-			else if (!strcmp(optarg, "openscad"))
-				o->input = IN_OPENSCAD;
-			else
+			else if (!parse_input(optarg, o))
 				return cli_usage_error("unknown format '%s' (png, exr, scn or openscad)", optarg);
 			break;
 		case OPT_INPUT_FORMAT:
-			if (!strcmp(optarg, "scn"))
-				o->input = IN_SCN;
-			else if (!strcmp(optarg, "openscad"))
-				o->input = IN_OPENSCAD;
-			else
+			if (!parse_input(optarg, o))
 				return cli_usage_error("unknown input format '%s' (scn or openscad)", optarg);
 			break;
 		case OPT_PNG16: o->png16 = 1; break;
@@ -213,12 +270,13 @@ int cli_parse_args(int argc, char **argv, options *o)
 			o->have_fov = 1;
 			break;
 		case OPT_SCHEDULE:
-			if (!strcmp(optarg, "adaptive")) {
-				vc_schedule a = { VC_AUTO_LEVELS, 0, 0, 0, 0 };
+			if (!strcmp(optarg, "auto")) {
 				o->auto_schedule = 1;
-				o->schedule = a;
+				o->schedule.inclusion = VC_AUTO_LEVELS;
+				o->schedule.neighbour = o->schedule.interpolate = 0;
+				o->schedule.adaptive = 0;
 			} else if (vc_schedule_parse(optarg, &o->schedule) != VC_OK) {
-				return cli_usage_error("bad schedule '%s': 'auto', 'adaptive', or digits xyz or xyzw adding up to at most 10", optarg);
+				return cli_usage_error("bad schedule '%s': digits xyz or xyzw adding up to at most 10, or 'auto'", optarg);
 			} else {
 				o->auto_schedule = 0;
 			}

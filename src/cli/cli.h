@@ -28,6 +28,7 @@ enum { IN_AUTO, IN_SCN, IN_OPENSCAD };  /* the scene parser */
 typedef struct options {
 	const char *scene;      /* path, or NULL / "-" for standard input */
 	const char *out;        /* path, or "-" for standard output */
+	int to_stdout;          /* out is "-" or names standard output */
 	int format;             /* FMT_AUTO until cli_choose_output() */
 	int input;              /* IN_AUTO: from the scene's extension */
 	int width, height;
@@ -55,7 +56,7 @@ int cli_ends_with(const char *s, const char *suffix);
 
 /* ---- output.c ---------------------------------------------------------- */
 
-/* Settles o->out and o->format before any work is done. */
+/* Settles o->out, o->to_stdout and o->format before any work is done. */
 int cli_choose_output(options *o);
 
 /* Writes fb to o->out in o->format, with the signals held; *seconds gets
@@ -85,8 +86,8 @@ int cli_render(const vc_scene *s, const options *o, const vc_framebuffer *fb,
 
 /* ---- interrupt.c ------------------------------------------------------- */
 
-/* Catches SIGINT and SIGTERM: until cli_defer_signals(), one ends the run
- * at once; after it, one only marks the run as interrupted. */
+/* Catches the termination signals: until cli_defer_signals(), one ends
+ * the run at once; after it, one only marks the run as interrupted. */
 void cli_catch_signals(void);
 void cli_defer_signals(void);
 
@@ -103,6 +104,11 @@ int cli_report_interrupt(const char *written);
 /* ---- report.c ---------------------------------------------------------- */
 
 void cli_print_info(const vc_info *in);
+
+/* Ends a run whose result is text on standard output (--info, --help,
+ * --version) with status rc: when rc is 0 but that text could not be
+ * written (a full disk, a closed descriptor), says so and returns 1. */
+int cli_flush_stdout(int rc);
 
 /* The --stats report of o->stats's kind (none, text or json). */
 void cli_print_stats(const options *o, const vc_stats *st, int w, int h,

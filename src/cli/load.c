@@ -6,6 +6,7 @@
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "cli.h"
 
@@ -62,13 +63,29 @@ int cli_load_scene(const options *o, vc_scene **out)
 			return 1;
 		}
 	}
+	/* A directory opens, then fails at the first read: say so by name. */
+	struct stat sb;
+	if (fstat(fileno(in), &sb) == 0 && S_ISDIR(sb.st_mode)) {
+		fprintf(stderr, "vecino: cannot read '%s': %s\n", name, strerror(EISDIR));
+		if (in != stdin)
+			fclose(in);
+		vc_scene_destroy(s);
+		return 1;
+	}
 	int input = o->input;
 	if (input == IN_AUTO)
 		input = o->scene && cli_ends_with(o->scene, ".csg") ? IN_OPENSCAD : IN_SCN;
+	errno = 0;
 	vc_status st = input == IN_OPENSCAD ? vc_scene_parse_openscad_file(s, in, name)
 	                                    : vc_scene_parse_file(s, in, name);
+	int read_err = st == VC_ERR_IO && ferror(in) ? errno : 0;
 	if (in != stdin)
 		fclose(in);
+	if (read_err) {
+		fprintf(stderr, "vecino: cannot read '%s': %s\n", name, strerror(read_err));
+		vc_scene_destroy(s);
+		return 1;
+	}
 	if (!st)
 		st = apply_size(s, o);
 	if (!st)

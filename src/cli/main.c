@@ -4,7 +4,7 @@
  * every stage; it is not part of the library (cli.h lists its files).
  *
  * Exit status: 0 success, 1 scene or I/O error, 2 usage, 128 + the
- * signal's number when SIGINT or SIGTERM interrupted it.
+ * signal's number when a termination signal interrupted it.
  */
 #include "cli.h"
 
@@ -31,7 +31,7 @@ int main(int argc, char **argv)
 	options o;
 	int rc = cli_parse_args(argc, argv, &o);
 	if (rc >= 0)
-		return rc;
+		return cli_flush_stdout(rc);  /* --help, --version, or a usage error */
 	/* the output is settled before any work is done */
 	if (!o.info && (rc = cli_choose_output(&o)) != 0)
 		return rc;
@@ -41,9 +41,10 @@ int main(int argc, char **argv)
 		return rc;
 	vc_info info;
 	vc_scene_info(s, &info);
-	if (o.info)
+	if (o.info) {
 		cli_print_info(&info);
-	else
+		rc = cli_flush_stdout(0);
+	} else
 		rc = render_and_write(s, &o, &info);
 	vc_scene_destroy(s);
 	return rc;

@@ -1,15 +1,29 @@
 /*
  * output.c - where the picture goes: a file, or standard output when -o is
- * '-' or absent and standard output is no terminal; its format from
- * --format or the file's extension; and the write itself, which the
- * termination signals wait for.
+ * '-' or absent and standard output is no terminal, or when the file named
+ * is standard output itself; its format from --format or the file's
+ * extension; and the write itself, which the termination signals wait
+ * for.  A failed write is reported with its reason (errno).
  */
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
+
+/* Whether path names this process's standard output (/dev/stdout,
+ * /proc/self/fd/1, or the very file standard output goes to): then the
+ * picture goes through standard output as for '-', so that a shell's
+ * '>>' appends it and a pipe stays a pipe. */
+static int names_stdout(const char *path)
+{
+	struct stat a, b;
+	return stat(path, &a) == 0 && fstat(STDOUT_FILENO, &b) == 0 &&
+	       a.st_dev == b.st_dev && a.st_ino == b.st_ino;
+}
 
 int cli_choose_output(options *o)
 {
@@ -28,27 +42,38 @@ int cli_choose_output(options *o)
 	}
 	if (o->format == FMT_PNG && (o->aov_z || o->aov_normal || o->aov_id))
 		return cli_usage_error("%s", "AOVs need the exr format");
+	o->to_stdout = !strcmp(o->out, "-") || names_stdout(o->out);
 	return 0;
 }
 
+/* A vc_write_fn onto standard output; ctx is an int that gets errno. */
 static int stdout_sink(void *ctx, const void *data, size_t len)
 {
-	(void)ctx;
-	return fwrite(data, 1, len, stdout) == len ? 0 : -1;
+	if (fwrite(data, 1, len, stdout) == len)
+		return 0;
+	*(int *)ctx = errno;
+	return -1;
 }
 
-static vc_status write_picture(const options *o, const vc_framebuffer *fb)
+/* Writes the picture; *err gets the reason of a VC_ERR_IO (0: none known). */
+static vc_status write_picture(const options *o, const vc_framebuffer *fb,
+                               int *err)
 {
 	unsigned flags = o->png16 ? VC_PNG_16BIT : 0;
 	vc_status st;
-	if (!strcmp(o->out, "-")) {
-		st = o->format == FMT_EXR ? vc_write_exr_to(stdout_sink, NULL, fb, 0)
-		                          : vc_write_png_to(stdout_sink, NULL, fb, flags);
-		if (!st && fflush(stdout) != 0)
+	*err = 0;
+	if (o->to_stdout) {
+		st = o->format == FMT_EXR ? vc_write_exr_to(stdout_sink, err, fb, 0)
+		                          : vc_write_png_to(stdout_sink, err, fb, flags);
+		if (!st && fflush(stdout) != 0) {
+			*err = errno;
 			st = VC_ERR_IO;
+		}
 	} else {
+		errno = 0;
 		st = o->format == FMT_EXR ? vc_write_exr(o->out, fb, 0)
 		                          : vc_write_png(o->out, fb, flags);
+		*err = errno;  /* the path forms leave the reason there */
 	}
 	return st;
 }
@@ -57,18 +82,19 @@ int cli_write(const options *o, const vc_framebuffer *fb, double *seconds)
 {
 	const char *shown = strcmp(o->out, "-") ? o->out : "<stdout>";
 	struct timespec w0, w1;
+	int err;
 	cli_hold_signals(1);
 	if (cli_interrupted()) {
 		cli_hold_signals(0);
 		return cli_report_interrupt(NULL);
 	}
 	clock_gettime(CLOCK_MONOTONIC, &w0);
-	vc_status st = write_picture(o, fb);
+	vc_status st = write_picture(o, fb, &err);
 	clock_gettime(CLOCK_MONOTONIC, &w1);
 	cli_hold_signals(0);  /* a signal held during the write arrives here */
 	if (st) {
 		fprintf(stderr, "vecino: cannot write '%s': %s\n", shown,
-		        vc_status_str(st));
+		        st == VC_ERR_IO && err ? strerror(err) : vc_status_str(st));
 		return 1;
 	}
 	if (cli_interrupted())

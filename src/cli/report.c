@@ -3,6 +3,7 @@
  * counts on standard output, the --stats counters on standard error, as
  * text or as one line of JSON.
  */
+#include <errno.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -159,4 +160,19 @@ void cli_print_stats(const options *o, const vc_stats *st, int w, int h,
 		print_stats(st, w, h, write_s);
 	else if (o->stats == STATS_JSON)
 		print_stats_json(st, w, h, write_s);
+}
+
+int cli_flush_stdout(int rc)
+{
+	if (rc != 0)
+		return rc;
+	errno = 0;
+	if (fflush(stdout) == 0 && !ferror(stdout))
+		return 0;
+	if (errno)
+		fprintf(stderr, "vecino: cannot write to standard output: %s\n",
+		        strerror(errno));
+	else
+		fprintf(stderr, "vecino: cannot write to standard output\n");
+	return 1;
 }
