@@ -402,8 +402,14 @@ bool csg_in_positive(const vc_scene *s, const double p[3])
 bool csg_blocked(const vc_scene *s, csg_scratch *w, const double p[3],
                  const double d[3], double tmax, int32_t from)
 {
+	/* Both ends alike: a root within tend of p is p's own point, one
+	 * within tend of the light the light's own (a light on a solid's
+	 * surface touches it there, and its root rounds to either side of
+	 * tmax): neither counts.  tend is the tolerance plus the rounding of
+	 * the world coordinates the segment's ends are given in. */
+	double ext = fmax(fabs(p[0]), fmax(fabs(p[1]), fabs(p[2]))) + tmax;
+	double tend = s->tol + 8 * DBL_EPSILON * ext;
 	int32_t sp = 0;
-	double tmin = s->tol;
 	next_ray(s, w);
 	w->stack[sp++] = s->nnodes - 1;
 	while (sp > 0) {
@@ -428,7 +434,7 @@ bool csg_blocked(const vc_scene *s, csg_scratch *w, const double p[3],
 			if (sf == from && nr > 0)  /* the root at p itself */
 				skip = (nr == 2 && fabs(t[1]) < fabs(t[0])) ? 1 : 0;
 			for (int i = 0; i < nr; i++) {
-				if (i == skip || !(t[i] > tmin && t[i] < tmax))
+				if (i == skip || !(t[i] > tend && t[i] < tmax - tend))
 					continue;
 				double q[3];
 				v3_madd(q, p, t[i], d);
