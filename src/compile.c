@@ -61,7 +61,16 @@ static vc_status add_ref(build *b, const surface *sf, int32_t pi)
 	    !GROW(b, refs, capref, s->nrefs + 1))
 		return nomem(b);
 	b->rawsurf[b->nraw] = *sf;
-	quad_anchor(&b->rawsurf[b->nraw], b->origin);
+	surface *r = &b->rawsurf[b->nraw];
+	quad_anchor(r, b->origin);
+	bool ok = v3_finite(r->n) && isfinite(r->d) && v3_finite(r->o) &&
+	          v3_finite(r->rel);
+	for (int i = 0; i < 12; i++)
+		ok = ok && isfinite(r->m[i]);
+	if (!ok)
+		return vc_scene_fail(s, VC_ERR_RANGE, NULL, 0, 0,
+		                     "a primitive is too large or too thin for a "
+		                     "double once transformed");
 	s->declared[sf->kind]++;
 	b->refs[s->nrefs].surf = b->nraw++;
 	b->refs[s->nrefs].sign = 1;
@@ -143,6 +152,11 @@ static vc_status make_prim(build *b, const bnode *bn, const double *m,
 		m34_identity(id);
 		m = id;
 	}
+	for (int i = 0; i < 12; i++)
+		if (!isfinite(m[i]))
+			return vc_scene_fail(s, VC_ERR_RANGE, NULL, 0, 0,
+			                     "transforms overflow: their product is "
+			                     "beyond the range of a double");
 	if (!m34_invert(inv, m))
 		return vc_scene_fail(s, VC_ERR_RANGE, NULL, 0, 0,
 		                     "transform is singular (zero scale?)");
@@ -245,6 +259,14 @@ static vc_status make_prim(build *b, const bnode *bn, const double *m,
 		break;
 	}
 	}
+	/* a bounded primitive's envelope must be a number within the scene's
+	 * extent; overflow would make it look unbounded */
+	if (!st && bn->kind != B_HALFSPACE &&
+	    !(v3_finite(env->c) && env->r >= 0 &&
+	      v3_len(env->c) + env->r <= VC_SCENE_EXTENT))
+		st = vc_scene_fail(s, VC_ERR_RANGE, NULL, 0, 0,
+		                   "scene too large: its bounded solids must lie "
+		                   "within 1e100 of the origin");
 	*out = pi;
 	return st;
 }
@@ -593,9 +615,6 @@ static vc_status emit_group(build *b, uint8_t op, const int32_t *roots,
 
 /* ---- the whole compile --------------------------------------------------- */
 
-/* How far from the origin the bounded part of a scene may reach. */
-#define SCENE_EXTENT 1e100
-
 /* Expands every object into roots[i]. */
 static vc_status expand_objects(build *b, int32_t *roots)
 {
@@ -803,7 +822,7 @@ vc_status vc__compile(vc_scene *s)
 	s->bounds = to_world(bounds, b.origin);
 	/* Farther out, the default camera would stand at infinity and the
 	 * squares of coordinates overflow. */
-	if (!st && !(v3_len(s->bounds.c) + s->bounds.r <= SCENE_EXTENT))
+	if (!st && !(v3_len(s->bounds.c) + s->bounds.r <= VC_SCENE_EXTENT))
 		st = vc_scene_fail(s, VC_ERR_RANGE, NULL, 0, 0,
 		                   "scene too large: its bounded solids must lie "
 		                   "within 1e100 of the origin");

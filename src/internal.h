@@ -17,6 +17,11 @@
  * VC_API are exported from libvecino.so. */
 #define VC_API __attribute__((visibility("default")))
 
+/* How far from the origin a scene's bounded part, and every coordinate or
+ * size given to the builder, may reach: the squares of coordinates stay
+ * far from overflow, and so does the default camera's distance. */
+#define VC_SCENE_EXTENT 1e100
+
 /* ---- what the builder records (before compile) ------------------------- */
 
 enum bkind {

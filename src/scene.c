@@ -5,6 +5,7 @@
  * compile.c, and on alloc.c and status.c below everything.
  */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -142,6 +143,38 @@ static bool all_finite(const double *v, int n)
 	return true;
 }
 
+/* |v| without the squares' overflow or underflow. */
+static double length(const double v[3])
+{
+	double m = fmax(fabs(v[0]), fmax(fabs(v[1]), fabs(v[2])));
+	if (!(m > 0) || !isfinite(m))
+		return m;
+	double u[3] = { v[0] / m, v[1] / m, v[2] / m };
+	return m * v3_len(u);
+}
+
+static const char *const kind_name[] = {
+	"sphere", "cylinder", "cone", "box", "plane"
+};
+
+/* Whether the values a primitive derives from its parameters are numbers:
+ * compile divides by radii and lengths. */
+static bool derived_finite(uint8_t kind, const double *p)
+{
+	if (kind == B_SPHERE)
+		return isfinite(1 / p[3]);
+	if (kind == B_CYLINDER || kind == B_CONE) {
+		double w[3] = { p[3] - p[0], p[4] - p[1], p[5] - p[2] };
+		double len = length(w);
+		if (!(len > 0) || !isfinite(1 / len))
+			return false;
+		if (kind == B_CYLINDER)
+			return isfinite(1 / p[6]);
+		return isfinite((p[7] - p[6]) / len);
+	}
+	return true;
+}
+
 static vc_status prim_node(vc_scene *s, uint8_t kind, const double *p, int np,
                            vc_solid *out)
 {
@@ -150,6 +183,19 @@ static vc_status prim_node(vc_scene *s, uint8_t kind, const double *p, int np,
 		return st;
 	if (!all_finite(p, np))
 		return fail(s, VC_ERR_RANGE, "every number must be finite");
+	char msg[96];
+	if (kind != B_HALFSPACE)
+		for (int i = 0; i < np; i++)
+			if (!(fabs(p[i]) <= VC_SCENE_EXTENT)) {
+				snprintf(msg, sizeof msg, "%s: coordinates and sizes must "
+				         "lie within 1e100", kind_name[kind]);
+				return fail(s, VC_ERR_RANGE, msg);
+			}
+	if (!derived_finite(kind, p)) {
+		snprintf(msg, sizeof msg, "%s: too thin or too short for a double "
+		         "(a reciprocal overflows)", kind_name[kind]);
+		return fail(s, VC_ERR_RANGE, msg);
+	}
 	bnode b;
 	memset(&b, 0, sizeof b);
 	b.kind = kind;
