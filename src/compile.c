@@ -67,6 +67,10 @@ static vc_status add_ref(build *b, const surface *sf, int32_t pi)
 	          v3_finite(r->rel);
 	for (int i = 0; i < 12; i++)
 		ok = ok && isfinite(r->m[i]);
+	/* the roots square the local direction: a quadric thinner than about
+	 * 1e-150 would overflow them */
+	for (int i = 0; i < 12 && r->kind != SURF_PLANE; i++)
+		ok = ok && (i % 4 == 3 || fabs(r->m[i]) <= 1e150);
 	if (!ok)
 		return vc_scene_fail(s, VC_ERR_RANGE, NULL, 0, 0,
 		                     "a primitive is too large or too thin for a "

@@ -262,9 +262,21 @@ VC_API vc_status vc_halfspace(vc_scene *s, const double normal[3], double offset
 {
 	if (!s || !normal)
 		return VC_ERR_MISUSE;
-	if (!(v3_len(normal) > 0))
+	if (!v3_finite(normal) || !isfinite(offset))
+		return fail(s, VC_ERR_RANGE, "every number must be finite");
+	/* zero only when every component is: 1e-300 is a direction too */
+	double mx = fmax(fabs(normal[0]), fmax(fabs(normal[1]), fabs(normal[2])));
+	if (!(mx > 0))
 		return fail(s, VC_ERR_RANGE, "plane: normal must be non-zero");
-	double p[4] = { normal[0], normal[1], normal[2], offset };
+	/* kept scaled by a power of two (exactly, the same half-space) to a
+	 * largest component in [1, 2), so its square neither overflows nor
+	 * underflows; the plane's distance from the origin is offset / |n| */
+	int e = ilogb(mx);
+	double p[4] = { scalbn(normal[0], -e), scalbn(normal[1], -e),
+	                scalbn(normal[2], -e), scalbn(offset, -e) };
+	if (!(fabs(p[3]) <= VC_SCENE_EXTENT * v3_len(p)))
+		return fail(s, VC_ERR_RANGE, "plane: it must pass within 1e100 of "
+		            "the origin");
 	return prim_node(s, B_HALFSPACE, p, 4, out);
 }
 
@@ -473,6 +485,9 @@ VC_API vc_status vc_set_camera(vc_scene *s, const double eye[3],
 		return fail(s, VC_ERR_RANGE, "camera: fov must be between 0 and 180 degrees");
 	double w[3], c[3];
 	v3_sub(w, target, eye);
+	if (!v3_finite(w))
+		return fail(s, VC_ERR_RANGE, "camera: eye and target are too far "
+		            "apart for a double");
 	if (!(v3_normalize(w) > 0))
 		return fail(s, VC_ERR_RANGE, "camera: eye and target are the same point");
 	double u[3];

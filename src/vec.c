@@ -26,27 +26,60 @@ void m34_mul(double r[12], const double a[12], const double b[12])
 
 int m34_invert(double r[12], const double m[12])
 {
-	double a = m[0], b = m[1], c = m[2];
-	double d = m[4], e = m[5], f = m[6];
-	double g = m[8], h = m[9], i = m[10];
+	/* Each row scaled by a power of two (exactly) so that its largest
+	 * entry lies in [1, 2): the cofactors and the determinant neither
+	 * overflow nor underflow whatever the map's scale, and the inverse of
+	 * the scaled map gives the map's by scaling its columns back. */
+	double q[9];
+	int ex[3];
+	for (int i = 0; i < 3; i++) {
+		const double *row = &m[i * 4];
+		double mx = fmax(fabs(row[0]), fmax(fabs(row[1]), fabs(row[2])));
+		if (!(mx > 0) || !isfinite(mx) || !isfinite(row[3]))
+			return 0;
+		ex[i] = ilogb(mx);
+		for (int j = 0; j < 3; j++)
+			q[i * 3 + j] = scalbn(row[j], -ex[i]);
+	}
+	double a = q[0], b = q[1], c = q[2];
+	double d = q[3], e = q[4], f = q[5];
+	double g = q[6], h = q[7], i = q[8];
 	double A = e * i - f * h, B = f * g - d * i, C = d * h - e * g;
 	double det = a * A + b * B + c * C;
-	/* Relative test: a map that squashes space by 1e-300 is singular for
-	 * every purpose here, whatever its absolute scale. */
-	double scale = fabs(a) + fabs(b) + fabs(c) + fabs(d) + fabs(e) + fabs(f) +
-	               fabs(g) + fabs(h) + fabs(i);
-	if (!(fabs(det) > 1e-300) || !isfinite(det) ||
-	    fabs(det) <= 1e-14 * scale * scale * scale / 27.0)
+	/* Singular in doubles: a volume factor det(M) = det(D M) 2^-sum(ex)
+	 * below the least normal double (DBL_MIN = 2^-1022), as for a
+	 * uniform scale under 1e-102.  No upper bound: a scale of 1e300 is
+	 * invertible, the scene's extent refuses what it makes too large. */
+	if (!(fabs(det) > 0) || !isfinite(det) ||
+	    ilogb(det) + ex[0] + ex[1] + ex[2] < -1022)
 		return 0;
 	double k = 1.0 / det;
 	double t[12];
 	t[0] = A * k;  t[1] = (c * h - b * i) * k;  t[2] = (b * f - c * e) * k;
 	t[4] = B * k;  t[5] = (a * i - c * g) * k;  t[6] = (c * d - a * f) * k;
 	t[8] = C * k;  t[9] = (b * g - a * h) * k;  t[10] = (a * e - b * d) * k;
+	/* inverse of D M is M^-1 D^-1: column j of it times 2^-ex[j] */
+	for (int row = 0; row < 3; row++)
+		for (int j = 0; j < 3; j++)
+			t[row * 4 + j] = scalbn(t[row * 4 + j], -ex[j]);
 	for (int row = 0; row < 3; row++) {
-		const double *q = &t[row * 4];
-		t[row * 4 + 3] = -(q[0] * m[3] + q[1] * m[7] + q[2] * m[11]);
+		const double *w = &t[row * 4];
+		t[row * 4 + 3] = -(w[0] * m[3] + w[1] * m[7] + w[2] * m[11]);
 	}
+	for (int j = 0; j < 12; j++)
+		if (!isfinite(t[j]))
+			return 0;
+	/* Conditioning, relatively: the inverse must give the identity back.
+	 * Independent of the map's scale, exact for diagonal maps and for
+	 * shears whose inverse is exact; a map squashing space by 1e-20
+	 * relative misses it by far. */
+	for (int row = 0; row < 3; row++)
+		for (int j = 0; j < 3; j++) {
+			double v = t[row * 4] * m[j] + t[row * 4 + 1] * m[4 + j] +
+			           t[row * 4 + 2] * m[8 + j];
+			if (!(fabs(v - (row == j)) <= 1e-8))
+				return 0;
+		}
 	for (int j = 0; j < 12; j++)
 		r[j] = t[j];
 	return 1;

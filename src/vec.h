@@ -51,12 +51,24 @@ static inline double v3_dist(const double a[3], const double b[3])
 	v3_sub(d, a, b);
 	return v3_len(d);
 }
-/* Normalises a in place; returns its former length (0 leaves it alone). */
+/* Normalises a in place; returns its former length (0 leaves it alone,
+ * and so does a non-finite component, returning a non-finite length).
+ * Lengths whose squares would overflow or underflow (1e-300, 1e300) are
+ * taken after an exact scaling by a power of two. */
 static inline double v3_normalize(double a[3])
 {
 	double l = v3_len(a);
-	if (l > 0)
-		v3_scale(a, a, 1.0 / l);
+	if (!(l > 1e-150 && l < 1e150)) {
+		double m = fmax(fabs(a[0]), fmax(fabs(a[1]), fabs(a[2])));
+		if (!(m > 0) || !isfinite(m))
+			return m > 0 || m != m ? m : 0;
+		int e = ilogb(m);
+		double b[3] = { scalbn(a[0], -e), scalbn(a[1], -e), scalbn(a[2], -e) };
+		double lb = v3_len(b);
+		v3_scale(a, b, 1.0 / lb);
+		return scalbn(lb, e);
+	}
+	v3_scale(a, a, 1.0 / l);
 	return l;
 }
 static inline int v3_finite(const double a[3])
@@ -91,7 +103,11 @@ static inline void m34_tvector(double r[3], const double m[12], const double v[3
 void m34_identity(double m[12]);
 /* r = a b (apply b first) */
 void m34_mul(double r[12], const double a[12], const double b[12]);
-/* Inverse of an affine map; returns 0 when it is singular. */
+/* Inverse of an affine map; returns 0 (leaving r alone) when it is
+ * singular in doubles: its determinant below DBL_MIN, or so ill-
+ * conditioned that the computed inverse does not give back the identity
+ * to 1e-8, or an inverse beyond the range of doubles.  Scales of 1e-100
+ * or 1e300, and shears whose inverse is exact (det 1), pass. */
 int m34_invert(double r[12], const double m[12]);
 /* Largest singular value of the linear part (an upper bound, tight to
  * about 1e-12 relative). */
