@@ -32,7 +32,15 @@ vc_status csg_scratch_init(const vc_scene *s, csg_scratch *w)
 		return VC_ERR_NOMEM;
 	}
 	memset(w->stamp, 0, sizeof(uint32_t) * (size_t)s->nsurf);
+	csg_use_tree(s, w, NULL, 0);
 	return VC_OK;
+}
+
+void csg_use_tree(const vc_scene *s, csg_scratch *w, const node *nodes,
+                  int32_t root)
+{
+	w->nodes = nodes ? nodes : s->nodes;
+	w->root = nodes ? root : s->nnodes - 1;
 }
 
 void csg_scratch_free(const vc_scene *s, csg_scratch *w)
@@ -109,15 +117,15 @@ static unsigned prim_classify(const vc_scene *s, const prim *pr,
 	return mask;
 }
 
-unsigned csg_classify(const vc_scene *s, csg_scratch *w, const double p[3],
-                      int32_t on)
+static unsigned classify(const vc_scene *s, csg_scratch *w, const node *nodes,
+                         int32_t root, const double p[3], int32_t on)
 {
 	struct csg_frame *st = w->frames;
-	int32_t sp = 0, n = s->nnodes - 1;
+	int32_t sp = 0, n = root;
 	unsigned val;
 	w->count.inclusion_tests++;
 	for (;;) {
-		const node *nd = &s->nodes[n];
+		const node *nd = &nodes[n];
 		if (!point_in_env(s, w, nd, p)) {
 			val = 0;
 		} else if (nd->op == N_LEAF) {
@@ -134,7 +142,7 @@ unsigned csg_classify(const vc_scene *s, csg_scratch *w, const double p[3],
 			if (sp == 0)
 				return val;
 			struct csg_frame *f = &st[sp - 1];
-			const node *pn = &s->nodes[f->node];
+			const node *pn = &nodes[f->node];
 			if (f->phase == 0) {
 				/* short cuts: nothing on the right can change these */
 				if ((pn->op == N_UNION && val == 3) ||
@@ -157,6 +165,12 @@ unsigned csg_classify(const vc_scene *s, csg_scratch *w, const double p[3],
 			sp--;
 		}
 	}
+}
+
+unsigned csg_classify(const vc_scene *s, csg_scratch *w, const double p[3],
+                      int32_t on)
+{
+	return classify(s, w, w->nodes, w->root, p, on);
 }
 
 int32_t csg_surface_cands(const vc_scene *s, csg_scratch *w, int32_t surf,
@@ -288,9 +302,9 @@ static bool gather(const vc_scene *s, csg_scratch *w, const double o[3],
 	int32_t sp = 0, n = 0, nneg = 0;
 	int32_t *neg = w->stack + s->depth + 2;
 	bool entered = origin_in_positive;
-	w->stack[sp++] = s->nnodes - 1;
+	w->stack[sp++] = w->root;
 	while (sp > 0) {
-		const node *nd = &s->nodes[w->stack[--sp]];
+		const node *nd = &w->nodes[w->stack[--sp]];
 		if (!ray_in_env(s, w, nd, o, d, tmin, tmax))
 			continue;
 		if (nd->op != N_LEAF) {
@@ -438,7 +452,7 @@ bool csg_blocked(const vc_scene *s, csg_scratch *w, const double p[3],
 					continue;
 				double q[3];
 				v3_madd(q, p, t[i], d);
-				unsigned m = csg_classify(s, w, q, sf);
+				unsigned m = classify(s, w, s->nodes, s->nnodes - 1, q, sf);
 				if (m == 1 || m == 2)
 					return true;
 			}

@@ -26,6 +26,12 @@ typedef struct csg_scratch {
 	int32_t *cand_at;    /* per surface: where its roots for that ray are */
 	uint32_t ray;
 	csg_count count;
+	/* The tree primary queries (csg_classify, the first-hit searches)
+	 * walk: the scene's, or a region's pruned copy (prune.h), which gives
+	 * the same answers for the region's rays.  Shadow rays always walk the
+	 * scene's. */
+	const node *nodes;
+	int32_t root;
 } csg_scratch;
 
 typedef struct csg_hit {
@@ -35,6 +41,10 @@ typedef struct csg_hit {
 } csg_hit;
 
 vc_status csg_scratch_init(const vc_scene *s, csg_scratch *w);
+/* Makes primary queries walk nodes[0..root] (post-order, root last);
+ * NULL: the scene's own tree. */
+void csg_use_tree(const vc_scene *s, csg_scratch *w, const node *nodes,
+                  int32_t root);
 void csg_scratch_free(const vc_scene *s, csg_scratch *w);
 
 /* Point membership of p against the whole tree, pruned by envelopes.  on

@@ -112,7 +112,8 @@ static void store_hit(const tile_job *job, worker *wk, const where *at,
 	store_hit_at(job, wk, at, p, n, d, hit);
 }
 
-/* The heavy algorithm for one point. */
+/* The heavy algorithm for one point, on the tree of its region (set by
+ * use_region). */
 static void trace_exact(const tile_job *job, worker *wk, const where *at,
                         const double o[3], const double d[3])
 {
@@ -310,13 +311,85 @@ typedef struct pyramid {
 	vc_level_stats *ls;
 } pyramid;
 
+/* The pruned tree of the block holding tile point (x, y). */
+static const sub_tree *region_of(const pyramid *py, int x, int y)
+{
+	int k = (py->w + BLOCK - 1) / BLOCK;
+	return &py->wk->blk[(y / BLOCK) * k + x / BLOCK];
+}
+
+/* Points the primary queries at t; false when t is empty (every ray of
+ * the region misses). */
+static bool use_region(const pyramid *py, const sub_tree *t)
+{
+	if (t->n == 0)
+		return false;
+	csg_use_tree(py->job->s, &py->wk->w, t->nodes, t->n - 1);
+	return true;
+}
+
+/* The neighbours of a point: tile indices and image indices. */
+typedef struct hood {
+	int nb[4], nn;
+	size_t gnb[4];
+} hood;
+
+/* The largest block tree the certificate tries. */
+#define CERTIFY_MAX_NODES 64
+
+/* A point of an exact-doubling level, on its block's tree: background
+ * without a ray where that is empty; else the certificate (prune.h)
+ * confirms one of its neighbours' surfaces with one root and a few
+ * half-space tests, or, beside a neighbour that missed, that the ray
+ * misses; else the point is traced exactly. */
+static void compute_exact(pyramid *py, const hood *hd, const where *at)
+{
+	worker *wk = py->wk;
+	const tile_job *job = py->job;
+	const vc_scene *s = job->s;
+	const sub_tree *rt = region_of(py, at->x - py->x0, at->y - py->y0);
+	if (rt->n == 0) {
+		py->ls->pruned_background++;
+		store_miss(job, wk, at);
+		return;
+	}
+	double o[3], d[3];
+	cam_ray(&job->cam, at->x, at->y, o, d);
+	wk->rays++;
+	if (job->certify && rt->n <= CERTIFY_MAX_NODES) {
+		int32_t surf[4];
+		uint8_t side[4];
+		int ns = neighbour_surfaces(wk, hd->nb, hd->nn, surf, side);
+		for (int i = 0; i < ns; i++) {
+			csg_hit hit;
+			py->ls->certify_tests++;
+			if (prune_certify(s, job->prune, &wk->w, rt->nodes, rt->n,
+			                  wk->pscratch, surf[i], o, d, &hit)) {
+				py->ls->certified++;
+				store_hit(job, wk, at, o, d, &hit);
+				return;
+			}
+		}
+		if (ns < hd->nn) {
+			py->ls->certify_tests++;
+			if (prune_certify_miss(s, job->prune, rt->nodes, rt->n, o, d)) {
+				py->ls->certified++;
+				store_miss(job, wk, at);
+				return;
+			}
+		}
+	}
+	use_region(py, rt);
+	trace_exact(job, wk, at, o, d);
+}
+
 static void compute(pyramid *py, int x, int y, const int dx[4],
                     const int dy[4])
 {
 	worker *wk = py->wk;
 	const tile_job *job = py->job;
-	int nb[4], nn = 0;
-	size_t gnb[4];
+	hood hd;
+	hd.nn = 0;
 	for (int i = 0; i < 4; i++) {
 		int nx = x + dx[i], ny = y + dy[i];
 		if (nx < 0 || ny < 0)
@@ -328,11 +401,13 @@ static void compute(pyramid *py, int x, int y, const int dx[4],
 		int li = ny * py->w + nx;
 		if (wk->gen[li] >= py->step)
 			continue;
-		nb[nn] = li;
-		gnb[nn] = (size_t)(py->y0 + ny) * (size_t)job->fb->width +
-		          (size_t)(py->x0 + nx);
-		nn++;
+		hd.nb[hd.nn] = li;
+		hd.gnb[hd.nn] = (size_t)(py->y0 + ny) * (size_t)job->fb->width +
+		                (size_t)(py->x0 + nx);
+		hd.nn++;
 	}
+	const int *nb = hd.nb;
+	int nn = hd.nn;
 	where at;
 	at.x = py->x0 + x;
 	at.y = py->y0 + y;
@@ -340,15 +415,27 @@ static void compute(pyramid *py, int x, int y, const int dx[4],
 	at.gi = (size_t)at.y * (size_t)job->fb->width + (size_t)at.x;
 	wk->gen[at.li] = py->step;
 	py->ls->points[py->alg]++;
+	if (py->alg == VC_ALG_CERTIFIED) {
+		compute_exact(py, &hd, &at);
+		return;
+	}
 	if (py->alg == VC_ALG_INTERPOLATE ||
 	    (py->alg == VC_ALG_ADAPTIVE && uniform(wk, nb, nn, py->spacing))) {
-		interpolate(job, wk, &at, nb, gnb, nn);
-	} else {
-		if (py->alg == VC_ALG_ADAPTIVE)
-			py->ls->adaptive_traced++;
-		trace_neighbours(job, wk, &at, nb, nn, py->alg != VC_ALG_NEIGHBOUR,
-		                 py->ls);
+		interpolate(job, wk, &at, nb, hd.gnb, nn);
+		return;
 	}
+	/* vecindad-inclusion walks the region's tree, which answers as the
+	 * scene's does for the region's rays; vecindad walks no tree */
+	if (py->alg != VC_ALG_NEIGHBOUR &&
+	    !use_region(py, region_of(py, x, y))) {
+		py->ls->pruned_background++;
+		store_miss(job, wk, &at);
+		return;
+	}
+	if (py->alg == VC_ALG_ADAPTIVE)
+		py->ls->adaptive_traced++;
+	trace_neighbours(job, wk, &at, nb, nn, py->alg != VC_ALG_NEIGHBOUR,
+	                 py->ls);
 }
 
 /* Whether coordinate c of an axis of length n is in C(s). */
@@ -421,11 +508,16 @@ static void coarse_level(pyramid *py, int stride, vc_tile_view *view)
 			at.y = py->y0 + y;
 			at.li = y * py->w + x;
 			at.gi = (size_t)at.y * (size_t)job->fb->width + (size_t)at.x;
-			double o[3], d[3];
-			cam_ray(&job->cam, at.x, at.y, o, d);
-			wk->rays++;
-			trace_exact(job, wk, &at, o, d);
 			wk->gen[at.li] = 0;
+			if (!use_region(py, region_of(py, x, y))) {
+				py->ls->pruned_background++;
+				store_miss(job, wk, &at);
+			} else {
+				double o[3], d[3];
+				cam_ray(&job->cam, at.x, at.y, o, d);
+				wk->rays++;
+				trace_exact(job, wk, &at, o, d);
+			}
 			py->ls->points[VC_ALG_EXACT]++;
 			n++;
 		}
@@ -454,27 +546,74 @@ static void coarse_level(pyramid *py, int stride, vc_tile_view *view)
 	}
 }
 
-/* Whether every ray of the tile misses every leaf envelope: then the tile
- * is background for certain and needs no ray at all. */
-static bool tile_is_empty(const tile_job *job, worker *wk, int x0, int y0,
-                          int w, int h)
+static void count_tree(worker *wk, int k, int32_t n)
 {
-	double o[3], corner[4][3], axis[3] = { 0, 0, 0 };
-	for (int k = 0; k < 4; k++) {
-		cam_ray(&job->cam, x0 + (k & 1 ? w - 1 : 0), y0 + (k & 2 ? h - 1 : 0),
-		        o, corner[k]);
-		v3_add(axis, axis, corner[k]);
+	wk->prune_regions[k]++;
+	wk->prune_nodes[k] += (uint64_t)n;
+	if ((uint64_t)n > wk->prune_max[k])
+		wk->prune_max[k] = (uint64_t)n;
+	wk->prune_single[k] += n == 1;
+	wk->prune_empty[k] += n == 0;
+}
+
+/* Prunes parent's tree for region r into the pool at *used, or, when the
+ * pool is full, lets the region walk parent's. */
+static void prune_into(const tile_job *job, worker *wk, const node *pn,
+                       const int32_t *po, int32_t pnn, const prune_rect *r,
+                       int32_t *used, sub_tree *out)
+{
+	if (wk->pool.cap - *used < pnn) {
+		out->nodes = pn;
+		out->orig = po;
+		out->n = pnn;
+		return;
 	}
-	v3_normalize(axis);
-	double cos_half = 1;
-	for (int k = 0; k < 4; k++)
-		cos_half = fmin(cos_half, v3_dot(axis, corner[k]));
-	return !csg_cone_meets(job->s, &wk->w, o, axis, cos_half);
+	ptree t = { wk->pool.nodes + *used, wk->pool.orig + *used, 0,
+	            wk->pool.cap - *used };
+	prune_tree(job->prune, pn, po, pnn, r, wk->pscratch, &t);
+	*used += t.n;
+	out->nodes = t.nodes;
+	out->orig = t.orig;
+	out->n = t.n;
+}
+
+/* Prunes the scene's tree for the tile, the tile's for each 16 x 16
+ * sub-tile, and the sub-tiles' for each 4 x 4 block, whose trees the
+ * tile's primary rays walk.  False when the tile's tree is empty. */
+static bool prune_tile(const tile_job *job, worker *wk, int x0, int y0, int w,
+                       int h)
+{
+	const vc_scene *s = job->s;
+	prune_rect r = { x0, y0, x0 + w - 1, y0 + h - 1 };
+	prune_tree(job->prune, s->nodes, NULL, s->nnodes, &r, wk->pscratch,
+	           &wk->ttree);
+	const ptree *t = &wk->ttree;
+	count_tree(wk, 0, t->n);
+	if (t->n == 0)
+		return false;
+	int32_t used = 0;
+	int ks = (w + SUB_TILE - 1) / SUB_TILE, kb = (w + BLOCK - 1) / BLOCK;
+	for (int j = 0; j < ks * ((h + SUB_TILE - 1) / SUB_TILE); j++) {
+		int sx = x0 + j % ks * SUB_TILE, sy = y0 + j / ks * SUB_TILE;
+		prune_rect q = { sx, sy, fmin(sx + SUB_TILE - 1, x0 + w - 1),
+		                 fmin(sy + SUB_TILE - 1, y0 + h - 1) };
+		prune_into(job, wk, t->nodes, t->orig, t->n, &q, &used, &wk->sub[j]);
+		count_tree(wk, 1, wk->sub[j].n);
+	}
+	for (int j = 0; j < kb * ((h + BLOCK - 1) / BLOCK); j++) {
+		int bx = j % kb * BLOCK, by = j / kb * BLOCK;
+		const sub_tree *p = &wk->sub[by / SUB_TILE * ks + bx / SUB_TILE];
+		prune_rect q = { x0 + bx, y0 + by, fmin(x0 + bx + BLOCK - 1, x0 + w - 1),
+		                 fmin(y0 + by + BLOCK - 1, y0 + h - 1) };
+		prune_into(job, wk, p->nodes, p->orig, p->n, &q, &used, &wk->blk[j]);
+		count_tree(wk, 2, wk->blk[j].n);
+	}
+	return true;
 }
 
 void dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
 {
-	if (tile_is_empty(job, wk, x0, y0, w, h)) {
+	if (!prune_tile(job, wk, x0, y0, w, h)) {
 		for (int y = 0; y < h; y++)
 			for (int x = 0; x < w; x++) {
 				size_t gi = (size_t)(y0 + y) * (size_t)job->fb->width +
@@ -498,13 +637,16 @@ void dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
 		view.levels = k;
 		vc_schedule p = job->policy(job->policy_ctx, &view);
 		if (p.inclusion >= 0 && p.neighbour >= 0 && p.interpolate >= 0 &&
-		    p.adaptive >= 0 && vc_schedule_levels(&p) == k)
+		    p.adaptive >= 0 && p.certified >= 0 &&
+		    vc_schedule_levels(&p) == k)
 			sc = p;
 	}
 	for (int l = 1; l <= k; l++) {
-		py.alg = l <= sc.inclusion ? VC_ALG_INCLUSION :
-		         l <= sc.inclusion + sc.adaptive ? VC_ALG_ADAPTIVE :
-		         l <= sc.inclusion + sc.adaptive + sc.neighbour ? VC_ALG_NEIGHBOUR :
+		int c = sc.certified, i = c + sc.inclusion, a = i + sc.adaptive;
+		py.alg = l <= c ? VC_ALG_CERTIFIED :
+		         l <= i ? VC_ALG_INCLUSION :
+		         l <= a ? VC_ALG_ADAPTIVE :
+		         l <= a + sc.neighbour ? VC_ALG_NEIGHBOUR :
 		         VC_ALG_INTERPOLATE;
 		py.ls = &wk->level[l];
 		snapshot(wk, &t0);

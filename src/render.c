@@ -25,55 +25,47 @@ VC_API void vc_render_options_default(vc_render_options *opt)
 		return;
 	memset(opt, 0, sizeof *opt);
 	opt->shadows = -1;
+	opt->schedule = vc_schedule_default();
 }
 
-VC_API vc_status vc_schedule_parse(const char *code, vc_schedule *out)
+/* The pool of sub-tile and block trees: many times the scene's tree,
+ * within reason; a region that does not fit walks its parent's tree. */
+static int32_t pool_cap(const vc_scene *s)
 {
-	if (!code || !out)
-		return VC_ERR_MISUSE;
-	size_t n = strlen(code);
-	if (n != 3 && n != 4)
-		return VC_ERR_RANGE;
-	int v[4] = { 0, 0, 0, 0 };
-	for (size_t i = 0; i < n; i++) {
-		if (code[i] < '0' || code[i] > '9')
-			return VC_ERR_RANGE;
-		v[i] = code[i] - '0';
-	}
-	if (v[0] + v[1] + v[2] + v[3] > VC_MAX_LEVELS)
-		return VC_ERR_RANGE;
-	out->inclusion = v[0];
-	out->neighbour = v[1];
-	out->interpolate = v[2];
-	out->adaptive = v[3];
-	return VC_OK;
+	int64_t c = 64 * (int64_t)s->nnodes + 256;
+	return c > (1 << 18) ? 1 << 18 : (int32_t)c;
 }
 
-VC_API int vc_schedule_levels(const vc_schedule *sc)
+static size_t region_count(int tile, int side)
 {
-	if (!sc)
-		return 0;
-	/* Summed wide and clamped: a caller's or a policy's huge counts must
-	 * read as too many levels, not overflow. */
-	long long n = (long long)sc->inclusion + sc->neighbour + sc->interpolate
-	            + sc->adaptive;
-	return n > INT_MAX ? INT_MAX : n < INT_MIN ? INT_MIN : (int)n;
+	size_t k = ((size_t)tile + (size_t)side - 1) / (size_t)side;
+	return k * k;
 }
 
-VC_API vc_schedule vc_policy_auto(void *ctx, const vc_tile_view *t)
+static void free_ptree(const vc_scene *s, ptree *t)
 {
-	(void)ctx;
-	int k = t->levels;
-	vc_schedule sc = { 0, 0, 0, 0 };
-	/* edges in view: keep the inclusion check one level longer */
-	bool edges = t->surfaces > 1 || (t->surfaces == 1 && t->background > 0);
-	sc.adaptive = k < 2 ? k : edges ? 1 : 2;
-	sc.inclusion = k - sc.adaptive;
-	return sc;
+	vc__free(s, t->nodes, sizeof(node) * (size_t)t->cap);
+	vc__free(s, t->orig, sizeof(int32_t) * (size_t)t->cap);
+	t->nodes = NULL;
+	t->orig = NULL;
+}
+
+static bool alloc_ptree(const vc_scene *s, ptree *t, int32_t cap)
+{
+	t->cap = cap;
+	t->n = 0;
+	t->nodes = vc__alloc(s, sizeof(node) * (size_t)cap);
+	t->orig = vc__alloc(s, sizeof(int32_t) * (size_t)cap);
+	return t->nodes && t->orig;
 }
 
 static void free_worker(const vc_scene *s, worker *wk)
 {
+	free_ptree(s, &wk->ttree);
+	free_ptree(s, &wk->pool);
+	vc__free(s, wk->sub, sizeof(sub_tree) * (size_t)wk->nsub_cap);
+	vc__free(s, wk->blk, sizeof(sub_tree) * (size_t)wk->nblk_cap);
+	vc__free(s, wk->pscratch, sizeof(int32_t) * 3 * (size_t)s->nnodes);
 	csg_scratch_free(s, &wk->w);
 	vc__free(s, wk->id, sizeof(int32_t) * wk->cap);
 	vc__free(s, wk->scratch, sizeof(int32_t) * wk->cap);
@@ -96,7 +88,16 @@ static vc_status init_worker(const vc_scene *s, worker *wk, int tile,
 	wk->lit = vc__alloc(s, sizeof(uint32_t) * wk->cap);
 	wk->side = vc__alloc(s, wk->cap);
 	wk->gen = vc__alloc(s, wk->cap);
-	if (!wk->id || !wk->scratch || !wk->lit || !wk->side || !wk->gen) {
+	wk->nsub_cap = (int32_t)region_count(tile, SUB_TILE);
+	wk->nblk_cap = (int32_t)region_count(tile, BLOCK);
+	wk->blk = vc__alloc(s, sizeof(sub_tree) * (size_t)wk->nblk_cap);
+
+	wk->sub = vc__alloc(s, sizeof(sub_tree) * (size_t)wk->nsub_cap);
+	wk->pscratch = vc__alloc(s, sizeof(int32_t) * 3 * (size_t)s->nnodes);
+	bool trees = alloc_ptree(s, &wk->ttree, s->nnodes) &&
+	             alloc_ptree(s, &wk->pool, pool_cap(s));
+	if (!wk->id || !wk->scratch || !wk->lit || !wk->side || !wk->gen ||
+	    !wk->sub || !wk->blk || !wk->pscratch || !trees) {
 		free_worker(s, wk);
 		return VC_ERR_NOMEM;
 	}
@@ -126,7 +127,20 @@ static void sum_stats(const worker *wk, int n, int levels, vc_stats *st)
 			b->adaptive_traced += a->adaptive_traced;
 			b->empty_tiles += a->empty_tiles;
 			b->shadow_rays += a->shadow_rays;
+			b->certified += a->certified;
+			b->certify_tests += a->certify_tests;
+			b->pruned_background += a->pruned_background;
 			st->retraces += a->retraces;
+		}
+		vc_prune_stats *ps[3] = { &st->prune_tile, &st->prune_sub,
+		                          &st->prune_block };
+		for (int k = 0; k < 3; k++) {
+			ps[k]->regions += wk[i].prune_regions[k];
+			ps[k]->nodes += wk[i].prune_nodes[k];
+			ps[k]->single += wk[i].prune_single[k];
+			ps[k]->empty += wk[i].prune_empty[k];
+			if (wk[i].prune_max[k] > ps[k]->max_nodes)
+				ps[k]->max_nodes = wk[i].prune_max[k];
 		}
 	}
 }
@@ -143,9 +157,10 @@ VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
 		return VC_ERR_MISUSE;
 	if (fb->width != s->width || fb->height != s->height)
 		return VC_ERR_MISUSE;
-	const vc_schedule *sc = &opt->schedule;
+	vc_schedule fit = opt->schedule;
+	const vc_schedule *sc = &fit;
 	if (sc->inclusion < 0 || sc->neighbour < 0 || sc->interpolate < 0 ||
-	    sc->adaptive < 0)
+	    sc->adaptive < 0 || sc->certified < 0)
 		return VC_ERR_RANGE;
 	int levels = vc_schedule_levels(sc);
 	if (levels > VC_MAX_LEVELS)
@@ -153,7 +168,18 @@ VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
 	int tile = opt->tile;
 	if (tile <= 0)
 		tile = (1 << levels) > DEFAULT_TILE ? 1 << levels : DEFAULT_TILE;
-	/* the first doubling must create points: stride 2^(levels-1) < tile */
+	/* scratch is sized by the tile: no larger than the image needs */
+	int side = fb->width > fb->height ? fb->width : fb->height;
+	if (side < 1 << levels)
+		side = 1 << levels;
+	if (tile > side)
+		tile = side;
+	/* the first doubling must create points: stride 2^(levels-1) < tile;
+	 * the exact doubling, exact at any depth, gives up levels to fit */
+	while (fit.certified > 0 && levels > 0 && (1 << (levels - 1)) >= tile) {
+		fit.certified--;
+		levels--;
+	}
 	if (levels > 0 && (1 << (levels - 1)) >= tile)
 		return VC_ERR_RANGE;
 	/* Negative counts and more than VC_THREAD_LIMIT are refused; the rest
@@ -193,12 +219,23 @@ VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
 	job.eye_inside = csg_classify(s, &wk[0].w, job.cam.eye, -1) == 3;
 	memset(&wk[0].w.count, 0, sizeof wk[0].w.count);
 	job.eye_in_positive = csg_in_positive(s, job.cam.eye);
+	double t0 = omp_get_wtime();
+	prune_ctx pc;
+	if ((st = prune_setup(s, &job.cam, &pc))) {
+		for (int i = 0; i < threads; i++)
+			free_worker(s, &wk[i]);
+		vc__free(s, wk, sizeof(worker) * (size_t)threads);
+		return st;
+	}
+	job.prune = &pc;
+	/* the certificate reasons about rays entering a primitive from
+	 * outside: not for an eye inside one */
+	job.certify = sc->certified > 0 && !job.eye_in_positive && !job.eye_inside;
 	int ntx = (fb->width + tile - 1) / tile;
 	int nty = (fb->height + tile - 1) / tile;
 	long ntiles = (long)ntx * nty;
 	int used = 1, cancel = 0;
 	long done = 0;
-	double t0 = omp_get_wtime();
 #pragma omp parallel num_threads(threads)
 	{
 		worker *me = &wk[omp_get_thread_num()];
@@ -238,6 +275,7 @@ VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
 		stats->tile = tile;
 		stats->levels = levels;
 	}
+	prune_free(s, &pc);
 	for (int i = 0; i < threads; i++)
 		free_worker(s, &wk[i]);
 	vc__free(s, wk, sizeof(worker) * (size_t)threads);

@@ -5,7 +5,20 @@
 
 #include "camera.h"
 #include "csg.h"
+#include "prune.h"
 #include "shade.h"
+
+/* Sides of the squares that get pruned trees of their own: sub-tiles, and
+ * within them the blocks whose trees the rays walk. */
+#define SUB_TILE 16
+#define BLOCK 4
+
+/* A sub-tile's pruned tree: a view into the tile's or the pool's nodes. */
+typedef struct sub_tree {
+	const node *nodes;
+	const int32_t *orig;
+	int32_t n;
+} sub_tree;
 
 /* Per-thread state, allocated once per render. */
 typedef struct worker {
@@ -19,6 +32,15 @@ typedef struct worker {
 	uint32_t *lit;       /* the lights reaching each point (shade_hit) */
 	uint8_t *side, *gen;
 	size_t cap;
+	/* pruning: the tile's tree, its sub-tiles' trees in a pool, and the
+	 * scratch of prune_tree */
+	ptree ttree, pool;
+	sub_tree *sub, *blk;
+	int32_t nsub_cap, nblk_cap;
+	int32_t *pscratch;
+	uint64_t prune_nodes[3], prune_regions[3], prune_single[3];
+	uint64_t prune_empty[3];
+	uint64_t prune_max[3];
 } worker;
 
 /* One render's read-only inputs. */
@@ -32,6 +54,8 @@ typedef struct tile_job {
 	int tile;
 	bool eye_inside;      /* whether the eye is inside the solid */
 	bool eye_in_positive; /* ... or inside one of its positive primitives */
+	const prune_ctx *prune;
+	bool certify;         /* exact doubling may take neighbours' faces */
 } tile_job;
 
 /* Renders the tile at (x0, y0) of size w x h with its own doubling

@@ -215,6 +215,7 @@ static void render_options(vc_render_options *ro, int threads)
 	vc_render_options_default(ro);
 	ro->threads = threads;
 	ro->shadows = 1;
+	memset(&ro->schedule, 0, sizeof ro->schedule);
 	ro->schedule.inclusion = 2;
 	ro->schedule.neighbour = 2;
 	ro->schedule.interpolate = 2;

@@ -65,7 +65,8 @@ static void render(vc_scene *s, const char *code, int threads, int tile,
 	vc_render_options_default(&o);
 	o.threads = threads;
 	o.tile = tile;
-	if (!strcmp(code, "auto")) {
+	if (!strcmp(code, "adaptive")) {
+		memset(&o.schedule, 0, sizeof o.schedule);
 		o.schedule.inclusion = VC_AUTO_LEVELS;
 		o.policy = vc_policy_auto;
 	} else {
@@ -289,7 +290,8 @@ static void odd_sizes(void **state)
 	(void)state;
 	static const int sizes[][2] = { { 1, 1 }, { 2, 3 }, { 1000, 1 }, { 1, 77 },
 	                                { 321, 321 }, { 65, 64 }, { 1920, 1080 } };
-	static const char *codes[] = { "000", "222", "600", "006", "123", "auto" };
+	static const char *codes[] = { "000", "222", "600", "006", "123", "adaptive",
+	                               "auto" };
 	vc_scene *s = scene(convex_scene);
 	for (size_t k = 0; k < sizeof sizes / sizeof sizes[0]; k++) {
 		int w = sizes[k][0], h = sizes[k][1];
@@ -323,7 +325,7 @@ static void thread_independence(void **state)
 {
 	(void)state;
 	vc_scene *s = scene(hole_scene);
-	const char *codes[] = { "000", "222", "auto" };
+	const char *codes[] = { "000", "222", "adaptive", "auto" };
 	for (int c = 0; c < 3; c++) {
 		image a, b;
 		render(s, codes[c], 1, 40, 150, 110, &a);
@@ -392,6 +394,7 @@ static void schedule_codes(void **state)
 	alloc_image(&im, 640, 480);
 	vc_render_options o;
 	vc_render_options_default(&o);
+	memset(&o.schedule, 0, sizeof o.schedule);
 	o.schedule.inclusion = 6;
 	o.tile = 32;  /* stride 64 leaves the first doubling nothing to do */
 	assert_int_equal(vc_render(s, &o, &im.fb, NULL), VC_ERR_RANGE);
@@ -409,14 +412,14 @@ static vc_schedule fixed_policy(void *ctx, const vc_tile_view *t)
 	/* several threads ask at once */
 #pragma omp atomic
 	(*calls)++;
-	vc_schedule sc = { 0, t->levels, 0, 0 };
+	vc_schedule sc = { 0, t->levels, 0, 0, 0 };
 	return sc;
 }
 
 static vc_schedule bad_policy(void *ctx, const vc_tile_view *t)
 {
 	(void)ctx;
-	vc_schedule sc = { t->levels + 1, 0, 0, 0 };
+	vc_schedule sc = { t->levels + 1, 0, 0, 0, 0 };
 	return sc;
 }
 
@@ -432,6 +435,7 @@ static void policies(void **state)
 	assert_int_equal(vc_set_image(s, 200, 100), VC_OK);
 	vc_render_options o;
 	vc_render_options_default(&o);
+	memset(&o.schedule, 0, sizeof o.schedule);
 	o.tile = 64;
 	o.schedule.inclusion = 4;
 	int calls = 0;
@@ -496,8 +500,10 @@ static void interpolation_casts_no_rays(void **state)
 		assert_int_equal(im.st.level[l].surface_tests, 0);
 		assert_int_equal(im.st.level[l].inclusion_tests, 0);
 	}
-	/* only the coarse points were traced */
-	assert_int_equal(im.st.rays, im.st.level[0].points[VC_ALG_EXACT]);
+	/* only the coarse points were traced, but those whose block's pruned
+	 * tree is empty, which are background without a ray */
+	assert_int_equal(im.st.rays, im.st.level[0].points[VC_ALG_EXACT] -
+	                             im.st.level[0].pruned_background);
 	/* the first step-1 point of the first doubling is the mean of the
 	 * four coarse points around it */
 	size_t c[4] = { 0, 16, 16 * 64, 16 * 64 + 16 }, m = 8 * 64 + 8;

@@ -275,7 +275,12 @@ static void test_sphere_head_on(void **state)
 		}
 	assert_true(hits > 100);
 	assert_int_equal(st.pixels, 31 * 31);
-	assert_int_equal(st.rays, 31 * 31);
+	/* the default: a ray for every pixel but those of blocks whose
+	 * pruned tree is empty */
+	uint64_t pruned = 0;
+	for (int l = 0; l <= st.levels; l++)
+		pruned += st.level[l].pruned_background;
+	assert_int_equal(st.rays + pruned, 31 * 31);
 	assert_int_equal(st.shadow_rays, 0);
 	assert_true(st.surface_tests > 0 && st.inclusion_tests > 0);
 	/* AOVs are optional: rgba alone gives the same colours */
@@ -357,7 +362,10 @@ static void test_threads_and_tiles(void **state)
 	}
 	assert_true(distinct >= 6 && bgs > 50);
 	assert_true(st_ref.shadow_rays > 0);
-	assert_int_equal(st_ref.rays, W * H);
+	uint64_t pruned = 0;
+	for (int l = 0; l <= st_ref.levels; l++)
+		pruned += st_ref.level[l].pruned_background;
+	assert_int_equal(st_ref.rays + pruned, W * H);
 	assert_int_equal(st_ref.threads, 1);
 
 	const int threads[] = { 1, 2, 3 }, tiles[] = { 1, 7, 32, 1000 };
@@ -385,12 +393,16 @@ static void test_threads_and_tiles(void **state)
 			}
 		}
 	}
-	/* the exact renderer does the same work per pixel whatever the tiles */
+	/* every pixel traced exactly (000) gives the default's picture, bit
+	 * for bit, whatever the tiles */
 	opt.threads = 2;
-	opt.tile = 7;
-	assert_int_equal(vc_render(s, &opt, &im.fb, &st), VC_OK);
-	assert_true(st.surface_tests == st_ref.surface_tests);
-	assert_true(st.inclusion_tests == st_ref.inclusion_tests);
+	memset(&opt.schedule, 0, sizeof opt.schedule);
+	for (int ti = 0; ti < 4; ti++) {
+		opt.tile = tiles[ti];
+		assert_int_equal(vc_render(s, &opt, &im.fb, &st), VC_OK);
+		if (!image_same(&ref, &im))
+			fail_msg("000 at tile %d differs from the default", tiles[ti]);
+	}
 	image_free(&ref);
 	image_free(&im);
 	vc_scene_destroy(s);

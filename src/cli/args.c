@@ -40,11 +40,13 @@ static const char usage_text[] =
 "      --target X,Y,Z   point looked at\n"
 "      --up X,Y,Z       camera up direction\n"
 "      --fov DEG        vertical field of view in degrees\n"
-"      --schedule XYZ[W] successive doubling: X levels of neighbourhood +\n"
-"                       inclusion, Y of neighbourhood, Z of interpolation,\n"
-"                       W of adaptive interpolation (after the X levels)\n"
-"                       (default 000: every pixel exact); 'auto' picks\n"
-"                       each tile's from its coarse level\n"
+"      --schedule S     successive doubling: 'auto' (the default) is exact\n"
+"                       doubling, the same picture as 000 (every pixel\n"
+"                       traced) faster; XYZ[W] is the paper's X levels of\n"
+"                       neighbourhood + inclusion, Y of neighbourhood, Z of\n"
+"                       interpolation, W of adaptive interpolation (after\n"
+"                       the X levels), which may lose small features;\n"
+"                       'adaptive' picks 2002 or 3001 per tile\n"
 "      --threads N      render with N threads (default: all cores)\n"
 "      --tile N         tile side in pixels (default 64, or 2^levels)\n"
 "      --info           print the scene's counts and exit\n"
@@ -214,6 +216,7 @@ int cli_parse_args(int argc, char **argv, options *o)
 	int c;
 	memset(o, 0, sizeof *o);
 	o->shadows = -1;
+	o->schedule = vc_schedule_default();
 	opterr = 0;
 	while ((c = getopt_long(argc, argv, ":o:W:H:hq", longopts, NULL)) != -1) {
 		switch (c) {
@@ -270,13 +273,12 @@ int cli_parse_args(int argc, char **argv, options *o)
 			o->have_fov = 1;
 			break;
 		case OPT_SCHEDULE:
-			if (!strcmp(optarg, "auto")) {
+			if (!strcmp(optarg, "adaptive")) {
+				vc_schedule a = { VC_AUTO_LEVELS, 0, 0, 0, 0 };
 				o->auto_schedule = 1;
-				o->schedule.inclusion = VC_AUTO_LEVELS;
-				o->schedule.neighbour = o->schedule.interpolate = 0;
-				o->schedule.adaptive = 0;
+				o->schedule = a;
 			} else if (vc_schedule_parse(optarg, &o->schedule) != VC_OK) {
-				return cli_usage_error("bad schedule '%s': digits xyz or xyzw adding up to at most 10, or 'auto'", optarg);
+				return cli_usage_error("bad schedule '%s': 'auto', 'adaptive', or digits xyz or xyzw adding up to at most 10", optarg);
 			} else {
 				o->auto_schedule = 0;
 			}
@@ -311,7 +313,8 @@ int cli_parse_args(int argc, char **argv, options *o)
 		return cli_usage_error("more than one scene given ('%s')", argv[optind]);
 	if (o->aov_z + o->aov_normal + o->aov_id && o->format == FMT_PNG)
 		return cli_usage_error("%s", "AOVs need the exr format");
-	int levels = vc_schedule_levels(&o->schedule);
+	/* the exact doubling's levels fit themselves to the tile */
+	int levels = vc_schedule_levels(&o->schedule) - o->schedule.certified;
 	if (o->tile && levels > 0 && (1 << (levels - 1)) >= o->tile) {
 		char msg[64];
 		snprintf(msg, sizeof msg, "%d", 1 << (levels - 1));

@@ -3,6 +3,7 @@
  * counts on standard output, the --stats counters on standard error, as
  * text or as one line of JSON.
  */
+#include <stdbool.h>
 #include <errno.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -35,7 +36,7 @@ void cli_print_info(const vc_info *in)
 	printf("tolerance %.3g\n", in->tolerance);
 }
 
-static const char *alg_name[VC_ALG_COUNT] = { "exact", "incl", "neigh", "interp", "adapt" };
+static const char *alg_name[VC_ALG_COUNT] = { "exact", "incl", "neigh", "interp", "adapt", "cert" };
 
 static void print_stats(const vc_stats *st, int w, int h, double write_s)
 {
@@ -57,21 +58,33 @@ static void print_stats(const vc_stats *st, int w, int h, double write_s)
 	fprintf(stderr, "  inclusion tests   %llu (%.2f per pixel)\n",
 	        (unsigned long long)st->inclusion_tests, st->inclusion_tests / px);
 	fprintf(stderr, "  exact re-traces   %llu\n", (unsigned long long)st->retraces);
+	const vc_prune_stats *pr[3] = { &st->prune_tile, &st->prune_sub,
+	                                &st->prune_block };
+	static const char *const pname[3] = { "tiles", "sub-tiles", "blocks" };
+	for (int k = 0; k < 3; k++)
+		fprintf(stderr, "  pruned %-10s %llu regions, %.2f nodes each (max %llu), "
+		        "%llu of one primitive, %llu empty\n", pname[k],
+		        (unsigned long long)pr[k]->regions,
+		        pr[k]->regions ? (double)pr[k]->nodes / (double)pr[k]->regions : 0.0,
+		        (unsigned long long)pr[k]->max_nodes,
+		        (unsigned long long)pr[k]->single, (unsigned long long)pr[k]->empty);
 	if (st->levels == 0)
 		return;
-	fprintf(stderr, "  level stride %8s %8s %8s %8s %8s %10s %10s %8s %8s %7s\n",
+	fprintf(stderr, "  level stride %8s %8s %8s %8s %8s %8s %8s %10s %10s %8s %8s %7s\n",
 	        alg_name[0], alg_name[1], alg_name[2], alg_name[3], alg_name[4],
-	        "surface", "inclusion", "retrace", "bgtrace", "surf/pt");
+	        alg_name[5], "certfied", "surface", "inclusion", "retrace", "bgtrace",
+	        "surf/pt");
 	for (int l = 0; l <= st->levels; l++) {
 		const vc_level_stats *ls = &st->level[l];
 		uint64_t pts = 0;
 		for (int k = 0; k < VC_ALG_COUNT; k++)
 			pts += ls->points[k];
-		fprintf(stderr, "  %5d %6d %8llu %8llu %8llu %8llu %8llu %10llu %10llu %8llu %8llu %7.2f\n",
+		fprintf(stderr, "  %5d %6d %8llu %8llu %8llu %8llu %8llu %8llu %8llu %10llu %10llu %8llu %8llu %7.2f\n",
 		        l, 1 << (st->levels - l),
 		        (unsigned long long)ls->points[0], (unsigned long long)ls->points[1],
 		        (unsigned long long)ls->points[2], (unsigned long long)ls->points[3],
-		        (unsigned long long)ls->points[4],
+		        (unsigned long long)ls->points[4], (unsigned long long)ls->points[5],
+		        (unsigned long long)ls->certified,
 		        (unsigned long long)ls->surface_tests,
 		        (unsigned long long)ls->inclusion_tests,
 		        (unsigned long long)ls->retraces,
@@ -110,22 +123,37 @@ static const counter level_counter[] = {
 	COUNTER(vc_level_stats, adaptive_traced),
 	COUNTER(vc_level_stats, empty_tiles),
 	COUNTER(vc_level_stats, shadow_rays),
+	COUNTER(vc_level_stats, certified),
+	COUNTER(vc_level_stats, certify_tests),
+	COUNTER(vc_level_stats, pruned_background),
+};
+
+static const counter prune_counter[] = {
+	COUNTER(vc_prune_stats, regions),
+	COUNTER(vc_prune_stats, nodes),
+	COUNTER(vc_prune_stats, max_nodes),
+	COUNTER(vc_prune_stats, single),
+	COUNTER(vc_prune_stats, empty),
 };
 
 /* The keys of points[]: the VC_ALG_ constants in lower case, one each
  * (the typedef fails to compile when an algorithm is added or removed). */
 static const char *const json_alg[] = {
-	"exact", "inclusion", "neighbour", "interpolate", "adaptive"
+	"exact", "inclusion", "neighbour", "interpolate", "adaptive", "certified"
 };
 typedef char json_alg_is_complete[
 	sizeof json_alg / sizeof json_alg[0] == VC_ALG_COUNT ? 1 : -1];
 
-static void print_counters(const void *base, const counter *c, size_t n)
+/* Prints the counters as "name":value pairs, each after a comma but the
+ * first when lead is false. */
+static void print_counters(const void *base, const counter *c, size_t n,
+                           bool lead)
 {
 	for (size_t i = 0; i < n; i++) {
 		uint64_t v;
 		memcpy(&v, (const char *)base + c[i].offset, sizeof v);
-		fprintf(stderr, ",\"%s\":%llu", c[i].name, (unsigned long long)v);
+		fprintf(stderr, "%s\"%s\":%llu", i || lead ? "," : "", c[i].name,
+		        (unsigned long long)v);
 	}
 }
 
@@ -137,7 +165,15 @@ static void print_stats_json(const vc_stats *st, int w, int h, double write_s)
 	fprintf(stderr, "{\"width\":%d,\"height\":%d,\"threads\":%d,\"tile\":%d,"
 	        "\"levels\":%d,\"seconds\":%.6f,\"write_seconds\":%.6f",
 	        w, h, st->threads, st->tile, st->levels, st->seconds, write_s);
-	print_counters(st, stats_counter, sizeof stats_counter / sizeof stats_counter[0]);
+	print_counters(st, stats_counter, sizeof stats_counter / sizeof stats_counter[0], true);
+	const vc_prune_stats *pr[3] = { &st->prune_tile, &st->prune_sub,
+	                                &st->prune_block };
+	static const char *const pkey[3] = { "prune_tile", "prune_sub", "prune_block" };
+	for (int k = 0; k < 3; k++) {
+		fprintf(stderr, ",\"%s\":{", pkey[k]);
+		print_counters(pr[k], prune_counter, sizeof prune_counter / sizeof prune_counter[0], false);
+		fputc('}', stderr);
+	}
 	fprintf(stderr, ",\"level\":[");
 	for (int l = 0; l <= st->levels && l <= VC_MAX_LEVELS; l++) {
 		const vc_level_stats *ls = &st->level[l];
@@ -147,7 +183,7 @@ static void print_stats_json(const vc_stats *st, int w, int h, double write_s)
 			fprintf(stderr, "%s\"%s\":%llu", k ? "," : "", json_alg[k],
 			        (unsigned long long)ls->points[k]);
 		fputc('}', stderr);
-		print_counters(ls, level_counter, sizeof level_counter / sizeof level_counter[0]);
+		print_counters(ls, level_counter, sizeof level_counter / sizeof level_counter[0], true);
 		fputc('}', stderr);
 	}
 	fprintf(stderr, "]}\n");

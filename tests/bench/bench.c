@@ -24,6 +24,8 @@
 #include <string.h>
 #include <time.h>
 
+#include <omp.h>
+
 #include "vecino.h"
 
 #define MAX_CODES 32
@@ -92,8 +94,9 @@ static int set_options(const char *code, vc_render_options *o, int threads)
 	vc_render_options_default(o);
 	o->threads = threads;
 	o->tile = tile_side;
-	if (!strcmp(code, "auto")) {
-		o->schedule.inclusion = VC_AUTO_LEVELS;
+	if (!strcmp(code, "adaptive")) {
+		vc_schedule a = { VC_AUTO_LEVELS, 0, 0, 0, 0 };
+		o->schedule = a;
 		o->policy = vc_policy_auto;
 		return 1;
 	}
@@ -211,6 +214,92 @@ static const char *base_name(const char *path)
 	return buf;
 }
 
+/* ---- the floor ------------------------------------------------------------ */
+
+/* What any ray tracer pays per pixel at the least, in the same run, size,
+ * threads, tiles and buffers as the renders: the pixel's ray (the camera
+ * mapping of vecino(5)), one ray-sphere intersection (a sphere around the
+ * scene's bounds), the normal, ambient + Lambert from the scene's first
+ * light, and the stores of the colour, depth and surface ID a render
+ * makes.  Returns the median seconds of runs, after one warm-up. */
+static double floor_seconds(const vc_scene *s, frame *f, int threads, int runs)
+{
+	vc_info in;
+	if (vc_scene_info(s, &in) != VC_OK)
+		return -1;
+	int W = f->fb.width, H = f->fb.height, tile = 64;
+	double w[3], u[3], v[3];
+	for (int k = 0; k < 3; k++)
+		w[k] = in.target[k] - in.eye[k];
+	double lw = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+	for (int k = 0; k < 3; k++)
+		w[k] /= lw;
+	u[0] = w[1] * in.up[2] - w[2] * in.up[1];
+	u[1] = w[2] * in.up[0] - w[0] * in.up[2];
+	u[2] = w[0] * in.up[1] - w[1] * in.up[0];
+	double lu = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+	for (int k = 0; k < 3; k++)
+		u[k] /= lu;
+	v[0] = u[1] * w[2] - u[2] * w[1];
+	v[1] = u[2] * w[0] - u[0] * w[2];
+	v[2] = u[0] * w[1] - u[1] * w[0];
+	double hy = tan(in.fov * 3.14159265358979323846 / 360), hx = hy * W / H;
+	const double *c = in.center;
+	double r = in.radius / 2, light[3] = { in.eye[0], in.eye[1], in.eye[2] };
+	int ntx = (W + tile - 1) / tile, nty = (H + tile - 1) / tile;
+	double t[64];
+	if (runs > 63)
+		runs = 63;
+	for (int run = 0; run <= runs; run++) {
+		double t0 = omp_get_wtime();
+#pragma omp parallel for schedule(dynamic) num_threads(threads > 0 ? threads : omp_get_max_threads())
+		for (int tt = 0; tt < ntx * nty; tt++) {
+			int x0 = tt % ntx * tile, y0 = tt / ntx * tile;
+			for (int y = y0; y < y0 + tile && y < H; y++)
+				for (int x = x0; x < x0 + tile && x < W; x++) {
+					double sx = (2 * (x + 0.5) / W - 1) * hx;
+					double sy = (1 - 2 * (y + 0.5) / H) * hy;
+					double d[3], oc[3];
+					for (int k = 0; k < 3; k++)
+						d[k] = w[k] + sx * u[k] + sy * v[k];
+					double ld = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+					for (int k = 0; k < 3; k++) {
+						d[k] /= ld;
+						oc[k] = in.eye[k] - c[k];
+					}
+					double b = oc[0] * d[0] + oc[1] * d[1] + oc[2] * d[2];
+					double cc = oc[0] * oc[0] + oc[1] * oc[1] + oc[2] * oc[2] - r * r;
+					double disc = b * b - cc;
+					size_t i = (size_t)y * W + x;
+					float *px = &f->fb.rgba[4 * i];
+					if (disc < 0) {
+						px[0] = px[1] = px[2] = 0;
+						px[3] = 1;
+						f->fb.id[i] = -1;
+						continue;
+					}
+					double th = -b - sqrt(disc), p[3], n[3], L[3];
+					for (int k = 0; k < 3; k++) {
+						p[k] = in.eye[k] + th * d[k];
+						n[k] = (p[k] - c[k]) / r;
+						L[k] = light[k] - p[k];
+					}
+					double ll = sqrt(L[0] * L[0] + L[1] * L[1] + L[2] * L[2]);
+					double ndl = (n[0] * L[0] + n[1] * L[1] + n[2] * L[2]) / ll;
+					float g = (float)(0.2 + 0.8 * (ndl > 0 ? ndl : 0));
+					px[0] = 0.8f * g;
+					px[1] = 0.8f * g;
+					px[2] = 0.8f * g;
+					px[3] = 1;
+					f->fb.id[i] = 0;
+				}
+		}
+		if (run > 0)
+			t[run - 1] = omp_get_wtime() - t0;
+	}
+	return median(t, runs);
+}
+
 /* One scene at one size and thread count: 000, then every code. */
 static int bench_scene(vc_scene *s, const char *name, int w, int h, int threads,
                        char **codes, int ncodes, int runs)
@@ -229,6 +318,18 @@ static int bench_scene(vc_scene *s, const char *name, int w, int h, int threads,
 	double t000 = r.seconds;
 	add_row(&r);
 	fprintf(stderr, "  %-10s %4dx%-4d t%d 000  %8.4fs\n", name, w, h, threads, r.seconds);
+	row fl;
+	memset(&fl, 0, sizeof fl);
+	snprintf(fl.scene, sizeof fl.scene, "%s", name);
+	snprintf(fl.code, sizeof fl.code, "floor");
+	fl.w = w;
+	fl.h = h;
+	fl.threads = r.threads;
+	fl.seconds = floor_seconds(s, &f, threads, runs);
+	fl.pct = 100 * fl.seconds / t000;
+	fl.wrong_pct = -1;
+	add_row(&fl);
+	fprintf(stderr, "  %-10s %4dx%-4d t%d floor %7.4fs\n", name, w, h, threads, fl.seconds);
 	for (int c = 0; c < ncodes; c++) {
 		if (!measure(s, name, codes[c], threads, runs, &f, &r)) {
 			fprintf(stderr, "bench: %s %s: render failed\n", name, codes[c]);

@@ -8,7 +8,8 @@
  *
  * Every case is a scene text rendered through the public API
  * (vc_scene_parse, vc_render with depth, normal and ID buffers) under the
- * schedules 000, 600, 222, 060, 006 and auto, and judged pixel by pixel
+ * schedules 000, auto (the exact default), 600, 222, 060, 006 and
+ * adaptive (2002/3001 per tile), and judged pixel by pixel
  * against an answer worked out by hand:
  *  - at a few chosen pixels, literal numbers (the probes: hit distance,
  *    normal), checked on the exact trace in double precision;
@@ -30,7 +31,12 @@
  *
  * The exact renderer (000) must have no wrong and no off pixel on every
  * case and must pass every probe; so must 600 on convex solids, which
- * doubling.c documents as exact.  The other schedules are only counted.
+ * doubling.c documents as exact.  The default, auto, must moreover give
+ * 000's picture bit for bit (colour, depth, normal and ID of every pixel):
+ * a pixel that differs in any of them counts as wrong.  The other
+ * schedules are only counted: the thin-feature family (poles, bars,
+ * wires, holes, edge-on walls and small solids at every phase of the
+ * coarse lattice and across tile edges) shows what they lose.
  *
  * Tolerances, and why:
  *  - depth 1e-6 relative, normal 1e-5, colour 1e-6 on the buffers: they
@@ -72,11 +78,11 @@
 #include "quadric.h"
 #include "vec.h"
 
-#define NSCHED 6
+#define NSCHED 7
 static const char *const sched_name[NSCHED] = {
-	"000", "600", "222", "060", "006", "auto"
+	"000", "auto", "600", "222", "060", "006", "adaptive"
 };
-enum { S_EXACT = 0, S_600 = 1 };
+enum { S_EXACT = 0, S_AUTO = 1, S_600 = 2, S_ADAPTIVE = 6 };
 
 /* ---- small utilities -------------------------------------------------- */
 
@@ -1693,6 +1699,259 @@ static void sc_acne(hcase *c, sbuf *b)
  * the primitive (sphere: centre, radius; cone: from, to, r0, r1; box: min,
  * max); k[20..] the case's own numbers. */
 
+/* ---- the thin-feature family ------------------------------------------
+ *
+ * Features of 0.5 to 4 pixels at every phase of the default's coarse
+ * lattice (stride 16) and across tile edges (64): the camera looks along
+ * +y from (0, -D, 0) with z up, so a world point (x, y, z) is seen at
+ * pixel column u = W/2 (1 + x / (a h (D + y))) - 0.5 + 0.5 (pixel centres
+ * at integer + 0.5 in u) and row likewise; thin_x() inverts that.  The
+ * features are boxes, cylinders and spheres, the solid is the union of
+ * the positive ones minus the union of the negative ones; the reference
+ * traces them with the interval code above, each only where its screen
+ * extent (kept beside it) can reach the pixel. */
+
+enum { TP_BOX, TP_CYL, TP_SPHERE };
+
+typedef struct tprim {
+	int kind;
+	bool neg;
+	double a[3], b[3], r;     /* box lo, hi; cylinder ends, radius; centre */
+	double u0, u1, v0, v1;    /* the pixel columns and rows it may cover */
+} tprim;
+
+#define THIN_MAX 512
+static tprim thin_p[THIN_MAX];
+static int thin_n;
+
+#define THIN_D 50.0
+#define THIN_FOV 20.0
+
+/* World x (or z, for rows) at depth y of image coordinate u (pixels, the
+ * left edge of column 0 at u = 0) on an axis of n pixels of an image of
+ * height h. */
+static double thin_x(double u, int n, int h, double y)
+{
+	double th = tan(THIN_FOV * 3.14159265358979323846 / 360);
+	return (2 * u / n - 1) * th * ((double)n / h) * (THIN_D + y);
+}
+
+/* Adds a feature; the pixels it may cover come from projecting the
+ * corners of its bounding box (pixel coordinates, as thin_x's u). */
+static void thin_add(int kind, bool neg, const double a[3], const double b[3],
+                     double r, int w, int h)
+{
+	if (thin_n >= THIN_MAX) {
+		fprintf(stderr, "hard: too many thin features\n");
+		exit(2);
+	}
+	tprim *t = &thin_p[thin_n++];
+	t->kind = kind;
+	t->neg = neg;
+	v3_copy(t->a, a);
+	v3_copy(t->b, b);
+	t->r = r;
+	double lo[3], hi[3], pad = kind == TP_BOX ? 0 : r;
+	for (int k = 0; k < 3; k++) {
+		double b2 = kind == TP_SPHERE ? a[k] : b[k];
+		lo[k] = fmin(a[k], b2) - pad;
+		hi[k] = fmax(a[k], b2) + pad;
+	}
+	double th = tan(THIN_FOV * 3.14159265358979323846 / 360);
+	t->u0 = t->v0 = INFINITY;
+	t->u1 = t->v1 = -INFINITY;
+	for (int k = 0; k < 8; k++) {
+		double x = k & 1 ? hi[0] : lo[0], y = k & 2 ? hi[1] : lo[1];
+		double z = k & 4 ? hi[2] : lo[2];
+		if (THIN_D + y <= 0) {
+			t->u0 = t->v0 = -INFINITY;
+			t->u1 = t->v1 = INFINITY;
+			return;
+		}
+		double u = (x / (th * ((double)w / h) * (THIN_D + y)) + 1) * w / 2;
+		double v = (1 - z / (th * (THIN_D + y))) * h / 2;
+		t->u0 = fmin(t->u0, u - 2);
+		t->u1 = fmax(t->u1, u + 2);
+		t->v0 = fmin(t->v0, v - 2);
+		t->v1 = fmax(t->v1, v + 2);
+	}
+}
+
+static void thin_scene_text(const hcase *c, sbuf *b)
+{
+	const double eye[3] = { 0, -THIN_D, 0 }, tgt[3] = { 0, 0, 0 };
+	cam_text(b, c->w, c->h, eye, tgt, UPZ, THIN_FOV);
+	sb_add(b, "light { position 20 -60 30 }\nobject difference {\n union {\n");
+	for (int neg = 0; neg < 2; neg++) {
+		if (neg)
+			sb_add(b, " }\n union {\n  box { min 1e3 1e3 1e3 max 1001 1001 1001 }\n");
+		for (int i = 0; i < thin_n; i++) {
+			const tprim *t = &thin_p[i];
+			if (t->neg != (neg != 0))
+				continue;
+			if (t->kind == TP_BOX) {
+				sb_add(b, "  box { min");
+				sb_v3(b, t->a[0], t->a[1], t->a[2]);
+				sb_add(b, "max");
+				sb_v3(b, t->b[0], t->b[1], t->b[2]);
+				sb_add(b, "}\n");
+			} else if (t->kind == TP_CYL) {
+				sb_add(b, "  cylinder { from");
+				sb_v3(b, t->a[0], t->a[1], t->a[2]);
+				sb_add(b, "to");
+				sb_v3(b, t->b[0], t->b[1], t->b[2]);
+				sb_add(b, "radius %.17g }\n", t->r);
+			} else {
+				sb_add(b, "  sphere { center");
+				sb_v3(b, t->a[0], t->a[1], t->a[2]);
+				sb_add(b, "radius %.17g }\n", t->r);
+			}
+		}
+	}
+	sb_add(b, " }\n}\n");
+}
+
+static void rf_thin(const hcase *c, const double o[3], const double d[3],
+                    answer *a)
+{
+	/* the pixel this ray belongs to, from its direction */
+	double th = tan(THIN_FOV * 3.14159265358979323846 / 360);
+	double u = (d[0] / d[1] / (th * (double)c->w / c->h) + 1) * c->w / 2;
+	double v = (1 - d[2] / d[1] / th) * c->h / 2;
+	spans acc[2], one, tmp;
+	sp_empty(&acc[0]);
+	sp_empty(&acc[1]);
+	for (int i = 0; i < thin_n; i++) {
+		const tprim *t = &thin_p[i];
+		if (u < t->u0 || u > t->u1 || v < t->v0 || v > t->v1)
+			continue;
+		if (t->kind == TP_BOX)
+			iv_box(o, d, t->a, t->b, c->eps, &one);
+		else if (t->kind == TP_CYL)
+			iv_cone(o, d, t->a, t->b, t->r, t->r, c->eps, &one);
+		else
+			iv_sphere(o, d, t->a, t->r, c->eps, &one);
+		iv_op(OP_UNION, &acc[t->neg], &one, c->eps, &tmp);
+		acc[t->neg] = tmp;
+	}
+	iv_op(OP_DIFF, &acc[0], &acc[1], c->eps, &tmp);
+	first_hit(&tmp, c->tmin, c->eps, a);
+}
+
+/* The far wall behind everything, at depth y = 20. */
+static void thin_wall(const hcase *c)
+{
+	double y = 20, x = thin_x(c->w + 4, c->w, c->h, y);
+	double z = thin_x(c->h + 4, c->h, c->h, y);
+	const double lo[3] = { -x, y, -z }, hi[3] = { x, y + 1, z };
+	thin_add(TP_BOX, false, lo, hi, 0, c->w, c->h);
+}
+
+/* k[20]: width in pixels; k[21]: 0 poles, 1 bars, 2 edge-on walls, 3
+ * cylinders (wires, diagonal), 4 holes through a plate, 5 small spheres
+ * alone, 6 small cubes before the wall; k[22]: spacing in pixels (coprime
+ * with 16, so the 16 features meet every phase); k[23]: sub-pixel offset;
+ * k[24]: 1 for the far wall. */
+static void sc_thin(hcase *c, sbuf *b)
+{
+	int kind = (int)c->k[21], n = 16;
+	double wpx = c->k[20], sp = c->k[22], off = c->k[23];
+	if (c->k[25] > 0) {
+		c->w = (int)c->k[25];
+		c->h = (int)c->k[26];
+		n = (int)c->k[27];
+	} else if (kind == 1) {
+		c->w = 97;
+		c->h = (int)(n * sp + 5);
+	} else {
+		c->w = (int)(n * sp + 5);
+		c->h = kind == 3 ? c->w : 97;
+	}
+	thin_n = 0;
+	if (c->k[24] > 0)
+		thin_wall(c);
+	double y = 0, zt = thin_x(c->h + 4, c->h, c->h, y);
+	double xt = thin_x(c->w + 4, c->w, c->w, y) * c->w / c->h;
+	for (int i = 0; i < n; i++) {
+		/* widths from 0.5 to 4 px when k[20] is 0 */
+		double w = wpx > 0 ? wpx : 0.5 + 3.5 * (i % 8) / 7.0;
+		double e0 = 2 + i * sp + off, e1 = e0 + w;
+		if (kind == 0 || kind == 2) {
+			double x0 = thin_x(e0, c->w, c->h, y), x1 = thin_x(e1, c->w, c->h, y);
+			double depth = kind == 2 ? 8 : 0.3;
+			const double lo[3] = { x0, y, -zt }, hi[3] = { x1, y + depth, zt };
+			thin_add(TP_BOX, false, lo, hi, 0, c->w, c->h);
+		} else if (kind == 1) {
+			/* rows count down in z */
+			double z1 = -thin_x(e0, c->h, c->h, y), z0 = -thin_x(e1, c->h, c->h, y);
+			const double lo[3] = { -xt, y, z0 }, hi[3] = { xt, y + 0.3, z1 };
+			thin_add(TP_BOX, false, lo, hi, 0, c->w, c->h);
+		} else if (kind == 3) {
+			/* a diagonal wire of diameter w from the top edge */
+			double r = (thin_x(e1, c->w, c->h, y) - thin_x(e0, c->w, c->h, y)) / 2;
+			double xa = thin_x(e0 + w / 2, c->w, c->h, y);
+			const double a[3] = { xa - 2 * zt, y, zt }, bb[3] = { xa + 2 * zt, y, -3 * zt };
+			thin_add(TP_CYL, false, a, bb, r, c->w, c->h);
+		} else if (kind == 4 || kind == 5 || kind == 6) {
+			/* a disc (hole, sphere, cube) of diameter w on the middle row */
+			double cu = e0 + w / 2, cv = c->h / 2.0 + 0.5 + off * (i % 3);
+			double cx = thin_x(cu, c->w, c->h, y);
+			double cz = -thin_x(cv, c->h, c->h, y);
+			double r = (thin_x(e1, c->w, c->h, y) - thin_x(e0, c->w, c->h, y)) / 2;
+			if (kind == 4) {
+				const double a[3] = { cx, y - 1, cz }, bb[3] = { cx, y + 2, cz };
+				thin_add(TP_CYL, true, a, bb, r, c->w, c->h);
+			} else if (kind == 5) {
+				const double a[3] = { cx, y, cz };
+				thin_add(TP_SPHERE, false, a, a, r, c->w, c->h);
+			} else {
+				const double lo[3] = { cx - r, y - r, cz - r }, hi[3] = { cx + r, y + r, cz + r };
+				thin_add(TP_BOX, false, lo, hi, 0, c->w, c->h);
+			}
+		}
+	}
+	if (kind == 4) {
+		/* the plate the holes go through, 1 thick, in front of the wall */
+		const double lo[3] = { -xt, y, -zt }, hi[3] = { xt, y + 1, zt };
+		thin_add(TP_BOX, false, lo, hi, 0, c->w, c->h);
+	}
+	thin_scene_text(c, b);
+}
+
+/* Poles straddling tile edges and corners: boxes and cubes of 1 to 3
+ * pixels centred on columns and rows 63.5, 64, 64.5 and 128 of a 193 x
+ * 193 image, and cubes on the corners (64, 64), (128, 128). */
+static void sc_thin_tiles(hcase *c, sbuf *b)
+{
+	c->w = c->h = 193;
+	thin_n = 0;
+	thin_wall(c);
+	double y = 0, zt = thin_x(c->h + 4, c->h, c->h, y);
+	const double at[6] = { 63.5, 64, 64.5, 128, 127.7, 128.4 };
+	for (int i = 0; i < 6; i++) {
+		double w = 1 + i % 3, e0 = at[i] - w / 2, e1 = at[i] + w / 2;
+		double x0 = thin_x(e0, c->w, c->h, y), x1 = thin_x(e1, c->w, c->h, y);
+		const double lo[3] = { x0, y, -zt }, hi[3] = { x1, y + 0.3, i < 3 ? 0 : zt };
+		thin_add(TP_BOX, false, lo, hi, 0, c->w, c->h);
+		/* and a bar across, right of the poles */
+		double z1 = -thin_x(e0, c->h, c->h, y), z0 = -thin_x(e1, c->h, c->h, y);
+		double xl = thin_x(150, c->w, c->h, y), xr = thin_x(190, c->w, c->h, y);
+		const double lo2[3] = { xl, y, z0 }, hi2[3] = { xr, y + 0.3, z1 };
+		thin_add(TP_BOX, false, lo2, hi2, 0, c->w, c->h);
+	}
+	for (int i = 0; i < 2; i++) {
+		double cu = 64 + 64 * i, r = thin_x(cu + 1, c->w, c->h, y) -
+		                                thin_x(cu, c->w, c->h, y);
+		double cx = thin_x(cu, c->w, c->h, y), cz = -thin_x(cu, c->h, c->h, y);
+		const double lo[3] = { cx - r, y - 4, cz - r }, hi[3] = { cx + r, y - 2, cz + r };
+		thin_add(TP_BOX, false, lo, hi, 0, c->w, c->h);
+	}
+	thin_scene_text(c, b);
+}
+
+#define THIN(kind, w, sp, off, wall) \
+	[20] = w, [21] = kind, [22] = sp, [23] = off, [24] = wall
+
 #define VIEW(ex, ey, ez, tx, ty, tz, ux, uy, uz) \
 	[0] = ex, [1] = ey, [2] = ez, [3] = tx, [4] = ty, [5] = tz, \
 	[6] = ux, [7] = uy, [8] = uz
@@ -1961,6 +2220,47 @@ static hcase cases[] = {
 	     "the same moved by (0,-6e6,8e6) (|T| = 1e7)",
 	     sc_acne, rf_acne, NULL, 1e-7, 0,
 	     [20] = 0, [21] = -6e6, [22] = 8e6),
+	CASE("thin-poles-0.5px", "16 poles 0.5 px wide before a wall, at every "
+	     "phase of the 16-pixel lattice", sc_thin, rf_thin, NULL, 1e-9, 0,
+	     THIN(0, 0.5, 13, 0.3, 1)),
+	CASE("thin-poles-1px", "16 poles 1 px wide, every phase", sc_thin,
+	     rf_thin, NULL, 1e-9, 0, THIN(0, 1, 13, 0.3, 1)),
+	CASE("thin-poles-1.5px", "16 poles 1.5 px wide, every phase", sc_thin,
+	     rf_thin, NULL, 1e-9, 0, THIN(0, 1.5, 13, 0.1, 1)),
+	CASE("thin-poles-2px", "16 poles 2 px wide, every phase", sc_thin,
+	     rf_thin, NULL, 1e-9, 0, THIN(0, 2, 13, 0.3, 1)),
+	CASE("thin-poles-3px", "16 poles 3 px wide, every phase", sc_thin,
+	     rf_thin, NULL, 1e-9, 0, THIN(0, 3, 13, 0.7, 1)),
+	CASE("thin-poles-4px", "16 poles 4 px wide, every phase", sc_thin,
+	     rf_thin, NULL, 1e-9, 0, THIN(0, 4, 13, 0.3, 1)),
+	CASE("thin-poles-on-edges", "poles whose edges fall on pixel centres",
+	     sc_thin, rf_thin, NULL, 1e-9, 0, THIN(0, 1, 13, 0.5, 1)),
+	CASE("thin-poles-alone", "poles 0.5-4 px with no wall behind", sc_thin,
+	     rf_thin, NULL, 1e-9, 0, THIN(0, 0, 13, 0.3, 0)),
+	CASE("thin-bars", "horizontal bars 0.5-4 px, every phase of the rows",
+	     sc_thin, rf_thin, NULL, 1e-9, 0, THIN(1, 0, 13, 0.3, 1)),
+	CASE("thin-walls-edge-on", "walls 0.5-4 px thick seen edge-on, 8 deep",
+	     sc_thin, rf_thin, NULL, 1e-9, 0, THIN(2, 0, 13, 0.3, 1)),
+	CASE("thin-wires", "diagonal wires 0.5-4 px across", sc_thin, rf_thin,
+	     NULL, 1e-9, 0, THIN(3, 0, 13, 0.3, 1)),
+	CASE("thin-holes", "holes 1-3 px across through a plate before a wall",
+	     sc_thin, rf_thin, NULL, 1e-9, 0, [20] = 0, [21] = 4, [22] = 13,
+	     [23] = 0.3, [24] = 1),
+	CASE("thin-holes-1px", "holes 1 px across, every phase", sc_thin,
+	     rf_thin, NULL, 1e-9, 0, THIN(4, 1, 13, 0.3, 1)),
+	CASE("thin-spheres-alone", "spheres 0.5-4 px across against the "
+	     "background", sc_thin, rf_thin, NULL, 1e-9, 0, THIN(5, 0, 13, 0.3, 0)),
+	CASE("thin-cubes-fig13", "cubes 0.5-4 px before a wall that every "
+	     "neighbour sees (the paper's Fig. 13-14)", sc_thin, rf_thin, NULL,
+	     1e-9, 0, THIN(6, 0, 13, 0.3, 1)),
+	CASE("thin-tile-edges", "poles, bars and cubes across tile edges and "
+	     "corners (64, 128)", sc_thin_tiles, rf_thin, NULL, 1e-9, 0, [20] = 0),
+	CASE("thin-1080p", "100 poles 0.5-4 px at 19-px spacing over a "
+	     "1920 x 1080 picture", sc_thin, rf_thin, NULL, 1e-9, 0,
+	     THIN(0, 0, 19, 0.3, 1), [25] = 1920, [26] = 1080, [27] = 100),
+	CASE("thin-odd-size", "poles 0.5-4 px in a 333 x 121 picture", sc_thin,
+	     rf_thin, NULL, 1e-9, 0, THIN(0, 0, 19, 0.45, 1), [25] = 333,
+	     [26] = 121, [27] = 17),
 };
 
 #define NCASES (sizeof cases / sizeof cases[0])
@@ -2122,8 +2422,10 @@ static void render_with(const vc_scene *s, int sched, image *im, vc_stats *st)
 {
 	vc_render_options o;
 	vc_render_options_default(&o);
-	if (sched == NSCHED - 1) {
-		o.schedule.inclusion = VC_AUTO_LEVELS;  /* as `--schedule auto` */
+	if (sched == S_ADAPTIVE) {
+		/* as `--schedule adaptive` */
+		vc_schedule a = { VC_AUTO_LEVELS, 0, 0, 0, 0 };
+		o.schedule = a;
 		o.policy = vc_policy_auto;
 	} else if (vc_schedule_parse(sched_name[sched], &o.schedule)) {
 		fprintf(stderr, "hard: bad schedule\n");
@@ -2205,6 +2507,15 @@ static bool check_probes(hcase *c, vc_scene *s, const image *im, char *msg,
 	return ok;
 }
 
+/* Whether pixel i of a and b holds the same bits in every buffer. */
+static bool same_pixel(const image *a, const image *b, size_t i)
+{
+	return !memcmp(&a->fb.rgba[4 * i], &b->fb.rgba[4 * i], 4 * sizeof(float)) &&
+	       !memcmp(&a->fb.depth[i], &b->fb.depth[i], sizeof(float)) &&
+	       !memcmp(&a->fb.normal[3 * i], &b->fb.normal[3 * i], 3 * sizeof(float)) &&
+	       a->fb.id[i] == b->fb.id[i];
+}
+
 static int run_case(hcase *c, bool quiet)
 {
 	sbuf b;
@@ -2245,21 +2556,30 @@ static int run_case(hcase *c, bool quiet)
 			if (verbose && ans[i].kind == A_EITHER)
 				fprintf(stderr, "  %s: (%d,%d) ambiguous\n", c->name, x, y);
 		}
-	image im;
+	image im, ex;
 	image_alloc(&im, c->w, c->h);
+	image_alloc(&ex, c->w, c->h);
 	bool ok = true;
 	for (int k = 0; k < NSCHED; k++) {
 		vc_stats stats;
-		render_with(s, k, &im, &stats);
+		render_with(s, k, k == S_EXACT ? &ex : &im, &stats);
+		const image *got = k == S_EXACT ? &ex : &im;
 		tally *t = &c->res[k];
 		t->ran = true;
 		t->wrong = t->off = 0;
 		t->ms = stats.seconds * 1e3;
-		bool must = k == S_EXACT || (k == S_600 && (c->flags & F_CONVEX));
+		bool must = k == S_EXACT || k == S_AUTO ||
+		            (k == S_600 && (c->flags & F_CONVEX));
 		char why[300];
 		for (size_t i = 0; i < npx; i++) {
-			int v = judge(c, s, &im, i, rays[i], rays[i] + 3, &ans[i], why,
+			int v = judge(c, s, got, i, rays[i], rays[i] + 3, &ans[i], why,
 			              sizeof why);
+			if (k == S_AUTO && v != PX_WRONG && !same_pixel(&ex, &im, i)) {
+				snprintf(why, sizeof why, "differs from 000: id %d/%d "
+				         "depth %.9g/%.9g", im.fb.id[i], ex.fb.id[i],
+				         im.fb.depth[i], ex.fb.depth[i]);
+				v = PX_WRONG;
+			}
 			if (v == PX_OK && k == S_EXACT && (c->flags & F_MERGED) &&
 			    ans[i].kind == A_HIT) {
 				double p[3];
@@ -2289,7 +2609,7 @@ static int run_case(hcase *c, bool quiet)
 		}
 		if (k == S_EXACT) {
 			char pm[400];
-			if (!check_probes(c, s, &im, pm, sizeof pm) && ok) {
+			if (!check_probes(c, s, &ex, pm, sizeof pm) && ok) {
 				snprintf(msg, sizeof msg, "000: %s", pm);
 				ok = false;
 			}
@@ -2300,6 +2620,7 @@ static int run_case(hcase *c, bool quiet)
 		}
 	}
 	image_free(&im);
+	image_free(&ex);
 	free(ans);
 	free(rays);
 	vc_scene_destroy(s);

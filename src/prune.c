@@ -1,0 +1,547 @@
+/*
+ * prune.c - per-region pruning of the CSG tree (in the spirit of Keeter's
+ * per-tile pruning of implicit surfaces, applied to rays).
+ *
+ * Footprints.  Every primitive gets a convex box around it, inflated well
+ * beyond the rounding of its half-space tests: the parallelepiped of its
+ * own planes for a box, its local frame's box for a sphere, cylinder or
+ * cone, and the cube around its envelope sphere.  Where the box lies in
+ * front of the eye, the central projection of its corners bounds every ray
+ * that can meet the primitive; a ray outside that rectangle (by a margin of
+ * a hundredth of a pixel) misses it, so at every point of such a ray the
+ * primitive classifies as outside.  A node's rectangle follows from its
+ * children's (union: their bounding box; intersection: their overlap;
+ * difference: the left one's).  Replacing by the empty set the nodes a
+ * region's rays cannot meet then changes no answer of the inclusion test
+ * and no candidate that could win, for any ray of the region: the pruned
+ * tree is exact, not an approximation.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "prune.h"
+#include "quadric.h"
+#include "vec.h"
+
+static const prune_rect whole = { -INFINITY, -INFINITY, INFINITY, INFINITY };
+static const prune_rect nothing = { INFINITY, INFINITY, -INFINITY, -INFINITY };
+
+static bool rect_empty(const prune_rect *a)
+{
+	return a->x0 > a->x1 || a->y0 > a->y1;
+}
+
+static prune_rect rect_meet(prune_rect a, const prune_rect *b)
+{
+	a.x0 = fmax(a.x0, b->x0);
+	a.y0 = fmax(a.y0, b->y0);
+	a.x1 = fmin(a.x1, b->x1);
+	a.y1 = fmin(a.y1, b->y1);
+	return a;
+}
+
+static prune_rect rect_join(prune_rect a, const prune_rect *b)
+{
+	if (rect_empty(&a))
+		return *b;
+	if (rect_empty(b))
+		return a;
+	a.x0 = fmin(a.x0, b->x0);
+	a.y0 = fmin(a.y0, b->y0);
+	a.x1 = fmax(a.x1, b->x1);
+	a.y1 = fmax(a.y1, b->y1);
+	return a;
+}
+
+/* NaN-safe: a rectangle with NaN in it meets everything. */
+static bool rect_meets(const prune_rect *a, const prune_rect *r)
+{
+	return !(a->x1 < r->x0 || a->x0 > r->x1 || a->y1 < r->y0 || a->y0 > r->y1);
+}
+
+/* The pixel rectangle of the rays that may meet the convex hull of pts. */
+static prune_rect project(const cam_basis *c, const double (*pts)[3], int n)
+{
+	prune_rect r = nothing;
+	for (int i = 0; i < n; i++) {
+		double v[3];
+		v3_sub(v, pts[i], c->eye);
+		double z = v3_dot(v, c->w), len = v3_len(v);
+		/* a corner beside or behind the eye: rays in every direction */
+		if (!(z > 1e-9 * len) || !isfinite(z))
+			return whole;
+		double sx = v3_dot(v, c->u) / z, sy = v3_dot(v, c->v) / z;
+		double px = (sx / c->sx + 1) * c->width / 2 - 0.5;
+		double py = (1 - sy / c->sy) * c->height / 2 - 0.5;
+		r.x0 = fmin(r.x0, px);
+		r.x1 = fmax(r.x1, px);
+		r.y0 = fmin(r.y0, py);
+		r.y1 = fmax(r.y1, py);
+	}
+	/* the rounding of the pixel rays and of the projection itself */
+	double mx = 0.01 + 1e-9 * (fabs(r.x0) + fabs(r.x1));
+	double my = 0.01 + 1e-9 * (fabs(r.y0) + fabs(r.y1));
+	r.x0 -= mx;
+	r.x1 += mx;
+	r.y0 -= my;
+	r.y1 += my;
+	if (!isfinite(r.x0 + r.x1 + r.y0 + r.y1))
+		return whole;
+	return r;
+}
+
+/* The 8 corners of the local box lo..hi mapped to the world by inv. */
+static void box_corners(const double inv[12], const double lo[3],
+                        const double hi[3], double out[8][3])
+{
+	for (int k = 0; k < 8; k++) {
+		double q[3] = { k & 1 ? hi[0] : lo[0], k & 2 ? hi[1] : lo[1],
+		                k & 4 ? hi[2] : lo[2] };
+		m34_point(out[k], inv, q);
+	}
+}
+
+static double frobenius(const double m[12])
+{
+	double f = 0;
+	for (int i = 0; i < 12; i++)
+		if (i % 4 != 3)
+			f += m[i] * m[i];
+	return sqrt(f);
+}
+
+/* The half-space N.(p - at) <= D of ref, pushed out by margin, about the
+ * point at (the surfaces' anchors keep their digits there). */
+static void outer_plane(const vc_scene *s, const surfref *r, const double at[3],
+                        double margin, double N[3], double *D)
+{
+	const surface *sf = &s->surf[r->surf];
+	double k = r->sign > 0 ? 1 : -1, shift[3];
+	v3_sub(shift, sf->o, at);
+	v3_scale(N, sf->n, k);
+	*D = k * (sf->rel[0] - v3_dot(sf->n, shift)) + margin;
+}
+
+/* The margin by which a primitive's box is inflated: far beyond the
+ * rounding of any half-space test near it. */
+static double world_margin(const vc_scene *s, const sphere_env *e,
+                           const double at[3])
+{
+	return 4 * s->tol + 64 * DBL_EPSILON * (v3_dist(e->c, at) + e->r);
+}
+
+/* Corners of a convex box around primitive pr; 0 when it has none. */
+static int prim_box(const vc_scene *s, const prim *pr, const sphere_env *e,
+                    double out[8][3])
+{
+	const surfref *refs = &s->refs[pr->first];
+	if (pr->count < 1)
+		return 0;
+	const surface *q = &s->surf[refs[0].surf];
+	const double *at = q->o;
+	double margin = world_margin(s, e, at);
+	if (pr->kind == B_BOX && pr->count == 6) {
+		double N[6][3], D[6];
+		for (int i = 0; i < 6; i++) {
+			if (s->surf[refs[i].surf].kind != SURF_PLANE)
+				return 0;
+			outer_plane(s, &refs[i], at, margin, N[i], &D[i]);
+		}
+		for (int k = 0; k < 8; k++) {
+			int a = k & 1, b = 2 + (k >> 1 & 1), c = 4 + (k >> 2 & 1);
+			double bc[3], ca[3], ab[3];
+			v3_cross(bc, N[b], N[c]);
+			v3_cross(ca, N[c], N[a]);
+			v3_cross(ab, N[a], N[b]);
+			double det = v3_dot(N[a], bc);
+			if (!(fabs(det) > 1e-6))
+				return 0;
+			for (int i = 0; i < 3; i++)
+				out[k][i] = at[i] + (D[a] * bc[i] + D[b] * ca[i] +
+				                     D[c] * ab[i]) / det;
+		}
+		return 8;
+	}
+	/* the anchored local map x -> L x + rel, x = p - at, and its inverse */
+	double amap[12], inv[12];
+	for (int i = 0; i < 3; i++) {
+		for (int j = 0; j < 3; j++)
+			amap[4 * i + j] = q->m[4 * i + j];
+		amap[4 * i + 3] = q->rel[i];
+	}
+	if (q->kind == SURF_PLANE || !m34_invert(inv, amap))
+		return 0;
+	/* local rounding: the map's gain times the size of the coordinates */
+	double mu = 1e-9 + 64 * DBL_EPSILON *
+	            (frobenius(q->m) * (v3_dist(e->c, at) + e->r) +
+	             v3_len(q->rel));
+	if (!(mu < 1e-3))
+		return 0;
+	double lo[3], hi[3];
+	int n = 0;
+	if (pr->kind == B_SPHERE && pr->count == 1 && q->kind == SURF_SPHERE) {
+		v3_set(lo, -1 - mu, -1 - mu, -1 - mu);
+		v3_set(hi, 1 + mu, 1 + mu, 1 + mu);
+		n = 8;
+	} else if ((pr->kind == B_CYLINDER || pr->kind == B_CONE) &&
+	           pr->count == 3 &&
+	           (q->kind == SURF_CYLINDER || q->kind == SURF_CONE)) {
+		/* the caps cut the local axis a + z b (about at) at z0, z1 */
+		double a[3], b[3], z[2];
+		double o0[3] = { 0, 0, 0 }, o1[3] = { 0, 0, 1 };
+		m34_point(a, inv, o0);
+		m34_point(b, inv, o1);
+		v3_sub(b, b, a);
+		for (int i = 0; i < 2; i++) {
+			if (s->surf[refs[1 + i].surf].kind != SURF_PLANE)
+				return 0;
+			double N[3], D;
+			outer_plane(s, &refs[1 + i], at, margin, N, &D);
+			double nb = v3_dot(N, b);
+			if (!(fabs(nb) > 1e-12 * v3_len(b)))
+				return 0;
+			z[i] = (D - v3_dot(N, a)) / nb;
+		}
+		double z0 = fmin(z[0], z[1]), z1 = fmax(z[0], z[1]);
+		double rxy = q->kind == SURF_CYLINDER ? 1 : fmax(fabs(z0), fabs(z1));
+		rxy = rxy * (1 + mu) + mu;
+		v3_set(lo, -rxy, -rxy, z0 - mu * (1 + fabs(z0)));
+		v3_set(hi, rxy, rxy, z1 + mu * (1 + fabs(z1)));
+		if (!isfinite(lo[2] + hi[2] + rxy))
+			return 0;
+		n = 8;
+	}
+	if (n == 0)
+		return 0;
+	box_corners(inv, lo, hi, out);
+	for (int k = 0; k < 8; k++)
+		v3_add(out[k], out[k], at);
+	return 8;
+}
+
+static prune_rect leaf_rect(const vc_scene *s, const cam_basis *c,
+                            const node *nd)
+{
+	const sphere_env *e = &nd->env;
+	if (e->r < 0)
+		return nothing;
+	if (!(e->r < INFINITY))
+		return whole;
+	double pts[8][3];
+	double h = e->r + 2 * s->tol;
+	for (int k = 0; k < 8; k++)
+		v3_set(pts[k], e->c[0] + (k & 1 ? h : -h), e->c[1] + (k & 2 ? h : -h),
+		       e->c[2] + (k & 4 ? h : -h));
+	prune_rect r = project(c, (const double (*)[3])pts, 8);
+	if (nd->op == N_LEAF &&
+	    prim_box(s, &s->prims[nd->left], e, pts) == 8) {
+		prune_rect b = project(c, (const double (*)[3])pts, 8);
+		r = rect_meet(r, &b);
+	}
+	return r;
+}
+
+vc_status prune_setup(const vc_scene *s, const cam_basis *cam, prune_ctx *pc)
+{
+	pc->nnodes = s->nnodes;
+	pc->nsurf = s->nsurf;
+	pc->fp = vc__alloc(s, sizeof(prune_rect) * (size_t)s->nnodes);
+	pc->gain = vc__alloc(s, sizeof(double) * (size_t)s->nsurf);
+	pc->feye = vc__alloc(s, sizeof(double) * (size_t)s->nsurf);
+	if (!pc->fp || !pc->gain || !pc->feye) {
+		prune_free(s, pc);
+		return VC_ERR_NOMEM;
+	}
+	for (int32_t i = 0; i < s->nsurf; i++) {
+		pc->gain[i] = s->surf[i].kind == SURF_PLANE ? 1 : frobenius(s->surf[i].m);
+		pc->feye[i] = quad_eval(&s->surf[i], cam->eye);
+	}
+	for (int32_t i = 0; i < s->nnodes; i++) {
+		const node *nd = &s->nodes[i];
+		prune_rect r = leaf_rect(s, cam, nd);
+		if (nd->op != N_LEAF) {
+			const prune_rect *l = &pc->fp[nd->left], *rr = &pc->fp[nd->right];
+			prune_rect k = nd->op == N_UNION ? rect_join(*l, rr) :
+			               nd->op == N_INTERSECTION ? rect_meet(*l, rr) : *l;
+			r = rect_meet(r, &k);
+		}
+		pc->fp[i] = r;
+	}
+	return VC_OK;
+}
+
+void prune_free(const vc_scene *s, prune_ctx *pc)
+{
+	vc__free(s, pc->fp, sizeof(prune_rect) * (size_t)pc->nnodes);
+	vc__free(s, pc->gain, sizeof(double) * (size_t)pc->nsurf);
+	vc__free(s, pc->feye, sizeof(double) * (size_t)pc->nsurf);
+	pc->fp = NULL;
+	pc->gain = NULL;
+	pc->feye = NULL;
+}
+
+/* The bottom-up pass of both prune functions: rep[i] is what node i
+ * simplifies to, PRUNE_EMPTY, a node below it, or i itself. */
+static void simplify(const prune_ctx *pc, const node *in, const int32_t *orig,
+                     int32_t n, const prune_rect *r, int32_t *rep)
+{
+	for (int32_t i = 0; i < n; i++) {
+		const node *nd = &in[i];
+		if (!rect_meets(&pc->fp[orig ? orig[i] : i], r)) {
+			rep[i] = PRUNE_EMPTY;
+			continue;
+		}
+		if (nd->op == N_LEAF) {
+			rep[i] = i;
+			continue;
+		}
+		int32_t a = rep[nd->left], b = rep[nd->right];
+		switch (nd->op) {
+		case N_UNION:
+			rep[i] = a < 0 ? b : b < 0 ? a : i;
+			break;
+		case N_INTERSECTION:
+			rep[i] = a < 0 || b < 0 ? PRUNE_EMPTY : i;
+			break;
+		default:
+			rep[i] = a < 0 ? PRUNE_EMPTY : b < 0 ? a : i;
+			break;
+		}
+	}
+}
+
+void prune_tree(const prune_ctx *pc, const node *in, const int32_t *in_orig,
+                int32_t n, const prune_rect *r, int32_t *scratch, ptree *out)
+{
+	int32_t *rep = scratch, *at = scratch + n;
+	out->n = 0;
+	if (n == 0)
+		return;
+	simplify(pc, in, in_orig, n, r, rep);
+	int32_t top = rep[n - 1];
+	if (top < 0)
+		return;
+	/* mark what the simplified root reaches, top down */
+	for (int32_t i = 0; i <= top; i++)
+		at[i] = -1;
+	at[top] = 0;
+	for (int32_t i = top; i >= 0; i--) {
+		if (at[i] < 0 || in[i].op == N_LEAF)
+			continue;
+		at[rep[in[i].left]] = 0;
+		at[rep[in[i].right]] = 0;
+	}
+	/* emit in post-order, children renumbered */
+	for (int32_t i = 0; i <= top; i++) {
+		if (at[i] < 0)
+			continue;
+		node nd = in[i];
+		if (nd.op != N_LEAF) {
+			nd.left = at[rep[in[i].left]];
+			nd.right = at[rep[in[i].right]];
+		}
+		at[i] = out->n;
+		out->orig[out->n] = in_orig ? in_orig[i] : i;
+		out->nodes[out->n++] = nd;
+	}
+}
+
+/* Margins that keep a certified hit far from the rounding of every test
+ * the exact trace makes near it: distances of 64 tolerances, faces met at
+ * more than 0.6 degrees, quadric chords of more than 1% of their radius. */
+#define CERT_TOL 64.0
+#define CERT_COS 1e-2
+#define CERT_CHORD 1e-2
+
+/* The entering root of guess surf: q and its t, when the ray meets surf
+ * at a clear angle (a plane) or well inside its silhouette (a sphere or
+ * cylinder, first root).  *sign is the side of surf the solid must be on
+ * for the ray to enter it there: +1 f <= 0, -1 f >= 0, 0 either (a plane:
+ * fixed later by the classification). */
+static bool entering_root(const vc_scene *s, csg_scratch *w, int32_t surf,
+                          const double o[3], const double d[3], double q[3],
+                          double *t, int *sign)
+{
+	const surface *hs = &s->surf[surf];
+	cand *c = w->cand;
+	int32_t nc = csg_surface_cands(s, w, surf, o, d, s->tol, INFINITY, c, 0);
+	if (hs->kind == SURF_PLANE) {
+		double nd = v3_dot(hs->n, d);
+		if (nc != 1 || !(fabs(nd) >= CERT_COS))
+			return false;
+		*sign = nd < 0 ? 1 : -1;
+	} else if (hs->kind == SURF_SPHERE || hs->kind == SURF_CYLINDER) {
+		if (nc != 2)
+			return false;
+		double dl[3];
+		m34_vector(dl, hs->m, d);
+		if (!(v3_len(dl) * (c[1].t - c[0].t) >= CERT_CHORD))
+			return false;
+		*sign = 1;
+	} else {
+		return false;
+	}
+	*t = c[0].t;
+	v3_madd(q, o, c[0].t, d);
+	return true;
+}
+
+/* Primitive pr's inclusion mask at q (on surf, taken both ways) when
+ * every other half-space decides q by a margin; 4 when one is too close
+ * to call. */
+static unsigned robust_mask(const vc_scene *s, const prune_ctx *pc,
+                            const prim *pr, int32_t surf, const double q[3],
+                            double need)
+{
+	unsigned mask = 3;
+	for (int32_t j = 0; j < pr->count; j++) {
+		const surfref *r = &s->refs[pr->first + j];
+		if (r->surf == surf) {
+			mask &= r->sign > 0 ? 1u : 2u;
+			continue;
+		}
+		const surface *sf = &s->surf[r->surf];
+		if (sf->kind == SURF_CONE)
+			return 4;
+		double f = quad_eval(sf, q);
+		if (!(fabs(f) >= need * pc->gain[r->surf]))
+			return 4;
+		if (r->sign * f > 0)
+			mask = 0;
+	}
+	return mask;
+}
+
+/* Whether the segment from o to o + tmax d (d of unit length) may meet
+ * the sphere, inflated by two tolerances. */
+static bool segment_meets(const vc_scene *s, const sphere_env *e,
+                          const double o[3], const double d[3], double tmax)
+{
+	if (!(e->r < INFINITY))
+		return true;
+	double oc[3], perp[3];
+	v3_sub(oc, e->c, o);
+	double tc = v3_dot(oc, d);
+	v3_madd(perp, oc, -tc, d);
+	double r = e->r + 2 * s->tol;
+	double h2 = r * r - v3_dot(perp, perp);
+	if (h2 < 0)
+		return false;
+	double h = sqrt(h2);
+	return tc + h >= 0 && tc - h <= tmax;
+}
+
+/* Whether the segment from the eye o to q = o + t d (t = INFINITY: the
+ * whole ray) lies, by a margin, outside one half-space of primitive pr: a
+ * plane with both ends outside, or a sphere or cylinder the line passes
+ * well clear of or meets only beyond q; failing those, outside its
+ * envelope. */
+static bool segment_misses(const vc_scene *s, const prune_ctx *pc,
+                           const prim *pr, const sphere_env *env,
+                           const double o[3], const double d[3],
+                           const double q[3], double t, double need)
+{
+	for (int32_t j = 0; j < pr->count; j++) {
+		const surfref *r = &s->refs[pr->first + j];
+		const surface *sf = &s->surf[r->surf];
+		if (sf->kind == SURF_PLANE) {
+			if (!(r->sign * pc->feye[r->surf] >= need))
+				continue;
+			if (t < INFINITY ? r->sign * quad_eval(sf, q) >= need :
+			    r->sign * v3_dot(sf->n, d) >= 0)
+				return true;
+			continue;
+		}
+		if (r->sign < 0 || (sf->kind != SURF_SPHERE && sf->kind != SURF_CYLINDER))
+			continue;
+		double ol[3], dl[3];
+		quad_local(sf, o, ol);
+		m34_vector(dl, sf->m, d);
+		if (sf->kind == SURF_CYLINDER)
+			ol[2] = dl[2] = 0;
+		double dd = v3_dot(dl, dl), od = v3_dot(ol, dl);
+		if (!(dd > 0))
+			continue;
+		/* the line's distance from the centre (axis), in radii */
+		double dist2 = v3_dot(ol, ol) - od * od / dd;
+		if (dist2 >= 1 + CERT_CHORD)
+			return true;
+		/* or it enters beyond q: the nearer root past t by a margin,
+		 * on a chord that is not a graze */
+		double tc = -od / dd, h2 = (1 - dist2) / dd;
+		if (h2 > 0 && v3_dot(ol, ol) > 1) {
+			double h = sqrt(h2);
+			if (tc - h >= t + need && 2 * h * sqrt(dd) >= CERT_CHORD)
+				return true;
+		}
+	}
+	return !segment_meets(s, env, o, d, t);
+}
+
+bool prune_certify_miss(const vc_scene *s, const prune_ctx *pc,
+                        const node *in, int32_t n, const double o[3],
+                        const double d[3])
+{
+	double need = CERT_TOL * s->tol;
+	for (int32_t i = 0; i < n; i++) {
+		const node *nd = &in[i];
+		if (nd->op != N_LEAF || !s->prims[nd->left].positive)
+			continue;
+		if (!segment_misses(s, pc, &s->prims[nd->left], &nd->env, o, d, NULL,
+		                    INFINITY, need))
+			return false;
+	}
+	return true;
+}
+
+bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
+                   const node *in, int32_t n, int32_t *mask, int32_t surf,
+                   const double o[3], const double d[3], csg_hit *hit)
+{
+	double q[3], t;
+	int sign;
+	if (n == 0 || !entering_root(s, w, surf, o, d, q, &t, &sign))
+		return false;
+	double need = CERT_TOL * s->tol;
+	for (int32_t i = 0; i < n; i++) {
+		const node *nd = &in[i];
+		if (nd->op == N_LEAF) {
+			unsigned m = robust_mask(s, pc, &s->prims[nd->left], surf, q, need);
+			if (m == 4)
+				return false;
+			mask[i] = (int32_t)m;
+			continue;
+		}
+		unsigned a = (unsigned)mask[nd->left], b = (unsigned)mask[nd->right];
+		mask[i] = (int32_t)(nd->op == N_UNION ? a | b :
+		                    nd->op == N_INTERSECTION ? a & b : a & ~b & 3u);
+	}
+	int side = mask[n - 1];
+	if (side != 1 && side != 2)
+		return false;
+	/* the ray enters the solid at q ... */
+	if (s->surf[surf].kind == SURF_PLANE ? (side == 1) != (sign > 0) :
+	    side != 1)
+		return false;
+	/* ... and meets no positive primitive before: those bounded by surf
+	 * on the solid's side are entered at q, the others must be missed */
+	for (int32_t i = 0; i < n; i++) {
+		const node *nd = &in[i];
+		if (nd->op != N_LEAF)
+			continue;
+		const prim *pr = &s->prims[nd->left];
+		if (!pr->positive)
+			continue;
+		bool entered = false;
+		for (int32_t j = 0; j < pr->count && !entered; j++) {
+			const surfref *rf = &s->refs[pr->first + j];
+			entered = rf->surf == surf && (rf->sign > 0) == (side == 1);
+		}
+		if (!entered && !segment_misses(s, pc, pr, &nd->env, o, d, q, t, need))
+			return false;
+	}
+	hit->t = t;
+	hit->surf = surf;
+	hit->side = (uint8_t)side;
+	return true;
+}

@@ -1,0 +1,68 @@
+/* prune.h - per-region CSG pruning by conservative screen footprints, and
+ * the certificate that lets the exact doubling take a pixel's surface from
+ * its neighbours without a full trace. */
+#ifndef VC_PRUNE_H
+#define VC_PRUNE_H
+
+#include "camera.h"
+#include "csg.h"
+
+/* A closed rectangle in pixel-index coordinates: pixel (x, y) is the ray
+ * through image point (x + 0.5, y + 0.5).  x0 > x1 is empty. */
+typedef struct prune_rect {
+	double x0, y0, x1, y1;
+} prune_rect;
+
+/* What one render knows about every node: the pixels whose rays may meet
+ * it, and per surface the gain of its world -> local map (for margins of
+ * quadric half-spaces). */
+typedef struct prune_ctx {
+	prune_rect *fp;      /* per node of the scene's tree */
+	double *gain;        /* per surface: Frobenius norm of the local map */
+	double *feye;        /* per surface: its f at the eye */
+	int32_t nnodes, nsurf;
+} prune_ctx;
+
+vc_status prune_setup(const vc_scene *s, const cam_basis *cam, prune_ctx *pc);
+void prune_free(const vc_scene *s, prune_ctx *pc);
+
+/* A pruned tree: n nodes in post-order (root last; n = 0: empty), with
+ * each node's index in the scene's tree. */
+typedef struct ptree {
+	node *nodes;
+	int32_t *orig;
+	int32_t n, cap;
+} ptree;
+
+/* Simplifies in (the scene's tree when in_orig is NULL) for the rays of
+ * region r: a node none of r's rays can meet becomes empty, and
+ * A u 0 = A, A n 0 = 0, A - 0 = A, 0 - B = 0.  For those rays every query
+ * gives the same answer on out as on in.  out->cap must be at least n;
+ * scratch holds 2 n. */
+void prune_tree(const prune_ctx *pc, const node *in, const int32_t *in_orig,
+                int32_t n, const prune_rect *r, int32_t *scratch, ptree *out);
+
+#define PRUNE_EMPTY (-1)
+
+/* The certificate of the exact doubling.  For a primary ray from o along
+ * d (from outside every positive primitive) whose region's pruned tree is
+ * in[0..n), and a guess surf of the surface it hits (its neighbours'),
+ * whether the exact trace's first hit is surf's entering root q: surf met
+ * at a clear angle, every other half-space of the tree deciding q by a
+ * margin far beyond rounding, q on the solid's boundary, and no positive
+ * primitive met before q (those bounded by surf on the solid's side are
+ * entered at q; each other is kept off the segment by one of its
+ * half-spaces or its envelope).  On true *hit is that hit, bit for bit
+ * what the exact trace returns.  mask holds n. */
+bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
+                   const node *in, int32_t n, int32_t *mask, int32_t surf,
+                   const double o[3], const double d[3], csg_hit *hit);
+
+/* Whether that ray misses the solid for certain: every positive
+ * primitive of the tree is kept off it by one of its half-spaces or its
+ * envelope (the solid lies in their union). */
+bool prune_certify_miss(const vc_scene *s, const prune_ctx *pc,
+                        const node *in, int32_t n, const double o[3],
+                        const double d[3]);
+
+#endif
