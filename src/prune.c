@@ -441,6 +441,8 @@ static bool segment_misses(const vc_scene *s, const prune_ctx *pc,
                            const double o[3], const double d[3],
                            const double q[3], double t, double need)
 {
+	if (!segment_meets(s, env, o, d, t))
+		return true;
 	for (int32_t j = 0; j < pr->count; j++) {
 		const surfref *r = &s->refs[pr->first + j];
 		const surface *sf = &s->surf[r->surf];
@@ -475,7 +477,7 @@ static bool segment_misses(const vc_scene *s, const prune_ctx *pc,
 				return true;
 		}
 	}
-	return !segment_meets(s, env, o, d, t);
+	return false;
 }
 
 bool prune_certify_miss(const vc_scene *s, const prune_ctx *pc,
@@ -494,6 +496,14 @@ bool prune_certify_miss(const vc_scene *s, const prune_ctx *pc,
 	return true;
 }
 
+static bool bounds_surface(const vc_scene *s, const prim *pr, int32_t surf)
+{
+	for (int32_t j = 0; j < pr->count; j++)
+		if (s->refs[pr->first + j].surf == surf)
+			return true;
+	return false;
+}
+
 bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
                    const node *in, int32_t n, int32_t *mask, int32_t surf,
                    const double o[3], const double d[3], csg_hit *hit)
@@ -506,6 +516,14 @@ bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
 	for (int32_t i = 0; i < n; i++) {
 		const node *nd = &in[i];
 		if (nd->op == N_LEAF) {
+			/* far outside its envelope, a primitive is out whatever
+			 * its half-spaces say */
+			double dc = v3_dist(q, nd->env.c);
+			if (nd->env.r < INFINITY && dc > nd->env.r + 2 * need &&
+			    !bounds_surface(s, &s->prims[nd->left], surf)) {
+				mask[i] = 0;
+				continue;
+			}
 			unsigned m = robust_mask(s, pc, &s->prims[nd->left], surf, q, need);
 			if (m == 4)
 				return false;
