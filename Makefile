@@ -123,6 +123,7 @@ check: all $(TEST_BIN) $(BUILD)/hard
 	@if [ "$(SANITIZE)" != 1 ]; then sh tests/test_symbols.sh $(BUILD)/libvecino.so; fi
 	VECINO=$(BUILD)/vecino sh tests/test_cli_extra.sh
 	VECINO=$(BUILD)/vecino sh tests/test_io_files.sh
+	VECINO=$(BUILD)/vecino sh tests/test_io_sizes.sh
 	$(MAKE) --no-print-directory embed-test
 	@echo "all tests passed"
 

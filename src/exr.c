@@ -22,6 +22,10 @@
 #include "internal.h"
 #include "outfile.h"
 
+/* Scanlines in a chunk of a ZIP-compressed part, as the EXR format has
+ * them; vc_write_exr_check() counts on it before any context exists. */
+#define EXR_ZIP_LINES 16
+
 /* Our channels, in the order we add them.  The encoder lists the channels
  * sorted by name instead, so they are matched by name. */
 enum { CH_R, CH_G, CH_B, CH_A, CH_Z, CH_NX, CH_NY, CH_NZ, CH_ID, CH_COUNT };
@@ -134,6 +138,12 @@ static vc_status exr_status(exr_result_t rv, const exr_mem *m)
 	return VC_ERR_IO;
 }
 
+/* Bytes of one sample of a channel of type t in the file. */
+static size_t exr_sample_size(exr_pixel_type_t t)
+{
+	return t == EXR_PIXEL_HALF ? 2 : 4;
+}
+
 /* Converts the lines [y0, y0 + lines) of channel ch into the planar scratch
  * block dst (lines * width samples of the channel's file type). */
 static void exr_fill(void *dst, int ch, const vc_framebuffer *fb, int y0,
@@ -240,7 +250,7 @@ static exr_result_t exr_chunks(exr_context_t ctxt, int part,
 				rv = EXR_ERR_INVALID_ARGUMENT;
 				break;
 			}
-			stride = exr_chans[ch].type == EXR_PIXEL_HALF ? 2 : 4;
+			stride = (int32_t)exr_sample_size(exr_chans[ch].type);
 			c->user_data_type = (uint16_t)exr_chans[ch].type;
 			c->user_bytes_per_element = (int16_t)stride;
 			c->user_pixel_stride = stride;
@@ -269,6 +279,30 @@ static exr_result_t exr_chunks(exr_context_t ctxt, int part,
 	return rv;
 }
 
+/* Whether fb fits scanline chunks of lpc lines: the core counts a line's
+ * bytes of one channel in int32_t, and the file stores a chunk's size as
+ * an int32_t (a chunk that ZIP cannot shrink is stored as it is). */
+static vc_status exr_fits(const vc_framebuffer *fb, int32_t lpc)
+{
+	size_t line = 0, lines = (size_t)(fb->height < lpc ? fb->height : lpc);
+	int ch;
+
+	if (fb->width > INT32_MAX / 4)
+		return VC_ERR_LIMIT;
+	for (ch = 0; ch < CH_COUNT; ch++)
+		if (exr_has(fb, ch))
+			line += (size_t)fb->width * exr_sample_size(exr_chans[ch].type);
+	return line * lines > (size_t)INT32_MAX ? VC_ERR_LIMIT : VC_OK;
+}
+
+VC_API vc_status vc_write_exr_check(const vc_framebuffer *fb, unsigned flags)
+{
+	if (fb == NULL || fb->rgba == NULL || fb->width <= 0 ||
+	    fb->height <= 0 || flags != 0)
+		return VC_ERR_MISUSE;
+	return exr_fits(fb, EXR_ZIP_LINES);
+}
+
 VC_API vc_status vc_write_exr_to(vc_write_fn write, void *ctx,
                                  const vc_framebuffer *fb, unsigned flags)
 {
@@ -277,17 +311,16 @@ VC_API vc_status vc_write_exr_to(vc_write_fn write, void *ctx,
 	exr_mem mem = {NULL, 0, 0, 0};
 	exr_result_t rv, frv;
 	uint8_t *scratch = NULL;
-	size_t off[CH_COUNT], total = 0, line;
+	size_t off[CH_COUNT], total = 0;
 	int32_t lpc = 0;
 	int part = 0, ch;
-	vc_status st;
+	vc_status st, limit = VC_OK;
 
-	if (write == NULL || fb == NULL || fb->rgba == NULL || fb->width <= 0 ||
-	    fb->height <= 0 || flags != 0)
+	if (write == NULL)
 		return VC_ERR_MISUSE;
-	/* The core counts a line's bytes in int32_t. */
-	if (fb->width > INT32_MAX / 4)
-		return VC_ERR_LIMIT;
+	st = vc_write_exr_check(fb, flags);
+	if (st != VC_OK)
+		return st;
 
 	init.error_handler_fn = exr_quiet;
 	init.user_data = &mem;
@@ -302,26 +335,35 @@ VC_API vc_status vc_write_exr_to(vc_write_fn write, void *ctx,
 		rv = exr_get_scanlines_per_chunk(ctxt, part, &lpc);
 	if (rv == EXR_ERR_SUCCESS && lpc <= 0)
 		rv = EXR_ERR_INVALID_ARGUMENT;
-	if (rv == EXR_ERR_SUCCESS) {
-		/* A chunk of each converted channel; 4 bytes a sample covers
-		 * both half and float. */
-		line = (size_t)fb->width * 4;
+	/* Should the core chunk otherwise than the check assumed. */
+	if (rv == EXR_ERR_SUCCESS && lpc != EXR_ZIP_LINES)
+		limit = exr_fits(fb, lpc);
+	if (rv == EXR_ERR_SUCCESS && limit == VC_OK) {
+		/* One chunk of each converted channel, as large as the largest
+		 * chunk really is (a picture lower than lpc lines has one
+		 * short chunk), at the channel's own sample size; each block
+		 * starts on a float's alignment. */
+		size_t lines = (size_t)(fb->height < lpc ? fb->height : lpc);
 		for (ch = 0; ch < CH_COUNT; ch++) {
 			off[ch] = total;
-			if (exr_has(fb, ch) && ch != CH_Z)
-				total += line * (size_t)lpc;
+			if (exr_has(fb, ch) && ch != CH_Z) {
+				total += (size_t)fb->width * lines *
+				         exr_sample_size(exr_chans[ch].type);
+				total = (total + sizeof(float) - 1) /
+				        sizeof(float) * sizeof(float);
+			}
 		}
 		scratch = malloc(total);
 		if (scratch == NULL)
 			rv = EXR_ERR_OUT_OF_MEMORY;
 	}
-	if (rv == EXR_ERR_SUCCESS)
+	if (rv == EXR_ERR_SUCCESS && limit == VC_OK)
 		rv = exr_chunks(ctxt, part, fb, lpc, scratch, off);
 	/* exr_finish writes the offset table, so it decides success too. */
 	frv = exr_finish(&ctxt);
 	if (rv == EXR_ERR_SUCCESS)
 		rv = frv;
-	st = exr_status(rv, &mem);
+	st = limit != VC_OK ? limit : exr_status(rv, &mem);
 	if (st == VC_OK && write(ctx, mem.buf, mem.len) != 0)
 		st = VC_ERR_IO;
 	free(scratch);
@@ -335,10 +377,13 @@ VC_API vc_status vc_write_exr(const char *path, const vc_framebuffer *fb,
 	out_file of;
 	vc_status st;
 
-	/* Check the arguments before creating anything on disk. */
-	if (path == NULL || path[0] == '\0' || fb == NULL || fb->rgba == NULL ||
-	    fb->width <= 0 || fb->height <= 0 || flags != 0)
+	/* Check the arguments and the size before creating anything on
+	 * disk. */
+	if (path == NULL || path[0] == '\0')
 		return VC_ERR_MISUSE;
+	st = vc_write_exr_check(fb, flags);
+	if (st != VC_OK)
+		return st;
 	st = out_open(&of, path);
 	if (st != VC_OK)
 		return st;

@@ -115,6 +115,23 @@ static void png_fill16(uint16_t *dst, const float *src, size_t n)
 	}
 }
 
+VC_API vc_status vc_write_png_check(const vc_framebuffer *fb, unsigned flags)
+{
+	if (fb == NULL || fb->rgba == NULL || fb->width <= 0 ||
+	    fb->height <= 0 || (flags & ~VC_PNG_16BIT) != 0)
+		return VC_ERR_MISUSE;
+	/* libpng's default "user limits" refuse larger images in png_set_IHDR;
+	 * say so as a limit rather than as a failed write. */
+	if (fb->width > VC_PNG_MAX_SIDE || fb->height > VC_PNG_MAX_SIDE ||
+	    fb->width > PNG_USER_WIDTH_MAX || fb->height > PNG_USER_HEIGHT_MAX)
+		return VC_ERR_LIMIT;
+	/* 8 bytes a pixel at most, with room for PNG's worst-case growth
+	 * (see PNG_IMAGE_PNG_SIZE_MAX): refuse what size_t cannot count. */
+	if ((size_t)fb->width * (size_t)fb->height > SIZE_MAX / 16)
+		return VC_ERR_NOMEM;
+	return VC_OK;
+}
+
 VC_API vc_status vc_write_png_to(vc_write_fn write, void *ctx,
                                  const vc_framebuffer *fb, unsigned flags)
 {
@@ -125,19 +142,13 @@ VC_API vc_status vc_write_png_to(vc_write_fn write, void *ctx,
 	int bits16, ok;
 	vc_status st;
 
-	if (write == NULL || fb == NULL || fb->rgba == NULL || fb->width <= 0 ||
-	    fb->height <= 0 || (flags & ~VC_PNG_16BIT) != 0)
+	if (write == NULL)
 		return VC_ERR_MISUSE;
-	/* libpng's default "user limits" refuse larger images in png_set_IHDR;
-	 * say so as a limit rather than as a failed write. */
-	if (fb->width > PNG_USER_WIDTH_MAX || fb->height > PNG_USER_HEIGHT_MAX)
-		return VC_ERR_LIMIT;
+	st = vc_write_png_check(fb, flags);
+	if (st != VC_OK)
+		return st;
 	bits16 = (flags & VC_PNG_16BIT) != 0;
 	npix = (size_t)fb->width * (size_t)fb->height;
-	/* 8 bytes a pixel at most, with room for PNG's worst-case growth
-	 * (see PNG_IMAGE_PNG_SIZE_MAX): refuse what size_t cannot count. */
-	if (npix > SIZE_MAX / 16)
-		return VC_ERR_NOMEM;
 	bytes = npix * (bits16 ? 8 : 4);
 	pixels = malloc(bytes);
 	if (pixels == NULL)
@@ -191,10 +202,13 @@ VC_API vc_status vc_write_png(const char *path, const vc_framebuffer *fb,
 	out_file of;
 	vc_status st;
 
-	/* Check the arguments before creating anything on disk. */
-	if (path == NULL || path[0] == '\0' || fb == NULL || fb->rgba == NULL ||
-	    fb->width <= 0 || fb->height <= 0 || (flags & ~VC_PNG_16BIT) != 0)
+	/* Check the arguments and the size before creating anything on
+	 * disk. */
+	if (path == NULL || path[0] == '\0')
 		return VC_ERR_MISUSE;
+	st = vc_write_png_check(fb, flags);
+	if (st != VC_OK)
+		return st;
 	st = out_open(&of, path);
 	if (st != VC_OK)
 		return st;

@@ -394,21 +394,9 @@ rm -f "$T/out/keep.png"
 
 # ---- nothing lost: interrupted renders --------------------------------------
 
-# A render of many seconds: a sphere drilled by 60 thin cylinders, with
-# shadows, 3000x2250 on one thread, in small tiles so that it stops soon
-# after a signal.
-{
-	echo 'shadows'
-	echo 'light { position 10 -10 12 }'
-	echo 'light { position -10 -5 8 }'
-	echo 'object plane { normal 0 0 1  offset -3 }'
-	echo 'object difference {'
-	echo '  sphere { radius 3 }'
-	awk 'BEGIN { for (i = 0; i < 60; i++)
-	     printf "  cylinder { from -5 0 %.2f  to 5 0.%d 0  radius 0.04 }\n",
-	            -2.8 + i * 0.1, i }'
-	echo '}'
-} >"$T/heavy.scn"
+# A render of many seconds: the heavy scene at 3000x2250 on one thread,
+# in small tiles so that it stops soon after a signal.
+heavy_scene "$T/heavy.scn"
 heavy="$T/heavy.scn -W 3000 -H 2250 --threads 1 --tile 16"
 
 # interrupt SIG STATUS DESC [existing]: starts the heavy render, sends SIG

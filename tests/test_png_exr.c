@@ -4,14 +4,19 @@
  * worked out here (the sRGB and half conversions are checked against hand
  * computed codes), the sink and path forms agree, failing sinks and paths
  * fail cleanly, and the path form never leaves a truncated or temporary
- * file behind.
+ * file behind.  Then the writers at their edges (issue 10): what the size
+ * checks accept and refuse, EXR scratch memory sized by the real chunk,
+ * errno after a failed write, long output names, and what replacing an
+ * existing file keeps.
  */
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 /* openexr.h declares anonymous unions, which -Wpedantic rejects in C99;
@@ -886,6 +891,247 @@ static void test_png8_table_exact(void **state)
 	free(rgba);
 }
 
+/* tmpdir/NAME where NAME is n bytes: zeros then ".png". */
+static void long_name(char *path, size_t size, size_t n)
+{
+	size_t k = strlen(tmpdir) + 1;
+	assert_true(k + n < size && n > 4);
+	memcpy(path, tmpdir, k - 1);
+	path[k - 1] = '/';
+	memset(path + k, '0', n - 4);
+	memcpy(path + k + n - 4, ".png", 5);
+}
+
+static float one_px[4] = {0.5f, 0.25f, 0.125f, 1};
+
+/* ---- the size checks (issue 10, item 5) ----------------------------------- */
+
+/* PNG: libpng's 1000000 pixels a side; no pixel is read, so a framebuffer
+ * of one pixel stands for any size. */
+static void test_png_check(void **state)
+{
+	vc_framebuffer fb = {VC_PNG_MAX_SIDE, 1, one_px, NULL, NULL, NULL};
+
+	(void)state;
+	assert_int_equal(vc_write_png_check(&fb, 0), VC_OK);
+	assert_int_equal(vc_write_png_check(&fb, VC_PNG_16BIT), VC_OK);
+	fb.width = VC_PNG_MAX_SIDE + 1;
+	assert_int_equal(vc_write_png_check(&fb, 0), VC_ERR_LIMIT);
+	fb.width = 1;
+	fb.height = VC_PNG_MAX_SIDE + 1;
+	assert_int_equal(vc_write_png_check(&fb, VC_PNG_16BIT), VC_ERR_LIMIT);
+	/* 268435456 x 1, the largest picture a scene may ask for */
+	fb.width = 268435456;
+	fb.height = 1;
+	assert_int_equal(vc_write_png_check(&fb, 0), VC_ERR_LIMIT);
+	fb.width = 0;
+	assert_int_equal(vc_write_png_check(&fb, 0), VC_ERR_MISUSE);
+	fb.width = 1;
+	assert_int_equal(vc_write_png_check(&fb, 2u), VC_ERR_MISUSE);
+	assert_int_equal(vc_write_png_check(NULL, 0), VC_ERR_MISUSE);
+}
+
+/* OpenEXR: a chunk (16 lines, or the picture's height when lower) of all
+ * channels under 2^31 bytes: 8 bytes a pixel for RGBA, 22 with Z, N and
+ * id. */
+static void test_exr_check(void **state)
+{
+	float depth, normal[3];
+	int32_t id;
+	vc_framebuffer fb = {268435455, 1, one_px, NULL, NULL, NULL};
+
+	(void)state;
+	assert_int_equal(vc_write_exr_check(&fb, 0), VC_OK);
+	fb.width = 268435456;   /* 2^31 bytes in its one line */
+	assert_int_equal(vc_write_exr_check(&fb, 0), VC_ERR_LIMIT);
+	fb.width = 16777215;    /* 16 lines of 134217720 bytes */
+	fb.height = 1000;
+	assert_int_equal(vc_write_exr_check(&fb, 0), VC_OK);
+	fb.width = 16777216;
+	assert_int_equal(vc_write_exr_check(&fb, 0), VC_ERR_LIMIT);
+	fb.height = 8;          /* the one chunk is 8 lines */
+	assert_int_equal(vc_write_exr_check(&fb, 0), VC_OK);
+
+	fb.depth = &depth;
+	fb.normal = normal;
+	fb.id = &id;
+	fb.width = 97612893;    /* 2147483646 bytes in one line */
+	fb.height = 1;
+	assert_int_equal(vc_write_exr_check(&fb, 0), VC_OK);
+	fb.width = 97612894;
+	assert_int_equal(vc_write_exr_check(&fb, 0), VC_ERR_LIMIT);
+	fb.width = 6100805;     /* 16 lines of 134217710 bytes */
+	fb.height = 17;
+	assert_int_equal(vc_write_exr_check(&fb, 0), VC_OK);
+	fb.width = 6100806;
+	assert_int_equal(vc_write_exr_check(&fb, 0), VC_ERR_LIMIT);
+	assert_int_equal(vc_write_exr_check(&fb, 1u), VC_ERR_MISUSE);
+	assert_int_equal(vc_write_exr_check(NULL, 0), VC_ERR_MISUSE);
+}
+
+/* The writers refuse what the checks refuse, before touching a pixel or
+ * the disk. */
+static void test_writers_follow_checks(void **state)
+{
+	vc_framebuffer fb = {268435456, 1, one_px, NULL, NULL, NULL};
+	membuf m = {NULL, 0, SIZE_MAX, 0};
+	char path[128];
+
+	(void)state;
+	snprintf(path, sizeof path, "%s/big.exr", tmpdir);
+	assert_int_equal(vc_write_exr_to(mem_sink, &m, &fb, 0), VC_ERR_LIMIT);
+	assert_int_equal(vc_write_png_to(mem_sink, &m, &fb, 0), VC_ERR_LIMIT);
+	assert_int_equal(vc_write_exr(path, &fb, 0), VC_ERR_LIMIT);
+	assert_int_equal(vc_write_png(path, &fb, 0), VC_ERR_LIMIT);
+	assert_int_equal(m.calls, 0);
+	assert_int_equal(access(path, F_OK), -1);
+	assert_int_equal(count_temp_files(), 0);
+}
+
+/* ---- EXR scratch by the real chunk (issue 10, item 6) --------------------- */
+
+/* 16777216 x 1 is written within an address space of 1.5 GiB beside its
+ * own 256 MiB of pixels, as 4096 x 4096 is: the scratch holds one line of
+ * each channel, not 16.  Address-space limits and sanitizers do not mix:
+ * skipped under AddressSanitizer. */
+#if !defined(__SANITIZE_ADDRESS__)
+static int write_within(int w, int h, rlim_t extra)
+{
+	vc_framebuffer fb = {w, h, NULL, NULL, NULL, NULL};
+	struct rlimit rl;
+	pid_t pid;
+	int status;
+
+	pid = fork();
+	if (pid < 0)
+		return -1;
+	if (pid == 0) {
+		size_t n = (size_t)w * (size_t)h;
+		fb.rgba = calloc(n * 4, sizeof(float));
+		if (fb.rgba == NULL)
+			_exit(3);
+		for (size_t i = 0; i < n; i++)
+			fb.rgba[4 * i + 3] = 1;
+		getrlimit(RLIMIT_AS, &rl);
+		rl.rlim_cur = (rlim_t)n * 16 + extra;
+		if (setrlimit(RLIMIT_AS, &rl) != 0)
+			_exit(4);
+		membuf m = {NULL, 0, SIZE_MAX, 0};
+		_exit(vc_write_exr_to(mem_sink, &m, &fb, 0) == VC_OK ? 0 : 1);
+	}
+	if (waitpid(pid, &status, 0) != pid || !WIFEXITED(status))
+		return -1;
+	return WEXITSTATUS(status);
+}
+#endif
+
+static void test_exr_scratch_by_chunk(void **state)
+{
+	(void)state;
+#if defined(__SANITIZE_ADDRESS__)
+	skip();
+#else
+	const rlim_t extra = (rlim_t)3 << 29;  /* 1.5 GiB */
+	assert_int_equal(write_within(4096, 4096, extra), 0);
+	assert_int_equal(write_within(16777216, 1, extra), 0);
+#endif
+}
+
+/* ---- the reason of a failed write (issue 10, items 8 and 9) --------------- */
+
+static void test_errno_reasons(void **state)
+{
+	vc_framebuffer fb = {1, 1, one_px, NULL, NULL, NULL};
+	char path[600];
+
+	(void)state;
+	snprintf(path, sizeof path, "%s/missing/x.png", tmpdir);
+	errno = 0;
+	assert_int_equal(vc_write_png(path, &fb, 0), VC_ERR_IO);
+	assert_int_equal(errno, ENOENT);
+	errno = 0;
+	assert_int_equal(vc_write_exr(path, &fb, 0), VC_ERR_IO);
+	assert_int_equal(errno, ENOENT);
+
+	snprintf(path, sizeof path, "%s/sub.png", tmpdir);
+	assert_int_equal(mkdir(path, 0777), 0);
+	errno = 0;
+	assert_int_equal(vc_write_png(path, &fb, 0), VC_ERR_IO);
+	assert_int_equal(errno, EISDIR);
+	assert_int_equal(rmdir(path), 0);
+
+	snprintf(path, sizeof path, "%s/dangling.png", tmpdir);
+	assert_int_equal(symlink("no-such-dir/x.png", path), 0);
+	errno = 0;
+	assert_int_equal(vc_write_png(path, &fb, 0), VC_ERR_IO);
+	assert_int_equal(errno, ENOENT);
+	assert_int_equal(unlink(path), 0);
+
+	long_name(path, sizeof path, 256);
+	errno = 0;
+	assert_int_equal(vc_write_png(path, &fb, 0), VC_ERR_IO);
+	assert_int_equal(errno, ENAMETOOLONG);
+	assert_int_equal(count_temp_files(), 0);
+
+	if (access("/dev/full", W_OK) == 0) {
+		errno = 0;
+		assert_int_equal(vc_write_exr("/dev/full", &fb, 0), VC_ERR_IO);
+		assert_int_equal(errno, ENOSPC);
+	}
+}
+
+/* Names of 246 to 255 bytes: the temporary name is cut to fit. */
+static void test_long_names(void **state)
+{
+	vc_framebuffer fb = {1, 1, one_px, NULL, NULL, NULL};
+	char path[600];
+
+	(void)state;
+	for (size_t n = 246; n <= 255; n++) {
+		long_name(path, sizeof path, n);
+		assert_int_equal(vc_write_png(path, &fb, 0), VC_OK);
+		assert_int_equal(vc_write_png(path, &fb, 0), VC_OK);  /* over it */
+		assert_int_equal(access(path, F_OK), 0);
+		assert_int_equal(count_temp_files(), 0);
+		assert_int_equal(unlink(path), 0);
+	}
+}
+
+/* ---- replacing an existing file (issue 10, item 15) ----------------------- */
+
+static void test_replace_keeps_mode(void **state)
+{
+	vc_framebuffer fb = {1, 1, one_px, NULL, NULL, NULL};
+	char path[128], other[128];
+	struct stat st, so;
+	FILE *f;
+
+	(void)state;
+	snprintf(path, sizeof path, "%s/mode.exr", tmpdir);
+	f = fopen(path, "w");
+	assert_non_null(f);
+	fputs("old", f);
+	fclose(f);
+	assert_int_equal(chmod(path, 0640), 0);
+	assert_int_equal(vc_write_exr(path, &fb, 0), VC_OK);
+	assert_int_equal(stat(path, &st), 0);
+	assert_int_equal(st.st_mode & 07777, 0640);
+	assert_true(st.st_size > 3);
+
+	/* another hard link keeps the old picture */
+	snprintf(other, sizeof other, "%s/mode2.exr", tmpdir);
+	assert_int_equal(link(path, other), 0);
+	assert_int_equal(stat(other, &so), 0);
+	assert_int_equal(vc_write_png(path, &fb, 0), VC_OK);
+	assert_int_equal(stat(other, &st), 0);
+	assert_int_equal(st.st_ino, so.st_ino);
+	assert_int_equal(st.st_size, so.st_size);
+	assert_int_equal(stat(path, &st), 0);
+	assert_true(st.st_ino != so.st_ino);
+	assert_int_equal(st.st_mode & 07777, 0640);
+	assert_int_equal(count_temp_files(), 0);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -904,6 +1150,13 @@ int main(void)
 		cmocka_unit_test(test_rename_failure_cleans_up),
 		cmocka_unit_test(test_bad_arguments),
 		cmocka_unit_test(test_png_size_limit),
+		cmocka_unit_test(test_png_check),
+		cmocka_unit_test(test_exr_check),
+		cmocka_unit_test(test_writers_follow_checks),
+		cmocka_unit_test(test_exr_scratch_by_chunk),
+		cmocka_unit_test(test_errno_reasons),
+		cmocka_unit_test(test_long_names),
+		cmocka_unit_test(test_replace_keeps_mode),
 	};
 	return cmocka_run_group_tests_name("png_exr", tests, group_setup,
 	                                   group_teardown);

@@ -4,8 +4,8 @@
 # `need_vecino=1`.  Gives $root (the repository), $VECINO (absolute),
 # $T (a temporary directory, removed on exit, when a background job whose
 # pid is in $bgpid is killed too), ok / bad / skip for one line a case,
-# finish, which prints the count and sets the status, and the file
-# checks hexbytes, is_png and no_temps.
+# finish, which prints the count and sets the status, the file checks
+# hexbytes, is_png and no_temps, and heavy_scene.
 set -u
 LC_ALL=C
 export LC_ALL
@@ -70,4 +70,21 @@ no_temps() {
 		[ -e "$no_temps_f" ] && return 1
 	done
 	return 0
+}
+
+# heavy_scene FILE: writes a scene that takes seconds to render at a few
+# million pixels: a sphere drilled by 60 thin cylinders, with shadows.
+heavy_scene() {
+	{
+		echo 'shadows'
+		echo 'light { position 10 -10 12 }'
+		echo 'light { position -10 -5 8 }'
+		echo 'object plane { normal 0 0 1  offset -3 }'
+		echo 'object difference {'
+		echo '  sphere { radius 3 }'
+		awk 'BEGIN { for (i = 0; i < 60; i++)
+		     printf "  cylinder { from -5 0 %.2f  to 5 0.%d 0  radius 0.04 }\n",
+		            -2.8 + i * 0.1, i }'
+		echo '}'
+	} >"$1"
 }

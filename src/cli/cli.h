@@ -59,6 +59,10 @@ int cli_ends_with(const char *s, const char *suffix);
 /* Settles o->out, o->to_stdout and o->format before any work is done. */
 int cli_choose_output(options *o);
 
+/* Whether o's writer can take a w x h picture with o's AOVs, so that one
+ * it cannot take is refused before any memory or time is spent on it. */
+int cli_check_output(const options *o, int w, int h);
+
 /* Writes fb to o->out in o->format, with the signals held; *seconds gets
  * the time the write took.  Returns 0, or the exit status. */
 int cli_write(const options *o, const vc_framebuffer *fb, double *seconds);

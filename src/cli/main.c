@@ -8,14 +8,18 @@
  */
 #include "cli.h"
 
-/* Renders the loaded scene and writes the picture, then the --stats. */
+/* Renders the loaded scene and writes the picture, then the --stats; a
+ * size that the writer cannot take is refused before anything else. */
 static int render_and_write(const vc_scene *s, const options *o,
                             const vc_info *info)
 {
 	vc_framebuffer fb;
 	vc_stats stats;
 	double write_s = 0;
-	int rc = cli_alloc_frame(o, info->width, info->height, &fb);
+	int rc = cli_check_output(o, info->width, info->height);
+	if (rc)
+		return rc;
+	rc = cli_alloc_frame(o, info->width, info->height, &fb);
 	if (!rc)
 		rc = cli_render(s, o, &fb, &stats);
 	if (!rc)

@@ -46,6 +46,33 @@ int cli_choose_output(options *o)
 	return 0;
 }
 
+int cli_check_output(const options *o, int w, int h)
+{
+	/* The checks read no pixel, only which buffers there are: one
+	 * placeholder stands for each, and nothing is allocated yet. */
+	static float px[4];
+	static int32_t id;
+	const vc_framebuffer shape = {
+		w, h, px, o->aov_z ? px : NULL, o->aov_normal ? px : NULL,
+		o->aov_id ? &id : NULL
+	};
+	unsigned flags = o->png16 ? VC_PNG_16BIT : 0;
+	vc_status st = o->format == FMT_EXR ? vc_write_exr_check(&shape, 0)
+	                                    : vc_write_png_check(&shape, flags);
+	if (st == VC_ERR_LIMIT && o->format == FMT_EXR)
+		fprintf(stderr, "vecino: a %dx%d picture cannot be written as "
+		        "OpenEXR: a chunk of its lines (16 at most) would pass "
+		        "the format's 2 GiB\n", w, h);
+	else if (st == VC_ERR_LIMIT)
+		fprintf(stderr, "vecino: a %dx%d picture cannot be written as "
+		        "PNG: libpng takes at most %d pixels a side\n", w, h,
+		        VC_PNG_MAX_SIDE);
+	else if (st)
+		fprintf(stderr, "vecino: cannot write a %dx%d picture: %s\n", w, h,
+		        vc_status_str(st));
+	return st ? 1 : 0;
+}
+
 /* A vc_write_fn onto standard output; ctx is an int that gets errno. */
 static int stdout_sink(void *ctx, const void *data, size_t len)
 {
