@@ -216,18 +216,31 @@ typedef struct vc_framebuffer {
 typedef struct vc_schedule {
 	int inclusion, neighbour, interpolate;
 	int adaptive;
+	/* vecino's exact doubling, run before all the others: a point takes
+	 * its neighbours' face only where a certificate proves that the exact
+	 * renderer would find the same hit (the region between them is one
+	 * convex primitive, the face is far from its edges); every other point
+	 * is traced exactly.  The picture is bit-identical to {0, 0, 0}'s. */
+	int certified;
 } vc_schedule;
 
 #define VC_MAX_LEVELS 10  /* x + y + z + w at most */
 
+/* The default schedule: VC_EXACT_LEVELS levels of exact doubling. */
+#define VC_EXACT_LEVELS 4
+
 /* Parses a code "xyz" such as "222" (the paper's), or "xyzw" with w levels
- * of adaptive interpolation; VC_ERR_RANGE for anything else or when the
- * levels add up to more than VC_MAX_LEVELS. */
+ * of adaptive interpolation, or "auto", the exact default (VC_EXACT_LEVELS
+ * certified levels); VC_ERR_RANGE for anything else or when the levels add
+ * up to more than VC_MAX_LEVELS. */
 vc_status vc_schedule_parse(const char *code, vc_schedule *out);
 
 /* x + y + z + w: the number of doubling levels (clamped to the range of
  * int, so that absurd counts cannot overflow); 0 for NULL. */
 int vc_schedule_levels(const vc_schedule *sc);
+
+/* The default: exact doubling, VC_EXACT_LEVELS levels. */
+vc_schedule vc_schedule_default(void);
 
 /* What the coarsest level of a tile saw, for a schedule policy. */
 typedef struct vc_tile_view {
@@ -245,7 +258,8 @@ typedef struct vc_tile_view {
  * ctx needs its own synchronisation. */
 typedef vc_schedule (*vc_policy_fn)(void *ctx, const vc_tile_view *tile);
 
-/* The rule behind `--schedule auto` (documented in vecino(1)), meant for
+/* The rule behind `--schedule adaptive` (documented in vecino(1); the
+ * name predates the exact default, which `auto` now means), meant for
  * VC_AUTO_LEVELS levels: neighbourhood + inclusion on every level but the
  * last two, then adaptive interpolation, which traces only where
  * neighbours disagree (2002); a tile whose coarse points saw an edge
@@ -259,7 +273,9 @@ typedef struct vc_render_options {
 	int shadows;            /* -1: as the scene says; 0 off; 1 on */
 	int tile;               /* tile side in pixels; 0: the default (64, or
 	                           2^levels when that is larger) */
-	vc_schedule schedule;   /* {0,0,0}: exact on every pixel */
+	vc_schedule schedule;   /* {0,0,0,0,0}: exact on every pixel;
+	                           vc_render_options_default sets
+	                           vc_schedule_default() */
 	vc_policy_fn policy;    /* NULL: schedule for every tile */
 	void *policy_ctx;
 	/* Called after each finished tile, one call at a time (from any of
@@ -278,6 +294,7 @@ enum {
 	VC_ALG_NEIGHBOUR,      /* vecindad */
 	VC_ALG_INTERPOLATE,    /* interpolacion */
 	VC_ALG_ADAPTIVE,       /* adaptive interpolation (vecino's) */
+	VC_ALG_CERTIFIED,      /* exact doubling (vecino's) */
 	VC_ALG_COUNT
 };
 
@@ -296,7 +313,22 @@ typedef struct vc_level_stats {
 	uint64_t empty_tiles;           /* tiles whose rays all miss every
 	                                   envelope: background without rays */
 	uint64_t shadow_rays;
+	uint64_t certified;             /* exact-doubling points that took
+	                                   their neighbours' face */
+	uint64_t certify_tests;         /* ... where the certificate was
+	                                   tried */
+	uint64_t pruned_background;     /* points whose region's pruned tree
+	                                   is empty: background without a ray */
 } vc_level_stats;
+
+/* Per-region CSG pruning: how big the trees the rays walked were. */
+typedef struct vc_prune_stats {
+	uint64_t regions;          /* regions given a pruned tree */
+	uint64_t nodes;            /* nodes in those trees, summed */
+	uint64_t max_nodes;        /* in the largest */
+	uint64_t single;           /* regions whose tree is one primitive */
+	uint64_t empty;            /* regions whose tree is empty */
+} vc_prune_stats;
 
 /* Work counters of one render, summed over threads; identical at any
  * thread count. */
@@ -314,6 +346,10 @@ typedef struct vc_stats {
 	int tile;                  /* tile side used */
 	int levels;                /* doubling levels: x + y + z */
 	vc_level_stats level[VC_MAX_LEVELS + 1];
+	vc_prune_stats prune_tile; /* the tiles' trees (64 x 64 by default) */
+	vc_prune_stats prune_sub;  /* their 16 x 16 sub-tiles' trees */
+	vc_prune_stats prune_block; /* the 4 x 4 blocks' trees, which the
+	                               primary rays walk */
 } vc_stats;
 
 /* Renders the compiled scene into fb, whose size must match the scene's
