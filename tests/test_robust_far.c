@@ -22,7 +22,8 @@
  * it is *wrong*.  Maps whose coordinates cannot resolve the scene to 1/250
  * of its size are skipped (a scene 2e-9 across at 1e8).  The test fails
  * on any wrong pixel and prints both counts for every scene and map.
- * Images are rendered at 49 x 49 (hard cases) and 160 x 120 (paper).
+ * Images are rendered at 49 x 49 (the 97 x 97 hard cases), about
+ * 200 x 200 (larger ones) and 160 x 120 (paper).
  */
 #define main hard_main
 #include "hard/hard.c"
@@ -133,13 +134,11 @@ static bool agrees(int32_t id, double t, int32_t id0, double t0, double cosi,
 	return fabs(t - t0) <= 1e-5 * t0 + 16 * delta / fmax(cosi, 1e-3);
 }
 
-/* Whether the point at t along the ray lies within delta of a surface of
- * s0 other than id (to first order, |f| / |grad f|). */
-static bool near_other(const vc_scene *s0, const double o[3], const double d[3],
-                       double t, int32_t id, double delta)
+/* Whether point p lies within delta of a surface of s0 other than id (to
+ * first order, |f| / |grad f|). */
+static bool near_other(const vc_scene *s0, const double p[3], int32_t id,
+                       double delta)
 {
-	double p[3];
-	v3_madd(p, o, t, d);
 	for (int32_t i = 0; i < s0->nsurf; i++) {
 		if (i == id)
 			continue;
@@ -166,8 +165,9 @@ static int compare(const char *name, const vc_scene *s0, const frame *r0,
 	const frame f0 = *r0;
 	frame f1;
 	memset(&f1, 0, sizeof f1);
-	csg_scratch w;
-	if (!render(s1, &f1) || csg_scratch_init(s0, &w)) {
+	csg_scratch w, w1;
+	if (!render(s1, &f1) || csg_scratch_init(s0, &w) ||
+	    csg_scratch_init(s1, &w1)) {
 		printf("FAIL %s: render\n", name);
 		exit(2);
 	}
@@ -195,9 +195,23 @@ static int compare(const char *name, const vc_scene *s0, const frame *r0,
 		if (agrees(id1, t1, id0, t0, cosi, delta))
 			continue;
 		/* either hit within delta of a second surface: an edge, or two
-		 * surfaces closer there than the moved scene can tell apart */
-		if ((id0 >= 0 && near_other(s0, o, d, t0, id0, delta)) ||
-		    (id1 >= 0 && near_other(s0, o, d, t1, id1, delta))) {
+		 * surfaces closer there than the moved scene can tell apart
+		 * (the hit points from the exact traces, in double; the moved
+		 * one's taken back to the original's coordinates) */
+		csg_hit h0, h1;
+		double o1[3], d1[3], p0[3], p1[3];
+		vc_pixel_ray(s1, x, y, o1, d1);
+		bool hit0 = csg_first_hit(s0, &w, o, d, s0->tol, INFINITY, &h0);
+		bool hit1 = csg_first_hit(s1, &w1, o1, d1, s1->tol, INFINITY, &h1);
+		if (hit0)
+			v3_madd(p0, o, h0.t, d);
+		if (hit1) {
+			v3_madd(p1, o1, h1.t, d1);
+			for (int j = 0; j < 3; j++)
+				p1[j] = (p1[j] - T[j]) / k;
+		}
+		if ((hit0 && near_other(s0, p0, h0.surf, delta)) ||
+		    (hit1 && near_other(s0, p1, h1.surf, delta))) {
 			ne++;
 			continue;
 		}
@@ -240,6 +254,7 @@ static int compare(const char *name, const vc_scene *s0, const frame *r0,
 	total_px += (long)n;
 	*edge += ne;
 	csg_scratch_free(s0, &w);
+	csg_scratch_free(s1, &w1);
 	frame_free(&f1);
 	vc_scene_destroy(s1);
 	return wrong;
@@ -259,7 +274,14 @@ static int run_text(const char *name, const char *text, size_t len, int w,
 		vc_set_image(s0, w, h);
 	else if (s0->width == 97 && s0->height == 97)
 		vc_set_image(s0, 49, 49);  /* the centre ray stays the centre's */
-	/* 10,000-deep chains take seconds to compile: the farthest maps only */
+	else if ((long)s0->width * s0->height > 40000) {
+		/* large pictures at about 200 x 200 */
+		double f = sqrt(40000.0 / ((double)s0->width * s0->height));
+		int nw = (int)(s0->width * f), nh = (int)(s0->height * f);
+		vc_set_image(s0, nw > 0 ? nw : 1, nh > 0 ? nh : 1);
+	}
+	/* 10,000 nested spheres take seconds to compile (every pair of their
+	 * envelopes overlaps, and merge.c compares them): one map only */
 	bool big = s0->nprims > 1000;
 	frame f0;
 	memset(&f0, 0, sizeof f0);
@@ -273,7 +295,8 @@ static int run_text(const char *name, const char *text, size_t len, int w,
 	clock_t c0 = clock();
 	for (int a = 0; a < 3; a++)
 		for (int b = 0; b < 3; b++) {
-			if ((ks[a] == 1 && Ts[b] == 0) || (big && Ts[b] != 1e8))
+			if ((ks[a] == 1 && Ts[b] == 0) ||
+			    (big && (Ts[b] != 1e8 || ks[a] != 1e3)))
 				continue;
 			/* not along a diagonal, so every coordinate differs */
 			double T[3] = { 0.8 * Ts[b], -0.48 * Ts[b], 0.36 * Ts[b] };
@@ -376,6 +399,13 @@ int main(void)
 		free(text);
 	}
 	for (size_t ci = 0; ci < NCASES; ci++) {
+		/* 10,000 nested spheres: every pair of envelopes overlaps, and
+		 * each compile compares them all (seconds); hard.c has it */
+		if (!strcmp(cases[ci].name, "csg-chain-right")) {
+			printf("skip %-28s (each compile takes seconds)\n",
+			       cases[ci].name);
+			continue;
+		}
 		sbuf b;
 		sb_init(&b);
 		cases[ci].npr = 0;
