@@ -746,6 +746,48 @@ static void test_limits(void **state)
 	free(t);
 }
 
+/* A '%' part that fails to measure is left out of the framing, and
+ * nothing of it stays behind: not its half-built children (the union
+ * around it was refused as "no such solid"), not its matrices (the
+ * models after it were framed through them). */
+static void test_background_failure(void **state)
+{
+	(void)state;
+	vc_info in, ref;
+	vc_scene *s = osc("union() { cube(1); %union() { cube(1); sphere(r=-1); } }");
+	info_of(s, &in);
+	assert_int_equal(in.primitives, 1);
+	vc_scene_destroy(s);
+	s = osc("union() { cube(1); %multmatrix([[2, 0, 0, 0], [0, 2, 0, 0], "
+	        "[0, 0, 2, 0], [0, 0, 0, 1]]) { sphere(r=-1); } } cube(1);");
+	info_of(s, &in);
+	vc_scene_destroy(s);
+	s = osc("union() { cube(1); } cube(1);");
+	info_of(s, &ref);
+	vc_scene_destroy(s);
+	for (int i = 0; i < 3; i++) {
+		assert_near(in.eye[i], ref.eye[i], 1e-12);
+		assert_near(in.target[i], ref.target[i], 1e-12);
+	}
+}
+
+/* Vectors nest 20,000 deep, whatever their innermost element; the '['
+ * beyond the limit is the error's place, on its own line too. */
+static void test_vector_depth(void **state)
+{
+	(void)state;
+	char *t = repeat("cube(", "[", "1", "]", 20000, ");");
+	osc_err(t, VC_ERR_SYNTAX, 1, 6, "cube: 'size' must be a number or "
+	        "[x, y, z] near '[[[[[[[[[[[[[[[[[[[[[[[[[[[[[...'");
+	free(t);
+	t = repeat("cube(", "[", "1", "]", 20001, ");");
+	osc_err(t, VC_ERR_LIMIT, 1, 6 + 20000, "nesting too deep (limit 20000)");
+	free(t);
+	t = repeat("cube(", " [\n", "1", "]", 20001, ");");
+	osc_err(t, VC_ERR_LIMIT, 20001, 2, "nesting too deep (limit 20000)");
+	free(t);
+}
+
 /* ---- errors -------------------------------------------------------------- */
 
 #define SCAD_HINT " (vecino reads OpenSCAD's CSG export: openscad -o model.csg model.scad)"
@@ -891,6 +933,8 @@ int main(void)
 		cmocka_unit_test(test_file_entry),
 		cmocka_unit_test(test_alloc_failures),
 		cmocka_unit_test(test_limits),
+		cmocka_unit_test(test_background_failure),
+		cmocka_unit_test(test_vector_depth),
 		cmocka_unit_test(test_errors),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);

@@ -20,8 +20,6 @@ static const osc_params params_multmatrix = { { "m" }, 1 };
 static const osc_params params_color = { { "c", "alpha" }, 2 };
 static const osc_params params_none = { { NULL }, 0 };
 
-static vc_status build(osc_parser *P, int32_t ni);
-
 /* Makes solid s (inside '%', only the box) the result. */
 static void set_result(osc_parser *P, vc_solid s, const osc_box *b)
 {
@@ -274,20 +272,6 @@ static NOINLINE vc_status push_kid(osc_parser *P, vc_solid s, const osc_box *b)
 	return VC_OK;
 }
 
-/* A '%' child: measured for the framing only.  A child that fails to
- * measure (a bad argument) is left out of it. */
-static NOINLINE vc_status measure_background(osc_parser *P, int32_t ci)
-{
-	P->ghost++;
-	vc_status st = build(P, ci);
-	P->ghost--;
-	if (st == VC_ERR_NOMEM)
-		return st;
-	if (st != VC_OK)
-		P->nstate[ci] = 0;  /* not framed */
-	return VC_OK;
-}
-
 /* Combines the kids P->kid[base ..] with op into P->result (nothing when
  * there are none) and drops them. */
 static NOINLINE vc_status combine(osc_parser *P, const osc_node *nd, vc_op op,
@@ -313,40 +297,6 @@ static NOINLINE vc_status combine(osc_parser *P, const osc_node *nd, vc_op op,
 	P->nkid = base;
 	set_result(P, s, &b);
 	return VC_OK;
-}
-
-/* Builds the children of nd that are part of the model onto the kid
- * stack and combines them with op (union, difference, intersection as
- * vc_op) into P->result.  A child that is nothing is the empty set, as in
- * OpenSCAD: a union leaves it out, a difference whose first child it is
- * and an intersection holding it are nothing; so is a node without
- * children.  '%' and '*' children are not in the list at all.
- * On the recursive path: a small frame. */
-static vc_status children(osc_parser *P, const osc_node *nd, vc_op op)
-{
-	const size_t base = P->nkid;
-	int first = 1, empty = 0;
-	vc_status st;
-	for (int32_t ci = nd->child; ci >= 0; ci = P->node[ci].next) {
-		const unsigned mods = P->node[ci].mods;
-		if (mods & MOD_DISABLE)
-			continue;
-		if (mods & MOD_BACKGROUND) {
-			if ((st = measure_background(P, ci)) != VC_OK)
-				return st;
-			continue;
-		}
-		if ((st = build(P, ci)) != VC_OK)
-			return st;
-		if (!P->has && (op == VC_INTERSECTION || (op == VC_DIFFERENCE && first)))
-			empty = 1;
-		first = 0;
-		if (P->has && (st = push_kid(P, P->result, &P->resbox)) != VC_OK)
-			return st;
-	}
-	if (empty)
-		P->nkid = base;
-	return combine(P, nd, op, base);
 }
 
 /* multmatrix, before its children: its matrix m and the world matrix of
@@ -437,55 +387,184 @@ static NOINLINE vc_status bind_none(osc_parser *P, const osc_node *nd)
 	return osc_bind(P, nd, &params_none, v);
 }
 
-/* A node and everything under it, into P->result and P->resbox.  Inside
- * '%' (P->ghost) nothing is built and a construct vecino does not support
- * counts as the union of its children, for the box.  On the recursive
- * path: a small frame, the work in the helpers. */
-static vc_status build(osc_parser *P, int32_t ni)
+/* Starts node ni: a primitive is built at once (*open 0); a node with
+ * children gets its frame on P->bframe (*open 1), and what must happen
+ * before its children does (its matrix, its paint).  Inside '%'
+ * (P->ghost) a construct vecino does not support counts as the union of
+ * its children, for the box. */
+static NOINLINE vc_status enter(osc_parser *P, int32_t ni, int *open)
 {
 	const osc_node *nd = &P->node[ni];
 	const int kind = osc_construct(nd);
-	vc_status st;
+	vc_op op = VC_UNION;
+	vc_status st = VC_OK;
+	*open = 0;
 	if (kind == K_OTHER && !P->ghost)
 		return unsupported(P, nd);
 	if ((kind == K_SPHERE || kind == K_CUBE || kind == K_CYLINDER)
 	    && nd->child >= 0)
 		return no_children(P, nd);
 	switch (kind) {
-	case K_SPHERE:   st = build_sphere(P, nd); break;
-	case K_CUBE:     st = build_cube(P, nd); break;
-	case K_CYLINDER: st = build_cylinder(P, nd); break;
-	case K_MULTMATRIX:
-		if ((st = multmatrix_begin(P, nd)) == VC_OK
-		    && (st = children(P, nd, VC_UNION)) == VC_OK)
-			st = multmatrix_end(P, nd);
-		break;
-	case K_COLOR:
-		if ((st = color_begin(P, ni)) == VC_OK
-		    && (st = children(P, nd, VC_UNION)) == VC_OK)
-			st = color_end(P, ni);
-		break;
+	case K_SPHERE:     return build_sphere(P, nd);
+	case K_CUBE:       return build_cube(P, nd);
+	case K_CYLINDER:   return build_cylinder(P, nd);
+	case K_MULTMATRIX: st = multmatrix_begin(P, nd); break;
+	case K_COLOR:      st = color_begin(P, ni); break;
 	case K_UNION:
 	case K_DIFFERENCE:
 	case K_INTERSECTION:
-		if ((st = bind_none(P, nd)) == VC_OK)
-			st = children(P, nd, kind == K_UNION ? VC_UNION
-			              : kind == K_DIFFERENCE ? VC_DIFFERENCE
-			              : VC_INTERSECTION);
+		st = bind_none(P, nd);
+		op = kind == K_UNION ? VC_UNION
+		   : kind == K_DIFFERENCE ? VC_DIFFERENCE : VC_INTERSECTION;
 		break;
 	default:  /* unsupported, inside '%' */
-		st = children(P, nd, VC_UNION);
 		break;
 	}
-	if (st == VC_OK) {
-		P->nstate[ni] = P->has ? NS_SOLID : 0;
-		P->nbox[ni] = P->resbox;
-	}
-	return st;
+	if (st != VC_OK)
+		return st;
+	if (!osc_grow((void **)&P->bframe, &P->bframesize, P->nbframe + 1,
+	              sizeof *P->bframe))
+		return osc_no_memory(P);
+	osc_bframe f = { ni, nd->child, P->nkid, op, 1, 0 };
+	P->bframe[P->nbframe++] = f;
+	*open = 1;
+	return VC_OK;
 }
 
-/* The kids of a node that are part of the model and were built to
- * solids, from ci on: the next one, or -1. */
+/* Ends the node of the innermost frame, whose children are built: they
+ * are combined into P->result, then what must happen after them does
+ * (the move, the paint).  Pops the frame. */
+static NOINLINE vc_status leave(osc_parser *P)
+{
+	const osc_bframe f = P->bframe[--P->nbframe];
+	const osc_node *nd = &P->node[f.ni];
+	vc_status st;
+	if (f.empty)
+		P->nkid = f.base;
+	if ((st = combine(P, nd, f.op, f.base)) != VC_OK)
+		return st;
+	switch (osc_construct(nd)) {
+	case K_MULTMATRIX: return multmatrix_end(P, nd);
+	case K_COLOR:      return color_end(P, f.ni);
+	default:           return VC_OK;
+	}
+}
+
+/* A '%' part begins at node ni: measured for the framing only, and the
+ * place to come back to if it fails. */
+static NOINLINE vc_status ghost_begin(osc_parser *P, int32_t ni)
+{
+	if (!osc_grow((void **)&P->bmark, &P->bmarksize, P->nbmark + 1,
+	              sizeof *P->bmark))
+		return osc_no_memory(P);
+	osc_bmark m = { ni, P->nbframe, P->nkid, P->nxf };
+	P->bmark[P->nbmark++] = m;
+	P->ghost++;
+	return VC_OK;
+}
+
+/* The innermost '%' part ends with st: a part that fails to measure (a
+ * bad argument) is left out of the framing, and whatever its subtree
+ * left open is dropped; only a shortage of memory goes on. */
+static vc_status ghost_end(osc_parser *P, vc_status st)
+{
+	const osc_bmark m = P->bmark[--P->nbmark];
+	P->ghost--;
+	if (st == VC_OK)
+		return VC_OK;
+	if (st == VC_ERR_NOMEM)
+		return st;
+	P->nstate[m.ni] = 0;  /* not framed */
+	P->nbframe = m.nbframe;
+	P->nkid = m.nkid;
+	P->nxf = m.nxf;
+	return VC_OK;
+}
+
+/* The next child of the innermost frame's node that is part of the
+ * tree ('*' children are not), or -1. */
+static int32_t next_child(osc_parser *P)
+{
+	osc_bframe *f = &P->bframe[P->nbframe - 1];
+	while (f->ci >= 0 && (P->node[f->ci].mods & MOD_DISABLE))
+		f->ci = P->node[f->ci].next;
+	const int32_t ci = f->ci;
+	if (ci >= 0)
+		f->ci = P->node[ci].next;
+	return ci;
+}
+
+/* Node ni and everything under it, into P->result and P->resbox, or when
+ * bg (a '%' part) only measured.  A child that is nothing is the empty
+ * set, as in OpenSCAD: a union leaves it out, a difference whose first
+ * child it is and an intersection holding it are nothing; so is a node
+ * without children.  '%' children are measured only and '*' children
+ * are not in the tree at all.
+ *
+ * One loop for any nesting: the nodes whose children are being built
+ * wait on P->bframe, their built children on P->kid and the '%' parts
+ * on P->bmark, so the C stack is the same at every depth. */
+static vc_status build_node(osc_parser *P, int32_t ni, int bg)
+{
+	const size_t base = P->nbframe;
+	int32_t cur = ni;
+	vc_status st;
+	for (;;) {
+		/* start node cur */
+		int open;
+		if (bg && (st = ghost_begin(P, cur)) != VC_OK)
+			return st;
+		st = enter(P, cur, &open);
+		if (st == VC_OK && open) {
+			const int32_t ci = next_child(P);
+			if (ci >= 0) {
+				cur = ci;
+				bg = (P->node[ci].mods & MOD_BACKGROUND) != 0;
+				continue;
+			}
+			st = leave(P);  /* no children */
+		}
+		/* cur is done with st; so may be its parents */
+		for (;;) {
+			int measured = 0;
+			if (st == VC_OK) {
+				P->nstate[cur] = P->has ? NS_SOLID : 0;
+				P->nbox[cur] = P->resbox;
+			}
+			if (P->nbmark > 0
+			    && (st != VC_OK || (P->bmark[P->nbmark - 1].ni == cur
+			                        && P->bmark[P->nbmark - 1].nbframe
+			                           == P->nbframe))) {
+				/* the end of a '%' part, or a failure inside one */
+				cur = P->bmark[P->nbmark - 1].ni;
+				st = ghost_end(P, st);
+				measured = 1;
+			}
+			if (st != VC_OK)
+				return st;
+			if (P->nbframe == base)
+				return VC_OK;
+			osc_bframe *f = &P->bframe[P->nbframe - 1];
+			if (!measured) {
+				if (!P->has && (f->op == VC_INTERSECTION
+				                || (f->op == VC_DIFFERENCE && f->first)))
+					f->empty = 1;
+				f->first = 0;
+				if (P->has
+				    && (st = push_kid(P, P->result, &P->resbox)) != VC_OK)
+					return st;
+			}
+			const int32_t ci = next_child(P);
+			if (ci >= 0) {
+				cur = ci;
+				bg = (P->node[ci].mods & MOD_BACKGROUND) != 0;
+				break;
+			}
+			cur = P->bframe[P->nbframe - 1].ni;
+			st = leave(P);
+		}
+	}
+}
 
 /* The model's solids as objects, in the order written: the '!' node, or
  * else every top-level node that is not '%' or '*'. */
@@ -507,14 +586,9 @@ vc_status osc_build_model(osc_parser *P)
 		const unsigned mods = P->root >= 0 ? 0 : P->node[ni].mods;
 		if (mods & MOD_DISABLE)
 			continue;
-		if (mods & MOD_BACKGROUND) {
-			if ((st = measure_background(P, ni)) != VC_OK)
-				return st;
-			continue;
-		}
-		if ((st = build(P, ni)) != VC_OK)
+		if ((st = build_node(P, ni, (mods & MOD_BACKGROUND) != 0)) != VC_OK)
 			return st;
-		if (!P->has)
+		if ((mods & MOD_BACKGROUND) || !P->has)
 			continue;
 		if ((st = vc_object(P->scene, P->result, VC_NO_MATERIAL)) != VC_OK)
 			return osc_relay(P, st, &P->node[ni]);
@@ -523,6 +597,5 @@ vc_status osc_build_model(osc_parser *P)
 	if (P->objects == 0)
 		return osc_error(P, VC_ERR_SYNTAX, P->t.line, P->t.col,
 		                 "model has no solids");
-	osc_frame_model(P);
-	return VC_OK;
+	return osc_frame_model(P);
 }

@@ -110,36 +110,51 @@ static int box_is_all(const osc_box *b)
 	return memcmp(b, &box_all, sizeof *b) == 0;
 }
 
-/* Adds to P->frame what OpenSCAD frames of the built node ni: its
- * primitives that are intersected, not subtracted (odd: an odd number of
- * difference right-hand sides above, from the root of the walk), and
- * whose box meets ctx, the box of what they are intersected with in
- * their product; a subtracted difference p - (A - B) is (p - A) + (p * B),
- * so B counts again.  The '%' parts, and the '#' parts where the walk
- * would not count them whole, are walked once more as roots of their own.
- * The walk stops after 8 calls a node (plus 100000): far more than any
- * model needs, but it keeps nested '#' parts in subtracted positions from
- * making it quadratic.  On the recursive path: a small frame. */
-static void frame_node(osc_parser *P, int32_t ni, const osc_box *ctx, int odd)
+/* Puts the visit of ni with ctx and odd on P->fwalk; false when memory is
+ * short. */
+static int visit_later(osc_parser *P, int32_t ni, const osc_box *ctx, int odd)
+{
+	if (!osc_grow((void **)&P->fwalk, &P->fwalksize, P->nfwalk + 1,
+	              sizeof *P->fwalk))
+		return 0;
+	osc_visit *v = &P->fwalk[P->nfwalk++];
+	v->ni = ni;
+	v->odd = odd;
+	v->ctx = *ctx;
+	return 1;
+}
+
+/* One visit of the walk: adds to P->frame what OpenSCAD frames of the
+ * built node ni: its primitives that are intersected, not subtracted
+ * (odd: an odd number of difference right-hand sides above, from the root
+ * of the walk), and whose box meets ctx, the box of what they are
+ * intersected with in their product; a subtracted difference
+ * p - (A - B) is (p - A) + (p * B), so B counts again.  The '%' parts,
+ * and the '#' parts where the walk would not count them whole, are
+ * walked once more as roots of their own.  The children's visits go on
+ * P->fwalk, so the walk is one loop at any depth; the union of boxes it
+ * makes does not depend on their order.  False when memory is short. */
+static int visit(osc_parser *P, int32_t ni, const osc_box *ctx, int odd)
 {
 	const osc_node *nd = &P->node[ni];
 	const int kind = osc_construct(nd);
 	osc_box c;
-	if (++P->fvisits > 8 * (int64_t)P->nnode + 100000)
-		return;
+	int ok = 1;
 	if ((nd->mods & MOD_HIGHLIGHT) && (odd || !box_is_all(ctx))
 	    && !(P->nstate[ni] & NS_ROOTED)) {
 		P->nstate[ni] |= NS_ROOTED;
-		frame_node(P, ni, &box_all, 0);
+		ok = visit_later(P, ni, &box_all, 0);
 	}
-	for (int32_t ci = nd->child; ci >= 0; ci = P->node[ci].next) {
+	for (int32_t ci = nd->child; ok && ci >= 0; ci = P->node[ci].next) {
 		const unsigned m = P->node[ci].mods;
 		if ((m & MOD_BACKGROUND) && !(m & MOD_DISABLE)
 		    && (P->nstate[ci] & NS_SOLID) && !(P->nstate[ci] & NS_ROOTED)) {
 			P->nstate[ci] |= NS_ROOTED;
-			frame_node(P, ci, &box_all, 0);
+			ok = visit_later(P, ci, &box_all, 0);
 		}
 	}
+	if (!ok)
+		return 0;
 	switch (kind) {
 	case K_SPHERE:
 	case K_CUBE:
@@ -148,7 +163,7 @@ static void frame_node(osc_parser *P, int32_t ni, const osc_box *ctx, int odd)
 		osc_box_intersect(&c, ctx);
 		if (!odd && box_some(&c))
 			osc_box_union(&P->frame, &P->nbox[ni]);
-		return;
+		return 1;
 	case K_INTERSECTION:
 		c = *ctx;
 		if (!odd)
@@ -156,41 +171,55 @@ static void frame_node(osc_parser *P, int32_t ni, const osc_box *ctx, int odd)
 			     ci = model_kid(P, P->node[ci].next))
 				osc_box_intersect(&c, &P->nbox[ci]);
 		if (!box_some(&c))
-			return;
-		for (int32_t ci = model_kid(P, nd->child); ci >= 0;
+			return 1;
+		for (int32_t ci = model_kid(P, nd->child); ok && ci >= 0;
 		     ci = model_kid(P, P->node[ci].next))
-			frame_node(P, ci, &c, odd);
-		return;
+			ok = visit_later(P, ci, &c, odd);
+		return ok;
 	case K_DIFFERENCE: {
 		const int32_t first = model_kid(P, nd->child);
 		if (first < 0)
-			return;
-		frame_node(P, first, ctx, odd);
+			return 1;
+		ok = visit_later(P, first, ctx, odd);
 		c = *ctx;
 		if (!odd)
 			osc_box_intersect(&c, &P->nbox[first]);
-		for (int32_t ci = model_kid(P, P->node[first].next); ci >= 0;
+		for (int32_t ci = model_kid(P, P->node[first].next); ok && ci >= 0;
 		     ci = model_kid(P, P->node[ci].next))
-			frame_node(P, ci, &c, !odd);
-		return;
+			ok = visit_later(P, ci, &c, !odd);
+		return ok;
 	}
 	default:  /* unions, and what moves or paints */
-		for (int32_t ci = model_kid(P, nd->child); ci >= 0;
+		for (int32_t ci = model_kid(P, nd->child); ok && ci >= 0;
 		     ci = model_kid(P, P->node[ci].next))
-			frame_node(P, ci, ctx, odd);
-		return;
+			ok = visit_later(P, ci, ctx, odd);
+		return ok;
 	}
 }
 
 /* Adds to P->frame what OpenSCAD frames of the built model: the model,
- * and the '%' parts at the top. */
-void osc_frame_model(osc_parser *P)
+ * and the '%' parts at the top.  The walk stops after 8 visits a node
+ * (plus 100000): far more than any model needs, but it keeps nested '#'
+ * parts in subtracted positions from making it quadratic. */
+vc_status osc_frame_model(osc_parser *P)
 {
+	const int64_t most = 8 * (int64_t)P->nnode + 100000;
+	int64_t visits = 0;
 	for (int32_t ni = P->root >= 0 ? P->root : P->node[0].child; ni >= 0;
-	     ni = P->root >= 0 ? -1 : P->node[ni].next)
-		if ((P->root >= 0 || !(P->node[ni].mods & MOD_DISABLE))
-		    && (P->nstate[ni] & NS_SOLID))
-			frame_node(P, ni, &box_all, 0);
+	     ni = P->root >= 0 ? -1 : P->node[ni].next) {
+		if ((P->root < 0 && (P->node[ni].mods & MOD_DISABLE))
+		    || !(P->nstate[ni] & NS_SOLID))
+			continue;
+		if (!visit_later(P, ni, &box_all, 0))
+			return osc_no_memory(P);
+		while (P->nfwalk > 0 && visits++ < most) {
+			const osc_visit v = P->fwalk[--P->nfwalk];
+			if (!visit(P, v.ni, &v.ctx, v.odd))
+				return osc_no_memory(P);
+		}
+		P->nfwalk = 0;
+	}
+	return VC_OK;
 }
 
 /* OpenSCAD's preview camera after --viewall --autocenter (its viewport

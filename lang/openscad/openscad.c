@@ -124,6 +124,11 @@ VC_API vc_status vc_scene_parse_openscad(vc_scene *scene, const char *text,
 	free(P.node);
 	free(P.arg);
 	free(P.val);
+	free(P.open);
+	free(P.vopen);
+	free(P.bframe);
+	free(P.bmark);
+	free(P.fwalk);
 	free(P.kid);
 	free(P.kidbox);
 	free(P.nbox);

@@ -81,10 +81,51 @@ typedef struct osc_value {
 	int32_t next;        /* the next element of the enclosing vector */
 } osc_value;
 
+/* A call whose children are being read: a block from its '{' at
+ * (line, col), or a single child statement (brace 0). */
+typedef struct osc_open {
+	int32_t ni;          /* the call's node */
+	unsigned mods;       /* MOD_* */
+	int brace;
+	int line, col;
+} osc_open;
+
+/* A vector being read, from its '[' at (line, col). */
+typedef struct osc_vopen {
+	int32_t vi;          /* its value */
+	int32_t last;        /* its last element so far, or -1 */
+	int sep;             /* OT_COMMA, or OT_COLON in a range */
+	int line, col;
+} osc_vopen;
+
+/* A node whose children are being built: the next child to look at,
+ * where its built children start on P->kid, and how they combine. */
+typedef struct osc_bframe {
+	int32_t ni;
+	int32_t ci;          /* -1 when no child is left */
+	size_t base;
+	int op;              /* vc_op */
+	int first, empty;    /* no child built yet; the result is nothing */
+} osc_bframe;
+
+/* A '%' part being measured: where to come back to if it fails. */
+typedef struct osc_bmark {
+	int32_t ni;          /* its node */
+	size_t nbframe, nkid, nxf;  /* the stacks when it began */
+} osc_bmark;
+
 /* An axis-aligned box; empty when lo > hi on some axis. */
 typedef struct osc_box {
 	double lo[3], hi[3];
 } osc_box;
+
+/* A visit of the framing walk, waiting: node ni, the box of what it is
+ * intersected with, and whether it is subtracted. */
+typedef struct osc_visit {
+	int32_t ni;
+	int odd;
+	osc_box ctx;
+} osc_visit;
 
 /* The state of a node after building: built to a solid (inside '%', to
  * the box of one), and walked by frame_node() as a root of its own. */
@@ -107,13 +148,17 @@ typedef struct osc_parser {
 	osc_node *node; size_t nnode, nodesize;
 	osc_arg *arg;   size_t narg, argsize;
 	osc_value *val; size_t nval, valsize;
-	int depth, vdepth;            /* of nested calls, of nested vectors */
+	int depth;                    /* of nested calls */
+	osc_open *open; size_t nopen, opensize;     /* calls being read */
+	osc_vopen *vopen; size_t nvopen, vopensize; /* vectors being read */
 	int32_t vres;                 /* the value the last value rule read */
 	int disabled;                 /* open '*' subtrees while parsing */
 	int32_t root;                 /* the first '!' node, or -1 */
 	/* builder */
 	vc_solid *kid; osc_box *kidbox; size_t nkid, kidsize;
 	double *xf; size_t nxf, xfsize;  /* world matrices, 12 doubles each */
+	osc_bframe *bframe; size_t nbframe, bframesize;  /* nodes being built */
+	osc_bmark *bmark; size_t nbmark, bmarksize;      /* '%' parts being built */
 	int ghost;                    /* > 0 inside '%': boxes only, no errors */
 	int32_t painter;              /* the color() node that paints, or -1 */
 	vc_material paint;            /* with this */
@@ -122,7 +167,7 @@ typedef struct osc_parser {
 	osc_box resbox;               /* and its box, as OpenSCAD bounds it */
 	osc_box *nbox;                /* each built node's resbox */
 	uint8_t *nstate;              /* each node: NS_* */
-	int64_t fvisits;              /* frame_node() calls so far */
+	osc_visit *fwalk; size_t nfwalk, fwalksize;  /* framing visits to come */
 	osc_box frame;                /* everything OpenSCAD would frame */
 	int64_t objects;
 } osc_parser;
@@ -224,7 +269,7 @@ const double *osc_world(const osc_parser *P);
 void osc_frame_box(const osc_parser *P, const double lo[3],
                    const double hi[3], osc_box *b);
 /* Adds to P->frame what OpenSCAD frames of the built model. */
-void osc_frame_model(osc_parser *P);
+vc_status osc_frame_model(osc_parser *P);
 /* OpenSCAD's preview camera for P->frame. */
 vc_status osc_camera(osc_parser *P);
 

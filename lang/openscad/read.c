@@ -51,42 +51,6 @@ static void end_value(osc_parser *P, int32_t vi)
 	v->len = (size_t)(P->prev_end - v->text);
 }
 
-static vc_status value(osc_parser *P);
-
-/* vector = "[" [ value { "," value } [ "," ] ] "]" .
- * range  = "[" value ":" value [ ":" value ] "]" .
- * Elements are chained through their next field.  On the recursive
- * path, as value() is. */
-static vc_status vector(osc_parser *P, int32_t vi)
-{
-	const int line = P->t.line, col = P->t.col;
-	int32_t last = -1;
-	int sep = OT_COMMA;
-	vc_status st;
-	if ((st = osc_next(P)) != VC_OK)
-		return st;
-	while (!osc_check(P, OT_RBRACKET)) {
-		if ((st = value(P)) != VC_OK)
-			return st;
-		if (last < 0)
-			P->val[vi].first = P->vres;
-		else
-			P->val[last].next = P->vres;
-		last = P->vres;
-		if (++P->val[vi].n == 1 && osc_check(P, OT_COLON)) {
-			P->val[vi].kind = V_RANGE;
-			sep = OT_COLON;
-		}
-		if (!osc_check(P, sep) || (sep == OT_COLON && P->val[vi].n == 3))
-			break;
-		if ((st = osc_next(P)) != VC_OK)
-			return st;
-		if (sep == OT_COLON && osc_check(P, OT_RBRACKET))
-			return osc_error_near(P, "value expected");
-	}
-	return osc_check_match(P, OT_RBRACKET, line, col);
-}
-
 /* The value of the word t, already consumed: true, false, undef, inf
  * (what OpenSCAD writes for 1/0) or nan (0/0), times sign for the last
  * two.  Returns 0 for any other word. */
@@ -154,25 +118,86 @@ static NOINLINE vc_status too_deep(osc_parser *P)
 	                 "nesting too deep (limit %d)", OSC_MAXDEPTH);
 }
 
-/* value = [ "+" | "-" ] ( NUMBER | "inf" | "nan" ) | "true" | "false"
- *       | "undef" | STRING | vector | range .
- * Its index in P->vres. */
-static vc_status value(osc_parser *P)
+/* A vector or range at its '[': a new value, pushed on P->vopen. */
+static NOINLINE vc_status vector_open(osc_parser *P)
 {
 	vc_status st;
-	if (++P->vdepth > OSC_MAXDEPTH)
+	if (P->nvopen >= OSC_MAXDEPTH)
 		return too_deep(P);
-	if (!osc_check(P, OT_LBRACKET)) {
-		st = scalar(P, NULL);
-	} else if ((st = new_value(P, V_VECTOR)) == VC_OK) {
-		const int32_t vi = P->vres;
-		if ((st = vector(P, vi)) == VC_OK) {
-			end_value(P, vi);
-			P->vres = vi;
+	if (!osc_grow((void **)&P->vopen, &P->vopensize, P->nvopen + 1,
+	              sizeof *P->vopen))
+		return osc_no_memory(P);
+	if ((st = new_value(P, V_VECTOR)) != VC_OK)
+		return st;
+	osc_vopen o = { P->vres, -1, OT_COMMA, P->t.line, P->t.col };
+	P->vopen[P->nvopen++] = o;
+	return osc_next(P);
+}
+
+/* The innermost open vector at its ']': ends and pops it, into P->vres. */
+static NOINLINE vc_status vector_close(osc_parser *P)
+{
+	const osc_vopen o = P->vopen[--P->nvopen];
+	vc_status st;
+	if ((st = osc_check_match(P, OT_RBRACKET, o.line, o.col)) != VC_OK)
+		return st;
+	end_value(P, o.vi);
+	P->vres = o.vi;
+	return VC_OK;
+}
+
+/* value  = [ "+" | "-" ] ( NUMBER | "inf" | "nan" ) | "true" | "false"
+ *        | "undef" | STRING | vector | range .
+ * vector = "[" [ value { "," value } [ "," ] ] "]" .
+ * range  = "[" value ":" value [ ":" value ] "]" .
+ * Its index in P->vres; the elements of a vector are chained through
+ * their next field.  One loop for any nesting: the open vectors wait on
+ * P->vopen, so the C stack is the same at every depth.  Vectors nest at
+ * most OSC_MAXDEPTH deep, and the '[' beyond is the error's place. */
+static vc_status value(osc_parser *P)
+{
+	const size_t base = P->nvopen;
+	vc_status st;
+	for (;;) {
+		/* a value at the current token */
+		if (osc_check(P, OT_LBRACKET)) {
+			if ((st = vector_open(P)) != VC_OK)
+				return st;
+			if (!osc_check(P, OT_RBRACKET))
+				continue;
+			if ((st = vector_close(P)) != VC_OK)
+				return st;
+		} else if ((st = scalar(P, NULL)) != VC_OK) {
+			return st;
+		}
+		/* P->vres is done: an element of the innermost open vector,
+		 * which may end with it */
+		for (;;) {
+			if (P->nvopen == base)
+				return VC_OK;
+			osc_vopen *o = &P->vopen[P->nvopen - 1];
+			osc_value *v = &P->val[o->vi];
+			if (o->last < 0)
+				v->first = P->vres;
+			else
+				P->val[o->last].next = P->vres;
+			o->last = P->vres;
+			if (++v->n == 1 && osc_check(P, OT_COLON)) {
+				v->kind = V_RANGE;
+				o->sep = OT_COLON;
+			}
+			if (osc_check(P, o->sep) && !(o->sep == OT_COLON && v->n == 3)) {
+				if ((st = osc_next(P)) != VC_OK)
+					return st;
+				if (o->sep == OT_COLON && osc_check(P, OT_RBRACKET))
+					return osc_error_near(P, "value expected");
+				if (!osc_check(P, OT_RBRACKET))
+					break;  /* the next element */
+			}
+			if ((st = vector_close(P)) != VC_OK)
+				return st;
 		}
 	}
-	P->vdepth--;
-	return st;
 }
 
 /* arguments = [ argument { "," argument } [ "," ] ] .
@@ -289,57 +314,106 @@ static NOINLINE vc_status call(osc_parser *P, int32_t ni)
 	return osc_check_match(P, OT_RPAREN, line, col);
 }
 
-/* statement = ";" | { modifier } call ( ";" | "{" { statement } "}"
- *                                     | statement ) .
- * modifier  = "!" | "#" | "%" | "*" .
- * call      = NAME "(" arguments ")" .
- * The statement becomes the last child of parent.  On the recursive
- * path: a small frame, the work in the helpers. */
-static vc_status statement(osc_parser *P, int32_t parent)
+/* The call at the current token, a child of parent: its modifiers,
+ * name and arguments, up to its ')'.  Counts in P->depth and, for '*',
+ * P->disabled until call_end. */
+static NOINLINE vc_status call_begin(osc_parser *P, int32_t parent,
+                                     unsigned *mods)
 {
-	unsigned mods = 0, m;
+	unsigned m;
 	vc_status st;
-	if (osc_check(P, OT_SEMI))
-		return osc_next(P);
+	*mods = 0;
 	if (++P->depth > OSC_MAXDEPTH)
 		return too_deep(P);
 	while ((m = modifier(P->t.kind)) != 0) {
-		mods |= m;
+		*mods |= m;
 		if ((st = osc_next(P)) != VC_OK)
 			return st;
 	}
 	if (!osc_check(P, OT_NAME) || scad_word(&P->t))
-		return bad_statement(P, mods);
-	if ((st = new_node(P, parent, mods)) != VC_OK)
+		return bad_statement(P, *mods);
+	if ((st = new_node(P, parent, *mods)) != VC_OK)
 		return st;
-	const int32_t ni = (int32_t)P->nnode - 1;
-	if ((st = call(P, ni)) != VC_OK)
+	if ((st = call(P, (int32_t)P->nnode - 1)) != VC_OK)
 		return st;
-	P->disabled += (mods & MOD_DISABLE) != 0;
-	if (osc_check(P, OT_SEMI)) {
-		st = osc_next(P);
-	} else if (osc_check(P, OT_LBRACE)) {
-		const int line = P->t.line, col = P->t.col;
-		st = osc_next(P);
-		while (st == VC_OK && !osc_check(P, OT_RBRACE) && !osc_check(P, OT_EOF))
-			st = statement(P, ni);
-		if (st == VC_OK)
-			st = osc_check_match(P, OT_RBRACE, line, col);
-	} else if (osc_check(P, OT_NAME) || modifier(P->t.kind)) {
-		st = statement(P, ni);
-	} else {
-		st = osc_error_near(P, "';' expected");
-	}
+	P->disabled += (*mods & MOD_DISABLE) != 0;
+	return VC_OK;
+}
+
+static void call_end(osc_parser *P, unsigned mods)
+{
 	P->disabled -= (mods & MOD_DISABLE) != 0;
 	P->depth--;
-	return st;
+}
+
+/* statement = ";" | { modifier } call ( ";" | "{" { statement } "}"
+ *                                     | statement ) .
+ * modifier  = "!" | "#" | "%" | "*" .
+ * call      = NAME "(" arguments ")" .
+ * One top-level statement, a child of node 0.  One loop for any nesting:
+ * the calls whose children are being read wait on P->open, so the C
+ * stack is the same at every depth. */
+static vc_status statement(osc_parser *P)
+{
+	const size_t base = P->nopen;
+	vc_status st;
+	for (;;) {
+		/* a statement at the current token */
+		if (osc_check(P, OT_SEMI)) {
+			if ((st = osc_next(P)) != VC_OK)
+				return st;
+		} else {
+			const int32_t parent = P->nopen > base
+			                     ? P->open[P->nopen - 1].ni : 0;
+			osc_open o = { (int32_t)P->nnode, 0, 0, 0, 0 };
+			if ((st = call_begin(P, parent, &o.mods)) != VC_OK)
+				return st;
+			if (osc_check(P, OT_SEMI)) {
+				if ((st = osc_next(P)) != VC_OK)
+					return st;
+				call_end(P, o.mods);
+			} else {
+				if (osc_check(P, OT_LBRACE)) {
+					o.brace = 1;
+					o.line = P->t.line;
+					o.col = P->t.col;
+					if ((st = osc_next(P)) != VC_OK)
+						return st;
+				} else if (!osc_check(P, OT_NAME) && !modifier(P->t.kind)) {
+					return osc_error_near(P, "';' expected");
+				}
+				if (!osc_grow((void **)&P->open, &P->opensize,
+				              P->nopen + 1, sizeof *P->open))
+					return osc_no_memory(P);
+				P->open[P->nopen++] = o;
+				if (!o.brace)
+					continue;  /* its one child */
+			}
+		}
+		/* what the statement completes: a call whose one child it was,
+		 * a block at its '}' */
+		for (;;) {
+			if (P->nopen == base)
+				return VC_OK;
+			const osc_open *o = &P->open[P->nopen - 1];
+			if (o->brace) {
+				if (!osc_check(P, OT_RBRACE) && !osc_check(P, OT_EOF))
+					break;  /* the next statement of the block */
+				if ((st = osc_check_match(P, OT_RBRACE, o->line,
+				                          o->col)) != VC_OK)
+					return st;
+			}
+			call_end(P, o->mods);
+			P->nopen--;
+		}
+	}
 }
 
 /* file = { statement } EOF . */
 vc_status osc_file_rule(osc_parser *P)
 {
 	while (!osc_check(P, OT_EOF)) {
-		vc_status st = statement(P, 0);
+		vc_status st = statement(P);
 		if (st != VC_OK)
 			return st;
 	}

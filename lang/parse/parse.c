@@ -214,6 +214,7 @@ VC_API vc_status vc_scene_parse(vc_scene *scene, const char *text, size_t len,
 	lex_free(&P.ls);
 	free(P.item);
 	free(P.kid);
+	free(P.open);
 	names_free(&P.solids);
 	names_free(&P.materials);
 	return st;

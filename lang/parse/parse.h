@@ -67,6 +67,15 @@ typedef struct block_spec {
 	double defaults[10];       /* the values of all params, in order */
 } block_spec;
 
+/* A CSG block being read: its keyword, where its children and items
+ * start on P->kid and P->item. */
+typedef struct parse_open {
+	int kind;                   /* TK_UNION, TK_INTERSECTION, TK_DIFFERENCE */
+	int line, col;              /* of the keyword */
+	int oline, ocol;            /* of its '{' */
+	size_t ibase, kbase;
+} parse_open;
+
 /* The top-level settings that may be given once (P->setting_line). */
 enum { SET_IMAGE, SET_BACKGROUND, SET_AMBIENT, SET_SHADOWS, SET_CAMERA, NSET };
 
@@ -80,6 +89,8 @@ typedef struct parser {
 	size_t nitem, itemsize;
 	vc_solid *kid;              /* children of the open CSG blocks */
 	size_t nkid, kidsize;
+	parse_open *open;           /* the open CSG blocks, innermost last */
+	size_t nopen, opensize;
 	name_table solids, materials;
 	int setting_line[NSET];     /* where each setting was given, or 0 */
 	int64_t objects;

@@ -2,12 +2,11 @@
  * solid.c - the solid rules of the scene parser: primitives, CSG blocks
  * and references to named solids.
  *
- * Solids nest as deep as PARSE_MAXDEPTH, so the functions on the
- * recursive path (parse_solid_expr, csg) keep their frames small: a built
- * solid travels in P->result, CSG children wait on the shared P->kid
- * stack and pending transforms and paints on the shared P->item stack,
- * and everything that needs arrays or buffers lives in leaf functions
- * kept out of line.
+ * Solids nest as deep as PARSE_MAXDEPTH without recursion: a built solid
+ * travels in P->result, the open CSG blocks wait on P->open, their
+ * children on P->kid and pending transforms and paints on P->item, all on
+ * the heap, so the parser's C stack is the same at any depth (lang/
+ * GRAMMAR.md, "Limits", states the budget).
  */
 #include "parse.h"
 
@@ -111,45 +110,51 @@ static NOINLINE vc_status primitive(parser *P, const block_spec *spec)
 /* csg = ( "union" | "intersection" | "difference" )
  *       "{" { solidexpr | item } "}" .
  * A difference is its first child minus the others.  Items apply to the
- * combined solid whatever their place among the children. */
-static vc_status csg(parser *P)
+ * combined solid whatever their place among the children.
+ *
+ * csg_open reads the keyword and the '{' and pushes the block on
+ * P->open; csg_close reads the '}' and combines the children that wait
+ * on P->kid into P->result.  parse_solid_expr reads what comes between. */
+static NOINLINE vc_status csg_open(parser *P)
 {
-	const int kind = P->ls.t.kind, line = P->ls.t.line, col = P->ls.t.col;
-	const size_t ibase = P->nitem, kbase = P->nkid;
+	parse_open o;
+	o.kind = P->ls.t.kind;
+	o.line = P->ls.t.line;
+	o.col = P->ls.t.col;
+	o.ibase = P->nitem;
+	o.kbase = P->nkid;
 	vc_status st;
 	if ((st = parse_next(P)) != VC_OK)
 		return st;
-	const int oline = P->ls.t.line, ocol = P->ls.t.col;
+	o.oline = P->ls.t.line;
+	o.ocol = P->ls.t.col;
 	if ((st = parse_expect(P, TK_LBRACE, "'{'")) != VC_OK)
 		return st;
-	for (;;) {
-		int k = P->ls.t.kind;
-		if (parse_starts_solid(k)) {
-			if ((st = parse_solid_expr(P)) == VC_OK)
-				st = push_kid(P, P->result);
-		} else if (parse_is_item(k)) {
-			st = parse_item(P, ibase);
-		} else if (parse_is_stray(k)) {
-			st = parse_unexpected(P, kind, NULL, 0);
-		} else {
-			break;
-		}
-		if (st != VC_OK)
-			return st;
-	}
-	if ((st = parse_check_match(P, oline, ocol)) != VC_OK)
+	if (!parse_grow((void **)&P->open, &P->opensize, P->nopen + 1,
+	                sizeof *P->open))
+		return parse_no_memory(P);
+	P->open[P->nopen++] = o;
+	return VC_OK;
+}
+
+static NOINLINE vc_status csg_close(parser *P)
+{
+	const parse_open o = P->open[--P->nopen];
+	vc_status st;
+	if ((st = parse_check_match(P, o.oline, o.ocol)) != VC_OK)
 		return st;
-	if (P->nkid == kbase)
-		return parse_error(P, VC_ERR_SYNTAX, line, col,
+	if (P->nkid == o.kbase)
+		return parse_error(P, VC_ERR_SYNTAX, o.line, o.col,
 		                   "'%s' needs at least one solid",
-		                   lex_reserved_word(kind));
-	vc_op op = kind == TK_UNION ? VC_UNION
-	         : kind == TK_INTERSECTION ? VC_INTERSECTION : VC_DIFFERENCE;
-	st = vc_csg_n(P->scene, op, P->kid + kbase, P->nkid - kbase, &P->result);
+		                   lex_reserved_word(o.kind));
+	vc_op op = o.kind == TK_UNION ? VC_UNION
+	         : o.kind == TK_INTERSECTION ? VC_INTERSECTION : VC_DIFFERENCE;
+	st = vc_csg_n(P->scene, op, P->kid + o.kbase, P->nkid - o.kbase,
+	              &P->result);
 	if (st != VC_OK)
-		return parse_relay(P, st, line, col);
-	P->nkid = kbase;
-	return parse_apply_items(P, ibase, NULL);
+		return parse_relay(P, st, o.line, o.col);
+	P->nkid = o.kbase;
+	return parse_apply_items(P, o.ibase, NULL);
 }
 
 /* reference = NAME [ "{" { item } "}" ] .
@@ -174,27 +179,74 @@ NOINLINE vc_status parse_reference(parser *P, int with_block)
 	return parse_item_block(P, TK_NAME, name.text, name.len, NULL);
 }
 
-/* solidexpr = sphere | cylinder | cone | box | plane | csg | reference . */
+/* A solid that needs no block of its own: a primitive or a reference,
+ * into P->result; or the error for what cannot start a solid. */
+static NOINLINE vc_status leaf(parser *P)
+{
+	switch (P->ls.t.kind) {
+	case TK_SPHERE:   return primitive(P, &spec_sphere);
+	case TK_CYLINDER: return primitive(P, &spec_cylinder);
+	case TK_CONE:     return primitive(P, &spec_cone);
+	case TK_BOX:      return primitive(P, &spec_box);
+	case TK_PLANE:    return primitive(P, &spec_plane);
+	case TK_NAME:     return parse_reference(P, 1);
+	default:          return parse_error_near(P, "solid expected");
+	}
+}
+
+/* A solid is built, into P->result: the outermost one of the rule, whose
+ * open blocks begin at base, is its result (*end 1), any other a child of
+ * the innermost open block. */
+static vc_status solid_done(parser *P, size_t base, int *end)
+{
+	P->depth--;
+	*end = P->nopen == base;
+	return *end ? VC_OK : push_kid(P, P->result);
+}
+
+/* solidexpr = sphere | cylinder | cone | box | plane | csg | reference .
+ * One loop for any nesting: the open CSG blocks wait on P->open and their
+ * children on P->kid, so the C stack stays the same at every depth (the
+ * heap holds a few dozen bytes a level).  A solid is started at its first
+ * token, and the depth counts the solids started and not finished. */
 vc_status parse_solid_expr(parser *P)
 {
+	const size_t base = P->nopen;
 	vc_status st;
-	if (++P->depth > PARSE_MAXDEPTH)
-		return parse_error(P, VC_ERR_LIMIT, P->ls.t.line, P->ls.t.col,
-		                   "nesting too deep (limit %d)", PARSE_MAXDEPTH);
-	switch (P->ls.t.kind) {
-	case TK_SPHERE:   st = primitive(P, &spec_sphere); break;
-	case TK_CYLINDER: st = primitive(P, &spec_cylinder); break;
-	case TK_CONE:     st = primitive(P, &spec_cone); break;
-	case TK_BOX:      st = primitive(P, &spec_box); break;
-	case TK_PLANE:    st = primitive(P, &spec_plane); break;
-	case TK_UNION:
-	case TK_INTERSECTION:
-	case TK_DIFFERENCE:
-		st = csg(P);
-		break;
-	case TK_NAME:     st = parse_reference(P, 1); break;
-	default:          st = parse_error_near(P, "solid expected"); break;
+	for (;;) {
+		/* start a solid at the current token */
+		if (++P->depth > PARSE_MAXDEPTH)
+			return parse_error(P, VC_ERR_LIMIT, P->ls.t.line, P->ls.t.col,
+			                   "nesting too deep (limit %d)",
+			                   PARSE_MAXDEPTH);
+		const int k = P->ls.t.kind;
+		if (k == TK_UNION || k == TK_INTERSECTION || k == TK_DIFFERENCE) {
+			if ((st = csg_open(P)) != VC_OK)
+				return st;
+		} else {
+			int end;
+			if ((st = leaf(P)) != VC_OK
+			    || (st = solid_done(P, base, &end)) != VC_OK || end)
+				return st;
+		}
+		/* the rest of the innermost open block, up to a child solid */
+		for (;;) {
+			const int kk = P->ls.t.kind;
+			if (parse_starts_solid(kk))
+				break;
+			if (parse_is_item(kk)) {
+				st = parse_item(P, P->open[P->nopen - 1].ibase);
+			} else if (parse_is_stray(kk)) {
+				st = parse_unexpected(P, P->open[P->nopen - 1].kind,
+				                      NULL, 0);
+			} else {
+				int end;
+				if ((st = csg_close(P)) != VC_OK
+				    || (st = solid_done(P, base, &end)) != VC_OK || end)
+					return st;
+			}
+			if (st != VC_OK)
+				return st;
+		}
 	}
-	P->depth--;
-	return st;
 }
