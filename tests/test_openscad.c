@@ -788,6 +788,38 @@ static void test_vector_depth(void **state)
 	free(t);
 }
 
+/* A matrix is singular when it is, not when its entries are large: a
+ * shear of 1e6 (determinant 1) reads, and the issue's diagonal of 1e300
+ * and shear of 1e200 are not called singular (they may be too large for
+ * the scene's bounds, which is another message).  The judgement is the
+ * builder's (vc_transform); the reader must pass it on. */
+static void test_multmatrix_conditioning(void **state)
+{
+	(void)state;
+	vc_info in;
+	vc_scene *s = osc("multmatrix([[1, 1e6, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], "
+	                  "[0, 0, 0, 1]]) cube(1);");
+	info_of(s, &in);
+	assert_int_equal(in.primitives, 1);
+	vc_scene_destroy(s);
+	static const char *const huge[] = {
+		"multmatrix([[1e300, 0, 0, 0], [0, 1e300, 0, 0], [0, 0, 1e300, 0], "
+		"[0, 0, 0, 1]]) cube(1);",
+		"multmatrix([[1, 1e200, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], "
+		"[0, 0, 0, 1]]) cube(1);",
+	};
+	for (size_t i = 0; i < sizeof huge / sizeof huge[0]; i++) {
+		s = vc_scene_new();
+		assert_non_null(s);
+		vc_status st = vc_scene_parse_openscad(s, huge[i], strlen(huge[i]),
+		                                       "huge.csg");
+		const vc_error *e = vc_scene_error(s);
+		if (st != VC_OK && strstr(e->message, "singular"))
+			fail_msg("%s: %d:%d: %s", huge[i], e->line, e->col, e->message);
+		vc_scene_destroy(s);
+	}
+}
+
 /* ---- errors -------------------------------------------------------------- */
 
 #define SCAD_HINT " (vecino reads OpenSCAD's CSG export: openscad -o model.csg model.scad)"
@@ -935,6 +967,7 @@ int main(void)
 		cmocka_unit_test(test_limits),
 		cmocka_unit_test(test_background_failure),
 		cmocka_unit_test(test_vector_depth),
+		cmocka_unit_test(test_multmatrix_conditioning),
 		cmocka_unit_test(test_errors),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);

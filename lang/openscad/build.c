@@ -325,11 +325,15 @@ static NOINLINE vc_status multmatrix_end(osc_parser *P, const osc_node *nd)
 	P->nxf -= 2;
 	const double *m = P->xf + 12 * P->nxf;
 	vc_status st;
-	if (P->has && !P->ghost
-	    && (st = vc_transform(P->scene, P->result, m, &P->result)) != VC_OK)
+	if (!P->has || P->ghost
+	    || (st = vc_transform(P->scene, P->result, m, &P->result)) == VC_OK)
+		return VC_OK;
+	/* the builder refuses a finite matrix only as singular; anything
+	 * else (memory) keeps its own message */
+	if (st == VC_ERR_RANGE)
 		return osc_error(P, st, nd->line, nd->col,
 		                 "multmatrix: the matrix is singular");
-	return VC_OK;
+	return osc_relay(P, st, nd);
 }
 
 /* color, before its children: when it paints, the material in P->paint
