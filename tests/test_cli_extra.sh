@@ -165,8 +165,11 @@ else
 	bad "cat scene | vecino - -o - | od: got '$sig'"
 fi
 
-# The input from a pipe, the picture to a pipe, the PNG read back whole.
-if command -v convert >/dev/null 2>&1; then
+# The input from a pipe, the picture to a pipe, the PNG read back whole,
+# by ImageMagick's convert (not by a stand-in of that name that cannot
+# write a JPEG).
+if command -v convert >/dev/null 2>&1 &&
+   convert -version 2>/dev/null | grep -q '^Version: ImageMagick'; then
 	# shellcheck disable=SC2002
 	cat "$scene" | "$VECINO" -W 64 -H 48 -o - 2>"$T/stderr" |
 		convert - "$T/pipe.jpg" 2>>"$T/stderr"
