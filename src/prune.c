@@ -431,27 +431,37 @@ static bool segment_meets(const vc_scene *s, const sphere_env *e,
 	return tc + h >= 0 && tc - h <= tmax;
 }
 
-/* Whether the segment from the eye o to q = o + t d (t = INFINITY: the
- * whole ray) lies, by a margin, outside one half-space of primitive pr: a
- * plane with both ends outside, or a sphere or cylinder the line passes
- * well clear of or meets only beyond q; failing those, outside its
- * envelope. */
+/* Whether the segment from the eye o to o + t d (t = INFINITY: the whole
+ * ray) stays, by a margin, outside primitive pr: outside its envelope, or
+ * at every point outside one of its half-spaces by more than need.  Each
+ * plane and each convex quadric (a sphere or cylinder bounding the solid
+ * on its inside) keeps the ray within need of it on one interval of t;
+ * when those intervals and the segment have nothing in common, every
+ * point of the segment is outside some half-space by more than need. */
 static bool segment_misses(const vc_scene *s, const prune_ctx *pc,
                            const prim *pr, const sphere_env *env,
-                           const double o[3], const double d[3],
-                           const double q[3], double t, double need)
+                           const double o[3], const double d[3], double t,
+                           double need)
 {
 	if (!segment_meets(s, env, o, d, t))
 		return true;
-	for (int32_t j = 0; j < pr->count; j++) {
+	double lo = 0, hi = t;
+	for (int32_t j = 0; j < pr->count && lo <= hi; j++) {
 		const surfref *r = &s->refs[pr->first + j];
 		const surface *sf = &s->surf[r->surf];
 		if (sf->kind == SURF_PLANE) {
-			if (!(r->sign * pc->feye[r->surf] >= need))
+			/* r.sign f(t) = f0 + t k, f0 at the eye */
+			double f0 = r->sign * pc->feye[r->surf], k = r->sign * v3_dot(sf->n, d);
+			if (k == 0) {
+				if (f0 > need)
+					return true;
 				continue;
-			if (t < INFINITY ? r->sign * quad_eval(sf, q) >= need :
-			    r->sign * v3_dot(sf->n, d) >= 0)
-				return true;
+			}
+			double ts = (need - f0) / k;
+			if (k > 0)
+				hi = fmin(hi, ts);
+			else
+				lo = fmax(lo, ts);
 			continue;
 		}
 		if (r->sign < 0 || (sf->kind != SURF_SPHERE && sf->kind != SURF_CYLINDER))
@@ -461,23 +471,20 @@ static bool segment_misses(const vc_scene *s, const prune_ctx *pc,
 		m34_vector(dl, sf->m, d);
 		if (sf->kind == SURF_CYLINDER)
 			ol[2] = dl[2] = 0;
-		double dd = v3_dot(dl, dl), od = v3_dot(ol, dl);
-		if (!(dd > 0))
+		/* f(t) = A t^2 + B t + C, within need g of 0 between its roots */
+		double A = v3_dot(dl, dl), B = 2 * v3_dot(ol, dl);
+		double C = v3_dot(ol, ol) - 1 - need * pc->gain[r->surf];
+		if (!(A > 0))
 			continue;
-		/* the line's distance from the centre (axis), in radii */
-		double dist2 = v3_dot(ol, ol) - od * od / dd;
-		if (dist2 >= 1 + CERT_CHORD)
+		double disc = B * B - 4 * A * C;
+		if (disc < 0)
 			return true;
-		/* or it enters beyond q: the nearer root past t by a margin,
-		 * on a chord that is not a graze */
-		double tc = -od / dd, h2 = (1 - dist2) / dd;
-		if (h2 > 0 && v3_dot(ol, ol) > 1) {
-			double h = sqrt(h2);
-			if (tc - h >= t + need && 2 * h * sqrt(dd) >= CERT_CHORD)
-				return true;
-		}
+		double q = -0.5 * (B + copysign(sqrt(disc), B));
+		double r1 = q / A, r2 = q != 0 ? C / q : r1;
+		lo = fmax(lo, fmin(r1, r2));
+		hi = fmin(hi, fmax(r1, r2));
 	}
-	return false;
+	return lo > hi;
 }
 
 bool prune_certify_miss(const vc_scene *s, const prune_ctx *pc,
@@ -489,7 +496,7 @@ bool prune_certify_miss(const vc_scene *s, const prune_ctx *pc,
 		const node *nd = &in[i];
 		if (nd->op != N_LEAF || !s->prims[nd->left].positive)
 			continue;
-		if (!segment_misses(s, pc, &s->prims[nd->left], &nd->env, o, d, NULL,
+		if (!segment_misses(s, pc, &s->prims[nd->left], &nd->env, o, d,
 		                    INFINITY, need))
 			return false;
 	}
@@ -555,7 +562,7 @@ bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
 			const surfref *rf = &s->refs[pr->first + j];
 			entered = rf->surf == surf && (rf->sign > 0) == (side == 1);
 		}
-		if (!entered && !segment_misses(s, pc, pr, &nd->env, o, d, q, t, need))
+		if (!entered && !segment_misses(s, pc, pr, &nd->env, o, d, t, need))
 			return false;
 	}
 	hit->t = t;
