@@ -69,6 +69,8 @@ static size_t out_name_max(const char *dest, size_t dirlen)
 	char *dir = dirlen > 0 ? malloc(dirlen + 1) : NULL;
 	long max;
 
+	if (dirlen > 0 && dir == NULL)
+		return OUT_NAME_MAX;
 	if (dir != NULL) {
 		memcpy(dir, dest, dirlen);
 		dir[dirlen] = '\0';
