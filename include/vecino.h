@@ -284,6 +284,16 @@ typedef struct vc_render_options {
 	 * the framebuffer partly written.  NULL: no calls. */
 	int (*progress)(void *ctx, long done, long total);
 	void *progress_ctx;
+	/* The paper's future work, for the lossy schedules (the exact ones
+	 * have nothing to correct): after a tile's levels, sweeps passes
+	 * re-trace exactly every pixel not already exact whose surface no
+	 * cross neighbour shares or whose colour is more than 0.05 from its
+	 * neighbours' mean; quadratic interpolates colour to the second
+	 * degree (the mean of the two parabolas through three lattice points
+	 * on each side, along each axis whose four points share the surface)
+	 * instead of linearly.  0: off. */
+	int sweeps;
+	int quadratic;
 } vc_render_options;
 void vc_render_options_default(vc_render_options *opt);
 
@@ -319,6 +329,8 @@ typedef struct vc_level_stats {
 	                                   tried */
 	uint64_t pruned_background;     /* points whose region's pruned tree
 	                                   is empty: background without a ray */
+	uint64_t sweep_retraces;        /* pixels a correction sweep traced
+	                                   again (on the last level's row) */
 } vc_level_stats;
 
 /* Per-region CSG pruning: how big the trees the rays walked were. */

@@ -123,6 +123,7 @@ static void trace_exact(const tile_job *job, worker *wk, const where *at,
 		store_hit(job, wk, at, o, d, &hit);
 	else
 		store_miss(job, wk, at);
+	wk->exact[at->li] = 1;
 }
 
 /* The distinct surfaces among the neighbours, with the side each was hit
@@ -351,6 +352,7 @@ static void compute_exact(pyramid *py, const hood *hd, const where *at)
 	if (rt->n == 0) {
 		py->ls->pruned_background++;
 		store_miss(job, wk, at);
+		wk->exact[at->li] = 1;
 		return;
 	}
 	double o[3], d[3];
@@ -367,6 +369,7 @@ static void compute_exact(pyramid *py, const hood *hd, const where *at)
 			                  wk->pscratch, surf[i], o, d, &hit)) {
 				py->ls->certified++;
 				store_hit(job, wk, at, o, d, &hit);
+				wk->exact[at->li] = 1;
 				return;
 			}
 		}
@@ -375,12 +378,59 @@ static void compute_exact(pyramid *py, const hood *hd, const where *at)
 			if (prune_certify_miss(s, job->prune, rt->nodes, rt->n, o, d)) {
 				py->ls->certified++;
 				store_miss(job, wk, at);
+				wk->exact[at->li] = 1;
 				return;
 			}
 		}
 	}
 	use_region(py, rt);
 	trace_exact(job, wk, at, o, d);
+}
+
+/* Second-degree interpolation of colour (the paper's future work): along
+ * each axis through the point whose four lattice points at -3, -1, +1 and
+ * +3 times the offset lie in the tile, were computed before and show the
+ * interpolated surface, the mean of the parabolas through the three on
+ * either side, (-a' + 9 a + 9 b - b') / 16; the mean over such axes
+ * replaces the linear colour. */
+static void quadratic_colour(const pyramid *py, int x, int y, const int dx[4],
+                             const int dy[4], const where *at)
+{
+	const worker *wk = py->wk;
+	const vc_framebuffer *fb = py->job->fb;
+	int32_t id = wk->id[at->li];
+	float acc[3] = { 0, 0, 0 };
+	int axes = 0;
+	for (int i = 0; i < 2; i++) {
+		static const int mult[4] = { -3, -1, 1, 3 };
+		const float *c[4];
+		bool ok = true;
+		for (int k = 0; k < 4 && ok; k++) {
+			/* -3 and -1 along direction i, +1 and +3 along 3 - i */
+			int dir = k < 2 ? i : 3 - i, m = mult[k] < 0 ? -mult[k] : mult[k];
+			int px = x + m * dx[dir], py_ = y + m * dy[dir];
+			if (px < 0 || py_ < 0 || px >= py->w || py_ >= py->h) {
+				ok = false;
+				break;
+			}
+			int li = py_ * py->w + px;
+			ok = wk->gen[li] < py->step && wk->id[li] == id;
+			c[k] = &fb->rgba[4 * ((size_t)(py->y0 + py_) * (size_t)fb->width +
+			                      (size_t)(py->x0 + px))];
+		}
+		if (!ok)
+			continue;
+		for (int ch = 0; ch < 3; ch++)
+			acc[ch] += (-c[0][ch] + 9 * c[1][ch] + 9 * c[2][ch] - c[3][ch]) / 16;
+		axes++;
+	}
+	if (!axes)
+		return;
+	float *px = &fb->rgba[4 * at->gi];
+	for (int ch = 0; ch < 3; ch++) {
+		float v = acc[ch] / (float)axes;
+		px[ch] = v > 0 ? (v < VC_COLOR_MAX ? v : VC_COLOR_MAX) : 0;
+	}
 }
 
 static void compute(pyramid *py, int x, int y, const int dx[4],
@@ -414,6 +464,7 @@ static void compute(pyramid *py, int x, int y, const int dx[4],
 	at.li = y * py->w + x;
 	at.gi = (size_t)at.y * (size_t)job->fb->width + (size_t)at.x;
 	wk->gen[at.li] = py->step;
+	wk->exact[at.li] = 0;
 	py->ls->points[py->alg]++;
 	if (py->alg == VC_ALG_CERTIFIED) {
 		compute_exact(py, &hd, &at);
@@ -422,6 +473,8 @@ static void compute(pyramid *py, int x, int y, const int dx[4],
 	if (py->alg == VC_ALG_INTERPOLATE ||
 	    (py->alg == VC_ALG_ADAPTIVE && uniform(wk, nb, nn, py->spacing))) {
 		interpolate(job, wk, &at, nb, hd.gnb, nn);
+		if (job->quadratic)
+			quadratic_colour(py, x, y, dx, dy, &at);
 		return;
 	}
 	/* vecindad-inclusion walks the region's tree, which answers as the
@@ -430,6 +483,7 @@ static void compute(pyramid *py, int x, int y, const int dx[4],
 	    !use_region(py, region_of(py, x, y))) {
 		py->ls->pruned_background++;
 		store_miss(job, wk, &at);
+		wk->exact[at.li] = 1;
 		return;
 	}
 	if (py->alg == VC_ALG_ADAPTIVE)
@@ -512,6 +566,7 @@ static void coarse_level(pyramid *py, int stride, vc_tile_view *view)
 			if (!use_region(py, region_of(py, x, y))) {
 				py->ls->pruned_background++;
 				store_miss(job, wk, &at);
+				wk->exact[at.li] = 1;
 			} else {
 				double o[3], d[3];
 				cam_ray(&job->cam, at.x, at.y, o, d);
@@ -611,6 +666,76 @@ static bool prune_tile(const tile_job *job, worker *wk, int x0, int y0, int w,
 	return true;
 }
 
+/* Whether the pixel at tile point (x, y) stands out from its cross
+ * neighbours: no neighbour shows its surface, or its colour is more than
+ * SWEEP_JUMP from their mean in a channel. */
+#define SWEEP_JUMP 0.05f
+static bool stands_out(const pyramid *py, int x, int y)
+{
+	static const int ox[4] = { 0, -1, 1, 0 }, oy[4] = { -1, 0, 0, 1 };
+	const worker *wk = py->wk;
+	const vc_framebuffer *fb = py->job->fb;
+	int li = y * py->w + x, n = 0;
+	bool shared = false;
+	float mean[3] = { 0, 0, 0 };
+	for (int k = 0; k < 4; k++) {
+		int nx = x + ox[k], ny = y + oy[k];
+		if (nx < 0 || ny < 0 || nx >= py->w || ny >= py->h)
+			continue;
+		int lj = ny * py->w + nx;
+		shared |= wk->id[lj] == wk->id[li];
+		const float *c = &fb->rgba[4 * ((size_t)(py->y0 + ny) * (size_t)fb->width +
+		                                (size_t)(py->x0 + nx))];
+		for (int ch = 0; ch < 3; ch++)
+			mean[ch] += c[ch];
+		n++;
+	}
+	if (n == 0)
+		return false;
+	if (!shared)
+		return true;
+	const float *c = &fb->rgba[4 * ((size_t)(py->y0 + y) * (size_t)fb->width +
+	                                (size_t)(py->x0 + x))];
+	for (int ch = 0; ch < 3; ch++)
+		if (fabsf(c[ch] - mean[ch] / (float)n) > SWEEP_JUMP)
+			return true;
+	return false;
+}
+
+/* The correction sweeps (the paper's future work): each pass traces
+ * exactly the pixels not already exact that stand out. */
+static void sweep(pyramid *py)
+{
+	const tile_job *job = py->job;
+	worker *wk = py->wk;
+	for (int pass = 0; pass < job->sweeps; pass++) {
+		uint64_t found = 0;
+		for (int y = 0; y < py->h; y++)
+			for (int x = 0; x < py->w; x++) {
+				where at;
+				at.x = py->x0 + x;
+				at.y = py->y0 + y;
+				at.li = y * py->w + x;
+				at.gi = (size_t)at.y * (size_t)job->fb->width + (size_t)at.x;
+				if (wk->exact[at.li] || !stands_out(py, x, y))
+					continue;
+				found++;
+				py->ls->sweep_retraces++;
+				if (!use_region(py, region_of(py, x, y))) {
+					store_miss(job, wk, &at);
+					wk->exact[at.li] = 1;
+					continue;
+				}
+				double o[3], d[3];
+				cam_ray(&job->cam, at.x, at.y, o, d);
+				wk->rays++;
+				trace_exact(job, wk, &at, o, d);
+			}
+		if (!found)
+			break;
+	}
+}
+
 void dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
 {
 	if (!prune_tile(job, wk, x0, y0, w, h)) {
@@ -651,6 +776,8 @@ void dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
 		py.ls = &wk->level[l];
 		snapshot(wk, &t0);
 		double_level(&py, 1 << (k - l));
+		if (l == k && job->sweeps)
+			sweep(&py);
 		add_since(wk, &t0, py.ls);
 	}
 }

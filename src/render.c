@@ -72,6 +72,7 @@ static void free_worker(const vc_scene *s, worker *wk)
 	vc__free(s, wk->lit, sizeof(uint32_t) * wk->cap);
 	vc__free(s, wk->side, wk->cap);
 	vc__free(s, wk->gen, wk->cap);
+	vc__free(s, wk->exact, wk->cap);
 }
 
 static vc_status init_worker(const vc_scene *s, worker *wk, int tile,
@@ -88,6 +89,7 @@ static vc_status init_worker(const vc_scene *s, worker *wk, int tile,
 	wk->lit = vc__alloc(s, sizeof(uint32_t) * wk->cap);
 	wk->side = vc__alloc(s, wk->cap);
 	wk->gen = vc__alloc(s, wk->cap);
+	wk->exact = vc__alloc(s, wk->cap);
 	wk->nsub_cap = (int32_t)region_count(tile, SUB_TILE);
 	wk->nblk_cap = (int32_t)region_count(tile, BLOCK);
 	wk->blk = vc__alloc(s, sizeof(sub_tree) * (size_t)wk->nblk_cap);
@@ -97,6 +99,7 @@ static vc_status init_worker(const vc_scene *s, worker *wk, int tile,
 	bool trees = alloc_ptree(s, &wk->ttree, s->nnodes) &&
 	             alloc_ptree(s, &wk->pool, pool_cap(s));
 	if (!wk->id || !wk->scratch || !wk->lit || !wk->side || !wk->gen ||
+	    !wk->exact ||
 	    !wk->sub || !wk->blk || !wk->pscratch || !trees) {
 		free_worker(s, wk);
 		return VC_ERR_NOMEM;
@@ -130,6 +133,7 @@ static void sum_stats(const worker *wk, int n, int levels, vc_stats *st)
 			b->certified += a->certified;
 			b->certify_tests += a->certify_tests;
 			b->pruned_background += a->pruned_background;
+			b->sweep_retraces += a->sweep_retraces;
 			st->retraces += a->retraces;
 		}
 		vc_prune_stats *ps[3] = { &st->prune_tile, &st->prune_sub,
@@ -231,6 +235,8 @@ VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
 	/* the certificate reasons about rays entering a primitive from
 	 * outside: not for an eye inside one */
 	job.certify = sc->certified > 0 && !job.eye_in_positive && !job.eye_inside;
+	job.sweeps = opt->sweeps > 0 ? opt->sweeps : 0;
+	job.quadratic = opt->quadratic != 0;
 	int ntx = (fb->width + tile - 1) / tile;
 	int nty = (fb->height + tile - 1) / tile;
 	long ntiles = (long)ntx * nty;

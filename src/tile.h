@@ -31,6 +31,7 @@ typedef struct worker {
 	int32_t *id, *scratch;
 	uint32_t *lit;       /* the lights reaching each point (shade_hit) */
 	uint8_t *side, *gen;
+	uint8_t *exact;      /* whether each point holds the exact hit */
 	size_t cap;
 	/* pruning: the tile's tree, its sub-tiles' trees in a pool, and the
 	 * scratch of prune_tree */
@@ -56,6 +57,8 @@ typedef struct tile_job {
 	bool eye_in_positive; /* ... or inside one of its positive primitives */
 	const prune_ctx *prune;
 	bool certify;         /* exact doubling may take neighbours' faces */
+	int sweeps;           /* correction sweeps after the levels */
+	bool quadratic;       /* second-degree colour interpolation */
 } tile_job;
 
 /* Renders the tile at (x0, y0) of size w x h with its own doubling

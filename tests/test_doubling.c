@@ -581,6 +581,82 @@ static void covering_shortcut_is_exact(void **state)
 	}
 }
 
+/* Renders code with the paper's future work switched on or off. */
+static void render_extra(vc_scene *s, const char *code, int sweeps,
+                         int quadratic, int w, int h, image *im)
+{
+	assert_int_equal(vc_set_image(s, w, h), VC_OK);
+	alloc_image(im, w, h);
+	vc_render_options o;
+	vc_render_options_default(&o);
+	assert_int_equal(vc_schedule_parse(code, &o.schedule), VC_OK);
+	o.sweeps = sweeps;
+	o.quadratic = quadratic;
+	assert_int_equal(vc_render(s, &o, &im->fb, &im->st), VC_OK);
+}
+
+static uint64_t sweep_retraces(const image *im)
+{
+	uint64_t n = 0;
+	for (int l = 0; l <= im->st.levels; l++)
+		n += im->st.level[l].sweep_retraces;
+	return n;
+}
+
+/* Correction sweeps re-trace the pixels that stand out, so a lossy code
+ * loses less of a thin pole; pixels already exact are never re-traced. */
+static void correction_sweeps(void **state)
+{
+	(void)state;
+	vc_scene *s = scene(pole_scene);
+	image ex, plain, swept, exact_swept;
+	render_extra(s, "000", 0, 0, 160, 120, &ex);
+	render_extra(s, "222", 0, 0, 160, 120, &plain);
+	render_extra(s, "222", 2, 0, 160, 120, &swept);
+	size_t before = wrong_ids(&plain, &ex), after = wrong_ids(&swept, &ex);
+	assert_true(before > 0);
+	assert_true(after < before);
+	assert_true(sweep_retraces(&swept) > 0);
+	assert_int_equal(sweep_retraces(&plain), 0);
+	/* the exact default has nothing to correct */
+	render_extra(s, "auto", 2, 0, 160, 120, &exact_swept);
+	assert_int_equal(sweep_retraces(&exact_swept), 0);
+	assert_true(same_bytes(&exact_swept, &ex));
+	free_image(&ex);
+	free_image(&plain);
+	free_image(&swept);
+	free_image(&exact_swept);
+	vc_scene_destroy(s);
+}
+
+static double colour_error(const image *a, const image *b)
+{
+	double e = 0;
+	for (size_t i = 0; i < 4 * npix(a); i++)
+		e += fabs(a->fb.rgba[i] - b->fb.rgba[i]);
+	return e;
+}
+
+/* Second-degree interpolation follows the shading of a sphere more
+ * closely than the linear mean, and changes nothing but colour. */
+static void quadratic_interpolation(void **state)
+{
+	(void)state;
+	vc_scene *s = scene(sphere_scene);
+	image ex, lin, quad;
+	render_extra(s, "000", 0, 0, 161, 121, &ex);
+	render_extra(s, "003", 0, 0, 161, 121, &lin);
+	render_extra(s, "003", 0, 1, 161, 121, &quad);
+	double el = colour_error(&lin, &ex), eq = colour_error(&quad, &ex);
+	assert_true(eq < el);
+	assert_int_equal(wrong_ids(&lin, &quad), 0);
+	assert_int_equal(lin.st.rays, quad.st.rays);
+	free_image(&ex);
+	free_image(&lin);
+	free_image(&quad);
+	vc_scene_destroy(s);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -597,6 +673,8 @@ int main(void)
 		cmocka_unit_test(interpolation_casts_no_rays),
 		cmocka_unit_test(shadows_only_where_traced),
 		cmocka_unit_test(covering_shortcut_is_exact),
+		cmocka_unit_test(correction_sweeps),
+		cmocka_unit_test(quadratic_interpolation),
 	};
 	return cmocka_run_group_tests_name("doubling", tests, NULL, NULL);
 }

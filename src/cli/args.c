@@ -17,7 +17,7 @@ enum {
 	OPT_FORMAT = 256, OPT_SHADOWS, OPT_NO_SHADOWS, OPT_AOV, OPT_INFO,
 	OPT_STATS, OPT_THREADS, OPT_TILE, OPT_HELP, OPT_VERSION, OPT_PNG16,
 	OPT_EYE, OPT_TARGET, OPT_UP, OPT_FOV, OPT_SCHEDULE,
-	OPT_INPUT_FORMAT
+	OPT_INPUT_FORMAT, OPT_SWEEPS, OPT_INTERPOLATION
 };
 
 static const char usage_text[] =
@@ -47,6 +47,10 @@ static const char usage_text[] =
 "                       interpolation, W of adaptive interpolation (after\n"
 "                       the X levels), which may lose small features;\n"
 "                       'adaptive' picks 2002 or 3001 per tile\n"
+"      --sweeps N       after a lossy schedule, N correction sweeps that\n"
+"                       re-trace pixels standing out from their neighbours\n"
+"      --interpolation linear|quadratic\n"
+"                       the degree of colour interpolation (default linear)\n"
 "      --threads N      render with N threads (default: all cores)\n"
 "      --tile N         tile side in pixels (default 64, or 2^levels)\n"
 "      --info           print the scene's counts and exit\n"
@@ -204,6 +208,8 @@ int cli_parse_args(int argc, char **argv, options *o)
 		{ "up", required_argument, NULL, OPT_UP },
 		{ "fov", required_argument, NULL, OPT_FOV },
 		{ "schedule", required_argument, NULL, OPT_SCHEDULE },
+		{ "sweeps", required_argument, NULL, OPT_SWEEPS },
+		{ "interpolation", required_argument, NULL, OPT_INTERPOLATION },
 		{ "threads", required_argument, NULL, OPT_THREADS },
 		{ "tile", required_argument, NULL, OPT_TILE },
 		{ "info", no_argument, NULL, OPT_INFO },
@@ -290,6 +296,18 @@ int cli_parse_args(int argc, char **argv, options *o)
 		case OPT_TILE:
 			if (!parse_int(optarg, 1, 1 << 16, &o->tile))
 				return cli_usage_error("bad tile size '%s'", optarg);
+			break;
+		case OPT_SWEEPS:
+			if (!parse_int(optarg, 0, 16, &o->sweeps))
+				return cli_usage_error("bad sweep count '%s' (0 to 16)", optarg);
+			break;
+		case OPT_INTERPOLATION:
+			if (!strcmp(optarg, "linear"))
+				o->quadratic = 0;
+			else if (!strcmp(optarg, "quadratic"))
+				o->quadratic = 1;
+			else
+				return cli_usage_error("bad interpolation '%s' (linear or quadratic)", optarg);
 			break;
 		case OPT_INFO: o->info = 1; break;
 		case OPT_STATS:

@@ -37,6 +37,7 @@ typedef struct options {
 	int info, stats, png16;  /* stats: STATS_NONE, _TEXT or _JSON */
 	int quiet;              /* no progress bar */
 	int threads, tile;
+	int sweeps, quadratic;   /* the paper's future work, for lossy codes */
 	vc_schedule schedule;
 	int auto_schedule;
 	double eye[3], target[3], up[3], fov;

@@ -181,6 +181,8 @@ int cli_render(const vc_scene *s, const options *o, const vc_framebuffer *fb,
 	ro.shadows = o->shadows;
 	ro.tile = o->tile;
 	ro.schedule = o->schedule;
+	ro.sweeps = o->sweeps;
+	ro.quadratic = o->quadratic;
 	if (o->auto_schedule)
 		ro.policy = vc_policy_auto;
 	progress pr;

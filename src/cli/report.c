@@ -126,6 +126,7 @@ static const counter level_counter[] = {
 	COUNTER(vc_level_stats, certified),
 	COUNTER(vc_level_stats, certify_tests),
 	COUNTER(vc_level_stats, pruned_background),
+	COUNTER(vc_level_stats, sweep_retraces),
 };
 
 static const counter prune_counter[] = {

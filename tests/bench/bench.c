@@ -89,11 +89,24 @@ static double median(double *t, int n)
 
 static int tile_side;  /* 0: the default */
 
-static int set_options(const char *code, vc_render_options *o, int threads)
+/* A code is a schedule ("000", "222", "auto", "adaptive") followed by
+ * the paper's future work as letters: 'q' second-degree interpolation,
+ * 's' one correction sweep. */
+static int set_options(const char *spec, vc_render_options *o, int threads)
 {
 	vc_render_options_default(o);
 	o->threads = threads;
 	o->tile = tile_side;
+	char code[16];
+	snprintf(code, sizeof code, "%s", spec);
+	for (size_t n = strlen(code); n > 0 && (code[n - 1] == 'q' || code[n - 1] == 's');
+	     n--) {
+		if (code[n - 1] == 'q')
+			o->quadratic = 1;
+		else
+			o->sweeps = 1;
+		code[n - 1] = 0;
+	}
 	if (!strcmp(code, "adaptive")) {
 		vc_schedule a = { VC_AUTO_LEVELS, 0, 0, 0, 0 };
 		o->schedule = a;
@@ -715,7 +728,8 @@ int main(int argc, char **argv)
 	plan p;
 	memset(&p, 0, sizeof p);
 	p.runs = 3;
-	char codes_buf[512] = "600,060,003,222,123,004,114,105,051,015,006,2002,3001,auto";
+	char codes_buf[512] = "auto,600,060,003,222,123,004,114,105,051,015,006,2002,3001,"
+	                      "adaptive,006q,004q,222s,006s,006qs,2002s";
 	char sizes_buf[128] = "321x321,1920x1080", threads_buf[64] = "0";
 	const char *outdir = "tests/bench";
 	p.growth_w = 640;
