@@ -56,8 +56,10 @@ static void free_image(image *im)
 	free(im->fb.id);
 }
 
-static void render(vc_scene *s, const char *code, int threads, int tile,
-                   int w, int h, image *im)
+/* Renders code ("adaptive" for the per-tile policy) with the paper's
+ * future work switched on or off. */
+static void render_opts(vc_scene *s, const char *code, int threads, int tile,
+                        int sweeps, int quadratic, int w, int h, image *im)
 {
 	assert_int_equal(vc_set_image(s, w, h), VC_OK);
 	alloc_image(im, w, h);
@@ -65,6 +67,8 @@ static void render(vc_scene *s, const char *code, int threads, int tile,
 	vc_render_options_default(&o);
 	o.threads = threads;
 	o.tile = tile;
+	o.sweeps = sweeps;
+	o.quadratic = quadratic;
 	if (!strcmp(code, "adaptive")) {
 		memset(&o.schedule, 0, sizeof o.schedule);
 		o.schedule.inclusion = VC_AUTO_LEVELS;
@@ -73,6 +77,12 @@ static void render(vc_scene *s, const char *code, int threads, int tile,
 		assert_int_equal(vc_schedule_parse(code, &o.schedule), VC_OK);
 	}
 	assert_int_equal(vc_render(s, &o, &im->fb, &im->st), VC_OK);
+}
+
+static void render(vc_scene *s, const char *code, int threads, int tile,
+                   int w, int h, image *im)
+{
+	render_opts(s, code, threads, tile, 0, 0, w, h, im);
 }
 
 static size_t npix(const image *im)
@@ -581,18 +591,10 @@ static void covering_shortcut_is_exact(void **state)
 	}
 }
 
-/* Renders code with the paper's future work switched on or off. */
 static void render_extra(vc_scene *s, const char *code, int sweeps,
                          int quadratic, int w, int h, image *im)
 {
-	assert_int_equal(vc_set_image(s, w, h), VC_OK);
-	alloc_image(im, w, h);
-	vc_render_options o;
-	vc_render_options_default(&o);
-	assert_int_equal(vc_schedule_parse(code, &o.schedule), VC_OK);
-	o.sweeps = sweeps;
-	o.quadratic = quadratic;
-	assert_int_equal(vc_render(s, &o, &im->fb, &im->st), VC_OK);
+	render_opts(s, code, 0, 0, sweeps, quadratic, w, h, im);
 }
 
 static uint64_t sweep_retraces(const image *im)
