@@ -6,6 +6,7 @@
 #include <locale.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -400,4 +401,41 @@ vc_status lex_check_input(vc_scene *scene, const char *text, size_t len,
 		return vc_scene_fail(scene, VC_ERR_LIMIT, file, 0, 0,
 		                     "input too large");
 	return VC_OK;
+}
+
+int lex_grow(void **arr, size_t *size, size_t need, size_t elem)
+{
+	if (need <= *size)
+		return 1;
+	size_t n = *size ? *size : 16;
+	while (n < need)
+		n *= 2;
+	if (n > SIZE_MAX / elem || n > INT32_MAX)
+		return 0;
+	void *p = realloc(*arr, n * elem);
+	if (!p)
+		return 0;
+	*arr = p;
+	*size = n;
+	return 1;
+}
+
+vc_status lex_vfail(vc_scene *scene, vc_status st, const char *file,
+                    int line, int col, const char *fmt, va_list ap)
+{
+	char msg[256];
+	vsnprintf(msg, sizeof msg, fmt, ap);
+	return vc_scene_fail(scene, st, file, line, col, msg);
+}
+
+vc_status lex_relay(vc_scene *scene, vc_status st, const char *file,
+                    int line, int col)
+{
+	/* copied first: recording the new error releases the old one */
+	char msg[256];
+	const vc_error *e = vc_scene_error(scene);
+	const char *m = e && e->message && e->message[0] ? e->message
+	                                                 : vc_status_str(st);
+	snprintf(msg, sizeof msg, "%s", m);
+	return vc_scene_fail(scene, st, file, line, col, msg);
 }

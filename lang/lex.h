@@ -10,6 +10,7 @@
 #ifndef VC_LEX_H
 #define VC_LEX_H
 
+#include <stdarg.h>
 #include <stddef.h>
 #include <stdio.h>
 
@@ -135,6 +136,22 @@ int lex_is_digit(int c);
 int lex_is_alpha(int c);
 int lex_is_alnum(int c);
 int lex_is_space(int c);
+
+/* Records an error on the scene at file:line:col, the message formatted
+ * from fmt and ap (cut to 255 bytes); returns st. */
+vc_status lex_vfail(vc_scene *scene, vc_status st, const char *file,
+                    int line, int col, const char *fmt, va_list ap);
+
+/* Puts the failure st of a builder call, whose message the builder
+ * recorded without a place, at file:line:col; returns st. */
+vc_status lex_relay(vc_scene *scene, vc_status st, const char *file,
+                    int line, int col);
+
+/* Grows the array *arr of *size elements of elem bytes to hold need
+ * (doubling, from 16; at most INT32_MAX elements, so that int32_t
+ * indices reach them all); false when memory is short or need is too
+ * large, the array then unchanged. */
+int lex_grow(void **arr, size_t *size, size_t need, size_t elem);
 
 /* Reads all of f into a new buffer (caller frees *out), refusing more
  * than limit bytes: VC_ERR_LIMIT, VC_ERR_NOMEM or VC_ERR_IO. */

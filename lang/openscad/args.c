@@ -1,7 +1,7 @@
 /*
- * args.c - a call's arguments bound to the parameters of its construct,
- * and read as the types the construct wants, with the messages that
- * name the value at fault.
+ * args.c - what a call is: the construct its name names, and its
+ * arguments bound to the construct's parameters and read as the types
+ * the construct wants, with the messages that name the value at fault.
  */
 #include <math.h>
 #include <stdio.h>
@@ -109,4 +109,19 @@ int osc_get_numbers(const osc_parser *P, int32_t vi, int n, double *out)
 		out[i] = P->val[e].num;
 	}
 	return 1;
+}
+
+int osc_construct(const osc_node *nd)
+{
+	static const struct { const char *name; int kind; } c[] = {
+		{ "sphere", K_SPHERE }, { "cube", K_CUBE },
+		{ "cylinder", K_CYLINDER }, { "multmatrix", K_MULTMATRIX },
+		{ "color", K_COLOR }, { "union", K_UNION }, { "group", K_UNION },
+		{ "difference", K_DIFFERENCE }, { "intersection", K_INTERSECTION }
+	};
+	for (size_t i = 0; i < sizeof c / sizeof c[0]; i++)
+		if (nd->len == strlen(c[i].name)
+		    && memcmp(nd->name, c[i].name, nd->len) == 0)
+			return c[i].kind;
+	return K_OTHER;
 }

@@ -231,21 +231,6 @@ static NOINLINE vc_status get_color(osc_parser *P, const osc_node *nd,
 	return VC_OK;
 }
 
-int osc_construct(const osc_node *nd)
-{
-	static const struct { const char *name; int kind; } c[] = {
-		{ "sphere", K_SPHERE }, { "cube", K_CUBE },
-		{ "cylinder", K_CYLINDER }, { "multmatrix", K_MULTMATRIX },
-		{ "color", K_COLOR }, { "union", K_UNION }, { "group", K_UNION },
-		{ "difference", K_DIFFERENCE }, { "intersection", K_INTERSECTION }
-	};
-	for (size_t i = 0; i < sizeof c / sizeof c[0]; i++)
-		if (nd->len == strlen(c[i].name)
-		    && memcmp(nd->name, c[i].name, nd->len) == 0)
-			return c[i].kind;
-	return K_OTHER;
-}
-
 /* Constructs of the OpenSCAD language that its export writes as
  * multmatrix: seeing them means the file is a .scad source. */
 static int scad_transform(const osc_node *nd)
@@ -260,10 +245,10 @@ static int scad_transform(const osc_node *nd)
 static NOINLINE vc_status push_kid(osc_parser *P, vc_solid s, const osc_box *b)
 {
 	size_t size = P->kidsize;
-	if (!osc_grow((void **)&P->kid, &size, P->nkid + 1, sizeof *P->kid))
+	if (!lex_grow((void **)&P->kid, &size, P->nkid + 1, sizeof *P->kid))
 		return osc_no_memory(P);
 	size = P->kidsize;
-	if (!osc_grow((void **)&P->kidbox, &size, P->nkid + 1, sizeof *P->kidbox))
+	if (!lex_grow((void **)&P->kidbox, &size, P->nkid + 1, sizeof *P->kidbox))
 		return osc_no_memory(P);
 	P->kidsize = size;
 	P->kid[P->nkid] = s;
@@ -308,7 +293,7 @@ static NOINLINE vc_status multmatrix_begin(osc_parser *P, const osc_node *nd)
 	if ((st = get_matrix(P, nd, m)) != VC_OK)
 		return st;
 	size_t size = P->xfsize;
-	if (!osc_grow((void **)&P->xf, &size, 12 * (P->nxf + 2), sizeof *P->xf))
+	if (!lex_grow((void **)&P->xf, &size, 12 * (P->nxf + 2), sizeof *P->xf))
 		return osc_no_memory(P);
 	P->xfsize = size;
 	osc_mat_mul(w, osc_world(P), m);
@@ -419,14 +404,14 @@ static NOINLINE vc_status enter(osc_parser *P, int32_t ni, int *open)
 	case K_INTERSECTION:
 		st = bind_none(P, nd);
 		op = kind == K_UNION ? VC_UNION
-		   : kind == K_DIFFERENCE ? VC_DIFFERENCE : VC_INTERSECTION;
+		                             : kind == K_DIFFERENCE ? VC_DIFFERENCE : VC_INTERSECTION;
 		break;
 	default:  /* unsupported, inside '%' */
 		break;
 	}
 	if (st != VC_OK)
 		return st;
-	if (!osc_grow((void **)&P->bframe, &P->bframesize, P->nbframe + 1,
+	if (!lex_grow((void **)&P->bframe, &P->bframesize, P->nbframe + 1,
 	              sizeof *P->bframe))
 		return osc_no_memory(P);
 	osc_bframe f = { ni, nd->child, P->nkid, op, 1, 0 };
@@ -458,7 +443,7 @@ static NOINLINE vc_status leave(osc_parser *P)
  * place to come back to if it fails. */
 static NOINLINE vc_status ghost_begin(osc_parser *P, int32_t ni)
 {
-	if (!osc_grow((void **)&P->bmark, &P->bmarksize, P->nbmark + 1,
+	if (!lex_grow((void **)&P->bmark, &P->bmarksize, P->nbmark + 1,
 	              sizeof *P->bmark))
 		return osc_no_memory(P);
 	osc_bmark m = { ni, P->nbframe, P->nkid, P->nxf };
@@ -576,7 +561,7 @@ vc_status osc_build_model(osc_parser *P)
 {
 	static const double id[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
 	vc_status st;
-	if (!osc_grow((void **)&P->xf, &P->xfsize, 12, sizeof *P->xf))
+	if (!lex_grow((void **)&P->xf, &P->xfsize, 12, sizeof *P->xf))
 		return osc_no_memory(P);
 	memcpy(P->xf, id, sizeof id);
 	P->nxf = 1;

@@ -114,7 +114,7 @@ static int box_is_all(const osc_box *b)
  * short. */
 static int visit_later(osc_parser *P, int32_t ni, const osc_box *ctx, int odd)
 {
-	if (!osc_grow((void **)&P->fwalk, &P->fwalksize, P->nfwalk + 1,
+	if (!lex_grow((void **)&P->fwalk, &P->fwalksize, P->nfwalk + 1,
 	              sizeof *P->fwalk))
 		return 0;
 	osc_visit *v = &P->fwalk[P->nfwalk++];

@@ -1,7 +1,7 @@
 /*
  * openscad.c - the reader of the CSG tree that OpenSCAD exports
  * (`openscad -o model.csg model.scad`), described in lang/GRAMMAR.md,
- * "OpenSCAD input": its entry points and its error reporting.  Like the
+ * "OpenSCAD input": its entry points.  Like the
  * scene parser it builds the scene through the public builder of
  * vecino.h only, then compiles it.
  *
@@ -18,72 +18,16 @@
  * gathers the box OpenSCAD's preview frames, for the default camera:
  * OpenSCAD's after --viewall --autocenter.
  *
- * Errors go through vc_scene_fail() with the place of the offending token
- * (syntax) or of the construct's name (values, unsupported constructs).
+ * Errors (errors.c) go through vc_scene_fail() with the place of the
+ * offending token (syntax) or of the construct's name (values,
+ * unsupported constructs).
  */
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "internal.h"  /* for VC_API only: lang/ uses the public API */
 #include "osc.h"
-
-/* ---- errors -------------------------------------------------------------- */
-
-/* Records an error at a place.  Inside a '%' subtree nothing is recorded
- * (the subtree is only measured, and a failure leaves it out), except that
- * a shortage of memory is always reported. */
-NOINLINE vc_status osc_error(osc_parser *P, vc_status st, int line,
-                             int col, const char *fmt, ...)
-{
-	if (P->ghost && st != VC_ERR_NOMEM)
-		return st;
-	char msg[256];
-	va_list ap;
-	va_start(ap, fmt);
-	vsnprintf(msg, sizeof msg, fmt, ap);
-	va_end(ap);
-	return vc_scene_fail(P->scene, st, P->file, line, col, msg);
-}
-
-char *osc_show_token(const osc_token *t, char *buf, size_t size)
-{
-	if (t->kind == OT_EOF) {
-		snprintf(buf, size, "<eof>");
-		return buf;
-	}
-	return lex_show_text(t->text, t->len, buf, size);
-}
-
-/* "<what> near 'token'" at the current token. */
-NOINLINE vc_status osc_error_near(osc_parser *P, const char *what)
-{
-	char shown[LEX_SHOW_MAX + 3];
-	return osc_error(P, VC_ERR_SYNTAX, P->t.line, P->t.col, "%s near %s",
-	                 what, osc_show_token(&P->t, shown, sizeof shown));
-}
-
-NOINLINE vc_status osc_no_memory(osc_parser *P)
-{
-	return osc_error(P, VC_ERR_NOMEM, P->t.line, P->t.col, "out of memory");
-}
-
-/* Puts a builder's failure at a node: the builder recorded its message
- * without a place.  The message is copied first because recording the new
- * error releases the old one. */
-NOINLINE vc_status osc_relay(osc_parser *P, vc_status st, const osc_node *nd)
-{
-	char msg[256];
-	const vc_error *e = vc_scene_error(P->scene);
-	const char *m = e && e->message && e->message[0] ? e->message
-	                                                 : vc_status_str(st);
-	snprintf(msg, sizeof msg, "%s", m);
-	return vc_scene_fail(P->scene, st, P->file, nd ? nd->line : 0,
-	                     nd ? nd->col : 0, msg);
-}
-
-/* ---- entry points ------------------------------------------------------- */
 
 VC_API vc_status vc_scene_parse_openscad(vc_scene *scene, const char *text,
                                          size_t len, const char *name)
@@ -108,7 +52,7 @@ VC_API vc_status vc_scene_parse_openscad(vc_scene *scene, const char *text,
 	P.t.kind = OT_NAME;  /* not the end yet: osc_next() reads the first token */
 	P.t.text = P.p;
 	/* node 0 stands for the file, the parent of the top-level calls */
-	if (!osc_grow((void **)&P.node, &P.nodesize, 1, sizeof *P.node)) {
+	if (!lex_grow((void **)&P.node, &P.nodesize, 1, sizeof *P.node)) {
 		st = vc_scene_fail(scene, VC_ERR_NOMEM, file, 0, 0, "out of memory");
 	} else {
 		memset(P.node, 0, sizeof *P.node);

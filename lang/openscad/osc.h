@@ -4,11 +4,13 @@
  * functions of each file.  Internal to lang/openscad/; the library's
  * users see only vc_scene_parse_openscad() and _file() of vecino.h.
  *
- *   openscad.c  the entry points and error reporting
+ *   openscad.c  the entry points
+ *   errors.c    the errors, at a token or a node
  *   lex.c       the tokens of the .csg text
  *   read.c      the syntax: the text into the flat tree of calls,
  *               arguments and values
- *   args.c      arguments bound to a construct's parameters, and typed
+ *   args.c      a call's construct, and its arguments bound to the
+ *               construct's parameters and typed
  *   build.c     the tree evaluated into solids through the builder
  *   circle.c    OpenSCAD's circles: its fragment counts, for boxes
  *   frame.c     boxes, world matrices, what OpenSCAD's preview frames,
@@ -190,7 +192,7 @@ typedef struct osc_params {
 #define NAMEF "%.*s"
 #define NAMEA(nd) (int)(nd)->len, (nd)->name
 
-/* ---- openscad.c: errors ----------------------------------------------- */
+/* ---- errors.c ----------------------------------------------- */
 
 /* Records an error at a place; inside '%' only a shortage of memory. */
 vc_status osc_error(osc_parser *P, vc_status st, int line, int col,
@@ -215,9 +217,6 @@ vc_status osc_check_match(osc_parser *P, int closer, int line, int col);
 
 /* ---- read.c ----------------------------------------------------------- */
 
-/* Grows *arr to hold need elements of elem bytes (at most INT32_MAX);
- * false when memory is short (the array is then unchanged). */
-int osc_grow(void **arr, size_t *size, size_t need, size_t elem);
 /* file = { statement } EOF: the whole text under node 0. */
 vc_status osc_file_rule(osc_parser *P);
 
@@ -237,11 +236,11 @@ vc_status osc_get_bool(osc_parser *P, const osc_node *nd, const char *pname,
                        int32_t vi, int *out);
 /* The numbers of vector vi, when it is a vector of n finite numbers. */
 int osc_get_numbers(const osc_parser *P, int32_t vi, int n, double *out);
+/* The K_* of a node. */
+int osc_construct(const osc_node *nd);
 
 /* ---- build.c ---------------------------------------------------------- */
 
-/* The K_* of a node. */
-int osc_construct(const osc_node *nd);
 /* The model's solids as objects, and P->frame from them. */
 vc_status osc_build_model(osc_parser *P);
 

@@ -11,27 +11,10 @@
 
 #include "osc.h"
 
-int osc_grow(void **arr, size_t *size, size_t need, size_t elem)
-{
-	if (need <= *size)
-		return 1;
-	size_t n = *size ? *size : 16;
-	while (n < need)
-		n *= 2;
-	if (n > SIZE_MAX / elem || n > INT32_MAX)
-		return 0;
-	void *p = realloc(*arr, n * elem);
-	if (!p)
-		return 0;
-	*arr = p;
-	*size = n;
-	return 1;
-}
-
 /* A new value of kind at the current token; its index in P->vres. */
 static NOINLINE vc_status new_value(osc_parser *P, int kind)
 {
-	if (!osc_grow((void **)&P->val, &P->valsize, P->nval + 1, sizeof *P->val))
+	if (!lex_grow((void **)&P->val, &P->valsize, P->nval + 1, sizeof *P->val))
 		return osc_no_memory(P);
 	osc_value *v = &P->val[P->nval];
 	memset(v, 0, sizeof *v);
@@ -124,7 +107,7 @@ static NOINLINE vc_status vector_open(osc_parser *P)
 	vc_status st;
 	if (P->nvopen >= OSC_MAXDEPTH)
 		return too_deep(P);
-	if (!osc_grow((void **)&P->vopen, &P->vopensize, P->nvopen + 1,
+	if (!lex_grow((void **)&P->vopen, &P->vopensize, P->nvopen + 1,
 	              sizeof *P->vopen))
 		return osc_no_memory(P);
 	if ((st = new_value(P, V_VECTOR)) != VC_OK)
@@ -208,7 +191,7 @@ static NOINLINE vc_status arguments(osc_parser *P, int32_t ni)
 	vc_status st;
 	P->node[ni].arg = (int32_t)P->narg;
 	while (!osc_check(P, OT_RPAREN) && !osc_check(P, OT_EOF)) {
-		if (!osc_grow((void **)&P->arg, &P->argsize, P->narg + 1, sizeof *P->arg))
+		if (!lex_grow((void **)&P->arg, &P->argsize, P->narg + 1, sizeof *P->arg))
 			return osc_no_memory(P);
 		osc_arg a = { NULL, 0, P->t.line, P->t.col, -1 };
 		const osc_token name = P->t;
@@ -256,7 +239,7 @@ static int scad_word(const osc_token *t)
  * its index in P->nnode - 1. */
 static NOINLINE vc_status new_node(osc_parser *P, int32_t parent, unsigned mods)
 {
-	if (!osc_grow((void **)&P->node, &P->nodesize, P->nnode + 1, sizeof *P->node))
+	if (!lex_grow((void **)&P->node, &P->nodesize, P->nnode + 1, sizeof *P->node))
 		return osc_no_memory(P);
 	int32_t ni = (int32_t)P->nnode++;
 	osc_node *nd = &P->node[ni];
@@ -382,7 +365,7 @@ static vc_status statement(osc_parser *P)
 				} else if (!osc_check(P, OT_NAME) && !modifier(P->t.kind)) {
 					return osc_error_near(P, "';' expected");
 				}
-				if (!osc_grow((void **)&P->open, &P->opensize,
+				if (!lex_grow((void **)&P->open, &P->opensize,
 				              P->nopen + 1, sizeof *P->open))
 					return osc_no_memory(P);
 				P->open[P->nopen++] = o;

@@ -6,7 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "parse.h"
+#include "parser.h"
 
 /* NUMBER */
 vc_status parse_number(parser *P, double *out)
@@ -87,7 +87,7 @@ NOINLINE vc_status parse_item(parser *P, size_t base)
 				                   lex_reserved_word(k));
 		}
 	}
-	if (!parse_grow((void **)&P->item, &P->itemsize, P->nitem + 1, sizeof *P->item))
+	if (!lex_grow((void **)&P->item, &P->itemsize, P->nitem + 1, sizeof *P->item))
 		return parse_no_memory(P);
 	parse_pending it;
 	memset(&it, 0, sizeof it);

@@ -1,7 +1,7 @@
 /*
- * parse.h - what the files of the scene-language parser share
+ * parser.h - what the files of the scene-language parser share
  * (lang/GRAMMAR.md): the parser's state, the helpers for errors and
- * tokens (parse.c), the name tables (names.c), numbers, items and blocks
+ * tokens (tokens.c), the name tables (names.c), numbers, items and blocks
  * of keyword-value pairs (block.c), the solid rules (solid.c) and the
  * statements (stat.c).  Internal to lang/parse/; the library's users see
  * only vc_scene_parse() and vc_scene_parse_file() of vecino.h.
@@ -9,8 +9,8 @@
  * Every function returning a vc_status records the first error on the
  * scene with its place at once; the status travels back up unchanged.
  */
-#ifndef VC_PARSE_H
-#define VC_PARSE_H
+#ifndef VC_PARSER_H
+#define VC_PARSER_H
 
 #include <stddef.h>
 #include <stdint.h>
@@ -96,7 +96,7 @@ typedef struct parser {
 	int64_t objects;
 } parser;
 
-/* ---- parse.c: errors -------------------------------------------------- */
+/* ---- tokens.c: errors -------------------------------------------------- */
 
 /* Records an error at a place; the message gets no place of its own. */
 vc_status parse_error(parser *P, vc_status st, int line, int col,
@@ -109,8 +109,10 @@ vc_status parse_unexpected(parser *P, int kind, const char *name, size_t len);
 /* Puts a builder's failure at a place in the text. */
 vc_status parse_relay(parser *P, vc_status st, int line, int col);
 vc_status parse_no_memory(parser *P);
+/* Passes on the lexer's error. */
+vc_status parse_lex_failed(parser *P);
 
-/* ---- parse.c: tokens -------------------------------------------------- */
+/* ---- tokens.c: tokens -------------------------------------------------- */
 
 vc_status parse_next(parser *P);
 int parse_check(const parser *P, int kind);
@@ -122,9 +124,6 @@ vc_status parse_check_match(parser *P, int line, int col);
 int parse_is_stray(int kind);
 int parse_is_item(int kind);
 int parse_starts_solid(int kind);
-/* Grows *arr to hold need elements of elem bytes; false when memory is
- * short (the array is then unchanged). */
-int parse_grow(void **arr, size_t *size, size_t need, size_t elem);
 
 /* ---- names.c ---------------------------------------------------------- */
 

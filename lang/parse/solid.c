@@ -8,7 +8,7 @@
  * the heap, so the parser's C stack is the same at any depth (lang/
  * GRAMMAR.md, "Limits", states the budget).
  */
-#include "parse.h"
+#include "parser.h"
 
 static const block_spec spec_sphere = {
 	TK_SPHERE, { { TK_CENTER, 3 }, { TK_RADIUS, 1 } },
@@ -33,7 +33,7 @@ static const block_spec spec_plane = {
 
 static vc_status push_kid(parser *P, vc_solid s)
 {
-	if (!parse_grow((void **)&P->kid, &P->kidsize, P->nkid + 1, sizeof *P->kid))
+	if (!lex_grow((void **)&P->kid, &P->kidsize, P->nkid + 1, sizeof *P->kid))
 		return parse_no_memory(P);
 	P->kid[P->nkid++] = s;
 	return VC_OK;
@@ -130,8 +130,8 @@ static NOINLINE vc_status csg_open(parser *P)
 	o.ocol = P->ls.t.col;
 	if ((st = parse_expect(P, TK_LBRACE, "'{'")) != VC_OK)
 		return st;
-	if (!parse_grow((void **)&P->open, &P->opensize, P->nopen + 1,
-	                sizeof *P->open))
+	if (!lex_grow((void **)&P->open, &P->opensize, P->nopen + 1,
+	              sizeof *P->open))
 		return parse_no_memory(P);
 	P->open[P->nopen++] = o;
 	return VC_OK;

@@ -6,7 +6,7 @@
 #include <math.h>
 #include <stdint.h>
 
-#include "parse.h"
+#include "parser.h"
 
 static const block_spec spec_camera = {
 	TK_CAMERA, { { TK_EYE, 3 }, { TK_TARGET, 3 }, { TK_UP, 3 }, { TK_FOV, 1 } },
