@@ -17,6 +17,7 @@
  * tree is exact, not an approximation.
  */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "prune.h"
@@ -280,59 +281,92 @@ void prune_free(const vc_scene *s, prune_ctx *pc)
 	pc->feye = NULL;
 }
 
-/* The bottom-up pass of both prune functions: rep[i] is what node i
- * simplifies to, PRUNE_EMPTY, a node below it, or i itself. */
-static void simplify(const prune_ctx *pc, const node *in, const int32_t *orig,
-                     int32_t n, const prune_rect *r, int32_t *rep)
+/* What node i simplifies to, PRUNE_EMPTY, a node below it, or i itself,
+ * from what its children simplify to. */
+static int32_t simplify_node(const prune_ctx *pc, const node *in,
+                             const int32_t *orig, int32_t i,
+                             const prune_rect *r, const int32_t *rep)
 {
-	for (int32_t i = 0; i < n; i++) {
-		const node *nd = &in[i];
-		if (!rect_meets(&pc->fp[orig ? orig[i] : i], r)) {
-			rep[i] = PRUNE_EMPTY;
-			continue;
-		}
-		if (nd->op == N_LEAF) {
-			rep[i] = i;
-			continue;
-		}
-		int32_t a = rep[nd->left], b = rep[nd->right];
-		switch (nd->op) {
-		case N_UNION:
-			rep[i] = a < 0 ? b : b < 0 ? a : i;
-			break;
-		case N_INTERSECTION:
-			rep[i] = a < 0 || b < 0 ? PRUNE_EMPTY : i;
-			break;
-		default:
-			rep[i] = a < 0 ? PRUNE_EMPTY : b < 0 ? a : i;
-			break;
+	const node *nd = &in[i];
+	if (!rect_meets(&pc->fp[orig ? orig[i] : i], r))
+		return PRUNE_EMPTY;
+	if (nd->op == N_LEAF)
+		return i;
+	int32_t a = rep[nd->left], b = rep[nd->right];
+	switch (nd->op) {
+	case N_UNION:
+		return a < 0 ? b : b < 0 ? a : i;
+	case N_INTERSECTION:
+		return a < 0 || b < 0 ? PRUNE_EMPTY : i;
+	default:
+		return a < 0 ? PRUNE_EMPTY : b < 0 ? a : i;
+	}
+}
+
+static int cmp_index(const void *a, const void *b)
+{
+	int32_t x = *(const int32_t *)a, y = *(const int32_t *)b;
+	return (x > y) - (x < y);
+}
+
+/* Trees up to this size are simplified node by node; larger ones (the
+ * scene's, for a tile) are walked from the root, past the subtrees the
+ * region cannot meet, so a tile of a large scene costs what it sees. */
+#define PRUNE_WALK_MIN 4096
+
+/* The nodes of in worth looking at for region r, ascending (children
+ * before parents), into vis; returns how many.  A subtree whose root r
+ * cannot meet is listed by its root alone.  stack holds n. */
+static int32_t visit_list(const prune_ctx *pc, const node *in,
+                          const int32_t *orig, int32_t n, const prune_rect *r,
+                          int32_t *vis, int32_t *stack)
+{
+	int32_t k = 0, sp = 0;
+	if (n < PRUNE_WALK_MIN) {
+		for (int32_t i = 0; i < n; i++)
+			vis[k++] = i;
+		return k;
+	}
+	stack[sp++] = n - 1;
+	while (sp > 0) {
+		int32_t i = stack[--sp];
+		vis[k++] = i;
+		if (in[i].op != N_LEAF && rect_meets(&pc->fp[orig ? orig[i] : i], r)) {
+			stack[sp++] = in[i].left;
+			stack[sp++] = in[i].right;
 		}
 	}
+	qsort(vis, (size_t)k, sizeof *vis, cmp_index);
+	return k;
 }
 
 void prune_tree(const prune_ctx *pc, const node *in, const int32_t *in_orig,
                 int32_t n, const prune_rect *r, int32_t *scratch, ptree *out)
 {
-	int32_t *rep = scratch, *at = scratch + n;
+	int32_t *rep = scratch, *at = scratch + n, *vis = scratch + 2 * n;
 	out->n = 0;
 	if (n == 0)
 		return;
-	simplify(pc, in, in_orig, n, r, rep);
+	int32_t nv = visit_list(pc, in, in_orig, n, r, vis, at);
+	for (int32_t k = 0; k < nv; k++)
+		rep[vis[k]] = simplify_node(pc, in, in_orig, vis[k], r, rep);
 	int32_t top = rep[n - 1];
 	if (top < 0)
 		return;
 	/* mark what the simplified root reaches, top down */
-	for (int32_t i = 0; i <= top; i++)
-		at[i] = -1;
+	for (int32_t k = 0; k < nv; k++)
+		at[vis[k]] = -1;
 	at[top] = 0;
-	for (int32_t i = top; i >= 0; i--) {
-		if (at[i] < 0 || in[i].op == N_LEAF)
+	for (int32_t k = nv - 1; k >= 0; k--) {
+		int32_t i = vis[k];
+		if (at[i] < 0 || in[i].op == N_LEAF || rep[i] != i)
 			continue;
 		at[rep[in[i].left]] = 0;
 		at[rep[in[i].right]] = 0;
 	}
 	/* emit in post-order, children renumbered */
-	for (int32_t i = 0; i <= top; i++) {
+	for (int32_t k = 0; k < nv; k++) {
+		int32_t i = vis[k];
 		if (at[i] < 0)
 			continue;
 		node nd = in[i];

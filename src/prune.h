@@ -38,7 +38,7 @@ typedef struct ptree {
  * region r: a node none of r's rays can meet becomes empty, and
  * A u 0 = A, A n 0 = 0, A - 0 = A, 0 - B = 0.  For those rays every query
  * gives the same answer on out as on in.  out->cap must be at least n;
- * scratch holds 2 n. */
+ * scratch holds 3 n. */
 void prune_tree(const prune_ctx *pc, const node *in, const int32_t *in_orig,
                 int32_t n, const prune_rect *r, int32_t *scratch, ptree *out);
 
