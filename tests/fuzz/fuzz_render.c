@@ -322,6 +322,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	vc_render_options_default(&ro);
 	int levels = (int)(byte(&r) % (VC_MAX_LEVELS + 1));
 	int left = levels;
+	ro.schedule.certified = (int)(byte(&r) % (unsigned)(left + 1));
+	left -= ro.schedule.certified;
 	ro.schedule.inclusion = (int)(byte(&r) % (unsigned)(left + 1));
 	left -= ro.schedule.inclusion;
 	ro.schedule.adaptive = (int)(byte(&r) % (unsigned)(left + 1));
@@ -348,10 +350,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		ro.progress_ctx = &cancel;
 	}
 	unsigned aov = byte(&r);
-	FUZZ_TRACE("image %dx%d schedule %d%d%d%d tile %d threads %d shadows %d "
-	           "policy %u cancel %ld aov %u\n", w, h, ro.schedule.inclusion,
-	           ro.schedule.neighbour, ro.schedule.interpolate,
-	           ro.schedule.adaptive, ro.tile, ro.threads, ro.shadows, pol,
+	FUZZ_TRACE("image %dx%d schedule %d%d%d%d certified %d tile %d threads %d "
+	           "shadows %d policy %u cancel %ld aov %u\n", w, h,
+	           ro.schedule.inclusion, ro.schedule.neighbour,
+	           ro.schedule.interpolate, ro.schedule.adaptive,
+	           ro.schedule.certified, ro.tile, ro.threads, ro.shadows, pol,
 	           cancel.after, aov);
 
 	vc_framebuffer fb;
