@@ -375,7 +375,8 @@ static void compute_exact(pyramid *py, const hood *hd, const where *at)
 		}
 		if (ns < hd->nn) {
 			py->ls->certify_tests++;
-			if (prune_certify_miss(s, job->prune, rt->nodes, rt->n, o, d)) {
+			if (prune_certify_miss(s, job->prune, rt->nodes, rt->n,
+			                       wk->pscratch, o, d)) {
 				py->ls->certified++;
 				store_miss(job, wk, at);
 				wk->exact[at->li] = 1;

@@ -521,20 +521,179 @@ static bool segment_misses(const vc_scene *s, const prune_ctx *pc,
 	return lo > hi;
 }
 
-bool prune_certify_miss(const vc_scene *s, const prune_ctx *pc,
-                        const node *in, int32_t n, const double o[3],
-                        const double d[3])
+/* Where the ray o + t d is robustly inside a convex primitive (every
+ * half-space holds by need: t in [in0, in1]) and where it may be near it
+ * (some half-space within need: [near0, near1]); outside the latter it is
+ * robustly outside.  False when a half-space is not convex along the ray
+ * (a cone, or a quadric bounding the solid on its outside). */
+typedef struct leaf_span {
+	double near0, near1, in0, in1;
+} leaf_span;
+
+static void clip_half_line(double f0, double k, double c, double *lo,
+                           double *hi)
 {
-	double need = CERT_TOL * s->tol;
-	for (int32_t i = 0; i < n; i++) {
-		const node *nd = &in[i];
-		if (nd->op != N_LEAF || !s->prims[nd->left].positive)
+	/* f0 + t k <= c */
+	if (k == 0) {
+		if (f0 > c)
+			*hi = -INFINITY;
+		return;
+	}
+	double ts = (c - f0) / k;
+	if (k > 0)
+		*hi = fmin(*hi, ts);
+	else
+		*lo = fmax(*lo, ts);
+}
+
+static void clip_quadratic(double A, double B, double C, double *lo,
+                           double *hi)
+{
+	/* A t^2 + B t + C <= 0, A > 0 */
+	double disc = B * B - 4 * A * C;
+	if (!(disc >= 0)) {
+		*hi = -INFINITY;
+		return;
+	}
+	double q = -0.5 * (B + copysign(sqrt(disc), B));
+	double r1 = q / A, r2 = q != 0 ? C / q : r1;
+	*lo = fmax(*lo, fmin(r1, r2));
+	*hi = fmin(*hi, fmax(r1, r2));
+}
+
+static bool span_of(const vc_scene *s, const prune_ctx *pc, const prim *pr,
+                    const double o[3], const double d[3], double need,
+                    leaf_span *ls)
+{
+	ls->near0 = ls->in0 = -INFINITY;
+	ls->near1 = ls->in1 = INFINITY;
+	for (int32_t j = 0; j < pr->count; j++) {
+		const surfref *r = &s->refs[pr->first + j];
+		const surface *sf = &s->surf[r->surf];
+		if (sf->kind == SURF_PLANE) {
+			double f0 = r->sign * pc->feye[r->surf];
+			double k = r->sign * v3_dot(sf->n, d);
+			clip_half_line(f0, k, need, &ls->near0, &ls->near1);
+			clip_half_line(f0, k, -need, &ls->in0, &ls->in1);
 			continue;
-		if (!segment_misses(s, pc, &s->prims[nd->left], &nd->env, o, d,
-		                    INFINITY, need))
+		}
+		if (r->sign < 0 || (sf->kind != SURF_SPHERE && sf->kind != SURF_CYLINDER))
+			return false;
+		double ol[3], dl[3];
+		quad_local(sf, o, ol);
+		m34_vector(dl, sf->m, d);
+		if (sf->kind == SURF_CYLINDER)
+			ol[2] = dl[2] = 0;
+		double A = v3_dot(dl, dl), B = 2 * v3_dot(ol, dl);
+		double C = v3_dot(ol, ol) - 1, g = need * pc->gain[r->surf];
+		if (!(A > 0)) {
+			/* along the axis: f is constant */
+			if (C > -g)
+				ls->in1 = -INFINITY;
+			if (C > g)
+				ls->near1 = -INFINITY;
+			continue;
+		}
+		clip_quadratic(A, B, C - g, &ls->near0, &ls->near1);
+		clip_quadratic(A, B, C + g, &ls->in0, &ls->in1);
+	}
+	return true;
+}
+
+/* Three-valued membership: out, in, or too close to call. */
+enum { TRI_OUT, TRI_IN, TRI_UNKNOWN };
+
+static int tri_op(int op, int a, int b)
+{
+	if (op == N_DIFFERENCE)
+		b = b == TRI_IN ? TRI_OUT : b == TRI_OUT ? TRI_IN : TRI_UNKNOWN;
+	if (op == N_UNION) {
+		if (a == TRI_IN || b == TRI_IN)
+			return TRI_IN;
+		return a == TRI_OUT && b == TRI_OUT ? TRI_OUT : TRI_UNKNOWN;
+	}
+	if (a == TRI_OUT || b == TRI_OUT)
+		return TRI_OUT;
+	return a == TRI_IN && b == TRI_IN ? TRI_IN : TRI_UNKNOWN;
+}
+
+#define SPAN_MAX_LEAVES 16
+
+/* Whether the tree in[0..n) is robustly out at every point of the ray
+ * with t in (t0, t1): each leaf's states change only at the ends of its
+ * spans, so the tree is evaluated, three-valued, once between each two
+ * consecutive ends.  Leaves marked in skip are out there whatever their
+ * spans say (the ray enters them at t1 through a surface crossed at a
+ * clear angle). */
+static bool out_between(const vc_scene *s, const prune_ctx *pc,
+                        const node *in, int32_t n, const double o[3],
+                        const double d[3], double t0, double t1,
+                        const bool *skip, int32_t *tri)
+{
+	leaf_span sp[SPAN_MAX_LEAVES];
+	int32_t nl = 0;
+	double cut[4 * SPAN_MAX_LEAVES + 2];
+	int nc = 0;
+	double need = CERT_TOL * s->tol;
+	cut[nc++] = t0;
+	cut[nc++] = t1;
+	for (int32_t i = 0; i < n; i++) {
+		if (in[i].op != N_LEAF)
+			continue;
+		if (nl == SPAN_MAX_LEAVES ||
+		    !span_of(s, pc, &s->prims[in[i].left], o, d, need, &sp[nl]))
+			return false;
+		const double e[4] = { sp[nl].near0, sp[nl].near1, sp[nl].in0,
+		                      sp[nl].in1 };
+		for (int k = 0; k < 4; k++)
+			if (e[k] > t0 && e[k] < t1)
+				cut[nc++] = e[k];
+		nl++;
+	}
+	/* sort the cuts (a few dozen at most) */
+	for (int i = 1; i < nc; i++)
+		for (int j = i; j > 0 && cut[j] < cut[j - 1]; j--) {
+			double x = cut[j];
+			cut[j] = cut[j - 1];
+			cut[j - 1] = x;
+		}
+	for (int c = 0; c + 1 < nc; c++) {
+		if (!(cut[c + 1] > cut[c]))
+			continue;
+		double t = cut[c + 1] < INFINITY ? 0.5 * (cut[c] + cut[c + 1])
+		                                 : cut[c] + 1 + fabs(cut[c]);
+		for (int32_t l = 0, i = 0; i < n; i++) {
+			if (in[i].op != N_LEAF) {
+				tri[i] = tri_op(in[i].op, tri[in[i].left], tri[in[i].right]);
+				continue;
+			}
+			const leaf_span *q = &sp[l];
+			tri[i] = skip && skip[l] ? TRI_OUT :
+			         t >= q->in0 && t <= q->in1 ? TRI_IN :
+			         t < q->near0 || t > q->near1 ? TRI_OUT : TRI_UNKNOWN;
+			l++;
+		}
+		if (tri[n - 1] != TRI_OUT)
 			return false;
 	}
 	return true;
+}
+
+bool prune_certify_miss(const vc_scene *s, const prune_ctx *pc,
+                        const node *in, int32_t n, int32_t *scratch,
+                        const double o[3], const double d[3])
+{
+	double need = CERT_TOL * s->tol;
+	bool missed = true;
+	for (int32_t i = 0; i < n && missed; i++) {
+		const node *nd = &in[i];
+		if (nd->op != N_LEAF || !s->prims[nd->left].positive)
+			continue;
+		missed = segment_misses(s, pc, &s->prims[nd->left], &nd->env, o, d,
+		                        INFINITY, need);
+	}
+	return missed ||
+	       out_between(s, pc, in, n, o, d, s->tol, INFINITY, NULL, scratch);
 }
 
 static bool bounds_surface(const vc_scene *s, const prim *pr, int32_t surf)
@@ -582,23 +741,33 @@ bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
 	if (s->surf[surf].kind == SURF_PLANE ? (side == 1) != (sign > 0) :
 	    side != 1)
 		return false;
-	/* ... and meets no positive primitive before: those bounded by surf
-	 * on the solid's side are entered at q, the others must be missed */
+	/* ... and is out of it before: those primitives bounded by surf on
+	 * the solid's side are entered at q; either every other positive one
+	 * is missed on the way, or the three-valued sweep of the tree along
+	 * the segment finds it out everywhere (a hole's wall, seen through
+	 * its opening) */
+	bool entered[SPAN_MAX_LEAVES], clear = true;
+	int32_t nl = 0;
 	for (int32_t i = 0; i < n; i++) {
 		const node *nd = &in[i];
 		if (nd->op != N_LEAF)
 			continue;
 		const prim *pr = &s->prims[nd->left];
-		if (!pr->positive)
-			continue;
-		bool entered = false;
-		for (int32_t j = 0; j < pr->count && !entered; j++) {
+		bool e = false;
+		for (int32_t j = 0; j < pr->count && !e; j++) {
 			const surfref *rf = &s->refs[pr->first + j];
-			entered = rf->surf == surf && (rf->sign > 0) == (side == 1);
+			e = rf->surf == surf && (rf->sign > 0) == (side == 1);
 		}
-		if (!entered && !segment_misses(s, pc, pr, &nd->env, o, d, t, need))
-			return false;
+		if (nl < SPAN_MAX_LEAVES)
+			entered[nl] = e;
+		nl++;
+		if (clear && pr->positive && !e &&
+		    !segment_misses(s, pc, pr, &nd->env, o, d, t, need))
+			clear = false;
 	}
+	if (!clear && (nl > SPAN_MAX_LEAVES ||
+	               !out_between(s, pc, in, n, o, d, s->tol, t, entered, mask)))
+		return false;
 	hit->t = t;
 	hit->surf = surf;
 	hit->side = (uint8_t)side;

@@ -60,9 +60,11 @@ bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
 
 /* Whether that ray misses the solid for certain: every positive
  * primitive of the tree is kept off it by one of its half-spaces or its
- * envelope (the solid lies in their union). */
+ * envelope (the solid lies in their union), or a three-valued sweep of
+ * the tree along the ray, from each convex primitive's spans of robust
+ * inside and robust outside, finds it out everywhere.  scratch holds n. */
 bool prune_certify_miss(const vc_scene *s, const prune_ctx *pc,
-                        const node *in, int32_t n, const double o[3],
-                        const double d[3]);
+                        const node *in, int32_t n, int32_t *scratch,
+                        const double o[3], const double d[3]);
 
 #endif
