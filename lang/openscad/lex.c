@@ -102,8 +102,7 @@ static int convert_number(const char *text, size_t len, double *out)
 	return 1;
 }
 
-/* Reads the next token into P->t.  Kept out of line: the recursive
- * parser calls it, and its buffers would swell their frames. */
+/* Reads the next token into P->t. */
 NOINLINE vc_status osc_next(osc_parser *P)
 {
 	osc_token *t = &P->t;

@@ -323,6 +323,7 @@ static NOINLINE vc_status call_begin(osc_parser *P, int32_t parent,
 	return VC_OK;
 }
 
+/* The end of the call that call_begin began, with mods. */
 static void call_end(osc_parser *P, unsigned mods)
 {
 	P->disabled -= (mods & MOD_DISABLE) != 0;

@@ -1,13 +1,14 @@
 /*
- * parse.c - the recursive-descent parser of the scene language
- * (lang/GRAMMAR.md): its entry points.  It builds the scene through the
- * public builder of vecino.h only, then compiles it.
+ * parse.c - the parser of the scene language (lang/GRAMMAR.md), top-down
+ * with one token of lookahead: its entry points.  It builds the scene
+ * through the public builder of vecino.h only, then compiles it.
  *
  * Shape: one function per grammar rule, its production in the comment
- * above it; the current token in P->ls.t.  The rules live by concern:
- * numbers, items and blocks in block.c, solids in solid.c, statements in
- * stat.c; the helpers for errors and tokens in tokens.c, the name tables
- * in names.c.
+ * above it; the current token in P->ls.t; nesting kept on heap stacks,
+ * not in C recursion (solid.c).  The rules live by concern: numbers,
+ * items and blocks in block.c, solids in solid.c, statements in stat.c;
+ * the helpers for errors and tokens in tokens.c, the name tables in
+ * names.c.
  */
 #include <stdio.h>
 #include <stdlib.h>
