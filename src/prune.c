@@ -465,61 +465,6 @@ static bool segment_meets(const vc_scene *s, const sphere_env *e,
 	return tc + h >= 0 && tc - h <= tmax;
 }
 
-/* Whether the segment from the eye o to o + t d (t = INFINITY: the whole
- * ray) stays, by a margin, outside primitive pr: outside its envelope, or
- * at every point outside one of its half-spaces by more than need.  Each
- * plane and each convex quadric (a sphere or cylinder bounding the solid
- * on its inside) keeps the ray within need of it on one interval of t;
- * when those intervals and the segment have nothing in common, every
- * point of the segment is outside some half-space by more than need. */
-static bool segment_misses(const vc_scene *s, const prune_ctx *pc,
-                           const prim *pr, const sphere_env *env,
-                           const double o[3], const double d[3], double t,
-                           double need)
-{
-	if (!segment_meets(s, env, o, d, t))
-		return true;
-	double lo = 0, hi = t;
-	for (int32_t j = 0; j < pr->count && lo <= hi; j++) {
-		const surfref *r = &s->refs[pr->first + j];
-		const surface *sf = &s->surf[r->surf];
-		if (sf->kind == SURF_PLANE) {
-			/* r.sign f(t) = f0 + t k, f0 at the eye */
-			double f0 = r->sign * pc->feye[r->surf], k = r->sign * v3_dot(sf->n, d);
-			if (k == 0) {
-				if (f0 > need)
-					return true;
-				continue;
-			}
-			double ts = (need - f0) / k;
-			if (k > 0)
-				hi = fmin(hi, ts);
-			else
-				lo = fmax(lo, ts);
-			continue;
-		}
-		if (r->sign < 0 || (sf->kind != SURF_SPHERE && sf->kind != SURF_CYLINDER))
-			continue;
-		double ol[3], dl[3];
-		quad_local(sf, o, ol);
-		m34_vector(dl, sf->m, d);
-		if (sf->kind == SURF_CYLINDER)
-			ol[2] = dl[2] = 0;
-		/* f(t) = A t^2 + B t + C, within need g of 0 between its roots */
-		double A = v3_dot(dl, dl), B = 2 * v3_dot(ol, dl);
-		double C = v3_dot(ol, ol) - 1 - need * pc->gain[r->surf];
-		if (!(A > 0))
-			continue;
-		double disc = B * B - 4 * A * C;
-		if (disc < 0)
-			return true;
-		double q = -0.5 * (B + copysign(sqrt(disc), B));
-		double r1 = q / A, r2 = q != 0 ? C / q : r1;
-		lo = fmax(lo, fmin(r1, r2));
-		hi = fmin(hi, fmax(r1, r2));
-	}
-	return lo > hi;
-}
 
 /* Where the ray o + t d is robustly inside a convex primitive (every
  * half-space holds by need: t in [in0, in1]) and where it may be near it
@@ -561,9 +506,12 @@ static void clip_quadratic(double A, double B, double C, double *lo,
 	*hi = fmin(*hi, fmax(r1, r2));
 }
 
+/* With loose, half-spaces that are not convex along the ray are passed
+ * over instead of failing: the near span then bounds a larger set, and
+ * the inside span is left empty. */
 static bool span_of(const vc_scene *s, const prune_ctx *pc, const prim *pr,
                     const double o[3], const double d[3], double need,
-                    leaf_span *ls)
+                    bool loose, leaf_span *ls)
 {
 	ls->near0 = ls->in0 = -INFINITY;
 	ls->near1 = ls->in1 = INFINITY;
@@ -577,8 +525,12 @@ static bool span_of(const vc_scene *s, const prune_ctx *pc, const prim *pr,
 			clip_half_line(f0, k, -need, &ls->in0, &ls->in1);
 			continue;
 		}
-		if (r->sign < 0 || (sf->kind != SURF_SPHERE && sf->kind != SURF_CYLINDER))
-			return false;
+		if (r->sign < 0 || (sf->kind != SURF_SPHERE && sf->kind != SURF_CYLINDER)) {
+			if (!loose)
+				return false;
+			ls->in1 = -INFINITY;
+			continue;
+		}
 		double ol[3], dl[3];
 		quad_local(sf, o, ol);
 		m34_vector(dl, sf->m, d);
@@ -598,6 +550,22 @@ static bool span_of(const vc_scene *s, const prune_ctx *pc, const prim *pr,
 		clip_quadratic(A, B, C + g, &ls->in0, &ls->in1);
 	}
 	return true;
+}
+
+/* Whether the segment from the eye o to o + t d (t = INFINITY: the whole
+ * ray) stays, by a margin, outside primitive pr: outside its envelope, or
+ * at every point outside one of its half-spaces by more than need (its
+ * near span misses the segment). */
+static bool segment_misses(const vc_scene *s, const prune_ctx *pc,
+                           const prim *pr, const sphere_env *env,
+                           const double o[3], const double d[3], double t,
+                           double need)
+{
+	if (!segment_meets(s, env, o, d, t))
+		return true;
+	leaf_span ls;
+	span_of(s, pc, pr, o, d, need, true, &ls);
+	return ls.near0 > ls.near1 || ls.near1 < 0 || ls.near0 > t;
 }
 
 /* Three-valued membership: out, in, or too close to call. */
@@ -641,7 +609,7 @@ static bool out_between(const vc_scene *s, const prune_ctx *pc,
 		if (in[i].op != N_LEAF)
 			continue;
 		if (nl == SPAN_MAX_LEAVES ||
-		    !span_of(s, pc, &s->prims[in[i].left], o, d, need, &sp[nl]))
+		    !span_of(s, pc, &s->prims[in[i].left], o, d, need, false, &sp[nl]))
 			return false;
 		const double e[4] = { sp[nl].near0, sp[nl].near1, sp[nl].in0,
 		                      sp[nl].in1 };
