@@ -57,7 +57,8 @@ static vc_scene *moved(const vc_scene *s0, double k, const double T[3],
 	}
 	memcpy(s->bn, s0->bn, sizeof(bnode) * (size_t)s0->nbn);
 	s->nbn = s->capbn = s0->nbn;
-	memcpy(s->mat, s0->mat, sizeof(material) * (size_t)s0->nmat);
+	if (s0->nmat > 0)
+		memcpy(s->mat, s0->mat, sizeof(material) * (size_t)s0->nmat);
 	s->nmat = s0->nmat;
 	s->capmat = s0->nmat + 1;
 	memcpy(s->obj, s0->obj, sizeof(bobject) * (size_t)s0->nobj);
@@ -162,15 +163,6 @@ static int compare(const char *name, const vc_scene *s0, const frame *r0,
 		       name, k, v3_len(T), why);
 		return 1;
 	}
-	const frame f0 = *r0;
-	frame f1;
-	memset(&f1, 0, sizeof f1);
-	csg_scratch w, w1;
-	if (!render(s1, &f1) || csg_scratch_init(s0, &w) ||
-	    csg_scratch_init(s1, &w1)) {
-		printf("FAIL %s: render\n", name);
-		exit(2);
-	}
 	double ext = fmax(s0->bounds.r + maxabs3(s0->bounds.c),
 	                  maxabs3(s0->cam.eye));
 	double delta = 4 * ulp(maxabs3(T) + k * ext) / k;
@@ -181,6 +173,15 @@ static int compare(const char *name, const vc_scene *s0, const frame *r0,
 		       "to %g\n", name, k, v3_len(T), k * s0->bounds.r, k * delta);
 		vc_scene_destroy(s1);
 		return 0;
+	}
+	const frame f0 = *r0;
+	frame f1;
+	memset(&f1, 0, sizeof f1);
+	csg_scratch w, w1;
+	if (!render(s1, &f1) || csg_scratch_init(s0, &w) ||
+	    csg_scratch_init(s1, &w1)) {
+		printf("FAIL %s: render\n", name);
+		exit(2);
 	}
 	int wrong = 0, ne = 0;
 	size_t n = (size_t)s0->width * (size_t)s0->height;
