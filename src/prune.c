@@ -586,6 +586,7 @@ static int tri_op(int op, int a, int b)
 }
 
 #define SPAN_MAX_LEAVES 16
+#define SWEEP_MAX_CUTS 12
 
 /* Whether the tree in[0..n) is robustly out at every point of the ray
  * with t in (t0, t1): each leaf's states change only at the ends of its
@@ -603,22 +604,51 @@ static bool out_between(const vc_scene *s, const prune_ctx *pc,
 	double cut[4 * SPAN_MAX_LEAVES + 2];
 	int nc = 0;
 	double need = CERT_TOL * s->tol;
-	cut[nc++] = t0;
-	cut[nc++] = t1;
 	for (int32_t i = 0; i < n; i++) {
 		if (in[i].op != N_LEAF)
 			continue;
 		if (nl == SPAN_MAX_LEAVES ||
 		    !span_of(s, pc, &s->prims[in[i].left], o, d, need, false, &sp[nl]))
 			return false;
-		const double e[4] = { sp[nl].near0, sp[nl].near1, sp[nl].in0,
-		                      sp[nl].in1 };
+		nl++;
+	}
+	/* the solid lies in its positive primitives: where each of them is
+	 * out, so is the tree, and only the hull of their near spans needs a
+	 * look */
+	double lo = INFINITY, hi = -INFINITY;
+	for (int32_t l = 0, i = 0; i < n; i++) {
+		if (in[i].op != N_LEAF)
+			continue;
+		const leaf_span *q = &sp[l];
+		if (s->prims[in[i].left].positive && !(skip && skip[l]) &&
+		    q->near0 <= q->near1) {
+			lo = fmin(lo, q->near0);
+			hi = fmax(hi, q->near1);
+		}
+		l++;
+	}
+	t0 = fmax(t0, lo);
+	t1 = fmin(t1, hi);
+	if (!(t0 < t1))
+		return true;
+	cut[nc++] = t0;
+	cut[nc++] = t1;
+	for (int32_t l = 0; l < nl; l++) {
+		/* a span that is empty changes nothing along the ray */
+		leaf_span *q = &sp[l];
+		if (q->in0 > q->in1)
+			q->in0 = INFINITY, q->in1 = -INFINITY;
+		if (q->near0 > q->near1)
+			q->near0 = INFINITY, q->near1 = -INFINITY;
+		const double e[4] = { q->near0, q->near1, q->in0, q->in1 };
 		for (int k = 0; k < 4; k++)
 			if (e[k] > t0 && e[k] < t1)
 				cut[nc++] = e[k];
-		nl++;
 	}
-	/* sort the cuts (a few dozen at most) */
+	/* a sweep of many pieces costs more than the exact trace it saves */
+	if (nc > SWEEP_MAX_CUTS)
+		return false;
+	/* sort the cuts */
 	for (int i = 1; i < nc; i++)
 		for (int j = i; j > 0 && cut[j] < cut[j - 1]; j--) {
 			double x = cut[j];
