@@ -74,6 +74,9 @@ $(BUILD)/tests/%: tests/%.c $(BUILD)/libvecino.a tests/testutil.h
 	$(CC) $(CPPFLAGS) $(CFLAGS) -fvisibility=default -o $@ $< \
 	    $(BUILD)/libvecino.a $(CMOCKA_LIBS) $(LDLIBS)
 
+# test_robust_far includes the hard cases.
+$(BUILD)/tests/test_robust_far: tests/hard/hard.c
+
 # test_alloc fails the N-th allocation, the library's own malloc calls too.
 $(BUILD)/tests/test_alloc: LDLIBS += -Wl,--wrap=malloc,--wrap=realloc,--wrap=calloc
 

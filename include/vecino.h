@@ -187,7 +187,8 @@ vc_status vc_scene_info(const vc_scene *s, vc_info *out);
 
 /* The primary ray of pixel (x, y), 0-based from the top-left, through the
  * pixel's centre; dir has unit length.  The mapping is documented in
- * vecino(5). */
+ * vecino(5).  VC_ERR_RANGE for x or y NaN, infinite or beyond 2^30 in
+ * size, or a ray that would not be finite. */
 vc_status vc_pixel_ray(const vc_scene *s, double x, double y,
                        double origin[3], double dir[3]);
 
@@ -269,7 +270,9 @@ typedef vc_schedule (*vc_policy_fn)(void *ctx, const vc_tile_view *tile);
 vc_schedule vc_policy_auto(void *ctx, const vc_tile_view *tile);
 
 typedef struct vc_render_options {
-	int threads;            /* 0: OpenMP's default */
+	int threads;            /* 0: OpenMP's default; 0 to 1024, else
+	                           VC_ERR_RANGE; fewer are used when the
+	                           system cannot create that many */
 	int shadows;            /* -1: as the scene says; 0 off; 1 on */
 	int tile;               /* tile side in pixels; 0: the default (64, or
 	                           2^levels when that is larger) */
