@@ -337,6 +337,44 @@ static vc_scene *busy_scene(int w, int h)
 	return s;
 }
 
+/* An allocator that records the largest block asked for. */
+static void *largest_alloc(void *ud, void *ptr, size_t osize, size_t nsize)
+{
+	(void)osize;
+	size_t *big = ud;
+	if (nsize == 0) {
+		free(ptr);
+		return NULL;
+	}
+	if (nsize > *big)
+		*big = nsize;
+	return realloc(ptr, nsize);
+}
+
+/* A tile larger than the picture costs what the picture needs: scratch
+ * is sized by the tile, which is cut to the picture (issue 10, item 6:
+ * --tile 65536 on a 64 x 48 image ran out of memory). */
+static void test_huge_tile_small_image(void **state)
+{
+	(void)state;
+	size_t big = 0;
+	vc_scene *s = vc_scene_new_with_allocator(largest_alloc, &big);
+	static const char text[] = "image 64 48\nobject sphere { }\n";
+	assert_int_equal(vc_scene_parse(s, text, sizeof text - 1, "t"), VC_OK);
+	image im;
+	image_new(&im, 64, 48);
+	vc_render_options opt;
+	vc_render_options_default(&opt);
+	opt.tile = 65536;
+	vc_stats st;
+	big = 0;
+	assert_int_equal(vc_render(s, &opt, &im.fb, &st), VC_OK);
+	assert_true(st.tile <= 64);
+	assert_true(big < (size_t)1 << 20);
+	image_free(&im);
+	vc_scene_destroy(s);
+}
+
 static void test_threads_and_tiles(void **state)
 {
 	(void)state;
@@ -601,6 +639,7 @@ int main(void)
 		cmocka_unit_test(test_one_pixel_ray),
 		cmocka_unit_test(test_sphere_head_on),
 		cmocka_unit_test(test_threads_and_tiles),
+		cmocka_unit_test(test_huge_tile_small_image),
 		cmocka_unit_test(test_render_misuse),
 		cmocka_unit_test(test_lambert),
 		cmocka_unit_test(test_shadow),
