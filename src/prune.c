@@ -475,10 +475,26 @@ typedef struct leaf_span {
 	double near0, near1, in0, in1;
 } leaf_span;
 
-static void clip_half_line(double f0, double k, double c, double *lo,
-                           double *hi)
+static inline double dmin(double a, double b)
 {
-	/* f0 + t k <= c */
+	return b < a ? b : a;
+}
+
+static inline double dmax(double a, double b)
+{
+	return b > a ? b : a;
+}
+
+/* Cuts [*lo, *hi] to where f0 + t k <= c.  What cannot be computed
+ * leaves a near span (outer) as it is and empties an inside one. */
+static void clip_half_line(double f0, double k, double c, bool outer,
+                           double *lo, double *hi)
+{
+	if (!isfinite(f0) || !isfinite(k)) {
+		if (!outer)
+			*hi = -INFINITY;
+		return;
+	}
 	if (k == 0) {
 		if (f0 > c)
 			*hi = -INFINITY;
@@ -486,43 +502,51 @@ static void clip_half_line(double f0, double k, double c, double *lo,
 	}
 	double ts = (c - f0) / k;
 	if (k > 0)
-		*hi = fmin(*hi, ts);
+		*hi = dmin(*hi, ts);
 	else
-		*lo = fmax(*lo, ts);
+		*lo = dmax(*lo, ts);
 }
 
-static void clip_quadratic(double A, double B, double C, double *lo,
-                           double *hi)
+/* The same for A t^2 + B t + C <= 0, A > 0. */
+static void clip_quadratic(double A, double B, double C, bool outer,
+                           double *lo, double *hi)
 {
-	/* A t^2 + B t + C <= 0, A > 0 */
 	double disc = B * B - 4 * A * C;
-	if (!(disc >= 0)) {
+	if (!isfinite(disc)) {
+		if (!outer)
+			*hi = -INFINITY;
+		return;
+	}
+	if (disc < 0) {
 		*hi = -INFINITY;
 		return;
 	}
 	double q = -0.5 * (B + copysign(sqrt(disc), B));
 	double r1 = q / A, r2 = q != 0 ? C / q : r1;
-	*lo = fmax(*lo, fmin(r1, r2));
-	*hi = fmin(*hi, fmax(r1, r2));
+	*lo = dmax(*lo, dmin(r1, r2));
+	*hi = dmin(*hi, dmax(r1, r2));
 }
 
 /* With loose, half-spaces that are not convex along the ray are passed
- * over instead of failing: the near span then bounds a larger set, and
- * the inside span is left empty. */
+ * over instead of failing, the near span then bounding a larger set, and
+ * the inside span is not computed (left empty). */
 static bool span_of(const vc_scene *s, const prune_ctx *pc, const prim *pr,
                     const double o[3], const double d[3], double need,
                     bool loose, leaf_span *ls)
 {
 	ls->near0 = ls->in0 = -INFINITY;
 	ls->near1 = ls->in1 = INFINITY;
+	if (loose)
+		ls->in1 = -INFINITY;
 	for (int32_t j = 0; j < pr->count; j++) {
 		const surfref *r = &s->refs[pr->first + j];
 		const surface *sf = &s->surf[r->surf];
 		if (sf->kind == SURF_PLANE) {
 			double f0 = r->sign * pc->feye[r->surf];
 			double k = r->sign * v3_dot(sf->n, d);
-			clip_half_line(f0, k, need, &ls->near0, &ls->near1);
-			clip_half_line(f0, k, -need, &ls->in0, &ls->in1);
+			clip_half_line(f0, k, need, true, &ls->near0, &ls->near1);
+			if (!loose)
+				clip_half_line(f0, k, -need, false, &ls->in0, &ls->in1);
 			continue;
 		}
 		if (r->sign < 0 || (sf->kind != SURF_SPHERE && sf->kind != SURF_CYLINDER)) {
@@ -538,16 +562,17 @@ static bool span_of(const vc_scene *s, const prune_ctx *pc, const prim *pr,
 			ol[2] = dl[2] = 0;
 		double A = v3_dot(dl, dl), B = 2 * v3_dot(ol, dl);
 		double C = v3_dot(ol, ol) - 1, g = need * pc->gain[r->surf];
-		if (!(A > 0)) {
+		if (!(A > 0) || !isfinite(C)) {
 			/* along the axis: f is constant */
-			if (C > -g)
+			if (!(C <= -g))
 				ls->in1 = -INFINITY;
 			if (C > g)
 				ls->near1 = -INFINITY;
 			continue;
 		}
-		clip_quadratic(A, B, C - g, &ls->near0, &ls->near1);
-		clip_quadratic(A, B, C + g, &ls->in0, &ls->in1);
+		clip_quadratic(A, B, C - g, true, &ls->near0, &ls->near1);
+		if (!loose)
+			clip_quadratic(A, B, C + g, false, &ls->in0, &ls->in1);
 	}
 	return true;
 }
@@ -622,13 +647,13 @@ static bool out_between(const vc_scene *s, const prune_ctx *pc,
 		const leaf_span *q = &sp[l];
 		if (s->prims[in[i].left].positive && !(skip && skip[l]) &&
 		    q->near0 <= q->near1) {
-			lo = fmin(lo, q->near0);
-			hi = fmax(hi, q->near1);
+			lo = dmin(lo, q->near0);
+			hi = dmax(hi, q->near1);
 		}
 		l++;
 	}
-	t0 = fmax(t0, lo);
-	t1 = fmin(t1, hi);
+	t0 = dmax(t0, lo);
+	t1 = dmin(t1, hi);
 	if (!(t0 < t1))
 		return true;
 	cut[nc++] = t0;
