@@ -629,6 +629,14 @@ static bool out_between(const vc_scene *s, const prune_ctx *pc,
 	double cut[4 * SPAN_MAX_LEAVES + 2];
 	int nc = 0;
 	double need = CERT_TOL * s->tol;
+	/* a union of primitives is out only where each is: the callers have
+	 * tried that already; only intersections and differences can cut a
+	 * primitive's span short */
+	bool cuts_short = false;
+	for (int32_t i = 0; i < n && !cuts_short; i++)
+		cuts_short = in[i].op == N_INTERSECTION || in[i].op == N_DIFFERENCE;
+	if (!cuts_short)
+		return false;
 	for (int32_t i = 0; i < n; i++) {
 		if (in[i].op != N_LEAF)
 			continue;
