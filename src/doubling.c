@@ -335,8 +335,10 @@ typedef struct hood {
 	size_t gnb[4];
 } hood;
 
-/* The largest block tree the certificate tries. */
+/* The largest block tree the certificate tries, and the tries after
+ * which a sub-tile where it succeeds less than one time in three stops. */
 #define CERTIFY_MAX_NODES 64
+#define CERTIFY_TRIAL 16
 
 /* A point of an exact-doubling level, on its block's tree: background
  * without a ray where that is empty; else the certificate (prune.h)
@@ -358,7 +360,14 @@ static void compute_exact(pyramid *py, const hood *hd, const where *at)
 	double o[3], d[3];
 	cam_ray(&job->cam, at->x, at->y, o, d);
 	wk->rays++;
-	if (job->certify && rt->n <= CERTIFY_MAX_NODES) {
+	/* where the certificate keeps failing (cones, edges everywhere), the
+	 * sub-tile stops paying for it: a choice of work, never of result */
+	int sx = (at->x - py->x0) / SUB_TILE, sy = (at->y - py->y0) / SUB_TILE;
+	int si = sy * ((py->w + SUB_TILE - 1) / SUB_TILE) + sx;
+	bool worth = wk->cert_try[si] < CERTIFY_TRIAL ||
+	             wk->cert_ok[si] * 3 >= wk->cert_try[si];
+	if (job->certify && worth && rt->n <= CERTIFY_MAX_NODES) {
+		wk->cert_try[si]++;
 		int32_t surf[4];
 		uint8_t side[4];
 		int ns = neighbour_surfaces(wk, hd->nb, hd->nn, surf, side);
@@ -367,16 +376,18 @@ static void compute_exact(pyramid *py, const hood *hd, const where *at)
 			py->ls->certify_tests++;
 			if (prune_certify(s, job->prune, &wk->w, rt->nodes, rt->n,
 			                  wk->pscratch, surf[i], o, d, &hit)) {
+				wk->cert_ok[si]++;
 				py->ls->certified++;
 				store_hit(job, wk, at, o, d, &hit);
 				wk->exact[at->li] = 1;
 				return;
 			}
 		}
-		if (ns < hd->nn) {
+		if (ns == 0) {
 			py->ls->certify_tests++;
 			if (prune_certify_miss(s, job->prune, rt->nodes, rt->n,
 			                       wk->pscratch, o, d)) {
+				wk->cert_ok[si]++;
 				py->ls->certified++;
 				store_miss(job, wk, at);
 				wk->exact[at->li] = 1;
@@ -647,6 +658,8 @@ static bool prune_tile(const tile_job *job, worker *wk, int x0, int y0, int w,
 	count_tree(wk, 0, t->n);
 	if (t->n == 0)
 		return false;
+	memset(wk->cert_try, 0, sizeof(uint32_t) * (size_t)wk->nsub_cap);
+	memset(wk->cert_ok, 0, sizeof(uint32_t) * (size_t)wk->nsub_cap);
 	int32_t used = 0;
 	int ks = (w + SUB_TILE - 1) / SUB_TILE, kb = (w + BLOCK - 1) / BLOCK;
 	for (int j = 0; j < ks * ((h + SUB_TILE - 1) / SUB_TILE); j++) {

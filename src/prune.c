@@ -246,16 +246,31 @@ vc_status prune_setup(const vc_scene *s, const cam_basis *cam, prune_ctx *pc)
 {
 	pc->nnodes = s->nnodes;
 	pc->nsurf = s->nsurf;
+	pc->nprims = 0;
+	pc->convex = NULL;
 	pc->fp = vc__alloc(s, sizeof(prune_rect) * (size_t)s->nnodes);
 	pc->gain = vc__alloc(s, sizeof(double) * (size_t)s->nsurf);
 	pc->feye = vc__alloc(s, sizeof(double) * (size_t)s->nsurf);
-	if (!pc->fp || !pc->gain || !pc->feye) {
+	pc->nprims = s->nprims;
+	pc->convex = vc__alloc(s, (size_t)s->nprims);
+	if (!pc->fp || !pc->gain || !pc->feye || !pc->convex) {
 		prune_free(s, pc);
 		return VC_ERR_NOMEM;
 	}
 	for (int32_t i = 0; i < s->nsurf; i++) {
 		pc->gain[i] = s->surf[i].kind == SURF_PLANE ? 1 : frobenius(s->surf[i].m);
 		pc->feye[i] = quad_eval(&s->surf[i], cam->eye);
+	}
+	for (int32_t i = 0; i < s->nprims; i++) {
+		const prim *pr = &s->prims[i];
+		bool c = true;
+		for (int32_t j = 0; j < pr->count && c; j++) {
+			const surfref *r = &s->refs[pr->first + j];
+			int k = s->surf[r->surf].kind;
+			c = k == SURF_PLANE ||
+			    (r->sign > 0 && (k == SURF_SPHERE || k == SURF_CYLINDER));
+		}
+		pc->convex[i] = c;
 	}
 	for (int32_t i = 0; i < s->nnodes; i++) {
 		const node *nd = &s->nodes[i];
@@ -276,6 +291,8 @@ void prune_free(const vc_scene *s, prune_ctx *pc)
 	vc__free(s, pc->fp, sizeof(prune_rect) * (size_t)pc->nnodes);
 	vc__free(s, pc->gain, sizeof(double) * (size_t)pc->nsurf);
 	vc__free(s, pc->feye, sizeof(double) * (size_t)pc->nsurf);
+	vc__free(s, pc->convex, (size_t)pc->nprims);
+	pc->convex = NULL;
 	pc->fp = NULL;
 	pc->gain = NULL;
 	pc->feye = NULL;
@@ -633,8 +650,11 @@ static bool out_between(const vc_scene *s, const prune_ctx *pc,
 	 * tried that already; only intersections and differences can cut a
 	 * primitive's span short */
 	bool cuts_short = false;
-	for (int32_t i = 0; i < n && !cuts_short; i++)
-		cuts_short = in[i].op == N_INTERSECTION || in[i].op == N_DIFFERENCE;
+	for (int32_t i = 0; i < n; i++) {
+		if (in[i].op == N_LEAF && !pc->convex[in[i].left])
+			return false;
+		cuts_short |= in[i].op == N_INTERSECTION || in[i].op == N_DIFFERENCE;
+	}
 	if (!cuts_short)
 		return false;
 	for (int32_t i = 0; i < n; i++) {

@@ -20,6 +20,10 @@ typedef struct prune_ctx {
 	prune_rect *fp;      /* per node of the scene's tree */
 	double *gain;        /* per surface: Frobenius norm of the local map */
 	double *feye;        /* per surface: its f at the eye */
+	uint8_t *convex;     /* per primitive: every half-space convex along
+	                        any line (planes, spheres and cylinders
+	                        bounding the solid on their inside) */
+	int32_t nprims;
 	int32_t nnodes, nsurf;
 } prune_ctx;
 

@@ -65,6 +65,8 @@ static void free_worker(const vc_scene *s, worker *wk)
 	free_ptree(s, &wk->pool);
 	vc__free(s, wk->sub, sizeof(sub_tree) * (size_t)wk->nsub_cap);
 	vc__free(s, wk->blk, sizeof(sub_tree) * (size_t)wk->nblk_cap);
+	vc__free(s, wk->cert_try, sizeof(uint32_t) * (size_t)wk->nsub_cap);
+	vc__free(s, wk->cert_ok, sizeof(uint32_t) * (size_t)wk->nsub_cap);
 	vc__free(s, wk->pscratch, sizeof(int32_t) * 3 * (size_t)s->nnodes);
 	csg_scratch_free(s, &wk->w);
 	vc__free(s, wk->id, sizeof(int32_t) * wk->cap);
@@ -93,6 +95,8 @@ static vc_status init_worker(const vc_scene *s, worker *wk, int tile,
 	wk->nsub_cap = (int32_t)region_count(tile, SUB_TILE);
 	wk->nblk_cap = (int32_t)region_count(tile, BLOCK);
 	wk->blk = vc__alloc(s, sizeof(sub_tree) * (size_t)wk->nblk_cap);
+	wk->cert_try = vc__alloc(s, sizeof(uint32_t) * (size_t)wk->nsub_cap);
+	wk->cert_ok = vc__alloc(s, sizeof(uint32_t) * (size_t)wk->nsub_cap);
 
 	wk->sub = vc__alloc(s, sizeof(sub_tree) * (size_t)wk->nsub_cap);
 	wk->pscratch = vc__alloc(s, sizeof(int32_t) * 3 * (size_t)s->nnodes);
@@ -100,7 +104,8 @@ static vc_status init_worker(const vc_scene *s, worker *wk, int tile,
 	             alloc_ptree(s, &wk->pool, pool_cap(s));
 	if (!wk->id || !wk->scratch || !wk->lit || !wk->side || !wk->gen ||
 	    !wk->exact ||
-	    !wk->sub || !wk->blk || !wk->pscratch || !trees) {
+	    !wk->sub || !wk->blk || !wk->cert_try || !wk->cert_ok ||
+	    !wk->pscratch || !trees) {
 		free_worker(s, wk);
 		return VC_ERR_NOMEM;
 	}

@@ -38,6 +38,8 @@ typedef struct worker {
 	ptree ttree, pool;
 	sub_tree *sub, *blk;
 	int32_t nsub_cap, nblk_cap;
+	/* per sub-tile: pixels the certificate was tried on, and confirmed */
+	uint32_t *cert_try, *cert_ok;
 	int32_t *pscratch;
 	uint64_t prune_nodes[3], prune_regions[3], prune_single[3];
 	uint64_t prune_empty[3];
