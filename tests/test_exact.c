@@ -113,7 +113,7 @@ static void each_scene(const char *dir, bool big)
 		size_t len = strlen(e->d_name);
 		if (len < 5 || strcmp(e->d_name + len - 4, ".scn"))
 			continue;
-		char file[4200];
+		char file[4096 + 512];
 		snprintf(file, sizeof file, "%s/%s", path, e->d_name);
 		vc_scene *s = load(file);
 		uint64_t cert = 0;
