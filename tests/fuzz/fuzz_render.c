@@ -369,8 +369,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	           (!(aov & 2) || fb.normal) && (!(aov & 4) || fb.id));
 
 	/* The tile must be larger than the first doubling's stride; the
-	 * default tile always is. */
-	int tile_ok = ro.tile == 0 || levels == 0 || (1 << (levels - 1)) < ro.tile;
+	 * default tile always is, and exact-doubling levels give themselves
+	 * up to fit, so only the others count. */
+	int fixed = levels - ro.schedule.certified;
+	int tile_ok = ro.tile == 0 || fixed == 0 || (1 << (fixed - 1)) < ro.tile;
+	int want = levels;
+	while (ro.tile && want > fixed && (1 << (want - 1)) >= ro.tile)
+		want--;
 	vc_stats stats;
 	vc_status st = vc_render(s, &ro, &fb, &stats);
 	if (!tile_ok) {
@@ -383,7 +388,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		FUZZ_CHECK(cancel.calls >= 1);
 	} else {
 		FUZZ_CHECK(st == VC_OK);
-		FUZZ_CHECK(stats.pixels == npx && stats.levels == levels);
+		FUZZ_CHECK(stats.pixels == npx && stats.levels == want);
 		for (size_t i = 0; i < npx; i++) {
 			for (int k = 0; k < 4; k++)
 				FUZZ_CHECK(isfinite(fb.rgba[4 * i + (size_t)k]));
