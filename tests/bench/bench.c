@@ -36,7 +36,7 @@
 typedef struct row {
 	char scene[64];
 	int w, h, threads;
-	char code[8];
+	char code[16];
 	double seconds, write_seconds, pct;
 	double surf_px, shadow_px, incl_px, env_px;
 	uint64_t retraces, background_traces, occluded;
@@ -424,7 +424,7 @@ static const row *best_row(const char *scene, int w, int h, int threads)
 	for (int i = 0; i < nrows; i++) {
 		const row *r = &rows[i];
 		if (strcmp(r->scene, scene) || r->w != w || r->h != h ||
-		    r->threads != threads || r->wrong_pct > 0.01)
+		    r->threads != threads || r->wrong_pct > 0.01 || r->wrong_pct < 0)
 			continue;
 		if (!best || r->seconds < best->seconds)
 			best = r;
@@ -608,6 +608,30 @@ static void growth_table(FILE *f, const plan *p, int tn)
 		}
 }
 
+/* The exact default against the floor (one ray-sphere, Lambert and the
+ * store per pixel) and against 000, at every size and the top thread
+ * count; wrong = pixels whose surface ID differs from 000's. */
+static void floor_table(FILE *f, const plan *p, int tn)
+{
+	fprintf(f, "\n## The exact default against the floor\n\n"
+	           "| scene | size | floor s | 000 s | auto s | auto / floor | "
+	           "000 / auto | auto wrong %% |\n|---|---|---|---|---|---|---|---|\n");
+	for (int z = 0; z < p->nsizes; z++)
+		for (int k = 0; k < p->nscenes; k++) {
+			const char *sc = base_name(p->scenes[k]);
+			int w = p->sizes[z][0], h = p->sizes[z][1];
+			const row *fl = find_row(sc, w, h, tn, "floor");
+			const row *ex = find_row(sc, w, h, tn, "000");
+			const row *au = find_row(sc, w, h, tn, "auto");
+			if (!fl || !ex || !au)
+				continue;
+			fprintf(f, "| %s | %dx%d | %.4f | %.4f | %.4f | %.2f | %.2f | %.4f |\n",
+			        sc, w, h, fl->seconds, ex->seconds, au->seconds,
+			        au->seconds / fl->seconds, ex->seconds / au->seconds,
+			        au->wrong_pct);
+		}
+}
+
 static void write_md(const char *path, const plan *p)
 {
 	FILE *f = fopen(path, "w");
@@ -624,6 +648,7 @@ static void write_md(const char *path, const plan *p)
 	           "and >= 30 dB; q3 otherwise.\n\n## Table 2\n", p->runs);
 	for (int z = 0; z < p->nsizes; z++)
 		table2(f, p, p->sizes[z][0], p->sizes[z][1], tn);
+	floor_table(f, p, tn);
 	targets(f, p);
 	scaling(f, p);
 	growth_table(f, p, tn);
