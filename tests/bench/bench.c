@@ -690,7 +690,9 @@ static void write_plot(const char *dir, const plan *p)
 		fprintf(f, "# %s\n", sc);
 		for (int k = 0; k < nrows; k++) {
 			const row *r = &rows[k];
-			if (!strcmp(r->scene, sc) && r->w == w && r->h == h && r->threads == tn)
+			/* the floor is not a schedule: it has no error to plot */
+			if (!strcmp(r->scene, sc) && r->w == w && r->h == h &&
+			    r->threads == tn && r->wrong_pct >= 0)
 				fprintf(f, "%.4f %.5f %s\n", r->pct,
 				        r->wrong_pct > 0.0001 ? r->wrong_pct : 0.0001, r->code);
 		}
