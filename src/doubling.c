@@ -329,6 +329,38 @@ static bool use_region(const pyramid *py, const sub_tree *t)
 	return true;
 }
 
+/* Where tile point (x, y) lives. */
+static where locate(const pyramid *py, int x, int y)
+{
+	where at;
+	at.x = py->x0 + x;
+	at.y = py->y0 + y;
+	at.li = y * py->w + x;
+	at.gi = (size_t)at.y * (size_t)py->job->fb->width + (size_t)at.x;
+	return at;
+}
+
+/* A point whose block's pruned tree is empty: background, no ray. */
+static void miss_pruned(pyramid *py, const where *at)
+{
+	py->ls->pruned_background++;
+	store_miss(py->job, py->wk, at);
+	py->wk->exact[at->li] = 1;
+}
+
+/* The heavy algorithm for a point, on its block's tree. */
+static void trace_point(pyramid *py, const where *at)
+{
+	if (!use_region(py, region_of(py, at->x - py->x0, at->y - py->y0))) {
+		miss_pruned(py, at);
+		return;
+	}
+	double o[3], d[3];
+	cam_ray(&py->job->cam, at->x, at->y, o, d);
+	py->wk->rays++;
+	trace_exact(py->job, py->wk, at, o, d);
+}
+
 /* The neighbours of a point: tile indices and image indices. */
 typedef struct hood {
 	int nb[4], nn;
@@ -352,9 +384,7 @@ static void compute_exact(pyramid *py, const hood *hd, const where *at)
 	const vc_scene *s = job->s;
 	const sub_tree *rt = region_of(py, at->x - py->x0, at->y - py->y0);
 	if (rt->n == 0) {
-		py->ls->pruned_background++;
-		store_miss(job, wk, at);
-		wk->exact[at->li] = 1;
+		miss_pruned(py, at);
 		return;
 	}
 	double o[3], d[3];
@@ -470,11 +500,7 @@ static void compute(pyramid *py, int x, int y, const int dx[4],
 	}
 	const int *nb = hd.nb;
 	int nn = hd.nn;
-	where at;
-	at.x = py->x0 + x;
-	at.y = py->y0 + y;
-	at.li = y * py->w + x;
-	at.gi = (size_t)at.y * (size_t)job->fb->width + (size_t)at.x;
+	where at = locate(py, x, y);
 	wk->gen[at.li] = py->step;
 	wk->exact[at.li] = 0;
 	py->ls->points[py->alg]++;
@@ -493,9 +519,7 @@ static void compute(pyramid *py, int x, int y, const int dx[4],
 	 * scene's does for the region's rays; vecindad walks no tree */
 	if (py->alg != VC_ALG_NEIGHBOUR &&
 	    !use_region(py, region_of(py, x, y))) {
-		py->ls->pruned_background++;
-		store_miss(job, wk, &at);
-		wk->exact[at.li] = 1;
+		miss_pruned(py, &at);
 		return;
 	}
 	if (py->alg == VC_ALG_ADAPTIVE)
@@ -569,22 +593,9 @@ static void coarse_level(pyramid *py, int stride, vc_tile_view *view)
 		for (int x = 0; x < py->w; x++) {
 			if (!on_lattice(x, py->w, stride))
 				continue;
-			where at;
-			at.x = py->x0 + x;
-			at.y = py->y0 + y;
-			at.li = y * py->w + x;
-			at.gi = (size_t)at.y * (size_t)job->fb->width + (size_t)at.x;
+			where at = locate(py, x, y);
 			wk->gen[at.li] = 0;
-			if (!use_region(py, region_of(py, x, y))) {
-				py->ls->pruned_background++;
-				store_miss(job, wk, &at);
-				wk->exact[at.li] = 1;
-			} else {
-				double o[3], d[3];
-				cam_ray(&job->cam, at.x, at.y, o, d);
-				wk->rays++;
-				trace_exact(job, wk, &at, o, d);
-			}
+			trace_point(py, &at);
 			py->ls->points[VC_ALG_EXACT]++;
 			n++;
 		}
@@ -726,24 +737,12 @@ static void sweep(pyramid *py)
 		uint64_t found = 0;
 		for (int y = 0; y < py->h; y++)
 			for (int x = 0; x < py->w; x++) {
-				where at;
-				at.x = py->x0 + x;
-				at.y = py->y0 + y;
-				at.li = y * py->w + x;
-				at.gi = (size_t)at.y * (size_t)job->fb->width + (size_t)at.x;
+				where at = locate(py, x, y);
 				if (wk->exact[at.li] || !stands_out(py, x, y))
 					continue;
 				found++;
 				py->ls->sweep_retraces++;
-				if (!use_region(py, region_of(py, x, y))) {
-					store_miss(job, wk, &at);
-					wk->exact[at.li] = 1;
-					continue;
-				}
-				double o[3], d[3];
-				cam_ray(&job->cam, at.x, at.y, o, d);
-				wk->rays++;
-				trace_exact(job, wk, &at, o, d);
+				trace_point(py, &at);
 			}
 		if (!found)
 			break;

@@ -32,16 +32,10 @@ static vc_scene *scene(const char *text)
 
 static void alloc_image(image *im, int w, int h)
 {
-	size_t n = (size_t)w * (size_t)h;
 	memset(im, 0, sizeof *im);
-	im->fb.width = w;
-	im->fb.height = h;
-	im->fb.rgba = malloc(sizeof(float) * 4 * n);
-	im->fb.depth = malloc(sizeof(float) * n);
-	im->fb.normal = malloc(sizeof(float) * 3 * n);
-	im->fb.id = malloc(sizeof(int32_t) * n);
-	assert_true(im->fb.rgba && im->fb.depth && im->fb.normal && im->fb.id);
+	tu_fb_new(&im->fb, w, h);
 	/* NaN and -7 mark pixels nobody wrote */
+	size_t n = (size_t)w * (size_t)h;
 	for (size_t i = 0; i < 4 * n; i++)
 		im->fb.rgba[i] = NAN;
 	for (size_t i = 0; i < n; i++)
@@ -50,14 +44,9 @@ static void alloc_image(image *im, int w, int h)
 
 static void free_image(image *im)
 {
-	free(im->fb.rgba);
-	free(im->fb.depth);
-	free(im->fb.normal);
-	free(im->fb.id);
+	tu_fb_free(&im->fb);
 }
 
-/* Renders code ("adaptive" for the per-tile policy) with the paper's
- * future work switched on or off. */
 static void render_opts(vc_scene *s, const char *code, int threads, int tile,
                         int sweeps, int quadratic, int w, int h, image *im)
 {
@@ -100,11 +89,7 @@ static size_t wrong_ids(const image *a, const image *b)
 
 static bool same_bytes(const image *a, const image *b)
 {
-	size_t n = npix(a);
-	return !memcmp(a->fb.rgba, b->fb.rgba, 16 * n) &&
-	       !memcmp(a->fb.depth, b->fb.depth, 4 * n) &&
-	       !memcmp(a->fb.normal, b->fb.normal, 12 * n) &&
-	       !memcmp(a->fb.id, b->fb.id, 4 * n);
+	return tu_fb_differ(&a->fb, &b->fb) == 0;
 }
 
 static uint64_t level_points(const vc_stats *st)

@@ -13,47 +13,6 @@
 #include "testutil.h"
 #include "vecino.h"
 
-typedef struct frame {
-	vc_framebuffer fb;
-	vc_stats st;
-} frame;
-
-static void frame_new(frame *f, int w, int h)
-{
-	size_t n = (size_t)w * (size_t)h;
-	memset(f, 0, sizeof *f);
-	f->fb.width = w;
-	f->fb.height = h;
-	f->fb.rgba = malloc(sizeof(float) * 4 * n);
-	f->fb.depth = malloc(sizeof(float) * n);
-	f->fb.normal = malloc(sizeof(float) * 3 * n);
-	f->fb.id = malloc(sizeof(int32_t) * n);
-	assert_true(f->fb.rgba && f->fb.depth && f->fb.normal && f->fb.id);
-	/* what nobody wrote shows */
-	memset(f->fb.rgba, 0xff, sizeof(float) * 4 * n);
-	memset(f->fb.id, 0x5a, sizeof(int32_t) * n);
-}
-
-static void frame_free(frame *f)
-{
-	free(f->fb.rgba);
-	free(f->fb.depth);
-	free(f->fb.normal);
-	free(f->fb.id);
-}
-
-/* Pixels that differ in any buffer. */
-static size_t differing(const frame *a, const frame *b)
-{
-	size_t n = (size_t)a->fb.width * (size_t)a->fb.height, bad = 0;
-	for (size_t i = 0; i < n; i++)
-		bad += memcmp(&a->fb.rgba[4 * i], &b->fb.rgba[4 * i], 4 * sizeof(float)) ||
-		       memcmp(&a->fb.depth[i], &b->fb.depth[i], sizeof(float)) ||
-		       memcmp(&a->fb.normal[3 * i], &b->fb.normal[3 * i], 3 * sizeof(float)) ||
-		       a->fb.id[i] != b->fb.id[i];
-	return bad;
-}
-
 static vc_scene *load(const char *path)
 {
 	FILE *f = fopen(path, "rb");
@@ -80,24 +39,25 @@ static void compare(const char *name, vc_scene *s, int w, int h, int threads,
                     int shadows, int tile, uint64_t *cert)
 {
 	assert_int_equal(vc_set_image(s, w, h), VC_OK);
-	frame a, b;
-	frame_new(&a, w, h);
-	frame_new(&b, w, h);
+	vc_framebuffer a, b;
+	vc_stats sa, sb;
+	tu_fb_new(&a, w, h);
+	tu_fb_new(&b, w, h);
 	vc_render_options o;
 	vc_render_options_default(&o);
 	o.threads = threads;
 	o.shadows = shadows;
 	o.tile = tile;
-	assert_int_equal(vc_render(s, &o, &b.fb, &b.st), VC_OK);
+	assert_int_equal(vc_render(s, &o, &b, &sb), VC_OK);
 	memset(&o.schedule, 0, sizeof o.schedule);
-	assert_int_equal(vc_render(s, &o, &a.fb, &a.st), VC_OK);
-	size_t bad = differing(&a, &b);
+	assert_int_equal(vc_render(s, &o, &a, &sa), VC_OK);
+	size_t bad = tu_fb_differ(&a, &b);
 	if (bad)
 		fail_msg("%s %dx%d, %d threads, shadows %d, tile %d: %zu pixels "
 		         "differ from 000", name, w, h, threads, shadows, tile, bad);
-	*cert += certified(&b.st);
-	frame_free(&a);
-	frame_free(&b);
+	*cert += certified(&sb);
+	tu_fb_free(&a);
+	tu_fb_free(&b);
 }
 
 static void each_scene(const char *dir, bool big)

@@ -25,39 +25,17 @@ typedef struct image {
 
 static void image_new(image *im, int w, int h)
 {
-	size_t n = (size_t)w * (size_t)h;
-	im->fb.width = w;
-	im->fb.height = h;
-	im->fb.rgba = calloc(n * 4, sizeof(float));
-	im->fb.depth = calloc(n, sizeof(float));
-	im->fb.normal = calloc(n * 3, sizeof(float));
-	im->fb.id = calloc(n, sizeof(int32_t));
-	assert_non_null(im->fb.rgba);
-	assert_non_null(im->fb.depth);
-	assert_non_null(im->fb.normal);
-	assert_non_null(im->fb.id);
-	/* garbage, so that every byte has to be written */
-	memset(im->fb.rgba, 0xa5, n * 4 * sizeof(float));
-	memset(im->fb.depth, 0xa5, n * sizeof(float));
-	memset(im->fb.normal, 0xa5, n * 3 * sizeof(float));
-	memset(im->fb.id, 0xa5, n * sizeof(int32_t));
+	tu_fb_new(&im->fb, w, h);
 }
 
 static void image_free(image *im)
 {
-	free(im->fb.rgba);
-	free(im->fb.depth);
-	free(im->fb.normal);
-	free(im->fb.id);
+	tu_fb_free(&im->fb);
 }
 
 static bool image_same(const image *a, const image *b)
 {
-	size_t n = (size_t)a->fb.width * (size_t)a->fb.height;
-	return memcmp(a->fb.rgba, b->fb.rgba, n * 4 * sizeof(float)) == 0 &&
-	       memcmp(a->fb.depth, b->fb.depth, n * sizeof(float)) == 0 &&
-	       memcmp(a->fb.normal, b->fb.normal, n * 3 * sizeof(float)) == 0 &&
-	       memcmp(a->fb.id, b->fb.id, n * sizeof(int32_t)) == 0;
+	return tu_fb_differ(&a->fb, &b->fb) == 0;
 }
 
 static vc_solid sphere(vc_scene *s, double x, double y, double z, double r)

@@ -9,6 +9,10 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <cmocka.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "vecino.h"
 
 /* cmocka 1.1.5 has no assert_double_equal: compare doubles with a stated
  * absolute tolerance and print both values when they differ. */
@@ -93,6 +97,46 @@ static inline void tu_unit(uint64_t *state, double v[3])
 	double k = 1 / sqrt(n2);
 	for (int i = 0; i < 3; i++)
 		v[i] *= k;
+}
+
+/* A w x h framebuffer with every AOV, filled with garbage (0xa5 bytes)
+ * so that a pixel nobody writes shows. */
+static inline void tu_fb_new(vc_framebuffer *fb, int w, int h)
+{
+	size_t n = (size_t)w * (size_t)h;
+	memset(fb, 0, sizeof *fb);
+	fb->width = w;
+	fb->height = h;
+	fb->rgba = malloc(sizeof(float) * 4 * n);
+	fb->depth = malloc(sizeof(float) * n);
+	fb->normal = malloc(sizeof(float) * 3 * n);
+	fb->id = malloc(sizeof(int32_t) * n);
+	assert_true(fb->rgba && fb->depth && fb->normal && fb->id);
+	memset(fb->rgba, 0xa5, sizeof(float) * 4 * n);
+	memset(fb->depth, 0xa5, sizeof(float) * n);
+	memset(fb->normal, 0xa5, sizeof(float) * 3 * n);
+	memset(fb->id, 0xa5, sizeof(int32_t) * n);
+}
+
+static inline void tu_fb_free(vc_framebuffer *fb)
+{
+	free(fb->rgba);
+	free(fb->depth);
+	free(fb->normal);
+	free(fb->id);
+}
+
+/* The pixels of a and b (of one size) that differ in any buffer. */
+static inline size_t tu_fb_differ(const vc_framebuffer *a,
+                                  const vc_framebuffer *b)
+{
+	size_t n = (size_t)a->width * (size_t)a->height, bad = 0;
+	for (size_t i = 0; i < n; i++)
+		bad += memcmp(&a->rgba[4 * i], &b->rgba[4 * i], 4 * sizeof(float)) ||
+		       memcmp(&a->depth[i], &b->depth[i], sizeof(float)) ||
+		       memcmp(&a->normal[3 * i], &b->normal[3 * i], 3 * sizeof(float)) ||
+		       a->id[i] != b->id[i];
+	return bad;
 }
 
 #endif
