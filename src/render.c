@@ -77,6 +77,16 @@ static void free_worker(const vc_scene *s, worker *wk)
 	vc__free(s, wk->exact, wk->cap);
 }
 
+/* Frees the first ready of n workers and their array; returns st. */
+static vc_status free_workers(const vc_scene *s, worker *wk, int ready, int n,
+                              vc_status st)
+{
+	for (int i = 0; i < ready; i++)
+		free_worker(s, &wk[i]);
+	vc__free(s, wk, sizeof(worker) * (size_t)n);
+	return st;
+}
+
 static vc_status init_worker(const vc_scene *s, worker *wk, int tile,
                              bool shadows)
 {
@@ -210,12 +220,8 @@ VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
 	for (; ready < threads; ready++)
 		if ((st = init_worker(s, &wk[ready], tile, shadows)))
 			break;
-	if (st) {
-		for (int i = 0; i < ready; i++)
-			free_worker(s, &wk[i]);
-		vc__free(s, wk, sizeof(worker) * (size_t)threads);
-		return st;
-	}
+	if (st)
+		return free_workers(s, wk, ready, threads, st);
 
 	tile_job job;
 	job.s = s;
@@ -230,12 +236,8 @@ VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
 	job.eye_in_positive = csg_in_positive(s, job.cam.eye);
 	double t0 = omp_get_wtime();
 	prune_ctx pc;
-	if ((st = prune_setup(s, &job.cam, &pc))) {
-		for (int i = 0; i < threads; i++)
-			free_worker(s, &wk[i]);
-		vc__free(s, wk, sizeof(worker) * (size_t)threads);
-		return st;
-	}
+	if ((st = prune_setup(s, &job.cam, &pc)))
+		return free_workers(s, wk, threads, threads, st);
 	job.prune = &pc;
 	/* the certificate reasons about rays entering a primitive from
 	 * outside: not for an eye inside one */
@@ -287,8 +289,6 @@ VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
 		stats->levels = levels;
 	}
 	prune_free(s, &pc);
-	for (int i = 0; i < threads; i++)
-		free_worker(s, &wk[i]);
-	vc__free(s, wk, sizeof(worker) * (size_t)threads);
-	return cancel ? VC_ERR_CANCELLED : VC_OK;
+	return free_workers(s, wk, threads, threads,
+	                    cancel ? VC_ERR_CANCELLED : VC_OK);
 }
