@@ -217,30 +217,38 @@ static void test_two_ellipses_hand(void **state)
 {
 	(void)state;
 	/* the end discs of a unit cylinder of length 2 along z: the best sphere
-	 * is about (0, 0, 1) with radius sqrt(2); the bound adds at most
-	 * (|a| + |b|) pi / 256 for the sampling */
+	 * is about (0, 0, 1) with radius sqrt(2), and the closed form is exact
+	 * when the discs are normal to the axis (up to its 1e-12 margin) */
 	double e0[3] = { 0, 0, 0 }, e1[3] = { 0, 0, 2 };
 	double ax[3] = { 1, 0, 0 }, ay[3] = { 0, 1, 0 }, z[3] = { 0, 0, 0 };
 	sphere_env e = env_two_ellipses(e0, ax, ay, e1, ax, ay);
-	double slack = 2 * PI / 256;
+	double slack = 1e-11;
 	assert_true(e.r >= sqrt(2));
-	assert_true(e.r <= sqrt(2) + slack + 1e-12);
+	assert_true(e.r <= sqrt(2) + slack);
 	assert_near(e.c[0], 0, 1e-15);
 	assert_near(e.c[1], 0, 1e-15);
-	assert_near(e.c[2], 1, 1.0 / 32);
+	assert_near(e.c[2], 1, 1e-15);
 	/* a cone of base radius 1 and height 1: the base's own sphere, radius 1
 	 * about the base centre, also holds the apex */
 	double top[3] = { 0, 0, 1 };
 	e = env_two_ellipses(e0, ax, ay, top, z, z);
 	assert_true(e.r >= 1);
-	assert_true(e.r <= 1 + slack + 1e-12);
+	assert_true(e.r <= 1 + slack);
 	assert_near(e.c[2], 0, 1e-15);
 	/* a tall cone, height 4: the best centre x above the base has
 	 * 1 + x^2 = (4 - x)^2, x = 15 / 8, radius 17 / 8 */
 	double tall[3] = { 0, 0, 4 };
 	e = env_two_ellipses(e0, ax, ay, tall, z, z);
 	assert_true(e.r >= 17.0 / 8);
-	assert_true(e.r <= 17.0 / 8 + 0.1);
+	assert_true(e.r <= 17.0 / 8 + slack);
+	assert_near(e.c[2], 15.0 / 8, 1e-15);
+	/* a cylinder sheared along x, discs at 0 and (10, 0, 1): the centre
+	 * (5, 0, 0.5) and |w|^2 + 2 |w.a| + 1 = 36.25, which is also the
+	 * least possible, half the distance from (-1, 0, 0) to (11, 0, 1) */
+	double s1[3] = { 10, 0, 1 };
+	e = env_two_ellipses(e0, ax, ay, s1, ax, ay);
+	assert_true(e.r >= 0.5 * sqrt(145));
+	assert_true(e.r <= sqrt(36.25) + slack * 10);
 }
 
 /* Random ellipse pairs (skewed axes, as a non-uniform scale makes them):
@@ -258,17 +266,38 @@ static void test_two_ellipses_random(void **state)
 			b0[k] = tu_uniform(&rng, -3, 3);
 		}
 		double k1 = it % 3 == 0 ? 0 : tu_uniform(&rng, 0, 2);
+		/* some nearly flat: a and b almost parallel, as a strong shear
+		 * makes them */
+		if (it % 4 == 1)
+			v3_madd(b0, b0, 1e3, a0);
 		v3_scale(a1, a0, k1);
 		v3_scale(b1, b0, k1);
+		/* some far from the origin, where the coordinates' rounding
+		 * is larger than the ellipses' own size's */
+		if (it % 5 == 2)
+			for (int k = 0; k < 3; k++) {
+				e0[k] += 3e7 * (k + 1);
+				e1[k] += 3e7 * (k + 1);
+			}
 		sphere_env e = env_two_ellipses(e0, a0, b0, e1, a1, b1);
 		assert_true(env_bounded(&e));
+		/* never much looser than the box of both ellipses */
+		double box = 0;
+		for (int k = 0; k < 3; k++) {
+			double r0 = sqrt(a0[k] * a0[k] + b0[k] * b0[k]);
+			double r1 = sqrt(a1[k] * a1[k] + b1[k] * b1[k]);
+			double h = fmax(e0[k] + r0, e1[k] + r1) -
+			           fmin(e0[k] - r0, e1[k] - r1);
+			box += h * h;
+		}
+		assert_true(e.r <= 0.5 * sqrt(box) * (1 + 1e-9) + 1e-3);
 		for (int k = 0; k < 4096; k++) {
 			double th = tu_uniform(&rng, 0, 2 * PI), p[3];
 			const double *c = k % 2 ? e1 : e0, *a = k % 2 ? a1 : a0,
 			             *b = k % 2 ? b1 : b0;
 			v3_madd(p, c, cos(th), a);
 			v3_madd(p, p, sin(th), b);
-			assert_true(inside(&e, p, 1e-12));
+			assert_true(inside(&e, p, 0));
 		}
 	}
 }
