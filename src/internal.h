@@ -153,6 +153,8 @@ struct vc_scene {
 	int64_t csg_nodes;
 	sphere_env bounds;                /* envelope of the bounded part */
 	double tol;                       /* the coincidence tolerance */
+	bool merge_exhaustive;            /* tests: merge.c compares every pair
+	                                     the rule names, no keys, no copies */
 	double origin[3];                 /* of the frame compiled in (world) */
 };
 

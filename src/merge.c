@@ -13,6 +13,12 @@
  * classified with the surface forced both ways in every primitive that
  * uses it, so a box minus a box sharing a face, or two boxes sharing a
  * face, have no speckles.
+ *
+ * The rule is applied to the pairs it names (see tested_first), but
+ * found without comparing them all: copies stand behind one surface,
+ * keys put surfaces that can pass into the same cells, and spatial.c
+ * finds the touching envelopes in a cell; test_merge.c checks that this
+ * merges what the exhaustive comparison merges.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -21,6 +27,7 @@
 #include "envelope.h"
 #include "merge.h"
 #include "quadric.h"
+#include "spatial.h"
 #include "vec.h"
 
 #define MAX_SAMPLES 18
@@ -32,6 +39,15 @@ typedef struct merger {
 	int32_t *parent;
 	int8_t *parity;    /* orientation relative to the parent */
 	int32_t *owner;    /* primitive of each raw surface */
+	/* per primitive */
+	uint8_t *cls;      /* ENV_BOUNDED, _UNBOUNDED or _EMPTY */
+	int32_t *ord;      /* bounded: place in the sweep's order; else index */
+	/* per raw surface: the copies (same surface, same envelope) stand
+	 * behind the first of them, their representative */
+	int32_t *rep;
+	int32_t *ncopy, *first_copy, *last_copy;  /* of a representative:
+	                     how many, and the primitives first and last in
+	                     the order */
 } merger;
 
 static int32_t find(merger *m, int32_t i, int *sign)
@@ -73,6 +89,16 @@ static void unite(merger *m, int32_t a, int32_t b, int sign)
 	}
 }
 
+/* The quadric's map from the compiled frame (about the shared anchor) to
+ * its canonical frame. */
+static void frame_map(const surface *sf, double fm[12])
+{
+	memcpy(fm, sf->m, sizeof(double) * 12);
+	fm[3] = sf->rel[0];
+	fm[7] = sf->rel[1];
+	fm[11] = sf->rel[2];
+}
+
 /* Points on surface sf within the part that primitive envelope e covers,
  * in the compiled frame (relative to the anchor every surface shares). */
 static int samples(const surface *sf, const sphere_env *e, const sphere_env *other,
@@ -103,10 +129,7 @@ static int samples(const surface *sf, const sphere_env *e, const sphere_env *oth
 		return n;
 	}
 	double fm[12], inv[12];
-	memcpy(fm, sf->m, sizeof fm);
-	fm[3] = sf->rel[0];
-	fm[7] = sf->rel[1];
-	fm[11] = sf->rel[2];
+	frame_map(sf, fm);
 	if (!m34_invert(inv, fm))
 		return 0;
 	double loc[MAX_SAMPLES][3];
@@ -174,30 +197,298 @@ static int same_surface(const merger *m, int32_t a, int32_t b)
 	return v3_dot(ga, gb) > 0 ? 1 : -1;
 }
 
-static void compare_prims(merger *m, int32_t p, int32_t q)
+/* ---- which pairs the rule compares -------------------------------------- */
+
+/* The rule compares two surfaces of different primitives when the
+ * primitives' envelopes touch: both bounded, tested from the one first in
+ * the order of their envelopes' left ends on x (then index); or one
+ * unbounded, tested first, against any other that is not (an empty one
+ * too); or both unbounded, the lower index first.  Each primitive's place
+ * in that order is its ord; enumerating the pairs is what this file does
+ * without an x-sweep, which was quadratic whenever envelopes shared an
+ * x-range. */
+enum { ENV_BOUNDED, ENV_UNBOUNDED, ENV_EMPTY };
+
+static int env_class(const sphere_env *e)
 {
-	const prim *pp = &m->s->prims[p], *pq = &m->s->prims[q];
-	for (int32_t i = 0; i < pp->count; i++)
-		for (int32_t j = 0; j < pq->count; j++) {
-			int32_t a = m->s->refs[pp->first + i].surf;
-			int32_t b = m->s->refs[pq->first + j].surf;
-			int sa, sb;
-			if (find(m, a, &sa) == find(m, b, &sb))
-				continue;  /* already one surface */
-			int sign = same_surface(m, a, b);
-			if (sign)
-				unite(m, a, b, sign);
+	if (env_bounded(e))
+		return ENV_BOUNDED;
+	return e->r == INFINITY ? ENV_UNBOUNDED : ENV_EMPTY;
+}
+
+/* Whether the rule tests prim p first against q (their classes cp, cq). */
+static bool tested_first(const merger *m, int32_t p, int32_t q)
+{
+	int cp = m->cls[p], cq = m->cls[q];
+	if (cp == ENV_UNBOUNDED)
+		return cq != ENV_UNBOUNDED || p < q;
+	if (cp == ENV_EMPTY || cq != ENV_BOUNDED || m->ord[p] > m->ord[q])
+		return false;
+	/* the sweep's two tests, with its roundings */
+	const sphere_env *e = m->penv;
+	double right = e[p].c[0] + e[p].r + m->s->tol;
+	return e[q].c[0] - e[q].r <= right &&
+	       v3_dist(e[p].c, e[q].c) <= e[p].r + e[q].r + m->s->tol;
+}
+
+/* Surfaces a and b (each standing for its copies, below) under the rule:
+ * united when the rule would unite some copy of a with some of b. */
+static void test_pair(merger *m, int32_t a, int32_t b)
+{
+	const surface *sa = &m->raw[a], *sb = &m->raw[b];
+	if (sa->kind != sb->kind || a == b)
+		return;
+	int32_t p = m->owner[a], q = m->owner[b];
+	if (p == q && m->ncopy[a] == 1 && m->ncopy[b] == 1)
+		return;  /* a primitive's own faces are never merged */
+	int ga, gb;
+	if (find(m, a, &ga) == find(m, b, &gb))
+		return;  /* already one surface */
+	/* Copies share their primitive's envelope but not its place in the
+	 * order: some copy of a may come before some of b, and some after
+	 * (only when their left ends are equal). */
+	for (int dir = 0; dir < 2; dir++) {
+		int32_t x = dir ? b : a, y = dir ? a : b;
+		if (!tested_first(m, m->first_copy[x], m->last_copy[y]))
+			continue;
+		int sign = same_surface(m, x, y);
+		if (sign) {
+			unite(m, x, y, sign);
+			return;
 		}
+	}
 }
+/* ---- copies --------------------------------------------------------------- */
 
-static int cmp_left(const void *x, const void *y)
+/* Raw surfaces equal in every field, of primitives with the same envelope,
+ * give the same answers in every comparison: all but the first of them
+ * (its representative) stay out of the search and join it at the end.
+ * Not for empty envelopes, which the rule never compares among
+ * themselves. */
+static uint64_t mix(uint64_t h, const void *p, size_t n)
 {
-	const double *a = x, *b = y;
-	if (a[0] != b[0])
-		return a[0] < b[0] ? -1 : 1;
-	return (a[1] > b[1]) - (a[1] < b[1]);
+	const unsigned char *b = p;
+	for (size_t i = 0; i < n; i++)
+		h = (h ^ b[i]) * 0x100000001b3u;
+	return h;
 }
 
+static uint64_t copy_hash(const merger *m, int32_t i)
+{
+	const surface *f = &m->raw[i];
+	const sphere_env *e = &m->penv[m->owner[i]];
+	uint64_t h = mix(0xcbf29ce484222325u, &f->kind, 1);
+	h = mix(h, f->n, sizeof f->n);
+	h = mix(h, &f->d, sizeof f->d);
+	h = mix(h, f->m, sizeof f->m);
+	h = mix(h, f->rel, sizeof f->rel);
+	h = mix(h, e->c, sizeof e->c);
+	return mix(h, &e->r, sizeof e->r);
+}
+
+static bool copies(const merger *m, int32_t i, int32_t j)
+{
+	const surface *a = &m->raw[i], *b = &m->raw[j];
+	const sphere_env *ea = &m->penv[m->owner[i]], *eb = &m->penv[m->owner[j]];
+	return a->kind == b->kind && !memcmp(a->n, b->n, sizeof a->n) &&
+	       !memcmp(&a->d, &b->d, sizeof a->d) &&
+	       !memcmp(a->m, b->m, sizeof a->m) &&
+	       !memcmp(a->rel, b->rel, sizeof a->rel) &&
+	       !memcmp(ea->c, eb->c, sizeof ea->c) &&
+	       !memcmp(&ea->r, &eb->r, sizeof ea->r);
+}
+
+static vc_status find_copies(merger *m, int32_t nraw, bool none)
+{
+	for (int32_t i = 0; i < nraw; i++) {
+		m->rep[i] = i;
+		m->ncopy[i] = 1;
+		m->first_copy[i] = m->last_copy[i] = m->owner[i];
+	}
+	if (none)
+		return VC_OK;
+	uint32_t slots = 2;
+	while (slots < 2 * (uint32_t)nraw)
+		slots *= 2;
+	int32_t *tab = vc__alloc(m->s, sizeof(int32_t) * slots);
+	if (!tab)
+		return vc_scene_fail(m->s, VC_ERR_NOMEM, NULL, 0, 0, "out of memory");
+	memset(tab, 0xff, sizeof(int32_t) * slots);
+	for (int32_t i = 0; i < nraw; i++) {
+		int32_t p = m->owner[i];
+		if (m->cls[p] == ENV_EMPTY)
+			continue;
+		uint32_t k = (uint32_t)copy_hash(m, i) & (slots - 1);
+		while (tab[k] >= 0 && !copies(m, tab[k], i))
+			k = (k + 1) & (slots - 1);
+		if (tab[k] < 0) {
+			tab[k] = i;
+			continue;
+		}
+		int32_t r = tab[k];
+		m->rep[i] = r;
+		m->ncopy[r]++;
+		if (m->ord[p] < m->ord[m->first_copy[r]])
+			m->first_copy[r] = p;
+		if (m->ord[p] > m->ord[m->last_copy[r]])
+			m->last_copy[r] = p;
+	}
+	vc__free(m->s, tab, sizeof(int32_t) * slots);
+	/* copies the rule would not merge with each other (a degenerate
+	 * surface) are searched one by one */
+	for (int32_t i = 0; i < nraw; i++) {
+		int32_t r = m->rep[i];
+		if (m->ncopy[r] > 1 && r == i && same_surface(m, r, r) <= 0)
+			m->ncopy[r] = -1;
+	}
+	for (int32_t i = 0; i < nraw; i++)
+		if (m->ncopy[m->rep[i]] < 0 && m->rep[i] != i) {
+			m->rep[i] = i;
+			m->ncopy[i] = 1;
+			m->first_copy[i] = m->last_copy[i] = m->owner[i];
+		}
+	for (int32_t i = 0; i < nraw; i++)
+		if (m->ncopy[i] < 0) {
+			m->ncopy[i] = 1;
+			m->first_copy[i] = m->last_copy[i] = m->owner[i];
+		}
+	return VC_OK;
+}
+
+/* ---- keys ------------------------------------------------------------------- */
+
+/* A necessary condition for the rule, so that the search compares only
+ * surfaces that can pass it: each surface gets a key of four numbers that
+ * determine it (in the compiled frame) and a radius per number such that
+ * two surfaces the rule merges have keys within the sum of their radii.
+ *   sphere:   the centre and the rms semi-axis sqrt(tr (L^T L)^-1 / 3);
+ *   cylinder: the point of the axis nearest the frame's origin and the
+ *             rms radius;
+ *   plane:    the unit normal, turned so that its largest component is
+ *             positive (both ways when two are nearly as large), and d.
+ * The rule puts every sample of one surface within tol |grad f| of the
+ * other: for a sphere of local map L that puts the samples within
+ * 2 tol |L| of the unit sphere in its frame, so the centres differ by at
+ * most 2 sqrt(3) tol |L^-1|^2 |L| |L'| (Frobenius norms), under 31 tol for
+ * two round spheres; the radii below take 8 tol kappa^2 for each surface,
+ * kappa = |L| |L^-1| (3 for a round one), a margin of 4 over that, and the
+ * cylinder's axis may turn by that over its length, moving the nearest
+ * point by the distance to it over the length.  A plane's samples lie r
+ * from the projection of the smaller envelope's centre (radius r), which
+ * bounds the normals' difference by 2 tol / r and d's by tol (1 + 2 |p|
+ * / r).  Surfaces for which these bounds are poor (kappa > 1e3, a normal
+ * radius above 0.01, a size below SMALL kappa tol, no key) and cones, whose apex runs away as they
+ * approach a cylinder, are wild: compared with every surface of their
+ * kind whose envelope touches theirs, as the rule alone says. */
+#define KEY_DIMS 4
+#define KAPPA_MAX 1e3
+/* A surface within a few tol of flat across its samples passes the rule
+ * against any surface it touches, whatever the keys: a sphere or a
+ * cylinder whose least semi-axis is a few tol.  Those up to SMALL kappa
+ * tol in size are wild. */
+#define SMALL 1e4
+
+typedef struct key {
+	double v[2][KEY_DIMS];  /* the key, and the other orientation */
+	double rho[KEY_DIMS];
+	int nvar;               /* 1 or 2 orientations; 0 when wild */
+} key;
+
+static double frob(const double m[12])
+{
+	double s = 0;
+	for (int r = 0; r < 3; r++)
+		for (int c = 0; c < 3; c++)
+			s += m[4 * r + c] * m[4 * r + c];
+	return sqrt(s);
+}
+
+static key key_of(const merger *m, int32_t i, double extent)
+{
+	const surface *f = &m->raw[i];
+	const sphere_env *e = &m->penv[m->owner[i]];
+	double tol = m->s->tol;
+	key k;
+	k.nvar = 0;
+	if (f->kind == SURF_PLANE) {
+		double r = env_bounded(e) ? e->r : 1;
+		double rn = 8 * tol / r;
+		double rd = 8 * tol * (1 + 2 * (extent + fabs(f->rel[0])) / r);
+		if (!(rn <= 0.01) || !(rd <= 0.01 * extent + 8 * tol))
+			return k;
+		int big = 0;
+		for (int c = 1; c < 3; c++)
+			if (fabs(f->n[c]) > fabs(f->n[big]))
+				big = c;
+		double sg = f->n[big] < 0 ? -1 : 1;
+		bool twice = false;
+		for (int c = 0; c < 3; c++)
+			twice |= c != big && fabs(f->n[c]) >= fabs(f->n[big]) - 4 * rn;
+		for (int c = 0; c < 3; c++) {
+			k.v[0][c] = sg * f->n[c];
+			k.v[1][c] = -sg * f->n[c];
+			k.rho[c] = rn;
+		}
+		k.v[0][3] = sg * f->rel[0];
+		k.v[1][3] = -sg * f->rel[0];
+		k.rho[3] = rd;
+		k.nvar = twice ? 2 : 1;
+		return k;
+	}
+	if (f->kind == SURF_CONE)
+		return k;
+	double lin[12], inv[12];
+	frame_map(f, lin);
+	if (f->kind == SURF_SPHERE) {
+		if (!m34_invert(inv, lin))
+			return k;
+		double kappa = frob(lin) * frob(inv);
+		if (!(kappa <= KAPPA_MAX))
+			return k;
+		/* the centre is where the local point is 0 */
+		v3_set(k.v[0], inv[3], inv[7], inv[11]);
+		k.v[0][3] = frob(inv) / sqrt(3.0);
+		if (!(k.v[0][3] >= SMALL * kappa * tol))
+			return k;
+		for (int c = 0; c < KEY_DIMS; c++)
+			k.rho[c] = 8 * tol * kappa * kappa;
+	} else {
+		const double *r1 = lin, *r2 = lin + 4, *r3 = lin + 8;
+		double w[3], a[3], b[3];
+		v3_cross(w, r1, r2);
+		double det = v3_dot(w, w);   /* of the rows r1, r2, w */
+		double len = v3_normalize(w);
+		if (!(det > 0) || !(len > 0))
+			return k;
+		/* x with r1.x = -t1, r2.x = -t2, w.x = 0, by the inverse's
+		 * columns r2 x w and w x r1 over det [r1; r2; w] = |r1 x r2| */
+		v3_cross(a, r2, w);
+		v3_cross(b, w, r1);
+		for (int c = 0; c < 3; c++)
+			k.v[0][c] = -(lin[3] * a[c] + lin[7] * b[c]) / len;
+		double g11 = v3_dot(r1, r1), g22 = v3_dot(r2, r2), g12 = v3_dot(r1, r2);
+		double gdet = g11 * g22 - g12 * g12, tr = g11 + g22;
+		double trinv = tr / gdet;   /* trace of the Gram matrix's inverse */
+		double kappa = sqrt(tr * trinv);
+		double along = fabs(v3_dot(w, r3));  /* 1 / the sampled length */
+		if (!(kappa <= KAPPA_MAX) || !(along > 0) || !(gdet > 0))
+			return k;
+		k.v[0][3] = sqrt(trinv / 2);
+		if (!(k.v[0][3] >= SMALL * kappa * tol))
+			return k;
+		double far = v3_dist(k.v[0], e->c) + e->r;
+		double rho = 8 * tol * kappa * kappa * (1 + 2 * far * along);
+		if (!(rho <= 0.01 * extent + 8 * tol))
+			return k;
+		for (int c = 0; c < KEY_DIMS; c++)
+			k.rho[c] = rho;
+	}
+	for (int c = 0; c < KEY_DIMS; c++)
+		if (!isfinite(k.v[0][c]) || !isfinite(k.rho[c]))
+			return k;
+	k.nvar = 1;
+	return k;
+}
 /* The primitives of each surface, in declaration order, so that a face
  * of a merged surface takes the material of the primitive it is on. */
 static vc_status index_owners(vc_scene *s)
@@ -224,20 +515,254 @@ static vc_status index_owners(vc_scene *s)
 	return VC_OK;
 }
 
+/* ---- the search ----------------------------------------------------------- */
+
+typedef struct entry {
+	uint64_t h;        /* of the key's cell */
+	int32_t item;
+} entry;
+
+static int cmp_entry(const void *x, const void *y)
+{
+	const entry *a = x, *b = y;
+	if (a->h != b->h)
+		return a->h < b->h ? -1 : 1;
+	return (a->item > b->item) - (a->item < b->item);
+}
+
+typedef struct search {
+	merger *m;
+	const int32_t *ids;   /* the spatial positions' surfaces */
+} search;
+
+static void on_pair(void *ctx, int32_t i, int32_t j)
+{
+	search *sr = ctx;
+	test_pair(sr->m, sr->ids[i], sr->ids[j]);
+}
+
+/* Scratch for one group of surfaces: their ids, and the bounded ones'
+ * envelopes for spatial_pairs. */
+typedef struct group {
+	int32_t *ids, *bids, *others;
+	sphere_env *benv;
+	bool *mark;
+	int32_t n, nb, no;
+} group;
+
+/* Compares the pairs of g touching as the rule says; with mark, only the
+ * pairs with a marked (wild) member. */
+static vc_status search_group(merger *m, group *g, const bool *wild)
+{
+	g->nb = g->no = 0;
+	for (int32_t i = 0; i < g->n; i++) {
+		int32_t a = g->ids[i];
+		if (m->cls[m->owner[a]] == ENV_BOUNDED) {
+			g->benv[g->nb] = m->penv[m->owner[a]];
+			if (wild)
+				g->mark[g->nb] = wild[a];
+			g->bids[g->nb++] = a;
+		} else {
+			g->others[g->no++] = a;
+		}
+	}
+	/* unbounded and empty envelopes against the whole group */
+	for (int32_t i = 0; i < g->no; i++)
+		for (int32_t j = 0; j < g->n; j++) {
+			int32_t a = g->others[i], b = g->ids[j];
+			bool other_b = m->cls[m->owner[b]] != ENV_BOUNDED;
+			if (other_b && b <= a)
+				continue;  /* that pair once */
+			if (!wild || wild[a] || wild[b])
+				test_pair(m, a, b);
+		}
+	if (g->nb <= 12 && !wild) {
+		for (int32_t i = 0; i < g->nb; i++)
+			for (int32_t j = i + 1; j < g->nb; j++)
+				test_pair(m, g->bids[i], g->bids[j]);
+		return VC_OK;
+	}
+	search sr = { m, g->bids };
+	return spatial_pairs(m->s, g->benv, g->nb, wild ? g->mark : NULL,
+	                     m->s->tol, on_pair, &sr);
+}
+
+/* The cells of item i's key boxes, hashed with its kind, into e. */
+static int32_t key_cells(const key *k, int kind, const double h[2],
+                         int32_t item, entry *e)
+{
+	int32_t n = 0;
+	for (int var = 0; var < k->nvar; var++) {
+		int64_t lo[KEY_DIMS], hi[KEY_DIMS];
+		for (int c = 0; c < KEY_DIMS; c++) {
+			/* cells centred on the multiples of hc, a power of
+			 * two: 0 and whole numbers, common in keys, stay off
+			 * the cells' borders */
+			double hc = h[kind == SURF_PLANE && c < 3];
+			lo[c] = (int64_t)floor((k->v[var][c] - k->rho[c]) / hc + 0.5);
+			hi[c] = (int64_t)floor((k->v[var][c] + k->rho[c]) / hc + 0.5);
+		}
+		for (int corner = 0; corner < 1 << KEY_DIMS; corner++) {
+			uint64_t hs = 0x84222325cbf29ce4u ^ (uint64_t)kind;
+			bool ok = true;
+			for (int c = 0; c < KEY_DIMS; c++) {
+				int64_t v = (corner >> c & 1) ? hi[c] : lo[c];
+				ok &= !(corner >> c & 1) || hi[c] != lo[c];
+				hs = (hs ^ (uint64_t)v) * 0x100000001b3u;
+				hs ^= hs >> 29;
+			}
+			if (ok) {
+				e[n].h = hs;
+				e[n++].item = item;
+			}
+		}
+	}
+	return n;
+}
+
+/* Every representative goes into the cells its key touches, or is wild;
+ * each cell's surfaces are searched as a group, then the wild ones
+ * against all of their kind. */
+static vc_status search_all(merger *m, int32_t nraw, bool exhaustive)
+{
+	vc_scene *s = m->s;
+	double extent = 0;
+	for (int32_t p = 0; p < s->nprims; p++)
+		if (m->cls[p] == ENV_BOUNDED)
+			extent = fmax(extent, v3_len(m->penv[p].c) + m->penv[p].r);
+	key *keys = vc__alloc(s, sizeof(key) * (size_t)nraw);
+	bool *wild = vc__alloc(s, sizeof(bool) * (size_t)nraw);
+	entry *ent = NULL;
+	size_t nent = 0, capent = 0;
+	group g = { NULL, NULL, NULL, NULL, NULL, 0, 0, 0 };
+	size_t gsz = (size_t)nraw;
+	g.ids = vc__alloc(s, sizeof(int32_t) * gsz);
+	g.bids = vc__alloc(s, sizeof(int32_t) * gsz);
+	g.others = vc__alloc(s, sizeof(int32_t) * gsz);
+	g.benv = vc__alloc(s, sizeof(sphere_env) * gsz);
+	g.mark = vc__alloc(s, sizeof(bool) * gsz);
+	vc_status st = VC_OK;
+	if (!keys || !wild || !g.ids || !g.bids || !g.others || !g.benv || !g.mark)
+		goto nomem;
+	/* cell sizes per kind: the power of two above 16 times the largest
+	 * radius (of lengths, and of the plane normal's components), so that
+	 * a key box rarely straddles two cells */
+	double h[4][2] = { { 0 } };
+	for (int32_t i = 0; i < nraw; i++) {
+		wild[i] = true;
+		if (m->rep[i] != i || exhaustive)
+			continue;
+		keys[i] = key_of(m, i, extent);
+		wild[i] = keys[i].nvar == 0;
+		int kd = m->raw[i].kind;
+		for (int c = 0; c < KEY_DIMS && !wild[i]; c++) {
+			int gi = kd == SURF_PLANE && c < 3;
+			h[kd][gi] = fmax(h[kd][gi], 16 * keys[i].rho[c]);
+		}
+	}
+	for (int kd = 0; kd < 4; kd++)
+		for (int gi = 0; gi < 2; gi++)
+			if (h[kd][gi] > 0)
+				h[kd][gi] = ldexp(1.0, ilogb(h[kd][gi]) + 1);
+	for (int32_t i = 0; i < nraw; i++) {
+		if (m->rep[i] != i || wild[i])
+			continue;
+		int kd = m->raw[i].kind;
+		/* whole cell numbers, or wild */
+		for (int v = 0; v < keys[i].nvar; v++)
+			for (int c = 0; c < KEY_DIMS; c++) {
+				double hc = h[kd][kd == SURF_PLANE && c < 3];
+				if (!(hc > 0) || !(fabs(keys[i].v[v][c]) / hc < 0x1p50))
+					wild[i] = true;
+			}
+		if (wild[i])
+			continue;
+		if (nent + 2 * (1 << KEY_DIMS) > capent) {
+			size_t nc = capent ? 2 * capent : 1024;
+			while (nc < nent + 2 * (1 << KEY_DIMS))
+				nc *= 2;
+			entry *ne = vc__realloc(s, ent, sizeof(entry) * capent,
+			                        sizeof(entry) * nc);
+			if (!ne)
+				goto nomem;
+			ent = ne;
+			capent = nc;
+		}
+		nent += (size_t)key_cells(&keys[i], kd, h[kd], i, ent + nent);
+	}
+	if (nent)
+		qsort(ent, nent, sizeof(entry), cmp_entry);
+	for (size_t a = 0; a < nent && !st;) {
+		size_t b = a;
+		g.n = 0;
+		for (; b < nent && ent[b].h == ent[a].h; b++)
+			if (g.n == 0 || g.ids[g.n - 1] != ent[b].item)
+				g.ids[g.n++] = ent[b].item;
+		if (g.n > 1)
+			st = search_group(m, &g, NULL);
+		a = b;
+	}
+	/* the wild ones, kind by kind, against every representative */
+	for (int kd = 0; kd < 4 && !st; kd++) {
+		bool any = false;
+		g.n = 0;
+		for (int32_t i = 0; i < nraw; i++)
+			if (m->rep[i] == i && m->raw[i].kind == kd) {
+				g.ids[g.n++] = i;
+				any |= wild[i];
+			}
+		if (any)
+			st = search_group(m, &g, wild);
+	}
+	goto out;
+nomem:
+	st = vc_scene_fail(s, VC_ERR_NOMEM, NULL, 0, 0, "out of memory");
+out:
+	vc__free(s, keys, sizeof(key) * (size_t)nraw);
+	vc__free(s, wild, sizeof(bool) * (size_t)nraw);
+	vc__free(s, ent, sizeof(entry) * capent);
+	vc__free(s, g.ids, sizeof(int32_t) * gsz);
+	vc__free(s, g.bids, sizeof(int32_t) * gsz);
+	vc__free(s, g.others, sizeof(int32_t) * gsz);
+	vc__free(s, g.benv, sizeof(sphere_env) * gsz);
+	vc__free(s, g.mark, sizeof(bool) * gsz);
+	return st;
+}
+
+static int cmp_left(const void *x, const void *y)
+{
+	const double *a = x, *b = y;
+	if (a[0] != b[0])
+		return a[0] < b[0] ? -1 : 1;
+	return (a[1] > b[1]) - (a[1] < b[1]);
+}
+
 vc_status merge_surfaces(vc_scene *s, const surface *raw, int32_t nraw,
                          const sphere_env *penv)
 {
-	merger m = { s, raw, penv, NULL, NULL, NULL };
+	merger m;
+	memset(&m, 0, sizeof m);
+	m.s = s;
+	m.raw = raw;
+	m.penv = penv;
 	int32_t np = s->nprims;
-	m.parent = vc__alloc(s, sizeof(int32_t) * (size_t)nraw);
-	m.parity = vc__alloc(s, sizeof(int8_t) * (size_t)nraw);
-	m.owner = vc__alloc(s, sizeof(int32_t) * (size_t)nraw);
-	/* sweep list: (left end on x, prim) for bounded prims */
-	double *sweep = vc__alloc(s, sizeof(double) * 2 * (size_t)np);
-	int32_t *unb = vc__alloc(s, sizeof(int32_t) * (size_t)np);
-	int32_t *newid = vc__alloc(s, sizeof(int32_t) * (size_t)nraw);
+	size_t nr = (size_t)nraw, npz = (size_t)np;
+	m.parent = vc__alloc(s, sizeof(int32_t) * nr);
+	m.parity = vc__alloc(s, sizeof(int8_t) * nr);
+	m.owner = vc__alloc(s, sizeof(int32_t) * nr);
+	m.rep = vc__alloc(s, sizeof(int32_t) * nr);
+	m.ncopy = vc__alloc(s, sizeof(int32_t) * nr);
+	m.first_copy = vc__alloc(s, sizeof(int32_t) * nr);
+	m.last_copy = vc__alloc(s, sizeof(int32_t) * nr);
+	m.cls = vc__alloc(s, npz);
+	m.ord = vc__alloc(s, sizeof(int32_t) * npz);
+	/* the sweep's order: (left end on x, prim) for bounded prims */
+	double *sweep = vc__alloc(s, sizeof(double) * 2 * npz);
+	int32_t *newid = vc__alloc(s, sizeof(int32_t) * nr);
 	vc_status st = VC_OK;
-	if (!m.parent || !m.parity || !m.owner || !sweep || !unb || !newid) {
+	if (!m.parent || !m.parity || !m.owner || !m.rep || !m.ncopy ||
+	    !m.first_copy || !m.last_copy || !m.cls || !m.ord || !sweep ||
+	    !newid) {
 		st = vc_scene_fail(s, VC_ERR_NOMEM, NULL, 0, 0, "out of memory");
 		goto out;
 	}
@@ -248,32 +773,28 @@ vc_status merge_surfaces(vc_scene *s, const surface *raw, int32_t nraw,
 	for (int32_t p = 0; p < np; p++)
 		for (int32_t k = 0; k < s->prims[p].count; k++)
 			m.owner[s->refs[s->prims[p].first + k].surf] = p;
-
-	int32_t nb = 0, nu = 0;
+	int32_t nb = 0;
 	for (int32_t p = 0; p < np; p++) {
-		if (env_bounded(&penv[p])) {
+		m.cls[p] = (uint8_t)env_class(&penv[p]);
+		m.ord[p] = p;
+		if (m.cls[p] == ENV_BOUNDED) {
 			sweep[2 * nb] = penv[p].c[0] - penv[p].r;
 			sweep[2 * nb + 1] = p;
 			nb++;
-		} else if (penv[p].r == INFINITY) {
-			unb[nu++] = p;
 		}
 	}
 	qsort(sweep, (size_t)nb, 2 * sizeof(double), cmp_left);
-	double tol = s->tol;
-	for (int32_t i = 0; i < nb; i++) {
-		int32_t p = (int32_t)sweep[2 * i + 1];
-		double right = penv[p].c[0] + penv[p].r + tol;
-		for (int32_t j = i + 1; j < nb && sweep[2 * j] <= right; j++) {
-			int32_t q = (int32_t)sweep[2 * j + 1];
-			if (v3_dist(penv[p].c, penv[q].c) <= penv[p].r + penv[q].r + tol)
-				compare_prims(&m, p, q);
-		}
-	}
-	for (int32_t i = 0; i < nu; i++)
-		for (int32_t q = 0; q < np; q++)
-			if (q != unb[i] && (penv[q].r != INFINITY || q > unb[i]))
-				compare_prims(&m, unb[i], q);
+	for (int32_t i = 0; i < nb; i++)
+		m.ord[(int32_t)sweep[2 * i + 1]] = i;
+
+	st = find_copies(&m, nraw, s->merge_exhaustive);
+	if (!st)
+		st = search_all(&m, nraw, s->merge_exhaustive);
+	if (st)
+		goto out;
+	for (int32_t i = 0; i < nraw; i++)
+		if (m.rep[i] != i)
+			unite(&m, i, m.rep[i], 1);
 
 	/* compact IDs in order of first declaration */
 	int32_t nsurf = 0;
@@ -300,11 +821,16 @@ vc_status merge_surfaces(vc_scene *s, const surface *raw, int32_t nraw,
 	}
 	st = index_owners(s);
 out:
-	vc__free(s, m.parent, sizeof(int32_t) * (size_t)nraw);
-	vc__free(s, m.parity, sizeof(int8_t) * (size_t)nraw);
-	vc__free(s, m.owner, sizeof(int32_t) * (size_t)nraw);
-	vc__free(s, sweep, sizeof(double) * 2 * (size_t)np);
-	vc__free(s, unb, sizeof(int32_t) * (size_t)np);
-	vc__free(s, newid, sizeof(int32_t) * (size_t)nraw);
+	vc__free(s, m.parent, sizeof(int32_t) * nr);
+	vc__free(s, m.parity, sizeof(int8_t) * nr);
+	vc__free(s, m.owner, sizeof(int32_t) * nr);
+	vc__free(s, m.rep, sizeof(int32_t) * nr);
+	vc__free(s, m.ncopy, sizeof(int32_t) * nr);
+	vc__free(s, m.first_copy, sizeof(int32_t) * nr);
+	vc__free(s, m.last_copy, sizeof(int32_t) * nr);
+	vc__free(s, m.cls, npz);
+	vc__free(s, m.ord, sizeof(int32_t) * npz);
+	vc__free(s, sweep, sizeof(double) * 2 * npz);
+	vc__free(s, newid, sizeof(int32_t) * nr);
 	return st;
 }
