@@ -93,6 +93,40 @@ vc_status vc_scene_parse_openscad(vc_scene *scene, const char *text,
 vc_status vc_scene_parse_openscad_file(vc_scene *scene, FILE *file,
                                        const char *name);
 
+/* How the OpenSCAD reader treats circles, cylinders and spheres: as
+ * OpenSCAD's polygons ($fn, $fa, $fs) when $fn asks for at most
+ * VC_FACETS_POLYGON sides (a hexagon means a hexagon) and as the true
+ * quadric otherwise (AUTO); always as the true quadric (EXACT); always as
+ * OpenSCAD's polygons (OPENSCAD). */
+typedef enum vc_facets { VC_FACETS_AUTO, VC_FACETS_EXACT,
+                         VC_FACETS_OPENSCAD } vc_facets;
+#define VC_FACETS_POLYGON 12
+
+/* Options of the OpenSCAD reader.  Without skip_unsupported, a model that
+ * holds constructs vecino cannot render is refused with one message that
+ * names them all, at the place of the first; with it, each of them is
+ * left out (as the empty set), reported through warn, and the rest
+ * rendered.  warn (NULL: no calls) also gets what OpenSCAD itself warns
+ * of, such as a solid flattened to nothing by a singular matrix; file,
+ * line, col and message are valid during the call only. */
+typedef struct vc_openscad_options {
+	int skip_unsupported;
+	vc_facets facets;
+	void (*warn)(void *ctx, const char *file, int line, int col,
+	             const char *message);
+	void *warn_ctx;
+} vc_openscad_options;
+void vc_openscad_options_default(vc_openscad_options *opt);
+
+/* vc_scene_parse_openscad() and _file() with options; opt NULL means the
+ * defaults. */
+vc_status vc_scene_parse_openscad_v2(vc_scene *scene, const char *text,
+                                     size_t len, const char *name,
+                                     const vc_openscad_options *opt);
+vc_status vc_scene_parse_openscad_file_v2(vc_scene *scene, FILE *file,
+                                          const char *name,
+                                          const vc_openscad_options *opt);
+
 /* ---- building a scene without text ------------------------------------- */
 
 /* A solid under construction: an index into its scene, valid for the

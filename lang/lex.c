@@ -368,7 +368,8 @@ vc_status lex_read_all(FILE *f, size_t limit, char **out, size_t *len)
 vc_status lex_parse_file(vc_scene *scene, FILE *f, const char *name,
                          size_t limit, const char *what,
                          vc_status (*parse)(vc_scene *, const char *, size_t,
-                                            const char *))
+                                            const char *, const void *),
+                         const void *ctx)
 {
 	if (!scene)
 		return VC_ERR_MISUSE;
@@ -386,7 +387,7 @@ vc_status lex_parse_file(vc_scene *scene, FILE *f, const char *name,
 		         st == VC_ERR_IO ? what : "");
 		return vc_scene_fail(scene, st, file, 0, 0, msg);
 	}
-	st = parse(scene, buf ? buf : "", n, name);
+	st = parse(scene, buf ? buf : "", n, name, ctx);
 	free(buf);
 	return st;
 }

@@ -165,10 +165,12 @@ vc_status lex_check_input(vc_scene *scene, const char *text, size_t len,
 /* The body of the _file entry points: reads all of f (at most limit
  * bytes), then parse(scene, text, len, name).  A failure to read is
  * recorded on the scene at line 0, "cannot read the <what>" for an I/O
- * error.  The text is freed before returning. */
+ * error.  ctx is passed on to parse.  The text is freed before
+ * returning. */
 vc_status lex_parse_file(vc_scene *scene, FILE *f, const char *name,
                          size_t limit, const char *what,
                          vc_status (*parse)(vc_scene *, const char *, size_t,
-                                            const char *));
+                                            const char *, const void *),
+                         const void *ctx);
 
 #endif

@@ -449,6 +449,25 @@ if [ "$rc" -eq 1 ] && grep -qx "$T/bad.csg:2:1: unsupported OpenSCAD construct '
 else
 	bad "an unsupported OpenSCAD construct is reported at its place (exit $rc)"
 fi
+run --info --skip-unsupported "$T/bad.csg"
+if [ "$rc" -eq 0 ] && grep -qx 'primitives 1' "$T/stdout" \
+   && grep -qx "$T/bad.csg:2:1: warning: skipped unsupported OpenSCAD construct 'hull'" "$T/stderr"; then
+	ok "--skip-unsupported renders the rest and names what it left out"
+else
+	bad "--skip-unsupported renders the rest and names what it left out (exit $rc)"
+fi
+printf 'cylinder(r = 1, h = 1, $fn = 6);\n' >"$T/hex.csg"
+run --info "$T/hex.csg"
+out_auto=$(grep '^planes' "$T/stdout")
+run --info --facets exact "$T/hex.csg"
+if [ "$out_auto" = "planes 8" ] && grep -qx 'planes 2' "$T/stdout" \
+   && grep -qx 'cylinders 1' "$T/stdout"; then
+	ok "--facets: a hexagon by default, the true cylinder with exact"
+else
+	bad "--facets: a hexagon by default, the true cylinder with exact ($out_auto)"
+fi
+run --facets round "$T/hex.csg"
+expect_rc 2 "--facets round is a usage error"
 run --input-format png "$csg"
 expect_rc 2 "--input-format png is a usage error"
 run --info --eye 10,-10,10 --fov 30 "$csg"

@@ -86,6 +86,14 @@ static void test_openscad_nomem(void **state)
 		              "[0, 0, 0, 1]]) ");
 	strcat(chain, "cube(1);");
 	each_failure(chain);
+	/* extrusions: a non-convex polygon's pockets, a sheared disc, a
+	 * revolution cut to its wedge, a hexagonal prism */
+	each_failure("linear_extrude(height = 2, scale = 0.5) { polygon(points = "
+	             "[[0, 0], [4, 0], [4, 1], [1, 1], [1, 4], [0, 4]]); "
+	             "multmatrix([[1, 0, 0, 6], [0, 1, 0, 0], [0, 0, 1, 0], "
+	             "[0, 0, 0, 1]]) circle(r = 1); }\n"
+	             "rotate_extrude(angle = 90) polygon(points = [[1, 0], [3, 0], "
+	             "[2, 2]]);\ncylinder(r = 1, h = 1, $fn = 6);");
 }
 
 int main(void)

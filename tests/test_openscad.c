@@ -50,12 +50,19 @@ static char *read_model(const char *name, size_t *len)
 	return buf;
 }
 
+/* The facets rule of the models read by load(): the first models ignore
+ * $fn (true quadrics), the later ones follow the default. */
+static vc_facets load_facets = VC_FACETS_EXACT;
+
 static vc_scene *parse_text(const char *text, size_t len, const char *name,
                             int openscad)
 {
 	vc_scene *s = vc_scene_new();
 	assert_non_null(s);
-	vc_status st = openscad ? vc_scene_parse_openscad(s, text, len, name)
+	vc_openscad_options oo;
+	vc_openscad_options_default(&oo);
+	oo.facets = load_facets;
+	vc_status st = openscad ? vc_scene_parse_openscad_v2(s, text, len, name, &oo)
 	                        : vc_scene_parse(s, text, len, name);
 	if (st != VC_OK) {
 		const vc_error *e = vc_scene_error(s);
@@ -81,6 +88,15 @@ static vc_scene *load(const char *name)
 static vc_scene *osc(const char *text)
 {
 	return parse_text(text, strlen(text), "t.csg", 1);
+}
+
+/* The model tests/openscad/name with the default facets rule. */
+static vc_scene *load_auto(const char *name)
+{
+	load_facets = VC_FACETS_AUTO;
+	vc_scene *s = load(name);
+	load_facets = VC_FACETS_EXACT;
+	return s;
 }
 
 static void info_of(const vc_scene *s, vc_info *in)
@@ -180,8 +196,8 @@ static void test_counts(void **state)
  * IDs equal and depths within rel relative, except on at most maxdiff
  * pixels where the IDs may differ (silhouettes, when the two models are
  * not exactly the same). */
-static void compare_rays(vc_scene *a, vc_scene *b, double rel, int maxdiff,
-                         const char *what)
+static void compare_rays_ids(vc_scene *a, vc_scene *b, double rel,
+                             int maxdiff, int ids, const char *what)
 {
 	vc_info ia, ib;
 	info_of(a, &ia);
@@ -201,7 +217,7 @@ static void compare_rays(vc_scene *a, vc_scene *b, double rel, int maxdiff,
 			csg_hit ha, hb;
 			bool fa = csg_first_hit(a, &wa, o, d, ia.tolerance, INFINITY, &ha);
 			bool fb = csg_first_hit(b, &wb, o, d, ib.tolerance, INFINITY, &hb);
-			if (fa != fb || (fa && ha.surf != hb.surf)) {
+			if (fa != fb || (fa && ids && ha.surf != hb.surf)) {
 				if (++diff > maxdiff)
 					fail_msg("%s: pixel %d %d: hit %d surface %d vs %d %d",
 					         what, x, y, fa, fa ? ha.surf : -1, fb,
@@ -220,6 +236,12 @@ static void compare_rays(vc_scene *a, vc_scene *b, double rel, int maxdiff,
 		fail_msg("%s: only %d of the rays hit", what, hits);
 	csg_scratch_free(a, &wa);
 	csg_scratch_free(b, &wb);
+}
+
+static void compare_rays(vc_scene *a, vc_scene *b, double rel, int maxdiff,
+                         const char *what)
+{
+	compare_rays_ids(a, b, rel, maxdiff, 1, what);
 }
 
 typedef struct buffers {
@@ -836,15 +858,33 @@ static void test_errors(void **state)
 		/* constructs vecino cannot render exactly */
 		{ "hull() { cube(1); }", VC_ERR_SYNTAX, 1, 1,
 		  "unsupported OpenSCAD construct 'hull'" },
-		{ "cube(1);\n  linear_extrude(height = 3) circle(1);", VC_ERR_SYNTAX,
-		  2, 3, "unsupported OpenSCAD construct 'linear_extrude'" },
+		{ "cube(1);\n  linear_extrude(height = 3, twist = 90) circle(1);",
+		  VC_ERR_SYNTAX, 2, 3, "unsupported OpenSCAD construct "
+		  "'linear_extrude' with twist (curved sides)" },
+		{ "linear_extrude(height = 3, scale = [1, 2]) circle(1);",
+		  VC_ERR_SYNTAX, 1, 1, "unsupported OpenSCAD construct "
+		  "'linear_extrude' with different x and y scales (curved sides)" },
+		{ "cube(1); square(1);", VC_ERR_SYNTAX, 1, 10, "unsupported OpenSCAD "
+		  "construct 'square' outside linear_extrude and rotate_extrude" },
+		{ "text(\"a\"); cube(1);\nsurface(file = \"x\"); text(\"b\");",
+		  VC_ERR_SYNTAX, 1, 1, "unsupported OpenSCAD construct 'text' "
+		  "(2 times); also 'surface' at 2:1" },
+		{ "linear_extrude(height = 1) cube(1);", VC_ERR_SYNTAX, 1, 28,
+		  "cube: a 3D object inside linear_extrude" },
+		{ "rotate_extrude() square(2, center = true);", VC_ERR_RANGE, 1, 18,
+		  "rotate_extrude: the profile must not cross the axis (every x >= 0)" },
+		{ "linear_extrude(height = 0) square(1);", VC_ERR_RANGE, 1, 1,
+		  "linear_extrude: height must be > 0" },
+		{ "linear_extrude(height = 1) polygon(points = [[0, 0], [1]]);",
+		  VC_ERR_SYNTAX, 1, 54, "polygon: each point must be [x, y] near '[1]'" },
+		{ "linear_extrude(height = 1) polygon(points = [[0, 0], [1, 0], "
+		  "[0, 1]], paths = [[0, 1, 3]]);", VC_ERR_RANGE, 1, 87,
+		  "polygon: a path index must be a point's near '3'" },
 		{ "union() { cube(1); minkowski() { cube(1); sphere(1); } }",
 		  VC_ERR_SYNTAX, 1, 20, "unsupported OpenSCAD construct 'minkowski'" },
 		{ "difference() { cube(2); %sphere(1); polyhedron(points = [], "
 		  "faces = []); }", VC_ERR_SYNTAX, 1, 37,
 		  "unsupported OpenSCAD construct 'polyhedron'" },
-		{ "render(convexity = 1) cube(1);", VC_ERR_SYNTAX, 1, 1,
-		  "unsupported OpenSCAD construct 'render'" },
 		{ "import(file = \"a.stl\");", VC_ERR_SYNTAX, 1, 1,
 		  "unsupported OpenSCAD construct 'import'" },
 		/* .scad sources */
@@ -932,7 +972,7 @@ static void test_errors(void **state)
 		  "multmatrix: 'm' must be a 4x4 matrix of finite numbers near "
 		  "'[[1, 0, 0], [0, 1, 0]]'" },
 		{ "multmatrix([[1, 0, 0, 0], [0, 0, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]) "
-		  "cube(1);", VC_ERR_RANGE, 1, 1, "multmatrix: the matrix is singular" },
+		  "cube(1);", VC_ERR_SYNTAX, 1, 78, "model has no solids" },
 		/* nothing left */
 		{ "", VC_ERR_SYNTAX, 1, 1, "model has no solids" },
 		{ "group();\n", VC_ERR_SYNTAX, 2, 1, "model has no solids" },
@@ -946,6 +986,300 @@ static void test_errors(void **state)
 	/* inside '%' and '*' anything parseable goes, even a bad argument */
 	vc_scene *s = osc("%hull() { cube(1); } *minkowski(); %sphere(r = -1);\n"
 	                  "%color(\"red\") cube(1); cube(1);");
+	vc_scene_destroy(s);
+}
+
+/* ---- extrusions, facets, refusals (issue 13) ----------------------------- */
+
+/* The half-space through a, b and c facing away from the point in. */
+static vc_solid plane3(vc_scene *s, const double a[3], const double b[3],
+                       const double c[3], const double in[3])
+{
+	double u[3], v[3], n[3];
+	for (int i = 0; i < 3; i++)
+		u[i] = b[i] - a[i], v[i] = c[i] - a[i];
+	n[0] = u[1] * v[2] - u[2] * v[1];
+	n[1] = u[2] * v[0] - u[0] * v[2];
+	n[2] = u[0] * v[1] - u[1] * v[0];
+	double d = n[0] * a[0] + n[1] * a[1] + n[2] * a[2];
+	if (n[0] * in[0] + n[1] * in[1] + n[2] * in[2] > d) {
+		for (int i = 0; i < 3; i++)
+			n[i] = -n[i];
+		d = -d;
+	}
+	vc_solid h;
+	assert_int_equal(vc_halfspace(s, n, d, &h), VC_OK);
+	return h;
+}
+
+static vc_solid meet(vc_scene *s, const vc_solid *k, size_t n)
+{
+	vc_solid r;
+	assert_int_equal(vc_csg_n(s, VC_INTERSECTION, k, n, &r), VC_OK);
+	return r;
+}
+
+static vc_solid moved(vc_scene *s, vc_solid a, double x, double y, double z)
+{
+	const double v[3] = { x, y, z };
+	vc_solid r;
+	assert_int_equal(vc_translate(s, a, v, &r), VC_OK);
+	return r;
+}
+
+static vc_solid box(vc_scene *s, double x0, double y0, double z0, double x1,
+                    double y1, double z1)
+{
+	const double lo[3] = { x0, y0, z0 }, hi[3] = { x1, y1, z1 };
+	vc_solid r;
+	assert_int_equal(vc_box(s, lo, hi, &r), VC_OK);
+	return r;
+}
+
+static vc_solid round_z(vc_scene *s, double z0, double z1, double r0, double r1)
+{
+	const double a[3] = { 0, 0, z0 }, b[3] = { 0, 0, z1 };
+	vc_solid r;
+	assert_int_equal(r0 == r1 ? vc_cylinder(s, a, b, r0, &r)
+	                          : vc_cone(s, a, b, r0, r1, &r), VC_OK);
+	return r;
+}
+
+static vc_solid op2(vc_scene *s, vc_op op, vc_solid a, vc_solid b)
+{
+	vc_solid r;
+	assert_int_equal(vc_csg(s, op, a, b, &r), VC_OK);
+	return r;
+}
+
+/* The twin built by hand is seen by the model's camera; depths agree,
+ * surface IDs are not compared (the twins are built otherwise). */
+static void compare_built(vc_scene *model, vc_scene *twin, int maxdiff,
+                          const char *what)
+{
+	vc_info in;
+	info_of(model, &in);
+	assert_int_equal(vc_scene_compile(twin), VC_OK);
+	assert_int_equal(vc_set_camera(twin, in.eye, in.target, in.up, in.fov),
+	                 VC_OK);
+	compare_rays_ids(model, twin, 1e-9, maxdiff, 0, what);
+}
+
+/* nut.scad: the box minus OpenSCAD's hexagonal prism (sides at 30 + 60 j
+ * degrees, 5 cos 30 from the axis) minus its 8-sided sphere (4 rings of
+ * 8 vertices at polar angles 22.5 + 45 i; the faces through three of
+ * them); with --facets exact, a cylinder and a sphere instead. */
+static void test_facets(void **state)
+{
+	(void)state;
+	vc_scene *m = load_auto("nut.csg"), *t = vc_scene_new();
+	assert_non_null(t);
+	const double deg = PI / 180, o[3] = { 0, 0, 0 };
+	vc_solid k[64];
+	size_t n = 0;
+	for (int j = 0; j < 6; j++) {
+		const double nn[3] = { cos((60 * j + 30) * deg), sin((60 * j + 30) * deg), 0 };
+		assert_int_equal(vc_halfspace(t, nn, 5 * cos(30 * deg), &k[n++]), VC_OK);
+	}
+	k[n++] = box(t, -20, -20, -10, 20, 20, 10);
+	const vc_solid hex = meet(t, k, n);
+	double v[4][8][3];
+	for (int i = 0; i < 4; i++)
+		for (int j = 0; j < 8; j++) {
+			const double ph = (22.5 + 45 * i) * deg, az = 45 * j * deg;
+			v[i][j][0] = 3 * sin(ph) * cos(az);
+			v[i][j][1] = 3 * sin(ph) * sin(az);
+			v[i][j][2] = 3 * cos(ph);
+		}
+	n = 0;
+	k[n++] = plane3(t, v[0][0], v[0][1], v[0][2], o);
+	k[n++] = plane3(t, v[3][0], v[3][1], v[3][2], o);
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 8; j++)
+			k[n++] = plane3(t, v[i][j], v[i][(j + 1) % 8], v[i + 1][j], o);
+	const vc_solid ball = moved(t, meet(t, k, n), 0, 0, 2);
+	const vc_solid parts[3] = { box(t, -10, -10, -4, 10, 10, 4), hex, ball };
+	vc_solid nut;
+	assert_int_equal(vc_csg_n(t, VC_DIFFERENCE, parts, 3, &nut), VC_OK);
+	assert_int_equal(vc_object(t, nut, VC_NO_MATERIAL), VC_OK);
+	vc_info in;
+	info_of(m, &in);
+	assert_int_equal(in.cylinders + in.spheres + in.cones, 0);
+	compare_built(m, t, 0, "nut");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
+
+	/* the true quadrics, forced or above 12 sides; OpenSCAD's polygons,
+	 * forced */
+	load_facets = VC_FACETS_EXACT;
+	m = load("nut.csg");
+	info_of(m, &in);
+	assert_int_equal(in.cylinders, 1);
+	assert_int_equal(in.spheres, 1);
+	vc_scene_destroy(m);
+	m = osc("cylinder(r = 1, h = 1, $fn = 13); sphere(1, $fa = 60);");
+	info_of(m, &in);
+	assert_int_equal(in.cylinders + in.spheres, 2);
+	vc_scene_destroy(m);
+	load_facets = VC_FACETS_OPENSCAD;
+	/* r = 1: 5 fragments ($fs 2); a pyramid: 5 sides and 2 caps */
+	m = osc("cylinder(r1 = 1, r2 = 0, h = 1);");
+	load_facets = VC_FACETS_EXACT;
+	info_of(m, &in);
+	assert_int_equal(in.cones, 0);
+	assert_int_equal(in.planes, 7);
+	vc_scene_destroy(m);
+}
+
+/* extrude.scad: the L (two boxes), the tapered square (its sides through
+ * the corners at the bottom and the halved corners at the top) minus
+ * the hole (a cone of radii 2 and 1 sheared by the taper:
+ * x += 5 f(z), f = 0.75 - z / 12), and the widening disc (a cone of
+ * radii 3 and 4.5 sheared by x, y += 3 f(z), f = 1 + z / 8). */
+static void test_extrude(void **state)
+{
+	(void)state;
+	vc_scene *m = load_auto("extrude.csg"), *t = vc_scene_new();
+	assert_non_null(t);
+	vc_solid ell = op2(t, VC_UNION, box(t, 0, 0, 0, 10, 3, 5),
+	                   box(t, 0, 0, 0, 3, 12, 5));
+	assert_int_equal(vc_object(t, ell, VC_NO_MATERIAL), VC_OK);
+	const double in[3] = { 2, 2, 0 };
+	const double c[4][3] = { { 0, 0, -3 }, { 10, 0, -3 }, { 10, 10, -3 }, { 0, 10, -3 } };
+	vc_solid k[6];
+	for (int i = 0; i < 4; i++) {
+		const double *a = c[i], *b = c[(i + 1) % 4];
+		const double top[3] = { a[0] / 2, a[1] / 2, 3 };
+		k[i] = plane3(t, a, b, top, in);
+	}
+	k[4] = box(t, -1, -1, -3, 11, 11, 3);
+	const double shear[12] = { 1, 0, -5.0 / 12, 3.75, 0, 1, -5.0 / 12, 3.75,
+	                           0, 0, 1, 0 };
+	vc_solid hole, taper;
+	assert_int_equal(vc_transform(t, round_z(t, -3, 3, 2, 1), shear, &hole), VC_OK);
+	taper = op2(t, VC_DIFFERENCE, meet(t, k, 5), hole);
+	assert_int_equal(vc_object(t, moved(t, taper, 15, 0, 0), VC_NO_MATERIAL), VC_OK);
+	const double shear2[12] = { 1, 0, 3.0 / 8, 3, 0, 1, 3.0 / 8, 3, 0, 0, 1, 0 };
+	vc_solid disc;
+	assert_int_equal(vc_transform(t, round_z(t, 0, 4, 3, 4.5), shear2, &disc), VC_OK);
+	assert_int_equal(vc_object(t, moved(t, disc, 0, 20, 0), VC_NO_MATERIAL), VC_OK);
+	compare_built(m, t, 0, "extrude");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
+
+	/* paths: a square with a square hole holding an island, filled
+	 * even-odd; the island's box is framed too */
+	m = osc("linear_extrude(height = 1) polygon(points = [[0, 0], [9, 0], "
+	        "[9, 9], [0, 9], [2, 2], [7, 2], [7, 7], [2, 7], [4, 4], [5, 4], "
+	        "[5, 5], [4, 5]], paths = [[0, 1, 2, 3], [4, 5, 6, 7], "
+	        "[8, 9, 10, 11]]);");
+	t = vc_scene_new();
+	assert_non_null(t);
+	assert_int_equal(vc_object(t, op2(t, VC_DIFFERENCE, box(t, 0, 0, 0, 9, 9, 1),
+	                                  box(t, 2, 2, -1, 7, 7, 2)), VC_NO_MATERIAL),
+	                 VC_OK);
+	assert_int_equal(vc_object(t, box(t, 4, 4, 0, 5, 5, 1), VC_NO_MATERIAL), VC_OK);
+	compare_built(m, t, 0, "paths");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
+}
+
+/* revolve.scad: the bottle (cylinder, cone, cylinder, cylinder), the
+ * stepped ring (a cylinder minus two), the quarter tube (a tube cut by
+ * x >= 0 and y >= 0). */
+static void test_revolve(void **state)
+{
+	(void)state;
+	vc_scene *m = load_auto("revolve.csg"), *t = vc_scene_new();
+	assert_non_null(t);
+	vc_solid b[4] = { round_z(t, 0, 20, 10, 10), round_z(t, 20, 28, 10, 4),
+	                  round_z(t, 28, 34, 4, 4), round_z(t, 34, 36, 5, 5) };
+	vc_solid bottle, ring, tube, q[3];
+	assert_int_equal(vc_csg_n(t, VC_UNION, b, 4, &bottle), VC_OK);
+	assert_int_equal(vc_object(t, bottle, VC_NO_MATERIAL), VC_OK);
+	vc_solid r[3] = { round_z(t, 0, 10, 10, 10), round_z(t, 2, 11, 8, 8),
+	                  round_z(t, -1, 11, 5, 5) };
+	assert_int_equal(vc_csg_n(t, VC_DIFFERENCE, r, 3, &ring), VC_OK);
+	assert_int_equal(vc_object(t, moved(t, ring, 0, 30, 0), VC_NO_MATERIAL), VC_OK);
+	tube = op2(t, VC_DIFFERENCE, round_z(t, 0, 3, 10, 10), round_z(t, -1, 4, 5, 5));
+	const double nx[3] = { -1, 0, 0 }, ny[3] = { 0, -1, 0 };
+	q[0] = tube;
+	assert_int_equal(vc_halfspace(t, nx, 0, &q[1]), VC_OK);
+	assert_int_equal(vc_halfspace(t, ny, 0, &q[2]), VC_OK);
+	assert_int_equal(vc_object(t, moved(t, meet(t, q, 3), 30, 0, 0),
+	                           VC_NO_MATERIAL), VC_OK);
+	compare_built(m, t, 0, "revolve");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
+}
+
+/* The warnings of a read, one line each. */
+typedef struct warnings {
+	char text[1024];
+	int n;
+} warnings;
+
+static void collect(void *ctx, const char *file, int line, int col,
+                    const char *message)
+{
+	warnings *w = ctx;
+	size_t len = strlen(w->text);
+	snprintf(w->text + len, sizeof w->text - len, "%s:%d:%d: %s\n", file, line,
+	         col, message);
+	w->n++;
+}
+
+static vc_scene *osc_warned(const char *text, int skip, warnings *w)
+{
+	vc_openscad_options oo;
+	vc_openscad_options_default(&oo);
+	oo.skip_unsupported = skip;
+	oo.facets = VC_FACETS_EXACT;
+	oo.warn = collect;
+	oo.warn_ctx = w;
+	memset(w, 0, sizeof *w);
+	vc_scene *s = vc_scene_new();
+	assert_non_null(s);
+	vc_status st = vc_scene_parse_openscad_v2(s, text, strlen(text), "w.csg", &oo);
+	if (st != VC_OK)
+		fail_msg("%s: %s", text, vc_scene_error(s)->message);
+	return s;
+}
+
+/* --skip-unsupported: every construct left out is named at its place and
+ * the rest renders; a singular matrix drops its solid with a warning;
+ * render() is its children. */
+static void test_skip(void **state)
+{
+	(void)state;
+	warnings w;
+	vc_info in;
+	vc_scene *s = osc_warned("text(\"a\"); cube(1);\nsurface(file = \"x\"); "
+	                         "difference() { sphere(2); text(\"b\"); }", 1, &w);
+	info_of(s, &in);
+	assert_int_equal(in.objects, 2);
+	assert_int_equal(in.spheres, 1);
+	assert_string_equal(w.text,
+	    "w.csg:1:1: skipped unsupported OpenSCAD construct 'text'\n"
+	    "w.csg:2:1: skipped unsupported OpenSCAD construct 'surface'\n"
+	    "w.csg:2:48: skipped unsupported OpenSCAD construct 'text'\n");
+	vc_scene_destroy(s);
+
+	s = osc_warned("multmatrix([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 0, 0], "
+	               "[0, 0, 0, 1]]) cube(1);\nsphere(1);", 0, &w);
+	info_of(s, &in);
+	assert_int_equal(in.primitives, 1);
+	assert_int_equal(in.spheres, 1);
+	assert_string_equal(w.text, "w.csg:1:1: multmatrix: the matrix is singular: "
+	                    "its solid is flattened to nothing and left out\n");
+	vc_scene_destroy(s);
+
+	s = osc_warned("render(convexity = 2) difference() { cube(2); sphere(1); }",
+	               0, &w);
+	info_of(s, &in);
+	assert_int_equal(in.primitives, 2);
+	assert_int_equal(in.csg_nodes, 1);
+	assert_int_equal(w.n, 0);
 	vc_scene_destroy(s);
 }
 
@@ -969,6 +1303,10 @@ int main(void)
 		cmocka_unit_test(test_vector_depth),
 		cmocka_unit_test(test_multmatrix_conditioning),
 		cmocka_unit_test(test_errors),
+		cmocka_unit_test(test_facets),
+		cmocka_unit_test(test_extrude),
+		cmocka_unit_test(test_revolve),
+		cmocka_unit_test(test_skip),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -117,11 +117,64 @@ int osc_construct(const osc_node *nd)
 		{ "sphere", K_SPHERE }, { "cube", K_CUBE },
 		{ "cylinder", K_CYLINDER }, { "multmatrix", K_MULTMATRIX },
 		{ "color", K_COLOR }, { "union", K_UNION }, { "group", K_UNION },
-		{ "difference", K_DIFFERENCE }, { "intersection", K_INTERSECTION }
+		{ "difference", K_DIFFERENCE }, { "intersection", K_INTERSECTION },
+		{ "render", K_RENDER }, { "circle", K_CIRCLE }, { "square", K_SQUARE },
+		{ "polygon", K_POLYGON }, { "linear_extrude", K_LINEAR_EXTRUDE },
+		{ "rotate_extrude", K_ROTATE_EXTRUDE }
 	};
 	for (size_t i = 0; i < sizeof c / sizeof c[0]; i++)
 		if (nd->len == strlen(c[i].name)
 		    && memcmp(nd->name, c[i].name, nd->len) == 0)
 			return c[i].kind;
 	return K_OTHER;
+}
+
+/* Constructs of the OpenSCAD language that its export writes as
+ * multmatrix: seeing them means the file is a .scad source. */
+int osc_scad_transform(const osc_node *nd)
+{
+	static const char *const w[] = { "mirror", "rotate", "scale", "translate" };
+	for (size_t i = 0; i < sizeof w / sizeof w[0]; i++)
+		if (nd->len == strlen(w[i]) && memcmp(nd->name, w[i], nd->len) == 0)
+			return 1;
+	return 0;
+}
+
+/* A radius given as r (default 1) or as the diameter d, which wins, as in
+ * OpenSCAD: sphere and circle.  Must be > 0. */
+vc_status osc_get_radius(osc_parser *P, const osc_node *nd, double *r)
+{
+	static const osc_params ps = { { "r", "d" }, 1 };
+	int32_t v[OSC_MAXPARAM];
+	double d = 0;
+	vc_status st;
+	*r = 1;
+	if ((st = osc_bind(P, nd, &ps, v)) != VC_OK
+	    || (st = osc_get_number(P, nd, "r", v[0], r)) != VC_OK
+	    || (st = osc_get_number(P, nd, "d", v[1], &d)) != VC_OK)
+		return st;
+	if (v[1] >= 0)
+		*r = d / 2;
+	if (!(*r > 0))
+		return osc_error(P, VC_ERR_RANGE, nd->line, nd->col,
+		                 NAMEF ": radius must be > 0", NAMEA(nd));
+	return VC_OK;
+}
+
+/* A size or scale given as one number for every axis or as a vector of
+ * n (vi -1: out left alone). */
+vc_status osc_get_sizes(osc_parser *P, const osc_node *nd, int32_t vi, int n,
+                        double *out, const char *what)
+{
+	if (vi < 0)
+		return VC_OK;
+	const osc_value *sv = &P->val[vi];
+	if (sv->kind == V_NUMBER && isfinite(sv->num)) {
+		for (int i = 0; i < n; i++)
+			out[i] = sv->num;
+		return VC_OK;
+	}
+	if (!osc_get_numbers(P, vi, n, out))
+		return osc_bad_value(P, VC_ERR_SYNTAX, vi, nd, what);
+	return VC_OK;
 }

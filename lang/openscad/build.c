@@ -11,13 +11,13 @@
 
 #include "osc.h"
 
-static const osc_params params_sphere = { { "r", "d" }, 1 };
 static const osc_params params_cube = { { "size", "center" }, 2 };
 static const osc_params params_cylinder = {
 	{ "h", "r1", "r2", "center", "r", "d", "d1", "d2" }, 4
 };
 static const osc_params params_multmatrix = { { "m" }, 1 };
 static const osc_params params_color = { { "c", "alpha" }, 2 };
+static const osc_params params_render = { { "convexity" }, 1 };
 static const osc_params params_none = { { NULL }, 0 };
 
 /* Makes solid s (inside '%', only the box) the result. */
@@ -39,21 +39,14 @@ static void set_nothing(osc_parser *P)
  * OpenSCAD. */
 static NOINLINE vc_status build_sphere(osc_parser *P, const osc_node *nd)
 {
-	int32_t v[OSC_MAXPARAM];
-	double r = 1, d = 0;
+	double r;
 	vc_status st;
-	if ((st = osc_bind(P, nd, &params_sphere, v)) != VC_OK
-	    || (st = osc_get_number(P, nd, "r", v[0], &r)) != VC_OK
-	    || (st = osc_get_number(P, nd, "d", v[1], &d)) != VC_OK)
+	if ((st = osc_get_radius(P, nd, &r)) != VC_OK)
 		return st;
-	if (v[1] >= 0)
-		r = d / 2;
-	if (!(r > 0))
-		return osc_error(P, VC_ERR_RANGE, nd->line, nd->col,
-		                 "sphere: radius must be > 0");
 	/* OpenSCAD's mesh: (n + 1) / 2 rings of n vertices, ring i at the
 	 * polar angle 180 (i + 0.5) / rings */
-	const int n = osc_fragments(P, nd, r), rings = (n + 1) / 2;
+	int n;
+	const int poly = osc_polygonal(P, nd, r, &n), rings = (n + 1) / 2;
 	double ext[4], lo[3], hi[3];
 	const double rr = r * osc_sin_deg(180 * (rings / 2 + 0.5) / rings);
 	osc_circle_extremes(n, ext);
@@ -64,8 +57,12 @@ static NOINLINE vc_status build_sphere(osc_parser *P, const osc_node *nd)
 	osc_frame_box(P, lo, hi, &b);
 	vc_solid s = NOTHING;
 	const double o[3] = { 0, 0, 0 };
-	if (!P->ghost && (st = vc_sphere(P->scene, o, r, &s)) != VC_OK)
-		return osc_relay(P, st, nd);
+	if (!P->ghost && poly)
+		st = osc_poly_sphere(P, nd, r, n, &s);
+	else if (!P->ghost && (st = vc_sphere(P->scene, o, r, &s)) != VC_OK)
+		st = osc_relay(P, st, nd);
+	if (st != VC_OK)
+		return st;
 	set_result(P, s, &b);
 	return VC_OK;
 }
@@ -81,14 +78,9 @@ static NOINLINE vc_status build_cube(osc_parser *P, const osc_node *nd)
 	if ((st = osc_bind(P, nd, &params_cube, v)) != VC_OK
 	    || (st = osc_get_bool(P, nd, "center", v[1], &center)) != VC_OK)
 		return st;
-	if (v[0] >= 0) {
-		const osc_value *sv = &P->val[v[0]];
-		if (sv->kind == V_NUMBER && isfinite(sv->num))
-			size[0] = size[1] = size[2] = sv->num;
-		else if (!osc_get_numbers(P, v[0], 3, size))
-			return osc_bad_value(P, VC_ERR_SYNTAX, v[0], nd,
-			                     "'size' must be a number or [x, y, z]");
-	}
+	if ((st = osc_get_sizes(P, nd, v[0], 3, size,
+	                        "'size' must be a number or [x, y, z]")) != VC_OK)
+		return st;
 	if (!(size[0] > 0 && size[1] > 0 && size[2] > 0))
 		return osc_error(P, VC_ERR_RANGE, nd->line, nd->col,
 		                 "cube: size must be > 0 on every axis");
@@ -150,14 +142,26 @@ static NOINLINE vc_status build_cylinder(osc_parser *P, const osc_node *nd)
 	 * radius */
 	const double rmax = fmax(r1, r2);
 	double ext[4], lo[3], hi[3];
-	osc_circle_extremes(osc_fragments(P, nd, rmax), ext);
+	int n;
+	const int poly = osc_polygonal(P, nd, rmax, &n);
+	osc_circle_extremes(n, ext);
 	lo[0] = rmax * ext[0], hi[0] = rmax * ext[1];
 	lo[1] = rmax * ext[2], hi[1] = rmax * ext[3];
 	lo[2] = from[2], hi[2] = to[2];
 	osc_box b;
 	osc_frame_box(P, lo, hi, &b);
 	vc_solid s = NOTHING;
-	if (!P->ghost) {
+	if (!P->ghost && poly) {
+		/* OpenSCAD's prism, frustum or pyramid of n sides */
+		double *unit = malloc(2 * (size_t)n * sizeof *unit);
+		if (!unit)
+			return osc_no_memory(P);
+		osc_circle_points(n, unit);
+		st = osc_prism(P, nd, unit, n, from[2], to[2], r1, r2, &s);
+		free(unit);
+		if (st != VC_OK)
+			return st;
+	} else if (!P->ghost) {
 		st = r1 == r2 ? vc_cylinder(P->scene, from, to, r1, &s)
 		              : vc_cone(P->scene, from, to, r1, r2, &s);
 		if (st != VC_OK)
@@ -231,17 +235,6 @@ static NOINLINE vc_status get_color(osc_parser *P, const osc_node *nd,
 	return VC_OK;
 }
 
-/* Constructs of the OpenSCAD language that its export writes as
- * multmatrix: seeing them means the file is a .scad source. */
-static int scad_transform(const osc_node *nd)
-{
-	static const char *const w[] = { "mirror", "rotate", "scale", "translate" };
-	for (size_t i = 0; i < sizeof w / sizeof w[0]; i++)
-		if (nd->len == strlen(w[i]) && memcmp(nd->name, w[i], nd->len) == 0)
-			return 1;
-	return 0;
-}
-
 static NOINLINE vc_status push_kid(osc_parser *P, vc_solid s, const osc_box *b)
 {
 	size_t size = P->kidsize;
@@ -284,6 +277,18 @@ static NOINLINE vc_status combine(osc_parser *P, const osc_node *nd, vc_op op,
 	return VC_OK;
 }
 
+vc_status osc_push_xf(osc_parser *P, const double m[12], const double w[12])
+{
+	size_t size = P->xfsize;
+	if (!lex_grow((void **)&P->xf, &size, 12 * (P->nxf + 2), sizeof *P->xf))
+		return osc_no_memory(P);
+	P->xfsize = size;
+	memcpy(P->xf + 12 * P->nxf, m, 12 * sizeof *m);
+	memcpy(P->xf + 12 * (P->nxf + 1), w, 12 * sizeof *w);
+	P->nxf += 2;
+	return VC_OK;
+}
+
 /* multmatrix, before its children: its matrix m and the world matrix of
  * its children pushed on P->xf, 24 doubles (m, then the world's). */
 static NOINLINE vc_status multmatrix_begin(osc_parser *P, const osc_node *nd)
@@ -292,15 +297,8 @@ static NOINLINE vc_status multmatrix_begin(osc_parser *P, const osc_node *nd)
 	vc_status st;
 	if ((st = get_matrix(P, nd, m)) != VC_OK)
 		return st;
-	size_t size = P->xfsize;
-	if (!lex_grow((void **)&P->xf, &size, 12 * (P->nxf + 2), sizeof *P->xf))
-		return osc_no_memory(P);
-	P->xfsize = size;
 	osc_mat_mul(w, osc_world(P), m);
-	memcpy(P->xf + 12 * P->nxf, m, sizeof m);
-	memcpy(P->xf + 12 * (P->nxf + 1), w, sizeof w);
-	P->nxf += 2;
-	return VC_OK;
+	return osc_push_xf(P, m, w);
 }
 
 /* multmatrix, after its children: pops the matrices and moves the
@@ -310,15 +308,19 @@ static NOINLINE vc_status multmatrix_end(osc_parser *P, const osc_node *nd)
 	P->nxf -= 2;
 	const double *m = P->xf + 12 * P->nxf;
 	vc_status st;
-	if (!P->has || P->ghost
+	if (!P->has || P->ghost || P->ext.ni >= 0  /* moved its points */
 	    || (st = vc_transform(P->scene, P->result, m, &P->result)) == VC_OK)
 		return VC_OK;
-	/* the builder refuses a finite matrix only as singular; anything
-	 * else (memory) keeps its own message */
-	if (st == VC_ERR_RANGE)
-		return osc_error(P, st, nd->line, nd->col,
-		                 "multmatrix: the matrix is singular");
-	return osc_relay(P, st, nd);
+	/* the builder refuses a finite matrix only as singular: the solid is
+	 * flattened to nothing, and OpenSCAD drops it with a warning too;
+	 * anything else (memory) keeps its own message */
+	if (st != VC_ERR_RANGE)
+		return osc_relay(P, st, nd);
+	osc_warn(P, nd->line, nd->col,
+	         "multmatrix: the matrix is singular: its solid is flattened "
+	         "to nothing and left out");
+	set_nothing(P);
+	return VC_OK;
 }
 
 /* color, before its children: when it paints, the material in P->paint
@@ -354,15 +356,6 @@ static NOINLINE vc_status color_end(osc_parser *P, int32_t ni)
 	return VC_OK;
 }
 
-static NOINLINE vc_status unsupported(osc_parser *P, const osc_node *nd)
-{
-	char shown[LEX_SHOW_MAX + 3];
-	return osc_error(P, VC_ERR_SYNTAX, nd->line, nd->col,
-	                 "unsupported OpenSCAD construct %s%s",
-	                 lex_show_text(nd->name, nd->len, shown, sizeof shown),
-	                 scad_transform(nd) ? OSC_SCAD_HINT : "");
-}
-
 static NOINLINE vc_status no_children(osc_parser *P, const osc_node *nd)
 {
 	const osc_node *c = &P->node[nd->child];
@@ -385,20 +378,48 @@ static NOINLINE vc_status enter(osc_parser *P, int32_t ni, int *open)
 {
 	const osc_node *nd = &P->node[ni];
 	const int kind = osc_construct(nd);
+	int32_t v[OSC_MAXPARAM];
 	vc_op op = VC_UNION;
 	vc_status st = VC_OK;
 	*open = 0;
-	if (kind == K_OTHER && !P->ghost)
-		return unsupported(P, nd);
-	if ((kind == K_SPHERE || kind == K_CUBE || kind == K_CYLINDER)
-	    && nd->child >= 0)
+	if (kind == K_OTHER && !P->ghost) {
+		set_nothing(P);
+		return osc_refuse(P, ni, NULL);
+	}
+	const int solid = kind == K_SPHERE || kind == K_CUBE || kind == K_CYLINDER;
+	const int shape = kind == K_CIRCLE || kind == K_SQUARE || kind == K_POLYGON;
+	if ((solid || shape) && nd->child >= 0)
 		return no_children(P, nd);
+	if (solid && P->ext.ni >= 0)
+		return osc_error(P, VC_ERR_SYNTAX, nd->line, nd->col,
+		                 NAMEF ": a 3D object inside %s", NAMEA(nd),
+		                 P->ext.kind == K_LINEAR_EXTRUDE ? "linear_extrude"
+		                                                 : "rotate_extrude");
+	if (shape && P->ext.ni < 0) {
+		set_nothing(P);
+		return osc_refuse(P, ni, "outside linear_extrude and rotate_extrude");
+	}
 	switch (kind) {
 	case K_SPHERE:     return build_sphere(P, nd);
 	case K_CUBE:       return build_cube(P, nd);
 	case K_CYLINDER:   return build_cylinder(P, nd);
+	case K_CIRCLE:
+	case K_SQUARE:
+	case K_POLYGON:    return osc_build_shape(P, ni);
+	case K_LINEAR_EXTRUDE:
+	case K_ROTATE_EXTRUDE: {
+		int refused;
+		if ((st = osc_extrude_begin(P, ni, &refused)) != VC_OK || refused) {
+			set_nothing(P);
+			return st;
+		}
+		break;
+	}
 	case K_MULTMATRIX: st = multmatrix_begin(P, nd); break;
 	case K_COLOR:      st = color_begin(P, ni); break;
+	case K_RENDER:
+		st = osc_bind(P, nd, &params_render, v);
+		break;
 	case K_UNION:
 	case K_DIFFERENCE:
 	case K_INTERSECTION:
@@ -435,6 +456,8 @@ static NOINLINE vc_status leave(osc_parser *P)
 	switch (osc_construct(nd)) {
 	case K_MULTMATRIX: return multmatrix_end(P, nd);
 	case K_COLOR:      return color_end(P, f.ni);
+	case K_LINEAR_EXTRUDE:
+	case K_ROTATE_EXTRUDE: return osc_extrude_end(P, f.ni);
 	default:           return VC_OK;
 	}
 }
@@ -446,7 +469,7 @@ static NOINLINE vc_status ghost_begin(osc_parser *P, int32_t ni)
 	if (!lex_grow((void **)&P->bmark, &P->bmarksize, P->nbmark + 1,
 	              sizeof *P->bmark))
 		return osc_no_memory(P);
-	osc_bmark m = { ni, P->nbframe, P->nkid, P->nxf };
+	osc_bmark m = { ni, P->nbframe, P->nkid, P->nxf, P->ext };
 	P->bmark[P->nbmark++] = m;
 	P->ghost++;
 	return VC_OK;
@@ -467,6 +490,7 @@ static vc_status ghost_end(osc_parser *P, vc_status st)
 	P->nbframe = m.nbframe;
 	P->nkid = m.nkid;
 	P->nxf = m.nxf;
+	P->ext = m.ext;
 	return VC_OK;
 }
 
@@ -583,6 +607,8 @@ vc_status osc_build_model(osc_parser *P)
 			return osc_relay(P, st, &P->node[ni]);
 		P->objects++;
 	}
+	if ((st = osc_refusals(P)) != VC_OK)
+		return st;
 	if (P->objects == 0)
 		return osc_error(P, VC_ERR_SYNTAX, P->t.line, P->t.col,
 		                 "model has no solids");

@@ -76,3 +76,18 @@ void osc_circle_extremes(int n, double ext[4])
 		ext[k] = best;
 	}
 }
+
+/* The facets rule: OpenSCAD's polygon when the options say so, or by
+ * default when $fn itself asks for at most VC_FACETS_POLYGON sides (a
+ * hexagonal nut trap); the true circle otherwise, $fa and $fs being
+ * OpenSCAD's speed settings rather than shapes. */
+int osc_polygonal(const osc_parser *P, const osc_node *nd, double r, int *n)
+{
+	*n = osc_fragments(P, nd, r);
+	switch (P->opt.facets) {
+	case VC_FACETS_EXACT:    return 0;
+	case VC_FACETS_OPENSCAD: return 1;
+	default:
+		return special(P, nd, "$fn", 0) >= 3 && *n <= VC_FACETS_POLYGON;
+	}
+}

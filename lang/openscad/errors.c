@@ -5,6 +5,7 @@
  */
 #include <stdarg.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "osc.h"
 
@@ -51,4 +52,103 @@ NOINLINE vc_status osc_relay(osc_parser *P, vc_status st, const osc_node *nd)
 {
 	return lex_relay(P->scene, st, P->file, nd ? nd->line : 0,
 	                 nd ? nd->col : 0);
+}
+
+/* Tells the caller's warn callback of something at a place; nothing
+ * inside '%' (only measured) or without a callback. */
+NOINLINE void osc_warn(osc_parser *P, int line, int col, const char *fmt, ...)
+{
+	if (P->ghost || !P->opt.warn)
+		return;
+	char msg[256];
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(msg, sizeof msg, fmt, ap);
+	va_end(ap);
+	P->opt.warn(P->opt.warn_ctx, P->file, line, col, msg);
+}
+
+/* Node ni is a construct vecino cannot render (why: NULL, or what of its
+ * arguments it refuses): kept for the refusal or the warnings at the end,
+ * and built as nothing meanwhile. */
+NOINLINE vc_status osc_refuse(osc_parser *P, int32_t ni, const char *why)
+{
+	if (P->ghost)
+		return VC_OK;
+	if (!lex_grow((void **)&P->refused, &P->refusedsize, P->nrefused + 1,
+	              sizeof *P->refused))
+		return osc_no_memory(P);
+	osc_refusal r = { ni, why };
+	P->refused[P->nrefused++] = r;
+	return VC_OK;
+}
+
+/* What a refused node is called: "'text'" or "linear_extrude with twist". */
+static void refusal_text(const osc_parser *P, const osc_refusal *r, char *buf,
+                         size_t size)
+{
+	const osc_node *nd = &P->node[r->ni];
+	char shown[LEX_SHOW_MAX + 3];
+	lex_show_text(nd->name, nd->len, shown, sizeof shown);
+	if (r->why)
+		snprintf(buf, size, "%s %s", shown, r->why);
+	else
+		snprintf(buf, size, "%s", shown);
+}
+
+/* At the end of the build: when they are skipped, each refused
+ * construct through warn; otherwise one error at the first that names
+ * every distinct one, with its count and the first place of each. */
+vc_status osc_refusals(osc_parser *P)
+{
+	char what[LEX_SHOW_MAX + 64], other[LEX_SHOW_MAX + 64];
+	if (P->opt.skip_unsupported) {
+		for (size_t i = 0; i < P->nrefused; i++) {
+			const osc_node *nd = &P->node[P->refused[i].ni];
+			refusal_text(P, &P->refused[i], what, sizeof what);
+			osc_warn(P, nd->line, nd->col,
+			         "skipped unsupported OpenSCAD construct %s", what);
+		}
+		return VC_OK;
+	}
+	if (P->nrefused == 0)
+		return VC_OK;
+	char msg[256];
+	size_t len = 0, distinct = 0;
+	for (size_t i = 0; i < P->nrefused; i++) {
+		size_t count = 1, j;
+		refusal_text(P, &P->refused[i], what, sizeof what);
+		for (j = 0; j < i; j++) {
+			refusal_text(P, &P->refused[j], other, sizeof other);
+			if (strcmp(what, other) == 0)
+				break;
+		}
+		if (j < i)
+			continue;  /* named already */
+		for (j = i + 1; j < P->nrefused; j++) {
+			refusal_text(P, &P->refused[j], other, sizeof other);
+			count += strcmp(what, other) == 0;
+		}
+		const osc_node *nd = &P->node[P->refused[i].ni];
+		int k;
+		if (distinct++ == 0)
+			k = snprintf(msg, sizeof msg, "unsupported OpenSCAD construct %s",
+			             what);
+		else
+			k = snprintf(msg + len, sizeof msg - len, "%s %s at %d:%d",
+			             distinct == 2 ? "; also" : ",", what, nd->line,
+			             nd->col);
+		if (k < 0 || (size_t)k >= sizeof msg - len)
+			break;  /* the message is full */
+		len += (size_t)k;
+		if (count > 1) {
+			k = snprintf(msg + len, sizeof msg - len, " (%zu times)", count);
+			if (k < 0 || (size_t)k >= sizeof msg - len)
+				break;
+			len += (size_t)k;
+		}
+	}
+	const osc_node *first = &P->node[P->refused[0].ni];
+	return osc_error(P, VC_ERR_SYNTAX, first->line, first->col, "%s%s", msg,
+	                 osc_scad_transform(first) ? OSC_SCAD_HINT : "");
 }

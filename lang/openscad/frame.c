@@ -159,6 +159,8 @@ static int visit(osc_parser *P, int32_t ni, const osc_box *ctx, int odd)
 	case K_SPHERE:
 	case K_CUBE:
 	case K_CYLINDER:
+	case K_LINEAR_EXTRUDE:  /* leaves of OpenSCAD's CSG tree */
+	case K_ROTATE_EXTRUDE:
 		c = P->nbox[ni];
 		osc_box_intersect(&c, ctx);
 		if (!odd && box_some(&c))

@@ -29,8 +29,21 @@
 #include "internal.h"  /* for VC_API only: lang/ uses the public API */
 #include "osc.h"
 
+VC_API void vc_openscad_options_default(vc_openscad_options *opt)
+{
+	if (opt)
+		memset(opt, 0, sizeof *opt);
+}
+
 VC_API vc_status vc_scene_parse_openscad(vc_scene *scene, const char *text,
                                          size_t len, const char *name)
+{
+	return vc_scene_parse_openscad_v2(scene, text, len, name, NULL);
+}
+
+VC_API vc_status vc_scene_parse_openscad_v2(vc_scene *scene, const char *text,
+                                            size_t len, const char *name,
+                                            const vc_openscad_options *opt)
 {
 	if (!scene)
 		return VC_ERR_MISUSE;
@@ -41,6 +54,8 @@ VC_API vc_status vc_scene_parse_openscad(vc_scene *scene, const char *text,
 	osc_parser P;
 	memset(&P, 0, sizeof P);
 	P.scene = scene;
+	if (opt)
+		P.opt = *opt;
 	P.file = file;
 	P.p = text ? text : "";
 	P.end = P.p + len;
@@ -48,6 +63,7 @@ VC_API vc_status vc_scene_parse_openscad(vc_scene *scene, const char *text,
 	P.line = 1;
 	P.root = -1;
 	P.painter = -1;
+	P.ext.ni = -1;
 	P.result = NOTHING;
 	P.t.kind = OT_NAME;  /* not the end yet: osc_next() reads the first token */
 	P.t.text = P.p;
@@ -78,12 +94,30 @@ VC_API vc_status vc_scene_parse_openscad(vc_scene *scene, const char *text,
 	free(P.nbox);
 	free(P.nstate);
 	free(P.xf);
+	free(P.refused);
+	free(P.pt);
+	free(P.piece);
 	return st;
+}
+
+/* vc_scene_parse_openscad_v2() as lex_parse_file() calls it. */
+static vc_status parse_text(vc_scene *scene, const char *text, size_t len,
+                            const char *name, const void *opt)
+{
+	return vc_scene_parse_openscad_v2(scene, text, len, name, opt);
 }
 
 VC_API vc_status vc_scene_parse_openscad_file(vc_scene *scene, FILE *f,
                                               const char *name)
 {
-	return lex_parse_file(scene, f, name, OSC_MAXINPUT, "model",
-	                      vc_scene_parse_openscad);
+	return lex_parse_file(scene, f, name, OSC_MAXINPUT, "model", parse_text,
+	                      NULL);
+}
+
+VC_API vc_status vc_scene_parse_openscad_file_v2(vc_scene *scene, FILE *f,
+                                                 const char *name,
+                                                 const vc_openscad_options *opt)
+{
+	return lex_parse_file(scene, f, name, OSC_MAXINPUT, "model", parse_text,
+	                      opt);
 }

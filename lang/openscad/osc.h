@@ -12,7 +12,15 @@
  *   args.c      a call's construct, and its arguments bound to the
  *               construct's parameters and typed
  *   build.c     the tree evaluated into solids through the builder
- *   circle.c    OpenSCAD's circles: its fragment counts, for boxes
+ *   circle.c    OpenSCAD's circles: its fragment counts, for boxes and
+ *               for when a circle is a polygon
+ *   facets.c    OpenSCAD's polygonal solids, exactly: prisms, pyramids
+ *               and the polyhedron of its sphere, from planes
+ *   shape2d.c   the 2D shapes (circle, square, polygon) as regions of
+ *               convex polygons, a non-convex one by its convex hull
+ *               minus its pockets
+ *   extrude.c   linear_extrude and rotate_extrude: a convex polygon or a
+ *               disc of the 2D frame into the solid it sweeps
  *   frame.c     boxes, world matrices, what OpenSCAD's preview frames,
  *               and the default camera from it
  */
@@ -110,10 +118,22 @@ typedef struct osc_bframe {
 	int first, empty;    /* no child built yet; the result is nothing */
 } osc_bframe;
 
+/* The extrusion whose 2D children are being built (ni -1: none).  Its
+ * children build their solids in its frame: the world matrices restart
+ * from the identity at it, and multmatrix moves points, not solids. */
+typedef struct osc_extrude {
+	int32_t ni;
+	int kind;            /* K_LINEAR_EXTRUDE or K_ROTATE_EXTRUDE */
+	double z0, z1;       /* linear: the bottom and the top */
+	double f0, f1;       /* linear: the scale at the bottom and the top */
+	double angle;        /* rotate: degrees swept from +x */
+} osc_extrude;
+
 /* A '%' part being measured: where to come back to if it fails. */
 typedef struct osc_bmark {
 	int32_t ni;          /* its node */
 	size_t nbframe, nkid, nxf;  /* the stacks when it began */
+	osc_extrude ext;     /* and the extrusion */
 } osc_bmark;
 
 /* An axis-aligned box; empty when lo > hi on some axis. */
@@ -137,8 +157,15 @@ enum { NS_SOLID = 1, NS_ROOTED = 2 };
  * is: the empty set). */
 #define NOTHING ((vc_solid)-1)
 
+/* A construct vecino refused: its node, and what of it (NULL: all). */
+typedef struct osc_refusal {
+	int32_t ni;
+	const char *why;
+} osc_refusal;
+
 typedef struct osc_parser {
 	vc_scene *scene;
+	vc_openscad_options opt;
 	const char *file;             /* the name in error places */
 	/* lexer */
 	const char *p, *end;          /* the unread rest of the text */
@@ -172,6 +199,10 @@ typedef struct osc_parser {
 	osc_visit *fwalk; size_t nfwalk, fwalksize;  /* framing visits to come */
 	osc_box frame;                /* everything OpenSCAD would frame */
 	int64_t objects;
+	osc_refusal *refused; size_t nrefused, refusedsize;
+	osc_extrude ext;              /* the extrusion being built */
+	double *pt; size_t npt, ptsize;  /* 2D points (x, y pairs): polygons */
+	struct osc_piece *piece; size_t npiece, piecesize;  /* shape2d.c */
 } osc_parser;
 
 /* What a .scad source instead of a CSG export is told. */
@@ -179,7 +210,8 @@ typedef struct osc_parser {
 
 /* The constructs vecino builds (osc_construct). */
 enum { K_SPHERE, K_CUBE, K_CYLINDER, K_MULTMATRIX, K_COLOR, K_UNION,
-       K_DIFFERENCE, K_INTERSECTION, K_OTHER };
+       K_DIFFERENCE, K_INTERSECTION, K_RENDER, K_CIRCLE, K_SQUARE,
+       K_POLYGON, K_LINEAR_EXTRUDE, K_ROTATE_EXTRUDE, K_OTHER };
 
 /* The parameters of a construct: names in order, the first npos of them
  * also positional. */
@@ -204,6 +236,13 @@ vc_status osc_no_memory(osc_parser *P);
 vc_status osc_relay(osc_parser *P, vc_status st, const osc_node *nd);
 /* The token as messages show it. */
 char *osc_show_token(const osc_token *t, char *buf, size_t size);
+/* A warning through the options' callback. */
+void osc_warn(osc_parser *P, int line, int col, const char *fmt, ...);
+/* Node ni refused (why: NULL, or what of it); the build goes on. */
+vc_status osc_refuse(osc_parser *P, int32_t ni, const char *why);
+/* The refused constructs reported: warnings, then one error naming them
+ * all unless the options skip them. */
+vc_status osc_refusals(osc_parser *P);
 
 /* ---- lex.c ------------------------------------------------------------ */
 
@@ -236,8 +275,15 @@ vc_status osc_get_bool(osc_parser *P, const osc_node *nd, const char *pname,
                        int32_t vi, int *out);
 /* The numbers of vector vi, when it is a vector of n finite numbers. */
 int osc_get_numbers(const osc_parser *P, int32_t vi, int n, double *out);
+/* r = 1 or d, > 0 (sphere, circle). */
+vc_status osc_get_radius(osc_parser *P, const osc_node *nd, double *r);
+/* One number for all n axes or a vector of n; what is the message. */
+vc_status osc_get_sizes(osc_parser *P, const osc_node *nd, int32_t vi, int n,
+                        double *out, const char *what);
 /* The K_* of a node. */
 int osc_construct(const osc_node *nd);
+/* Whether the node is a transform of the .scad language (rotate...). */
+int osc_scad_transform(const osc_node *nd);
 
 /* ---- build.c ---------------------------------------------------------- */
 
@@ -255,6 +301,46 @@ int osc_fragments(const osc_parser *P, const osc_node *nd, double r);
  * OpenSCAD's circle. */
 void osc_circle_extremes(int n, double ext[4]);
 
+/* Whether node nd's circle of radius r is built as OpenSCAD's polygon of
+ * *n sides (the options' facets rule) rather than the true circle. */
+int osc_polygonal(const osc_parser *P, const osc_node *nd, double r, int *n);
+
+/* ---- facets.c --------------------------------------------------------- */
+
+/* The solid between z0 and z1 whose section at z is the convex polygon
+ * pts (n x, y pairs, counter-clockwise) scaled about the z axis by f0 at
+ * z0 to f1 at z1, linearly (each side a plane): a prism, a frustum or a
+ * pyramid. */
+vc_status osc_prism(osc_parser *P, const osc_node *nd, const double *pts,
+                    int n, double z0, double z1, double f0, double f1,
+                    vc_solid *out);
+/* OpenSCAD's sphere of radius r and n fragments: the convex polyhedron
+ * of its rings, from planes. */
+vc_status osc_poly_sphere(osc_parser *P, const osc_node *nd, double r, int n,
+                          vc_solid *out);
+/* The unit circle's n vertices, counter-clockwise from +x, into pts. */
+void osc_circle_points(int n, double *pts);
+
+/* ---- shape2d.c -------------------------------------------------------- */
+
+/* circle, square, polygon: built inside an extrusion. */
+vc_status osc_build_shape(osc_parser *P, int32_t ni);
+
+/* ---- extrude.c -------------------------------------------------------- */
+
+/* An extrusion node, before its children (*refused: it is nothing, and
+ * has none), and after them. */
+vc_status osc_extrude_begin(osc_parser *P, int32_t ni, int *refused);
+vc_status osc_extrude_end(osc_parser *P, int32_t ni);
+/* The solid the extrusion makes of the convex polygon pts (n x, y
+ * pairs in its frame, counter-clockwise). */
+vc_status osc_sweep_convex(osc_parser *P, const osc_node *nd,
+                           const double *pts, int n, vc_solid *out);
+/* ... and of the disc of radius r carried by the 2D map m (x' = m0 x +
+ * m1 y + m2, y' = m3 x + m4 y + m5): linear extrusions only. */
+vc_status osc_sweep_disc(osc_parser *P, const osc_node *nd, double r,
+                         const double m[6], vc_solid *out);
+
 /* ---- frame.c ---------------------------------------------------------- */
 
 void osc_box_empty(osc_box *b);
@@ -264,6 +350,9 @@ void osc_box_intersect(osc_box *b, const osc_box *c);
 void osc_mat_mul(double r[12], const double a[12], const double b[12]);
 /* The world matrix of the node being built. */
 const double *osc_world(const osc_parser *P);
+/* Pushes a node's matrix m and the world matrix w of its children on
+ * P->xf (24 doubles); its end pops them. */
+vc_status osc_push_xf(osc_parser *P, const double m[12], const double w[12]);
 /* The local box lo..hi carried to the world, corner by corner. */
 void osc_frame_box(const osc_parser *P, const double lo[3],
                    const double hi[3], osc_box *b);

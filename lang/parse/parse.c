@@ -44,9 +44,17 @@ VC_API vc_status vc_scene_parse(vc_scene *scene, const char *text, size_t len,
 	return st;
 }
 
+/* vc_scene_parse() as lex_parse_file() calls it (no options). */
+static vc_status parse_text(vc_scene *scene, const char *text, size_t len,
+                            const char *name, const void *ctx)
+{
+	(void)ctx;
+	return vc_scene_parse(scene, text, len, name);
+}
+
 VC_API vc_status vc_scene_parse_file(vc_scene *scene, FILE *f,
                                      const char *name)
 {
 	return lex_parse_file(scene, f, name, PARSE_MAXINPUT, "scene",
-	                      vc_scene_parse);
+	                      parse_text, NULL);
 }

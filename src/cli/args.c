@@ -17,7 +17,8 @@ enum {
 	OPT_FORMAT = 256, OPT_SHADOWS, OPT_NO_SHADOWS, OPT_AOV, OPT_INFO,
 	OPT_STATS, OPT_THREADS, OPT_TILE, OPT_HELP, OPT_VERSION, OPT_PNG16,
 	OPT_EYE, OPT_TARGET, OPT_UP, OPT_FOV, OPT_SCHEDULE,
-	OPT_INPUT_FORMAT, OPT_SWEEPS, OPT_INTERPOLATION
+	OPT_INPUT_FORMAT, OPT_SWEEPS, OPT_INTERPOLATION, OPT_SKIP_UNSUPPORTED,
+	OPT_FACETS
 };
 
 static const char usage_text[] =
@@ -32,6 +33,11 @@ static const char usage_text[] =
 "                       openscad: the same as --input-format FMT\n"
 "      --input-format F scn or openscad (default: openscad for a .csg\n"
 "                       scene, scn otherwise, and for standard input)\n"
+"      --skip-unsupported  OpenSCAD: render what vecino can, listing each\n"
+"                       construct left out (default: refuse the model)\n"
+"      --facets F       OpenSCAD's circles: auto (polygons when $fn asks for\n"
+"                       at most 12 sides), exact (true circles) or openscad\n"
+"                       (its polygons always)\n"
 "      --png16          16-bit linear PNG instead of 8-bit sRGB\n"
 "      --aov LIST       extra EXR channels: z, normal, id (comma-separated)\n"
 "      --shadows        cast shadows, whatever the scene says\n"
@@ -200,6 +206,8 @@ int cli_parse_args(int argc, char **argv, options *o)
 		{ "format", required_argument, NULL, OPT_FORMAT },
 		{ "input-format", required_argument, NULL, OPT_INPUT_FORMAT },
 		{ "png16", no_argument, NULL, OPT_PNG16 },
+		{ "skip-unsupported", no_argument, NULL, OPT_SKIP_UNSUPPORTED },
+		{ "facets", required_argument, NULL, OPT_FACETS },
 		{ "aov", required_argument, NULL, OPT_AOV },
 		{ "shadows", no_argument, NULL, OPT_SHADOWS },
 		{ "no-shadows", no_argument, NULL, OPT_NO_SHADOWS },
@@ -252,6 +260,17 @@ int cli_parse_args(int argc, char **argv, options *o)
 				return cli_usage_error("unknown input format '%s' (scn or openscad)", optarg);
 			break;
 		case OPT_PNG16: o->png16 = 1; break;
+		case OPT_SKIP_UNSUPPORTED: o->skip_unsupported = 1; break;
+		case OPT_FACETS:
+			if (!strcmp(optarg, "auto"))
+				o->facets = VC_FACETS_AUTO;
+			else if (!strcmp(optarg, "exact"))
+				o->facets = VC_FACETS_EXACT;
+			else if (!strcmp(optarg, "openscad"))
+				o->facets = VC_FACETS_OPENSCAD;
+			else
+				return cli_usage_error("unknown facets '%s' (auto, exact or openscad)", optarg);
+			break;
 		case OPT_AOV:
 			if (!parse_aov(optarg, o))
 				return cli_usage_error("bad AOV list '%s' (z, normal, id)", optarg);

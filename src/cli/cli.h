@@ -42,6 +42,8 @@ typedef struct options {
 	int auto_schedule;
 	double eye[3], target[3], up[3], fov;
 	int have_eye, have_target, have_up, have_fov;
+	int skip_unsupported;   /* OpenSCAD: render the rest, listing them */
+	vc_facets facets;       /* OpenSCAD: circles as polygons or true */
 } options;
 
 /* ---- args.c ------------------------------------------------------------ */

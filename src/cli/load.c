@@ -44,6 +44,14 @@ static vc_status apply_size(vc_scene *s, const options *o)
 	                    o->height ? o->height : info.height);
 }
 
+/* The OpenSCAD reader's warnings, as the errors are printed. */
+static void print_warning(void *ctx, const char *file, int line, int col,
+                          const char *message)
+{
+	(void)ctx;
+	fprintf(stderr, "%s:%d:%d: warning: %s\n", file, line, col, message);
+}
+
 int cli_load_scene(const options *o, vc_scene **out)
 {
 	*out = NULL;
@@ -75,8 +83,13 @@ int cli_load_scene(const options *o, vc_scene **out)
 	int input = o->input;
 	if (input == IN_AUTO)
 		input = o->scene && cli_ends_with(o->scene, ".csg") ? IN_OPENSCAD : IN_SCN;
+	vc_openscad_options oo;
+	vc_openscad_options_default(&oo);
+	oo.skip_unsupported = o->skip_unsupported;
+	oo.facets = o->facets;
+	oo.warn = print_warning;
 	errno = 0;
-	vc_status st = input == IN_OPENSCAD ? vc_scene_parse_openscad_file(s, in, name)
+	vc_status st = input == IN_OPENSCAD ? vc_scene_parse_openscad_file_v2(s, in, name, &oo)
 	                                    : vc_scene_parse_file(s, in, name);
 	int read_err = st == VC_ERR_IO && ferror(in) ? errno : 0;
 	if (in != stdin)

@@ -1,0 +1,351 @@
+/*
+ * extrude.c - linear_extrude and rotate_extrude: their arguments, the
+ * frame their 2D children are built in, and the solid each convex
+ * polygon or disc of those children sweeps.
+ *
+ * A linear extrusion scaled by s about the z axis sweeps each side of a
+ * polygon into a plane (the side at the bottom and the same side scaled
+ * at the top are parallel), so a convex polygon makes a prism or a
+ * frustum of planes and a disc a cylinder or a cone, sheared when it is
+ * off the axis.  A revolution sweeps each side of a convex profile into
+ * a cone, a cylinder or a plane: the profile is the intersection of its
+ * sides' half-planes, and its revolution the intersection of their
+ * revolutions, each made finite inside the cylinder that bounds the
+ * profile.  twist and a scale that differs between x and y make curved
+ * sides: they are refused.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "osc.h"
+
+static const osc_params params_linear = {
+	{ "height", "center", "convexity", "twist", "slices", "scale", "v" }, 1
+};
+static const osc_params params_rotate = { { "angle", "convexity" }, 0 };
+
+/* linear_extrude(height = 100, center, convexity, twist, slices, scale =
+ * 1 | [x, y]) or rotate_extrude(angle = 360, convexity): P->ext, and the
+ * frame of its children.  *refused when the arguments ask for what
+ * vecino cannot build exactly (the node is then nothing). */
+vc_status osc_extrude_begin(osc_parser *P, int32_t ni, int *refused)
+{
+	static const double id[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
+	const osc_node *nd = &P->node[ni];
+	const int kind = osc_construct(nd);
+	int32_t v[OSC_MAXPARAM];
+	vc_status st;
+	*refused = 0;
+	if (P->ext.ni >= 0)
+		return osc_error(P, VC_ERR_SYNTAX, nd->line, nd->col,
+		                 NAMEF ": a 3D object inside %s", NAMEA(nd),
+		                 P->ext.kind == K_LINEAR_EXTRUDE ? "linear_extrude"
+		                                                 : "rotate_extrude");
+	osc_extrude e = { ni, kind, 0, 100, 1, 1, 360 };
+	if (kind == K_LINEAR_EXTRUDE) {
+		double h = 100, twist = 0, slices = 1, scale[2] = { 1, 1 };
+		int center = 0;
+		if ((st = osc_bind(P, nd, &params_linear, v)) != VC_OK
+		    || (st = osc_get_number(P, nd, "height", v[0], &h)) != VC_OK
+		    || (st = osc_get_bool(P, nd, "center", v[1], &center)) != VC_OK
+		    || (st = osc_get_number(P, nd, "twist", v[3], &twist)) != VC_OK
+		    || (st = osc_get_number(P, nd, "slices", v[4], &slices)) != VC_OK
+		    || (st = osc_get_sizes(P, nd, v[5], 2, scale,
+		                           "'scale' must be a number or [x, y]")) != VC_OK)
+			return st;
+		if (!(h > 0))
+			return osc_error(P, VC_ERR_RANGE, nd->line, nd->col,
+			                 "linear_extrude: height must be > 0");
+		if (!(scale[0] >= 0 && scale[1] >= 0))
+			return osc_error(P, VC_ERR_RANGE, nd->line, nd->col,
+			                 "linear_extrude: scale must be >= 0");
+		/* slices only approximate what twist curves: without it the
+		 * sides are planes whatever the count */
+		if (twist != 0 || scale[0] != scale[1]) {
+			*refused = 1;
+			return osc_refuse(P, ni, twist != 0 ? "with twist (curved sides)"
+			                  : "with different x and y scales (curved sides)");
+		}
+		e.z0 = center ? -h / 2 : 0;
+		e.z1 = e.z0 + h;
+		e.f1 = scale[0];
+	} else {
+		if ((st = osc_bind(P, nd, &params_rotate, v)) != VC_OK
+		    || (st = osc_get_number(P, nd, "angle", v[0], &e.angle)) != VC_OK)
+			return st;
+		if (e.angle == 0)
+			return osc_error(P, VC_ERR_RANGE, nd->line, nd->col,
+			                 "rotate_extrude: angle must not be 0");
+		e.angle = fmax(-360, fmin(360, e.angle));
+	}
+	if ((st = osc_push_xf(P, id, id)) != VC_OK)
+		return st;
+	P->ext = e;
+	return VC_OK;
+}
+
+/* The wedge of angles from s through s + sweep degrees (0 < sweep < 360)
+ * about the z axis: two vertical half-spaces, met below 180 degrees,
+ * joined above. */
+static vc_status wedge(osc_parser *P, const osc_node *nd, double s,
+                       double sweep, vc_solid *out)
+{
+	const double e = s + sweep;
+	const double n0[3] = { osc_sin_deg(s), -osc_cos_deg(s), 0 };
+	const double n1[3] = { -osc_sin_deg(e), osc_cos_deg(e), 0 };
+	vc_solid h[2];
+	vc_status st;
+	if ((st = vc_halfspace(P->scene, n0, 0, &h[0])) != VC_OK
+	    || (st = vc_halfspace(P->scene, n1, 0, &h[1])) != VC_OK
+	    || (st = vc_csg_n(P->scene, sweep <= 180 ? VC_INTERSECTION : VC_UNION,
+	                      h, 2, out)) != VC_OK)
+		return osc_relay(P, st, nd);
+	return VC_OK;
+}
+
+/* The box of the revolution of the profile box b (x the radius, y the
+ * height) over the extrusion's angle. */
+static void revolved_box(const osc_parser *P, const osc_box *b, double lo[3],
+                         double hi[3])
+{
+	const double rmax = fmax(fabs(b->lo[0]), fabs(b->hi[0]));
+	const double rmin = fmax(b->lo[0], 0);
+	const double a = P->ext.angle, s = fmin(0, a), e = fmax(0, a);
+	lo[2] = b->lo[1], hi[2] = b->hi[1];
+	lo[0] = lo[1] = HUGE_VAL;
+	hi[0] = hi[1] = -HUGE_VAL;
+	for (int k = 0; k < 4 + 8; k++) {
+		/* the ends at both radii, and the outer circle on each axis
+		 * inside the sweep */
+		double ang, r;
+		if (k < 4) {
+			ang = k & 1 ? e : s, r = k & 2 ? rmax : rmin;
+		} else {
+			ang = 90.0 * (k - 8);
+			r = rmax;
+			if (!(ang >= s && ang <= e))
+				continue;
+		}
+		const double x = r * osc_cos_deg(ang), y = r * osc_sin_deg(ang);
+		lo[0] = fmin(lo[0], x), hi[0] = fmax(hi[0], x);
+		lo[1] = fmin(lo[1], y), hi[1] = fmax(hi[1], y);
+	}
+}
+
+/* After the children: P->result is in the extrusion's frame already;
+ * its box is the 2D one swept; a partial revolution is cut to its
+ * wedge. */
+vc_status osc_extrude_end(osc_parser *P, int32_t ni)
+{
+	const osc_node *nd = &P->node[ni];
+	const osc_extrude e = P->ext;
+	vc_status st;
+	P->nxf -= 2;
+	P->ext.ni = -1;
+	if (!P->has)
+		return VC_OK;
+	const osc_box b = P->resbox;
+	double lo[3], hi[3];
+	if (e.kind == K_LINEAR_EXTRUDE) {
+		for (int i = 0; i < 2; i++) {
+			lo[i] = fmin(fmin(b.lo[i] * e.f0, b.lo[i] * e.f1),
+			             fmin(b.hi[i] * e.f0, b.hi[i] * e.f1));
+			hi[i] = fmax(fmax(b.lo[i] * e.f0, b.lo[i] * e.f1),
+			             fmax(b.hi[i] * e.f0, b.hi[i] * e.f1));
+		}
+		lo[2] = e.z0, hi[2] = e.z1;
+	} else {
+		revolved_box(P, &b, lo, hi);
+	}
+	osc_frame_box(P, lo, hi, &P->resbox);
+	if (P->ghost || e.kind != K_ROTATE_EXTRUDE || fabs(e.angle) >= 360)
+		return VC_OK;
+	vc_solid w, k[2];
+	if ((st = wedge(P, nd, fmin(0, e.angle), fabs(e.angle), &w)) != VC_OK)
+		return st;
+	k[0] = P->result, k[1] = w;
+	if ((st = vc_csg_n(P->scene, VC_INTERSECTION, k, 2, &P->result)) != VC_OK)
+		return osc_relay(P, st, nd);
+	return VC_OK;
+}
+
+/* A solid of revolution about z, into list[*n]: the cylinder of radius r
+ * or the frustum of radii r0 at z0 and r1 at z1. */
+static vc_status round_solid(osc_parser *P, const osc_node *nd, double z0,
+                             double z1, double r0, double r1, vc_solid *list,
+                             int *n)
+{
+	const double a[3] = { 0, 0, z0 }, b[3] = { 0, 0, z1 };
+	vc_status st = r0 == r1 ? vc_cylinder(P->scene, a, b, r0, &list[*n])
+	                        : vc_cone(P->scene, a, b, r0, r1, &list[*n]);
+	if (st != VC_OK)
+		return osc_relay(P, st, nd);
+	(*n)++;
+	return VC_OK;
+}
+
+/* The revolution of {r <= re(z)}, re(z) = (c - nz z) / nr, inside the
+ * cylinder of radius R over [zlo, zhi], into list[*n] (one solid, or the
+ * union of a frustum and a cylinder): a frustum of the edge's cone up to
+ * where it reaches 2 R, and beyond it, where re exceeds R, the whole
+ * cylinder, the two overlapping so that no face of either lies inside
+ * the other.  *all when it is the whole cylinder, *none when empty. */
+static vc_status inner_region(osc_parser *P, const osc_node *nd, double nr,
+                              double nz, double c, double R, double zlo,
+                              double zhi, vc_solid *list, int *n, int *all,
+                              int *none)
+{
+	const double eps = 1e-12 * (R + fabs(zlo) + fabs(zhi));
+	const double ra = (c - nz * zlo) / nr, rb = (c - nz * zhi) / nr;
+	*all = *none = 0;
+	if (ra >= R - eps && rb >= R - eps) {
+		*all = 1;
+		return VC_OK;
+	}
+	if (ra <= eps && rb <= eps) {
+		*none = 1;
+		return VC_OK;
+	}
+	if (nz == 0)
+		return round_solid(P, nd, zlo, zhi, ra, ra, list, n);
+	/* z where re is 0, R and 2 R; re grows with z when up */
+	const int up = rb > ra;
+	const double z0 = c / nz, zR = (c - nr * R) / nz, z2 = (c - 2 * nr * R) / nz;
+	double fa = up ? fmax(zlo, z0) : zlo, fb = up ? zhi : fmin(zhi, z0);
+	if (up && z2 < fb)
+		fb = z2;
+	if (!up && z2 > fa)
+		fa = z2;
+	const double r0 = fmax(0, (c - nz * fa) / nr), r1 = fmax(0, (c - nz * fb) / nr);
+	vc_solid parts[2];
+	int k = 0;
+	vc_status st;
+	if (fb - fa > eps && (st = round_solid(P, nd, fa, fb, r0, r1, parts, &k)) != VC_OK)
+		return st;
+	const double ca = up ? fmax(zlo, zR) : zlo, cb = up ? zhi : fmin(zhi, zR);
+	if ((up ? fb < zhi : fa > zlo) && cb - ca > eps
+	    && (st = round_solid(P, nd, ca, cb, R, R, parts, &k)) != VC_OK)
+		return st;
+	if (k == 0) {
+		*none = 1;
+		return VC_OK;
+	}
+	list[*n] = parts[0];
+	if (k == 2 && (st = vc_csg_n(P->scene, VC_UNION, parts, 2, &list[*n])) != VC_OK)
+		return osc_relay(P, st, nd);
+	(*n)++;
+	return VC_OK;
+}
+
+/* The revolution of the convex profile pts (x the radius >= 0, y the
+ * height): the cylinder that bounds it, cut by each side's revolution,
+ * a cone region kept (a side facing away from the axis) or taken away
+ * (facing it), or a plane (a flat side). */
+static vc_status revolve(osc_parser *P, const osc_node *nd, const double *pts,
+                         int n, vc_solid *out)
+{
+	double R = 0, zlo = HUGE_VAL, zhi = -HUGE_VAL;
+	for (int i = 0; i < n; i++) {
+		if (pts[2 * i] < -1e-9 * (1 + fabs(pts[2 * i + 1])))
+			return osc_error(P, VC_ERR_RANGE, nd->line, nd->col,
+			                 "rotate_extrude: the profile must not cross "
+			                 "the axis (every x >= 0)");
+		R = fmax(R, pts[2 * i]);
+		zlo = fmin(zlo, pts[2 * i + 1]);
+		zhi = fmax(zhi, pts[2 * i + 1]);
+	}
+	*out = NOTHING;
+	if (!(R > 0 && zhi > zlo))
+		return VC_OK;
+	vc_solid *keep = malloc(2 * ((size_t)n + 2) * sizeof *keep);
+	if (!keep)
+		return osc_no_memory(P);
+	vc_solid *cut = keep + n + 2;
+	int nkeep = 0, ncut = 0, empty = 0;
+	vc_status st = round_solid(P, nd, zlo, zhi, R, R, keep, &nkeep);
+	for (int i = 0; i < n && st == VC_OK && !empty; i++) {
+		const double *a = pts + 2 * i, *b = pts + 2 * ((i + 1) % n);
+		double nr = b[1] - a[1], nz = a[0] - b[0];
+		const double len = sqrt(nr * nr + nz * nz);
+		nr /= len, nz /= len;
+		const double c = nr * a[0] + nz * a[1];
+		if (fabs(nr) < 1e-12) {
+			/* flat: a plane, unless it is the bounding cylinder's cap */
+			const double zc = c / nz;
+			if (zc > zlo && zc < zhi) {
+				const double nn[3] = { 0, 0, nz > 0 ? 1 : -1 };
+				if ((st = vc_halfspace(P->scene, nn, nz > 0 ? zc : -zc,
+				                       &keep[nkeep])) != VC_OK)
+					st = osc_relay(P, st, nd);
+				nkeep++;
+			}
+			continue;
+		}
+		int all, none;
+		if (nr > 0) {
+			st = inner_region(P, nd, nr, nz, c, R, zlo, zhi, keep, &nkeep,
+			                  &all, &none);
+			empty = none;
+		} else {
+			st = inner_region(P, nd, nr, nz, c, R, zlo, zhi, cut, &ncut,
+			                  &all, &none);
+			empty = all;
+		}
+	}
+	if (st == VC_OK && !empty
+	    && (st = vc_csg_n(P->scene, VC_INTERSECTION, keep, (size_t)nkeep,
+	                      out)) != VC_OK)
+		st = osc_relay(P, st, nd);
+	if (st == VC_OK && !empty && ncut > 0) {
+		cut[-1] = *out;  /* the slot before cut[] is free: nkeep <= n + 1 */
+		if ((st = vc_csg_n(P->scene, VC_DIFFERENCE, cut - 1, (size_t)ncut + 1,
+		                   out)) != VC_OK)
+			st = osc_relay(P, st, nd);
+	}
+	if (empty)
+		*out = NOTHING;
+	free(keep);
+	return st;
+}
+
+vc_status osc_sweep_convex(osc_parser *P, const osc_node *nd,
+                           const double *pts, int n, vc_solid *out)
+{
+	if (P->ext.kind == K_ROTATE_EXTRUDE)
+		return revolve(P, nd, pts, n, out);
+	return osc_prism(P, nd, pts, n, P->ext.z0, P->ext.z1, P->ext.f0,
+	                 P->ext.f1, out);
+}
+
+/* The disc carried by m and scaled by f(z) about the axis: the cone of
+ * radii r f0, r f1 on the axis, then x, y <- A (x, y) + f(z) t, which is
+ * affine in x, y and z. */
+vc_status osc_sweep_disc(osc_parser *P, const osc_node *nd, double r,
+                         const double m[6], vc_solid *out)
+{
+	const osc_extrude *e = &P->ext;
+	const double k = (e->f1 - e->f0) / (e->z1 - e->z0);
+	const double a[3] = { 0, 0, e->z0 }, b[3] = { 0, 0, e->z1 };
+	vc_solid s;
+	vc_status st;
+	*out = NOTHING;
+	if (e->f0 == 0 && e->f1 == 0)
+		return VC_OK;
+	st = e->f0 == e->f1 ? vc_cylinder(P->scene, a, b, r * e->f0, &s)
+	                    : vc_cone(P->scene, a, b, r * e->f0, r * e->f1, &s);
+	if (st != VC_OK)
+		return osc_relay(P, st, nd);
+	const double t = e->f0 - k * e->z0;
+	const double M[12] = { m[0], m[1], k * m[2], t * m[2],
+	                       m[3], m[4], k * m[5], t * m[5],
+	                       0, 0, 1, 0 };
+	st = vc_transform(P->scene, s, M, out);
+	if (st == VC_ERR_RANGE) {
+		osc_warn(P, nd->line, nd->col, "circle: flattened to nothing by "
+		         "a singular matrix, left out");
+		*out = NOTHING;
+		return VC_OK;
+	}
+	return st == VC_OK ? VC_OK : osc_relay(P, st, nd);
+}

@@ -1,0 +1,110 @@
+/*
+ * facets.c - OpenSCAD's polygonal solids built exactly from planes: the
+ * prism, frustum or pyramid whose sections are one convex polygon scaled
+ * along z (a cylinder of few fragments, a linear extrusion), and the
+ * convex polyhedron of OpenSCAD's sphere.
+ */
+#include <math.h>
+#include <stdlib.h>
+
+#include "osc.h"
+
+/* The unit circle's n vertices at 360 j / n degrees, as OpenSCAD places
+ * them. */
+void osc_circle_points(int n, double *pts)
+{
+	for (int j = 0; j < n; j++) {
+		pts[2 * j] = osc_cos_deg(360.0 * j / n);
+		pts[2 * j + 1] = osc_sin_deg(360.0 * j / n);
+	}
+}
+
+/* The half-space n . p <= c with n scaled to unit length (so that equal
+ * planes of different solids merge alike), into kids[*k]. */
+static vc_status plane(osc_parser *P, const osc_node *nd, double nx,
+                       double ny, double nz, double c, vc_solid *kids,
+                       int *k)
+{
+	const double len = sqrt(nx * nx + ny * ny + nz * nz);
+	const double n[3] = { nx / len, ny / len, nz / len };
+	vc_status st = vc_halfspace(P->scene, n, c / len, &kids[*k]);
+	if (st != VC_OK)
+		return osc_relay(P, st, nd);
+	(*k)++;
+	return VC_OK;
+}
+
+/* The intersection of kids[0 .. k - 1] into *out; frees kids. */
+static vc_status meet(osc_parser *P, const osc_node *nd, vc_solid *kids,
+                      int k, vc_status st, vc_solid *out)
+{
+	if (st == VC_OK && (st = vc_csg_n(P->scene, VC_INTERSECTION, kids,
+	                                  (size_t)k, out)) != VC_OK)
+		st = osc_relay(P, st, nd);
+	free(kids);
+	return st;
+}
+
+/* Each side through edge (a, b) at z0 and the same edge scaled at z1 is
+ * a plane: n . (x, y) <= c f(z) with f linear in z, n the edge's outward
+ * normal and c = n . a. */
+vc_status osc_prism(osc_parser *P, const osc_node *nd, const double *pts,
+                    int n, double z0, double z1, double f0, double f1,
+                    vc_solid *out)
+{
+	vc_solid *kids = malloc(((size_t)n + 2) * sizeof *kids);
+	if (!kids)
+		return osc_no_memory(P);
+	const double k = (f1 - f0) / (z1 - z0);
+	vc_status st = VC_OK;
+	int nk = 0;
+	for (int i = 0; i < n && st == VC_OK; i++) {
+		const double *a = pts + 2 * i, *b = pts + 2 * ((i + 1) % n);
+		const double nx = b[1] - a[1], ny = a[0] - b[0];
+		const double c = nx * a[0] + ny * a[1];
+		st = plane(P, nd, nx, ny, -c * k, c * (f0 - k * z0), kids, &nk);
+	}
+	if (st == VC_OK)
+		st = plane(P, nd, 0, 0, 1, z1, kids, &nk);
+	if (st == VC_OK)
+		st = plane(P, nd, 0, 0, -1, -z0, kids, &nk);
+	return meet(P, nd, kids, nk, st, out);
+}
+
+/* OpenSCAD's sphere: (n + 1) / 2 rings of n vertices, ring i at the polar
+ * angle 180 (i + 0.5) / rings, every ring at the same azimuths; its faces
+ * are the two end rings and the trapezoids between neighbouring rings. */
+vc_status osc_poly_sphere(osc_parser *P, const osc_node *nd, double r, int n,
+                          vc_solid *out)
+{
+	const int rings = (n + 1) / 2;
+	vc_solid *kids = malloc(((size_t)n * (size_t)(rings - 1) + 2)
+	                        * sizeof *kids);
+	if (!kids)
+		return osc_no_memory(P);
+	vc_status st = VC_OK;
+	int nk = 0;
+	const double ztop = r * osc_cos_deg(180 * 0.5 / rings);
+	st = plane(P, nd, 0, 0, 1, ztop, kids, &nk);
+	if (st == VC_OK)
+		st = plane(P, nd, 0, 0, -1, ztop, kids, &nk);
+	for (int i = 0; i + 1 < rings && st == VC_OK; i++) {
+		const double p0 = 180 * (i + 0.5) / rings, p1 = 180 * (i + 1.5) / rings;
+		const double r0 = r * osc_sin_deg(p0), z0 = r * osc_cos_deg(p0);
+		const double r1 = r * osc_sin_deg(p1), z1 = r * osc_cos_deg(p1);
+		for (int j = 0; j < n && st == VC_OK; j++) {
+			/* the plane through the trapezoid's edge on ring i and the
+			 * parallel one on ring i + 1, facing out: its normal is
+			 * radial at the mid-azimuth */
+			const double am = 360.0 * (j + 0.5) / n;
+			const double half = cos(3.14159265358979323846 / n);
+			const double cx = osc_cos_deg(am), cy = osc_sin_deg(am);
+			/* distances of the two edges from the axis, along (cx, cy) */
+			const double d0 = r0 * half, d1 = r1 * half;
+			/* normal (cx t, cy t, u) with t (d1 - d0) + u (z1 - z0) = 0 */
+			const double t = z0 - z1, u = d1 - d0;
+			st = plane(P, nd, cx * t, cy * t, u, t * d0 + u * z0, kids, &nk);
+		}
+	}
+	return meet(P, nd, kids, nk, st, out);
+}
