@@ -103,11 +103,21 @@ bench: all $(BUILD)/bench
 	    -d tests/bench $(BENCH_SCENES)
 	gnuplot tests/bench/speed_error.gp
 	@echo "wrote tests/bench/results.md, results.csv, speed_error.png"
+	$(MAKE) --no-print-directory bench-compile
 
 # vecino against POV-Ray on the paper's objects (tests/bench/peer.sh).
 bench-peer: all
 	@sh .ci/install-deps povray imagemagick bc
 	VECINO=$(BUILD)/vecino sh tests/bench/peer.sh tests/bench
+
+# Compile growth (tests/bench/compile.sh): parse + compile time of 10^3 to
+# 10^6 primitives per family, COMPILE_OLD (built in a git worktree) and
+# this tree in one run; writes tests/bench/compile.md and compile.csv.
+COMPILE_OLD ?= 361ec01
+.PHONY: bench-compile
+bench-compile: all
+	sh tests/bench/compile.sh -r $(COMPILE_OLD) -t $(BUILD)/compile-old \
+	    $(BUILD)/vecino tests/bench
 
 deps:
 	@sh .ci/install-deps
