@@ -368,6 +368,11 @@ typedef struct vc_level_stats {
 	                                   is empty: background without a ray */
 	uint64_t sweep_retraces;        /* pixels a correction sweep traced
 	                                   again (on the last level's row) */
+	uint64_t block_tests;           /* block certificates tried (level
+	                                   0: before the levels) */
+	uint64_t block_certified;       /* points whose block's certificate
+	                                   settled them (counted in certified
+	                                   too) */
 } vc_level_stats;
 
 /* Per-region CSG pruning: how big the trees the rays walked were. */

@@ -91,25 +91,30 @@ static void store_miss(const tile_job *job, worker *wk, const where *at)
 	wk->lit[at->li] = 0;
 }
 
-/* Stores a hit whose point p and outward normal n are known. */
+/* Stores a hit whose point p and outward normal n are known, on a face of
+ * primitive owner (-1: not known). */
 static void store_hit_at(const tile_job *job, worker *wk, const where *at,
                          const double p[3], const double n[3],
-                         const double d[3], const csg_hit *hit)
+                         const double d[3], const csg_hit *hit, int32_t owner)
 {
 	float rgb[3];
-	wk->lit[at->li] = shade_hit(job->s, &wk->w, &wk->shade, hit, p, n, d, rgb);
+	if (owner < 0)
+		owner = csg_owner(job->s, hit, p);
+	wk->lit[at->li] = shade_owned(job->s, &wk->w, &wk->shade, hit, owner, p,
+	                              n, d, rgb);
 	put_pixel(job->fb, at->gi, rgb, hit->t, n, hit->surf);
 	wk->id[at->li] = hit->surf;
 	wk->side[at->li] = hit->side;
 }
 
 static void store_hit(const tile_job *job, worker *wk, const where *at,
-                      const double o[3], const double d[3], const csg_hit *hit)
+                      const double o[3], const double d[3], const csg_hit *hit,
+                      int32_t owner)
 {
 	double p[3], n[3];
 	v3_madd(p, o, hit->t, d);
 	csg_normal(job->s, hit, p, n);
-	store_hit_at(job, wk, at, p, n, d, hit);
+	store_hit_at(job, wk, at, p, n, d, hit, owner);
 }
 
 /* The heavy algorithm for one point, on the tree of its region (set by
@@ -120,7 +125,7 @@ static void trace_exact(const tile_job *job, worker *wk, const where *at,
 	csg_hit hit;
 	if (csg_first_hit_primary(job->s, &wk->w, o, d, job->s->tol, INFINITY,
 	                          job->eye_in_positive, &hit))
-		store_hit(job, wk, at, o, d, &hit);
+		store_hit(job, wk, at, o, d, &hit, -1);
 	else
 		store_miss(job, wk, at);
 	wk->exact[at->li] = 1;
@@ -191,7 +196,7 @@ static void trace_neighbours(const tile_job *job, worker *wk, const where *at,
 			v3_madd(p, o, hit.t, d);
 			csg_normal(s, &hit, p, nr);
 			if ((v3_dot(nr, d) < 0) != job->eye_inside) {
-				store_hit_at(job, wk, at, p, nr, d, &hit);
+				store_hit_at(job, wk, at, p, nr, d, &hit, -1);
 				return;
 			}
 		}
@@ -215,7 +220,7 @@ static void trace_neighbours(const tile_job *job, worker *wk, const where *at,
 		v3_madd(p, o, hit.t, d);
 		csg_normal(s, &hit, p, g);
 		if ((v3_dot(g, d) < 0) != job->eye_inside) {
-			store_hit_at(job, wk, at, p, g, d, &hit);
+			store_hit_at(job, wk, at, p, g, d, &hit, -1);
 			return;
 		}
 	}
@@ -408,7 +413,7 @@ static void compute_exact(pyramid *py, const hood *hd, const where *at)
 			                  wk->pscratch, surf[i], o, d, &hit)) {
 				wk->cert_ok[si]++;
 				py->ls->certified++;
-				store_hit(job, wk, at, o, d, &hit);
+				store_hit(job, wk, at, o, d, &hit, -1);
 				wk->exact[at->li] = 1;
 				return;
 			}
@@ -501,9 +506,15 @@ static void compute(pyramid *py, int x, int y, const int dx[4],
 	const int *nb = hd.nb;
 	int nn = hd.nn;
 	where at = locate(py, x, y);
+	py->ls->points[py->alg]++;
+	if (wk->gen[at.li] != GEN_NONE) {
+		/* settled by its block's certificate before the levels */
+		py->ls->certified++;
+		py->ls->block_certified++;
+		return;
+	}
 	wk->gen[at.li] = py->step;
 	wk->exact[at.li] = 0;
-	py->ls->points[py->alg]++;
 	if (py->alg == VC_ALG_CERTIFIED) {
 		compute_exact(py, &hd, &at);
 		return;
@@ -622,6 +633,117 @@ static void coarse_level(pyramid *py, int stride, vc_tile_view *view)
 		else if (i == 0 || ids[i] != ids[i - 1])
 			view->surfaces++;
 	}
+}
+
+/* The block certificates (prune.h), before the levels of a schedule that
+ * is exact doubling throughout: each sub-tile, then each 4 x 4 block of a
+ * sub-tile that fails, tries the surfaces its coarse points saw; where one
+ * holds, every point of the rectangle takes that surface's entering root
+ * on its own ray, with no inclusion test.  The levels then skip those
+ * points and use them as neighbours. */
+
+/* The distinct surfaces, with the side each was hit from, of the coarse
+ * points of the square [x, x + n]^2 (clipped to the tile); at most 4. */
+static int coarse_surfaces(const pyramid *py, int x0, int y0, int n,
+                           int32_t out[4], uint8_t side[4])
+{
+	const worker *wk = py->wk;
+	int ns = 0, x1 = x0 + n < py->w ? x0 + n : py->w - 1;
+	int y1 = y0 + n < py->h ? y0 + n : py->h - 1;
+	for (int y = y0; y <= y1; y++)
+		for (int x = x0; x <= x1; x++) {
+			int li = y * py->w + x;
+			int32_t id = wk->id[li];
+			if (wk->gen[li] != 0 || id < 0)
+				continue;
+			int j = 0;
+			while (j < ns && (out[j] != id || side[j] != wk->side[li]))
+				j++;
+			if (j == ns && ns < 4) {
+				out[ns] = id;
+				side[ns++] = wk->side[li];
+			}
+		}
+	return ns;
+}
+
+/* Fills the points of [x0, x1] x [y0, y1] not computed yet with surf's
+ * root number root; a point whose ray finds another count of roots (it
+ * cannot, but the levels are there) is left to the levels. */
+static void fill_block(pyramid *py, int x0, int y0, int x1, int y1,
+                       int32_t surf, int root, uint8_t side, int32_t owner)
+{
+	worker *wk = py->wk;
+	const tile_job *job = py->job;
+	const vc_scene *s = job->s;
+	int want = s->surf[surf].kind == SURF_PLANE ? 1 : 2;
+	for (int y = y0; y <= y1; y++)
+		for (int x = x0; x <= x1; x++) {
+			where at = locate(py, x, y);
+			if (wk->gen[at.li] != GEN_NONE)
+				continue;
+			double o[3], d[3];
+			cam_ray(&job->cam, at.x, at.y, o, d);
+			wk->rays++;
+			cand *c = wk->w.cand;
+			if (csg_surface_cands(s, &wk->w, surf, o, d, s->tol, INFINITY, c, 0) !=
+			    want)
+				continue;
+			csg_hit hit = { c[root].t, surf, side };
+			store_hit(job, wk, &at, o, d, &hit, owner);
+			wk->exact[at.li] = 1;
+			wk->gen[at.li] = 0;
+		}
+}
+
+static bool certify_rect(pyramid *py, const sub_tree *t, int x0, int y0,
+                         int x1, int y1, const int32_t *cs, const uint8_t *cside,
+                         int nc)
+{
+	const tile_job *job = py->job;
+	if (t->n == 0 || t->n > CERTIFY_MAX_NODES)
+		return false;
+	prune_rect r = { py->x0 + x0, py->y0 + y0, py->x0 + x1, py->y0 + y1 };
+	for (int i = 0; i < nc; i++) {
+		/* a sphere or cylinder seen with the solid outside it: its far
+		 * wall, as a hole's */
+		int root = job->s->surf[cs[i]].kind != SURF_PLANE && cside[i] == 2;
+		uint8_t side;
+		int32_t owner;
+		py->ls->block_tests++;
+		if (prune_certify_block(job->s, job->prune, &job->cam, t->nodes, t->n,
+		                        py->wk->pscratch, cs[i], root, &r, &side,
+		                        &owner)) {
+			fill_block(py, x0, y0, x1, y1, cs[i], root, side, owner);
+			return true;
+		}
+	}
+	return false;
+}
+
+static void certify_blocks(pyramid *py)
+{
+	const worker *wk = py->wk;
+	int ks = (py->w + SUB_TILE - 1) / SUB_TILE;
+	for (int sy = 0; sy < py->h; sy += SUB_TILE)
+		for (int sx = 0; sx < py->w; sx += SUB_TILE) {
+			int32_t cs[4];
+			uint8_t cside[4];
+			int nc = coarse_surfaces(py, sx, sy, SUB_TILE, cs, cside);
+			if (nc == 0)
+				continue;
+			int ex = sx + SUB_TILE < py->w ? sx + SUB_TILE - 1 : py->w - 1;
+			int ey = sy + SUB_TILE < py->h ? sy + SUB_TILE - 1 : py->h - 1;
+			const sub_tree *t = &wk->sub[sy / SUB_TILE * ks + sx / SUB_TILE];
+			if (certify_rect(py, t, sx, sy, ex, ey, cs, cside, nc))
+				continue;
+			for (int by = sy; by <= ey; by += BLOCK)
+				for (int bx = sx; bx <= ex; bx += BLOCK)
+					certify_rect(py, region_of(py, bx, by), bx, by,
+					             bx + BLOCK - 1 < ex ? bx + BLOCK - 1 : ex,
+					             by + BLOCK - 1 < ey ? by + BLOCK - 1 : ey, cs,
+					             cside, nc);
+		}
 }
 
 static void count_tree(worker *wk, int k, int32_t n)
@@ -770,6 +892,8 @@ void dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
 	snapshot(wk, &t0);
 	vc_tile_view view;
 	coarse_level(&py, 1 << k, &view);
+	if (job->certify && sc.certified == k && !job->policy)
+		certify_blocks(&py);
 	add_since(wk, &t0, &wk->level[0]);
 	if (job->policy) {
 		view.levels = k;

@@ -102,6 +102,29 @@ static void box_corners(const double inv[12], const double lo[3],
 	}
 }
 
+/* A bound on the norm of a sphere's or cylinder's local map (the rows
+ * that its f reads): the largest eigenvalue of their Gram matrix, exact
+ * for two rows, by Gershgorin for three. */
+static double op_norm(const surface *sf)
+{
+	const double *m = sf->m;
+	int rows = sf->kind == SURF_CYLINDER ? 2 : 3;
+	double g[3][3];
+	for (int i = 0; i < rows; i++)
+		for (int j = 0; j < rows; j++)
+			g[i][j] = m[4 * i] * m[4 * j] + m[4 * i + 1] * m[4 * j + 1] +
+			          m[4 * i + 2] * m[4 * j + 2];
+	double lam = 0;
+	if (rows == 2) {
+		double h = 0.5 * (g[0][0] - g[1][1]);
+		lam = 0.5 * (g[0][0] + g[1][1]) + sqrt(h * h + g[0][1] * g[0][1]);
+	} else {
+		for (int i = 0; i < 3; i++)
+			lam = fmax(lam, fabs(g[i][0]) + fabs(g[i][1]) + fabs(g[i][2]));
+	}
+	return sqrt(lam) * (1 + 1e-9);
+}
+
 static double frobenius(const double m[12])
 {
 	double f = 0;
@@ -251,14 +274,16 @@ vc_status prune_setup(const vc_scene *s, const cam_basis *cam, prune_ctx *pc)
 	pc->fp = vc__alloc(s, sizeof(prune_rect) * (size_t)s->nnodes);
 	pc->gain = vc__alloc(s, sizeof(double) * (size_t)s->nsurf);
 	pc->feye = vc__alloc(s, sizeof(double) * (size_t)s->nsurf);
+	pc->lip = vc__alloc(s, sizeof(double) * (size_t)s->nsurf);
 	pc->nprims = s->nprims;
 	pc->convex = vc__alloc(s, (size_t)s->nprims);
-	if (!pc->fp || !pc->gain || !pc->feye || !pc->convex) {
+	if (!pc->fp || !pc->gain || !pc->feye || !pc->lip || !pc->convex) {
 		prune_free(s, pc);
 		return VC_ERR_NOMEM;
 	}
 	for (int32_t i = 0; i < s->nsurf; i++) {
 		pc->gain[i] = s->surf[i].kind == SURF_PLANE ? 1 : frobenius(s->surf[i].m);
+		pc->lip[i] = s->surf[i].kind == SURF_PLANE ? 1 : op_norm(&s->surf[i]);
 		pc->feye[i] = quad_eval(&s->surf[i], cam->eye);
 	}
 	for (int32_t i = 0; i < s->nprims; i++) {
@@ -291,11 +316,13 @@ void prune_free(const vc_scene *s, prune_ctx *pc)
 	vc__free(s, pc->fp, sizeof(prune_rect) * (size_t)pc->nnodes);
 	vc__free(s, pc->gain, sizeof(double) * (size_t)pc->nsurf);
 	vc__free(s, pc->feye, sizeof(double) * (size_t)pc->nsurf);
+	vc__free(s, pc->lip, sizeof(double) * (size_t)pc->nsurf);
 	vc__free(s, pc->convex, (size_t)pc->nprims);
 	pc->convex = NULL;
 	pc->fp = NULL;
 	pc->gain = NULL;
 	pc->feye = NULL;
+	pc->lip = NULL;
 }
 
 /* What node i simplifies to, PRUNE_EMPTY, a node below it, or i itself,
@@ -437,14 +464,29 @@ static bool entering_root(const vc_scene *s, csg_scratch *w, int32_t surf,
 	return true;
 }
 
-/* Primitive pr's inclusion mask at q (on surf, taken both ways) when
- * every other half-space decides q by a margin; 4 when one is too close
- * to call. */
-static unsigned robust_mask(const vc_scene *s, const prune_ctx *pc,
-                            const prim *pr, int32_t surf, const double q[3],
-                            double need)
+static inline double dmin(double a, double b)
+{
+	return b < a ? b : a;
+}
+
+static inline double dmax(double a, double b)
+{
+	return b > a ? b : a;
+}
+
+/* Primitive pr's inclusion mask (on surf, taken both ways) at every point
+ * of the hull of v[0..nv), which lies within rho of q, when every other
+ * half-space decides them by a margin, or one puts them out by a margin;
+ * 4 when that is too close to call.  A plane decides the hull when it
+ * decides its vertices, a sphere or cylinder when its vertices are inside
+ * or the ball outside (|L x|^2 - 1 changes by at most l rho (2 |L q| +
+ * l rho) over the ball, l the norm of L). */
+static unsigned hull_mask(const vc_scene *s, const prune_ctx *pc,
+                          const prim *pr, int32_t surf, const double (*v)[3],
+                          int nv, const double q[3], double rho, double need)
 {
 	unsigned mask = 3;
+	bool unsure = false;
 	for (int32_t j = 0; j < pr->count; j++) {
 		const surfref *r = &s->refs[pr->first + j];
 		if (r->surf == surf) {
@@ -452,15 +494,79 @@ static unsigned robust_mask(const vc_scene *s, const prune_ctx *pc,
 			continue;
 		}
 		const surface *sf = &s->surf[r->surf];
-		if (sf->kind == SURF_CONE)
-			return 4;
-		double f = quad_eval(sf, q);
-		if (!(fabs(f) >= need * pc->gain[r->surf]))
-			return 4;
-		if (r->sign * f > 0)
-			mask = 0;
+		if (sf->kind == SURF_CONE) {
+			unsure = true;
+			continue;
+		}
+		double f;
+		bool decided = true;
+		if (sf->kind == SURF_PLANE) {
+			f = quad_eval(sf, v[0]);
+			for (int k = 1; k < nv && decided; k++) {
+				double fk = quad_eval(sf, v[k]);
+				decided = (fk > 0) == (f > 0);
+				f = fabs(fk) < fabs(f) ? fk : f;
+			}
+			decided = decided && fabs(f) >= need;
+		} else {
+			/* f is convex: inside at the vertices is inside the hull */
+			double g = pc->gain[r->surf], l = pc->lip[r->surf];
+			f = -INFINITY;
+			for (int k = 0; k < nv; k++)
+				f = dmax(f, quad_eval(sf, v[k]));
+			if (!(f <= -need * g)) {
+				f = quad_eval(sf, q);
+				double vary = l * rho * (2 * sqrt(f > -1 ? f + 1 : 0) + l * rho);
+				decided = f >= need * g + vary;
+			}
+		}
+		if (!decided)
+			unsure = true;
+		else if (r->sign * f > 0)
+			return 0;
 	}
-	return mask;
+	return unsure ? 4 : mask;
+}
+
+static bool bounds_surface(const vc_scene *s, const prim *pr, int32_t surf)
+{
+	for (int32_t j = 0; j < pr->count; j++)
+		if (s->refs[pr->first + j].surf == surf)
+			return true;
+	return false;
+}
+
+/* The tree's mask (mask holds n) at every point of that hull, on surf:
+ * the side of the solid, 1 or 2, when the points are on its boundary
+ * there, else 0.  Far outside its envelope, a primitive is out whatever
+ * its half-spaces say. */
+static int tree_side(const vc_scene *s, const prune_ctx *pc, const node *in,
+                     int32_t n, int32_t *mask, int32_t surf,
+                     const double (*v)[3], int nv, const double q[3],
+                     double rho, double need)
+{
+	for (int32_t i = 0; i < n; i++) {
+		const node *nd = &in[i];
+		if (nd->op == N_LEAF) {
+			const prim *pr = &s->prims[nd->left];
+			double dc = v3_dist(q, nd->env.c);
+			if (nd->env.r < INFINITY && dc > nd->env.r + 2 * need + rho &&
+			    !bounds_surface(s, pr, surf)) {
+				mask[i] = 0;
+				continue;
+			}
+			unsigned m = hull_mask(s, pc, pr, surf, v, nv, q, rho, need);
+			if (m == 4)
+				return 0;
+			mask[i] = (int32_t)m;
+			continue;
+		}
+		unsigned a = (unsigned)mask[nd->left], b = (unsigned)mask[nd->right];
+		mask[i] = (int32_t)(nd->op == N_UNION ? a | b :
+		                    nd->op == N_INTERSECTION ? a & b : a & ~b & 3u);
+	}
+	int side = mask[n - 1];
+	return side == 1 || side == 2 ? side : 0;
 }
 
 /* Whether the segment from o to o + tmax d (d of unit length) may meet
@@ -491,16 +597,6 @@ static bool segment_meets(const vc_scene *s, const sphere_env *e,
 typedef struct leaf_span {
 	double near0, near1, in0, in1;
 } leaf_span;
-
-static inline double dmin(double a, double b)
-{
-	return b < a ? b : a;
-}
-
-static inline double dmax(double a, double b)
-{
-	return b > a ? b : a;
-}
 
 /* Cuts [*lo, *hi] to where f0 + t k <= c.  What cannot be computed
  * leaves a near span (outer) as it is and empties an inside one. */
@@ -747,13 +843,6 @@ bool prune_certify_miss(const vc_scene *s, const prune_ctx *pc,
 	       out_between(s, pc, in, n, o, d, s->tol, INFINITY, NULL, scratch);
 }
 
-static bool bounds_surface(const vc_scene *s, const prim *pr, int32_t surf)
-{
-	for (int32_t j = 0; j < pr->count; j++)
-		if (s->refs[pr->first + j].surf == surf)
-			return true;
-	return false;
-}
 
 bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
                    const node *in, int32_t n, int32_t *mask, int32_t surf,
@@ -764,29 +853,9 @@ bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
 	if (n == 0 || !entering_root(s, w, surf, o, d, q, &t, &sign))
 		return false;
 	double need = CERT_TOL * s->tol;
-	for (int32_t i = 0; i < n; i++) {
-		const node *nd = &in[i];
-		if (nd->op == N_LEAF) {
-			/* far outside its envelope, a primitive is out whatever
-			 * its half-spaces say */
-			double dc = v3_dist(q, nd->env.c);
-			if (nd->env.r < INFINITY && dc > nd->env.r + 2 * need &&
-			    !bounds_surface(s, &s->prims[nd->left], surf)) {
-				mask[i] = 0;
-				continue;
-			}
-			unsigned m = robust_mask(s, pc, &s->prims[nd->left], surf, q, need);
-			if (m == 4)
-				return false;
-			mask[i] = (int32_t)m;
-			continue;
-		}
-		unsigned a = (unsigned)mask[nd->left], b = (unsigned)mask[nd->right];
-		mask[i] = (int32_t)(nd->op == N_UNION ? a | b :
-		                    nd->op == N_INTERSECTION ? a & b : a & ~b & 3u);
-	}
-	int side = mask[n - 1];
-	if (side != 1 && side != 2)
+	int side = tree_side(s, pc, in, n, mask, surf, (const double (*)[3])q, 1, q,
+	                     0, need);
+	if (!side)
 		return false;
 	/* the ray enters the solid at q ... */
 	if (s->surf[surf].kind == SURF_PLANE ? (side == 1) != (sign > 0) :
@@ -822,5 +891,404 @@ bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
 	hit->t = t;
 	hit->surf = surf;
 	hit->side = (uint8_t)side;
+	return true;
+}
+
+/* ---- the block certificate ----------------------------------------------
+ *
+ * The pixel certificate above, proved once for every ray of a rectangle of
+ * pixels.  The rays through the rectangle's pixel centres are the cone of
+ * the convex hull of its four corner directions (a pinhole camera's
+ * directions are affine in the pixel coordinates), so each test becomes a
+ * bound over that cone:
+ *  - a plane is met at a clear angle by every ray when it is by the four
+ *    corners (the directions that do form a convex cone), and the hits
+ *    fill the quadrilateral of the corner hits;
+ *  - a sphere or cylinder: along D in the hull, A = |M D|^2, B = 2 o'.M D
+ *    and C = |o'|^2 - 1 give the entering root 2C / (-B + sqrt(B^2 - 4AC)),
+ *    bounded by the corners' ranges of -B (linear) and of A (convex), and
+ *    the chord by (min -B)^2 / max A - 4C; the hits lie in the hull of the
+ *    corner directions scaled by the two bounds;
+ *  - every other half-space must decide the ball around those hits by
+ *    its margin plus what f can change over the ball (|n| r for a plane,
+ *    g r (2 sqrt(f + 1) + g r) for a quadric of gain g);
+ *  - each positive primitive not entered keeps the pyramid from the eye
+ *    to the hits off, by a plane half-space holding at its vertices or by
+ *    its envelope lying outside the cone around it. */
+
+#define HULL_MAX 8
+
+/* A plane beyond which a pyramid from the eye has no point: n faces the
+ * eye, and every point x of the pyramid has n . (x - p) >= -slack. */
+typedef struct far_plane {
+	double n[3], p[3], slack;
+} far_plane;
+
+/* The hits of surf for the rays of the hull of d[0..4), at its first
+ * root or (a sphere or cylinder, root 1) its second: vertices of a convex
+ * set around them in v, and *sign as entering_root gives it (-1 at a
+ * second root: the ray leaves the quadric, so the solid must be on
+ * f >= 0 for the ray to enter it there). */
+static int block_hits(const vc_scene *s, const prune_ctx *pc, int32_t surf,
+                      int root, const double o[3], const double (*d)[3],
+                      double (*v)[3], int *sign, far_plane *fp)
+{
+	const surface *hs = &s->surf[surf];
+	if (hs->kind == SURF_PLANE) {
+		if (root)
+			return 0;
+		double f0 = pc->feye[surf];
+		int sg = 0;
+		for (int k = 0; k < 4; k++) {
+			double nd = v3_dot(hs->n, d[k]);
+			if (!(fabs(nd) >= CERT_COS))
+				return 0;
+			int sk = nd < 0 ? 1 : -1;
+			if (sg && sk != sg)
+				return 0;
+			sg = sk;
+			double t = -f0 / nd;
+			if (!(t > s->tol) || !isfinite(t))
+				return 0;
+			v3_madd(v[k], o, t, d[k]);
+		}
+		*sign = sg;
+		v3_scale(fp->n, hs->n, f0 > 0 ? 1 : -1);
+		v3_copy(fp->p, v[0]);
+		fp->slack = 1e-12 * (v3_len(v[0]) + v3_dist(o, v[0])) + s->tol;
+		return 4;
+	}
+	if (hs->kind != SURF_SPHERE && hs->kind != SURF_CYLINDER)
+		return 0;
+	bool cyl = hs->kind == SURF_CYLINDER;
+	double ol[3], dl[4][3];
+	quad_local(hs, o, ol);
+	if (cyl)
+		ol[2] = 0;
+	double C = v3_dot(ol, ol) - 1;
+	if (!(C > 0) || !isfinite(C))
+		return 0;
+	/* facing the quadric (-B > 0) and a chord of CERT_CHORD or more: each
+	 * holds on a convex cone of directions (a half-space; a circular
+	 * cone for a sphere, a wedge for a cylinder), so the corners decide */
+	for (int k = 0; k < 4; k++) {
+		m34_vector(dl[k], hs->m, d[k]);
+		if (cyl)
+			dl[k][2] = 0;
+		double A = v3_dot(dl[k], dl[k]), nb = -2 * v3_dot(ol, dl[k]);
+		double disc = nb * nb - 4 * A * C;
+		if (!(nb > 0) || !(disc >= CERT_CHORD * CERT_CHORD * A) ||
+		    !isfinite(disc))
+			return 0;
+	}
+	/* the hits lie in K (inside surf), so on K's side of its tangent
+	 * plane at the hit q of the middle ray, and past the hull of the
+	 * corner hits, which lies in K, as seen from the hit's side: in the
+	 * slab between that plane and its copy through the corner hit
+	 * deepest below it */
+	double dm[3], t[2], q[3], nu[3];
+	for (int k = 0; k < 3; k++)
+		dm[k] = d[0][k] + d[1][k] + d[2][k] + d[3][k];
+	v3_normalize(dm);
+	if (quad_roots(hs, o, dm, t) != 2 || !(t[0] > s->tol))
+		return 0;
+	v3_madd(q, o, t[root], dm);
+	quad_gradient(hs, q, nu);
+	if (!(v3_normalize(nu) > 0))
+		return 0;
+	double eye = v3_dot(nu, o) - v3_dot(nu, q), deep = 0;
+	for (int k = 0; k < 4; k++) {
+		double qk[3];
+		if (quad_roots(hs, o, d[k], t) != 2 || !(t[0] > s->tol))
+			return 0;
+		v3_madd(qk, o, t[root], d[k]);
+		deep = dmax(deep, v3_dot(nu, q) - v3_dot(nu, qk));
+	}
+	/* room for rounding */
+	double slack = s->tol + 1e-12 * (t[1] + v3_len(q));
+	for (int k = 0; k < 4; k++) {
+		/* f along a ray rises through the plane (nu . d > 0) where it
+		 * leaves K */
+		double nd = v3_dot(nu, d[k]);
+		if (root ? !(eye < 0) || !(nd > 0) : !(eye > 0) || !(nd < 0))
+			return 0;
+		v3_madd(v[2 * k], o, (slack - eye) / nd, d[k]);
+		v3_madd(v[2 * k + 1], o, (-deep - slack - eye) / nd, d[k]);
+	}
+	*sign = root ? -1 : 1;
+	/* the pyramid from the eye ends in the slab: past its far side is
+	 * nothing of it (at a second root, nu faces away from the eye) */
+	v3_scale(fp->n, nu, root ? -1 : 1);
+	v3_madd(fp->p, q, root ? deep + slack : -deep - slack, nu);
+	fp->slack = slack;
+	return 8;
+}
+
+
+/* The pyramid from the eye o to the hull of v[0..nv), all within the cone
+ * of the corner rays d[0..4): its side planes through o (unit outward
+ * normals; a side whose two rays coincide is left out) and the plane
+ * across the cone's mean direction beyond every vertex. */
+typedef struct pyramid {
+	double side[4][3];
+	int nside;
+	double axis[3], reach;
+	far_plane far;
+} pyramid;
+
+static void pyramid_of(const double o[3], const double (*d)[3],
+                       const double (*v)[3], int nv, pyramid *py)
+{
+	static const int ring[5] = { 0, 1, 3, 2, 0 };
+	double mean[3] = { 0, 0, 0 };
+	for (int k = 0; k < 4; k++)
+		v3_add(mean, mean, d[k]);
+	py->nside = 0;
+	for (int k = 0; k < 4; k++) {
+		double *nk = py->side[py->nside];
+		v3_cross(nk, d[ring[k]], d[ring[k + 1]]);
+		if (!(v3_normalize(nk) > 1e-12))
+			continue;
+		if (v3_dot(nk, mean) > 0)
+			v3_scale(nk, nk, -1);
+		py->nside++;
+	}
+	v3_copy(py->axis, mean);
+	v3_normalize(py->axis);
+	py->reach = 0;
+	for (int k = 0; k < nv; k++) {
+		double e[3];
+		v3_sub(e, v[k], o);
+		py->reach = dmax(py->reach, v3_dot(e, py->axis));
+	}
+}
+
+/* Whether the hull of the eye o and v[0..nv) lies outside sphere or
+ * cylinder surf by need: mapped to the unit sphere (disc), the hull is
+ * beyond the tangent plane (line) across one of a few directions, those
+ * of its points and of their mean, at which f >= need * gain. */
+static bool hull_outside(const vc_scene *s, const prune_ctx *pc, int32_t surf,
+                         const double o[3], const double (*v)[3], int nv,
+                         double need)
+{
+	const surface *sf = &s->surf[surf];
+	double p[HULL_MAX + 1][3], mean[3] = { 0, 0, 0 };
+	for (int k = 0; k <= nv; k++) {
+		quad_local(sf, k < nv ? v[k] : o, p[k]);
+		if (sf->kind == SURF_CYLINDER)
+			p[k][2] = 0;
+		v3_add(mean, mean, p[k]);
+	}
+	double floor_len = sqrt(1 + need * pc->gain[surf]);
+	for (int c = 0; c <= 2 * nv + 1; c++) {
+		/* the directions of the points, of their mean, and of the
+		 * points of the edges to the eye nearest the axis */
+		double u[3];
+		if (c <= nv) {
+			v3_copy(u, p[c]);
+		} else if (c == nv + 1) {
+			v3_copy(u, mean);
+		} else {
+			const double *a = p[c - nv - 2], *e = p[nv];
+			double ae[3];
+			v3_sub(ae, e, a);
+			double l2 = v3_dot(ae, ae), t = l2 > 0 ? -v3_dot(a, ae) / l2 : 0;
+			v3_madd(u, a, t < 0 ? 0 : t > 1 ? 1 : t, ae);
+		}
+		if (!(v3_normalize(u) > 0))
+			continue;
+		int k = 0;
+		while (k <= nv && v3_dot(u, p[k]) > floor_len)
+			k++;
+		if (k > nv)
+			return true;
+	}
+	return false;
+}
+
+/* Whether the pyramid stays outside primitive pr by need: by a plane
+ * half-space that holds at the eye and at the hull's vertices, by a
+ * sphere or cylinder it bounds on its inside, or by its envelope lying
+ * beyond one of the pyramid's planes. */
+static bool pyramid_misses(const vc_scene *s, const prune_ctx *pc,
+                           const prim *pr, const sphere_env *env,
+                           const double o[3], const double (*v)[3], int nv,
+                           const pyramid *py, double need)
+{
+	for (int32_t j = 0; j < pr->count; j++) {
+		const surfref *r = &s->refs[pr->first + j];
+		const surface *sf = &s->surf[r->surf];
+		if (sf->kind != SURF_PLANE || !(r->sign * pc->feye[r->surf] > need))
+			continue;
+		int k = 0;
+		while (k < nv && r->sign * quad_eval(sf, v[k]) > need)
+			k++;
+		if (k == nv)
+			return true;
+	}
+	for (int32_t j = 0; j < pr->count; j++) {
+		const surfref *r = &s->refs[pr->first + j];
+		int kind = s->surf[r->surf].kind;
+		if (r->sign > 0 && (kind == SURF_SPHERE || kind == SURF_CYLINDER) &&
+		    hull_outside(s, pc, r->surf, o, v, nv, need))
+			return true;
+	}
+	if (!(env->r < INFINITY))
+		return false;
+	double box[8][3];
+	if (prim_box(s, pr, env, box) == 8) {
+		/* the primitive's box behind the far plane, or outside a side */
+		int k = 0;
+		while (k < 8 && v3_dot(py->far.n, box[k]) - v3_dot(py->far.n, py->far.p) <
+		                    -py->far.slack - need)
+			k++;
+		if (k == 8)
+			return true;
+		for (int j = 0; j < py->nside; j++) {
+			k = 0;
+			while (k < 8 && v3_dot(py->side[j], box[k]) - v3_dot(py->side[j], o) >
+			                    need + 1e-12 * v3_dist(box[k], o))
+				k++;
+			if (k == 8)
+				return true;
+		}
+	}
+	double oc[3];
+	v3_sub(oc, env->c, o);
+	/* room for the rounding of the planes' normals */
+	double R = env->r + 2 * s->tol + need + 1e-9 * v3_len(oc);
+	if (v3_dot(oc, py->axis) - R > py->reach)
+		return true;
+	for (int k = 0; k < py->nside; k++)
+		if (v3_dot(oc, py->side[k]) > R)
+			return true;
+	return false;
+}
+
+/* csg_owner for every hit of the hull, from the tree's leaf masks: the
+ * first of surf's primitives whose other half-spaces hold there (one
+ * pruned away holds at none of the region's hits). */
+static int32_t block_owner(const vc_scene *s, const node *in, int32_t n,
+                           const int32_t *mask, int32_t surf)
+{
+	int32_t a = s->owner_first[surf], b = s->owner_first[surf + 1];
+	for (int32_t i = a; b - a > 1 && i < b; i++)
+		for (int32_t j = 0; j < n; j++)
+			if (in[j].op == N_LEAF && in[j].left == s->owners[i] && mask[j])
+				return s->owners[i];
+	return s->owners[a];
+}
+
+/* For a second root: whether the rays are out of the solid between the
+ * two roots, the part of them inside K, which lies in the hull of
+ * v0[0..n0) and v1[0..n1): there the one primitive bounded by surf holds
+ * by need in its other half-spaces (planes and the inside of spheres and
+ * cylinders are convex, so their vertices decide), and the tree, with
+ * that primitive in and the others unknown, is out. */
+static bool out_inside(const vc_scene *s, const prune_ctx *pc, const node *in,
+                       int32_t n, int32_t *tri, int32_t surf,
+                       const double (*v0)[3], int n0, const double (*v1)[3],
+                       int n1, double need)
+{
+	int32_t leaf = -1;
+	for (int32_t i = 0; i < n; i++) {
+		if (in[i].op != N_LEAF || !bounds_surface(s, &s->prims[in[i].left], surf))
+			continue;
+		if (leaf >= 0)
+			return false;
+		leaf = i;
+	}
+	if (leaf < 0)
+		return false;
+	const prim *pr = &s->prims[in[leaf].left];
+	for (int32_t j = 0; j < pr->count; j++) {
+		const surfref *r = &s->refs[pr->first + j];
+		const surface *sf = &s->surf[r->surf];
+		if (r->surf == surf)
+			continue;
+		if (sf->kind == SURF_CONE || (sf->kind != SURF_PLANE && r->sign < 0))
+			return false;
+		double lim = -need * pc->gain[r->surf];
+		for (int k = 0; k < n0 + n1; k++)
+			if (!(r->sign * quad_eval(sf, k < n0 ? v0[k] : v1[k - n0]) < lim))
+				return false;
+	}
+	for (int32_t i = 0; i < n; i++)
+		tri[i] = in[i].op != N_LEAF ? tri_op(in[i].op, tri[in[i].left], tri[in[i].right]) :
+		         i == leaf ? TRI_IN : TRI_UNKNOWN;
+	return tri[n - 1] == TRI_OUT;
+}
+
+bool prune_certify_block(const vc_scene *s, const prune_ctx *pc,
+                         const cam_basis *cam, const node *in, int32_t n,
+                         int32_t *mask, int32_t surf, int root,
+                         const prune_rect *r, uint8_t *side_out,
+                         int32_t *owner)
+{
+	if (n == 0)
+		return false;
+	double o[3], d[4][3], v[HULL_MAX][3], v0[HULL_MAX][3];
+	for (int k = 0; k < 4; k++)
+		cam_ray(cam, k & 1 ? r->x1 : r->x0, k & 2 ? r->y1 : r->y0, o, d[k]);
+	const double (*cd)[3] = (const double (*)[3])d;
+	far_plane fp;
+	int sign, nv = block_hits(s, pc, surf, root, o, cd, v, &sign, &fp);
+	if (!nv)
+		return false;
+	const double (*cv)[3] = (const double (*)[3])v;
+	double qc[3] = { 0, 0, 0 }, rho = 0;
+	for (int k = 0; k < nv; k++)
+		v3_madd(qc, qc, 1.0 / nv, v[k]);
+	for (int k = 0; k < nv; k++)
+		rho = dmax(rho, v3_dist(qc, v[k]));
+	double need = CERT_TOL * s->tol;
+	/* the ray enters the solid at its hit ... */
+	int side = tree_side(s, pc, in, n, mask, surf, cv, nv, qc, rho, need);
+	if (!side || (side == 1) != (sign > 0))
+		return false;
+	*owner = block_owner(s, in, n, mask, surf);
+	/* ... and is out of it before: at a second root, out inside K, and
+	 * before K's first root as a first root is before its hit: the
+	 * pyramid from the eye to those (pv) keeps off every positive
+	 * primitive but those entered at the hit */
+	const double (*pv)[3] = cv;
+	int pn = nv;
+	if (root) {
+		int s0, n0 = block_hits(s, pc, surf, 0, o, cd, v0, &s0, &fp);
+		pv = (const double (*)[3])v0;
+		if (!n0 || !out_inside(s, pc, in, n, mask, surf, pv, n0, cv, nv, need))
+			return false;
+		pn = n0;
+	}
+	pyramid py;
+	pyramid_of(o, cd, pv, pn, &py);
+	py.far = fp;
+	/* missed: a leaf the pyramid keeps off, or entered at the hit; a
+	 * union missed by both sides, an intersection by one, a difference
+	 * by its left (the solid lies in the positive primitives) */
+	for (int32_t i = 0; i < n; i++) {
+		const node *nd = &in[i];
+		if (nd->op == N_UNION)
+			mask[i] = mask[nd->left] && mask[nd->right];
+		else if (nd->op == N_INTERSECTION)
+			mask[i] = mask[nd->left] || mask[nd->right];
+		else if (nd->op == N_DIFFERENCE)
+			mask[i] = mask[nd->left];
+		else if (!s->prims[nd->left].positive)
+			mask[i] = 0;
+		else {
+			const prim *pr = &s->prims[nd->left];
+			bool entered = false;
+			for (int32_t j = 0; j < pr->count && !entered && !root; j++) {
+				const surfref *rf = &s->refs[pr->first + j];
+				entered = rf->surf == surf && (rf->sign > 0) == (side == 1);
+			}
+			mask[i] = entered || pyramid_misses(s, pc, pr, &nd->env, o, pv, pn,
+			                                    &py, need);
+		}
+	}
+	if (!mask[n - 1])
+		return false;
+	*side_out = (uint8_t)side;
 	return true;
 }

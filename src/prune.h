@@ -20,6 +20,8 @@ typedef struct prune_ctx {
 	prune_rect *fp;      /* per node of the scene's tree */
 	double *gain;        /* per surface: Frobenius norm of the local map */
 	double *feye;        /* per surface: its f at the eye */
+	double *lip;         /* per surface: a bound on its local map's norm
+	                        (the rows f reads; 1 for a plane) */
 	uint8_t *convex;     /* per primitive: every half-space convex along
 	                        any line (planes, spheres and cylinders
 	                        bounding the solid on their inside) */
@@ -70,5 +72,17 @@ bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
 bool prune_certify_miss(const vc_scene *s, const prune_ctx *pc,
                         const node *in, int32_t n, int32_t *scratch,
                         const double o[3], const double d[3]);
+
+/* The same certificate proved at once for every pixel ray of rectangle r
+ * (the pixels' own rays, through their centres), on r's pruned tree
+ * in[0..n): then each of those rays' first hit is surf's root number root
+ * (0 or 1: the far wall of a sphere or cylinder, as a hole's is seen
+ * through its opening), on the side *side, and on a face of primitive
+ * *owner (csg_owner's answer for each of those hits).  As cheap as a few
+ * pixel certificates.  mask holds n. */
+bool prune_certify_block(const vc_scene *s, const prune_ctx *pc,
+                         const cam_basis *cam, const node *in, int32_t n,
+                         int32_t *mask, int32_t surf, int root,
+                         const prune_rect *r, uint8_t *side, int32_t *owner);
 
 #endif

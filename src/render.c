@@ -149,6 +149,8 @@ static void sum_stats(const worker *wk, int n, int levels, vc_stats *st)
 			b->certify_tests += a->certify_tests;
 			b->pruned_background += a->pruned_background;
 			b->sweep_retraces += a->sweep_retraces;
+			b->block_tests += a->block_tests;
+			b->block_certified += a->block_certified;
 			st->retraces += a->retraces;
 		}
 		vc_prune_stats *ps[3] = { &st->prune_tile, &st->prune_sub,

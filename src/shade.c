@@ -28,8 +28,15 @@ uint32_t shade_hit(const vc_scene *s, csg_scratch *w, shade_ctx *c,
                    const csg_hit *hit, const double p[3], const double n[3],
                    const double dir[3], float rgb[3])
 {
+	return shade_owned(s, w, c, hit, csg_owner(s, hit, p), p, n, dir, rgb);
+}
+
+uint32_t shade_owned(const vc_scene *s, csg_scratch *w, shade_ctx *c,
+                     const csg_hit *hit, int32_t owner, const double p[3],
+                     const double n[3], const double dir[3], float rgb[3])
+{
 	uint32_t lit = 0;
-	int32_t mi = s->prims[csg_owner(s, hit, p)].material;
+	int32_t mi = s->prims[owner].material;
 	const material *m = mi >= 0 ? &s->mat[mi] : &default_material;
 	double ns[3];
 	v3_copy(ns, n);

@@ -22,4 +22,10 @@ uint32_t shade_hit(const vc_scene *s, csg_scratch *w, shade_ctx *c,
                    const csg_hit *hit, const double p[3], const double n[3],
                    const double dir[3], float rgb[3]);
 
+/* The same when the primitive whose face the hit is on (csg_owner) is
+ * known. */
+uint32_t shade_owned(const vc_scene *s, csg_scratch *w, shade_ctx *c,
+                     const csg_hit *hit, int32_t owner, const double p[3],
+                     const double n[3], const double dir[3], float rgb[3]);
+
 #endif

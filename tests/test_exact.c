@@ -3,7 +3,10 @@
  * every scene of scenes/ and scenes/paper/: the same colour, depth, normal
  * and surface ID in every pixel, bit for bit, at an odd size, at 1920 x
  * 1080, at 1 and 2 threads, with the scene's shadows and without, and with
- * tiles that cut the lattice (the thin-feature family is in tests/hard).
+ * tiles that cut the lattice (the thin-feature family is in tests/hard);
+ * and scenes made against the block certificate, which settles whole 16 x
+ * 16 and 4 x 4 squares at once: what hides inside a square that its
+ * corners cannot see, at every phase, near and far from the origin.
  */
 #include <dirent.h>
 #include <stdbool.h>
@@ -34,6 +37,25 @@ static uint64_t certified(const vc_stats *st)
 	return c;
 }
 
+static uint64_t block_certified(const vc_stats *st)
+{
+	uint64_t c = 0;
+	for (int l = 0; l <= st->levels; l++)
+		c += st->level[l].block_certified;
+	return c;
+}
+
+static vc_scene *parse(const char *name, const char *text)
+{
+	vc_scene *s = vc_scene_new();
+	assert_non_null(s);
+	if (vc_scene_parse(s, text, strlen(text), name))
+		fail_msg("%s: %s", name, vc_scene_error(s)->message);
+	return s;
+}
+
+static uint64_t blocks_settled;
+
 /* Renders s with 000 and the default at w x h and compares. */
 static void compare(const char *name, vc_scene *s, int w, int h, int threads,
                     int shadows, int tile, uint64_t *cert)
@@ -56,6 +78,7 @@ static void compare(const char *name, vc_scene *s, int w, int h, int threads,
 		fail_msg("%s %dx%d, %d threads, shadows %d, tile %d: %zu pixels "
 		         "differ from 000", name, w, h, threads, shadows, tile, bad);
 	*cert += certified(&sb);
+	blocks_settled += block_certified(&sb);
 	tu_fb_free(&a);
 	tu_fb_free(&b);
 }
@@ -103,11 +126,74 @@ static void paper_objects(void **state)
 	each_scene("scenes/paper", true);
 }
 
+/* A wall, a plate with holes (far walls seen through their openings:
+ * second roots), a rounded bar (tangent cylinders), two boxes of two
+ * colours whose front faces merge into one surface, and, in front of the
+ * wall, specks that no coarse point sees: spheres of 0.3 to 3 pixels,
+ * poles and wires of 1 pixel, a box edge-on, each shifted by a fraction
+ * k / 16 of the coarse stride so that every phase is met; the whole
+ * moved by off. */
+static void adversary(char *buf, size_t cap, int k, double off)
+{
+	double ph = k / 16.0 * 0.4;
+	snprintf(buf, cap,
+	         "camera { eye %g %g %g  target %g %g %g  up 0 0 1  fov 40 }\n"
+	         "light { position %g %g %g }\n"
+	         "object box { min -6 3 -4  max 6 3.5 4  translate %g %g %g }\n"
+	         "object difference { box { min -3 -1 -3.2  max -0.5 1 -2.6 }\n"
+	         "  cylinder { from -2.3 0 -4  to -2.3 0 0  radius 0.31 }\n"
+	         "  cylinder { from -1.4 0 -4  to -1.4 0 0  radius 0.17 }\n"
+	         "  translate %g %g %g }\n"
+	         "object union { box { min 0.5 -0.5 -3  max 3 0.5 -2.5 }\n"
+	         "  cylinder { from 0.5 0 -2.5  to 3 0 -2.5  radius 0.5 }\n"
+	         "  translate %g %g %g }\n"
+	         "object union { sphere { center %g 2 1  radius 0.012 }\n"
+	         "  sphere { center %g 2 0  radius 0.03 }\n"
+	         "  sphere { center %g 2 -1  radius 0.06 }\n"
+	         "  cylinder { from %g 2.5 -4  to %g 2.5 4  radius 0.01 }\n"
+	         "  cylinder { from -6 2.5 %g  to 6 2.5 %g  radius 0.01 }\n"
+	         "  box { min %g 0 1.5  max %g 2.9 2.5 }\n"
+	         "  translate %g %g %g }\n"
+	         "object box { min -5.5 -0.3 1.2  max -3.5 0.3 2.2"
+	         "  translate %g %g %g } { color 0.9 0.2 0.1 }\n"
+	         "object box { min -3.5 -0.3 1.2  max -1.5 0.3 2.2"
+	         "  translate %g %g %g } { color 0.1 0.8 0.2 }\n",
+	         off, -12 + off, 5 + off, off, off, -1 + off, off + 8, off - 10,
+	         off + 10,
+	         off, off, off, off, off, off, off, off, off,
+	         -2.9 + ph, 0.1 + ph, 2.3 + ph, -4.1 + ph, -4.1 + ph, 3.3 + ph,
+	         3.3 + ph, 4.2 + ph, 4.22 + ph, off, off, off, off, off, off, off,
+	         off, off);
+}
+
+static void block_adversaries(void **state)
+{
+	(void)state;
+	static const double offs[3] = { 0, 1e5, -3e6 };
+	for (int i = 0; i < 3; i++)
+		for (int k = 0; k < 16; k++) {
+			char text[4096], name[64];
+			adversary(text, sizeof text, k, offs[i]);
+			snprintf(name, sizeof name, "adversary-%d-%d", i, k);
+			vc_scene *s = parse(name, text);
+			uint64_t cert = 0;
+			blocks_settled = 0;
+			compare(name, s, 256, 192, 2, -1, 0, &cert);
+			compare(name, s, 203, 157, 1, 0, 64, &cert);
+			/* the wall and the plate are settled by blocks */
+			if (blocks_settled < 2000)
+				fail_msg("%s: only %llu points settled by blocks", name,
+				         (unsigned long long)blocks_settled);
+			vc_scene_destroy(s);
+		}
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(scenes_dir),
 		cmocka_unit_test(paper_objects),
+		cmocka_unit_test(block_adversaries),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

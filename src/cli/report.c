@@ -70,6 +70,13 @@ static void print_stats(const vc_stats *st, int w, int h, double write_s)
 		        (unsigned long long)pr[k]->single, (unsigned long long)pr[k]->empty);
 	if (st->levels == 0)
 		return;
+	uint64_t btests = 0, bpoints = 0;
+	for (int l = 0; l <= st->levels; l++) {
+		btests += st->level[l].block_tests;
+		bpoints += st->level[l].block_certified;
+	}
+	fprintf(stderr, "  block certificates %llu tried, %llu points settled\n",
+	        (unsigned long long)btests, (unsigned long long)bpoints);
 	fprintf(stderr, "  level stride %8s %8s %8s %8s %8s %8s %8s %10s %10s %8s %8s %7s\n",
 	        alg_name[0], alg_name[1], alg_name[2], alg_name[3], alg_name[4],
 	        alg_name[5], "certfied", "surface", "inclusion", "retrace", "bgtrace",
@@ -127,6 +134,8 @@ static const counter level_counter[] = {
 	COUNTER(vc_level_stats, certify_tests),
 	COUNTER(vc_level_stats, pruned_background),
 	COUNTER(vc_level_stats, sweep_retraces),
+	COUNTER(vc_level_stats, block_tests),
+	COUNTER(vc_level_stats, block_certified),
 };
 
 static const counter prune_counter[] = {
