@@ -373,50 +373,82 @@ static sphere_env combine(uint8_t op, sphere_env a, sphere_env b)
 	return a;
 }
 
-typedef struct keyed {
-	double key;
+/* An emitted node and its envelope's centre, kept beside it so that the
+ * levels of balance read one array in order rather than the nodes. */
+typedef struct centred {
+	double c[3];
 	int32_t id;
-} keyed;
+} centred;
 
-static int cmp_keyed(const void *x, const void *y)
+static bool centred_less(const centred *a, const centred *b, int axis)
 {
-	const keyed *a = x, *b = y;
-	if (a->key != b->key)
-		return a->key < b->key ? -1 : 1;
-	return (a->id > b->id) - (a->id < b->id);
+	return a->c[axis] < b->c[axis] ||
+	       (a->c[axis] == b->c[axis] && a->id < b->id);
 }
 
-/* A balanced tree of operation op over the emitted nodes ids[0..n), split
+/* Reorders v[0..n) so that v[k] is the element of rank k in the order of
+ * (centre on axis, id), those before it smaller and those after larger
+ * (Hoare's selection, the pivot a median of three): a split needs only
+ * which elements fall on each side, and a sort at every level of the
+ * recursion made balance n log^2 n. */
+static void select_rank(centred *v, int32_t n, int32_t k, int axis)
+{
+	int32_t lo = 0, hi = n - 1;
+	while (hi > lo) {
+		int32_t mid = lo + (hi - lo) / 2;
+		centred t;
+		/* v[lo] <= v[mid] <= v[hi] */
+		if (centred_less(&v[mid], &v[lo], axis)) { t = v[mid]; v[mid] = v[lo]; v[lo] = t; }
+		if (centred_less(&v[hi], &v[lo], axis)) { t = v[hi]; v[hi] = v[lo]; v[lo] = t; }
+		if (centred_less(&v[hi], &v[mid], axis)) { t = v[hi]; v[hi] = v[mid]; v[mid] = t; }
+		centred pivot = v[mid];
+		int32_t i = lo, j = hi;
+		while (i <= j) {
+			while (centred_less(&v[i], &pivot, axis))
+				i++;
+			while (centred_less(&pivot, &v[j], axis))
+				j--;
+			if (i <= j) {
+				t = v[i]; v[i] = v[j]; v[j] = t;
+				i++;
+				j--;
+			}
+		}
+		/* now v[lo..j] <= pivot <= v[i..hi], and j < i */
+		if (k <= j)
+			hi = j;
+		else if (k >= i)
+			lo = i;
+		else
+			return;
+	}
+}
+
+/* A balanced tree of operation op over the emitted nodes v[0..n), split
  * at the median of the longest extent of their envelope centres. */
-static vc_status balance(build *b, uint8_t op, int32_t *ids, int32_t n,
-                         keyed *scratch, int32_t *out)
+static vc_status balance(build *b, uint8_t op, centred *v, int32_t n,
+                         int32_t *out)
 {
 	if (n == 1) {
-		*out = ids[0];
+		*out = v[0].id;
 		return VC_OK;
 	}
 	double lo[3] = { INFINITY, INFINITY, INFINITY };
 	double hi[3] = { -INFINITY, -INFINITY, -INFINITY };
 	for (int32_t i = 0; i < n; i++)
 		for (int k = 0; k < 3; k++) {
-			lo[k] = fmin(lo[k], b->nodes[ids[i]].env.c[k]);
-			hi[k] = fmax(hi[k], b->nodes[ids[i]].env.c[k]);
+			lo[k] = fmin(lo[k], v[i].c[k]);
+			hi[k] = fmax(hi[k], v[i].c[k]);
 		}
 	int axis = 0;
 	for (int k = 1; k < 3; k++)
 		if (hi[k] - lo[k] > hi[axis] - lo[axis])
 			axis = k;
-	for (int32_t i = 0; i < n; i++) {
-		scratch[i].key = b->nodes[ids[i]].env.c[axis];
-		scratch[i].id = ids[i];
-	}
-	qsort(scratch, (size_t)n, sizeof *scratch, cmp_keyed);
-	for (int32_t i = 0; i < n; i++)
-		ids[i] = scratch[i].id;
 	int32_t h = n / 2, l, r;
-	vc_status st = balance(b, op, ids, h, scratch, &l);
+	select_rank(v, n, h, axis);
+	vc_status st = balance(b, op, v, h, &l);
 	if (!st)
-		st = balance(b, op, ids + h, n - h, scratch, &r);
+		st = balance(b, op, v + h, n - h, &r);
 	if (!st)
 		st = emit_node(b, op, l, r,
 		               combine(op, b->nodes[l].env, b->nodes[r].env), out);
@@ -495,11 +527,18 @@ static vc_status finish_group(build *b, eframe *f, int32_t *out)
 	vc_status st = VC_OK;
 	int32_t acc = -1;
 	if (f->bounded.n > 0) {
-		keyed *scratch = vc__alloc(s, sizeof(keyed) * (size_t)f->bounded.n);
-		st = scratch ? balance(b, f->op, f->bounded.v, f->bounded.n, scratch,
-		                       &acc)
-		             : nomem(b);
-		vc__free(s, scratch, sizeof(keyed) * (size_t)f->bounded.n);
+		size_t n = (size_t)f->bounded.n;
+		centred *v = vc__alloc(s, sizeof(centred) * n);
+		if (v) {
+			for (size_t i = 0; i < n; i++) {
+				v[i].id = f->bounded.v[i];
+				v3_copy(v[i].c, b->nodes[v[i].id].env.c);
+			}
+			st = balance(b, f->op, v, f->bounded.n, &acc);
+		} else {
+			st = nomem(b);
+		}
+		vc__free(s, v, sizeof(centred) * n);
 	}
 	for (int32_t i = 0; i < f->unbounded.n && !st; i++) {
 		int32_t u = f->unbounded.v[i];

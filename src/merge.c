@@ -265,11 +265,15 @@ static void test_pair(merger *m, int32_t a, int32_t b)
  * (its representative) stay out of the search and join it at the end.
  * Not for empty envelopes, which the rule never compares among
  * themselves. */
-static uint64_t mix(uint64_t h, const void *p, size_t n)
+/* Folds n doubles' bits into h (a multiply-xorshift per word). */
+static uint64_t mix(uint64_t h, const double *v, size_t n)
 {
-	const unsigned char *b = p;
-	for (size_t i = 0; i < n; i++)
-		h = (h ^ b[i]) * 0x100000001b3u;
+	for (size_t i = 0; i < n; i++) {
+		uint64_t w;
+		memcpy(&w, &v[i], sizeof w);
+		h = (h ^ w) * 0x9e3779b97f4a7c15u;
+		h ^= h >> 32;
+	}
 	return h;
 }
 
@@ -277,13 +281,14 @@ static uint64_t copy_hash(const merger *m, int32_t i)
 {
 	const surface *f = &m->raw[i];
 	const sphere_env *e = &m->penv[m->owner[i]];
-	uint64_t h = mix(0xcbf29ce484222325u, &f->kind, 1);
-	h = mix(h, f->n, sizeof f->n);
-	h = mix(h, &f->d, sizeof f->d);
-	h = mix(h, f->m, sizeof f->m);
-	h = mix(h, f->rel, sizeof f->rel);
-	h = mix(h, e->c, sizeof e->c);
-	return mix(h, &e->r, sizeof e->r);
+	uint64_t h = mix(f->kind, f->n, 3);
+	h = mix(h, &f->d, 1);
+	h = mix(h, f->m, 12);
+	h = mix(h, f->rel, 3);
+	h = mix(h, e->c, 3);
+	h = mix(h, &e->r, 1);
+	h ^= h >> 29;
+	return h * 0xbf58476d1ce4e5b9u;
 }
 
 static bool copies(const merger *m, int32_t i, int32_t j)
@@ -310,22 +315,30 @@ static vc_status find_copies(merger *m, int32_t nraw, bool none)
 	uint32_t slots = 2;
 	while (slots < 2 * (uint32_t)nraw)
 		slots *= 2;
-	int32_t *tab = vc__alloc(m->s, sizeof(int32_t) * slots);
+	/* slots of (hash, surface): the hash spares most comparisons */
+	typedef struct slot {
+		uint64_t h;
+		int32_t i;
+	} slot;
+	slot *tab = vc__alloc(m->s, sizeof(slot) * slots);
 	if (!tab)
 		return vc_scene_fail(m->s, VC_ERR_NOMEM, NULL, 0, 0, "out of memory");
-	memset(tab, 0xff, sizeof(int32_t) * slots);
+	for (uint32_t k = 0; k < slots; k++)
+		tab[k].i = -1;
 	for (int32_t i = 0; i < nraw; i++) {
 		int32_t p = m->owner[i];
 		if (m->cls[p] == ENV_EMPTY)
 			continue;
-		uint32_t k = (uint32_t)copy_hash(m, i) & (slots - 1);
-		while (tab[k] >= 0 && !copies(m, tab[k], i))
+		uint64_t h = copy_hash(m, i);
+		uint32_t k = (uint32_t)(h >> 32) & (slots - 1);
+		while (tab[k].i >= 0 && (tab[k].h != h || !copies(m, tab[k].i, i)))
 			k = (k + 1) & (slots - 1);
-		if (tab[k] < 0) {
-			tab[k] = i;
+		if (tab[k].i < 0) {
+			tab[k].h = h;
+			tab[k].i = i;
 			continue;
 		}
-		int32_t r = tab[k];
+		int32_t r = tab[k].i;
 		m->rep[i] = r;
 		m->ncopy[r]++;
 		if (m->ord[p] < m->ord[m->first_copy[r]])
@@ -333,7 +346,7 @@ static vc_status find_copies(merger *m, int32_t nraw, bool none)
 		if (m->ord[p] > m->ord[m->last_copy[r]])
 			m->last_copy[r] = p;
 	}
-	vc__free(m->s, tab, sizeof(int32_t) * slots);
+	vc__free(m->s, tab, sizeof(slot) * slots);
 	/* copies the rule would not merge with each other (a degenerate
 	 * surface) are searched one by one */
 	for (int32_t i = 0; i < nraw; i++) {
@@ -522,12 +535,40 @@ typedef struct entry {
 	int32_t item;
 } entry;
 
-static int cmp_entry(const void *x, const void *y)
+/* Sorts e[0..n) by hash, keeping the order of equal ones (the order of
+ * the surfaces, as they were appended): a radix sort, four passes of 16
+ * bits.  False when memory is short. */
+static bool sort_entries(const vc_scene *s, entry *e, size_t n)
 {
-	const entry *a = x, *b = y;
-	if (a->h != b->h)
-		return a->h < b->h ? -1 : 1;
-	return (a->item > b->item) - (a->item < b->item);
+	entry *tmp = vc__alloc(s, sizeof(entry) * n);
+	size_t *cnt = vc__alloc(s, sizeof(size_t) * 65536);
+	if (!tmp || !cnt) {
+		vc__free(s, tmp, sizeof(entry) * n);
+		vc__free(s, cnt, sizeof(size_t) * 65536);
+		return false;
+	}
+	entry *from = e, *to = tmp;
+	for (int pass = 0; pass < 4; pass++) {
+		int shift = 16 * pass;
+		memset(cnt, 0, sizeof(size_t) * 65536);
+		for (size_t i = 0; i < n; i++)
+			cnt[(from[i].h >> shift) & 0xffff]++;
+		size_t sum = 0;
+		for (size_t d = 0; d < 65536; d++) {
+			size_t c = cnt[d];
+			cnt[d] = sum;
+			sum += c;
+		}
+		for (size_t i = 0; i < n; i++)
+			to[cnt[(from[i].h >> shift) & 0xffff]++] = from[i];
+		entry *t = from;
+		from = to;
+		to = t;
+	}
+	/* four passes: the result is back in e */
+	vc__free(s, tmp, sizeof(entry) * n);
+	vc__free(s, cnt, sizeof(size_t) * 65536);
+	return true;
 }
 
 typedef struct search {
@@ -630,7 +671,6 @@ static vc_status search_all(merger *m, int32_t nraw, bool exhaustive)
 	for (int32_t p = 0; p < s->nprims; p++)
 		if (m->cls[p] == ENV_BOUNDED)
 			extent = fmax(extent, v3_len(m->penv[p].c) + m->penv[p].r);
-	key *keys = vc__alloc(s, sizeof(key) * (size_t)nraw);
 	bool *wild = vc__alloc(s, sizeof(bool) * (size_t)nraw);
 	entry *ent = NULL;
 	size_t nent = 0, capent = 0;
@@ -642,7 +682,7 @@ static vc_status search_all(merger *m, int32_t nraw, bool exhaustive)
 	g.benv = vc__alloc(s, sizeof(sphere_env) * gsz);
 	g.mark = vc__alloc(s, sizeof(bool) * gsz);
 	vc_status st = VC_OK;
-	if (!keys || !wild || !g.ids || !g.bids || !g.others || !g.benv || !g.mark)
+	if (!wild || !g.ids || !g.bids || !g.others || !g.benv || !g.mark)
 		goto nomem;
 	/* cell sizes per kind: the power of two above 16 times the largest
 	 * radius (of lengths, and of the plane normal's components), so that
@@ -652,12 +692,12 @@ static vc_status search_all(merger *m, int32_t nraw, bool exhaustive)
 		wild[i] = true;
 		if (m->rep[i] != i || exhaustive)
 			continue;
-		keys[i] = key_of(m, i, extent);
-		wild[i] = keys[i].nvar == 0;
+		key k = key_of(m, i, extent);
+		wild[i] = k.nvar == 0;
 		int kd = m->raw[i].kind;
 		for (int c = 0; c < KEY_DIMS && !wild[i]; c++) {
 			int gi = kd == SURF_PLANE && c < 3;
-			h[kd][gi] = fmax(h[kd][gi], 16 * keys[i].rho[c]);
+			h[kd][gi] = fmax(h[kd][gi], 16 * k.rho[c]);
 		}
 	}
 	for (int kd = 0; kd < 4; kd++)
@@ -668,11 +708,13 @@ static vc_status search_all(merger *m, int32_t nraw, bool exhaustive)
 		if (m->rep[i] != i || wild[i])
 			continue;
 		int kd = m->raw[i].kind;
-		/* whole cell numbers, or wild */
-		for (int v = 0; v < keys[i].nvar; v++)
+		/* the key again (cheaper than keeping them all); whole cell
+		 * numbers, or wild */
+		key k = key_of(m, i, extent);
+		for (int v = 0; v < k.nvar; v++)
 			for (int c = 0; c < KEY_DIMS; c++) {
 				double hc = h[kd][kd == SURF_PLANE && c < 3];
-				if (!(hc > 0) || !(fabs(keys[i].v[v][c]) / hc < 0x1p50))
+				if (!(hc > 0) || !(fabs(k.v[v][c]) / hc < 0x1p50))
 					wild[i] = true;
 			}
 		if (wild[i])
@@ -688,10 +730,10 @@ static vc_status search_all(merger *m, int32_t nraw, bool exhaustive)
 			ent = ne;
 			capent = nc;
 		}
-		nent += (size_t)key_cells(&keys[i], kd, h[kd], i, ent + nent);
+		nent += (size_t)key_cells(&k, kd, h[kd], i, ent + nent);
 	}
-	if (nent)
-		qsort(ent, nent, sizeof(entry), cmp_entry);
+	if (nent && !sort_entries(s, ent, nent))
+		goto nomem;
 	for (size_t a = 0; a < nent && !st;) {
 		size_t b = a;
 		g.n = 0;
@@ -718,7 +760,6 @@ static vc_status search_all(merger *m, int32_t nraw, bool exhaustive)
 nomem:
 	st = vc_scene_fail(s, VC_ERR_NOMEM, NULL, 0, 0, "out of memory");
 out:
-	vc__free(s, keys, sizeof(key) * (size_t)nraw);
 	vc__free(s, wild, sizeof(bool) * (size_t)nraw);
 	vc__free(s, ent, sizeof(entry) * capent);
 	vc__free(s, g.ids, sizeof(int32_t) * gsz);
