@@ -871,7 +871,7 @@ vc_status vc__compile(vc_scene *s)
 		                   "within 1e100 of the origin");
 
 	if (!st)
-		st = merge_surfaces(s, b.rawsurf, b.nraw, b.penv);
+		st = merge_surfaces(s, &b.rawsurf, b.nraw, b.capraw, b.penv);
 	/* the renderer takes envelopes in the world */
 	for (int32_t i = 0; i < s->nnodes && !st; i++)
 		s->nodes[i].env = to_world(s->nodes[i].env, b.origin);

@@ -778,9 +778,10 @@ static int cmp_left(const void *x, const void *y)
 	return (a[1] > b[1]) - (a[1] < b[1]);
 }
 
-vc_status merge_surfaces(vc_scene *s, const surface *raw, int32_t nraw,
-                         const sphere_env *penv)
+vc_status merge_surfaces(vc_scene *s, surface **rawp, int32_t nraw,
+                         int32_t cap, const sphere_env *penv)
 {
+	surface *raw = *rawp;
 	merger m;
 	memset(&m, 0, sizeof m);
 	m.s = s;
@@ -844,15 +845,6 @@ vc_status merge_surfaces(vc_scene *s, const surface *raw, int32_t nraw,
 		int32_t r = find(&m, i, &sg);
 		newid[i] = (r == i) ? nsurf++ : newid[r];
 	}
-	s->surf = vc__alloc(s, sizeof(surface) * (size_t)nsurf);
-	if (!s->surf) {
-		st = vc_scene_fail(s, VC_ERR_NOMEM, NULL, 0, 0, "out of memory");
-		goto out;
-	}
-	s->nsurf = nsurf;
-	for (int32_t i = 0; i < nraw; i++)
-		if (m.parent[i] == i)
-			s->surf[newid[i]] = raw[i];
 	for (int32_t k = 0; k < s->nrefs; k++) {
 		int sg;
 		int32_t raw_i = s->refs[k].surf;
@@ -860,6 +852,20 @@ vc_status merge_surfaces(vc_scene *s, const surface *raw, int32_t nraw,
 		s->refs[k].surf = newid[raw_i];
 		s->refs[k].sign *= sg;
 	}
+	/* the distinct surfaces in place, in order (newid[i] <= i), then
+	 * the array is the scene's: no second copy of every surface */
+	for (int32_t i = 0; i < nraw; i++)
+		if (m.parent[i] == i && newid[i] != i)
+			raw[newid[i]] = raw[i];
+	surface *sh = vc__realloc(s, raw, sizeof(surface) * (size_t)cap,
+	                          sizeof(surface) * (size_t)nsurf);
+	if (!sh) {
+		st = vc_scene_fail(s, VC_ERR_NOMEM, NULL, 0, 0, "out of memory");
+		goto out;
+	}
+	s->surf = sh;
+	s->nsurf = nsurf;
+	*rawp = NULL;
 	st = index_owners(s);
 out:
 	vc__free(s, m.parent, sizeof(int32_t) * nr);
