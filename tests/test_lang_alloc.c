@@ -94,6 +94,12 @@ static void test_openscad_nomem(void **state)
 	             "[0, 0, 0, 1]]) circle(r = 1); }\n"
 	             "rotate_extrude(angle = 90) polygon(points = [[1, 0], [3, 0], "
 	             "[2, 2]]);\ncylinder(r = 1, h = 1, $fn = 6);");
+	/* hulls, sums and offsets: their leaves, faces and pieces */
+	each_failure("hull() { sphere(1); multmatrix([[1, 0, 0, 3], [0, 1, 0, 0], "
+	             "[0, 0, 1, 0], [0, 0, 0, 1]]) sphere(0.5); }\n"
+	             "minkowski() { cube(1); sphere(0.5); }\n"
+	             "linear_extrude(height = 1) { offset(r = 1) square(1); "
+	             "offset(delta = -0.1, chamfer = true) square(1); }");
 }
 
 int main(void)

@@ -856,8 +856,12 @@ static void test_errors(void **state)
 		const char *msg;
 	} cases[] = {
 		/* constructs vecino cannot render exactly */
-		{ "hull() { cube(1); }", VC_ERR_SYNTAX, 1, 1,
-		  "unsupported OpenSCAD construct 'hull'" },
+		{ "hull() { cube(1); sphere(1); }", VC_ERR_SYNTAX, 1, 1,
+		  "unsupported OpenSCAD construct 'hull' of round and flat solids "
+		  "together" },
+		{ "hull() { difference() { cube(1); sphere(1); } }", VC_ERR_SYNTAX,
+		  1, 1, "unsupported OpenSCAD construct 'hull' of a construct other "
+		  "than primitives, unions and moves" },
 		{ "cube(1);\n  linear_extrude(height = 3, twist = 90) circle(1);",
 		  VC_ERR_SYNTAX, 2, 3, "unsupported OpenSCAD construct "
 		  "'linear_extrude' with twist (curved sides)" },
@@ -880,8 +884,15 @@ static void test_errors(void **state)
 		{ "linear_extrude(height = 1) polygon(points = [[0, 0], [1, 0], "
 		  "[0, 1]], paths = [[0, 1, 3]]);", VC_ERR_RANGE, 1, 87,
 		  "polygon: a path index must be a point's near '3'" },
-		{ "union() { cube(1); minkowski() { cube(1); sphere(1); } }",
-		  VC_ERR_SYNTAX, 1, 20, "unsupported OpenSCAD construct 'minkowski'" },
+		{ "union() { cube(1); minkowski() { cube(1); cylinder(1); } }",
+		  VC_ERR_SYNTAX, 1, 20, "unsupported OpenSCAD construct 'minkowski' "
+		  "other than of a convex solid and a sphere or another convex solid" },
+		{ "offset(r = 1) square(1);", VC_ERR_SYNTAX, 1, 1, "unsupported "
+		  "OpenSCAD construct 'offset' outside linear_extrude and rotate_extrude" },
+		{ "linear_extrude(height = 1) offset(r = 1) polygon(points = [[0, 0], "
+		  "[2, 0], [2, 2], [1, 1], [0, 2]]);", VC_ERR_SYNTAX, 1, 28,
+		  "unsupported OpenSCAD construct 'offset' of a shape that is not one "
+		  "convex polygon or circle" },
 		{ "difference() { cube(2); %sphere(1); polyhedron(points = [], "
 		  "faces = []); }", VC_ERR_SYNTAX, 1, 37,
 		  "unsupported OpenSCAD construct 'polyhedron'" },
@@ -1283,6 +1294,97 @@ static void test_skip(void **state)
 	vc_scene_destroy(s);
 }
 
+static vc_solid ball_at(vc_scene *s, double x, double y, double z, double r)
+{
+	const double c[3] = { x, y, z };
+	vc_solid b;
+	assert_int_equal(vc_sphere(s, c, r, &b), VC_OK);
+	return b;
+}
+
+static vc_solid rod_of(vc_scene *s, const double a[3], const double b[3],
+                       double ra, double rb)
+{
+	vc_solid r;
+	assert_int_equal(ra == rb ? vc_cylinder(s, a, b, ra, &r)
+	                          : vc_cone(s, a, b, ra, rb, &r), VC_OK);
+	return r;
+}
+
+/* The box lo..hi grown by r, by hand: three boxes each grown along one
+ * axis, a cylinder on each of the 12 edges, a ball on each corner. */
+static vc_solid rounded_box(vc_scene *s, const double lo[3], const double hi[3],
+                            double r)
+{
+	vc_solid k[3 + 12 + 8], out;
+	size_t n = 0;
+	for (int a = 0; a < 3; a++) {
+		double l[3], h[3];
+		for (int i = 0; i < 3; i++)
+			l[i] = lo[i] - (i == a ? r : 0), h[i] = hi[i] + (i == a ? r : 0);
+		assert_int_equal(vc_box(s, l, h, &k[n++]), VC_OK);
+	}
+	for (int c = 0; c < 8; c++) {
+		const double p[3] = { c & 1 ? hi[0] : lo[0], c & 2 ? hi[1] : lo[1],
+		                      c & 4 ? hi[2] : lo[2] };
+		k[n++] = ball_at(s, p[0], p[1], p[2], r);
+		for (int a = 0; a < 3; a++)
+			if (!(c & (1 << a))) {
+				double q[3] = { p[0], p[1], p[2] };
+				q[a] = hi[a];
+				k[n++] = rod_of(s, p, q, r, r);
+			}
+	}
+	assert_int_equal(vc_csg_n(s, VC_UNION, k, n, &out), VC_OK);
+	return out;
+}
+
+/* hull.scad: the rounded box, the capsule (the cone tangent to both
+ * balls: it touches each r sin(a) along the axis from its centre, with
+ * radius r cos(a), sin(a) = (r1 - r2) / d), the rounded plate and slab
+ * (flat rounded boxes), and the hull of two cubes, whose 12 faces are
+ * the cubes' 6 outer ones and 6 slanted ones. */
+static void test_hull(void **state)
+{
+	(void)state;
+	vc_scene *m = load_auto("hull.csg"), *t = vc_scene_new();
+	assert_non_null(t);
+	const double lo[3] = { 0, 0, 0 }, hi[3] = { 20, 15, 10 };
+	assert_int_equal(vc_object(t, rounded_box(t, lo, hi, 2), VC_NO_MATERIAL), VC_OK);
+	const double c1[3] = { 0, 30, 0 }, c2[3] = { 20, 30, 5 };
+	const double d = sqrt(20 * 20 + 5 * 5), sa = 1.5 / d, ca = sqrt(1 - sa * sa);
+	double a[3], b[3];
+	for (int i = 0; i < 3; i++) {
+		a[i] = c1[i] + 3 * sa * (c2[i] - c1[i]) / d;
+		b[i] = c2[i] + 1.5 * sa * (c2[i] - c1[i]) / d;
+	}
+	vc_solid cap[3] = { ball_at(t, 0, 30, 0, 3), ball_at(t, 20, 30, 5, 1.5),
+	                    rod_of(t, a, b, 3 * ca, 1.5 * ca) }, capsule;
+	assert_int_equal(vc_csg_n(t, VC_UNION, cap, 3, &capsule), VC_OK);
+	assert_int_equal(vc_object(t, capsule, VC_NO_MATERIAL), VC_OK);
+	/* a plate rounded in x and y only: the box grown by 2 in z too, cut
+	 * to its height */
+	const double plo[3] = { 0, -20, 0 }, phi[3] = { 10, -15, 3 };
+	const double slo[3] = { 30, -20, 0 }, shi[3] = { 40, -14, 4 };
+	assert_int_equal(vc_object(t, op2(t, VC_INTERSECTION, rounded_box(t, plo, phi, 2),
+	                                  box(t, -5, -25, 0, 15, -10, 3)),
+	                           VC_NO_MATERIAL), VC_OK);
+	assert_int_equal(vc_object(t, op2(t, VC_INTERSECTION, rounded_box(t, slo, shi, 2),
+	                                  box(t, 25, -25, 0, 45, -10, 4)),
+	                           VC_NO_MATERIAL), VC_OK);
+	vc_info in;
+	info_of(m, &in);
+	compare_built(m, t, 0, "hull");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
+	m = osc("hull() { cube(5); multmatrix([[1, 0, 0, 5], [0, 1, 0, 5], "
+	        "[0, 0, 1, 5], [0, 0, 0, 1]]) cube(3); }");
+	info_of(m, &in);
+	assert_int_equal(in.primitives, 12);
+	assert_int_equal(in.planes, 12);
+	vc_scene_destroy(m);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -1307,6 +1409,7 @@ int main(void)
 		cmocka_unit_test(test_extrude),
 		cmocka_unit_test(test_revolve),
 		cmocka_unit_test(test_skip),
+		cmocka_unit_test(test_hull),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

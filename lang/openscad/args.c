@@ -120,7 +120,8 @@ int osc_construct(const osc_node *nd)
 		{ "difference", K_DIFFERENCE }, { "intersection", K_INTERSECTION },
 		{ "render", K_RENDER }, { "circle", K_CIRCLE }, { "square", K_SQUARE },
 		{ "polygon", K_POLYGON }, { "linear_extrude", K_LINEAR_EXTRUDE },
-		{ "rotate_extrude", K_ROTATE_EXTRUDE }
+		{ "rotate_extrude", K_ROTATE_EXTRUDE }, { "hull", K_HULL },
+		{ "minkowski", K_MINKOWSKI }, { "offset", K_OFFSET }
 	};
 	for (size_t i = 0; i < sizeof c / sizeof c[0]; i++)
 		if (nd->len == strlen(c[i].name)

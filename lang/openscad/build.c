@@ -69,7 +69,8 @@ static NOINLINE vc_status build_sphere(osc_parser *P, const osc_node *nd)
 
 /* cube(size = 1 | [x, y, z], center = false): [0, size] on each axis, or
  * centred at the origin. */
-static NOINLINE vc_status build_cube(osc_parser *P, const osc_node *nd)
+NOINLINE vc_status osc_cube_args(osc_parser *P, const osc_node *nd,
+                                 double lo[3], double hi[3])
 {
 	int32_t v[OSC_MAXPARAM];
 	double size[3] = { 1, 1, 1 };
@@ -84,11 +85,19 @@ static NOINLINE vc_status build_cube(osc_parser *P, const osc_node *nd)
 	if (!(size[0] > 0 && size[1] > 0 && size[2] > 0))
 		return osc_error(P, VC_ERR_RANGE, nd->line, nd->col,
 		                 "cube: size must be > 0 on every axis");
-	double lo[3], hi[3];
 	for (int i = 0; i < 3; i++) {
 		lo[i] = center ? -size[i] / 2 : 0;
 		hi[i] = center ? size[i] / 2 : size[i];
 	}
+	return VC_OK;
+}
+
+static NOINLINE vc_status build_cube(osc_parser *P, const osc_node *nd)
+{
+	double lo[3], hi[3];
+	vc_status st;
+	if ((st = osc_cube_args(P, nd, lo, hi)) != VC_OK)
+		return st;
 	osc_box b;
 	osc_frame_box(P, lo, hi, &b);
 	vc_solid s = NOTHING;
@@ -102,7 +111,9 @@ static NOINLINE vc_status build_cube(osc_parser *P, const osc_node *nd)
  * from 0 to h, or centred; r sets both radii, r1 and r2 win over it, and
  * each diameter wins over its radius, as in OpenSCAD.  Unequal radii make
  * a cone; one of them may be 0. */
-static NOINLINE vc_status build_cylinder(osc_parser *P, const osc_node *nd)
+NOINLINE vc_status osc_cylinder_args(osc_parser *P, const osc_node *nd,
+                                     double *z0, double *z1, double *pr1,
+                                     double *pr2)
 {
 	int32_t v[OSC_MAXPARAM];
 	double h = 1, r1 = 1, r2 = 1, r = 1, d = 2, d1 = 2, d2 = 2;
@@ -136,8 +147,19 @@ static NOINLINE vc_status build_cylinder(osc_parser *P, const osc_node *nd)
 	if (!(r1 >= 0 && r2 >= 0) || (r1 == 0 && r2 == 0))
 		return osc_error(P, VC_ERR_RANGE, nd->line, nd->col,
 		                 "cylinder: radii must be >= 0 and not both 0");
-	double from[3] = { 0, 0, center ? -h / 2 : 0 };
-	double to[3] = { 0, 0, center ? h / 2 : h };
+	*z0 = center ? -h / 2 : 0;
+	*z1 = center ? h / 2 : h;
+	*pr1 = r1, *pr2 = r2;
+	return VC_OK;
+}
+
+static NOINLINE vc_status build_cylinder(osc_parser *P, const osc_node *nd)
+{
+	double z0, z1, r1, r2;
+	vc_status st;
+	if ((st = osc_cylinder_args(P, nd, &z0, &z1, &r1, &r2)) != VC_OK)
+		return st;
+	double from[3] = { 0, 0, z0 }, to[3] = { 0, 0, z1 };
 	/* OpenSCAD's mesh: two circles of n vertices, n from the larger
 	 * radius */
 	const double rmax = fmax(r1, r2);
@@ -174,8 +196,8 @@ static NOINLINE vc_status build_cylinder(osc_parser *P, const osc_node *nd)
 /* multmatrix(m): m is 4x4 row-major, [0, 0, 0, 1] last, applied to column
  * vectors (p' = M p), which is vc_transform's 3x4 convention with the last
  * row dropped.  Without m, the identity. */
-static NOINLINE vc_status get_matrix(osc_parser *P, const osc_node *nd,
-                                     double m[12])
+NOINLINE vc_status osc_get_matrix(osc_parser *P, const osc_node *nd,
+                                  double m[12])
 {
 	int32_t v[OSC_MAXPARAM];
 	vc_status st;
@@ -295,7 +317,7 @@ static NOINLINE vc_status multmatrix_begin(osc_parser *P, const osc_node *nd)
 {
 	double m[12], w[12];
 	vc_status st;
-	if ((st = get_matrix(P, nd, m)) != VC_OK)
+	if ((st = osc_get_matrix(P, nd, m)) != VC_OK)
 		return st;
 	osc_mat_mul(w, osc_world(P), m);
 	return osc_push_xf(P, m, w);
@@ -406,6 +428,9 @@ static NOINLINE vc_status enter(osc_parser *P, int32_t ni, int *open)
 	case K_CIRCLE:
 	case K_SQUARE:
 	case K_POLYGON:    return osc_build_shape(P, ni);
+	case K_HULL:
+	case K_MINKOWSKI:
+	case K_OFFSET:     return osc_build_hull(P, ni);
 	case K_LINEAR_EXTRUDE:
 	case K_ROTATE_EXTRUDE: {
 		int refused;

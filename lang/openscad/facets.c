@@ -108,3 +108,19 @@ vc_status osc_poly_sphere(osc_parser *P, const osc_node *nd, double r, int n,
 	}
 	return meet(P, nd, kids, nk, st, out);
 }
+
+/* The vertices of OpenSCAD's sphere (the rings of osc_poly_sphere()),
+ * x, y, z each: ((n + 1) / 2) n of them. */
+void osc_sphere_points(double r, int n, double *out)
+{
+	const int rings = (n + 1) / 2;
+	for (int i = 0; i < rings; i++) {
+		const double ph = 180 * (i + 0.5) / rings;
+		const double rr = r * osc_sin_deg(ph), z = r * osc_cos_deg(ph);
+		for (int j = 0; j < n; j++, out += 3) {
+			out[0] = rr * osc_cos_deg(360.0 * j / n);
+			out[1] = rr * osc_sin_deg(360.0 * j / n);
+			out[2] = z;
+		}
+	}
+}

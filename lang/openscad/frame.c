@@ -161,6 +161,8 @@ static int visit(osc_parser *P, int32_t ni, const osc_box *ctx, int odd)
 	case K_CYLINDER:
 	case K_LINEAR_EXTRUDE:  /* leaves of OpenSCAD's CSG tree */
 	case K_ROTATE_EXTRUDE:
+	case K_HULL:
+	case K_MINKOWSKI:
 		c = P->nbox[ni];
 		osc_box_intersect(&c, ctx);
 		if (!odd && box_some(&c))

@@ -21,6 +21,10 @@
  *               minus its pockets
  *   extrude.c   linear_extrude and rotate_extrude: a convex polygon or a
  *               disc of the 2D frame into the solid it sweeps
+ *   hull.c      hull, minkowski and offset: the leaves of their children,
+ *               and which exact solid they make
+ *   polytope.c  convex hulls of points from planes, grown by a ball or a
+ *               disc (rounded boxes), and capsules
  *   frame.c     boxes, world matrices, what OpenSCAD's preview frames,
  *               and the default camera from it
  */
@@ -37,6 +41,7 @@
 #define OSC_MAXDEPTH 20000                  /* nested calls; nested vectors */
 #define OSC_MAXINPUT ((size_t)256 << 20)    /* bytes of text */
 #define OSC_MAXPARAM 8                      /* parameters of a construct */
+#define OSC_MAXHULL 200                     /* distinct vertices of a hull */
 
 #if defined(__GNUC__)
 #define NOINLINE __attribute__((noinline))
@@ -211,7 +216,8 @@ typedef struct osc_parser {
 /* The constructs vecino builds (osc_construct). */
 enum { K_SPHERE, K_CUBE, K_CYLINDER, K_MULTMATRIX, K_COLOR, K_UNION,
        K_DIFFERENCE, K_INTERSECTION, K_RENDER, K_CIRCLE, K_SQUARE,
-       K_POLYGON, K_LINEAR_EXTRUDE, K_ROTATE_EXTRUDE, K_OTHER };
+       K_POLYGON, K_LINEAR_EXTRUDE, K_ROTATE_EXTRUDE, K_HULL, K_MINKOWSKI,
+       K_OFFSET, K_OTHER };
 
 /* The parameters of a construct: names in order, the first npos of them
  * also positional. */
@@ -289,6 +295,13 @@ int osc_scad_transform(const osc_node *nd);
 
 /* The model's solids as objects, and P->frame from them. */
 vc_status osc_build_model(osc_parser *P);
+/* cube's corners lo..hi; cylinder's ends z0, z1 and radii there. */
+vc_status osc_cube_args(osc_parser *P, const osc_node *nd, double lo[3],
+                        double hi[3]);
+vc_status osc_cylinder_args(osc_parser *P, const osc_node *nd, double *z0,
+                            double *z1, double *r1, double *r2);
+/* multmatrix's m (the identity without one). */
+vc_status osc_get_matrix(osc_parser *P, const osc_node *nd, double m[12]);
 
 /* ---- circle.c --------------------------------------------------------- */
 
@@ -320,11 +333,20 @@ vc_status osc_poly_sphere(osc_parser *P, const osc_node *nd, double r, int n,
                           vc_solid *out);
 /* The unit circle's n vertices, counter-clockwise from +x, into pts. */
 void osc_circle_points(int n, double *pts);
+/* The vertices of OpenSCAD's sphere: ((n + 1) / 2) n points, x, y, z. */
+void osc_sphere_points(double r, int n, double *out);
 
 /* ---- shape2d.c -------------------------------------------------------- */
 
 /* circle, square, polygon: built inside an extrusion. */
 vc_status osc_build_shape(osc_parser *P, int32_t ni);
+/* square's corners lo..hi. */
+vc_status osc_square_args(osc_parser *P, const osc_node *nd, double lo[2],
+                          double hi[2]);
+/* The convex hull of the n points at p (x, y pairs): its vertices'
+ * indices into hull, counter-clockwise, collinear points left out; its
+ * count (1 or 2 for points on a line); -1 when memory is short. */
+int32_t osc_hull2d(const double *p, int32_t n, int32_t *hull);
 
 /* ---- extrude.c -------------------------------------------------------- */
 
@@ -340,6 +362,37 @@ vc_status osc_sweep_convex(osc_parser *P, const osc_node *nd,
  * m1 y + m2, y' = m3 x + m4 y + m5): linear extrusions only. */
 vc_status osc_sweep_disc(osc_parser *P, const osc_node *nd, double r,
                          const double m[6], vc_solid *out);
+
+/* ---- polytope.c ------------------------------------------------------- */
+
+/* Drops the points (dim doubles each) within a hair of an earlier one;
+ * the count left. */
+int32_t osc_dedupe_points(double *p, int32_t n, int dim);
+/* The convex hull of np 3D points (reordered in place) as the
+ * intersection of its face planes (NOTHING when flat), and the same hull
+ * grown by a ball of radius r.  More than OSC_MAXHULL distinct points
+ * refuse the node. */
+vc_status osc_convex_solid(osc_parser *P, const osc_node *nd, double *p,
+                           int32_t np, vc_solid *out);
+vc_status osc_rounded_solid(osc_parser *P, const osc_node *nd, double *p,
+                            int32_t np, double r, vc_solid *out);
+/* Two balls and the cone tangent to both. */
+vc_status osc_capsule(osc_parser *P, const osc_node *nd, const double c1[3],
+                      double r1, const double c2[3], double r2, vc_solid *out);
+/* The same in 2D, swept by the extrusion: the hull of np points, grown
+ * by a disc of radius r; two discs and their tangent strip. */
+vc_status osc_convex_shape(osc_parser *P, const osc_node *nd, double *p,
+                           int32_t np, vc_solid *out);
+vc_status osc_rounded_shape(osc_parser *P, const osc_node *nd, double *p,
+                            int32_t np, double r, vc_solid *out);
+vc_status osc_capsule_shape(osc_parser *P, const osc_node *nd,
+                            const double c1[2], double r1, const double c2[2],
+                            double r2, vc_solid *out);
+
+/* ---- hull.c ----------------------------------------------------------- */
+
+/* hull, minkowski, offset: built from their subtree's leaves at once. */
+vc_status osc_build_hull(osc_parser *P, int32_t ni);
 
 /* ---- frame.c ---------------------------------------------------------- */
 

@@ -110,11 +110,8 @@ static void sort_points(const double *p, int32_t *idx, int32_t *tmp, int32_t n)
 	}
 }
 
-/* The strictly convex hull of the n points at p (Andrew's monotone
- * chain): the positions of its vertices into hull, in increasing order,
- * which for a counter-clockwise simple polygon is the hull's own
- * counter-clockwise order.  Its count; -1 when memory is short. */
-static int32_t hull_of(const double *p, int32_t n, int32_t *hull)
+/* Andrew's monotone chain. */
+int32_t osc_hull2d(const double *p, int32_t n, int32_t *hull)
 {
 	int32_t *idx = malloc(4 * (size_t)n * sizeof *idx);
 	if (!idx)
@@ -140,10 +137,21 @@ static int32_t hull_of(const double *p, int32_t n, int32_t *hull)
 			k--;
 		h[k++] = idx[s];
 	}
-	k--;  /* the first point again */
-	int32_t m = k > 2 ? k : 0;
-	memcpy(hull, h, (size_t)m * sizeof *hull);
+	if (n > 1)
+		k--;  /* the first point again */
+	memcpy(hull, h, (size_t)k * sizeof *hull);
 	free(idx);
+	return k;
+}
+
+/* osc_hull2d() for a polygon: positions in increasing order, which for
+ * a counter-clockwise simple polygon is the hull's own order; 0 when the
+ * hull has no area. */
+static int32_t hull_of(const double *p, int32_t n, int32_t *hull)
+{
+	int32_t m = osc_hull2d(p, n, hull);
+	if (m < 3)
+		return m < 0 ? m : 0;
 	/* increasing positions: an insertion sort of a few indices */
 	for (int32_t i = 1; i < m; i++)
 		for (int32_t j = i; j > 0 && hull[j - 1] > hull[j]; j--) {
@@ -407,8 +415,8 @@ static vc_status build_circle(osc_parser *P, const osc_node *nd)
 	return convex_result(P, nd, off, lo, hi);
 }
 
-/* square(size = 1 | [x, y], center = false). */
-static vc_status build_square(osc_parser *P, const osc_node *nd)
+NOINLINE vc_status osc_square_args(osc_parser *P, const osc_node *nd,
+                                   double lo[2], double hi[2])
 {
 	int32_t v[OSC_MAXPARAM];
 	double size[2] = { 1, 1 };
@@ -423,8 +431,18 @@ static vc_status build_square(osc_parser *P, const osc_node *nd)
 	if (!(size[0] > 0 && size[1] > 0))
 		return osc_error(P, VC_ERR_RANGE, nd->line, nd->col,
 		                 "square: size must be > 0 on both axes");
-	const double lo[2] = { center ? -size[0] / 2 : 0, center ? -size[1] / 2 : 0 };
-	const double hi[2] = { lo[0] + size[0], lo[1] + size[1] };
+	lo[0] = center ? -size[0] / 2 : 0, lo[1] = center ? -size[1] / 2 : 0;
+	hi[0] = lo[0] + size[0], hi[1] = lo[1] + size[1];
+	return VC_OK;
+}
+
+/* square(size = 1 | [x, y], center = false). */
+static vc_status build_square(osc_parser *P, const osc_node *nd)
+{
+	double lo[2], hi[2];
+	vc_status st;
+	if ((st = osc_square_args(P, nd, lo, hi)) != VC_OK)
+		return st;
 	if (!room(P, 4))
 		return osc_no_memory(P);
 	const size_t off = P->npt;
