@@ -36,12 +36,13 @@ endif
 EXR_CFLAGS := $(shell pkg-config --cflags OpenEXR 2>/dev/null)
 PNG_CFLAGS := $(shell pkg-config --cflags libpng 2>/dev/null)
 PNG_LIBS   := $(shell pkg-config --libs libpng 2>/dev/null || echo -lpng16)
+ZLIB_LIBS  := $(shell pkg-config --libs zlib libdeflate 2>/dev/null || echo -lz -ldeflate)
 CMOCKA_LIBS := $(shell pkg-config --libs cmocka 2>/dev/null || echo -lcmocka)
 
 CPPFLAGS += -D_POSIX_C_SOURCE=200809L -Iinclude -Isrc
 CFLAGS  += $(WARN) $(OPT) -fopenmp -fPIC -fvisibility=hidden $(SANFLAGS) \
            $(EXR_CFLAGS) $(PNG_CFLAGS)
-LDLIBS  := -fopenmp $(SANFLAGS) -lOpenEXRCore-3_1 $(PNG_LIBS) -lm
+LDLIBS  := -fopenmp $(SANFLAGS) -lOpenEXRCore-3_1 $(PNG_LIBS) $(ZLIB_LIBS) -lm
 
 LIB_SRC := $(sort $(wildcard src/*.c) $(wildcard lang/*.c lang/*/*.c))
 LIB_OBJ := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
@@ -104,6 +105,27 @@ bench: all $(BUILD)/bench
 	gnuplot tests/bench/speed_error.gp
 	@echo "wrote tests/bench/results.md, results.csv, speed_error.png"
 	$(MAKE) --no-print-directory bench-compile
+	$(MAKE) --no-print-directory bench-write
+
+# The writers and the whole run, old and new in one process
+# (tests/bench/write.c): the old writers are those of WRITE_OLD, taken
+# from git and compiled under other names.  Prints and writes
+# tests/bench/write.md.
+WRITE_OLD := 361ec01
+OLD_NAMES := $(foreach f,png_to png png_check exr_to exr exr_check,\
+               -Dvc_write_$(f)=old_write_$(f))
+$(BUILD)/old/%.c:
+	@mkdir -p $(dir $@)
+	git show $(WRITE_OLD):src/$*.c >$@
+$(BUILD)/old/%.o: $(BUILD)/old/%.c
+	$(CC) $(CPPFLAGS) $(CFLAGS) $(OLD_NAMES) -c $< -o $@
+$(BUILD)/bench-write: tests/bench/write.c $(BUILD)/old/png.o $(BUILD)/old/exr.o \
+                      $(BUILD)/libvecino.a
+	$(CC) $(CPPFLAGS) $(CFLAGS) -o $@ $^ $(LDLIBS)
+.PHONY: bench-write
+bench-write: all $(BUILD)/bench-write
+	$(BUILD)/bench-write -r $(BENCH_RUNS) -v $(BUILD)/vecino -o $(BUILD) \
+	    $(BENCH_SCENES) | tee tests/bench/write.md
 
 # vecino against POV-Ray on the paper's objects (tests/bench/peer.sh).
 bench-peer: all
@@ -138,6 +160,8 @@ check: all $(TEST_BIN) $(BUILD)/hard
 	VECINO=$(BUILD)/vecino sh tests/test_cli_extra.sh
 	VECINO=$(BUILD)/vecino sh tests/test_io_files.sh
 	VECINO=$(BUILD)/vecino sh tests/test_io_sizes.sh
+	VECINO=$(BUILD)/vecino sh tests/test_writers.sh
+	VECINO=$(BUILD)/vecino sh tests/test_frames.sh
 	$(MAKE) --no-print-directory embed-test
 	@echo "all tests passed"
 

@@ -190,6 +190,14 @@ vc_status vc_set_camera(vc_scene *s, const double eye[3],
                         double fov_degrees);
 vc_status vc_add_light(vc_scene *s, const double position[3],
                        const double color[3]);
+/* Light index (0-based, in the order added) of the scene: its position
+ * and colour read, or set anew, before or after compile (a turntable's
+ * lights may turn with the camera between renders).  VC_ERR_RANGE for an
+ * index with no light; a scene without lights is lit from the eye. */
+vc_status vc_get_light(const vc_scene *s, int index, double position[3],
+                       double color[3]);
+vc_status vc_set_light(vc_scene *s, int index, const double position[3],
+                       const double color[3]);
 vc_status vc_set_background(vc_scene *s, const double color[3]);
 vc_status vc_set_ambient(vc_scene *s, double intensity);
 vc_status vc_set_shadows(vc_scene *s, int on);
@@ -422,7 +430,8 @@ typedef int (*vc_write_fn)(void *ctx, const void *data, size_t len);
  * which buffers it has alone, no pixel read: meant for before the render.
  * VC_OK; VC_ERR_LIMIT when the format or its library cannot hold the
  * picture (PNG: at most VC_PNG_MAX_SIDE pixels a side, libpng's default
- * limit; OpenEXR: each chunk of 16 lines under 2 GiB, all channels);
+ * limit; OpenEXR: each chunk, of 16 lines for ZIP, under 2 GiB, all channels;
+ * DWAA where the installed core cannot encode it);
  * VC_ERR_MISUSE for what the writer would refuse as such. */
 #define VC_PNG_MAX_SIDE 1000000
 vc_status vc_write_png_check(const vc_framebuffer *fb, unsigned flags);
@@ -442,13 +451,54 @@ vc_status vc_write_png(const char *path, const vc_framebuffer *fb,
 vc_status vc_write_png_to(vc_write_fn write, void *ctx,
                           const vc_framebuffer *fb, unsigned flags);
 
-/* OpenEXR, half RGBA, plus Z (float), N.X N.Y N.Z (half) and id (float,
- * exact for IDs below 2^24, -1 on a miss) for each AOV buffer of fb that is
- * non-NULL.  Same file safety as PNG. */
+/* OpenEXR flags: R G B A as 32-bit float instead of half, and one of the
+ * compressions (ZIP, 16-line chunks, when none is given; NONE, RLE and
+ * ZIPS chunk single lines, PIZ and the lossy DWAA 32). */
+#define VC_EXR_FLOAT 1u
+enum { VC_EXR_ZIP, VC_EXR_NONE, VC_EXR_RLE, VC_EXR_ZIPS, VC_EXR_PIZ,
+       VC_EXR_DWAA };
+#define VC_EXR_COMPRESSION_SHIFT 8
+#define VC_EXR_COMPRESSION(c) ((unsigned)(c) << VC_EXR_COMPRESSION_SHIFT)
+#define VC_EXR_COMPRESSION_MASK (0xffu << VC_EXR_COMPRESSION_SHIFT)
+
+/* OpenEXR, half RGBA (float with VC_EXR_FLOAT), plus Z (float), N.X N.Y
+ * N.Z (half) and id (float, exact for IDs below 2^24, -1 on a miss) for
+ * each AOV buffer of fb that is non-NULL; flags are VC_EXR_FLOAT and
+ * VC_EXR_COMPRESSION(one of the above).  Same file safety as PNG.  Chunks
+ * are compressed on several threads, as OpenMP's default allows. */
 vc_status vc_write_exr(const char *path, const vc_framebuffer *fb,
                        unsigned flags);
 vc_status vc_write_exr_to(vc_write_fn write, void *ctx,
                           const vc_framebuffer *fb, unsigned flags);
+
+/* ---- writing a picture band by band ------------------------------------ */
+
+/* A picture written as its rows come, top to bottom, so that only a band
+ * of it need be in memory: PNG rows, EXR scanline chunks.  shape gives the
+ * size and, for EXR, which AOV buffers there will be (non-NULL pointers;
+ * no pixel is read); flags are the format's.  The path form writes a
+ * temporary file and renames it over path at vc_writer_close() only when
+ * every row was written; otherwise nothing of it stays.  On success *out
+ * is the writer, which the caller ends with vc_writer_close() or
+ * vc_writer_abort(); on failure *out is NULL. */
+enum { VC_FORMAT_PNG, VC_FORMAT_EXR };
+typedef struct vc_writer vc_writer;
+vc_status vc_writer_open(vc_writer **out, const char *path, int format,
+                         const vc_framebuffer *shape, unsigned flags);
+vc_status vc_writer_open_to(vc_writer **out, vc_write_fn write, void *ctx,
+                            int format, const vc_framebuffer *shape,
+                            unsigned flags);
+
+/* The next rows->height rows: rows has the picture's width and its
+ * buffers point at the first of them (the caller's, read during the call
+ * only).  After an error every later call returns it, and close fails. */
+vc_status vc_writer_rows(vc_writer *w, const vc_framebuffer *rows);
+
+/* Finishes the file (VC_ERR_MISUSE when rows are missing, and then
+ * nothing stays) and frees w; the status of the whole write.  abort
+ * discards it.  NULL is a harmless no-op for both. */
+vc_status vc_writer_close(vc_writer *w);
+void vc_writer_abort(vc_writer *w);
 
 #ifdef __cplusplus
 }

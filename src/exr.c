@@ -1,16 +1,26 @@
 /*
- * exr.c - OpenEXR writer through the OpenEXR C core API: one scanline part,
- * ZIP compression, R G B A as half, and Z (float), N.X N.Y N.Z (half) and
- * id (float) for the AOV buffers the framebuffer has.
+ * exr.c - OpenEXR writer through the OpenEXR C core API: one scanline
+ * part, R G B A as half (or float), and Z (float), N.X N.Y N.Z (half) and
+ * id (float) for the AOV buffers the framebuffer has; ZIP compression
+ * unless the flags ask for another.
+ *
+ * The core encodes chunk by chunk, and chunks apart from each other: each
+ * thread has its own encode pipeline and runs it on its own chunks, whose
+ * bytes its write step only captures; the chunks are then handed to the
+ * core in order, as a scanline part wants them.  Rows come in bands
+ * (exr_rows()); a chunk a band leaves unfinished waits in a carry block
+ * for the next band.
  *
  * The core writes the header first, then the chunks, and at exr_finish()
- * seeks back to fill in the chunk offset table between them.  A vc_write_fn
- * sink cannot seek, so the file is assembled in memory, keyed by offset,
- * and handed to the sink in order once the library is done with it.
+ * seeks back to fill in the chunk offset table between them: into a file
+ * at its offsets, or, for a vc_write_fn sink, which cannot seek, into
+ * memory, handed to the sink in order once the library is done with it.
  */
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include <libdeflate.h>
 
 /* openexr.h declares anonymous unions, which -Wpedantic rejects in C99;
  * the library's ABI is C11-compatible, so only the warning is silenced. */
@@ -20,33 +30,79 @@
 #pragma GCC diagnostic pop
 
 #include "internal.h"
-#include "outfile.h"
+#include "threads.h"
+#include "writer.h"
 
-/* Scanlines in a chunk of a ZIP-compressed part, as the EXR format has
- * them; vc_write_exr_check() counts on it before any context exists. */
-#define EXR_ZIP_LINES 16
+/* libdeflate's level for ZIP and ZIPS: renders are mostly flat, and
+ * level 1 costs a third of the core's zlib at its default 6 for 1.2 times
+ * the bytes (tests/bench/write.c, README's Dependencies). */
+#define EXR_ZIP_LEVEL 1
+#define EXR_TASK_LINES 16  /* lines a task encodes at least */
+#define EXR_TASK_CHUNKS 16 /* ... in at most this many chunks */
 
 /* Our channels, in the order we add them.  The encoder lists the channels
  * sorted by name instead, so they are matched by name. */
 enum { CH_R, CH_G, CH_B, CH_A, CH_Z, CH_NX, CH_NY, CH_NZ, CH_ID, CH_COUNT };
 
-static const struct exr_chan {
-	const char *name;
-	exr_pixel_type_t type;
-} exr_chans[CH_COUNT] = {
-	{"R", EXR_PIXEL_HALF}, {"G", EXR_PIXEL_HALF}, {"B", EXR_PIXEL_HALF},
-	{"A", EXR_PIXEL_HALF}, {"Z", EXR_PIXEL_FLOAT},
-	{"N.X", EXR_PIXEL_HALF}, {"N.Y", EXR_PIXEL_HALF},
-	{"N.Z", EXR_PIXEL_HALF}, {"id", EXR_PIXEL_FLOAT},
+static const char *const exr_names[CH_COUNT] = {
+	"R", "G", "B", "A", "Z", "N.X", "N.Y", "N.Z", "id"
 };
 
-/* The file being assembled: buf[0, len).  A range the library skipped (the
- * offset table, until exr_finish() comes back to it) reads as zeros. */
+/* The file being assembled in memory: buf[0, len).  A range the library
+ * skipped (the offset table, until exr_finish() comes back to it) reads as
+ * zeros. */
 typedef struct exr_mem {
 	uint8_t *buf;
 	size_t len, cap;
-	int nomem;  /* a write failed for want of memory */
 } exr_mem;
+
+/* Consecutive whole chunks, encoded by one thread. */
+typedef struct exr_task {
+	int y0, chunks;            /* first line, chunks */
+	const vc_framebuffer *src; /* where its lines are: row y0 - base of src */
+	int base;
+	uint8_t *out;              /* the chunks' bytes, one after the other */
+	size_t nout, cap;
+	size_t size[EXR_TASK_CHUNKS];
+	exr_result_t rv;
+	int nomem;
+	int stored;                /* the chunk's bytes are in out already */
+} exr_task;
+
+typedef struct exr_thread {
+	exr_encode_pipeline_t enc;
+	int started;               /* 1: enc initialised, 2: its routines
+	                              chosen too */
+	uint8_t *block;            /* one chunk of every channel, converted */
+	exr_task *task;            /* the one it runs */
+	struct libdeflate_compressor *ld;  /* for ZIP and ZIPS */
+	uint8_t *zip;              /* ZIP's predicted bytes of a chunk */
+	size_t nzip;               /* its size, a block's */
+} exr_thread;
+
+struct exr_impl {
+	exr_context_t ctxt;
+	int part;
+	int32_t lpc;               /* lines a chunk */
+	int width, height;
+	int y;                     /* rows received */
+	int has[CH_COUNT];
+	exr_pixel_type_t type[CH_COUNT];
+	size_t off[CH_COUNT];      /* of each channel's plane in a block */
+	size_t block;              /* bytes of a block */
+	int threads, ntask;
+	exr_thread *th;
+	exr_task *task;
+	uint8_t *carry;            /* the unfinished chunk's lines so far */
+	int carry_y0, carry_lines;
+	out_file *of;              /* NULL: in memory */
+	exr_mem mem;
+	vc_write_fn write;
+	void *ctx;
+	int zip;                   /* ZIP or ZIPS compression */
+	int nomem, io;             /* a write failed for want of memory, or
+	                              of the file */
+};
 
 /* IEEE binary32 -> binary16, rounding to nearest, ties to even, with
  * overflow to infinity, gradual underflow to subnormals, and NaN kept a
@@ -83,12 +139,13 @@ static uint16_t exr_half(float f)
 	}
 }
 
-/* exr_write_func_ptr_t into an exr_mem. */
-static int64_t exr_mem_write(exr_const_context_t ctxt, void *ud,
-                             const void *data, uint64_t sz, uint64_t offset,
-                             exr_stream_error_func_ptr_t error_cb)
+/* exr_write_func_ptr_t: into the file at offset, or into memory. */
+static int64_t exr_io(exr_const_context_t ctxt, void *ud, const void *data,
+                      uint64_t sz, uint64_t offset,
+                      exr_stream_error_func_ptr_t error_cb)
 {
-	exr_mem *m = ud;
+	struct exr_impl *e = ud;
+	exr_mem *m = &e->mem;
 	size_t end;
 
 	(void)ctxt;
@@ -96,6 +153,13 @@ static int64_t exr_mem_write(exr_const_context_t ctxt, void *ud,
 	if (offset > SIZE_MAX || sz > SIZE_MAX - (size_t)offset ||
 	    sz > INT64_MAX)
 		return -1;
+	if (e->of != NULL) {
+		if (out_pwrite(e->of, data, (size_t)sz, offset) != 0) {
+			e->io = 1;
+			return -1;
+		}
+		return (int64_t)sz;
+	}
 	end = (size_t)offset + (size_t)sz;
 	if (end > m->cap) {
 		size_t cap = m->cap < 4096 ? 4096 : m->cap;
@@ -104,7 +168,7 @@ static int64_t exr_mem_write(exr_const_context_t ctxt, void *ud,
 			cap = cap > SIZE_MAX / 2 ? end : cap * 2;
 		grown = realloc(m->buf, cap);
 		if (grown == NULL) {
-			m->nomem = 1;
+			e->nomem = 1;
 			return -1;
 		}
 		m->buf = grown;
@@ -129,11 +193,11 @@ static void exr_quiet(exr_const_context_t ctxt, exr_result_t code,
 	(void)msg;
 }
 
-static vc_status exr_status(exr_result_t rv, const exr_mem *m)
+static vc_status exr_status(exr_result_t rv, const struct exr_impl *e)
 {
 	if (rv == EXR_ERR_SUCCESS)
 		return VC_OK;
-	if (rv == EXR_ERR_OUT_OF_MEMORY || m->nomem)
+	if (rv == EXR_ERR_OUT_OF_MEMORY || e->nomem)
 		return VC_ERR_NOMEM;
 	return VC_ERR_IO;
 }
@@ -144,34 +208,41 @@ static size_t exr_sample_size(exr_pixel_type_t t)
 	return t == EXR_PIXEL_HALF ? 2 : 4;
 }
 
-/* Converts the lines [y0, y0 + lines) of channel ch into the planar scratch
- * block dst (lines * width samples of the channel's file type). */
-static void exr_fill(void *dst, int ch, const vc_framebuffer *fb, int y0,
-                     int lines)
+/* The core's compression for our flags, and its lines a chunk (the
+ * format fixes them: the check needs them before any context exists). */
+static int exr_compression(unsigned flags, exr_compression_t *c, int *lpc)
 {
-	size_t w = (size_t)fb->width;
-	size_t first = (size_t)y0 * w, n = (size_t)lines * w, i;
-	uint16_t *h = dst;
-	float *f = dst;
+	static const struct {
+		exr_compression_t c;
+		int lines;
+	} map[] = {
+		[VC_EXR_ZIP] = {EXR_COMPRESSION_ZIP, 16},
+		[VC_EXR_NONE] = {EXR_COMPRESSION_NONE, 1},
+		[VC_EXR_RLE] = {EXR_COMPRESSION_RLE, 1},
+		[VC_EXR_ZIPS] = {EXR_COMPRESSION_ZIPS, 1},
+		[VC_EXR_PIZ] = {EXR_COMPRESSION_PIZ, 32},
+		[VC_EXR_DWAA] = {EXR_COMPRESSION_DWAA, 32},
+	};
+	unsigned k = (flags >> VC_EXR_COMPRESSION_SHIFT) & 0xffu;
 
-	switch (ch) {
-	case CH_R: case CH_G: case CH_B: case CH_A:
-		for (i = 0; i < n; i++)
-			h[i] = exr_half(fb->rgba[(first + i) * 4 + (size_t)ch]);
-		break;
-	case CH_NX: case CH_NY: case CH_NZ:
-		for (i = 0; i < n; i++)
-			h[i] = exr_half(fb->normal[(first + i) * 3 +
-			                           (size_t)(ch - CH_NX)]);
-		break;
-	case CH_ID:
-		/* Exact for |id| < 2^24, as the header promises. */
-		for (i = 0; i < n; i++)
-			f[i] = (float)fb->id[first + i];
-		break;
-	default:
-		break;
-	}
+	if (k >= sizeof map / sizeof map[0])
+		return 0;
+	*c = map[k].c;
+	*lpc = map[k].lines;
+	return 1;
+}
+
+/* Whether the installed core can encode c: DWAA came to the C core in
+ * OpenEXR 3.1.8 (Debian 12 has 3.1.5, which fails every DWAA chunk). */
+static int exr_can(exr_compression_t c)
+{
+	int maj = 0, min = 0, patch = 0;
+	const char *extra = NULL;
+
+	if (c != EXR_COMPRESSION_DWAA)
+		return 1;
+	exr_get_library_version(&maj, &min, &patch, &extra);
+	return maj > 3 || (maj == 3 && (min > 1 || (min == 1 && patch >= 8)));
 }
 
 /* Whether fb has the buffer channel ch is made from. */
@@ -185,104 +256,17 @@ static int exr_has(const vc_framebuffer *fb, int ch)
 	}
 }
 
-static int exr_channel_index(const char *name)
+static exr_pixel_type_t exr_type(int ch, unsigned flags)
 {
-	int ch;
-
-	for (ch = 0; ch < CH_COUNT; ch++)
-		if (strcmp(name, exr_chans[ch].name) == 0)
-			return ch;
-	return -1;
-}
-
-/* Adds the part and its channels and writes the header. */
-static exr_result_t exr_setup(exr_context_t ctxt, const vc_framebuffer *fb,
-                              int *part)
-{
-	exr_result_t rv;
-	int ch;
-
-	rv = exr_add_part(ctxt, NULL, EXR_STORAGE_SCANLINE, part);
-	if (rv == EXR_ERR_SUCCESS)
-		rv = exr_initialize_required_attr_simple(ctxt, *part, fb->width,
-		                                         fb->height,
-		                                         EXR_COMPRESSION_ZIP);
-	for (ch = 0; ch < CH_COUNT && rv == EXR_ERR_SUCCESS; ch++)
-		if (exr_has(fb, ch))
-			rv = exr_add_channel(ctxt, *part, exr_chans[ch].name,
-			                     exr_chans[ch].type,
-			                     EXR_PERCEPTUALLY_LOGARITHMIC, 1, 1);
-	if (rv == EXR_ERR_SUCCESS)
-		rv = exr_write_header(ctxt);
-	return rv;
-}
-
-/* Encodes every chunk of the part.  scratch holds, for each channel we
- * convert, one chunk of it at offset off[ch]. */
-static exr_result_t exr_chunks(exr_context_t ctxt, int part,
-                               const vc_framebuffer *fb, int32_t lpc,
-                               uint8_t *scratch, const size_t *off)
-{
-	exr_encode_pipeline_t enc = EXR_ENCODE_PIPELINE_INITIALIZER;
-	exr_result_t rv = EXR_ERR_SUCCESS;
-	int started = 0, y, i;
-	int32_t stride;
-
-	for (y = 0; y < fb->height && rv == EXR_ERR_SUCCESS; y += lpc) {
-		exr_chunk_info_t cinfo;
-		int lines = fb->height - y < lpc ? fb->height - y : lpc;
-
-		rv = exr_write_scanline_chunk_info(ctxt, part, y, &cinfo);
-		if (rv != EXR_ERR_SUCCESS)
-			break;
-		if (started) {
-			rv = exr_encoding_update(ctxt, part, &cinfo, &enc);
-		} else {
-			rv = exr_encoding_initialize(ctxt, part, &cinfo, &enc);
-			started = rv == EXR_ERR_SUCCESS;
-		}
-		if (rv != EXR_ERR_SUCCESS)
-			break;
-		for (i = 0; i < enc.channel_count; i++) {
-			exr_coding_channel_info_t *c = &enc.channels[i];
-			int ch = exr_channel_index(c->channel_name);
-			if (ch < 0) {
-				rv = EXR_ERR_INVALID_ARGUMENT;
-				break;
-			}
-			stride = (int32_t)exr_sample_size(exr_chans[ch].type);
-			c->user_data_type = (uint16_t)exr_chans[ch].type;
-			c->user_bytes_per_element = (int16_t)stride;
-			c->user_pixel_stride = stride;
-			c->user_line_stride = stride * fb->width;
-			if (ch == CH_Z) {
-				/* Float to float: straight from the caller's buffer. */
-				c->encode_from_ptr = (const uint8_t *)
-					(fb->depth + (size_t)y * (size_t)fb->width);
-			} else {
-				exr_fill(scratch + off[ch], ch, fb, y, lines);
-				c->encode_from_ptr = scratch + off[ch];
-			}
-		}
-		if (rv == EXR_ERR_SUCCESS && started == 1) {
-			rv = exr_encoding_choose_default_routines(ctxt, part, &enc);
-			started = 2;
-		}
-		if (rv == EXR_ERR_SUCCESS)
-			rv = exr_encoding_run(ctxt, part, &enc);
-	}
-	if (started) {
-		exr_result_t drv = exr_encoding_destroy(ctxt, &enc);
-		if (rv == EXR_ERR_SUCCESS)
-			rv = drv;
-	}
-	return rv;
+	if (ch <= CH_A)
+		return (flags & VC_EXR_FLOAT) ? EXR_PIXEL_FLOAT : EXR_PIXEL_HALF;
+	return ch == CH_Z || ch == CH_ID ? EXR_PIXEL_FLOAT : EXR_PIXEL_HALF;
 }
 
 /* Whether fb fits scanline chunks of lpc lines: the core counts a line's
  * bytes of one channel in int32_t, and the file stores a chunk's size as
- * an int32_t (a chunk that ZIP cannot shrink is stored as it is). */
-static vc_status exr_fits(const vc_framebuffer *fb, int32_t lpc)
+ * an int32_t (a chunk that cannot be shrunk is stored as it is). */
+static vc_status exr_fits(const vc_framebuffer *fb, unsigned flags, int lpc)
 {
 	size_t line = 0, lines = (size_t)(fb->height < lpc ? fb->height : lpc);
 	int ch;
@@ -291,102 +275,482 @@ static vc_status exr_fits(const vc_framebuffer *fb, int32_t lpc)
 		return VC_ERR_LIMIT;
 	for (ch = 0; ch < CH_COUNT; ch++)
 		if (exr_has(fb, ch))
-			line += (size_t)fb->width * exr_sample_size(exr_chans[ch].type);
+			line += (size_t)fb->width *
+			        exr_sample_size(exr_type(ch, flags));
 	return line * lines > (size_t)INT32_MAX ? VC_ERR_LIMIT : VC_OK;
 }
 
 VC_API vc_status vc_write_exr_check(const vc_framebuffer *fb, unsigned flags)
 {
+	exr_compression_t c;
+	int lpc = 16;
+
 	if (fb == NULL || fb->rgba == NULL || fb->width <= 0 ||
-	    fb->height <= 0 || flags != 0)
+	    fb->height <= 0 ||
+	    (flags & ~(VC_EXR_FLOAT | VC_EXR_COMPRESSION_MASK)) != 0 ||
+	    !exr_compression(flags, &c, &lpc))
 		return VC_ERR_MISUSE;
-	return exr_fits(fb, EXR_ZIP_LINES);
+	if (!exr_can(c))
+		return VC_ERR_LIMIT;
+	return exr_fits(fb, flags, lpc);
 }
 
-VC_API vc_status vc_write_exr_to(vc_write_fn write, void *ctx,
-                                 const vc_framebuffer *fb, unsigned flags)
+static int exr_chunk_lines(const struct exr_impl *e, int y0)
+{
+	return e->height - y0 < e->lpc ? e->height - y0 : e->lpc;
+}
+
+/* Converts lines [row, row + n) of src into block's planes from line at
+ * on. */
+static void exr_fill(const struct exr_impl *e, uint8_t *block, int at,
+                     const vc_framebuffer *src, int row, int n)
+{
+	size_t w = (size_t)e->width;
+
+	for (int ch = 0; ch < CH_COUNT; ch++) {
+		if (!e->has[ch])
+			continue;
+		size_t k = exr_sample_size(e->type[ch]);
+		uint8_t *plane = block + e->off[ch] + (size_t)at * w * k;
+		size_t first = (size_t)row * w, n_s = (size_t)n * w, i;
+		uint16_t *h = (uint16_t *)(void *)plane;
+		float *f = (float *)(void *)plane;
+		switch (ch) {
+		case CH_R: case CH_G: case CH_B: case CH_A:
+			if (k == 2) {
+				/* renders repeat values (the background, flat
+				 * faces): a sample like the one before has its
+				 * half */
+				float last = 0;
+				uint16_t lh = 0;
+				for (i = 0; i < n_s; i++) {
+					float v = src->rgba[(first + i) * 4 + (size_t)ch];
+					if (i == 0 || memcmp(&v, &last, sizeof v) != 0) {
+						last = v;
+						lh = exr_half(v);
+					}
+					h[i] = lh;
+				}
+			} else
+				for (i = 0; i < n_s; i++)
+					f[i] = src->rgba[(first + i) * 4 + (size_t)ch];
+			break;
+		case CH_Z:
+			memcpy(f, src->depth + first, n_s * sizeof(float));
+			break;
+		case CH_NX: case CH_NY: case CH_NZ:
+			for (i = 0; i < n_s; i++)
+				h[i] = exr_half(src->normal[(first + i) * 3 +
+				                            (size_t)(ch - CH_NX)]);
+			break;
+		case CH_ID:
+			/* Exact for |id| < 2^24, as the header promises. */
+			for (i = 0; i < n_s; i++)
+				f[i] = (float)src->id[first + i];
+			break;
+		default:
+			break;
+		}
+	}
+}
+
+static int exr_channel_index(const char *name)
+{
+	for (int ch = 0; ch < CH_COUNT; ch++)
+		if (strcmp(name, exr_names[ch]) == 0)
+			return ch;
+	return -1;
+}
+
+/* Room for n more bytes in t's output; 0, or -1 (t->nomem set). */
+static int exr_reserve(exr_task *t, size_t n)
+{
+	if (t->nout + n > t->cap) {
+		size_t cap = t->cap * 2 > t->nout + n ? t->cap * 2 : t->nout + n;
+		uint8_t *grown = realloc(t->out, cap);
+		if (grown == NULL) {
+			t->nomem = 1;
+			return -1;
+		}
+		t->out = grown;
+		t->cap = cap;
+	}
+	return 0;
+}
+
+/* The pipeline's write step: the chunk's bytes are kept, in order, to be
+ * handed to the core once the chunks before them are. */
+static exr_result_t exr_capture(exr_encode_pipeline_t *enc)
+{
+	exr_task *t = ((exr_thread *)enc->encoding_user_data)->task;
+	size_t n = enc->compressed_bytes;
+
+	if (t->stored) {
+		t->stored = 0;
+		return EXR_ERR_SUCCESS;
+	}
+	if (exr_reserve(t, n) != 0)
+		return EXR_ERR_OUT_OF_MEMORY;
+	memcpy(t->out + t->nout, enc->compressed_buffer, n);
+	t->nout += n;
+	return EXR_ERR_SUCCESS;
+}
+
+/* ZIP and ZIPS as the format defines them (a chunk's bytes split into
+ * the even-numbered then the odd-numbered ones, each byte replaced by its
+ * difference from the one before plus 128, then a zlib stream; stored
+ * as they are when that is not smaller), by libdeflate in place of the
+ * core's zlib, whose byte loops and deflate cost three times as much.
+ * The bytes go straight into the thread's task. */
+static exr_result_t exr_zip(exr_encode_pipeline_t *enc)
+{
+	exr_thread *th = enc->encoding_user_data;
+	exr_task *t = th->task;
+	const uint8_t *src = enc->packed_buffer;
+	size_t n = (size_t)enc->packed_bytes, h = (n + 1) / 2, i;
+
+	if (n > th->nzip)
+		return EXR_ERR_INVALID_ARGUMENT;  /* more than a block: no chunk */
+	uint8_t *z = th->zip;
+	if (n % 2 == 0 && n > 0) {
+		/* samples are 2 or 4 bytes: the even bytes are the low ones
+		 * of little-endian 16-bit words, the odd the high ones */
+		const uint8_t *lo = src, *hi = src + 1;
+		z[0] = lo[0];
+		z[h] = (uint8_t)(hi[0] - lo[2 * (h - 1)] + 128);
+		for (i = 1; i < h; i++) {
+			z[i] = (uint8_t)(lo[2 * i] - lo[2 * i - 2] + 128);
+			z[h + i] = (uint8_t)(hi[2 * i] - hi[2 * i - 2] + 128);
+		}
+	} else {
+		/* no sample has an odd size: only an empty chunk */
+		memcpy(z, src, n);
+	}
+	size_t bound = libdeflate_zlib_compress_bound(th->ld, n);
+	if (exr_reserve(t, bound) != 0)
+		return EXR_ERR_OUT_OF_MEMORY;
+	/* 0: it did not fit the bound, which cannot happen */
+	size_t got = libdeflate_zlib_compress(th->ld, z, n, t->out + t->nout,
+	                                      bound);
+	if (got == 0 || got >= n) {
+		memcpy(t->out + t->nout, src, n);
+		got = n;
+	}
+	t->nout += got;
+	t->stored = 1;
+	enc->compressed_bytes = got;
+	return EXR_ERR_SUCCESS;
+}
+
+/* Encodes one chunk at y0 whose lines are in th's block. */
+static exr_result_t exr_encode(struct exr_impl *e, exr_thread *th,
+                               exr_task *t, int y0)
+{
+	exr_chunk_info_t cinfo;
+	exr_encode_pipeline_t *enc = &th->enc;
+	exr_result_t rv;
+
+	rv = exr_write_scanline_chunk_info(e->ctxt, e->part, y0, &cinfo);
+	if (rv != EXR_ERR_SUCCESS)
+		return rv;
+	rv = th->started ? exr_encoding_update(e->ctxt, e->part, &cinfo, enc)
+	                 : exr_encoding_initialize(e->ctxt, e->part, &cinfo, enc);
+	if (rv != EXR_ERR_SUCCESS)
+		return rv;
+	if (!th->started)
+		th->started = 1;
+	for (int i = 0; i < enc->channel_count; i++) {
+		exr_coding_channel_info_t *c = &enc->channels[i];
+		int ch = exr_channel_index(c->channel_name);
+		if (ch < 0)
+			return EXR_ERR_INVALID_ARGUMENT;
+		int32_t k = (int32_t)exr_sample_size(e->type[ch]);
+		c->user_data_type = (uint16_t)e->type[ch];
+		c->user_bytes_per_element = (int16_t)k;
+		c->user_pixel_stride = k;
+		c->user_line_stride = k * e->width;
+		c->encode_from_ptr = th->block + e->off[ch];
+	}
+	if (th->started == 1) {
+		rv = exr_encoding_choose_default_routines(e->ctxt, e->part, enc);
+		if (rv != EXR_ERR_SUCCESS)
+			return rv;
+		/* no waiting for the chunks before: the order is kept here */
+		enc->yield_until_ready_fn = NULL;
+		enc->write_fn = exr_capture;
+		if (th->ld != NULL)
+			enc->compress_fn = exr_zip;
+		th->started = 2;
+	}
+	th->task = t;
+	enc->encoding_user_data = th;
+	return exr_encoding_run(e->ctxt, e->part, enc);
+}
+
+/* Runs a task on thread th: fills and encodes its chunks. */
+static void exr_task_run(struct exr_impl *e, exr_thread *th, exr_task *t)
+{
+	int y = t->y0;
+
+	t->rv = EXR_ERR_SUCCESS;
+	for (int c = 0; c < t->chunks && t->rv == EXR_ERR_SUCCESS; c++) {
+		int n = exr_chunk_lines(e, y);
+		size_t before = t->nout;
+		if (t->src != NULL)
+			exr_fill(e, th->block, 0, t->src, y - t->base, n);
+		else
+			memcpy(th->block, e->carry, e->block);
+		t->rv = exr_encode(e, th, t, y);
+		t->size[c] = t->nout - before;
+		y += n;
+	}
+}
+
+/* Hands a task's chunks to the core, in order. */
+static exr_result_t exr_task_write(struct exr_impl *e, const exr_task *t)
+{
+	exr_result_t rv = t->rv;
+	size_t at = 0;
+	int y = t->y0;
+
+	for (int c = 0; c < t->chunks && rv == EXR_ERR_SUCCESS; c++) {
+		rv = exr_write_scanline_chunk(e->ctxt, e->part, y, t->out + at,
+		                              t->size[c]);
+		at += t->size[c];
+		y += exr_chunk_lines(e, y);
+	}
+	return rv;
+}
+
+static void exr_task_on(void *ctx, int i, int thread)
+{
+	struct exr_impl *e = ctx;
+	exr_task_run(e, &e->th[thread], &e->task[i]);
+}
+
+/* Runs n tasks, in parallel when there are several, and writes them. */
+static exr_result_t exr_wave(struct exr_impl *e, int n)
+{
+	exr_result_t rv = EXR_ERR_SUCCESS;
+
+	/* every task's room for its chunks, at the most the core gives a
+	 * compressed chunk, so that the threads allocate nothing */
+	for (int i = 0; i < n; i++)
+		if (exr_reserve(&e->task[i], (size_t)e->task[i].chunks *
+		                (e->block + e->block / 10 + 65536)) != 0)
+			return EXR_ERR_OUT_OF_MEMORY;
+	thr_run(e->threads, n, exr_task_on, e);
+	for (int i = 0; i < n; i++) {
+		if (rv == EXR_ERR_SUCCESS)
+			rv = e->task[i].nomem ? EXR_ERR_OUT_OF_MEMORY
+			                      : exr_task_write(e, &e->task[i]);
+		e->task[i].nout = 0;
+		e->task[i].nomem = 0;
+	}
+	return rv;
+}
+
+vc_status exr_rows(exr_state *s, const vc_framebuffer *rows)
+{
+	struct exr_impl *e = s->im;
+	exr_result_t rv = EXR_ERR_SUCCESS;
+	int n = rows->height, r = 0;
+	int per = EXR_TASK_LINES / e->lpc > 1 ? EXR_TASK_LINES / e->lpc : 1;
+
+	if (n <= 0 || n > e->height - e->y || rows->width != e->width)
+		return VC_ERR_MISUSE;
+	if (e->carry_lines > 0) {
+		int want = exr_chunk_lines(e, e->carry_y0) - e->carry_lines;
+		int k = n < want ? n : want;
+		exr_fill(e, e->carry, e->carry_lines, rows, 0, k);
+		e->carry_lines += k;
+		r = k;
+		if (k == want) {
+			exr_task *t = &e->task[0];
+			t->y0 = e->carry_y0;
+			t->chunks = 1;
+			t->src = NULL;
+			rv = exr_wave(e, 1);
+			e->carry_lines = 0;
+		}
+	}
+	while (r < n && rv == EXR_ERR_SUCCESS) {
+		/* as many tasks of whole chunks as the rows left fill */
+		int nt = 0, y = e->y + r;
+		while (nt < e->ntask && y < e->y + n) {
+			exr_task *t = &e->task[nt];
+			t->y0 = y;
+			t->chunks = 0;
+			t->src = rows;
+			t->base = e->y;
+			while (t->chunks < per && y < e->y + n &&
+			       y + exr_chunk_lines(e, y) <= e->y + n) {
+				y += exr_chunk_lines(e, y);
+				t->chunks++;
+			}
+			if (t->chunks == 0)
+				break;
+			nt++;
+		}
+		if (nt == 0) {
+			/* less than a chunk: kept until the next band */
+			e->carry_y0 = e->y + r;
+			e->carry_lines = n - r;
+			exr_fill(e, e->carry, 0, rows, r, n - r);
+			break;
+		}
+		rv = exr_wave(e, nt);
+		r = y - e->y;
+	}
+	if (rv != EXR_ERR_SUCCESS)
+		return exr_status(rv, e);
+	e->y += n;
+	return VC_OK;
+}
+
+/* Adds the part and its channels and writes the header. */
+static exr_result_t exr_setup(struct exr_impl *e, exr_compression_t comp)
+{
+	exr_result_t rv;
+
+	rv = exr_add_part(e->ctxt, NULL, EXR_STORAGE_SCANLINE, &e->part);
+	if (rv == EXR_ERR_SUCCESS)
+		rv = exr_initialize_required_attr_simple(e->ctxt, e->part,
+		                                         e->width, e->height,
+		                                         comp);
+	e->zip = comp == EXR_COMPRESSION_ZIP || comp == EXR_COMPRESSION_ZIPS;
+	for (int ch = 0; ch < CH_COUNT && rv == EXR_ERR_SUCCESS; ch++)
+		if (e->has[ch])
+			rv = exr_add_channel(e->ctxt, e->part, exr_names[ch],
+			                     e->type[ch],
+			                     EXR_PERCEPTUALLY_LOGARITHMIC, 1, 1);
+	if (rv == EXR_ERR_SUCCESS)
+		rv = exr_write_header(e->ctxt);
+	if (rv == EXR_ERR_SUCCESS)
+		rv = exr_get_scanlines_per_chunk(e->ctxt, e->part, &e->lpc);
+	if (rv == EXR_ERR_SUCCESS && e->lpc <= 0)
+		rv = EXR_ERR_INVALID_ARGUMENT;
+	return rv;
+}
+
+/* The blocks, tasks and pipelines, once the chunk's lines are known. */
+static vc_status exr_alloc(struct exr_impl *e)
+{
+	size_t lines = (size_t)(e->height < e->lpc ? e->height : e->lpc);
+
+	e->block = 0;
+	for (int ch = 0; ch < CH_COUNT; ch++) {
+		e->off[ch] = e->block;
+		if (e->has[ch]) {
+			e->block += (size_t)e->width * lines *
+			            exr_sample_size(e->type[ch]);
+			/* each plane starts on a float's alignment */
+			e->block = (e->block + 3) / 4 * 4;
+		}
+	}
+	e->threads = writer_threads();
+	e->ntask = 2 * e->threads;
+	e->th = calloc((size_t)e->threads, sizeof *e->th);
+	e->task = calloc((size_t)e->ntask, sizeof *e->task);
+	e->carry = malloc(e->block);
+	if (e->th == NULL || e->task == NULL || e->carry == NULL)
+		return VC_ERR_NOMEM;
+	for (int i = 0; i < e->threads; i++) {
+		exr_encode_pipeline_t init = EXR_ENCODE_PIPELINE_INITIALIZER;
+		e->th[i].enc = init;
+		/* all of a thread's memory at once: the same allocations
+		 * whichever chunks it happens to take */
+		e->th[i].block = malloc(e->block);
+		if (e->zip) {
+			e->th[i].ld = libdeflate_alloc_compressor(EXR_ZIP_LEVEL);
+			e->th[i].zip = malloc(e->block);
+			e->th[i].nzip = e->block;
+		}
+		if (e->th[i].block == NULL ||
+		    (e->zip && (e->th[i].ld == NULL || e->th[i].zip == NULL)))
+			return VC_ERR_NOMEM;
+	}
+	return VC_OK;
+}
+
+vc_status exr_begin(exr_state *s, out_file *of, vc_write_fn write, void *ctx,
+                    const vc_framebuffer *shape, unsigned flags)
 {
 	exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
-	exr_context_t ctxt = NULL;
-	exr_mem mem = {NULL, 0, 0, 0};
-	exr_result_t rv, frv;
-	uint8_t *scratch = NULL;
-	size_t off[CH_COUNT], total = 0;
-	int32_t lpc = 0;
-	int part = 0, ch;
-	vc_status st, limit = VC_OK;
+	exr_compression_t comp = EXR_COMPRESSION_ZIP;
+	struct exr_impl *e;
+	exr_result_t rv;
+	vc_status st;
+	int lpc = 16;
 
-	if (write == NULL)
-		return VC_ERR_MISUSE;
-	st = vc_write_exr_check(fb, flags);
+	s->im = NULL;
+	st = vc_write_exr_check(shape, flags);
 	if (st != VC_OK)
 		return st;
-
+	(void)exr_compression(flags, &comp, &lpc);
+	e = calloc(1, sizeof *e);
+	if (e == NULL)
+		return VC_ERR_NOMEM;
+	s->im = e;
+	e->of = of;
+	e->write = write;
+	e->ctx = ctx;
+	e->width = shape->width;
+	e->height = shape->height;
+	for (int ch = 0; ch < CH_COUNT; ch++) {
+		e->has[ch] = exr_has(shape, ch);
+		e->type[ch] = exr_type(ch, flags);
+	}
 	init.error_handler_fn = exr_quiet;
-	init.user_data = &mem;
-	init.write_fn = exr_mem_write;
+	init.user_data = e;
+	init.write_fn = exr_io;
 	/* The name only labels the stream in messages; with write_fn set the
 	 * core opens no file. */
-	rv = exr_start_write(&ctxt, "vecino.exr", EXR_WRITE_FILE_DIRECTLY,
+	rv = exr_start_write(&e->ctxt, "vecino.exr", EXR_WRITE_FILE_DIRECTLY,
 	                     &init);
 	if (rv == EXR_ERR_SUCCESS)
-		rv = exr_setup(ctxt, fb, &part);
-	if (rv == EXR_ERR_SUCCESS)
-		rv = exr_get_scanlines_per_chunk(ctxt, part, &lpc);
-	if (rv == EXR_ERR_SUCCESS && lpc <= 0)
-		rv = EXR_ERR_INVALID_ARGUMENT;
+		rv = exr_setup(e, comp);
+	if (rv != EXR_ERR_SUCCESS)
+		return exr_status(rv, e);
 	/* Should the core chunk otherwise than the check assumed. */
-	if (rv == EXR_ERR_SUCCESS && lpc != EXR_ZIP_LINES)
-		limit = exr_fits(fb, lpc);
-	if (rv == EXR_ERR_SUCCESS && limit == VC_OK) {
-		/* One chunk of each converted channel, as large as the largest
-		 * chunk really is (a picture lower than lpc lines has one
-		 * short chunk), at the channel's own sample size; each block
-		 * starts on a float's alignment. */
-		size_t lines = (size_t)(fb->height < lpc ? fb->height : lpc);
-		for (ch = 0; ch < CH_COUNT; ch++) {
-			off[ch] = total;
-			if (exr_has(fb, ch) && ch != CH_Z) {
-				total += (size_t)fb->width * lines *
-				         exr_sample_size(exr_chans[ch].type);
-				total = (total + sizeof(float) - 1) /
-				        sizeof(float) * sizeof(float);
-			}
-		}
-		scratch = malloc(total);
-		if (scratch == NULL)
-			rv = EXR_ERR_OUT_OF_MEMORY;
-	}
-	if (rv == EXR_ERR_SUCCESS && limit == VC_OK)
-		rv = exr_chunks(ctxt, part, fb, lpc, scratch, off);
-	/* exr_finish writes the offset table, so it decides success too. */
-	frv = exr_finish(&ctxt);
-	if (rv == EXR_ERR_SUCCESS)
-		rv = frv;
-	st = limit != VC_OK ? limit : exr_status(rv, &mem);
-	if (st == VC_OK && write(ctx, mem.buf, mem.len) != 0)
-		st = VC_ERR_IO;
-	free(scratch);
-	free(mem.buf);
-	return st;
+	if (e->lpc != lpc && (st = exr_fits(shape, flags, e->lpc)) != VC_OK)
+		return st;
+	return exr_alloc(e);
 }
 
-VC_API vc_status vc_write_exr(const char *path, const vc_framebuffer *fb,
-                              unsigned flags)
+vc_status exr_end(exr_state *s, int commit)
 {
-	out_file of;
-	vc_status st;
+	struct exr_impl *e = s->im;
+	vc_status st = VC_OK;
 
-	/* Check the arguments and the size before creating anything on
-	 * disk. */
-	if (path == NULL || path[0] == '\0')
-		return VC_ERR_MISUSE;
-	st = vc_write_exr_check(fb, flags);
-	if (st != VC_OK)
-		return st;
-	st = out_open(&of, path);
-	if (st != VC_OK)
-		return st;
-	st = vc_write_exr_to(out_write, &of, fb, flags);
-	return out_finish(&of, st);
+	if (e == NULL)
+		return VC_ERR_NOMEM;
+	/* the pipelines free through the context: before exr_finish */
+	if (e->th != NULL)
+		for (int i = 0; i < e->threads; i++) {
+			if (e->th[i].started)
+				(void)exr_encoding_destroy(e->ctxt, &e->th[i].enc);
+			free(e->th[i].block);
+			free(e->th[i].zip);
+			libdeflate_free_compressor(e->th[i].ld);
+		}
+	if (e->ctxt != NULL) {
+		/* exr_finish writes the offset table, so it decides success
+		 * too; without commit its writes go nowhere that stays. */
+		exr_result_t rv = exr_finish(&e->ctxt);
+		st = exr_status(rv, e);
+	}
+	if (commit && st == VC_OK && e->of == NULL &&
+	    e->write(e->ctx, e->mem.buf, e->mem.len) != 0)
+		st = VC_ERR_IO;
+	if (e->task != NULL)
+		for (int i = 0; i < e->ntask; i++)
+			free(e->task[i].out);
+	free(e->th);
+	free(e->task);
+	free(e->carry);
+	free(e->mem.buf);
+	free(e);
+	s->im = NULL;
+	return st;
 }

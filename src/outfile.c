@@ -207,15 +207,16 @@ fail:
 	return errno == ENOMEM ? VC_ERR_NOMEM : VC_ERR_IO;
 }
 
-int out_write(void *ctx, const void *data, size_t len)
+/* Writes len bytes at the end of the file, or with at >= 0 at offset at;
+ * 0 on success.  write() and pwrite() may store fewer bytes than asked (a
+ * signal, a nearly full disk); the next call reports the error, if any. */
+static int out_put(out_file *of, const char *p, size_t len, int64_t at)
 {
-	out_file *of = ctx;
-	const char *p = data;
-
 	if (of->failed || of->fd < 0)
 		return 1;
 	while (len > 0) {
-		ssize_t w = write(of->fd, p, len);
+		ssize_t w = at < 0 ? write(of->fd, p, len)
+		                   : pwrite(of->fd, p, len, (off_t)at);
 		if (w < 0) {
 			if (errno == EINTR)
 				continue;
@@ -223,12 +224,24 @@ int out_write(void *ctx, const void *data, size_t len)
 			of->failed = 1;
 			return 1;
 		}
-		/* write() may store fewer bytes than asked (a signal, a nearly
-		 * full disk); the next call reports the error, if any. */
 		p += w;
 		len -= (size_t)w;
+		if (at >= 0)
+			at += w;
 	}
 	return 0;
+}
+
+int out_write(void *ctx, const void *data, size_t len)
+{
+	return out_put(ctx, data, len, -1);
+}
+
+int out_pwrite(out_file *of, const void *data, size_t len, uint64_t off)
+{
+	if (of->direct || off > (uint64_t)INT64_MAX - len)
+		return 1;
+	return out_put(of, data, len, (int64_t)off);
 }
 
 vc_status out_finish(out_file *of, vc_status status)

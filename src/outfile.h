@@ -21,6 +21,7 @@
 #define VC_OUTFILE_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "vecino.h"
 
@@ -43,6 +44,10 @@ vc_status out_open(out_file *of, const char *path);
 
 /* A vc_write_fn sink appending to the temporary file; ctx is an out_file. */
 int out_write(void *ctx, const void *data, size_t len);
+
+/* Writes len bytes at offset off of the file, which must be a regular
+ * one (not of->direct); 0 on success, as out_write(). */
+int out_pwrite(out_file *of, const void *data, size_t len, uint64_t off);
 
 /* Ends the write begun by out_open().  When status is VC_OK and every write
  * succeeded, flushes the file to disk and renames it over the destination;

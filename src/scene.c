@@ -505,8 +505,10 @@ VC_API vc_status vc_set_camera(vc_scene *s, const double eye[3],
 	return VC_OK;
 }
 
-VC_API vc_status vc_add_light(vc_scene *s, const double pos[3],
-                              const double color[3])
+/* A light's position and colour, as vc_add_light and vc_set_light take
+ * them. */
+static vc_status light_check(vc_scene *s, const double pos[3],
+                             const double color[3])
 {
 	if (!s || !pos || !color)
 		return VC_ERR_MISUSE;
@@ -517,13 +519,51 @@ VC_API vc_status vc_add_light(vc_scene *s, const double pos[3],
 	if (!vc__grow(s, (void **)&s->lights, &s->caplights, s->nlights + 1,
 	              sizeof(light)))
 		return fail(s, VC_ERR_NOMEM, "out of memory");
-	light *l = &s->lights[s->nlights++];
-	v3_copy(l->pos, pos);
-	for (int i = 0; i < 3; i++)
-		l->color[i] = color_value(color[i]);
+	light_put(&s->lights[s->nlights++], pos, color);
 	return VC_OK;
 }
 
+VC_API vc_status vc_get_light(const vc_scene *s, int index, double pos[3],
+                              double color[3])
+{
+	if (!s || !pos || !color)
+		return VC_ERR_MISUSE;
+	if (index < 0 || index >= s->nlights)
+		return VC_ERR_RANGE;
+	v3_copy(pos, s->lights[index].pos);
+	for (int i = 0; i < 3; i++)
+		color[i] = s->lights[index].color[i];
+	return VC_OK;
+}
+
+VC_API vc_status vc_set_light(vc_scene *s, int index, const double pos[3],
+                              const double color[3])
+{
+	vc_status st = light_check(s, pos, color);
+	if (st)
+		return st;
+	if (index < 0 || index >= s->nlights)
+		return fail(s, VC_ERR_RANGE, "light: no light of that index");
+	light_put(&s->lights[index], pos, color);
+	return VC_OK;
+}
+
+	return VC_OK;
+}
+
+static void light_put(light *l, const double pos[3], const double color[3])
+{
+	v3_copy(l->pos, pos);
+	for (int i = 0; i < 3; i++)
+		l->color[i] = color_value(color[i]);
+}
+
+VC_API vc_status vc_add_light(vc_scene *s, const double pos[3],
+                              const double color[3])
+{
+	vc_status st = light_check(s, pos, color);
+	if (st)
+		return st;
 VC_API vc_status vc_set_background(vc_scene *s, const double color[3])
 {
 	if (!s || !color)

@@ -68,3 +68,57 @@ int thr_startable(int want)
 	pthread_mutex_destroy(&g.mu);
 	return made + 1;
 }
+
+typedef struct pool {
+	int n, threads;
+	void (*fn)(void *ctx, int i, int thread);
+	void *ctx;
+} pool;
+
+typedef struct pool_arg {
+	pool *p;
+	int thread;
+} pool_arg;
+
+/* Thread k's share: every threads-th i from k.  Fixed, not first come
+ * first served, so that what each thread allocates (its own buffers, the
+ * libraries' below it) is the same in every run. */
+static void *pool_work(void *arg)
+{
+	pool_arg *a = arg;
+	pool *p = a->p;
+	for (int i = a->thread; i < p->n; i += p->threads)
+		p->fn(p->ctx, i, a->thread);
+	return NULL;
+}
+
+void thr_run(int threads, int n, void (*fn)(void *ctx, int i, int thread),
+             void *ctx)
+{
+	pool p;
+	pthread_t t[VC_THREAD_LIMIT];
+	pool_arg arg[VC_THREAD_LIMIT];
+	int made = 0;
+
+	if (threads > n)
+		threads = n;
+	if (threads > VC_THREAD_LIMIT)
+		threads = VC_THREAD_LIMIT;
+	p.n = n;
+	p.fn = fn;
+	p.ctx = ctx;
+	p.threads = threads > 1 ? threads : 1;
+	for (int k = 0; k < p.threads; k++) {
+		arg[k].p = &p;
+		arg[k].thread = k;
+	}
+	while (made < p.threads - 1 &&
+	       pthread_create(&t[made], NULL, pool_work, &arg[made + 1]) == 0)
+		made++;
+	/* the shares of the threads that could not be created, here */
+	for (int k = made + 1; k < p.threads; k++)
+		pool_work(&arg[k]);
+	pool_work(&arg[0]);
+	for (int k = 0; k < made; k++)
+		pthread_join(t[k], NULL);
+}

@@ -13,4 +13,13 @@
  * least 1 (the calling thread itself). */
 int thr_startable(int want);
 
+/* Calls fn(ctx, i, thread) for every i in [0, n), on at most threads
+ * threads (the caller's among them, as thread 0; thread < threads):
+ * thread k takes every threads-th i from k, the same in every run.  Plain
+ * POSIX threads, not OpenMP, so that it also works in a child forked
+ * after a parallel region (where libgomp's pool hangs) and nests in one;
+ * when a thread cannot be created, the caller does its share. */
+void thr_run(int threads, int n, void (*fn)(void *ctx, int i, int thread),
+             void *ctx);
+
 #endif

@@ -17,6 +17,7 @@
  * allocate inside their shared libraries, which --wrap cannot reach and
  * the simplified libpng API offers no hook for.
  */
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -39,16 +40,23 @@ static int fail_after;     /* fail every one from fail_at on */
 static long injected;      /* failures handed out */
 static long scene_live;    /* bytes held through the scene hook */
 
+/* The writers' threads allocate (through the OpenEXR core) side by
+ * side: the count is kept under a lock. */
+static pthread_mutex_t count_mu = PTHREAD_MUTEX_INITIALIZER;
+
 static int should_fail(void)
 {
+	int fail = 0;
 	if (!armed)
 		return 0;
+	pthread_mutex_lock(&count_mu);
 	counted++;
 	if (fail_at > 0 && (counted == fail_at || (fail_after && counted > fail_at))) {
 		injected++;
-		return 1;
+		fail = 1;
 	}
-	return 0;
+	pthread_mutex_unlock(&count_mu);
+	return fail;
 }
 
 void *__real_malloc(size_t n);

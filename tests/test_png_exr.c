@@ -829,8 +829,9 @@ static void test_bad_arguments(void **state)
 	assert_int_equal(vc_write_png(path, &im.fb, 2u), VC_ERR_MISUSE);
 	assert_int_equal(vc_write_png_to(mem_sink, &m, &im.fb, 2u),
 	                 VC_ERR_MISUSE);
-	assert_int_equal(vc_write_exr(path, &im.fb, 1u), VC_ERR_MISUSE);
-	assert_int_equal(vc_write_exr_to(mem_sink, &m, &im.fb, 1u),
+	assert_int_equal(vc_write_exr(path, &im.fb, 2u), VC_ERR_MISUSE);
+	assert_int_equal(vc_write_exr_to(mem_sink, &m, &im.fb,
+	                                 VC_EXR_COMPRESSION(VC_EXR_DWAA + 1)),
 	                 VC_ERR_MISUSE);
 	/* Nothing reached the sink or the disk. */
 	assert_int_equal(m.calls, 0);
@@ -965,7 +966,9 @@ static void test_exr_check(void **state)
 	assert_int_equal(vc_write_exr_check(&fb, 0), VC_OK);
 	fb.width = 6100806;
 	assert_int_equal(vc_write_exr_check(&fb, 0), VC_ERR_LIMIT);
-	assert_int_equal(vc_write_exr_check(&fb, 1u), VC_ERR_MISUSE);
+	assert_int_equal(vc_write_exr_check(&fb, 2u), VC_ERR_MISUSE);
+	/* float colour: 16 bytes a pixel for RGBA */
+	assert_int_equal(vc_write_exr_check(&fb, VC_EXR_FLOAT), VC_ERR_LIMIT);
 	assert_int_equal(vc_write_exr_check(NULL, 0), VC_ERR_MISUSE);
 }
 
@@ -1132,6 +1135,264 @@ static void test_replace_keeps_mode(void **state)
 	assert_int_equal(count_temp_files(), 0);
 }
 
+/* ---- compressions, float colour, bands (issue 11, items 1 and 3) ---------- */
+
+/* Every lossless compression decodes to the very samples of the default
+ * ZIP file (checked above against the input); float colour keeps RGBA
+ * bit for bit. */
+static void test_exr_compressions(void **state)
+{
+	static const int codes[] = {VC_EXR_NONE, VC_EXR_RLE, VC_EXR_ZIPS,
+	                            VC_EXR_PIZ};
+	static const int core[] = {EXR_COMPRESSION_NONE, EXR_COMPRESSION_RLE,
+	                           EXR_COMPRESSION_ZIPS, EXR_COMPRESSION_PIZ};
+	static const char *rgba[4] = {"R", "G", "B", "A"};
+	image im;
+	exr_image ref, e;
+	const char *path = path_in_tmp("comp.exr");
+
+	(void)state;
+	make_image(&im, 1);
+	assert_int_equal(vc_write_exr(path, &im.fb, 0), VC_OK);
+	read_exr(path, &ref);
+	for (size_t k = 0; k < sizeof codes / sizeof codes[0]; k++) {
+		assert_int_equal(vc_write_exr(path, &im.fb,
+		                              VC_EXR_COMPRESSION(codes[k])), VC_OK);
+		read_exr(path, &e);
+		assert_int_equal(e.compression, core[k]);
+		assert_int_equal(e.nch, ref.nch);
+		for (int c = 0; c < e.nch; c++) {
+			size_t bytes = e.type[c] == EXR_PIXEL_HALF ? 2 : 4;
+			assert_string_equal(e.name[c], ref.name[c]);
+			assert_memory_equal(e.data[c], ref.data[c], bytes * W * H);
+		}
+		free_exr(&e);
+	}
+	free_exr(&ref);
+
+	assert_int_equal(vc_write_exr(path, &im.fb, VC_EXR_FLOAT), VC_OK);
+	read_exr(path, &e);
+	for (int c = 0; c < 4; c++) {
+		int k = find_channel(&e, rgba[c]);
+		const float *f = e.data[k];
+		assert_int_equal(e.type[k], EXR_PIXEL_FLOAT);
+		for (int i = 0; i < W * H; i++)
+			if (!isnan(im.rgba[4 * i + c]))
+				assert_memory_equal(&f[i], &im.rgba[4 * i + c],
+				                    sizeof(float));
+	}
+	free_exr(&e);
+}
+
+/* DWAA: written where the installed core can, else refused as a limit
+ * before anything reaches the sink or the disk. */
+static void test_exr_dwaa(void **state)
+{
+	image im;
+	membuf m = {NULL, 0, SIZE_MAX, 0};
+	const char *path = path_in_tmp("dwaa.exr");
+	unsigned flags = VC_EXR_COMPRESSION(VC_EXR_DWAA);
+
+	(void)state;
+	make_image(&im, 0);
+	vc_status st = vc_write_exr_check(&im.fb, flags);
+	if (st == VC_ERR_LIMIT) {
+		assert_int_equal(vc_write_exr_to(mem_sink, &m, &im.fb, flags),
+		                 VC_ERR_LIMIT);
+		assert_int_equal(m.calls, 0);
+		assert_int_equal(vc_write_exr(path, &im.fb, flags), VC_ERR_LIMIT);
+		assert_int_equal(access(path, F_OK), -1);
+	} else {
+		exr_image e;
+		assert_int_equal(st, VC_OK);
+		assert_int_equal(vc_write_exr(path, &im.fb, flags), VC_OK);
+		read_exr(path, &e);
+		assert_int_equal(e.compression, EXR_COMPRESSION_DWAA);
+		free_exr(&e);
+	}
+	assert_int_equal(count_temp_files(), 0);
+}
+
+/* A picture of renders' kind, wide enough for several PNG pieces: flat
+ * runs and a gradient. */
+static float *make_wide(int w, int h)
+{
+	float *px = malloc(sizeof(float) * 4 * (size_t)w * (size_t)h);
+	assert_non_null(px);
+	for (int y = 0; y < h; y++)
+		for (int x = 0; x < w; x++) {
+			float *p = &px[4 * ((size_t)y * (size_t)w + (size_t)x)];
+			int flat = (x / 37 + y / 23) % 3 == 0;
+			p[0] = flat ? 0.1f : (float)x / (float)w;
+			p[1] = flat ? 0.1f : (float)y / (float)h;
+			p[2] = flat ? 0.12f : (float)((x * 7 + y * 3) % 101) / 100.0f;
+			p[3] = 1;
+		}
+	return px;
+}
+
+/* Writes fb through a vc_writer into m in bands of the heights in band
+ * (cycled). */
+static vc_status write_bands(membuf *m, int format, const vc_framebuffer *fb,
+                             unsigned flags, const int *band, int nband)
+{
+	vc_writer *w;
+	vc_status st = vc_writer_open_to(&w, mem_sink, m, format, fb, flags);
+	if (st != VC_OK)
+		return st;
+	for (int y = 0, k = 0; y < fb->height && st == VC_OK; k++) {
+		int n = band[k % nband];
+		if (n > fb->height - y)
+			n = fb->height - y;
+		vc_framebuffer rows = *fb;
+		size_t at = (size_t)y * (size_t)fb->width;
+		rows.height = n;
+		rows.rgba = fb->rgba + 4 * at;
+		rows.depth = fb->depth ? fb->depth + at : NULL;
+		rows.normal = fb->normal ? fb->normal + 3 * at : NULL;
+		rows.id = fb->id ? fb->id + at : NULL;
+		st = vc_writer_rows(w, &rows);
+		y += n;
+	}
+	if (st != VC_OK) {
+		vc_writer_abort(w);
+		return st;
+	}
+	return vc_writer_close(w);
+}
+
+static unsigned char *decode_png(const membuf *m, png_uint_32 format)
+{
+	png_image img;
+	memset(&img, 0, sizeof img);
+	img.version = PNG_IMAGE_VERSION;
+	assert_true(png_image_begin_read_from_memory(&img, m->data, m->len));
+	img.format = format;
+	unsigned char *px = malloc(PNG_IMAGE_SIZE(img));
+	assert_non_null(px);
+	assert_true(png_image_finish_read(&img, NULL, px, 0, NULL));
+	return px;
+}
+
+/* Band by band, in heights that cut EXR chunks and PNG pieces anywhere,
+ * the same picture as whole: EXR byte for byte (chunks do not depend on
+ * how the rows came), PNG pixel for pixel, 8 and 16 bits. */
+static void test_writer_bands(void **state)
+{
+	static const int bands[][4] = {{1, 1, 1, 1}, {5, 16, 3, 40},
+	                               {64, 64, 64, 64}, {300, 1, 7, 2}};
+	const int w = 517, h = 301;
+	float *px = make_wide(w, h);
+	vc_framebuffer fb = {w, h, px, NULL, NULL, NULL};
+	static const unsigned exrf[] = {0, VC_EXR_COMPRESSION(VC_EXR_PIZ),
+	                                VC_EXR_COMPRESSION(VC_EXR_RLE) |
+	                                VC_EXR_FLOAT};
+
+	(void)state;
+	for (int bits = 0; bits < 2; bits++) {
+		unsigned flags = bits ? VC_PNG_16BIT : 0;
+		png_uint_32 fmt = bits ? PNG_FORMAT_LINEAR_RGB_ALPHA
+		                       : PNG_FORMAT_RGBA;
+		membuf whole = {NULL, 0, SIZE_MAX, 0};
+		assert_int_equal(vc_write_png_to(mem_sink, &whole, &fb, flags),
+		                 VC_OK);
+		unsigned char *want = decode_png(&whole, fmt);
+		size_t size = (size_t)w * h * (bits ? 8 : 4);
+		for (size_t b = 0; b < sizeof bands / sizeof bands[0]; b++) {
+			membuf m = {NULL, 0, SIZE_MAX, 0};
+			assert_int_equal(write_bands(&m, VC_FORMAT_PNG, &fb, flags,
+			                             bands[b], 4), VC_OK);
+			unsigned char *got = decode_png(&m, fmt);
+			assert_memory_equal(got, want, size);
+			free(got);
+			free(m.data);
+		}
+		free(want);
+		free(whole.data);
+	}
+	for (size_t k = 0; k < sizeof exrf / sizeof exrf[0]; k++) {
+		membuf whole = {NULL, 0, SIZE_MAX, 0};
+		assert_int_equal(vc_write_exr_to(mem_sink, &whole, &fb, exrf[k]),
+		                 VC_OK);
+		for (size_t b = 0; b < sizeof bands / sizeof bands[0]; b++) {
+			membuf m = {NULL, 0, SIZE_MAX, 0};
+			assert_int_equal(write_bands(&m, VC_FORMAT_EXR, &fb, exrf[k],
+			                             bands[b], 4), VC_OK);
+			assert_int_equal(m.len, whole.len);
+			assert_memory_equal(m.data, whole.data, m.len);
+			free(m.data);
+		}
+		free(whole.data);
+	}
+	free(px);
+}
+
+/* The 8-bit PNG of a picture several pieces long decodes to the codes of
+ * the formula (the pieces' joints and the row above each). */
+static void test_png_pieces(void **state)
+{
+	const int w = 517, h = 301;
+	float *px = make_wide(w, h);
+	vc_framebuffer fb = {w, h, px, NULL, NULL, NULL};
+	membuf m = {NULL, 0, SIZE_MAX, 0};
+
+	(void)state;
+	assert_int_equal(vc_write_png_to(mem_sink, &m, &fb, 0), VC_OK);
+	unsigned char *got = decode_png(&m, PNG_FORMAT_RGBA);
+	for (size_t i = 0; i < (size_t)w * h; i++)
+		for (int c = 0; c < 3; c++)
+			if (got[4 * i + c] != expect8(px[4 * i + c]))
+				fail_msg("pixel %zu channel %d: %d, want %d", i, c,
+				         got[4 * i + c], expect8(px[4 * i + c]));
+	free(got);
+	free(m.data);
+	free(px);
+}
+
+/* Misuse of a vc_writer: rows past the end, of another width, missing
+ * AOVs; a close with rows missing fails and leaves no file; abort and
+ * close take NULL. */
+static void test_writer_misuse(void **state)
+{
+	image im;
+	vc_writer *w;
+	const char *path = path_in_tmp("part.exr");
+
+	(void)state;
+	make_image(&im, 1);
+	for (int format = VC_FORMAT_PNG; format <= VC_FORMAT_EXR; format++) {
+		assert_int_equal(vc_writer_open(&w, path, format, &im.fb, 0),
+		                 VC_OK);
+		vc_framebuffer rows = im.fb;
+		rows.height = H + 1;
+		assert_int_equal(vc_writer_rows(w, &rows), VC_ERR_MISUSE);
+		rows.height = 3;
+		rows.width = W - 1;
+		assert_int_equal(vc_writer_rows(w, &rows), VC_ERR_MISUSE);
+		rows.width = W;
+		if (format == VC_FORMAT_EXR) {
+			rows.depth = NULL;
+			assert_int_equal(vc_writer_rows(w, &rows), VC_ERR_MISUSE);
+			rows.depth = im.depth;
+		}
+		assert_int_equal(vc_writer_rows(w, &rows), VC_OK);
+		assert_int_equal(vc_writer_close(w), VC_ERR_MISUSE);
+		assert_int_equal(access(path, F_OK), -1);
+		assert_int_equal(vc_writer_open(&w, path, format, &im.fb, 0),
+		                 VC_OK);
+		vc_writer_abort(w);
+		assert_int_equal(access(path, F_OK), -1);
+	}
+	assert_int_equal(vc_writer_open(&w, path, 7, &im.fb, 0), VC_ERR_MISUSE);
+	assert_null(w);
+	assert_int_equal(vc_writer_open_to(&w, NULL, NULL, VC_FORMAT_PNG,
+	                                   &im.fb, 0), VC_ERR_MISUSE);
+	assert_int_equal(vc_writer_rows(NULL, &im.fb), VC_ERR_MISUSE);
+	assert_int_equal(vc_writer_close(NULL), VC_OK);
+	vc_writer_abort(NULL);
+	assert_int_equal(count_temp_files(), 0);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -1157,6 +1418,11 @@ int main(void)
 		cmocka_unit_test(test_errno_reasons),
 		cmocka_unit_test(test_long_names),
 		cmocka_unit_test(test_replace_keeps_mode),
+		cmocka_unit_test(test_exr_compressions),
+		cmocka_unit_test(test_exr_dwaa),
+		cmocka_unit_test(test_writer_bands),
+		cmocka_unit_test(test_png_pieces),
+		cmocka_unit_test(test_writer_misuse),
 	};
 	return cmocka_run_group_tests_name("png_exr", tests, group_setup,
 	                                   group_teardown);

@@ -18,7 +18,8 @@ enum {
 	OPT_STATS, OPT_THREADS, OPT_TILE, OPT_HELP, OPT_VERSION, OPT_PNG16,
 	OPT_EYE, OPT_TARGET, OPT_UP, OPT_FOV, OPT_SCHEDULE,
 	OPT_INPUT_FORMAT, OPT_SWEEPS, OPT_INTERPOLATION, OPT_SKIP_UNSUPPORTED,
-	OPT_FACETS
+	OPT_FACETS, OPT_EXR_COMPRESSION, OPT_EXR_FLOAT, OPT_FRAMES, OPT_ORBIT,
+	OPT_HEADLIGHT
 };
 
 static const char usage_text[] =
@@ -40,12 +41,20 @@ static const char usage_text[] =
 "                       (its polygons always)\n"
 "      --png16          16-bit linear PNG instead of 8-bit sRGB\n"
 "      --aov LIST       extra EXR channels: z, normal, id (comma-separated)\n"
+"      --exr-compression C\n"
+"                       none, rle, zips, zip (the default), piz or dwaa\n"
+"      --exr-float      EXR colour as 32-bit float instead of half\n"
 "      --shadows        cast shadows, whatever the scene says\n"
 "      --no-shadows     cast no shadows, whatever the scene says\n"
 "      --eye X,Y,Z      camera position, overriding the scene's\n"
 "      --target X,Y,Z   point looked at\n"
 "      --up X,Y,Z       camera up direction\n"
 "      --fov DEG        vertical field of view in degrees\n"
+"      --frames N       N pictures from one compiled scene, named by the\n"
+"                       output's %d or %0Nd (from 0): a turntable with\n"
+"      --orbit DEG      the camera turned DEG degrees in all (N steps)\n"
+"                       about the up axis through the target\n"
+"      --headlight      the scene's lights turn with the camera\n"
 "      --schedule S     successive doubling: 'auto' (the default) is exact\n"
 "                       doubling, the same picture as 000 (every pixel\n"
 "                       traced) faster; XYZ[W] is the paper's X levels of\n"
@@ -185,6 +194,22 @@ static int parse_aov(const char *list, options *o)
 	return n > 0;
 }
 
+/* --exr-compression's names, indexed by vc_write_exr's codes
+ * (VC_EXR_ZIP is 0, then NONE, RLE, ZIPS, PIZ, DWAA). */
+static int parse_exr_compression(const char *s, options *o)
+{
+	static const char *const names[] = {
+		"zip", "none", "rle", "zips", "piz", "dwaa"
+	};
+	for (int i = 0; i < (int)(sizeof names / sizeof names[0]); i++)
+		if (!strcmp(s, names[i])) {
+			o->exr_flags = (o->exr_flags & ~VC_EXR_COMPRESSION_MASK) |
+			               VC_EXR_COMPRESSION(i);
+			return 1;
+		}
+	return 0;
+}
+
 /* scn or openscad, the parser --input-format (or --format) names. */
 static int parse_input(const char *s, options *o)
 {
@@ -209,6 +234,11 @@ int cli_parse_args(int argc, char **argv, options *o)
 		{ "skip-unsupported", no_argument, NULL, OPT_SKIP_UNSUPPORTED },
 		{ "facets", required_argument, NULL, OPT_FACETS },
 		{ "aov", required_argument, NULL, OPT_AOV },
+		{ "exr-compression", required_argument, NULL, OPT_EXR_COMPRESSION },
+		{ "exr-float", no_argument, NULL, OPT_EXR_FLOAT },
+		{ "frames", required_argument, NULL, OPT_FRAMES },
+		{ "orbit", required_argument, NULL, OPT_ORBIT },
+		{ "headlight", no_argument, NULL, OPT_HEADLIGHT },
 		{ "shadows", no_argument, NULL, OPT_SHADOWS },
 		{ "no-shadows", no_argument, NULL, OPT_NO_SHADOWS },
 		{ "eye", required_argument, NULL, OPT_EYE },
@@ -275,6 +305,24 @@ int cli_parse_args(int argc, char **argv, options *o)
 			if (!parse_aov(optarg, o))
 				return cli_usage_error("bad AOV list '%s' (z, normal, id)", optarg);
 			break;
+		case OPT_EXR_COMPRESSION:
+			if (!parse_exr_compression(optarg, o))
+				return cli_usage_error("unknown EXR compression '%s' (none, rle, zips, zip, piz or dwaa)", optarg);
+			o->exr_opts = 1;
+			break;
+		case OPT_EXR_FLOAT:
+			o->exr_flags |= VC_EXR_FLOAT;
+			o->exr_opts = 1;
+			break;
+		case OPT_FRAMES:
+			if (!parse_int(optarg, 1, 1000000, &o->frames))
+				return cli_usage_error("bad frame count '%s' (1 to 1000000)", optarg);
+			break;
+		case OPT_ORBIT:
+			if (!parse_double(optarg, &o->orbit) || fabs(o->orbit) > 1e6)
+				return cli_usage_error("bad --orbit '%s' (degrees)", optarg);
+			break;
+		case OPT_HEADLIGHT: o->headlight = 1; break;
 		case OPT_SHADOWS: o->shadows = 1; break;
 		case OPT_NO_SHADOWS: o->shadows = 0; break;
 		case OPT_EYE:
@@ -348,6 +396,15 @@ int cli_parse_args(int argc, char **argv, options *o)
 		o->scene = argv[optind++];
 	if (optind < argc)
 		return cli_usage_error("more than one scene given ('%s')", argv[optind]);
+	if (o->frames > 0 && !o->info) {
+		int k = o->out ? cli_check_pattern(o->out) : 0;
+		if (k < 0)
+			return cli_usage_error("bad output pattern '%s': one %%d or %%0Nd (N up to 3 digits), and %%%% for a percent sign", o->out);
+		if (k == 0 && o->frames > 1)
+			return cli_usage_error("%s", "--frames needs an output name with %d or %0Nd, as in -o frame_%04d.png");
+	}
+	if ((o->orbit != 0 || o->headlight) && o->frames == 0)
+		return cli_usage_error("%s", "--orbit and --headlight need --frames");
 	if (o->aov_z + o->aov_normal + o->aov_id && o->format == FMT_PNG)
 		return cli_usage_error("%s", "AOVs need the exr format");
 	/* the exact doubling's levels fit themselves to the tile */

@@ -9,6 +9,7 @@
  *   output.c     where the picture goes and in which format; the write
  *   load.c       the scene text -> a compiled scene with the overrides
  *   frame.c      the pixel buffers and the render, with its progress bar
+ *   frames.c     a sequence: the orbiting camera and lights, the names
  *   interrupt.c  the termination signals: stop between tiles, hold the write
  *   report.c     --info and --stats
  *
@@ -35,6 +36,11 @@ typedef struct options {
 	int shadows;            /* -1 as the scene says */
 	int aov_z, aov_normal, aov_id;
 	int info, stats, png16;  /* stats: STATS_NONE, _TEXT or _JSON */
+	unsigned exr_flags;     /* --exr-compression, --exr-float */
+	int exr_opts;           /* one of them was given */
+	int frames;             /* --frames N; 0: one picture, out as it is */
+	double orbit;           /* --orbit: degrees turned over the frames */
+	int headlight;          /* the lights turn with the camera */
 	int quiet;              /* no progress bar */
 	int threads, tile;
 	int sweeps, quadratic;   /* the paper's future work, for lossy codes */
@@ -90,6 +96,33 @@ void cli_free_frame(vc_framebuffer *fb);
  * Returns 0, or the exit status with its message printed. */
 int cli_render(const vc_scene *s, const options *o, const vc_framebuffer *fb,
                vc_stats *stats);
+
+/* ---- frames.c ---------------------------------------------------------- */
+
+/* The camera and lights a sequence starts from. */
+enum { CLI_MAX_LIGHTS = 64 };
+typedef struct cli_rig {
+	double eye[3], target[3], up[3], fov;
+	double axis[3];                  /* up, of unit length */
+	int nlights;
+	double light[CLI_MAX_LIGHTS][3], color[CLI_MAX_LIGHTS][3];
+} cli_rig;
+
+/* The number of %d or %0Nd conversions in an output name (%% is a
+ * percent sign), or -1 for anything else after a '%' or more than one. */
+int cli_check_pattern(const char *name);
+
+/* The name of frame number frame; -1 when it does not fit buf. */
+int cli_frame_name(const char *pattern, int frame, char *buf, size_t size);
+
+/* Reads the camera in effect (in) and the lights of s.  0, or 1 with a
+ * message. */
+int cli_frames_init(const vc_scene *s, const vc_info *in, cli_rig *rig);
+
+/* Sets the camera, and with --headlight the lights, of frame number
+ * frame.  0, or 1 with a message. */
+int cli_frames_set(vc_scene *s, const options *o, const cli_rig *rig,
+                   int frame);
 
 /* ---- interrupt.c ------------------------------------------------------- */
 

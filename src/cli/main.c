@@ -6,26 +6,49 @@
  * Exit status: 0 success, 1 scene or I/O error, 2 usage, 128 + the
  * signal's number when a termination signal interrupted it.
  */
+#include <stdio.h>
+
 #include "cli.h"
 
 /* Renders the loaded scene and writes the picture, then the --stats; a
- * size that the writer cannot take is refused before anything else. */
-static int render_and_write(const vc_scene *s, const options *o,
+ * size that the writer cannot take is refused before anything else.
+ * With --frames, the frames one after the other from the one compiled
+ * scene, into the same buffers. */
+static int render_and_write(vc_scene *s, const options *o,
                             const vc_info *info)
 {
 	vc_framebuffer fb;
 	vc_stats stats;
+	cli_rig rig;
 	double write_s = 0;
+	int frames = o->frames > 0 ? o->frames : 1;
 	int rc = cli_check_output(o, info->width, info->height);
 	if (rc)
 		return rc;
+	if (o->frames > 0 && (rc = cli_frames_init(s, info, &rig)) != 0)
+		return rc;
 	rc = cli_alloc_frame(o, info->width, info->height, &fb);
-	if (!rc)
-		rc = cli_render(s, o, &fb, &stats);
-	if (!rc)
-		rc = cli_write(o, &fb, &write_s);
-	if (!rc)
-		cli_print_stats(o, &stats, info->width, info->height, write_s);
+	for (int f = 0; f < frames && !rc; f++) {
+		options fo = *o;
+		char name[4096];
+		if (o->frames > 0) {
+			if (cli_frame_name(o->out, f, name, sizeof name) != 0) {
+				fprintf(stderr, "vecino: the name of frame %d is too "
+				        "long\n", f);
+				rc = 1;
+				break;
+			}
+			fo.out = name;
+			rc = cli_frames_set(s, o, &rig, f);
+		}
+		if (!rc)
+			rc = cli_render(s, &fo, &fb, &stats);
+		if (!rc)
+			rc = cli_write(&fo, &fb, &write_s);
+		if (!rc)
+			cli_print_stats(&fo, &stats, info->width, info->height,
+			                write_s);
+	}
 	cli_free_frame(&fb);
 	return rc;
 }

@@ -42,6 +42,8 @@ int cli_choose_output(options *o)
 	}
 	if (o->format == FMT_PNG && (o->aov_z || o->aov_normal || o->aov_id))
 		return cli_usage_error("%s", "AOVs need the exr format");
+	if (o->format == FMT_PNG && o->exr_opts)
+		return cli_usage_error("%s", "--exr-compression and --exr-float need the exr format");
 	o->to_stdout = !strcmp(o->out, "-") || names_stdout(o->out);
 	return 0;
 }
@@ -57,9 +59,16 @@ int cli_check_output(const options *o, int w, int h)
 		o->aov_id ? &id : NULL
 	};
 	unsigned flags = o->png16 ? VC_PNG_16BIT : 0;
-	vc_status st = o->format == FMT_EXR ? vc_write_exr_check(&shape, 0)
+	vc_status st = o->format == FMT_EXR ? vc_write_exr_check(&shape, o->exr_flags)
 	                                    : vc_write_png_check(&shape, flags);
-	if (st == VC_ERR_LIMIT && o->format == FMT_EXR)
+	int dwaa = (o->exr_flags & VC_EXR_COMPRESSION_MASK) ==
+	           VC_EXR_COMPRESSION(VC_EXR_DWAA);
+	if (st == VC_ERR_LIMIT && o->format == FMT_EXR && dwaa &&
+	    vc_write_exr_check(&(vc_framebuffer){1, 1, px, NULL, NULL, NULL},
+	                       o->exr_flags) == VC_ERR_LIMIT)
+		fprintf(stderr, "vecino: this OpenEXR library cannot write DWAA "
+		        "(its C core has it from version 3.1.8 on)\n");
+	else if (st == VC_ERR_LIMIT && o->format == FMT_EXR)
 		fprintf(stderr, "vecino: a %dx%d picture cannot be written as "
 		        "OpenEXR: a chunk of its lines (16 at most) would pass "
 		        "the format's 2 GiB\n", w, h);
@@ -90,7 +99,7 @@ static vc_status write_picture(const options *o, const vc_framebuffer *fb,
 	vc_status st;
 	*err = 0;
 	if (o->to_stdout) {
-		st = o->format == FMT_EXR ? vc_write_exr_to(stdout_sink, err, fb, 0)
+		st = o->format == FMT_EXR ? vc_write_exr_to(stdout_sink, err, fb, o->exr_flags)
 		                          : vc_write_png_to(stdout_sink, err, fb, flags);
 		if (!st && fflush(stdout) != 0) {
 			*err = errno;
@@ -98,7 +107,7 @@ static vc_status write_picture(const options *o, const vc_framebuffer *fb,
 		}
 	} else {
 		errno = 0;
-		st = o->format == FMT_EXR ? vc_write_exr(o->out, fb, 0)
+		st = o->format == FMT_EXR ? vc_write_exr(o->out, fb, o->exr_flags)
 		                          : vc_write_png(o->out, fb, flags);
 		*err = errno;  /* the path forms leave the reason there */
 	}

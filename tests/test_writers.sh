@@ -1,0 +1,65 @@
+#!/bin/sh
+# test_writers.sh - the writers' options of the command (issue 11, item
+# 1): each --exr-compression is the file's compression and decodes to the
+# same channels, --exr-float makes the colour 32-bit float, and the
+# misuses are refused before any file is made.
+tl_name=test_writers
+need_vecino=1
+. "$(dirname "$0")/testlib.sh"
+
+s=$root/scenes/holes.scn
+
+run() {
+	"$VECINO" -q "$@" >"$T/stdout" 2>"$T/stderr"
+	rc=$?
+}
+
+if ! command -v exrheader >/dev/null 2>&1; then
+	skip "exrheader is missing (package openexr)"
+else
+	for c in none:none rle:run-length zips:individual zip:multi-scanline piz:piz; do
+		name=${c%%:*}
+		want=${c#*:}
+		run "$s" -W 80 -H 61 --aov z,id --exr-compression "$name" -o "$T/$name.exr"
+		if [ "$rc" -eq 0 ] && exrheader "$T/$name.exr" 2>&1 |
+		   grep "^compression" | grep -q "$want"; then
+			ok "--exr-compression $name: exrheader says $want"
+		else
+			bad "--exr-compression $name (exit $rc)"
+		fi
+	done
+	run "$s" -W 40 -H 30 --exr-float -o "$T/float.exr"
+	if [ "$rc" -eq 0 ] && [ "$(exrheader "$T/float.exr" |
+	   grep -c '^ *[RGBA], 32-bit floating-point')" -eq 4 ]; then
+		ok "--exr-float writes R G B A as 32-bit floats"
+	else
+		bad "--exr-float (exit $rc)"
+	fi
+fi
+
+run "$s" -W 40 -H 30 --exr-compression lzw -o "$T/bad.exr"
+if [ "$rc" -eq 2 ] && ! [ -e "$T/bad.exr" ] &&
+   grep -q "unknown EXR compression 'lzw'" "$T/stderr"; then
+	ok "an unknown --exr-compression exits 2"
+else
+	bad "--exr-compression lzw (exit $rc)"
+fi
+run "$s" -W 40 -H 30 --exr-float -o "$T/x.png"
+if [ "$rc" -eq 2 ] && ! [ -e "$T/x.png" ]; then
+	ok "--exr-float with a PNG output exits 2"
+else
+	bad "--exr-float -o x.png (exit $rc)"
+fi
+# DWAA is written where the OpenEXR core can, refused before the render
+# where it cannot (Debian 12's 3.1.5).
+run "$s" -W 40 -H 30 --exr-compression dwaa -o "$T/d.exr"
+if [ "$rc" -eq 0 ] && [ "$(hexbytes "$T/d.exr" 0 4)" = 762f3101 ]; then
+	ok "--exr-compression dwaa writes an EXR"
+elif [ "$rc" -eq 1 ] && ! [ -e "$T/d.exr" ] && no_temps "$T" &&
+     grep -q "cannot write DWAA" "$T/stderr"; then
+	ok "--exr-compression dwaa is refused by this OpenEXR, no file made"
+else
+	bad "--exr-compression dwaa (exit $rc)"
+fi
+
+finish
