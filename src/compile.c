@@ -174,7 +174,7 @@ static vc_status make_prim(build *b, const bnode *bn, const double *m,
 	p->material = mat;
 	p->kind = bn->kind;
 	sphere_env *env = &b->penv[pi];
-	const double *q = bn->p;
+	const double *q = &s->bparam[bn->p];
 	vc_status st = VC_OK;
 	surface sf;
 
@@ -311,9 +311,9 @@ static vc_status expand(build *b, int32_t solid, int32_t mat, int32_t dst)
 				return nomem(b);
 			double *m = &b->xf[b->nxf * 12];
 			if (it.xf < 0)
-				memcpy(m, bn->p, sizeof(double) * 12);
+				memcpy(m, &s->bparam[bn->p], sizeof(double) * 12);
 			else
-				m34_mul(m, &b->xf[it.xf * 12], bn->p);
+				m34_mul(m, &b->xf[it.xf * 12], &s->bparam[bn->p]);
 			st = push_item(b, bn->a, b->nxf++, it.mat, it.dst);
 			break;
 		}

@@ -34,7 +34,11 @@ typedef struct bnode {
 	uint8_t op;          /* vc_op, for B_CSG */
 	int32_t a, b;        /* children (B_CSG: both; B_XFORM/B_PAINT: a) */
 	int32_t material;    /* B_PAINT */
-	double p[12];        /* primitive parameters, or the B_XFORM matrix */
+	int32_t p;           /* primitive parameters, or the B_XFORM matrix:
+	                        from scene->bparam[p]; -1 for none (kept
+	                        apart: most nodes are CSG nodes, which have
+	                        none, and 96 bytes each was most of a large
+	                        scene's records) */
 	int64_t leaves;      /* primitives once shared solids are expanded,
 	                        at most VC_MAX_PRIMITIVES + 1 */
 } bnode;
@@ -131,6 +135,7 @@ struct vc_scene {
 
 	/* builder */
 	bnode *bn;     int32_t nbn, capbn;
+	double *bparam; int32_t nbparam, capbparam;  /* of the nodes */
 	bobject *obj;  int32_t nobj, capobj;
 	material *mat; int32_t nmat, capmat;
 	light *lights; int32_t nlights, caplights;

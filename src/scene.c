@@ -69,6 +69,7 @@ VC_API void vc_scene_destroy(vc_scene *s)
 	free_compiled(s);
 	vc__error_free(s);
 	vc__free(s, s->bn, sizeof(bnode) * (size_t)s->capbn);
+	vc__free(s, s->bparam, sizeof(double) * (size_t)s->capbparam);
 	vc__free(s, s->obj, sizeof(bobject) * (size_t)s->capobj);
 	vc__free(s, s->mat, sizeof(material) * (size_t)s->capmat);
 	vc__free(s, s->lights, sizeof(light) * (size_t)s->caplights);
@@ -111,14 +112,25 @@ static int64_t add_leaves(int64_t a, int64_t b)
 	return n > VC_MAX_PRIMITIVES ? VC_MAX_PRIMITIVES + 1 : n;
 }
 
-static vc_status push_node(vc_scene *s, const bnode *b, vc_solid *out)
+/* Appends node b with its np parameters p (np may be 0). */
+static vc_status push_node(vc_scene *s, const bnode *b, const double *p,
+                           int np, vc_solid *out)
 {
 	if (!out)
 		return fail(s, VC_ERR_MISUSE, "no place for the result");
-	if (!vc__grow(s, (void **)&s->bn, &s->capbn, s->nbn + 1, sizeof(bnode)))
+	if (!vc__grow(s, (void **)&s->bn, &s->capbn, s->nbn + 1, sizeof(bnode)) ||
+	    (np > 0 && (s->nbparam > INT32_MAX - np ||
+	                !vc__grow(s, (void **)&s->bparam, &s->capbparam,
+	                          s->nbparam + np, sizeof(double)))))
 		return fail(s, VC_ERR_NOMEM, "out of memory");
 	bnode *n = &s->bn[s->nbn];
 	*n = *b;
+	n->p = -1;
+	if (np > 0) {
+		n->p = s->nbparam;
+		memcpy(&s->bparam[s->nbparam], p, sizeof(double) * (size_t)np);
+		s->nbparam += np;
+	}
 	/* the children are older nodes: their counts are known */
 	if (n->kind == B_CSG)
 		n->leaves = add_leaves(s->bn[n->a].leaves, s->bn[n->b].leaves);
@@ -201,8 +213,7 @@ static vc_status prim_node(vc_scene *s, uint8_t kind, const double *p, int np,
 	b.kind = kind;
 	b.a = b.b = -1;
 	b.material = -1;
-	memcpy(b.p, p, sizeof(double) * (size_t)np);
-	return push_node(s, &b, out);
+	return push_node(s, &b, p, np, out);
 }
 
 VC_API vc_status vc_sphere(vc_scene *s, const double center[3], double radius,
@@ -297,7 +308,7 @@ VC_API vc_status vc_csg(vc_scene *s, vc_op op, vc_solid a, vc_solid b,
 	n.a = a;
 	n.b = b;
 	n.material = -1;
-	return push_node(s, &n, out);
+	return push_node(s, &n, NULL, 0, out);
 }
 
 VC_API vc_status vc_csg_n(vc_scene *s, vc_op op, const vc_solid *kids, size_t n,
@@ -340,8 +351,7 @@ VC_API vc_status vc_transform(vc_scene *s, vc_solid a, const double m[12],
 	n.a = a;
 	n.b = -1;
 	n.material = -1;
-	memcpy(n.p, m, sizeof(double) * 12);
-	return push_node(s, &n, out);
+	return push_node(s, &n, m, 12, out);
 }
 
 VC_API vc_status vc_translate(vc_scene *s, vc_solid a, const double v[3],
@@ -440,7 +450,7 @@ VC_API vc_status vc_paint(vc_scene *s, vc_solid a, vc_material m, vc_solid *out)
 	n.a = a;
 	n.b = -1;
 	n.material = m;
-	return push_node(s, &n, out);
+	return push_node(s, &n, NULL, 0, out);
 }
 
 VC_API vc_status vc_object(vc_scene *s, vc_solid a, vc_material m)

@@ -49,14 +49,17 @@ static vc_scene *moved(const vc_scene *s0, double k, const double T[3],
 	if (!s)
 		return NULL;
 	s->bn = vc__alloc(s, sizeof(bnode) * (size_t)s0->nbn);
+	s->bparam = vc__alloc(s, sizeof(double) * (size_t)s0->nbparam);
 	s->mat = vc__alloc(s, sizeof(material) * (size_t)(s0->nmat + 1));
 	s->obj = vc__alloc(s, sizeof(bobject) * (size_t)s0->nobj);
-	if (!s->bn || !s->mat || !s->obj) {
+	if (!s->bn || !s->bparam || !s->mat || !s->obj) {
 		vc_scene_destroy(s);
 		return NULL;
 	}
 	memcpy(s->bn, s0->bn, sizeof(bnode) * (size_t)s0->nbn);
 	s->nbn = s->capbn = s0->nbn;
+	memcpy(s->bparam, s0->bparam, sizeof(double) * (size_t)s0->nbparam);
+	s->nbparam = s->capbparam = s0->nbparam;
 	if (s0->nmat > 0)
 		memcpy(s->mat, s0->mat, sizeof(material) * (size_t)s0->nmat);
 	s->nmat = s0->nmat;
