@@ -381,6 +381,8 @@ typedef struct vc_level_stats {
 	uint64_t block_certified;       /* points whose block's certificate
 	                                   settled them (counted in certified
 	                                   too) */
+	uint64_t block_background;      /* ... of them, background proved
+	                                   without a ray */
 } vc_level_stats;
 
 /* Per-region CSG pruning: how big the trees the rays walked were. */

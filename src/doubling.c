@@ -511,6 +511,7 @@ static void compute(pyramid *py, int x, int y, const int dx[4],
 		/* settled by its block's certificate before the levels */
 		py->ls->certified++;
 		py->ls->block_certified++;
+		py->ls->block_background += wk->id[at.li] < 0;
 		return;
 	}
 	wk->gen[at.li] = py->step;
@@ -637,10 +638,11 @@ static void coarse_level(pyramid *py, int stride, vc_tile_view *view)
 
 /* The block certificates (prune.h), before the levels of a schedule that
  * is exact doubling throughout: each sub-tile, then each 4 x 4 block of a
- * sub-tile that fails, tries the surfaces its coarse points saw; where one
- * holds, every point of the rectangle takes that surface's entering root
- * on its own ray, with no inclusion test.  The levels then skip those
- * points and use them as neighbours. */
+ * sub-tile that fails, tries the surfaces its coarse points saw, or, when
+ * they all missed, that all its rays miss; where one holds, every point
+ * of the rectangle takes that surface's root on its own ray, with no
+ * inclusion test, or background without a ray.  The levels then skip
+ * those points and use them as neighbours. */
 
 /* The distinct surfaces, with the side each was hit from, of the coarse
  * points of the square [x, x + n]^2 (clipped to the tile); at most 4. */
@@ -676,7 +678,18 @@ static void fill_block(pyramid *py, int x0, int y0, int x1, int y1,
 	worker *wk = py->wk;
 	const tile_job *job = py->job;
 	const vc_scene *s = job->s;
-	int want = s->surf[surf].kind == SURF_PLANE ? 1 : 2;
+	const surface *sf = &s->surf[surf];
+	bool plane = sf->kind == SURF_PLANE;
+	/* a plane's root is quad_roots' quotient, whose numerator the eye
+	 * fixes, and its normal csg_normal's, which nothing changes */
+	double num = 0, nrm[3];
+	if (plane) {
+		double x[3];
+		v3_sub(x, job->cam.eye, sf->o);
+		num = sf->rel[0] - v3_dot(sf->n, x);
+		csg_hit h = { 0, surf, side };
+		csg_normal(s, &h, job->cam.eye, nrm);
+	}
 	for (int y = y0; y <= y1; y++)
 		for (int x = x0; x <= x1; x++) {
 			where at = locate(py, x, y);
@@ -685,12 +698,24 @@ static void fill_block(pyramid *py, int x0, int y0, int x1, int y1,
 			double o[3], d[3];
 			cam_ray(&job->cam, at.x, at.y, o, d);
 			wk->rays++;
-			cand *c = wk->w.cand;
-			if (csg_surface_cands(s, &wk->w, surf, o, d, s->tol, INFINITY, c, 0) !=
-			    want)
-				continue;
-			csg_hit hit = { c[root].t, surf, side };
-			store_hit(job, wk, &at, o, d, &hit, owner);
+			csg_hit hit = { 0, surf, side };
+			if (plane) {
+				wk->w.count.surface_tests++;
+				double den = v3_dot(sf->n, d);
+				hit.t = den != 0 ? num / den : NAN;
+				if (!(hit.t > s->tol && hit.t < INFINITY))
+					continue;
+				double p[3];
+				v3_madd(p, o, hit.t, d);
+				store_hit_at(job, wk, &at, p, nrm, d, &hit, owner);
+			} else {
+				cand *c = wk->w.cand;
+				if (csg_surface_cands(s, &wk->w, surf, o, d, s->tol, INFINITY, c,
+				                      0) != 2)
+					continue;
+				hit.t = c[root].t;
+				store_hit(job, wk, &at, o, d, &hit, owner);
+			}
 			wk->exact[at.li] = 1;
 			wk->gen[at.li] = 0;
 		}
@@ -721,6 +746,32 @@ static bool certify_rect(pyramid *py, const sub_tree *t, int x0, int y0,
 	return false;
 }
 
+/* The same for a rectangle whose rays all miss: background without a
+ * ray (an empty tree is left to the levels, which pay nothing for it). */
+static bool certify_miss_rect(pyramid *py, const sub_tree *t, int x0, int y0,
+                              int x1, int y1)
+{
+	const tile_job *job = py->job;
+	worker *wk = py->wk;
+	if (t->n == 0 || t->n > CERTIFY_MAX_NODES)
+		return false;
+	prune_rect r = { py->x0 + x0, py->y0 + y0, py->x0 + x1, py->y0 + y1 };
+	py->ls->block_tests++;
+	if (!prune_certify_block_miss(job->s, job->prune, &job->cam, t->nodes, t->n,
+	                              wk->pscratch, &r))
+		return false;
+	for (int y = y0; y <= y1; y++)
+		for (int x = x0; x <= x1; x++) {
+			where at = locate(py, x, y);
+			if (wk->gen[at.li] != GEN_NONE)
+				continue;
+			store_miss(job, wk, &at);
+			wk->exact[at.li] = 1;
+			wk->gen[at.li] = 0;
+		}
+	return true;
+}
+
 static void certify_blocks(pyramid *py)
 {
 	const worker *wk = py->wk;
@@ -730,19 +781,25 @@ static void certify_blocks(pyramid *py)
 			int32_t cs[4];
 			uint8_t cside[4];
 			int nc = coarse_surfaces(py, sx, sy, SUB_TILE, cs, cside);
-			if (nc == 0)
-				continue;
 			int ex = sx + SUB_TILE < py->w ? sx + SUB_TILE - 1 : py->w - 1;
 			int ey = sy + SUB_TILE < py->h ? sy + SUB_TILE - 1 : py->h - 1;
 			const sub_tree *t = &wk->sub[sy / SUB_TILE * ks + sx / SUB_TILE];
-			if (certify_rect(py, t, sx, sy, ex, ey, cs, cside, nc))
+			if (nc ? certify_rect(py, t, sx, sy, ex, ey, cs, cside, nc) :
+			         certify_miss_rect(py, t, sx, sy, ex, ey))
 				continue;
 			for (int by = sy; by <= ey; by += BLOCK)
-				for (int bx = sx; bx <= ex; bx += BLOCK)
-					certify_rect(py, region_of(py, bx, by), bx, by,
-					             bx + BLOCK - 1 < ex ? bx + BLOCK - 1 : ex,
-					             by + BLOCK - 1 < ey ? by + BLOCK - 1 : ey, cs,
-					             cside, nc);
+				for (int bx = sx; bx <= ex; bx += BLOCK) {
+					const sub_tree *b = region_of(py, bx, by);
+					int bx1 = bx + BLOCK - 1 < ex ? bx + BLOCK - 1 : ex;
+					int by1 = by + BLOCK - 1 < ey ? by + BLOCK - 1 : ey;
+					/* where the coarse points saw something, a block
+					 * that is not one face is an edge, seldom all
+					 * background */
+					if (nc)
+						certify_rect(py, b, bx, by, bx1, by1, cs, cside, nc);
+					else
+						certify_miss_rect(py, b, bx, by, bx1, by1);
+				}
 		}
 }
 

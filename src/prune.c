@@ -24,6 +24,10 @@
 #include "quadric.h"
 #include "vec.h"
 
+/* Scenes of up to this many primitives keep each one's box (192 bytes)
+ * for the block certificates. */
+#define PRUNE_BOX_CACHE 65536
+
 static const prune_rect whole = { -INFINITY, -INFINITY, INFINITY, INFINITY };
 static const prune_rect nothing = { INFINITY, INFINITY, -INFINITY, -INFINITY };
 
@@ -244,7 +248,7 @@ static int prim_box(const vc_scene *s, const prim *pr, const sphere_env *e,
 }
 
 static prune_rect leaf_rect(const vc_scene *s, const cam_basis *c,
-                            const node *nd)
+                            const node *nd, prune_ctx *pc)
 {
 	const sphere_env *e = &nd->env;
 	if (e->r < 0)
@@ -261,6 +265,10 @@ static prune_rect leaf_rect(const vc_scene *s, const cam_basis *c,
 	    prim_box(s, &s->prims[nd->left], e, pts) == 8) {
 		prune_rect b = project(c, (const double (*)[3])pts, 8);
 		r = rect_meet(r, &b);
+		if (pc->box && pc->has_box) {
+			memcpy(pc->box[nd->left], pts, sizeof pts);
+			pc->has_box[nd->left] = 1;
+		}
 	}
 	return r;
 }
@@ -277,7 +285,16 @@ vc_status prune_setup(const vc_scene *s, const cam_basis *cam, prune_ctx *pc)
 	pc->lip = vc__alloc(s, sizeof(double) * (size_t)s->nsurf);
 	pc->nprims = s->nprims;
 	pc->convex = vc__alloc(s, (size_t)s->nprims);
-	if (!pc->fp || !pc->gain || !pc->feye || !pc->lip || !pc->convex) {
+	pc->box = NULL;
+	pc->has_box = NULL;
+	if (s->nprims <= PRUNE_BOX_CACHE) {
+		pc->box = vc__alloc(s, sizeof *pc->box * (size_t)s->nprims);
+		pc->has_box = vc__alloc(s, (size_t)s->nprims);
+		if (pc->has_box)
+			memset(pc->has_box, 0, (size_t)s->nprims);
+	}
+	if (!pc->fp || !pc->gain || !pc->feye || !pc->lip || !pc->convex ||
+	    (s->nprims <= PRUNE_BOX_CACHE && (!pc->box || !pc->has_box))) {
 		prune_free(s, pc);
 		return VC_ERR_NOMEM;
 	}
@@ -299,7 +316,7 @@ vc_status prune_setup(const vc_scene *s, const cam_basis *cam, prune_ctx *pc)
 	}
 	for (int32_t i = 0; i < s->nnodes; i++) {
 		const node *nd = &s->nodes[i];
-		prune_rect r = leaf_rect(s, cam, nd);
+		prune_rect r = leaf_rect(s, cam, nd, pc);
 		if (nd->op != N_LEAF) {
 			const prune_rect *l = &pc->fp[nd->left], *rr = &pc->fp[nd->right];
 			prune_rect k = nd->op == N_UNION ? rect_join(*l, rr) :
@@ -318,6 +335,12 @@ void prune_free(const vc_scene *s, prune_ctx *pc)
 	vc__free(s, pc->feye, sizeof(double) * (size_t)pc->nsurf);
 	vc__free(s, pc->lip, sizeof(double) * (size_t)pc->nsurf);
 	vc__free(s, pc->convex, (size_t)pc->nprims);
+	if (pc->has_box)
+		vc__free(s, pc->has_box, (size_t)pc->nprims);
+	if (pc->box)
+		vc__free(s, pc->box, sizeof *pc->box * (size_t)pc->nprims);
+	pc->box = NULL;
+	pc->has_box = NULL;
 	pc->convex = NULL;
 	pc->fp = NULL;
 	pc->gain = NULL;
@@ -918,6 +941,7 @@ bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
 
 #define HULL_MAX 8
 
+
 /* A plane beyond which a pyramid from the eye has no point: n faces the
  * eye, and every point x of the pyramid has n . (x - p) >= -slack. */
 typedef struct far_plane {
@@ -1106,14 +1130,38 @@ static bool hull_outside(const vc_scene *s, const prune_ctx *pc, int32_t surf,
 	return false;
 }
 
-/* Whether the pyramid stays outside primitive pr by need: by a plane
- * half-space that holds at the eye and at the hull's vertices, by a
- * sphere or cylinder it bounds on its inside, or by its envelope lying
- * beyond one of the pyramid's planes. */
-static bool pyramid_misses(const vc_scene *s, const prune_ctx *pc,
-                           const prim *pr, const sphere_env *env,
-                           const double o[3], const double (*v)[3], int nv,
-                           const pyramid *py, double need)
+/* Whether an inner node is missed, from its children's answers in miss:
+ * a union missed by both sides, an intersection by one, a difference by
+ * its left (the solid lies in the positive primitives). */
+static int32_t tree_missed(const node *nd, const int32_t *miss)
+{
+	if (nd->op == N_UNION)
+		return miss[nd->left] && miss[nd->right];
+	if (nd->op == N_INTERSECTION)
+		return miss[nd->left] || miss[nd->right];
+	return miss[nd->left];
+}
+
+/* Primitive pr's box (prim_box), from the cache when the scene is small
+ * enough to keep one; NULL when it has none. */
+static const double (*prune_box(const vc_scene *s, const prune_ctx *pc,
+                                const prim *pr, const sphere_env *env,
+                                double (*scratch)[3]))[3]
+{
+	if (pc->box) {
+		int32_t i = (int32_t)(pr - s->prims);
+		return pc->has_box[i] ? (const double (*)[3])pc->box[i] : NULL;
+	}
+	return prim_box(s, pr, env, scratch) == 8 ? (const double (*)[3])scratch
+	                                          : NULL;
+}
+
+/* Whether one of pr's plane half-spaces holds off, by need, the eye, the
+ * points v[0..nv) and the rays from the eye along d[0..nd) (none goes
+ * towards it), and so everything convex they span. */
+static bool plane_keeps_off(const vc_scene *s, const prune_ctx *pc,
+                            const prim *pr, const double (*v)[3], int nv,
+                            const double (*d)[3], int nd, double need)
 {
 	for (int32_t j = 0; j < pr->count; j++) {
 		const surfref *r = &s->refs[pr->first + j];
@@ -1123,9 +1171,42 @@ static bool pyramid_misses(const vc_scene *s, const prune_ctx *pc,
 		int k = 0;
 		while (k < nv && r->sign * quad_eval(sf, v[k]) > need)
 			k++;
-		if (k == nv)
+		int l = 0;
+		while (l < nd && r->sign * v3_dot(sf->n, d[l]) >= 0)
+			l++;
+		if (k == nv && l == nd)
 			return true;
 	}
+	return false;
+}
+
+/* Whether the eight corners of box lie outside one side plane of py (a
+ * pyramid from o) by need. */
+static bool box_outside_side(const pyramid *py, const double o[3],
+                             const double (*box)[3], double need)
+{
+	for (int j = 0; j < py->nside; j++) {
+		int k = 0;
+		while (k < 8 && v3_dot(py->side[j], box[k]) - v3_dot(py->side[j], o) >
+		                    need + 1e-12 * v3_dist(box[k], o))
+			k++;
+		if (k == 8)
+			return true;
+	}
+	return false;
+}
+
+/* Whether the pyramid stays outside primitive pr by need: by a plane
+ * half-space that holds at the eye and at the hull's vertices, by a
+ * sphere or cylinder it bounds on its inside, or by its envelope lying
+ * beyond one of the pyramid's planes. */
+static bool pyramid_misses(const vc_scene *s, const prune_ctx *pc,
+                           const prim *pr, const sphere_env *env,
+                           const double o[3], const double (*v)[3], int nv,
+                           const pyramid *py, double need)
+{
+	if (plane_keeps_off(s, pc, pr, v, nv, NULL, 0, need))
+		return true;
 	for (int32_t j = 0; j < pr->count; j++) {
 		const surfref *r = &s->refs[pr->first + j];
 		int kind = s->surf[r->surf].kind;
@@ -1135,23 +1216,16 @@ static bool pyramid_misses(const vc_scene *s, const prune_ctx *pc,
 	}
 	if (!(env->r < INFINITY))
 		return false;
-	double box[8][3];
-	if (prim_box(s, pr, env, box) == 8) {
+	double scratch_box[8][3];
+	const double (*box)[3] = prune_box(s, pc, pr, env, scratch_box);
+	if (box) {
 		/* the primitive's box behind the far plane, or outside a side */
 		int k = 0;
 		while (k < 8 && v3_dot(py->far.n, box[k]) - v3_dot(py->far.n, py->far.p) <
 		                    -py->far.slack - need)
 			k++;
-		if (k == 8)
+		if (k == 8 || box_outside_side(py, o, box, need))
 			return true;
-		for (int j = 0; j < py->nside; j++) {
-			k = 0;
-			while (k < 8 && v3_dot(py->side[j], box[k]) - v3_dot(py->side[j], o) >
-			                    need + 1e-12 * v3_dist(box[k], o))
-				k++;
-			if (k == 8)
-				return true;
-		}
 	}
 	double oc[3];
 	v3_sub(oc, env->c, o);
@@ -1219,6 +1293,58 @@ static bool out_inside(const vc_scene *s, const prune_ctx *pc, const node *in,
 	return tri[n - 1] == TRI_OUT;
 }
 
+/* Whether every ray of the infinite pyramid from the eye o through
+ * corners d[0..4), whose side planes py holds, stays outside primitive pr
+ * by need: by a plane half-space that holds at the eye and that no corner
+ * direction goes towards, or by its envelope or its box lying outside a
+ * side or behind the eye. */
+static bool cone_misses(const vc_scene *s, const prune_ctx *pc,
+                        const prim *pr, const sphere_env *env,
+                        const double o[3], const double (*d)[3],
+                        const pyramid *py, double need)
+{
+	if (plane_keeps_off(s, pc, pr, NULL, 0, d, 4, need))
+		return true;
+	if (!(env->r < INFINITY))
+		return false;
+	double oc[3];
+	v3_sub(oc, env->c, o);
+	double R = env->r + 2 * s->tol + need + 1e-9 * v3_len(oc);
+	if (v3_dot(oc, py->axis) < -R)
+		return true;
+	for (int k = 0; k < py->nside; k++)
+		if (v3_dot(oc, py->side[k]) > R)
+			return true;
+	double scratch_box[8][3];
+	const double (*box)[3] = prune_box(s, pc, pr, env, scratch_box);
+	return box && box_outside_side(py, o, box, need);
+}
+
+bool prune_certify_block_miss(const vc_scene *s, const prune_ctx *pc,
+                              const cam_basis *cam, const node *in, int32_t n,
+                              int32_t *mask, const prune_rect *r)
+{
+	if (n == 0)
+		return true;
+	double o[3], d[4][3];
+	for (int k = 0; k < 4; k++)
+		cam_ray(cam, k & 1 ? r->x1 : r->x0, k & 2 ? r->y1 : r->y0, o, d[k]);
+	const double (*cd)[3] = (const double (*)[3])d;
+	pyramid py;
+	pyramid_of(o, cd, NULL, 0, &py);
+	double need = CERT_TOL * s->tol;
+	for (int32_t i = 0; i < n; i++) {
+		const node *nd = &in[i];
+		if (nd->op != N_LEAF)
+			mask[i] = tree_missed(nd, mask);
+		else
+			mask[i] = s->prims[nd->left].positive &&
+			          cone_misses(s, pc, &s->prims[nd->left], &nd->env, o, cd,
+			                      &py, need);
+	}
+	return mask[n - 1];
+}
+
 bool prune_certify_block(const vc_scene *s, const prune_ctx *pc,
                          const cam_basis *cam, const node *in, int32_t n,
                          int32_t *mask, int32_t surf, int root,
@@ -1263,17 +1389,11 @@ bool prune_certify_block(const vc_scene *s, const prune_ctx *pc,
 	pyramid py;
 	pyramid_of(o, cd, pv, pn, &py);
 	py.far = fp;
-	/* missed: a leaf the pyramid keeps off, or entered at the hit; a
-	 * union missed by both sides, an intersection by one, a difference
-	 * by its left (the solid lies in the positive primitives) */
+	/* missed: a leaf the pyramid keeps off, or entered at the hit */
 	for (int32_t i = 0; i < n; i++) {
 		const node *nd = &in[i];
-		if (nd->op == N_UNION)
-			mask[i] = mask[nd->left] && mask[nd->right];
-		else if (nd->op == N_INTERSECTION)
-			mask[i] = mask[nd->left] || mask[nd->right];
-		else if (nd->op == N_DIFFERENCE)
-			mask[i] = mask[nd->left];
+		if (nd->op != N_LEAF)
+			mask[i] = tree_missed(nd, mask);
 		else if (!s->prims[nd->left].positive)
 			mask[i] = 0;
 		else {

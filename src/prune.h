@@ -22,6 +22,9 @@ typedef struct prune_ctx {
 	double *feye;        /* per surface: its f at the eye */
 	double *lip;         /* per surface: a bound on its local map's norm
 	                        (the rows f reads; 1 for a plane) */
+	double (*box)[8][3]; /* per primitive: its box (prim_box), when
+	                        has_box; NULL in large scenes */
+	uint8_t *has_box;
 	uint8_t *convex;     /* per primitive: every half-space convex along
 	                        any line (planes, spheres and cylinders
 	                        bounding the solid on their inside) */
@@ -84,5 +87,13 @@ bool prune_certify_block(const vc_scene *s, const prune_ctx *pc,
                          const cam_basis *cam, const node *in, int32_t n,
                          int32_t *mask, int32_t surf, int root,
                          const prune_rect *r, uint8_t *side, int32_t *owner);
+
+/* Whether every pixel ray of rectangle r misses the solid, whose pruned
+ * tree for r is in[0..n): the tree is missed by the cone of those rays
+ * (tree_missed), leaf by leaf by a half-space, the envelope or the box.
+ * mask holds n. */
+bool prune_certify_block_miss(const vc_scene *s, const prune_ctx *pc,
+                              const cam_basis *cam, const node *in, int32_t n,
+                              int32_t *mask, const prune_rect *r);
 
 #endif

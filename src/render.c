@@ -151,6 +151,7 @@ static void sum_stats(const worker *wk, int n, int levels, vc_stats *st)
 			b->sweep_retraces += a->sweep_retraces;
 			b->block_tests += a->block_tests;
 			b->block_certified += a->block_certified;
+			b->block_background += a->block_background;
 			st->retraces += a->retraces;
 		}
 		vc_prune_stats *ps[3] = { &st->prune_tile, &st->prune_sub,

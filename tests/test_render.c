@@ -378,9 +378,11 @@ static void test_threads_and_tiles(void **state)
 	}
 	assert_true(distinct >= 6 && bgs > 50);
 	assert_true(st_ref.shadow_rays > 0);
+	/* every pixel has its ray, or is background for certain without one */
 	uint64_t pruned = 0;
 	for (int l = 0; l <= st_ref.levels; l++)
-		pruned += st_ref.level[l].pruned_background;
+		pruned += st_ref.level[l].pruned_background +
+		          st_ref.level[l].block_background;
 	assert_int_equal(st_ref.rays + pruned, W * H);
 	assert_int_equal(st_ref.threads, 1);
 

@@ -136,6 +136,7 @@ static const counter level_counter[] = {
 	COUNTER(vc_level_stats, sweep_retraces),
 	COUNTER(vc_level_stats, block_tests),
 	COUNTER(vc_level_stats, block_certified),
+	COUNTER(vc_level_stats, block_background),
 };
 
 static const counter prune_counter[] = {
