@@ -460,11 +460,11 @@ printf 'cylinder(r = 1, h = 1, $fn = 6);\n' >"$T/hex.csg"
 run --info "$T/hex.csg"
 out_auto=$(grep '^planes' "$T/stdout")
 run --info --facets exact "$T/hex.csg"
-if [ "$out_auto" = "planes 8" ] && grep -qx 'planes 2' "$T/stdout" \
+if [ "$out_auto" = "planes 12" ] && grep -qx 'planes 2' "$T/stdout" \
    && grep -qx 'cylinders 1' "$T/stdout"; then
-	ok "--facets: a hexagon by default, the true cylinder with exact"
+	ok "--facets: a hexagon (6 sides in a box) by default, the true cylinder with exact"
 else
-	bad "--facets: a hexagon by default, the true cylinder with exact ($out_auto)"
+	bad "--facets: a hexagon (6 sides in a box) by default, the true cylinder with exact ($out_auto)"
 fi
 run --facets round "$T/hex.csg"
 expect_rc 2 "--facets round is a usage error"

@@ -868,8 +868,7 @@ static void test_errors(void **state)
 		{ "linear_extrude(height = 3, scale = [1, 2]) circle(1);",
 		  VC_ERR_SYNTAX, 1, 1, "unsupported OpenSCAD construct "
 		  "'linear_extrude' with different x and y scales (curved sides)" },
-		{ "cube(1); square(1);", VC_ERR_SYNTAX, 1, 10, "unsupported OpenSCAD "
-		  "construct 'square' outside linear_extrude and rotate_extrude" },
+
 		{ "text(\"a\"); cube(1);\nsurface(file = \"x\"); text(\"b\");",
 		  VC_ERR_SYNTAX, 1, 1, "unsupported OpenSCAD construct 'text' "
 		  "(2 times); also 'surface' at 2:1" },
@@ -887,8 +886,7 @@ static void test_errors(void **state)
 		{ "union() { cube(1); minkowski() { cube(1); cylinder(1); } }",
 		  VC_ERR_SYNTAX, 1, 20, "unsupported OpenSCAD construct 'minkowski' "
 		  "other than of a convex solid and a sphere or another convex solid" },
-		{ "offset(r = 1) square(1);", VC_ERR_SYNTAX, 1, 1, "unsupported "
-		  "OpenSCAD construct 'offset' outside linear_extrude and rotate_extrude" },
+
 		{ "linear_extrude(height = 1) offset(r = 1) polygon(points = [[0, 0], "
 		  "[2, 0], [2, 2], [1, 1], [0, 2]]);", VC_ERR_SYNTAX, 1, 28,
 		  "unsupported OpenSCAD construct 'offset' of a shape that is not one "
@@ -1133,12 +1131,13 @@ static void test_facets(void **state)
 	assert_int_equal(in.cylinders + in.spheres, 2);
 	vc_scene_destroy(m);
 	load_facets = VC_FACETS_OPENSCAD;
-	/* r = 1: 5 fragments ($fs 2); a pyramid: 5 sides and 2 caps */
+	/* r = 1: 5 fragments ($fs 2); a pyramid: 5 sides and the bounding
+	 * box (6 planes), whose base is the pyramid's */
 	m = osc("cylinder(r1 = 1, r2 = 0, h = 1);");
 	load_facets = VC_FACETS_EXACT;
 	info_of(m, &in);
 	assert_int_equal(in.cones, 0);
-	assert_int_equal(in.planes, 7);
+	assert_int_equal(in.planes, 11);
 	vc_scene_destroy(m);
 }
 
@@ -1285,6 +1284,21 @@ static void test_skip(void **state)
 	                    "its solid is flattened to nothing and left out\n");
 	vc_scene_destroy(s);
 
+	/* 2D outside an extrusion: 1 thick about z = 0, as OpenSCAD's
+	 * preview shows it; framed as that slab */
+	s = osc_warned("multmatrix([[1, 0, 0, 5], [0, 1, 0, 0], [0, 0, 1, 0], "
+	               "[0, 0, 0, 1]]) square(2);", 0, &w);
+	vc_scene *t = vc_scene_new();
+	assert_non_null(t);
+	assert_int_equal(vc_object(t, box(t, 5, 0, -0.5, 7, 2, 0.5), VC_NO_MATERIAL),
+	                 VC_OK);
+	compare_built(s, t, 0, "flat square");
+	info_of(s, &in);
+	assert_near(in.target[0], 6, 1e-12);
+	assert_near(in.target[2], 0, 1e-12);
+	vc_scene_destroy(s);
+	vc_scene_destroy(t);
+
 	s = osc_warned("render(convexity = 2) difference() { cube(2); sphere(1); }",
 	               0, &w);
 	info_of(s, &in);
@@ -1343,7 +1357,7 @@ static vc_solid rounded_box(vc_scene *s, const double lo[3], const double hi[3],
  * balls: it touches each r sin(a) along the axis from its centre, with
  * radius r cos(a), sin(a) = (r1 - r2) / d), the rounded plate and slab
  * (flat rounded boxes), and the hull of two cubes, whose 12 faces are
- * the cubes' 6 outer ones and 6 slanted ones. */
+ * the cubes' 6 outer ones and 6 slanted ones, in their bounding box. */
 static void test_hull(void **state)
 {
 	(void)state;
@@ -1380,8 +1394,8 @@ static void test_hull(void **state)
 	m = osc("hull() { cube(5); multmatrix([[1, 0, 0, 5], [0, 1, 0, 5], "
 	        "[0, 0, 1, 5], [0, 0, 0, 1]]) cube(3); }");
 	info_of(m, &in);
-	assert_int_equal(in.primitives, 12);
-	assert_int_equal(in.planes, 12);
+	assert_int_equal(in.primitives, 12 + 1);  /* and the bounding box */
+	assert_int_equal(in.planes, 12 + 6);
 	vc_scene_destroy(m);
 }
 

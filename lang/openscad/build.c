@@ -417,10 +417,8 @@ static NOINLINE vc_status enter(osc_parser *P, int32_t ni, int *open)
 		                 NAMEF ": a 3D object inside %s", NAMEA(nd),
 		                 P->ext.kind == K_LINEAR_EXTRUDE ? "linear_extrude"
 		                                                 : "rotate_extrude");
-	if (shape && P->ext.ni < 0) {
-		set_nothing(P);
-		return osc_refuse(P, ni, "outside linear_extrude and rotate_extrude");
-	}
+	if ((shape || kind == K_OFFSET) && P->ext.ni < 0)
+		return osc_build_flat(P, ni);
 	switch (kind) {
 	case K_SPHERE:     return build_sphere(P, nd);
 	case K_CUBE:       return build_cube(P, nd);

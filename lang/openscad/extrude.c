@@ -349,3 +349,26 @@ vc_status osc_sweep_disc(osc_parser *P, const osc_node *nd, double r,
 	}
 	return st == VC_OK ? VC_OK : osc_relay(P, st, nd);
 }
+
+/* A 2D shape outside any extrusion, as OpenSCAD's preview shows one: the
+ * shape 1 thick, centred on z = 0, in the node's own frame (the moves
+ * above it move the solid as they move any other). */
+vc_status osc_build_flat(osc_parser *P, int32_t ni)
+{
+	static const double id[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
+	const osc_extrude e = { ni, K_LINEAR_EXTRUDE, -0.5, 0.5, 1, 1, 360 };
+	vc_status st = osc_push_xf(P, id, id);
+	if (st != VC_OK)
+		return st;
+	P->ext = e;
+	st = osc_construct(&P->node[ni]) == K_OFFSET ? osc_build_hull(P, ni)
+	                                              : osc_build_shape(P, ni);
+	P->ext.ni = -1;
+	P->nxf -= 2;
+	if (st != VC_OK || !P->has)
+		return st;
+	const osc_box b = P->resbox;
+	const double lo[3] = { b.lo[0], b.lo[1], -0.5 }, hi[3] = { b.hi[0], b.hi[1], 0.5 };
+	osc_frame_box(P, lo, hi, &P->resbox);
+	return VC_OK;
+}

@@ -52,7 +52,7 @@ vc_status osc_prism(osc_parser *P, const osc_node *nd, const double *pts,
                     int n, double z0, double z1, double f0, double f1,
                     vc_solid *out)
 {
-	vc_solid *kids = malloc(((size_t)n + 2) * sizeof *kids);
+	vc_solid *kids = malloc(((size_t)n + 1) * sizeof *kids);
 	if (!kids)
 		return osc_no_memory(P);
 	const double k = (f1 - f0) / (z1 - z0);
@@ -64,11 +64,29 @@ vc_status osc_prism(osc_parser *P, const osc_node *nd, const double *pts,
 		const double c = nx * a[0] + ny * a[1];
 		st = plane(P, nd, nx, ny, -c * k, c * (f0 - k * z0), kids, &nk);
 	}
+	/* the caps: the box of both ends, which bounds the solid's envelope
+	 * (half-spaces alone have none) */
+	double lo[3] = { HUGE_VAL, HUGE_VAL, z0 }, hi[3] = { -HUGE_VAL, -HUGE_VAL, z1 };
+	for (int i = 0; i < n; i++)
+		for (int c = 0; c < 2; c++) {
+			lo[c] = fmin(lo[c], fmin(f0 * pts[2 * i + c], f1 * pts[2 * i + c]));
+			hi[c] = fmax(hi[c], fmax(f0 * pts[2 * i + c], f1 * pts[2 * i + c]));
+		}
 	if (st == VC_OK)
-		st = plane(P, nd, 0, 0, 1, z1, kids, &nk);
-	if (st == VC_OK)
-		st = plane(P, nd, 0, 0, -1, -z0, kids, &nk);
+		st = osc_bound(P, nd, lo, hi, kids, &nk);
 	return meet(P, nd, kids, nk, st, out);
+}
+
+/* The box lo..hi into kids[*k]: the bounded part of an intersection of
+ * half-spaces. */
+vc_status osc_bound(osc_parser *P, const osc_node *nd, const double lo[3],
+                    const double hi[3], vc_solid *kids, int *k)
+{
+	vc_status st = vc_box(P->scene, lo, hi, &kids[*k]);
+	if (st != VC_OK)
+		return osc_relay(P, st, nd);
+	(*k)++;
+	return VC_OK;
 }
 
 /* OpenSCAD's sphere: (n + 1) / 2 rings of n vertices, ring i at the polar
@@ -78,16 +96,14 @@ vc_status osc_poly_sphere(osc_parser *P, const osc_node *nd, double r, int n,
                           vc_solid *out)
 {
 	const int rings = (n + 1) / 2;
-	vc_solid *kids = malloc(((size_t)n * (size_t)(rings - 1) + 2)
+	vc_solid *kids = malloc(((size_t)n * (size_t)(rings - 1) + 1)
 	                        * sizeof *kids);
 	if (!kids)
 		return osc_no_memory(P);
-	vc_status st = VC_OK;
 	int nk = 0;
 	const double ztop = r * osc_cos_deg(180 * 0.5 / rings);
-	st = plane(P, nd, 0, 0, 1, ztop, kids, &nk);
-	if (st == VC_OK)
-		st = plane(P, nd, 0, 0, -1, ztop, kids, &nk);
+	const double lo[3] = { -r, -r, -ztop }, hi[3] = { r, r, ztop };
+	vc_status st = osc_bound(P, nd, lo, hi, kids, &nk);  /* and the caps */
 	for (int i = 0; i + 1 < rings && st == VC_OK; i++) {
 		const double p0 = 180 * (i + 0.5) / rings, p1 = 180 * (i + 1.5) / rings;
 		const double r0 = r * osc_sin_deg(p0), z0 = r * osc_cos_deg(p0);

@@ -540,10 +540,6 @@ vc_status osc_build_hull(osc_parser *P, int32_t ni)
 	P->has = 0;
 	P->result = NOTHING;
 	osc_box_empty(&P->resbox);
-	if (kind == K_OFFSET && dim == 3) {
-		st = osc_refuse(P, ni, "outside linear_extrude and rotate_extrude");
-		goto done;
-	}
 	int ok = 1, nsets = 1;
 	if (kind == K_MINKOWSKI) {
 		/* its two children, apart */

@@ -327,6 +327,10 @@ int osc_polygonal(const osc_parser *P, const osc_node *nd, double r, int *n);
 vc_status osc_prism(osc_parser *P, const osc_node *nd, const double *pts,
                     int n, double z0, double z1, double f0, double f1,
                     vc_solid *out);
+/* The box lo..hi into kids[*k], which bounds an intersection of
+ * half-spaces. */
+vc_status osc_bound(osc_parser *P, const osc_node *nd, const double lo[3],
+                    const double hi[3], vc_solid *kids, int *k);
 /* OpenSCAD's sphere of radius r and n fragments: the convex polyhedron
  * of its rings, from planes. */
 vc_status osc_poly_sphere(osc_parser *P, const osc_node *nd, double r, int n,
@@ -350,6 +354,9 @@ int32_t osc_hull2d(const double *p, int32_t n, int32_t *hull);
 
 /* ---- extrude.c -------------------------------------------------------- */
 
+/* A 2D shape or offset outside an extrusion: 1 thick about z = 0, as
+ * OpenSCAD's preview shows it. */
+vc_status osc_build_flat(osc_parser *P, int32_t ni);
 /* An extrusion node, before its children (*refused: it is nothing, and
  * has none), and after them. */
 vc_status osc_extrude_begin(osc_parser *P, int32_t ni, int *refused);

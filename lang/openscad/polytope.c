@@ -214,12 +214,34 @@ static vc_status halfspace(osc_parser *P, const osc_node *nd, const double n[3],
 	return st != VC_OK ? osc_relay(P, st, nd) : add(P, k, s);
 }
 
-/* The hull's own solid: its faces' half-spaces met. */
+/* The box of n points grown by g. */
+static void box_of(const double *p, int32_t n, double g, double lo[3],
+                   double hi[3])
+{
+	for (int c = 0; c < 3; c++)
+		lo[c] = HUGE_VAL, hi[c] = -HUGE_VAL;
+	for (int32_t i = 0; i < n; i++)
+		for (int c = 0; c < 3; c++)
+			lo[c] = fmin(lo[c], p[3 * i + c] - g), hi[c] = fmax(hi[c], p[3 * i + c] + g);
+}
+
+/* The box that bounds an intersection of half-spaces, one of them. */
+static vc_status bound(osc_parser *P, const osc_node *nd, const double lo[3],
+                       const double hi[3], solids *k)
+{
+	vc_solid s;
+	vc_status st = vc_box(P->scene, lo, hi, &s);
+	return st != VC_OK ? osc_relay(P, st, nd) : add(P, k, s);
+}
+
+/* The hull's own solid: its faces' half-spaces met, within its box. */
 static vc_status hull_solid(osc_parser *P, const osc_node *nd,
                             const polytope *h, vc_solid *out)
 {
 	solids k = { NULL, 0, 0 };
-	vc_status st = VC_OK;
+	double lo[3], hi[3];
+	box_of(h->p, h->np, 0, lo, hi);
+	vc_status st = bound(P, nd, lo, hi, &k);
 	for (int32_t f = 0; f < h->nf && st == VC_OK; f++)
 		st = halfspace(P, nd, h->f[f].n, h->f[f].d, &k);
 	return combine(P, nd, &k, VC_INTERSECTION, st, out);
@@ -297,7 +319,11 @@ static vc_status slab(osc_parser *P, const osc_node *nd, const polytope *h,
 {
 	solids s = { NULL, 0, 0 };
 	const double in[3] = { -f->n[0], -f->n[1], -f->n[2] };
-	vc_status st = halfspace(P, nd, f->n, f->d + r, &s);
+	double lo[3], hi[3];
+	box_of(h->p, h->np, r, lo, hi);
+	vc_status st = bound(P, nd, lo, hi, &s);
+	if (st == VC_OK)
+		st = halfspace(P, nd, f->n, f->d + r, &s);
 	if (st == VC_OK)
 		st = halfspace(P, nd, in, -(f->d - r / 2), &s);
 	for (int32_t i = 0; i < f->count && st == VC_OK; i++) {
