@@ -106,6 +106,7 @@ bench: all $(BUILD)/bench
 	@echo "wrote tests/bench/results.md, results.csv, speed_error.png"
 	$(MAKE) --no-print-directory bench-compile
 	$(MAKE) --no-print-directory bench-write
+	$(MAKE) --no-print-directory bench-turntable
 
 # The writers and the whole run, old and new in one process
 # (tests/bench/write.c): the old writers are those of WRITE_OLD, taken
@@ -126,6 +127,13 @@ $(BUILD)/bench-write: tests/bench/write.c $(BUILD)/old/png.o $(BUILD)/old/exr.o 
 bench-write: all $(BUILD)/bench-write
 	$(BUILD)/bench-write -r $(BENCH_RUNS) -v $(BUILD)/vecino -o $(BUILD) \
 	    $(BENCH_SCENES) | tee tests/bench/write.md
+
+# A 36-frame turntable of 10,000 cylinders: one process against one
+# compile + 36 renders, and against 36 processes (tests/bench/turntable.sh).
+.PHONY: bench-turntable
+bench-turntable: all
+	@sh .ci/install-deps bc
+	VECINO=$(BUILD)/vecino sh tests/bench/turntable.sh tests/bench
 
 # vecino against POV-Ray on the paper's objects (tests/bench/peer.sh).
 bench-peer: all

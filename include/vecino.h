@@ -421,6 +421,21 @@ typedef struct vc_stats {
 vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
                     const vc_framebuffer *fb, vc_stats *stats);
 
+/* A streamed render: the picture's memory is a band of tile rows, not the
+ * whole of it.  shape gives the size (the scene's) and which buffers to
+ * produce (non-NULL pointers, never used; rgba is required); the library
+ * reserves them, and as each band of tile rows is done (every band above
+ * it too) calls rows with the band (its buffers point at the band's first
+ * row, valid during the call only) and the band's first row y, in order
+ * from the top, one call at a time, from any of the render's threads
+ * while the others render on; then it gives the band's memory back.  A
+ * non-zero return stops the render with VC_ERR_CANCELLED.  The pixels
+ * are vc_render's, bit for bit.  Meant for a vc_writer (vc_writer_rows()). */
+typedef int (*vc_rows_fn)(void *ctx, const vc_framebuffer *rows, int y);
+vc_status vc_render_rows(const vc_scene *s, const vc_render_options *opt,
+                         const vc_framebuffer *shape, vc_rows_fn rows,
+                         void *ctx, vc_stats *stats);
+
 /* ---- writing images ---------------------------------------------------- */
 
 /* A byte sink: returns 0 on success, non-zero to abort the write. */

@@ -36,7 +36,7 @@ void cam_ray(const cam_basis *c, double x, double y, double origin[3],
 }
 
 /* The largest pixel coordinate vc_pixel_ray takes: far beyond any image
- * (at most 2^28 pixels), and still small enough that the image-plane
+ * (at most 2^30 pixels), and still small enough that the image-plane
  * offsets neither overflow nor drown the view direction entirely. */
 #define PIXEL_LIMIT 1073741824.0  /* 2^30 */
 

@@ -16,6 +16,7 @@
 #include "threads.h"
 #include "tile.h"
 #include "vec.h"
+#include "vpic.h"
 
 #define DEFAULT_TILE 64
 
@@ -167,8 +168,80 @@ static void sum_stats(const worker *wk, int n, int levels, vc_stats *st)
 	}
 }
 
+/* A streamed render's way out: the bands of tile rows, each handed to fn
+ * once all its tiles are done and every band above it is out. */
+typedef struct band_out {
+	vc_rows_fn fn;
+	void *ctx;
+	vpic *vp;
+	int32_t *left;  /* tiles still to render, per band */
+	uint8_t *done;  /* per band: all its tiles rendered */
+	int next;       /* the first band not yet handed out */
+} band_out;
+
+/* Called by the thread that rendered band row's last tile: hands out, in
+ * order, every band that is now complete, one call at a time, and gives
+ * their memory back; the other threads render on meanwhile.  Returns
+ * non-zero when fn asked to stop. */
+static int band_finished(band_out *out, const vc_framebuffer *fb, int tile,
+                         int nty, int row)
+{
+	int stop = 0;
+#pragma omp critical(vc_band)
+	{
+		out->done[row] = 1;
+		while (!stop && out->next < nty && out->done[out->next]) {
+			int y0 = out->next * tile;
+			int h = fb->height - y0 < tile ? fb->height - y0 : tile;
+			size_t at = (size_t)y0 * (size_t)fb->width;
+			vc_framebuffer band = {
+				fb->width, h, fb->rgba + 4 * at,
+				fb->depth ? fb->depth + at : NULL,
+				fb->normal ? fb->normal + 3 * at : NULL,
+				fb->id ? fb->id + at : NULL
+			};
+			stop = out->fn(out->ctx, &band, y0) != 0;
+			out->next++;
+			vpic_release(out->vp, at + (size_t)h * (size_t)fb->width);
+		}
+	}
+	return stop;
+}
+
+static vc_status render(const vc_scene *s, const vc_render_options *opt,
+                        const vc_framebuffer *fb, vc_stats *stats,
+                        band_out *out);
+
 VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
                            const vc_framebuffer *fb, vc_stats *stats)
+{
+	return render(s, opt, fb, stats, NULL);
+}
+
+VC_API vc_status vc_render_rows(const vc_scene *s,
+                                const vc_render_options *opt,
+                                const vc_framebuffer *shape, vc_rows_fn fn,
+                                void *ctx, vc_stats *stats)
+{
+	vpic vp;
+	vc_framebuffer fb;
+	band_out out = {fn, ctx, &vp, NULL, NULL, 0};
+
+	if (!s || !shape || !shape->rgba || !fn)
+		return VC_ERR_MISUSE;
+	if (shape->width != s->width || shape->height != s->height)
+		return VC_ERR_MISUSE;
+	vc_status st = vpic_map(&vp, shape, &fb);
+	if (st)
+		return st;
+	st = render(s, opt, &fb, stats, &out);
+	vpic_unmap(&vp);
+	return st;
+}
+
+static vc_status render(const vc_scene *s, const vc_render_options *opt,
+                        const vc_framebuffer *fb, vc_stats *stats,
+                        band_out *out)
 {
 	vc_render_options def;
 	if (!opt) {
@@ -250,6 +323,18 @@ VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
 	int ntx = (fb->width + tile - 1) / tile;
 	int nty = (fb->height + tile - 1) / tile;
 	long ntiles = (long)ntx * nty;
+	if (out) {
+		out->left = vc__alloc(s, sizeof(int32_t) * (size_t)nty);
+		out->done = vc__alloc(s, (size_t)nty);
+		if (!out->left || !out->done) {
+			st = VC_ERR_NOMEM;
+			goto done;
+		}
+		for (int r = 0; r < nty; r++) {
+			out->left[r] = ntx;
+			out->done[r] = 0;
+		}
+	}
 	int used = 1, cancel = 0;
 	long done = 0;
 #pragma omp parallel num_threads(threads)
@@ -268,6 +353,15 @@ VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
 			int w = x0 + tile < fb->width ? tile : fb->width - x0;
 			int h = y0 + tile < fb->height ? tile : fb->height - y0;
 			dbl_tile(&job, me, x0, y0, w, h);
+			if (out) {
+				int row = (int)(t / ntx), left;
+#pragma omp atomic capture
+				left = --out->left[row];
+				if (left == 0 && band_finished(out, fb, tile, nty, row)) {
+#pragma omp atomic write
+					cancel = 1;
+				}
+			}
 			if (opt->progress) {
 #pragma omp critical
 				{
@@ -291,7 +385,12 @@ VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
 		stats->tile = tile;
 		stats->levels = levels;
 	}
+	st = cancel ? VC_ERR_CANCELLED : VC_OK;
+done:
+	if (out) {
+		vc__free(s, out->left, sizeof(int32_t) * (size_t)nty);
+		vc__free(s, out->done, (size_t)nty);
+	}
 	prune_free(s, &pc);
-	return free_workers(s, wk, threads, threads,
-	                    cancel ? VC_ERR_CANCELLED : VC_OK);
+	return free_workers(s, wk, threads, threads, st);
 }

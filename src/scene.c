@@ -476,8 +476,8 @@ VC_API vc_status vc_set_image(vc_scene *s, int w, int h)
 		return VC_ERR_MISUSE;
 	if (w <= 0 || h <= 0)
 		return fail(s, VC_ERR_RANGE, "image size must be positive");
-	if ((int64_t)w * h > ((int64_t)1 << 28))
-		return fail(s, VC_ERR_LIMIT, "image too large (limit 2^28 pixels)");
+	if ((int64_t)w * h > ((int64_t)1 << 30))
+		return fail(s, VC_ERR_LIMIT, "image too large (limit 2^30 pixels)");
 	s->width = w;
 	s->height = h;
 	return VC_OK;
@@ -526,6 +526,22 @@ static vc_status light_check(vc_scene *s, const double pos[3],
 		return fail(s, VC_ERR_RANGE, "every number must be finite");
 	if (color[0] < 0 || color[1] < 0 || color[2] < 0)
 		return fail(s, VC_ERR_RANGE, "light: color must be >= 0");
+	return VC_OK;
+}
+
+static void light_put(light *l, const double pos[3], const double color[3])
+{
+	v3_copy(l->pos, pos);
+	for (int i = 0; i < 3; i++)
+		l->color[i] = color_value(color[i]);
+}
+
+VC_API vc_status vc_add_light(vc_scene *s, const double pos[3],
+                              const double color[3])
+{
+	vc_status st = light_check(s, pos, color);
+	if (st)
+		return st;
 	if (!vc__grow(s, (void **)&s->lights, &s->caplights, s->nlights + 1,
 	              sizeof(light)))
 		return fail(s, VC_ERR_NOMEM, "out of memory");
@@ -558,22 +574,6 @@ VC_API vc_status vc_set_light(vc_scene *s, int index, const double pos[3],
 	return VC_OK;
 }
 
-	return VC_OK;
-}
-
-static void light_put(light *l, const double pos[3], const double color[3])
-{
-	v3_copy(l->pos, pos);
-	for (int i = 0; i < 3; i++)
-		l->color[i] = color_value(color[i]);
-}
-
-VC_API vc_status vc_add_light(vc_scene *s, const double pos[3],
-                              const double color[3])
-{
-	vc_status st = light_check(s, pos, color);
-	if (st)
-		return st;
 VC_API vc_status vc_set_background(vc_scene *s, const double color[3])
 {
 	if (!s || !color)

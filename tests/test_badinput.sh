@@ -210,13 +210,13 @@ reject "a setting given twice" \
 
 text 'image 100000 100000\nobject sphere {}'
 reject "an image of 10^10 pixels" "<stdin>:1:1: image too large"
-text 'image 16385 16384\nobject sphere {}'
-reject "an image one row beyond 2^28 pixels" "<stdin>:1:1: image too large"
+text 'image 32769 32768\nobject sphere {}'
+reject "an image one row beyond 2^30 pixels" "<stdin>:1:1: image too large"
 text 'object sphere {}'
-reject "-W 100000 -H 100000" "vecino: image too large (limit 2^28 pixels)" \
+reject "-W 100000 -H 100000" "vecino: image too large (limit 2^30 pixels)" \
 	-W 100000 -H 100000
-reject "-W 16385 on a 16384x16384 scene" \
-	"vecino: image too large (limit 2^28 pixels)" -W 16385 -H 16384
+reject "-W 32769 on a 32768x32768 scene" \
+	"vecino: image too large (limit 2^30 pixels)" -W 32769 -H 32768
 
 # 41 lines that stand for 2^40 spheres: refused before compiling.
 {

@@ -425,8 +425,8 @@ static void test_number_forms(void **state)
 	parse_ok("image 1e3 25.0\nobject sphere {}", &in);
 	assert_int_equal(in.width, 1000);
 	assert_int_equal(in.height, 25);
-	parse_ok("image 16384 16384\nobject sphere {}", &in);  /* 2^28 exactly */
-	assert_int_equal(in.width, 16384);
+	parse_ok("image 32768 32768\nobject sphere {}", &in);  /* 2^30 exactly */
+	assert_int_equal(in.width, 32768);
 }
 
 static void test_comments_and_layout(void **state)
@@ -774,7 +774,7 @@ static const err_case err_cases[] = {
 	  "image: width and height must be positive integers" },
 	{ "object sphere {}\nimage 65536 65536", VC_ERR_LIMIT, 2, 1,
 	  "image too large" },
-	{ "image 16384 16385", VC_ERR_LIMIT, 1, 1, "image too large" },
+	{ "image 32768 32769", VC_ERR_LIMIT, 1, 1, "image too large" },
 	{ "image 1e300 1", VC_ERR_LIMIT, 1, 1, "image too large" },
 	{ "camera { eye 1 0 0 target 0 0 0 fov 180 }", VC_ERR_RANGE, 1, 1,
 	  "camera: fov must be between 0 and 180 degrees" },

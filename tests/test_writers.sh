@@ -1,8 +1,10 @@
 #!/bin/sh
-# test_writers.sh - the writers' options of the command (issue 11, item
-# 1): each --exr-compression is the file's compression and decodes to the
-# same channels, --exr-float makes the colour 32-bit float, and the
-# misuses are refused before any file is made.
+# test_writers.sh - the writers' options of the command (issue 11, items
+# 1 and 3): each --exr-compression is the file's compression,
+# --exr-float makes the colour 32-bit float, --stream writes the file
+# band by band as it renders (the same EXR, byte for byte, as the
+# picture written whole; a PNG), a failing streamed write leaves nothing
+# behind, and the misuses are refused before any file is made.
 tl_name=test_writers
 need_vecino=1
 . "$(dirname "$0")/testlib.sh"
@@ -61,5 +63,44 @@ elif [ "$rc" -eq 1 ] && ! [ -e "$T/d.exr" ] && no_temps "$T" &&
 else
 	bad "--exr-compression dwaa (exit $rc)"
 fi
+
+mkdir "$T/s"
+for c in zip piz; do
+	run "$s" -W 90 -H 77 --tile 40 --aov z,normal,id --exr-compression $c -o "$T/s/whole.exr"
+	run "$s" -W 90 -H 77 --tile 40 --aov z,normal,id --exr-compression $c --stream -o "$T/s/band.exr"
+	if [ "$rc" -eq 0 ] && cmp -s "$T/s/whole.exr" "$T/s/band.exr" && no_temps "$T/s"; then
+		ok "--stream ($c): the EXR of the picture written whole, byte for byte"
+	else
+		bad "--stream ($c) EXR differs from the whole one (exit $rc)"
+	fi
+done
+run "$s" -W 90 -H 77 --stream -o "$T/s/band.png"
+if [ "$rc" -eq 0 ] && is_png "$T/s/band.png" && no_temps "$T/s"; then
+	ok "--stream writes a PNG"
+else
+	bad "--stream -o band.png (exit $rc)"
+fi
+if [ -w /dev/full ]; then
+	ln -s /dev/full "$T/s/full.png"
+	run "$s" -W 90 -H 77 --stream -o "$T/s/full.png"
+	if [ "$rc" -eq 1 ] && grep -q "No space left on device" "$T/stderr" &&
+	   no_temps "$T/s"; then
+		ok "a streamed write onto a full device fails with its reason"
+	else
+		bad "--stream onto /dev/full (exit $rc)"
+	fi
+	rm -f "$T/s/full.png"
+fi
+mkdir "$T/s/ro"
+chmod 555 "$T/s/ro"
+run "$s" -W 90 -H 77 --stream -o "$T/s/ro/x.png"
+if [ "$(id -u)" -ne 0 ] && [ "$rc" -eq 1 ] && ! [ -e "$T/s/ro/x.png" ]; then
+	ok "a streamed write into a read-only directory fails before the render"
+elif [ "$(id -u)" -eq 0 ]; then
+	skip "a read-only directory (root writes anyway)"
+else
+	bad "--stream into a read-only directory (exit $rc)"
+fi
+chmod 755 "$T/s/ro"
 
 finish

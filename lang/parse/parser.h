@@ -20,7 +20,7 @@
 
 #define PARSE_MAXDEPTH 20000                  /* nested solids */
 #define PARSE_MAXINPUT ((size_t)256 << 20)    /* bytes of scene text */
-#define PARSE_MAXPIXELS ((int64_t)1 << 28)
+#define PARSE_MAXPIXELS ((int64_t)1 << 30)
 #define NPARAMS_MAX 10                        /* numbers of a block_spec */
 
 #if defined(__GNUC__)

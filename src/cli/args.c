@@ -19,7 +19,7 @@ enum {
 	OPT_EYE, OPT_TARGET, OPT_UP, OPT_FOV, OPT_SCHEDULE,
 	OPT_INPUT_FORMAT, OPT_SWEEPS, OPT_INTERPOLATION, OPT_SKIP_UNSUPPORTED,
 	OPT_FACETS, OPT_EXR_COMPRESSION, OPT_EXR_FLOAT, OPT_FRAMES, OPT_ORBIT,
-	OPT_HEADLIGHT
+	OPT_HEADLIGHT, OPT_STREAM
 };
 
 static const char usage_text[] =
@@ -55,6 +55,8 @@ static const char usage_text[] =
 "      --orbit DEG      the camera turned DEG degrees in all (N steps)\n"
 "                       about the up axis through the target\n"
 "      --headlight      the scene's lights turn with the camera\n"
+"      --stream         write the picture band by band as it renders\n"
+"                       (the default above 512 MiB of pixel buffers)\n"
 "      --schedule S     successive doubling: 'auto' (the default) is exact\n"
 "                       doubling, the same picture as 000 (every pixel\n"
 "                       traced) faster; XYZ[W] is the paper's X levels of\n"
@@ -239,6 +241,7 @@ int cli_parse_args(int argc, char **argv, options *o)
 		{ "frames", required_argument, NULL, OPT_FRAMES },
 		{ "orbit", required_argument, NULL, OPT_ORBIT },
 		{ "headlight", no_argument, NULL, OPT_HEADLIGHT },
+		{ "stream", no_argument, NULL, OPT_STREAM },
 		{ "shadows", no_argument, NULL, OPT_SHADOWS },
 		{ "no-shadows", no_argument, NULL, OPT_NO_SHADOWS },
 		{ "eye", required_argument, NULL, OPT_EYE },
@@ -323,6 +326,7 @@ int cli_parse_args(int argc, char **argv, options *o)
 				return cli_usage_error("bad --orbit '%s' (degrees)", optarg);
 			break;
 		case OPT_HEADLIGHT: o->headlight = 1; break;
+		case OPT_STREAM: o->stream = 1; break;
 		case OPT_SHADOWS: o->shadows = 1; break;
 		case OPT_NO_SHADOWS: o->shadows = 0; break;
 		case OPT_EYE:

@@ -41,6 +41,7 @@ typedef struct options {
 	int frames;             /* --frames N; 0: one picture, out as it is */
 	double orbit;           /* --orbit: degrees turned over the frames */
 	int headlight;          /* the lights turn with the camera */
+	int stream;             /* --stream: always render band by band */
 	int quiet;              /* no progress bar */
 	int threads, tile;
 	int sweeps, quadratic;   /* the paper's future work, for lossy codes */
@@ -76,6 +77,18 @@ int cli_check_output(const options *o, int w, int h);
  * the time the write took.  Returns 0, or the exit status. */
 int cli_write(const options *o, const vc_framebuffer *fb, double *seconds);
 
+/* Whether o's w x h picture is rendered streamed, band by band into the
+ * writer: with --stream, or when its buffers would pass CLI_STREAM_BYTES. */
+#define CLI_STREAM_BYTES ((double)(512 << 20))
+int cli_streamed(const options *o, int w, int h);
+
+/* Renders s streamed into o's output: the writer opened first, each band
+ * written as it is done, the file closed (renamed into place) with the
+ * signals held; a signal during the render stops it, and nothing is
+ * written.  *seconds gets the time of the close.  0, or the exit status. */
+int cli_render_stream(const vc_scene *s, const options *o, int w, int h,
+                      vc_stats *stats, double *seconds);
+
 /* ---- load.c ------------------------------------------------------------ */
 
 /* Reads and compiles the scene, then applies -W, -H and the camera
@@ -93,9 +106,10 @@ int cli_alloc_frame(const options *o, int w, int h, vc_framebuffer *fb);
 void cli_free_frame(vc_framebuffer *fb);
 
 /* Renders s into fb with o's settings; a signal stops it between tiles.
+ * With rows, streamed (vc_render_rows(), fb only a shape) into rows.
  * Returns 0, or the exit status with its message printed. */
 int cli_render(const vc_scene *s, const options *o, const vc_framebuffer *fb,
-               vc_stats *stats);
+               vc_rows_fn rows, void *rows_ctx, vc_stats *stats);
 
 /* ---- frames.c ---------------------------------------------------------- */
 

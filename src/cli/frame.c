@@ -173,7 +173,7 @@ static int check_interrupt(void *ctx, long done, long total)
 }
 
 int cli_render(const vc_scene *s, const options *o, const vc_framebuffer *fb,
-               vc_stats *stats)
+               vc_rows_fn rows, void *rows_ctx, vc_stats *stats)
 {
 	vc_render_options ro;
 	vc_render_options_default(&ro);
@@ -193,10 +193,19 @@ int cli_render(const vc_scene *s, const options *o, const vc_framebuffer *fb,
 	ro.progress = check_interrupt;
 	cli_defer_signals();  /* from here a signal stops the render between tiles */
 	ro.progress_ctx = &pr;
-	vc_status st = vc_render(s, &ro, fb, stats);
+	vc_status st = rows ? vc_render_rows(s, &ro, fb, rows, rows_ctx, stats)
+	                    : vc_render(s, &ro, fb, stats);
 	bar_clear(&pr);
 	if (cli_interrupted())
 		return cli_report_interrupt(NULL);
+	if (st == VC_ERR_CANCELLED && rows)
+		return 0;  /* rows stopped it: its caller says why */
+	if (st == VC_ERR_NOMEM && rows) {
+		/* streamed, the picture is reserved whole in the address space */
+		fprintf(stderr, "vecino: out of memory for a %dx%d image\n",
+		        fb->width, fb->height);
+		return 1;
+	}
 	if (st) {
 		fprintf(stderr, "vecino: render failed: %s\n", vc_status_str(st));
 		return 1;

@@ -7,6 +7,7 @@
  * signal's number when a termination signal interrupted it.
  */
 #include <stdio.h>
+#include <string.h>
 
 #include "cli.h"
 
@@ -27,7 +28,10 @@ static int render_and_write(vc_scene *s, const options *o,
 		return rc;
 	if (o->frames > 0 && (rc = cli_frames_init(s, info, &rig)) != 0)
 		return rc;
-	rc = cli_alloc_frame(o, info->width, info->height, &fb);
+	int streamed = cli_streamed(o, info->width, info->height);
+	memset(&fb, 0, sizeof fb);
+	if (!streamed)
+		rc = cli_alloc_frame(o, info->width, info->height, &fb);
 	for (int f = 0; f < frames && !rc; f++) {
 		options fo = *o;
 		char name[4096];
@@ -41,9 +45,12 @@ static int render_and_write(vc_scene *s, const options *o,
 			fo.out = name;
 			rc = cli_frames_set(s, o, &rig, f);
 		}
-		if (!rc)
-			rc = cli_render(s, &fo, &fb, &stats);
-		if (!rc)
+		if (!rc && streamed)
+			rc = cli_render_stream(s, &fo, info->width, info->height,
+			                       &stats, &write_s);
+		if (!rc && !streamed)
+			rc = cli_render(s, &fo, &fb, NULL, NULL, &stats);
+		if (!rc && !streamed)
 			rc = cli_write(&fo, &fb, &write_s);
 		if (!rc)
 			cli_print_stats(&fo, &stats, info->width, info->height,

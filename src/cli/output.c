@@ -138,3 +138,92 @@ int cli_write(const options *o, const vc_framebuffer *fb, double *seconds)
 	*seconds = (w1.tv_sec - w0.tv_sec) + 1e-9 * (w1.tv_nsec - w0.tv_nsec);
 	return 0;
 }
+
+int cli_streamed(const options *o, int w, int h)
+{
+	double px = (double)w * (double)h;
+	double bytes = px * (16 + (o->aov_z ? 4 : 0) + (o->aov_normal ? 12 : 0) +
+	                     (o->aov_id ? 4 : 0));
+	return o->stream || bytes > CLI_STREAM_BYTES;
+}
+
+/* vc_render_rows's callback: the band into the writer; a failed write
+ * stops the render (its status is kept for the message). */
+typedef struct stream_ctx {
+	vc_writer *w;
+	vc_status st;
+	int err;        /* errno of a failed write, in the thread it failed */
+} stream_ctx;
+
+static int stream_rows(void *ctx, const vc_framebuffer *rows, int y)
+{
+	stream_ctx *c = ctx;
+	(void)y;
+	errno = 0;
+	c->st = vc_writer_rows(c->w, rows);
+	c->err = errno;
+	return c->st != VC_OK;
+}
+
+int cli_render_stream(const vc_scene *s, const options *o, int w, int h,
+                      vc_stats *stats, double *seconds)
+{
+	const char *shown = strcmp(o->out, "-") ? o->out : "<stdout>";
+	static float px[4];
+	static int32_t id;
+	const vc_framebuffer shape = {
+		w, h, px, o->aov_z ? px : NULL, o->aov_normal ? px : NULL,
+		o->aov_id ? &id : NULL
+	};
+	int format = o->format == FMT_EXR ? VC_FORMAT_EXR : VC_FORMAT_PNG;
+	unsigned flags = o->format == FMT_EXR ? o->exr_flags
+	                                      : o->png16 ? VC_PNG_16BIT : 0;
+	stream_ctx c = {NULL, VC_OK, 0};
+	int err = 0;
+	struct timespec w0, w1;
+
+	errno = 0;
+	vc_status st = o->to_stdout
+	               ? vc_writer_open_to(&c.w, stdout_sink, &err, format,
+	                                   &shape, flags)
+	               : vc_writer_open(&c.w, o->out, format, &shape, flags);
+	if (!o->to_stdout)
+		err = errno;
+	if (st) {
+		fprintf(stderr, "vecino: cannot write '%s': %s\n", shown,
+		        st == VC_ERR_IO && err ? strerror(err) : vc_status_str(st));
+		return 1;
+	}
+	int rc = cli_render(s, o, &shape, stream_rows, &c, stats);
+	if (rc) {
+		vc_writer_abort(c.w);
+		return rc;
+	}
+	cli_hold_signals(1);
+	clock_gettime(CLOCK_MONOTONIC, &w0);
+	errno = 0;
+	st = c.st;
+	if (st) {
+		vc_writer_abort(c.w);
+		err = o->to_stdout ? err : c.err;
+	} else {
+		st = vc_writer_close(c.w);
+		if (!o->to_stdout)
+			err = errno;
+	}
+	if (!st && o->to_stdout && fflush(stdout) != 0) {
+		err = errno;
+		st = VC_ERR_IO;
+	}
+	clock_gettime(CLOCK_MONOTONIC, &w1);
+	cli_hold_signals(0);
+	if (st) {
+		fprintf(stderr, "vecino: cannot write '%s': %s\n", shown,
+		        st == VC_ERR_IO && err ? strerror(err) : vc_status_str(st));
+		return 1;
+	}
+	if (cli_interrupted())
+		return cli_report_interrupt(shown);
+	*seconds = (w1.tv_sec - w0.tv_sec) + 1e-9 * (w1.tv_nsec - w0.tv_nsec);
+	return 0;
+}
