@@ -397,9 +397,11 @@ static vc_status find_copies(merger *m, int32_t nraw, bool none)
 #define KAPPA_MAX 1e3
 /* A surface within a few tol of flat across its samples passes the rule
  * against any surface it touches, whatever the keys: a sphere or a
- * cylinder whose least semi-axis is a few tol.  Those up to SMALL kappa
- * tol in size are wild. */
-#define SMALL 1e4
+ * cylinder whose least semi-axis is under about 2 sqrt(3) tol (its
+ * samples on either side of the other surface must lie within tol of
+ * it).  The least semi-axis is at least the rms one over kappa, so those
+ * with an rms size under SMALL kappa tol (a margin of 9) are wild. */
+#define SMALL 64
 
 typedef struct key {
 	double v[2][KEY_DIMS];  /* the key, and the other orientation */
