@@ -99,7 +99,10 @@ static void test_openscad_nomem(void **state)
 	             "[0, 0, 1, 0], [0, 0, 0, 1]]) sphere(0.5); }\n"
 	             "minkowski() { cube(1); sphere(0.5); }\n"
 	             "linear_extrude(height = 1) { offset(r = 1) square(1); "
-	             "offset(delta = -0.1, chamfer = true) square(1); }");
+	             "offset(delta = -0.1, chamfer = true) square(1); }\n"
+	             "polyhedron(points = [[1, 0, 0], [0, 1, 0], [-1, 0, 0], "
+	             "[0, -1, 0], [0, 0, 1]], faces = [[0, 1, 2, 3], [4, 1, 0], "
+	             "[4, 2, 1], [4, 3, 2], [4, 0, 3]]);");
 }
 
 int main(void)

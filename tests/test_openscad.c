@@ -891,11 +891,12 @@ static void test_errors(void **state)
 		  "[2, 0], [2, 2], [1, 1], [0, 2]]);", VC_ERR_SYNTAX, 1, 28,
 		  "unsupported OpenSCAD construct 'offset' of a shape that is not one "
 		  "convex polygon or circle" },
-		{ "difference() { cube(2); %sphere(1); polyhedron(points = [], "
-		  "faces = []); }", VC_ERR_SYNTAX, 1, 37,
-		  "unsupported OpenSCAD construct 'polyhedron'" },
-		{ "import(file = \"a.stl\");", VC_ERR_SYNTAX, 1, 1,
-		  "unsupported OpenSCAD construct 'import'" },
+		{ "difference() { cube(2); %sphere(1); polyhedron(points = [[0, 0, 0], "
+		  "[1, 0, 0], [1, 1, 0], [0, 1, 0], [0.5, 0.5, 1], [0.5, 0.5, 0.5]], "
+		  "faces = [[0, 1, 4], [1, 2, 5], [2, 3, 4], [3, 0, 4], [0, 3, 2, 1]]); }",
+		  VC_ERR_SYNTAX, 1, 37, "unsupported OpenSCAD construct 'polyhedron' "
+		  "that is not convex (a mesh primitive in the core is missing)" },
+
 		/* .scad sources */
 		{ "translate([1, 0, 0]) cube(1);", VC_ERR_SYNTAX, 1, 1,
 		  "unsupported OpenSCAD construct 'translate'" SCAD_HINT },
@@ -1399,6 +1400,58 @@ static void test_hull(void **state)
 	vc_scene_destroy(m);
 }
 
+/* tests/openscad/name read with its full path as the name, so that its
+ * imports are found beside it. */
+static vc_scene *load_beside(const char *name, const char *text, vc_status want,
+                             const char *message)
+{
+	const char *root = getenv("VECINO_SRC");
+	char path[1024];
+	size_t len;
+	snprintf(path, sizeof path, "%s/tests/openscad/%s", root ? root : ".", name);
+	char *own = text ? NULL : read_model(name, &len);
+	vc_scene *s = vc_scene_new();
+	assert_non_null(s);
+	const char *t = text ? text : own;
+	vc_status st = vc_scene_parse_openscad(s, t, strlen(t), path);
+	free(own);
+	if (st != want || (message && strcmp(vc_scene_error(s)->message, message)))
+		fail_msg("%s: status %d: %s", name, (int)st, vc_scene_error(s)->message);
+	return s;
+}
+
+/* mesh.scad: the pyramid (its base and four sides through the apex, in
+ * its box), the box of the STL and the box of the OFF; the STL cube with
+ * a hole is refused, and a DXF outline. */
+static void test_mesh(void **state)
+{
+	(void)state;
+	vc_scene *m = load_beside("mesh.csg", NULL, VC_OK, NULL), *t = vc_scene_new();
+	assert_non_null(t);
+	const double c[4][3] = { { 10, 0, 0 }, { 0, 10, 0 }, { -10, 0, 0 }, { 0, -10, 0 } };
+	const double apex[3] = { 0, 0, 10 }, in[3] = { 0, 0, 1 };
+	vc_solid k[5];
+	for (int i = 0; i < 4; i++)
+		k[i] = plane3(t, c[i], c[(i + 1) % 4], apex, in);
+	k[4] = box(t, -10, -10, 0, 10, 10, 10);
+	assert_int_equal(vc_object(t, meet(t, k, 5), VC_NO_MATERIAL), VC_OK);
+	assert_int_equal(vc_object(t, box(t, 20, 0, 0, 24, 3, 2), VC_NO_MATERIAL), VC_OK);
+	assert_int_equal(vc_object(t, box(t, 30, 0, 0, 34, 3, 2), VC_NO_MATERIAL), VC_OK);
+	compare_built(m, t, 0, "mesh");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
+	vc_scene_destroy(load_beside("h.csg", "import(file = \"holed.stl\");",
+	                             VC_ERR_SYNTAX, "unsupported OpenSCAD construct "
+	                             "'import' that is not convex (a mesh primitive "
+	                             "in the core is missing)"));
+	vc_scene_destroy(load_beside("h.csg", "import(file = \"a.dxf\");",
+	                             VC_ERR_SYNTAX, "unsupported OpenSCAD construct "
+	                             "'import' of a file other than STL or OFF (a "
+	                             "DXF or SVG outline)"));
+	vc_scene_destroy(load_beside("h.csg", "import(file = \"missing.stl\");",
+	                             VC_ERR_IO, NULL));
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -1424,6 +1477,7 @@ int main(void)
 		cmocka_unit_test(test_revolve),
 		cmocka_unit_test(test_skip),
 		cmocka_unit_test(test_hull),
+		cmocka_unit_test(test_mesh),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

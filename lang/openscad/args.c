@@ -121,7 +121,8 @@ int osc_construct(const osc_node *nd)
 		{ "render", K_RENDER }, { "circle", K_CIRCLE }, { "square", K_SQUARE },
 		{ "polygon", K_POLYGON }, { "linear_extrude", K_LINEAR_EXTRUDE },
 		{ "rotate_extrude", K_ROTATE_EXTRUDE }, { "hull", K_HULL },
-		{ "minkowski", K_MINKOWSKI }, { "offset", K_OFFSET }
+		{ "minkowski", K_MINKOWSKI }, { "offset", K_OFFSET },
+		{ "polyhedron", K_POLYHEDRON }, { "import", K_IMPORT }
 	};
 	for (size_t i = 0; i < sizeof c / sizeof c[0]; i++)
 		if (nd->len == strlen(c[i].name)

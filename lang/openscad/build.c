@@ -408,7 +408,8 @@ static NOINLINE vc_status enter(osc_parser *P, int32_t ni, int *open)
 		set_nothing(P);
 		return osc_refuse(P, ni, NULL);
 	}
-	const int solid = kind == K_SPHERE || kind == K_CUBE || kind == K_CYLINDER;
+	const int solid = kind == K_SPHERE || kind == K_CUBE || kind == K_CYLINDER
+	                  || kind == K_POLYHEDRON || kind == K_IMPORT;
 	const int shape = kind == K_CIRCLE || kind == K_SQUARE || kind == K_POLYGON;
 	if ((solid || shape) && nd->child >= 0)
 		return no_children(P, nd);
@@ -429,6 +430,8 @@ static NOINLINE vc_status enter(osc_parser *P, int32_t ni, int *open)
 	case K_HULL:
 	case K_MINKOWSKI:
 	case K_OFFSET:     return osc_build_hull(P, ni);
+	case K_POLYHEDRON:
+	case K_IMPORT:     return osc_build_mesh(P, ni);
 	case K_LINEAR_EXTRUDE:
 	case K_ROTATE_EXTRUDE: {
 		int refused;

@@ -273,6 +273,26 @@ static int gather(osc_parser *P, int32_t first, const double m0[12], int dim,
 		case K_CIRCLE: case K_SQUARE: case K_POLYGON:
 			ok = leaf(P, nd, m, dim, L, st);
 			break;
+		case K_POLYHEDRON: case K_IMPORT: {
+			double *p;
+			size_t np;
+			int cvx, refused;
+			if (dim == 2) {
+				L->bad = "of a 3D object";
+				break;
+			}
+			if ((*st = osc_mesh_points(P, f.ni, &p, &np, &cvx, &refused)) != VC_OK
+			    || refused) {
+				L->bad = refused ? "of an outline vecino does not read" : NULL;
+				break;
+			}
+			L->nleaf++;
+			L->convex &= cvx;
+			for (size_t i = 0; i < np && ok; i++)
+				ok = put(L, m, p + 3 * i, 3);
+			free(p);
+			break;
+		}
 		default:
 			L->bad = "of a construct other than primitives, unions and moves";
 			break;

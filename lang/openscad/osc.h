@@ -25,6 +25,7 @@
  *               and which exact solid they make
  *   polytope.c  convex hulls of points from planes, grown by a ball or a
  *               disc (rounded boxes), and capsules
+ *   mesh.c      polyhedron and import of STL and OFF: convex meshes
  *   frame.c     boxes, world matrices, what OpenSCAD's preview frames,
  *               and the default camera from it
  */
@@ -42,6 +43,7 @@
 #define OSC_MAXINPUT ((size_t)256 << 20)    /* bytes of text */
 #define OSC_MAXPARAM 8                      /* parameters of a construct */
 #define OSC_MAXHULL 200                     /* distinct vertices of a hull */
+#define OSC_MAXMESH 6000                    /* vertices of a mesh, as read */
 
 #if defined(__GNUC__)
 #define NOINLINE __attribute__((noinline))
@@ -217,7 +219,7 @@ typedef struct osc_parser {
 enum { K_SPHERE, K_CUBE, K_CYLINDER, K_MULTMATRIX, K_COLOR, K_UNION,
        K_DIFFERENCE, K_INTERSECTION, K_RENDER, K_CIRCLE, K_SQUARE,
        K_POLYGON, K_LINEAR_EXTRUDE, K_ROTATE_EXTRUDE, K_HULL, K_MINKOWSKI,
-       K_OFFSET, K_OTHER };
+       K_OFFSET, K_POLYHEDRON, K_IMPORT, K_OTHER };
 
 /* The parameters of a construct: names in order, the first npos of them
  * also positional. */
@@ -395,6 +397,15 @@ vc_status osc_rounded_shape(osc_parser *P, const osc_node *nd, double *p,
 vc_status osc_capsule_shape(osc_parser *P, const osc_node *nd,
                             const double c1[2], double r1, const double c2[2],
                             double r2, vc_solid *out);
+
+/* ---- mesh.c ----------------------------------------------------------- */
+
+/* polyhedron and import (STL, OFF): a convex mesh as its planes. */
+vc_status osc_build_mesh(osc_parser *P, int32_t ni);
+/* Their points (caller frees *out) and whether the mesh is convex;
+ * *refused for a file vecino does not read. */
+vc_status osc_mesh_points(osc_parser *P, int32_t ni, double **out, size_t *n,
+                          int *convex, int *refused);
 
 /* ---- hull.c ----------------------------------------------------------- */
 
