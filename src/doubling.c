@@ -409,8 +409,11 @@ static void compute_exact(pyramid *py, const hood *hd, const where *at)
 		for (int i = 0; i < ns; i++) {
 			csg_hit hit;
 			py->ls->certify_tests++;
+			/* a sphere or cylinder with the solid outside it: its far
+			 * wall */
+			int root = s->surf[surf[i]].kind != SURF_PLANE && side[i] == 2;
 			if (prune_certify(s, job->prune, &wk->w, rt->nodes, rt->n,
-			                  wk->pscratch, surf[i], o, d, &hit)) {
+			                  wk->pscratch, surf[i], root, o, d, &hit)) {
 				wk->cert_ok[si]++;
 				py->ls->certified++;
 				store_hit(job, wk, at, o, d, &hit, -1);

@@ -456,19 +456,19 @@ void prune_tree(const prune_ctx *pc, const node *in, const int32_t *in_orig,
 
 /* The entering root of guess surf: q and its t, when the ray meets surf
  * at a clear angle (a plane) or well inside its silhouette (a sphere or
- * cylinder, first root).  *sign is the side of surf the solid must be on
- * for the ray to enter it there: +1 f <= 0, -1 f >= 0, 0 either (a plane:
- * fixed later by the classification). */
+ * cylinder: its first root, or with root 1 its second, the far wall of a
+ * hole).  *sign is the side of surf the solid
+ * must be on for the ray to enter it there: +1 f <= 0, -1 f >= 0. */
 static bool entering_root(const vc_scene *s, csg_scratch *w, int32_t surf,
-                          const double o[3], const double d[3], double q[3],
-                          double *t, int *sign)
+                          int root, const double o[3], const double d[3],
+                          double q[3], double *t, int *sign)
 {
 	const surface *hs = &s->surf[surf];
 	cand *c = w->cand;
 	int32_t nc = csg_surface_cands(s, w, surf, o, d, s->tol, INFINITY, c, 0);
 	if (hs->kind == SURF_PLANE) {
 		double nd = v3_dot(hs->n, d);
-		if (nc != 1 || !(fabs(nd) >= CERT_COS))
+		if (root || nc != 1 || !(fabs(nd) >= CERT_COS))
 			return false;
 		*sign = nd < 0 ? 1 : -1;
 	} else if (hs->kind == SURF_SPHERE || hs->kind == SURF_CYLINDER) {
@@ -478,12 +478,12 @@ static bool entering_root(const vc_scene *s, csg_scratch *w, int32_t surf,
 		m34_vector(dl, hs->m, d);
 		if (!(v3_len(dl) * (c[1].t - c[0].t) >= CERT_CHORD))
 			return false;
-		*sign = 1;
+		*sign = root ? -1 : 1;
 	} else {
 		return false;
 	}
-	*t = c[0].t;
-	v3_madd(q, o, c[0].t, d);
+	*t = c[root].t;
+	v3_madd(q, o, *t, d);
 	return true;
 }
 
@@ -665,10 +665,11 @@ static void clip_quadratic(double A, double B, double C, bool outer,
 
 /* With loose, half-spaces that are not convex along the ray are passed
  * over instead of failing, the near span then bounding a larger set, and
- * the inside span is not computed (left empty). */
+ * the inside span is not computed (left empty).  Surface skip (-1: none)
+ * is left out. */
 static bool span_of(const vc_scene *s, const prune_ctx *pc, const prim *pr,
                     const double o[3], const double d[3], double need,
-                    bool loose, leaf_span *ls)
+                    bool loose, int32_t skip, leaf_span *ls)
 {
 	ls->near0 = ls->in0 = -INFINITY;
 	ls->near1 = ls->in1 = INFINITY;
@@ -677,6 +678,8 @@ static bool span_of(const vc_scene *s, const prune_ctx *pc, const prim *pr,
 	for (int32_t j = 0; j < pr->count; j++) {
 		const surfref *r = &s->refs[pr->first + j];
 		const surface *sf = &s->surf[r->surf];
+		if (r->surf == skip)
+			continue;
 		if (sf->kind == SURF_PLANE) {
 			double f0 = r->sign * pc->feye[r->surf];
 			double k = r->sign * v3_dot(sf->n, d);
@@ -725,7 +728,7 @@ static bool segment_misses(const vc_scene *s, const prune_ctx *pc,
 	if (!segment_meets(s, env, o, d, t))
 		return true;
 	leaf_span ls;
-	span_of(s, pc, pr, o, d, need, true, &ls);
+	span_of(s, pc, pr, o, d, need, true, -1, &ls);
 	return ls.near0 > ls.near1 || ls.near1 < 0 || ls.near0 > t;
 }
 
@@ -749,6 +752,12 @@ static int tri_op(int op, int a, int b)
 #define SPAN_MAX_LEAVES 16
 #define SWEEP_MAX_CUTS 12
 
+/* The wall a ray hits at its second root: leaf (an index of the tree)
+ * holds the one primitive bounded by surf. */
+typedef struct hole_wall {
+	int32_t leaf, surf;
+} hole_wall;
+
 /* Whether the tree in[0..n) is robustly out at every point of the ray
  * with t in (t0, t1): each leaf's states change only at the ends of its
  * spans, so the tree is evaluated, three-valued, once between each two
@@ -758,7 +767,7 @@ static int tri_op(int op, int a, int b)
 static bool out_between(const vc_scene *s, const prune_ctx *pc,
                         const node *in, int32_t n, const double o[3],
                         const double d[3], double t0, double t1,
-                        const bool *skip, int32_t *tri)
+                        const bool *skip, const hole_wall *hole, int32_t *tri)
 {
 	leaf_span sp[SPAN_MAX_LEAVES];
 	int32_t nl = 0;
@@ -779,9 +788,18 @@ static bool out_between(const vc_scene *s, const prune_ctx *pc,
 	for (int32_t i = 0; i < n; i++) {
 		if (in[i].op != N_LEAF)
 			continue;
+		const prim *pr = &s->prims[in[i].left];
 		if (nl == SPAN_MAX_LEAVES ||
-		    !span_of(s, pc, &s->prims[in[i].left], o, d, need, false, &sp[nl]))
+		    !span_of(s, pc, pr, o, d, need, false, -1, &sp[nl]))
 			return false;
+		if (hole && hole->leaf == i) {
+			/* inside up to the far root itself, as far as its other
+			 * half-spaces hold */
+			leaf_span other;
+			if (!span_of(s, pc, pr, o, d, need, false, hole->surf, &other))
+				return false;
+			sp[nl].in1 = dmin(t1, other.in1);
+		}
 		nl++;
 	}
 	/* the solid lies in its positive primitives: where each of them is
@@ -863,43 +881,48 @@ bool prune_certify_miss(const vc_scene *s, const prune_ctx *pc,
 		                        INFINITY, need);
 	}
 	return missed ||
-	       out_between(s, pc, in, n, o, d, s->tol, INFINITY, NULL, scratch);
+	       out_between(s, pc, in, n, o, d, s->tol, INFINITY, NULL, NULL, scratch);
 }
 
 
 bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
                    const node *in, int32_t n, int32_t *mask, int32_t surf,
-                   const double o[3], const double d[3], csg_hit *hit)
+                   int root, const double o[3], const double d[3],
+                   csg_hit *hit)
 {
 	double q[3], t;
 	int sign;
-	if (n == 0 || !entering_root(s, w, surf, o, d, q, &t, &sign))
+	if (n == 0 || !entering_root(s, w, surf, root, o, d, q, &t, &sign))
 		return false;
 	double need = CERT_TOL * s->tol;
 	int side = tree_side(s, pc, in, n, mask, surf, (const double (*)[3])q, 1, q,
 	                     0, need);
-	if (!side)
-		return false;
 	/* the ray enters the solid at q ... */
-	if (s->surf[surf].kind == SURF_PLANE ? (side == 1) != (sign > 0) :
-	    side != 1)
+	if (!side || (side == 1) != (sign > 0))
 		return false;
 	/* ... and is out of it before: those primitives bounded by surf on
 	 * the solid's side are entered at q; either every other positive one
 	 * is missed on the way, or the three-valued sweep of the tree along
 	 * the segment finds it out everywhere (a hole's wall, seen through
-	 * its opening) */
+	 * its opening: at a second root the hole is in up to q) */
 	bool entered[SPAN_MAX_LEAVES], clear = true;
+	hole_wall hole = { -1, surf };
 	int32_t nl = 0;
 	for (int32_t i = 0; i < n; i++) {
 		const node *nd = &in[i];
 		if (nd->op != N_LEAF)
 			continue;
 		const prim *pr = &s->prims[nd->left];
-		bool e = false;
-		for (int32_t j = 0; j < pr->count && !e; j++) {
+		bool e = false, bounds = false;
+		for (int32_t j = 0; j < pr->count; j++) {
 			const surfref *rf = &s->refs[pr->first + j];
-			e = rf->surf == surf && (rf->sign > 0) == (side == 1);
+			bounds |= rf->surf == surf;
+			e |= !root && rf->surf == surf && (rf->sign > 0) == (side == 1);
+		}
+		if (root && bounds) {
+			if (hole.leaf >= 0)
+				return false;
+			hole.leaf = i;
 		}
 		if (nl < SPAN_MAX_LEAVES)
 			entered[nl] = e;
@@ -909,7 +932,8 @@ bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
 			clear = false;
 	}
 	if (!clear && (nl > SPAN_MAX_LEAVES ||
-	               !out_between(s, pc, in, n, o, d, s->tol, t, entered, mask)))
+	               !out_between(s, pc, in, n, o, d, s->tol, t, entered,
+	                            root ? &hole : NULL, mask)))
 		return false;
 	hit->t = t;
 	hit->surf = surf;
