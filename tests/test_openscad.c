@@ -1444,12 +1444,28 @@ static void test_mesh(void **state)
 	                             VC_ERR_SYNTAX, "unsupported OpenSCAD construct "
 	                             "'import' that is not convex (a mesh primitive "
 	                             "in the core is missing)"));
-	vc_scene_destroy(load_beside("h.csg", "import(file = \"a.dxf\");",
+	vc_scene_destroy(load_beside("h.csg", "import(file = \"a.svg\");",
 	                             VC_ERR_SYNTAX, "unsupported OpenSCAD construct "
-	                             "'import' of a file other than STL or OFF (a "
-	                             "DXF or SVG outline)"));
+	                             "'import' of a file other than STL, OFF or DXF "
+	                             "(an SVG outline)"));
 	vc_scene_destroy(load_beside("h.csg", "import(file = \"missing.stl\");",
 	                             VC_ERR_IO, NULL));
+}
+
+/* dxf.scad: outline.dxf's layer L, an L missing its last side (closed by
+ * the import), and layer sq, a square of sides running either way. */
+static void test_dxf(void **state)
+{
+	(void)state;
+	vc_scene *m = load_beside("dxf.csg", NULL, VC_OK, NULL), *t = vc_scene_new();
+	assert_non_null(t);
+	assert_int_equal(vc_object(t, op2(t, VC_UNION, box(t, 0, 0, 0, 10, 3, 2),
+	                                  box(t, 0, 0, 0, 3, 12, 2)), VC_NO_MATERIAL),
+	                 VC_OK);
+	assert_int_equal(vc_object(t, box(t, 20, 0, 0, 24, 4, 1), VC_NO_MATERIAL), VC_OK);
+	compare_built(m, t, 0, "dxf");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
 }
 
 int main(void)
@@ -1478,6 +1494,7 @@ int main(void)
 		cmocka_unit_test(test_skip),
 		cmocka_unit_test(test_hull),
 		cmocka_unit_test(test_mesh),
+		cmocka_unit_test(test_dxf),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

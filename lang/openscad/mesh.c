@@ -204,9 +204,45 @@ static vc_status read_import(osc_parser *P, int32_t ni, mesh *m, int *refused)
 	                             || strncmp(name + nlen - 4, ".OFF", 4) == 0);
 	if (!stl && !off) {
 		*refused = 1;
-		return osc_refuse(P, ni, "of a file other than STL or OFF (a DXF or "
+		return osc_refuse(P, ni, "of a file other than STL, OFF or DXF (an "
 		                  "SVG outline)");
 	}
+	char *text = NULL;
+	size_t len = 0;
+	if ((st = osc_read_beside(P, nd, v[0], &text, &len)) != VC_OK)
+		return st;
+	double scale = 1;
+	if ((st = osc_get_number(P, nd, "scale", v[3], &scale)) != VC_OK) {
+		free(text);
+		return st;
+	}
+	int bad;
+	if (!parse_mesh(text ? text : "", len, off && len >= 3
+	                && memcmp(text, "OFF", 3) == 0, m, &bad))
+		st = osc_no_memory(P);
+	else if (bad || (off && !(len >= 3 && memcmp(text, "OFF", 3) == 0)))
+		st = osc_error(P, VC_ERR_SYNTAX, fv->line, fv->col,
+		               "import: '%.*s' is not a mesh vecino can read",
+		               (int)nlen, name);
+	free(text);
+	for (size_t i = 0; i < 3 * m->np; i++)
+		m->p[i] *= scale;
+	return st;
+}
+
+/* The file named by string value vi, relative to the model's directory
+ * as OpenSCAD resolves it, read whole (caller frees *text). */
+vc_status osc_read_beside(osc_parser *P, const osc_node *nd, int32_t vi,
+                          char **text, size_t *len)
+{
+	*text = NULL;
+	*len = 0;
+	if (vi < 0 || P->val[vi].kind != V_STRING || P->val[vi].len < 2)
+		return osc_error(P, VC_ERR_SYNTAX, nd->line, nd->col,
+		                 NAMEF ": 'file' must be a string", NAMEA(nd));
+	const osc_value *fv = &P->val[vi];
+	const char *name = fv->text + 1;
+	const size_t nlen = fv->len - 2;
 	const char *slash = strrchr(P->file, '/');
 	const size_t dlen = name[0] == '/' || !slash ? 0 : (size_t)(slash - P->file) + 1;
 	char *path = malloc(dlen + nlen + 1);
@@ -216,34 +252,13 @@ static vc_status read_import(osc_parser *P, int32_t ni, mesh *m, int *refused)
 	memcpy(path + dlen, name, nlen);
 	path[dlen + nlen] = '\0';
 	FILE *f = fopen(path, "rb");
-	char *text = NULL;
-	size_t len = 0;
-	if (!f || lex_read_all(f, OSC_MAXINPUT, &text, &len) != VC_OK) {
-		st = osc_error(P, VC_ERR_IO, fv->line, fv->col, "import: cannot read "
-		               "'%s'", path);
-		if (f)
-			fclose(f);
-		free(path);
-		return st;
-	}
-	fclose(f);
-	double scale = 1;
-	if ((st = osc_get_number(P, nd, "scale", v[3], &scale)) != VC_OK) {
-		free(text);
-		free(path);
-		return st;
-	}
-	int bad;
-	if (!parse_mesh(text ? text : "", len, off && len >= 3
-	                && memcmp(text, "OFF", 3) == 0, m, &bad))
-		st = osc_no_memory(P);
-	else if (bad || (off && !(len >= 3 && memcmp(text, "OFF", 3) == 0)))
-		st = osc_error(P, VC_ERR_SYNTAX, fv->line, fv->col,
-		               "import: '%s' is not a mesh vecino can read", path);
-	free(text);
+	vc_status st = VC_OK;
+	if (!f || lex_read_all(f, OSC_MAXINPUT, text, len) != VC_OK)
+		st = osc_error(P, VC_ERR_IO, fv->line, fv->col, NAMEF ": cannot read "
+		               "'%s'", NAMEA(nd), path);
+	if (f)
+		fclose(f);
 	free(path);
-	for (size_t i = 0; i < 3 * m->np; i++)
-		m->p[i] *= scale;
 	return st;
 }
 

@@ -26,6 +26,7 @@
  *   polytope.c  convex hulls of points from planes, grown by a ball or a
  *               disc (rounded boxes), and capsules
  *   mesh.c      polyhedron and import of STL and OFF: convex meshes
+ *   dxf.c       import of DXF outlines as 2D shapes
  *   frame.c     boxes, world matrices, what OpenSCAD's preview frames,
  *               and the default camera from it
  */
@@ -346,6 +347,11 @@ void osc_sphere_points(double r, int n, double *out);
 
 /* circle, square, polygon: built inside an extrusion. */
 vc_status osc_build_shape(osc_parser *P, int32_t ni);
+/* Closed loops (count[k] points each, in xy) of the node's frame as its
+ * shape, filled even-odd; lo..hi their box. */
+vc_status osc_loops_shape(osc_parser *P, const osc_node *nd, const double *xy,
+                          const int32_t *count, int32_t nloops,
+                          const double lo[2], const double hi[2]);
 /* square's corners lo..hi. */
 vc_status osc_square_args(osc_parser *P, const osc_node *nd, double lo[2],
                           double hi[2]);
@@ -406,6 +412,17 @@ vc_status osc_build_mesh(osc_parser *P, int32_t ni);
  * *refused for a file vecino does not read. */
 vc_status osc_mesh_points(osc_parser *P, int32_t ni, double **out, size_t *n,
                           int *convex, int *refused);
+
+/* The file a string value names, beside the model, read whole. */
+vc_status osc_read_beside(osc_parser *P, const osc_node *nd, int32_t vi,
+                          char **text, size_t *len);
+
+/* ---- dxf.c ------------------------------------------------------------ */
+
+/* Whether the import node reads a DXF outline (a 2D shape). */
+int osc_import_2d(const osc_parser *P, const osc_node *nd);
+/* That outline as the node's shape. */
+vc_status osc_build_dxf(osc_parser *P, const osc_node *nd);
 
 /* ---- hull.c ----------------------------------------------------------- */
 

@@ -553,12 +553,49 @@ static vc_status build_polygon(osc_parser *P, const osc_node *nd)
 	return VC_OK;
 }
 
+/* Closed loops of points in the node's own 2D frame (count[k] points
+ * each, one after the other in xy) as a shape filled even-odd, the
+ * node's result; its box is lo..hi of that frame. */
+vc_status osc_loops_shape(osc_parser *P, const osc_node *nd, const double *xy,
+                          const int32_t *count, int32_t nloops,
+                          const double lo[2], const double hi[2])
+{
+	path *pa = malloc(((size_t)nloops + 1) * sizeof *pa);
+	if (!pa)
+		return osc_no_memory(P);
+	const size_t base = P->npt;
+	int32_t got = 0;
+	vc_status st = VC_OK;
+	for (int32_t k = 0; k < nloops; k++) {
+		if (!room(P, (size_t)count[k])) {
+			st = osc_no_memory(P);
+			break;
+		}
+		pa[got].off = P->npt;
+		for (int32_t i = 0; i < count[k]; i++, xy += 2)
+			put(P, xy[0], xy[1]);
+		got += close_path(P, &pa[got]);
+	}
+	vc_solid s = NOTHING;
+	if (st == VC_OK && got > 0 && !P->ghost)
+		st = region_solid(P, nd, pa, got, &s);
+	P->npt = base;
+	free(pa);
+	if (st != VC_OK)
+		return st;
+	shape_result(P, got > 0 ? s : NOTHING, lo, hi);
+	if (got == 0)
+		P->has = 0, osc_box_empty(&P->resbox);
+	return VC_OK;
+}
+
 vc_status osc_build_shape(osc_parser *P, int32_t ni)
 {
 	const osc_node *nd = &P->node[ni];
 	switch (osc_construct(nd)) {
 	case K_CIRCLE: return build_circle(P, nd);
 	case K_SQUARE: return build_square(P, nd);
+	case K_IMPORT: return osc_build_dxf(P, nd);
 	default:       return build_polygon(P, nd);
 	}
 }
