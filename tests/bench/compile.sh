@@ -14,7 +14,7 @@
 # at TREE (default build/compile-old), made when missing.  Writes
 # outdir/compile.md and outdir/compile.csv.  An old run is skipped (and
 # said so) when the runs below it in n predict more than COMPILE_BUDGET
-# seconds (default 60) at their own growth (quadratic after the first);
+# seconds (default 60) at their own growth (n^1.5 after the first);
 # every run is cut at COMPILE_TIMEOUT seconds (default 120).
 set -eu
 
@@ -121,7 +121,7 @@ echo "family,n,old_s,new_s,old_us_per_prim,new_us_per_prim" > "$csv"
 for f in $families; do
 	prev_old=
 	prev_n=
-	grow=2
+	grow=1.5
 	for n in $sizes; do
 		p=$(primitives "$f" "$n")
 		scene "$f" "$p" > "$tmp/s.scn"
@@ -134,7 +134,7 @@ for f in $families; do
 			[ "$go" = 1 ] && to=$(run "$old" "$tmp/s.scn")
 			# the exponent of that growth, between 1 and 2
 			grow=$(awk -v t0="${prev_old:-}" -v t1="$to" -v a="${prev_n:-1}" -v b="$p" \
-			     'BEGIN { e = 2; if (t0 + 0 > 0.05 && t1 + 0 > 0) e = log(t1 / t0) / log(b / a);
+			     'BEGIN { e = 1.5; if (t0 + 0 > 0.05 && t1 + 0 > 0) e = log(t1 / t0) / log(b / a);
 			              print (e < 1 ? 1 : (e > 2 ? 2 : e)) }')
 		fi
 		tn=$(run "$new" "$tmp/s.scn")
