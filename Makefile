@@ -107,6 +107,7 @@ bench: all $(BUILD)/bench
 	$(MAKE) --no-print-directory bench-compile
 	$(MAKE) --no-print-directory bench-write
 	$(MAKE) --no-print-directory bench-turntable
+	$(MAKE) --no-print-directory bench-memory
 
 # The writers and the whole run, old and new in one process
 # (tests/bench/write.c): the old writers are those of WRITE_OLD, taken
@@ -134,6 +135,13 @@ bench-write: all $(BUILD)/bench-write
 bench-turntable: all
 	@sh .ci/install-deps bc
 	VECINO=$(BUILD)/vecino sh tests/bench/turntable.sh tests/bench
+
+# Peak RSS of streamed 32768x32768 renders to PNG and EXR
+# (tests/bench/memory.sh; minutes on 2 cores).
+.PHONY: bench-memory
+bench-memory: all
+	@sh .ci/install-deps time bc
+	VECINO=$(BUILD)/vecino sh tests/bench/memory.sh tests/bench
 
 # vecino against POV-Ray on the paper's objects (tests/bench/peer.sh).
 bench-peer: all

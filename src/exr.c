@@ -300,6 +300,27 @@ static int exr_chunk_lines(const struct exr_impl *e, int y0)
 	return e->height - y0 < e->lpc ? e->height - y0 : e->lpc;
 }
 
+/* R, G, B and A as half, in one pass over the pixels: renders repeat
+ * pixels (the background, flat faces), and one like the one before has
+ * its halves. */
+static void exr_fill_half_rgba(uint8_t *block, const struct exr_impl *e,
+                               int at, const float *rgba, size_t n)
+{
+	size_t skip = (size_t)at * (size_t)e->width;
+	uint16_t *p[4];
+	uint16_t h[4] = {0, 0, 0, 0};
+
+	for (int c = 0; c < 4; c++)
+		p[c] = (uint16_t *)(void *)(block + e->off[CH_R + c]) + skip;
+	for (size_t i = 0; i < n; i++, rgba += 4) {
+		if (i == 0 || memcmp(rgba, rgba - 4, 4 * sizeof *rgba) != 0)
+			for (int c = 0; c < 4; c++)
+				h[c] = exr_half(rgba[c]);
+		for (int c = 0; c < 4; c++)
+			p[c][i] = h[c];
+	}
+}
+
 /* Converts lines [row, row + n) of src into block's planes from line at
  * on. */
 static void exr_fill(const struct exr_impl *e, uint8_t *block, int at,
@@ -316,22 +337,17 @@ static void exr_fill(const struct exr_impl *e, uint8_t *block, int at,
 		uint16_t *h = (uint16_t *)(void *)plane;
 		float *f = (float *)(void *)plane;
 		switch (ch) {
-		case CH_R: case CH_G: case CH_B: case CH_A:
+		case CH_R:
 			if (k == 2) {
-				/* renders repeat values (the background, flat
-				 * faces): a sample like the one before has its
-				 * half */
-				float last = 0;
-				uint16_t lh = 0;
-				for (i = 0; i < n_s; i++) {
-					float v = src->rgba[(first + i) * 4 + (size_t)ch];
-					if (i == 0 || memcmp(&v, &last, sizeof v) != 0) {
-						last = v;
-						lh = exr_half(v);
-					}
-					h[i] = lh;
-				}
-			} else
+				exr_fill_half_rgba(block, e, at, src->rgba + 4 * first,
+				                   n_s);
+				break;
+			}
+			/* fall through */
+		case CH_G: case CH_B: case CH_A:
+			if (k == 2)
+				break;  /* with R */
+			else
 				for (i = 0; i < n_s; i++)
 					f[i] = src->rgba[(first + i) * 4 + (size_t)ch];
 			break;

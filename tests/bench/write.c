@@ -210,6 +210,10 @@ int main(int argc, char **argv)
 		double ot = time_write(old_write_exr_to, &fb, 0, runs, &b);
 		for (size_t k = 0; k < NKINDS; k++) {
 			size_t kb;
+			if (vc_write_exr_check(&fb, exr_kinds[k].flags) != VC_OK) {
+				printf(" n/a |");  /* DWAA on a core before 3.1.8 */
+				continue;
+			}
 			double kt = time_write(vc_write_exr_to, &fb,
 			                       exr_kinds[k].flags, runs, &kb);
 			if (k == 0)
