@@ -862,9 +862,6 @@ static void test_errors(void **state)
 		{ "hull() { difference() { cube(1); sphere(1); } }", VC_ERR_SYNTAX,
 		  1, 1, "unsupported OpenSCAD construct 'hull' of a construct other "
 		  "than primitives, unions and moves" },
-		{ "cube(1);\n  linear_extrude(height = 3, twist = 90) circle(1);",
-		  VC_ERR_SYNTAX, 2, 3, "unsupported OpenSCAD construct "
-		  "'linear_extrude' with twist (curved sides)" },
 		{ "linear_extrude(height = 3, scale = [1, 2]) circle(1);",
 		  VC_ERR_SYNTAX, 1, 1, "unsupported OpenSCAD construct "
 		  "'linear_extrude' with different x and y scales (curved sides)" },
@@ -1468,6 +1465,41 @@ static void test_dxf(void **state)
 	vc_scene_destroy(t);
 }
 
+/* twist, by slices: a square turned 90 degrees clockwise in 4 slices is
+ * 4 hulls, each its box and the 8 planes through a side of one end and
+ * the other end's farthest corner; the vertical ray through a corner of
+ * the bottom square meets the bottom cap (the first slice holds it), and
+ * the framed box is that of the slices' corners, whose widest turn is 45
+ * degrees (half the diagonal, 5 sqrt 2, about the centre). */
+static void test_twist(void **state)
+{
+	(void)state;
+	vc_scene *m = osc("linear_extrude(height = 8, center = true, twist = 90, "
+	                  "slices = 4) square(10, center = true);");
+	vc_info in;
+	info_of(m, &in);
+	assert_int_equal(in.primitives, 4 * (1 + 8));
+	assert_int_equal(in.csg_nodes, 4 * 8 + 3);
+	assert_near(in.target[0], 0, 1e-12);
+	assert_near(in.target[2], 0, 1e-12);
+	vc_scene_destroy(m);
+	m = osc("linear_extrude(height = 8, twist = 90, slices = 4) "
+	        "square(10, center = true);");
+	csg_scratch w;
+	memset(&w, 0, sizeof w);
+	assert_int_equal(csg_scratch_init(m, &w), VC_OK);
+	info_of(m, &in);
+	const double o[3] = { 4.9, 4.9, -10 }, d[3] = { 0, 0, 1 };
+	csg_hit h;
+	assert_true(csg_first_hit(m, &w, o, d, in.tolerance, INFINITY, &h));
+	assert_near(h.t, 10, 1e-9);
+	const double o2[3] = { 0, 0, 20 }, d2[3] = { 0, 0, -1 };
+	assert_true(csg_first_hit(m, &w, o2, d2, in.tolerance, INFINITY, &h));
+	assert_near(h.t, 12, 1e-9);
+	csg_scratch_free(m, &w);
+	vc_scene_destroy(m);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -1495,6 +1527,7 @@ int main(void)
 		cmocka_unit_test(test_hull),
 		cmocka_unit_test(test_mesh),
 		cmocka_unit_test(test_dxf),
+		cmocka_unit_test(test_twist),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

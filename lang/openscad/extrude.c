@@ -11,8 +11,9 @@
  * a cone, a cylinder or a plane: the profile is the intersection of its
  * sides' half-planes, and its revolution the intersection of their
  * revolutions, each made finite inside the cylinder that bounds the
- * profile.  twist and a scale that differs between x and y make curved
- * sides: they are refused.
+ * profile.  A scale that differs between x and y makes curved sides: it
+ * is refused.  So does twist, which is approximated as OpenSCAD
+ * approximates it, by slices: each the convex hull of its two ends.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -42,7 +43,7 @@ vc_status osc_extrude_begin(osc_parser *P, int32_t ni, int *refused)
 		                 NAMEF ": a 3D object inside %s", NAMEA(nd),
 		                 P->ext.kind == K_LINEAR_EXTRUDE ? "linear_extrude"
 		                                                 : "rotate_extrude");
-	osc_extrude e = { ni, kind, 0, 100, 1, 1, 360 };
+	osc_extrude e = { ni, kind, 0, 100, 1, 1, 360, 0, 1 };
 	if (kind == K_LINEAR_EXTRUDE) {
 		double h = 100, twist = 0, slices = 1, scale[2] = { 1, 1 };
 		int center = 0;
@@ -60,16 +61,23 @@ vc_status osc_extrude_begin(osc_parser *P, int32_t ni, int *refused)
 		if (!(scale[0] >= 0 && scale[1] >= 0))
 			return osc_error(P, VC_ERR_RANGE, nd->line, nd->col,
 			                 "linear_extrude: scale must be >= 0");
-		/* slices only approximate what twist curves: without it the
-		 * sides are planes whatever the count */
-		if (twist != 0 || scale[0] != scale[1]) {
+		/* without twist the sides are planes whatever the slices */
+		if (scale[0] != scale[1]) {
 			*refused = 1;
-			return osc_refuse(P, ni, twist != 0 ? "with twist (curved sides)"
-			                  : "with different x and y scales (curved sides)");
+			return osc_refuse(P, ni, "with different x and y scales (curved "
+			                  "sides)");
 		}
 		e.z0 = center ? -h / 2 : 0;
 		e.z1 = e.z0 + h;
 		e.f1 = scale[0];
+		e.twist = twist;
+		/* twist: the slices given, else as many as OpenSCAD's circle of
+		 * radius 10 has sides per turn (it counts them from the shape's
+		 * own radius) */
+		e.slices = v[4] >= 0 && slices >= 1 && slices < 1e4 ? (int)slices
+		         : (int)ceil(fabs(twist) / 360 * osc_fragments(P, nd, 10));
+		if (e.slices < 1)
+			e.slices = 1;
 	} else {
 		if ((st = osc_bind(P, nd, &params_rotate, v)) != VC_OK
 		    || (st = osc_get_number(P, nd, "angle", v[0], &e.angle)) != VC_OK)
@@ -82,6 +90,7 @@ vc_status osc_extrude_begin(osc_parser *P, int32_t ni, int *refused)
 	if ((st = osc_push_xf(P, id, id)) != VC_OK)
 		return st;
 	P->ext = e;
+	osc_box_empty(&P->tbox);
 	return VC_OK;
 }
 
@@ -155,6 +164,17 @@ vc_status osc_extrude_end(osc_parser *P, int32_t ni)
 			             fmax(b.hi[i] * e.f0, b.hi[i] * e.f1));
 		}
 		lo[2] = e.z0, hi[2] = e.z1;
+		if (e.twist != 0 && P->tbox.lo[0] <= P->tbox.hi[0]) {
+			/* turned: the box of the slices' vertices */
+			for (int i = 0; i < 2; i++)
+				lo[i] = P->tbox.lo[i], hi[i] = P->tbox.hi[i];
+		} else if (e.twist != 0) {  /* measured only: every turn */
+			double r = 0;
+			for (int i = 0; i < 2; i++)
+				r = fmax(r, fmax(-lo[i], hi[i]));
+			r *= sqrt(2);
+			lo[0] = lo[1] = -r, hi[0] = hi[1] = r;
+		}
 	} else {
 		revolved_box(P, &b, lo, hi);
 	}
@@ -309,11 +329,116 @@ static vc_status revolve(osc_parser *P, const osc_node *nd, const double *pts,
 	return st;
 }
 
+/* The convex hull of the convex polygons A at za and B at zb (n points
+ * each, counter-clockwise, x, y, z) into *out: its caps, and for each
+ * side of either the plane through it and the vertex of the other that
+ * lies farthest out along the side's normal (the plane through the side
+ * that touches the other polygon), met in their box. */
+static vc_status hull_between(osc_parser *P, const osc_node *nd,
+                              const double *q, int n, vc_solid *out)
+{
+	vc_solid *kids = malloc((2 * (size_t)n + 3) * sizeof *kids);
+	if (!kids)
+		return osc_no_memory(P);
+	int nk = 0;
+	double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
+	double c[3] = { 0, 0, 0 };
+	for (int i = 0; i < 2 * n; i++)
+		for (int k = 0; k < 3; k++) {
+			lo[k] = fmin(lo[k], q[3 * i + k]), hi[k] = fmax(hi[k], q[3 * i + k]);
+			c[k] += q[3 * i + k] / (2 * n);
+		}
+	if (P->ext.ni >= 0)
+		for (int k = 0; k < 3; k++) {
+			P->tbox.lo[k] = fmin(P->tbox.lo[k], lo[k]);
+			P->tbox.hi[k] = fmax(P->tbox.hi[k], hi[k]);
+		}
+	vc_status st = osc_bound(P, nd, lo, hi, kids, &nk);  /* and the caps */
+	for (int side = 0; side < 2 && st == VC_OK; side++) {
+		const double *a = q + 3 * (size_t)(side * n), *b = q + 3 * (size_t)((1 - side) * n);
+		for (int i = 0; i < n && st == VC_OK; i++) {
+			const double *p0 = a + 3 * i, *p1 = a + 3 * ((i + 1) % n);
+			const double ex = p1[0] - p0[0], ey = p1[1] - p0[1];
+			if (ex == 0 && ey == 0)
+				continue;
+			int best = 0;
+			for (int j = 1; j < n; j++)
+				if (ey * b[3 * j] - ex * b[3 * j + 1] > ey * b[3 * best] - ex * b[3 * best + 1])
+					best = j;
+			const double *t = b + 3 * best;
+			double u[3] = { p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2] };
+			double w[3] = { t[0] - p0[0], t[1] - p0[1], t[2] - p0[2] };
+			double nn[3] = { u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+			                 u[0] * w[1] - u[1] * w[0] };
+			const double len = sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
+			if (!(len > 0))
+				continue;
+			double d = (nn[0] * p0[0] + nn[1] * p0[1] + nn[2] * p0[2]) / len;
+			for (int k = 0; k < 3; k++)
+				nn[k] /= len;
+			if (nn[0] * c[0] + nn[1] * c[1] + nn[2] * c[2] > d) {  /* face out */
+				for (int k = 0; k < 3; k++)
+					nn[k] = -nn[k];
+				d = -d;
+			}
+			if ((st = vc_halfspace(P->scene, nn, d, &kids[nk])) != VC_OK)
+				st = osc_relay(P, st, nd);
+			nk++;
+		}
+	}
+	if (st == VC_OK && (st = vc_csg_n(P->scene, VC_INTERSECTION, kids, (size_t)nk,
+	                                  out)) != VC_OK)
+		st = osc_relay(P, st, nd);
+	free(kids);
+	return st;
+}
+
+/* A twisted extrusion, approximated as OpenSCAD approximates it, by
+ * slices: each the convex hull of its bottom and top sections (the
+ * polygon turned and scaled as at those heights), the slices joined. */
+static vc_status twisted(osc_parser *P, const osc_node *nd, const double *pts,
+                         int n, vc_solid *out)
+{
+	const osc_extrude *e = &P->ext;
+	const int ns = e->slices;
+	vc_solid *kids = malloc((size_t)ns * sizeof *kids);
+	double *q = malloc(6 * (size_t)n * sizeof *q);
+	vc_status st = kids && q ? VC_OK : osc_no_memory(P);
+	int nk = 0;
+	for (int k = 0; k < ns && st == VC_OK; k++) {
+		for (int end = 0; end < 2; end++) {
+			const double t = (double)(k + end) / ns;
+			const double a = -e->twist * t, f = e->f0 + (e->f1 - e->f0) * t;
+			const double c = osc_cos_deg(a), s = osc_sin_deg(a);
+			for (int i = 0; i < n; i++) {
+				double *r = q + 3 * ((size_t)end * (size_t)n + (size_t)i);
+				r[0] = f * (c * pts[2 * i] - s * pts[2 * i + 1]);
+				r[1] = f * (s * pts[2 * i] + c * pts[2 * i + 1]);
+				r[2] = e->z0 + (e->z1 - e->z0) * t;
+			}
+		}
+		vc_solid sl;
+		if ((st = hull_between(P, nd, q, n, &sl)) == VC_OK)
+			kids[nk++] = sl;
+	}
+	*out = NOTHING;
+	if (st == VC_OK && nk == 1)
+		*out = kids[0];
+	else if (st == VC_OK && nk > 1
+	         && (st = vc_csg_n(P->scene, VC_UNION, kids, (size_t)nk, out)) != VC_OK)
+		st = osc_relay(P, st, nd);
+	free(kids);
+	free(q);
+	return st;
+}
+
 vc_status osc_sweep_convex(osc_parser *P, const osc_node *nd,
                            const double *pts, int n, vc_solid *out)
 {
 	if (P->ext.kind == K_ROTATE_EXTRUDE)
 		return revolve(P, nd, pts, n, out);
+	if (P->ext.twist != 0)
+		return twisted(P, nd, pts, n, out);
 	return osc_prism(P, nd, pts, n, P->ext.z0, P->ext.z1, P->ext.f0,
 	                 P->ext.f1, out);
 }
@@ -332,6 +457,28 @@ vc_status osc_sweep_disc(osc_parser *P, const osc_node *nd, double r,
 	*out = NOTHING;
 	if (e->f0 == 0 && e->f1 == 0)
 		return VC_OK;
+	if (e->twist != 0) {
+		/* twisted: as OpenSCAD's polygon of the disc */
+		const int n = osc_fragments(P, nd, r);
+		double *q = malloc(2 * (size_t)n * sizeof *q);
+		if (!q)
+			return osc_no_memory(P);
+		osc_circle_points(n, q);
+		for (int i = 0; i < n; i++) {
+			const double x = r * q[2 * i], y = r * q[2 * i + 1];
+			q[2 * i] = m[0] * x + m[1] * y + m[2];
+			q[2 * i + 1] = m[3] * x + m[4] * y + m[5];
+		}
+		if (m[0] * m[4] - m[1] * m[3] < 0)  /* mirrored: counter-clockwise again */
+			for (int i = 0, j = n - 1; i < j; i++, j--) {
+				double x = q[2 * i], y = q[2 * i + 1];
+				q[2 * i] = q[2 * j], q[2 * i + 1] = q[2 * j + 1];
+				q[2 * j] = x, q[2 * j + 1] = y;
+			}
+		st = twisted(P, nd, q, n, out);
+		free(q);
+		return st;
+	}
 	st = e->f0 == e->f1 ? vc_cylinder(P->scene, a, b, r * e->f0, &s)
 	                    : vc_cone(P->scene, a, b, r * e->f0, r * e->f1, &s);
 	if (st != VC_OK)
@@ -356,7 +503,7 @@ vc_status osc_sweep_disc(osc_parser *P, const osc_node *nd, double r,
 vc_status osc_build_flat(osc_parser *P, int32_t ni)
 {
 	static const double id[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
-	const osc_extrude e = { ni, K_LINEAR_EXTRUDE, -0.5, 0.5, 1, 1, 360 };
+	const osc_extrude e = { ni, K_LINEAR_EXTRUDE, -0.5, 0.5, 1, 1, 360, 0, 1 };
 	vc_status st = osc_push_xf(P, id, id);
 	if (st != VC_OK)
 		return st;

@@ -135,6 +135,8 @@ typedef struct osc_extrude {
 	double z0, z1;       /* linear: the bottom and the top */
 	double f0, f1;       /* linear: the scale at the bottom and the top */
 	double angle;        /* rotate: degrees swept from +x */
+	double twist;        /* linear: degrees turned clockwise, bottom to top */
+	int slices;          /* linear with twist: how many hulls approximate it */
 } osc_extrude;
 
 /* A '%' part being measured: where to come back to if it fails. */
@@ -209,6 +211,7 @@ typedef struct osc_parser {
 	int64_t objects;
 	osc_refusal *refused; size_t nrefused, refusedsize;
 	osc_extrude ext;              /* the extrusion being built */
+	osc_box tbox;                 /* the box of its twisted slices */
 	double *pt; size_t npt, ptsize;  /* 2D points (x, y pairs): polygons */
 	struct osc_piece *piece; size_t npiece, piecesize;  /* shape2d.c */
 } osc_parser;
