@@ -21,6 +21,7 @@
 #include <string.h>
 
 #include <libdeflate.h>
+#include <zlib.h>
 
 /* openexr.h declares anonymous unions, which -Wpedantic rejects in C99;
  * the library's ABI is C11-compatible, so only the warning is silenced. */
@@ -37,6 +38,7 @@
  * level 1 costs a third of the core's zlib at its default 6 for 1.2 times
  * the bytes (tests/bench/write.c, README's Dependencies). */
 #define EXR_ZIP_LEVEL 1
+#define EXR_RLE_PERCENT 99 /* sampled bytes in runs for Z_RLE instead */
 #define EXR_TASK_LINES 16  /* lines a task encodes at least */
 #define EXR_TASK_CHUNKS 16 /* ... in at most this many chunks */
 
@@ -75,7 +77,12 @@ typedef struct exr_thread {
 	                              chosen too */
 	uint8_t *block;            /* one chunk of every channel, converted */
 	exr_task *task;            /* the one it runs */
+	const struct exr_impl *e;
+	int map[CH_COUNT];         /* our channel of each encoder channel */
+	exr_result_t (*pack)(exr_encode_pipeline_t *);  /* the core's */
 	struct libdeflate_compressor *ld;  /* for ZIP and ZIPS */
+	z_stream zs;               /* ... their chunks of runs (zlib, Z_RLE) */
+	int zs_ready;
 	uint8_t *zip;              /* ZIP's predicted bytes of a chunk */
 	size_t nzip;               /* its size, a block's */
 } exr_thread;
@@ -300,24 +307,47 @@ static int exr_chunk_lines(const struct exr_impl *e, int y0)
 	return e->height - y0 < e->lpc ? e->height - y0 : e->lpc;
 }
 
-/* R, G, B and A as half, in one pass over the pixels: renders repeat
- * pixels (the background, flat faces), and one like the one before has
- * its halves. */
-static void exr_fill_half_rgba(uint8_t *block, const struct exr_impl *e,
-                               int at, const float *rgba, size_t n)
+/* n samples of channel ch from pixel first of src, in the channel's file
+ * type, at dst. */
+static void exr_samples(const struct exr_impl *e, int ch, uint8_t *dst,
+                        const vc_framebuffer *src, size_t first, size_t n)
 {
-	size_t skip = (size_t)at * (size_t)e->width;
-	uint16_t *p[4];
-	uint16_t h[4] = {0, 0, 0, 0};
+	uint16_t *h = (uint16_t *)(void *)dst;
+	float *f = (float *)(void *)dst;
+	size_t i;
 
-	for (int c = 0; c < 4; c++)
-		p[c] = (uint16_t *)(void *)(block + e->off[CH_R + c]) + skip;
-	for (size_t i = 0; i < n; i++, rgba += 4) {
-		if (i == 0 || memcmp(rgba, rgba - 4, 4 * sizeof *rgba) != 0)
-			for (int c = 0; c < 4; c++)
-				h[c] = exr_half(rgba[c]);
-		for (int c = 0; c < 4; c++)
-			p[c][i] = h[c];
+	switch (ch) {
+	case CH_R: case CH_G: case CH_B: case CH_A:
+		if (e->type[ch] == EXR_PIXEL_HALF) {
+			/* renders repeat values (the background, flat faces):
+			 * a sample like the one before has its half */
+			const float *v = src->rgba + 4 * first + ch;
+			uint16_t lh = 0;
+			for (i = 0; i < n; i++, v += 4) {
+				if (i == 0 || memcmp(v, v - 4, sizeof *v) != 0)
+					lh = exr_half(*v);
+				h[i] = lh;
+			}
+		} else {
+			for (i = 0; i < n; i++)
+				f[i] = src->rgba[(first + i) * 4 + (size_t)ch];
+		}
+		break;
+	case CH_Z:
+		memcpy(f, src->depth + first, n * sizeof(float));
+		break;
+	case CH_NX: case CH_NY: case CH_NZ:
+		for (i = 0; i < n; i++)
+			h[i] = exr_half(src->normal[(first + i) * 3 +
+			                            (size_t)(ch - CH_NX)]);
+		break;
+	case CH_ID:
+		/* Exact for |id| < 2^24, as the header promises. */
+		for (i = 0; i < n; i++)
+			f[i] = (float)src->id[first + i];
+		break;
+	default:
+		break;
 	}
 }
 
@@ -328,46 +358,11 @@ static void exr_fill(const struct exr_impl *e, uint8_t *block, int at,
 {
 	size_t w = (size_t)e->width;
 
-	for (int ch = 0; ch < CH_COUNT; ch++) {
-		if (!e->has[ch])
-			continue;
-		size_t k = exr_sample_size(e->type[ch]);
-		uint8_t *plane = block + e->off[ch] + (size_t)at * w * k;
-		size_t first = (size_t)row * w, n_s = (size_t)n * w, i;
-		uint16_t *h = (uint16_t *)(void *)plane;
-		float *f = (float *)(void *)plane;
-		switch (ch) {
-		case CH_R:
-			if (k == 2) {
-				exr_fill_half_rgba(block, e, at, src->rgba + 4 * first,
-				                   n_s);
-				break;
-			}
-			/* fall through */
-		case CH_G: case CH_B: case CH_A:
-			if (k == 2)
-				break;  /* with R */
-			else
-				for (i = 0; i < n_s; i++)
-					f[i] = src->rgba[(first + i) * 4 + (size_t)ch];
-			break;
-		case CH_Z:
-			memcpy(f, src->depth + first, n_s * sizeof(float));
-			break;
-		case CH_NX: case CH_NY: case CH_NZ:
-			for (i = 0; i < n_s; i++)
-				h[i] = exr_half(src->normal[(first + i) * 3 +
-				                            (size_t)(ch - CH_NX)]);
-			break;
-		case CH_ID:
-			/* Exact for |id| < 2^24, as the header promises. */
-			for (i = 0; i < n_s; i++)
-				f[i] = (float)src->id[first + i];
-			break;
-		default:
-			break;
-		}
-	}
+	for (int ch = 0; ch < CH_COUNT; ch++)
+		if (e->has[ch])
+			exr_samples(e, ch, block + e->off[ch] + (size_t)at * w *
+			            exr_sample_size(e->type[ch]), src,
+			            (size_t)row * w, (size_t)n * w);
 }
 
 static int exr_channel_index(const char *name)
@@ -415,9 +410,9 @@ static exr_result_t exr_capture(exr_encode_pipeline_t *enc)
 /* ZIP and ZIPS as the format defines them (a chunk's bytes split into
  * the even-numbered then the odd-numbered ones, each byte replaced by its
  * difference from the one before plus 128, then a zlib stream; stored
- * as they are when that is not smaller), by libdeflate in place of the
- * core's zlib, whose byte loops and deflate cost three times as much.
- * The bytes go straight into the thread's task. */
+ * as they are when that is not smaller), by libdeflate or zlib's Z_RLE in
+ * place of the core's zlib at level 6, whose byte loops and deflate cost
+ * three times as much.  The bytes go straight into the thread's task. */
 static exr_result_t exr_zip(exr_encode_pipeline_t *enc)
 {
 	exr_thread *th = enc->encoding_user_data;
@@ -443,11 +438,29 @@ static exr_result_t exr_zip(exr_encode_pipeline_t *enc)
 		memcpy(z, src, n);
 	}
 	size_t bound = libdeflate_zlib_compress_bound(th->ld, n);
+	if (bound < deflateBound(&th->zs, (uLong)n))
+		bound = deflateBound(&th->zs, (uLong)n);
 	if (exr_reserve(t, bound) != 0)
 		return EXR_ERR_OUT_OF_MEMORY;
 	/* 0: it did not fit the bound, which cannot happen */
-	size_t got = libdeflate_zlib_compress(th->ld, z, n, t->out + t->nout,
-	                                      bound);
+	/* a chunk nearly all runs (every 16th predicted byte sampled) goes
+	 * to zlib's run-length deflate, which costs less than libdeflate's
+	 * hashing of every position of a run and makes no more bytes */
+	size_t got, flat = 0;
+	for (i = 0; i < n; i += 16)
+		flat += z[i] == 128;
+	if (flat * 16 * 100 >= n * EXR_RLE_PERCENT &&
+	    deflateReset(&th->zs) == Z_OK) {
+		th->zs.next_in = z;
+		th->zs.avail_in = (uInt)n;
+		th->zs.next_out = t->out + t->nout;
+		th->zs.avail_out = (uInt)bound;
+		got = deflate(&th->zs, Z_FINISH) == Z_STREAM_END
+		      ? bound - th->zs.avail_out : 0;
+	} else {
+		got = libdeflate_zlib_compress(th->ld, z, n, t->out + t->nout,
+		                               bound);
+	}
 	if (got == 0 || got >= n) {
 		memcpy(t->out + t->nout, src, n);
 		got = n;
@@ -458,7 +471,41 @@ static exr_result_t exr_zip(exr_encode_pipeline_t *enc)
 	return EXR_ERR_SUCCESS;
 }
 
-/* Encodes one chunk at y0 whose lines are in th's block. */
+/* The pipeline's pack step for lines straight from the caller's
+ * buffers: each line's channels, in the encoder's (sorted) order,
+ * converted into the chunk as the file stores it, skipping the planar
+ * block and the core's generic copy out of it.  Little-endian hosts
+ * only (the file is little-endian): exr_encode() checks. */
+static exr_result_t exr_pack(exr_encode_pipeline_t *enc)
+{
+	exr_thread *th = enc->encoding_user_data;
+	const struct exr_impl *e = th->e;
+	const exr_task *t = th->task;
+	uint8_t *out = enc->packed_buffer;
+	size_t w = (size_t)e->width;
+
+	for (int l = 0; l < enc->chunk.height; l++) {
+		size_t first = (size_t)(enc->chunk.start_y + l - t->base) * w;
+		for (int i = 0; i < enc->channel_count; i++) {
+			int ch = th->map[i];
+			exr_samples(e, ch, out, t->src, first, w);
+			out += w * exr_sample_size(e->type[ch]);
+		}
+	}
+	enc->packed_bytes = (uint64_t)(out - (uint8_t *)enc->packed_buffer);
+	return EXR_ERR_SUCCESS;
+}
+
+static int exr_little_endian(void)
+{
+	const uint16_t one = 1;
+	uint8_t b;
+	memcpy(&b, &one, 1);
+	return b == 1;
+}
+
+/* Encodes one chunk at y0 whose lines are in th's block, or, when the
+ * task has them in the caller's buffers, packed from there. */
 static exr_result_t exr_encode(struct exr_impl *e, exr_thread *th,
                                exr_task *t, int y0)
 {
@@ -486,6 +533,7 @@ static exr_result_t exr_encode(struct exr_impl *e, exr_thread *th,
 		c->user_pixel_stride = k;
 		c->user_line_stride = k * e->width;
 		c->encode_from_ptr = th->block + e->off[ch];
+		th->map[i] = ch;
 	}
 	if (th->started == 1) {
 		rv = exr_encoding_choose_default_routines(e->ctxt, e->part, enc);
@@ -496,8 +544,13 @@ static exr_result_t exr_encode(struct exr_impl *e, exr_thread *th,
 		enc->write_fn = exr_capture;
 		if (th->ld != NULL)
 			enc->compress_fn = exr_zip;
+		th->pack = enc->convert_and_pack_fn;
+		th->e = e;
 		th->started = 2;
 	}
+	if (th->pack != NULL)
+		enc->convert_and_pack_fn = t->src != NULL && exr_little_endian()
+		                           ? exr_pack : th->pack;
 	th->task = t;
 	enc->encoding_user_data = th;
 	return exr_encoding_run(e->ctxt, e->part, enc);
@@ -512,10 +565,10 @@ static void exr_task_run(struct exr_impl *e, exr_thread *th, exr_task *t)
 	for (int c = 0; c < t->chunks && t->rv == EXR_ERR_SUCCESS; c++) {
 		int n = exr_chunk_lines(e, y);
 		size_t before = t->nout;
-		if (t->src != NULL)
-			exr_fill(e, th->block, 0, t->src, y - t->base, n);
-		else
+		if (t->src == NULL)
 			memcpy(th->block, e->carry, e->block);
+		else if (!exr_little_endian())
+			exr_fill(e, th->block, 0, t->src, y - t->base, n);
 		t->rv = exr_encode(e, th, t, y);
 		t->size[c] = t->nout - before;
 		y += n;
@@ -664,7 +717,7 @@ static vc_status exr_alloc(struct exr_impl *e)
 			e->block = (e->block + 3) / 4 * 4;
 		}
 	}
-	e->threads = writer_threads();
+	e->threads = thr_writer();
 	e->ntask = 2 * e->threads;
 	e->th = calloc((size_t)e->threads, sizeof *e->th);
 	e->task = calloc((size_t)e->ntask, sizeof *e->task);
@@ -681,9 +734,13 @@ static vc_status exr_alloc(struct exr_impl *e)
 			e->th[i].ld = libdeflate_alloc_compressor(EXR_ZIP_LEVEL);
 			e->th[i].zip = malloc(e->block);
 			e->th[i].nzip = e->block;
+			e->th[i].zs_ready = deflateInit2(&e->th[i].zs, 1,
+			                                 Z_DEFLATED, 15, 8,
+			                                 Z_RLE) == Z_OK;
 		}
 		if (e->th[i].block == NULL ||
-		    (e->zip && (e->th[i].ld == NULL || e->th[i].zip == NULL)))
+		    (e->zip && (e->th[i].ld == NULL || e->th[i].zip == NULL ||
+		                !e->th[i].zs_ready)))
 			return VC_ERR_NOMEM;
 	}
 	return VC_OK;
@@ -749,6 +806,8 @@ vc_status exr_end(exr_state *s, int commit)
 			free(e->th[i].block);
 			free(e->th[i].zip);
 			libdeflate_free_compressor(e->th[i].ld);
+			if (e->th[i].zs_ready)
+				deflateEnd(&e->th[i].zs);
 		}
 	if (e->ctxt != NULL) {
 		/* exr_finish writes the offset table, so it decides success

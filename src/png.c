@@ -328,7 +328,7 @@ vc_status png_begin(png_state *p, vc_write_fn write, void *ctx,
 	p->bits16 = (flags & VC_PNG_16BIT) != 0;
 	p->rowbytes = (size_t)p->width * (p->bits16 ? 8 : 4);
 	p->adler = adler32(0L, Z_NULL, 0);
-	p->threads = writer_threads();
+	p->threads = thr_writer();
 	if (!p->bits16) {
 		p->srgb = malloc(sizeof *p->srgb);
 		if (p->srgb == NULL)

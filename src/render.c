@@ -174,20 +174,23 @@ typedef struct band_out {
 	vc_rows_fn fn;
 	void *ctx;
 	vpic *vp;
+	omp_lock_t lock; /* one hand-out at a time */
 	int32_t *left;  /* tiles still to render, per band */
 	uint8_t *done;  /* per band: all its tiles rendered */
 	int next;       /* the first band not yet handed out */
 } band_out;
 
 /* Called by the thread that rendered band row's last tile: hands out, in
- * order, every band that is now complete, one call at a time, and gives
- * their memory back; the other threads render on meanwhile.  Returns
- * non-zero when fn asked to stop. */
+ * order, every band that is now complete, one call at a time (under
+ * out->lock), and gives their memory back; the other threads render on
+ * meanwhile.  Returns non-zero when fn asked to stop. */
 static int band_finished(band_out *out, const vc_framebuffer *fb, int tile,
                          int nty, int row)
 {
 	int stop = 0;
-#pragma omp critical(vc_band)
+	/* a lock of its own, not a named critical section (which would
+	 * export a symbol) nor the progress callback's */
+	omp_set_lock(&out->lock);
 	{
 		out->done[row] = 1;
 		while (!stop && out->next < nty && out->done[out->next]) {
@@ -205,6 +208,7 @@ static int band_finished(band_out *out, const vc_framebuffer *fb, int tile,
 			vpic_release(out->vp, at + (size_t)h * (size_t)fb->width);
 		}
 	}
+	omp_unset_lock(&out->lock);
 	return stop;
 }
 
@@ -225,7 +229,7 @@ VC_API vc_status vc_render_rows(const vc_scene *s,
 {
 	vpic vp;
 	vc_framebuffer fb;
-	band_out out = {fn, ctx, &vp, NULL, NULL, 0};
+	band_out out;
 
 	if (!s || !shape || !shape->rgba || !fn)
 		return VC_ERR_MISUSE;
@@ -234,7 +238,13 @@ VC_API vc_status vc_render_rows(const vc_scene *s,
 	vc_status st = vpic_map(&vp, shape, &fb);
 	if (st)
 		return st;
+	memset(&out, 0, sizeof out);
+	out.fn = fn;
+	out.ctx = ctx;
+	out.vp = &vp;
+	omp_init_lock(&out.lock);
 	st = render(s, opt, &fb, stats, &out);
+	omp_destroy_lock(&out.lock);
 	vpic_unmap(&vp);
 	return st;
 }

@@ -69,6 +69,14 @@ int thr_startable(int want)
 	return made + 1;
 }
 
+int thr_writer(void)
+{
+	int n = omp_get_max_threads();
+	if (omp_in_parallel())
+		return 1;
+	return n < VC_THREAD_LIMIT ? n : VC_THREAD_LIMIT;
+}
+
 typedef struct pool {
 	int n, threads;
 	void (*fn)(void *ctx, int i, int thread);

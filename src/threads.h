@@ -13,6 +13,11 @@
  * least 1 (the calling thread itself). */
 int thr_startable(int want);
 
+/* The threads an image writer's call may run on: OpenMP's default
+ * count, but 1 inside a parallel region (a render's row callback), where
+ * the other threads are busy rendering. */
+int thr_writer(void);
+
 /* Calls fn(ctx, i, thread) for every i in [0, n), on at most threads
  * threads (the caller's among them, as thread 0; thread < threads):
  * thread k takes every threads-th i from k, the same in every run.  Plain

@@ -8,10 +8,7 @@
  */
 #include <stdlib.h>
 
-#include <omp.h>
-
 #include "internal.h"
-#include "threads.h"
 #include "writer.h"
 
 struct vc_writer {
@@ -24,14 +21,6 @@ struct vc_writer {
 	exr_state exr;
 	vc_status failed;      /* the first error, returned ever after */
 };
-
-int writer_threads(void)
-{
-	int n = omp_get_max_threads();
-	if (omp_in_parallel())
-		return 1;
-	return n < VC_THREAD_LIMIT ? n : VC_THREAD_LIMIT;
-}
 
 static vc_status writer_check(int format, const vc_framebuffer *shape,
                               unsigned flags)

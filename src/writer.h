@@ -62,10 +62,4 @@ vc_status exr_rows(exr_state *e, const vc_framebuffer *rows);
  * memory, hands it to the sink; frees everything either way. */
 vc_status exr_end(exr_state *e, int commit);
 
-/* ---- writer.c ------------------------------------------------------------ */
-
-/* The threads a writer's call may run on: 1 inside a parallel region (a
- * render's row callback), where the other threads are busy rendering. */
-int writer_threads(void);
-
 #endif

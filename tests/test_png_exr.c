@@ -1184,6 +1184,41 @@ static void test_exr_compressions(void **state)
 	free_exr(&e);
 }
 
+/* A picture of runs, as a render's background is: its ZIP chunks take
+ * the run-length path, and read back to the very halves (the chunk with
+ * the gradient row takes the other path). */
+static void test_exr_runs(void **state)
+{
+	enum { RW = 300, RH = 40 };
+	float *px = malloc(sizeof(float) * 4 * RW * RH);
+	const char *path = path_in_tmp("runs.exr");
+	exr_image e;
+	static const char *names[4] = {"R", "G", "B", "A"};
+
+	(void)state;
+	assert_non_null(px);
+	for (int i = 0; i < RW * RH; i++) {
+		px[4 * i] = 0.1f;
+		px[4 * i + 1] = 0.1f;
+		px[4 * i + 2] = 0.12f;
+		px[4 * i + 3] = 1;
+	}
+	for (int x = 0; x < RW; x++)  /* row 37, in the third chunk */
+		px[4 * (37 * RW + x)] = (float)x / RW;
+	vc_framebuffer fb = {RW, RH, px, NULL, NULL, NULL};
+	assert_int_equal(vc_write_exr(path, &fb, 0), VC_OK);
+	read_exr(path, &e);
+	for (int c = 0; c < 4; c++) {
+		const uint16_t *h = e.data[find_channel(&e, names[c])];
+		for (int i = 0; i < RW * RH; i++)
+			if (!half_close(h[i], px[4 * i + c]))
+				fail_msg("%s[%d] = %.9g, want %.9g", names[c], i,
+				         half_to_float(h[i]), px[4 * i + c]);
+	}
+	free_exr(&e);
+	free(px);
+}
+
 /* DWAA: written where the installed core can, else refused as a limit
  * before anything reaches the sink or the disk. */
 static void test_exr_dwaa(void **state)
@@ -1420,6 +1455,7 @@ int main(void)
 		cmocka_unit_test(test_replace_keeps_mode),
 		cmocka_unit_test(test_exr_compressions),
 		cmocka_unit_test(test_exr_dwaa),
+		cmocka_unit_test(test_exr_runs),
 		cmocka_unit_test(test_writer_bands),
 		cmocka_unit_test(test_png_pieces),
 		cmocka_unit_test(test_writer_misuse),
