@@ -312,8 +312,7 @@ static int exr_chunk_lines(const struct exr_impl *e, int y0)
 static void exr_samples(const struct exr_impl *e, int ch, uint8_t *dst,
                         const vc_framebuffer *src, size_t first, size_t n)
 {
-	uint16_t *h = (uint16_t *)(void *)dst;
-	float *f = (float *)(void *)dst;
+	uint16_t *h = (uint16_t *)(void *)dst;  /* halves: 2-byte aligned */
 	size_t i;
 
 	switch (ch) {
@@ -329,12 +328,15 @@ static void exr_samples(const struct exr_impl *e, int ch, uint8_t *dst,
 				h[i] = lh;
 			}
 		} else {
+			/* a float may follow an odd count of halves in a
+			 * packed line: stored bytewise */
 			for (i = 0; i < n; i++)
-				f[i] = src->rgba[(first + i) * 4 + (size_t)ch];
+				memcpy(dst + 4 * i, &src->rgba[(first + i) * 4 + (size_t)ch],
+				       sizeof(float));
 		}
 		break;
 	case CH_Z:
-		memcpy(f, src->depth + first, n * sizeof(float));
+		memcpy(dst, src->depth + first, n * sizeof(float));
 		break;
 	case CH_NX: case CH_NY: case CH_NZ:
 		for (i = 0; i < n; i++)
@@ -343,8 +345,10 @@ static void exr_samples(const struct exr_impl *e, int ch, uint8_t *dst,
 		break;
 	case CH_ID:
 		/* Exact for |id| < 2^24, as the header promises. */
-		for (i = 0; i < n; i++)
-			f[i] = (float)src->id[first + i];
+		for (i = 0; i < n; i++) {
+			float v = (float)src->id[first + i];
+			memcpy(dst + 4 * i, &v, sizeof v);
+		}
 		break;
 	default:
 		break;
