@@ -1204,6 +1204,57 @@ static bool plane_keeps_off(const vc_scene *s, const prune_ctx *pc,
 	return false;
 }
 
+/* Whether the projections on axis a of points p[0..np) and of box[0..8)
+ * are apart by need. */
+static bool apart_on(const double a[3], const double (*p)[3], int np,
+                     const double (*box)[3], double need)
+{
+	double l = v3_len(a);
+	if (!(l > 1e-9))
+		return false;
+	double p0 = INFINITY, p1 = -INFINITY, b0 = INFINITY, b1 = -INFINITY;
+	for (int k = 0; k < np; k++) {
+		double x = v3_dot(a, p[k]);
+		p0 = dmin(p0, x);
+		p1 = dmax(p1, x);
+	}
+	for (int k = 0; k < 8; k++) {
+		double x = v3_dot(a, box[k]);
+		b0 = dmin(b0, x);
+		b1 = dmax(b1, x);
+	}
+	/* room for the rounding of the projections */
+	double slack = need * l + 1e-12 * (fabs(p0) + fabs(p1) + fabs(b0) + fabs(b1));
+	return p1 + slack < b0 || b1 + slack < p0;
+}
+
+/* Whether the convex hull of p[0..np), whose edges run along
+ * e[0..ne), and a primitive's box are apart by need: by the separating
+ * axis test over the box's face normals and the cross products of its
+ * edges with those (a subset of the polytope's edges only weakens it). */
+static bool box_apart(const double (*p)[3], int np, const double (*e)[3],
+                      int ne, const double (*box)[3], double need)
+{
+	double be[3][3];
+	v3_sub(be[0], box[1], box[0]);
+	v3_sub(be[1], box[2], box[0]);
+	v3_sub(be[2], box[4], box[0]);
+	for (int i = 0; i < 3; i++) {
+		double a[3];
+		v3_cross(a, be[(i + 1) % 3], be[(i + 2) % 3]);
+		if (apart_on(a, p, np, box, need))
+			return true;
+	}
+	for (int i = 0; i < 3; i++)
+		for (int k = 0; k < ne; k++) {
+			double a[3];
+			v3_cross(a, be[i], e[k]);
+			if (apart_on(a, p, np, box, need))
+				return true;
+		}
+	return false;
+}
+
 /* Whether the eight corners of box lie outside one side plane of py (a
  * pyramid from o) by need. */
 static bool box_outside_side(const pyramid *py, const double o[3],
@@ -1249,6 +1300,16 @@ static bool pyramid_misses(const vc_scene *s, const prune_ctx *pc,
 		                    -py->far.slack - need)
 			k++;
 		if (k == 8 || box_outside_side(py, o, box, need))
+			return true;
+		/* the polytope of the eye and the hull: its edges from the eye */
+		double p[HULL_MAX + 1][3], e[HULL_MAX][3];
+		for (int j = 0; j < nv; j++) {
+			v3_copy(p[j], v[j]);
+			v3_sub(e[j], v[j], o);
+		}
+		v3_copy(p[nv], o);
+		if (box_apart((const double (*)[3])p, nv + 1, (const double (*)[3])e, nv,
+		              box, need))
 			return true;
 	}
 	double oc[3];
@@ -1320,8 +1381,8 @@ static bool out_inside(const vc_scene *s, const prune_ctx *pc, const node *in,
 /* Whether every ray of the infinite pyramid from the eye o through
  * corners d[0..4), whose side planes py holds, stays outside primitive pr
  * by need: by a plane half-space that holds at the eye and that no corner
- * direction goes towards, or by its envelope or its box lying outside a
- * side or behind the eye. */
+ * direction goes towards, by its envelope or its box lying outside a side
+ * or behind the eye, or by a sphere or cylinder it bounds on its inside. */
 static bool cone_misses(const vc_scene *s, const prune_ctx *pc,
                         const prim *pr, const sphere_env *env,
                         const double o[3], const double (*d)[3],
@@ -1341,7 +1402,36 @@ static bool cone_misses(const vc_scene *s, const prune_ctx *pc,
 			return true;
 	double scratch_box[8][3];
 	const double (*box)[3] = prune_box(s, pc, pr, env, scratch_box);
-	return box && box_outside_side(py, o, box, need);
+	if (box && box_outside_side(py, o, box, need))
+		return true;
+	/* past distance T the rays are beyond the envelope; up to it they lie
+	 * in the hull of the eye and the corners at T / cos, the widest
+	 * angle to the axis: what keeps that hull off keeps the rays off */
+	double cmin = 1;
+	for (int k = 0; k < 4; k++)
+		cmin = dmin(cmin, v3_dot(d[k], py->axis));
+	if (!(cmin > 0.5))
+		return false;
+	double T = (v3_len(oc) + R) / cmin, v[5][3], e[8][3];
+	for (int k = 0; k < 4; k++) {
+		v3_madd(v[k], o, T, d[k]);
+		v3_copy(e[k], d[k]);
+	}
+	v3_copy(v[4], o);
+	static const int ring[5] = { 0, 1, 3, 2, 0 };
+	for (int k = 0; k < 4; k++)
+		v3_sub(e[4 + k], v[ring[k + 1]], v[ring[k]]);
+	if (box && box_apart((const double (*)[3])v, 5, (const double (*)[3])e, 8,
+	                     box, need))
+		return true;
+	for (int32_t j = 0; j < pr->count; j++) {
+		const surfref *r = &s->refs[pr->first + j];
+		int kind = s->surf[r->surf].kind;
+		if (r->sign > 0 && (kind == SURF_SPHERE || kind == SURF_CYLINDER) &&
+		    hull_outside(s, pc, r->surf, o, (const double (*)[3])v, 4, need))
+			return true;
+	}
+	return false;
 }
 
 bool prune_certify_block_miss(const vc_scene *s, const prune_ctx *pc,
