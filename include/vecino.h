@@ -109,9 +109,16 @@ typedef enum vc_facets { VC_FACETS_AUTO, VC_FACETS_EXACT,
  * rendered.  warn (NULL: no calls) also gets what OpenSCAD itself warns
  * of, such as a solid flattened to nothing by a singular matrix; file,
  * line, col and message are valid during the call only. */
+/* How an OpenSCAD model looks: vecino's grey (VECINO), or OpenSCAD's
+ * preview (OPENSCAD): its yellow for what no color() paints, its green
+ * for what a difference subtracts (the faces it cuts), its background;
+ * the light stays at the eye, as OpenSCAD's follows its camera. */
+typedef enum vc_look { VC_LOOK_VECINO, VC_LOOK_OPENSCAD } vc_look;
+
 typedef struct vc_openscad_options {
 	int skip_unsupported;
 	vc_facets facets;
+	vc_look look;
 	void (*warn)(void *ctx, const char *file, int line, int col,
 	             const char *message);
 	void *warn_ctx;

@@ -468,6 +468,12 @@ else
 fi
 run --facets round "$T/hex.csg"
 expect_rc 2 "--facets round is a usage error"
+run --look openscad --light 10,-10,10,1,1,1 --background 0.5,0.5,0.5 -W 32 -H 24 -o "$T/look.png" "$T/hex.csg"
+expect_rc 0 "--look openscad, --light and --background render a model"
+run --look povray "$T/hex.csg"
+expect_rc 2 "--look povray is a usage error"
+run --light 1,2 "$T/hex.csg"
+expect_rc 2 "--light with two numbers is a usage error"
 run --input-format png "$csg"
 expect_rc 2 "--input-format png is a usage error"
 run --info --eye 10,-10,10 --fov 30 "$csg"

@@ -11,6 +11,7 @@
  * forms, the FILE* entry point, allocation failures, the nesting limit,
  * and the exact message and place of each error.
  */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -1296,6 +1297,28 @@ static void test_skip(void **state)
 	assert_near(in.target[2], 0, 1e-12);
 	vc_scene_destroy(s);
 	vc_scene_destroy(t);
+
+	/* --look openscad: OpenSCAD's yellow and its green for the cut, on
+	 * its background; a 2D difference cuts no face (OpenSCAD meshes the
+	 * extrusion whole) */
+	vc_openscad_options oo;
+	vc_openscad_options_default(&oo);
+	oo.look = VC_LOOK_OPENSCAD;
+	const char *cut = "difference() { cube(2); sphere(1.2); }\n"
+	                  "linear_extrude(height = 1) difference() { square(5); circle(1); }";
+	s = vc_scene_new();
+	assert_non_null(s);
+	assert_int_equal(vc_scene_parse_openscad_v2(s, cut, strlen(cut), "l.csg", &oo),
+	                 VC_OK);
+	info_of(s, &in);
+	assert_int_equal(in.materials, 2);
+	buffers bl;
+	render(s, &bl, 64, 48);
+	/* the background, OpenSCAD's ffffe5, in linear light */
+	assert_near(bl.fb.rgba[0], 1, 1e-6);
+	assert_near(bl.fb.rgba[2], pow((0xe5 / 255.0 + 0.055) / 1.055, 2.4), 1e-6);
+	buffers_free(&bl);
+	vc_scene_destroy(s);
 
 	s = osc_warned("render(convexity = 2) difference() { cube(2); sphere(1); }",
 	               0, &w);

@@ -17,6 +17,8 @@ static const osc_params params_cylinder = {
 };
 static const osc_params params_multmatrix = { { "m" }, 1 };
 static const osc_params params_color = { { "c", "alpha" }, 2 };
+static vc_status cut_paint(osc_parser *P, int32_t ni);
+
 static const osc_params params_render = { { "convexity" }, 1 };
 static const osc_params params_none = { { NULL }, 0 };
 
@@ -590,6 +592,9 @@ static vc_status build_node(osc_parser *P, int32_t ni, int bg)
 				if (!P->has && (f->op == VC_INTERSECTION
 				                || (f->op == VC_DIFFERENCE && f->first)))
 					f->empty = 1;
+				if (P->has && f->op == VC_DIFFERENCE && !f->first
+				    && (st = cut_paint(P, cur)) != VC_OK)
+					return st;
 				f->first = 0;
 				if (P->has
 				    && (st = push_kid(P, P->result, &P->resbox)) != VC_OK)
@@ -607,12 +612,53 @@ static vc_status build_node(osc_parser *P, int32_t ni, int bg)
 	}
 }
 
+/* OpenSCAD's preview colours (its Cornfield scheme), sRGB: what no
+ * color() paints, what a difference cuts, the background. */
+static const double look_rgb[3][3] = {
+	{ 0xf9 / 255.0, 0xd7 / 255.0, 0x2c / 255.0 },
+	{ 0x9d / 255.0, 0xcb / 255.0, 0x51 / 255.0 },
+	{ 0xff / 255.0, 0xff / 255.0, 0xe5 / 255.0 },
+};
+
+/* --look openscad: the two materials and the background. */
+static vc_status look_begin(osc_parser *P)
+{
+	double lin[3][3];
+	vc_status st;
+	P->look[0] = P->look[1] = VC_NO_MATERIAL;
+	if (P->opt.look != VC_LOOK_OPENSCAD)
+		return VC_OK;
+	for (int k = 0; k < 3; k++)
+		for (int i = 0; i < 3; i++)
+			lin[k][i] = srgb_to_linear(look_rgb[k][i]);
+	if ((st = vc_material_new(P->scene, lin[0], 1, 1, &P->look[0])) != VC_OK
+	    || (st = vc_material_new(P->scene, lin[1], 1, 1, &P->look[1])) != VC_OK
+	    || (st = vc_set_background(P->scene, lin[2])) != VC_OK)
+		return osc_relay(P, st, NULL);
+	return VC_OK;
+}
+
+/* A solid a 3D difference subtracts (node ni, just built), painted with
+ * OpenSCAD's cut-face colour under --look openscad: the faces it cuts
+ * show in it, as in OpenSCAD's preview. */
+static vc_status cut_paint(osc_parser *P, int32_t ni)
+{
+	vc_status st;
+	if (P->look[1] == VC_NO_MATERIAL || P->ghost || P->ext.ni >= 0)
+		return VC_OK;
+	if ((st = vc_paint(P->scene, P->result, P->look[1], &P->result)) != VC_OK)
+		return osc_relay(P, st, &P->node[ni]);
+	return VC_OK;
+}
+
 /* The model's solids as objects, in the order written: the '!' node, or
  * else every top-level node that is not '%' or '*'. */
 vc_status osc_build_model(osc_parser *P)
 {
 	static const double id[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
 	vc_status st;
+	if ((st = look_begin(P)) != VC_OK)
+		return st;
 	if (!lex_grow((void **)&P->xf, &P->xfsize, 12, sizeof *P->xf))
 		return osc_no_memory(P);
 	memcpy(P->xf, id, sizeof id);
@@ -631,7 +677,7 @@ vc_status osc_build_model(osc_parser *P)
 			return st;
 		if ((mods & MOD_BACKGROUND) || !P->has)
 			continue;
-		if ((st = vc_object(P->scene, P->result, VC_NO_MATERIAL)) != VC_OK)
+		if ((st = vc_object(P->scene, P->result, P->look[0])) != VC_OK)
 			return osc_relay(P, st, &P->node[ni]);
 		P->objects++;
 	}

@@ -210,6 +210,7 @@ typedef struct osc_parser {
 	osc_box frame;                /* everything OpenSCAD would frame */
 	int64_t objects;
 	osc_refusal *refused; size_t nrefused, refusedsize;
+	vc_material look[2];          /* --look openscad: plain, cut */
 	osc_extrude ext;              /* the extrusion being built */
 	osc_box tbox;                 /* the box of its twisted slices */
 	double *pt; size_t npt, ptsize;  /* 2D points (x, y pairs): polygons */

@@ -19,7 +19,7 @@ enum {
 	OPT_EYE, OPT_TARGET, OPT_UP, OPT_FOV, OPT_SCHEDULE,
 	OPT_INPUT_FORMAT, OPT_SWEEPS, OPT_INTERPOLATION, OPT_SKIP_UNSUPPORTED,
 	OPT_FACETS, OPT_EXR_COMPRESSION, OPT_EXR_FLOAT, OPT_FRAMES, OPT_ORBIT,
-	OPT_HEADLIGHT, OPT_STREAM
+	OPT_HEADLIGHT, OPT_STREAM, OPT_LOOK, OPT_BACKGROUND, OPT_LIGHT
 };
 
 static const char usage_text[] =
@@ -55,6 +55,10 @@ static const char usage_text[] =
 "      --orbit DEG      the camera turned DEG degrees in all (N steps)\n"
 "                       about the up axis through the target\n"
 "      --headlight      the scene's lights turn with the camera\n"
+"      --look L         OpenSCAD: vecino (grey) or openscad (its preview's\n"
+"                       yellow, green cut faces, background)\n"
+"      --background R,G,B  background colour (linear), over the scene's\n"
+"      --light X,Y,Z[,R,G,B]  a light (up to 8), added to the scene's\n"
 "      --stream         write the picture band by band as it renders\n"
 "                       (the default above 512 MiB of pixel buffers)\n"
 "      --schedule S     successive doubling: 'auto' (the default) is exact\n"
@@ -178,6 +182,20 @@ static int parse_vec3(const char *s, double v[3])
 	return 1;
 }
 
+/* X,Y,Z[,R,G,B]: a light's position and colour (white without one). */
+static int parse_light(const char *s, double v[6])
+{
+	char buf[256], *field[6];
+	int n = split_fields(s, buf, sizeof buf, field, 6);
+	if (n != 3 && n != 6)
+		return 0;
+	v[3] = v[4] = v[5] = 1;
+	for (int i = 0; i < n; i++)
+		if (!parse_double(field[i], &v[i]))
+			return 0;
+	return 1;
+}
+
 static int parse_aov(const char *list, options *o)
 {
 	char buf[256], *field[sizeof buf / 2];
@@ -235,6 +253,9 @@ int cli_parse_args(int argc, char **argv, options *o)
 		{ "png16", no_argument, NULL, OPT_PNG16 },
 		{ "skip-unsupported", no_argument, NULL, OPT_SKIP_UNSUPPORTED },
 		{ "facets", required_argument, NULL, OPT_FACETS },
+		{ "look", required_argument, NULL, OPT_LOOK },
+		{ "background", required_argument, NULL, OPT_BACKGROUND },
+		{ "light", required_argument, NULL, OPT_LIGHT },
 		{ "aov", required_argument, NULL, OPT_AOV },
 		{ "exr-compression", required_argument, NULL, OPT_EXR_COMPRESSION },
 		{ "exr-float", no_argument, NULL, OPT_EXR_FLOAT },
@@ -326,6 +347,21 @@ int cli_parse_args(int argc, char **argv, options *o)
 				return cli_usage_error("bad --orbit '%s' (degrees)", optarg);
 			break;
 		case OPT_HEADLIGHT: o->headlight = 1; break;
+		case OPT_LOOK:
+			if (strcmp(optarg, "vecino") && strcmp(optarg, "openscad"))
+				return cli_usage_error("unknown look '%s' (vecino or openscad)", optarg);
+			o->look = strcmp(optarg, "openscad") ? VC_LOOK_VECINO : VC_LOOK_OPENSCAD;
+			break;
+		case OPT_BACKGROUND:
+			if (!parse_vec3(optarg, o->background))
+				return cli_usage_error("--background needs R,G,B, not '%s'", optarg);
+			o->have_background = 1;
+			break;
+		case OPT_LIGHT:
+			if (o->nlights == 8 || !parse_light(optarg, o->light[o->nlights]))
+				return cli_usage_error("--light needs X,Y,Z or X,Y,Z,R,G,B (at most 8), not '%s'", optarg);
+			o->nlights++;
+			break;
 		case OPT_STREAM: o->stream = 1; break;
 		case OPT_SHADOWS: o->shadows = 1; break;
 		case OPT_NO_SHADOWS: o->shadows = 0; break;

@@ -51,6 +51,11 @@ typedef struct options {
 	int have_eye, have_target, have_up, have_fov;
 	int skip_unsupported;   /* OpenSCAD: render the rest, listing them */
 	vc_facets facets;       /* OpenSCAD: circles as polygons or true */
+	vc_look look;           /* OpenSCAD: its preview's colours */
+	double background[3];   /* linear RGB, when have_background */
+	int have_background;
+	double light[8][6];     /* --light: position, colour */
+	int nlights;
 } options;
 
 /* ---- args.c ------------------------------------------------------------ */

@@ -33,6 +33,19 @@ static vc_status apply_camera(vc_scene *s, const options *o)
 	                     o->have_fov ? o->fov : in.fov);
 }
 
+/* --background over the scene's; --light added to the scene's lights
+ * (a model without lights then has those instead of the light at the
+ * eye). */
+static vc_status apply_lights(vc_scene *s, const options *o)
+{
+	vc_status st = VC_OK;
+	if (o->have_background)
+		st = vc_set_background(s, o->background);
+	for (int i = 0; i < o->nlights && st == VC_OK; i++)
+		st = vc_add_light(s, o->light[i], o->light[i] + 3);
+	return st;
+}
+
 /* -W and -H, each over the scene's own when given. */
 static vc_status apply_size(vc_scene *s, const options *o)
 {
@@ -87,6 +100,7 @@ int cli_load_scene(const options *o, vc_scene **out)
 	vc_openscad_options_default(&oo);
 	oo.skip_unsupported = o->skip_unsupported;
 	oo.facets = o->facets;
+	oo.look = o->look;
 	oo.warn = print_warning;
 	errno = 0;
 	vc_status st = input == IN_OPENSCAD ? vc_scene_parse_openscad_file_v2(s, in, name, &oo)
@@ -101,6 +115,8 @@ int cli_load_scene(const options *o, vc_scene **out)
 	}
 	if (!st)
 		st = apply_size(s, o);
+	if (!st)
+		st = apply_lights(s, o);
 	if (!st)
 		st = apply_camera(s, o);
 	if (st) {
