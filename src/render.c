@@ -365,7 +365,9 @@ static vc_status render(const vc_scene *s, const vc_render_options *opt,
 			dbl_tile(&job, me, x0, y0, w, h);
 			if (out) {
 				int row = (int)(t / ntx), left;
-#pragma omp atomic capture
+				/* seq_cst: the last of a band's threads to finish
+				 * sees every pixel the others wrote into it */
+#pragma omp atomic capture seq_cst
 				left = --out->left[row];
 				if (left == 0 && band_finished(out, fb, tile, nty, row)) {
 #pragma omp atomic write
