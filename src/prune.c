@@ -500,10 +500,11 @@ static inline double dmax(double a, double b)
 /* Primitive pr's inclusion mask (on surf, taken both ways) at every point
  * of the hull of v[0..nv), which lies within rho of q, when every other
  * half-space decides them by a margin, or one puts them out by a margin;
- * 4 when that is too close to call.  A plane decides the hull when it
- * decides its vertices, a sphere or cylinder when its vertices are inside
- * or the ball outside (|L x|^2 - 1 changes by at most l rho (2 |L q| +
- * l rho) over the ball, l the norm of L). */
+ * 4 when that is too close to call.  The ball decides it when f at q is
+ * farther from 0 than f can change over it (|n| rho for a plane, and for
+ * |L x|^2 - 1 at most l rho (2 |L q| + l rho), l the norm of L); else a
+ * plane decides the hull when it decides its vertices, a sphere or
+ * cylinder when its vertices are inside. */
 static unsigned hull_mask(const vc_scene *s, const prune_ctx *pc,
                           const prim *pr, int32_t surf, const double (*v)[3],
                           int nv, const double q[3], double rho, double need)
@@ -521,27 +522,28 @@ static unsigned hull_mask(const vc_scene *s, const prune_ctx *pc,
 			unsure = true;
 			continue;
 		}
-		double f;
-		bool decided = true;
-		if (sf->kind == SURF_PLANE) {
+		/* the ball first: one value decides most half-spaces */
+		bool plane = sf->kind == SURF_PLANE;
+		double g = pc->gain[r->surf], l = pc->lip[r->surf];
+		double f = quad_eval(sf, q);
+		double vary = plane ? v3_len(sf->n) * rho :
+		              l * rho * (2 * sqrt(f > -1 ? f + 1 : 0) + l * rho);
+		bool decided = fabs(f) >= need * g + vary;
+		if (!decided && plane) {
 			f = quad_eval(sf, v[0]);
+			decided = true;
 			for (int k = 1; k < nv && decided; k++) {
 				double fk = quad_eval(sf, v[k]);
 				decided = (fk > 0) == (f > 0);
 				f = fabs(fk) < fabs(f) ? fk : f;
 			}
 			decided = decided && fabs(f) >= need;
-		} else {
+		} else if (!decided) {
 			/* f is convex: inside at the vertices is inside the hull */
-			double g = pc->gain[r->surf], l = pc->lip[r->surf];
 			f = -INFINITY;
 			for (int k = 0; k < nv; k++)
 				f = dmax(f, quad_eval(sf, v[k]));
-			if (!(f <= -need * g)) {
-				f = quad_eval(sf, q);
-				double vary = l * rho * (2 * sqrt(f > -1 ? f + 1 : 0) + l * rho);
-				decided = f >= need * g + vary;
-			}
+			decided = f <= -need * g;
 		}
 		if (!decided)
 			unsure = true;
