@@ -37,7 +37,7 @@ $(FUZZ_BUILD)/obj/%.o: %.c
 $(FUZZ_BIN): $(FUZZ_BUILD)/%: tests/fuzz/%.c tests/fuzz/fuzz_text.h $(FUZZ_LIB_OBJ)
 	@mkdir -p $(dir $@)
 	$(FUZZ_CC) $(CPPFLAGS) $(FUZZ_CFLAGS) -fsanitize=fuzzer -o $@ $< \
-	    $(FUZZ_LIB_OBJ) -lOpenEXRCore-3_1 $(PNG_LIBS) -lm
+	    $(FUZZ_LIB_OBJ) -lOpenEXRCore-3_1 $(PNG_LIBS) $(ZLIB_LIBS) -lm
 
 fuzz: $(FUZZ_BIN)
 	@mkdir -p $(FUZZ_BUILD)/corpus-parse $(FUZZ_BUILD)/corpus-openscad \
