@@ -451,13 +451,16 @@ interrupt TERM 143 "SIGTERM during a render"
 interrupt TERM 143 "SIGTERM during a render over an existing output" keep
 
 # A signal while the scene is still being compiled ends vecino at once,
-# with the same message: 32,768 coincident spheres from a 17-line scene
-# take minutes to compile.
+# with the same message: 32,768 distinct cones that all overlap, from a
+# 17-line scene, take minutes to compile (cones are compared with every
+# envelope they touch; coincident copies, which the merge now finds at
+# once, no longer keep it busy).
 {
-	echo 'solid a0 = sphere {}'
+	echo 'solid a0 = cone { from 0 0 0  to 0 0 1  radius 1 0.2 }'
 	i=1
 	while [ $i -le 15 ]; do
-		echo "solid a$i = union { a$((i - 1))  a$((i - 1)) { translate 0.5 0 0 } }"
+		dx=$(awk "BEGIN { printf \"%.6f\", 0.0001 * 2 ^ ($i - 1) }")
+		echo "solid a$i = union { a$((i - 1))  a$((i - 1)) { translate $dx 0 0 } }"
 		i=$((i + 1))
 	done
 	echo 'object a15'
