@@ -71,7 +71,9 @@ typedef struct vc_error {
 const vc_error *vc_scene_error(const vc_scene *scene);
 
 /* Record an error on the scene (used by front ends such as the parser);
- * returns status.  message is copied. */
+ * returns status.  message is copied.  VC_OK clears the record, as for a
+ * new scene (a front end that turned a builder's refusal into a
+ * warning). */
 vc_status vc_scene_fail(vc_scene *scene, vc_status status, const char *file,
                         int line, int col, const char *message);
 

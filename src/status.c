@@ -50,6 +50,13 @@ VC_API vc_status vc_scene_fail(vc_scene *s, vc_status status, const char *file,
 	if (!s)
 		return status;
 	vc__error_free(s);
+	if (status == VC_OK) {
+		/* no error, as a new scene has */
+		s->err.status = VC_OK;
+		s->err.line = s->err.col = 0;
+		s->err.message = s->err.file = "";
+		return VC_OK;
+	}
 	s->err.status = status;
 	/* 0 is "no place"; lines and columns count from 1 */
 	s->err.line = line > 0 ? line : 0;

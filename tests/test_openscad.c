@@ -1281,6 +1281,10 @@ static void test_skip(void **state)
 	assert_int_equal(in.spheres, 1);
 	assert_string_equal(w.text, "w.csg:1:1: multmatrix: the matrix is singular: "
 	                    "its solid is flattened to nothing and left out\n");
+	/* the refusal it turned into a warning leaves no error behind (the
+	 * OpenSCAD fuzzer found the record still saying "singular") */
+	assert_int_equal(vc_scene_error(s)->status, VC_OK);
+	assert_string_equal(vc_scene_error(s)->message, "");
 	vc_scene_destroy(s);
 
 	/* 2D outside an extrusion: 1 thick about z = 0, as OpenSCAD's

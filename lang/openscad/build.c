@@ -343,6 +343,7 @@ static NOINLINE vc_status multmatrix_end(osc_parser *P, const osc_node *nd)
 	osc_warn(P, nd->line, nd->col,
 	         "multmatrix: the matrix is singular: its solid is flattened "
 	         "to nothing and left out");
+	vc_scene_fail(P->scene, VC_OK, NULL, 0, 0, NULL);
 	set_nothing(P);
 	return VC_OK;
 }

@@ -491,6 +491,7 @@ vc_status osc_sweep_disc(osc_parser *P, const osc_node *nd, double r,
 	if (st == VC_ERR_RANGE) {
 		osc_warn(P, nd->line, nd->col, "circle: flattened to nothing by "
 		         "a singular matrix, left out");
+		vc_scene_fail(P->scene, VC_OK, NULL, 0, 0, NULL);
 		*out = NOTHING;
 		return VC_OK;
 	}
