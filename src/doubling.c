@@ -488,6 +488,15 @@ static void compute(pyramid *py, int x, int y, const int dx[4],
 {
 	worker *wk = py->wk;
 	const tile_job *job = py->job;
+	py->ls->points[py->alg]++;
+	int li = y * py->w + x;
+	if (wk->gen[li] != GEN_NONE) {
+		/* settled by its block's certificate before the levels */
+		py->ls->certified++;
+		py->ls->block_certified++;
+		py->ls->block_background += wk->id[li] < 0;
+		return;
+	}
 	hood hd;
 	hd.nn = 0;
 	for (int i = 0; i < 4; i++) {
@@ -509,14 +518,6 @@ static void compute(pyramid *py, int x, int y, const int dx[4],
 	const int *nb = hd.nb;
 	int nn = hd.nn;
 	where at = locate(py, x, y);
-	py->ls->points[py->alg]++;
-	if (wk->gen[at.li] != GEN_NONE) {
-		/* settled by its block's certificate before the levels */
-		py->ls->certified++;
-		py->ls->block_certified++;
-		py->ls->block_background += wk->id[at.li] < 0;
-		return;
-	}
 	wk->gen[at.li] = py->step;
 	wk->exact[at.li] = 0;
 	if (py->alg == VC_ALG_CERTIFIED) {
@@ -775,6 +776,16 @@ static bool certify_miss_rect(pyramid *py, const sub_tree *t, int x0, int y0,
 	return true;
 }
 
+/* A square's proof: one of the coarse points' surfaces, or, when they all
+ * missed, background (where they saw something, a square that is not one
+ * face is an edge, seldom all background). */
+static bool settle(pyramid *py, const sub_tree *t, int x0, int y0, int x1,
+                   int y1, const int32_t *cs, const uint8_t *cside, int nc)
+{
+	return nc ? certify_rect(py, t, x0, y0, x1, y1, cs, cside, nc)
+	          : certify_miss_rect(py, t, x0, y0, x1, y1);
+}
+
 static void certify_blocks(pyramid *py)
 {
 	const worker *wk = py->wk;
@@ -787,21 +798,14 @@ static void certify_blocks(pyramid *py)
 			int ex = sx + SUB_TILE < py->w ? sx + SUB_TILE - 1 : py->w - 1;
 			int ey = sy + SUB_TILE < py->h ? sy + SUB_TILE - 1 : py->h - 1;
 			const sub_tree *t = &wk->sub[sy / SUB_TILE * ks + sx / SUB_TILE];
-			if (nc ? certify_rect(py, t, sx, sy, ex, ey, cs, cside, nc) :
-			         certify_miss_rect(py, t, sx, sy, ex, ey))
+			if (settle(py, t, sx, sy, ex, ey, cs, cside, nc))
 				continue;
 			for (int by = sy; by <= ey; by += BLOCK)
 				for (int bx = sx; bx <= ex; bx += BLOCK) {
 					const sub_tree *b = region_of(py, bx, by);
 					int bx1 = bx + BLOCK - 1 < ex ? bx + BLOCK - 1 : ex;
 					int by1 = by + BLOCK - 1 < ey ? by + BLOCK - 1 : ey;
-					/* where the coarse points saw something, a block
-					 * that is not one face is an edge, seldom all
-					 * background */
-					if (nc)
-						certify_rect(py, b, bx, by, bx1, by1, cs, cside, nc);
-					else
-						certify_miss_rect(py, b, bx, by, bx1, by1);
+					settle(py, b, bx, by, bx1, by1, cs, cside, nc);
 				}
 		}
 }

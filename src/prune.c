@@ -1257,6 +1257,41 @@ static bool box_apart(const double (*p)[3], int np, const double (*e)[3],
 	return false;
 }
 
+/* Whether one of the spheres or cylinders bounding pr on its inside keeps
+ * the hull of the eye o and v[0..nv) off by need (hull_outside). */
+static bool quadric_keeps_off(const vc_scene *s, const prune_ctx *pc,
+                              const prim *pr, const double o[3],
+                              const double (*v)[3], int nv, double need)
+{
+	for (int32_t j = 0; j < pr->count; j++) {
+		const surfref *r = &s->refs[pr->first + j];
+		int kind = s->surf[r->surf].kind;
+		if (r->sign > 0 && (kind == SURF_SPHERE || kind == SURF_CYLINDER) &&
+		    hull_outside(s, pc, r->surf, o, v, nv, need))
+			return true;
+	}
+	return false;
+}
+
+/* The envelope's centre about the eye o in oc, and its radius grown by
+ * the margin and by room for the rounding of the planes' normals. */
+static double env_reach(const vc_scene *s, const sphere_env *env,
+                        const double o[3], double need, double oc[3])
+{
+	v3_sub(oc, env->c, o);
+	return env->r + 2 * s->tol + need + 1e-9 * v3_len(oc);
+}
+
+/* Whether the ball of centre o + oc and radius R lies outside one side
+ * plane of py. */
+static bool env_outside_side(const pyramid *py, const double oc[3], double R)
+{
+	for (int k = 0; k < py->nside; k++)
+		if (v3_dot(oc, py->side[k]) > R)
+			return true;
+	return false;
+}
+
 /* Whether the eight corners of box lie outside one side plane of py (a
  * pyramid from o) by need. */
 static bool box_outside_side(const pyramid *py, const double o[3],
@@ -1284,13 +1319,8 @@ static bool pyramid_misses(const vc_scene *s, const prune_ctx *pc,
 {
 	if (plane_keeps_off(s, pc, pr, v, nv, NULL, 0, need))
 		return true;
-	for (int32_t j = 0; j < pr->count; j++) {
-		const surfref *r = &s->refs[pr->first + j];
-		int kind = s->surf[r->surf].kind;
-		if (r->sign > 0 && (kind == SURF_SPHERE || kind == SURF_CYLINDER) &&
-		    hull_outside(s, pc, r->surf, o, v, nv, need))
-			return true;
-	}
+	if (quadric_keeps_off(s, pc, pr, o, v, nv, need))
+		return true;
 	if (!(env->r < INFINITY))
 		return false;
 	double scratch_box[8][3];
@@ -1314,16 +1344,8 @@ static bool pyramid_misses(const vc_scene *s, const prune_ctx *pc,
 		              box, need))
 			return true;
 	}
-	double oc[3];
-	v3_sub(oc, env->c, o);
-	/* room for the rounding of the planes' normals */
-	double R = env->r + 2 * s->tol + need + 1e-9 * v3_len(oc);
-	if (v3_dot(oc, py->axis) - R > py->reach)
-		return true;
-	for (int k = 0; k < py->nside; k++)
-		if (v3_dot(oc, py->side[k]) > R)
-			return true;
-	return false;
+	double oc[3], R = env_reach(s, env, o, need, oc);
+	return v3_dot(oc, py->axis) - R > py->reach || env_outside_side(py, oc, R);
 }
 
 /* csg_owner for every hit of the hull, from the tree's leaf masks: the
@@ -1394,14 +1416,9 @@ static bool cone_misses(const vc_scene *s, const prune_ctx *pc,
 		return true;
 	if (!(env->r < INFINITY))
 		return false;
-	double oc[3];
-	v3_sub(oc, env->c, o);
-	double R = env->r + 2 * s->tol + need + 1e-9 * v3_len(oc);
-	if (v3_dot(oc, py->axis) < -R)
+	double oc[3], R = env_reach(s, env, o, need, oc);
+	if (v3_dot(oc, py->axis) < -R || env_outside_side(py, oc, R))
 		return true;
-	for (int k = 0; k < py->nside; k++)
-		if (v3_dot(oc, py->side[k]) > R)
-			return true;
 	double scratch_box[8][3];
 	const double (*box)[3] = prune_box(s, pc, pr, env, scratch_box);
 	if (box && box_outside_side(py, o, box, need))
@@ -1426,14 +1443,7 @@ static bool cone_misses(const vc_scene *s, const prune_ctx *pc,
 	if (box && box_apart((const double (*)[3])v, 5, (const double (*)[3])e, 8,
 	                     box, need))
 		return true;
-	for (int32_t j = 0; j < pr->count; j++) {
-		const surfref *r = &s->refs[pr->first + j];
-		int kind = s->surf[r->surf].kind;
-		if (r->sign > 0 && (kind == SURF_SPHERE || kind == SURF_CYLINDER) &&
-		    hull_outside(s, pc, r->surf, o, (const double (*)[3])v, 4, need))
-			return true;
-	}
-	return false;
+	return quadric_keeps_off(s, pc, pr, o, (const double (*)[3])v, 4, need);
 }
 
 bool prune_certify_block_miss(const vc_scene *s, const prune_ctx *pc,
