@@ -445,6 +445,44 @@ vc_status vc_render_rows(const vc_scene *s, const vc_render_options *opt,
                          const vc_framebuffer *shape, vc_rows_fn rows,
                          void *ctx, vc_stats *stats);
 
+/* ---- a picture rendered a rectangle at a time -------------------------- */
+
+/* A render split by the caller, for several processes or machines (the
+ * MPI driver, vecino(1)): the picture's grid of tiles, the one vc_render
+ * uses, from the top-left, rendered a rectangle of tiles at a time, in
+ * any order and on any number of handles at once.  Each rectangle's
+ * pixels are vc_render's bit for bit, and the counters of the rectangles
+ * that cover the picture once, summed with vc_stats_add(), are
+ * vc_render's.  vc_tiles_new() checks opt as vc_render() does and reads
+ * the scene's image size, camera and lights: a camera or a light changed
+ * afterwards is seen by a new handle only.  The scene must outlive the
+ * handle.  On success *out is the handle, which the caller frees with
+ * vc_tiles_destroy() (NULL is a harmless no-op); on failure *out is NULL. */
+typedef struct vc_tiles vc_tiles;
+vc_status vc_tiles_new(vc_tiles **out, const vc_scene *s,
+                       const vc_render_options *opt);
+
+/* The tile side in pixels and the grid's columns and rows (0 for NULL);
+ * a pointer may be NULL. */
+void vc_tiles_grid(const vc_tiles *t, int *side, int *columns, int *rows);
+
+/* Renders into fb (the caller's buffers, fb->width x fb->height pixels
+ * row-major from the rectangle's top-left; AOVs as for vc_render) the
+ * rectangle whose top-left is picture pixel (x, y).  x and y are multiples
+ * of the tile side, and each of fb's sides is a multiple of it or reaches
+ * the picture's edge; else VC_ERR_RANGE.  stats (may be NULL) gets the
+ * rectangle's counters, pixels and seconds (its wall-clock time).  The
+ * options' progress callback counts the rectangle's tiles.  One call at a
+ * time on a handle: it renders on the handle's threads. */
+vc_status vc_tiles_render(vc_tiles *t, int x, int y, const vc_framebuffer *fb,
+                          vc_stats *stats);
+void vc_tiles_destroy(vc_tiles *t);
+
+/* Adds the counters of part to sum: every count and seconds added, the
+ * prune stats' max_nodes the larger of the two, threads, tile, levels
+ * and aov_buffers the larger.  NULL for either is a harmless no-op. */
+void vc_stats_add(vc_stats *sum, const vc_stats *part);
+
 /* ---- writing images ---------------------------------------------------- */
 
 /* A byte sink: returns 0 on success, non-zero to abort the write. */

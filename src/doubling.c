@@ -341,7 +341,7 @@ static where locate(const pyramid *py, int x, int y)
 	at.x = py->x0 + x;
 	at.y = py->y0 + y;
 	at.li = y * py->w + x;
-	at.gi = (size_t)at.y * (size_t)py->job->fb->width + (size_t)at.x;
+	at.gi = tile_pixel(py->job, at.x, at.y);
 	return at;
 }
 
@@ -465,8 +465,8 @@ static void quadratic_colour(const pyramid *py, int x, int y, const int dx[4],
 			}
 			int li = py_ * py->w + px;
 			ok = wk->gen[li] < py->step && wk->id[li] == id;
-			c[k] = &fb->rgba[4 * ((size_t)(py->y0 + py_) * (size_t)fb->width +
-			                      (size_t)(py->x0 + px))];
+			c[k] = &fb->rgba[4 * tile_pixel(py->job, py->x0 + px,
+			                                py->y0 + py_)];
 		}
 		if (!ok)
 			continue;
@@ -511,8 +511,7 @@ static void compute(pyramid *py, int x, int y, const int dx[4],
 		if (wk->gen[li] >= py->step)
 			continue;
 		hd.nb[hd.nn] = li;
-		hd.gnb[hd.nn] = (size_t)(py->y0 + ny) * (size_t)job->fb->width +
-		                (size_t)(py->x0 + nx);
+		hd.gnb[hd.nn] = tile_pixel(job, py->x0 + nx, py->y0 + ny);
 		hd.nn++;
 	}
 	const int *nb = hd.nb;
@@ -895,8 +894,8 @@ static bool stands_out(const pyramid *py, int x, int y)
 			continue;
 		int lj = ny * py->w + nx;
 		shared |= wk->id[lj] == wk->id[li];
-		const float *c = &fb->rgba[4 * ((size_t)(py->y0 + ny) * (size_t)fb->width +
-		                                (size_t)(py->x0 + nx))];
+		const float *c = &fb->rgba[4 * tile_pixel(py->job, py->x0 + nx,
+		                                          py->y0 + ny)];
 		for (int ch = 0; ch < 3; ch++)
 			mean[ch] += c[ch];
 		n++;
@@ -905,8 +904,8 @@ static bool stands_out(const pyramid *py, int x, int y)
 		return false;
 	if (!shared)
 		return true;
-	const float *c = &fb->rgba[4 * ((size_t)(py->y0 + y) * (size_t)fb->width +
-	                                (size_t)(py->x0 + x))];
+	const float *c = &fb->rgba[4 * tile_pixel(py->job, py->x0 + x,
+	                                          py->y0 + y)];
 	for (int ch = 0; ch < 3; ch++)
 		if (fabsf(c[ch] - mean[ch] / (float)n) > SWEEP_JUMP)
 			return true;
@@ -940,8 +939,7 @@ void dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
 	if (!prune_tile(job, wk, x0, y0, w, h)) {
 		for (int y = 0; y < h; y++)
 			for (int x = 0; x < w; x++) {
-				size_t gi = (size_t)(y0 + y) * (size_t)job->fb->width +
-				            (size_t)(x0 + x);
+				size_t gi = tile_pixel(job, x0 + x, y0 + y);
 				put_pixel(job->fb, gi, job->s->background, INFINITY, zero3, -1);
 			}
 		wk->level[0].points[VC_ALG_EXACT] += (uint64_t)w * (uint64_t)h;

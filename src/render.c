@@ -123,6 +123,39 @@ static vc_status init_worker(const vc_scene *s, worker *wk, int tile,
 	return VC_OK;
 }
 
+/* Adds one level's counters. */
+static void add_level(vc_level_stats *b, const vc_level_stats *a)
+{
+	for (int k = 0; k < VC_ALG_COUNT; k++)
+		b->points[k] += a->points[k];
+	b->surface_tests += a->surface_tests;
+	b->inclusion_tests += a->inclusion_tests;
+	b->envelope_tests += a->envelope_tests;
+	b->retraces += a->retraces;
+	b->background_traces += a->background_traces;
+	b->occluded += a->occluded;
+	b->adaptive_traced += a->adaptive_traced;
+	b->empty_tiles += a->empty_tiles;
+	b->shadow_rays += a->shadow_rays;
+	b->certified += a->certified;
+	b->certify_tests += a->certify_tests;
+	b->pruned_background += a->pruned_background;
+	b->sweep_retraces += a->sweep_retraces;
+	b->block_tests += a->block_tests;
+	b->block_certified += a->block_certified;
+	b->block_background += a->block_background;
+}
+
+static void add_prune(vc_prune_stats *b, const vc_prune_stats *a)
+{
+	b->regions += a->regions;
+	b->nodes += a->nodes;
+	b->single += a->single;
+	b->empty += a->empty;
+	if (a->max_nodes > b->max_nodes)
+		b->max_nodes = a->max_nodes;
+}
+
 static void sum_stats(const worker *wk, int n, int levels, vc_stats *st)
 {
 	for (int i = 0; i < n; i++) {
@@ -133,37 +166,18 @@ static void sum_stats(const worker *wk, int n, int levels, vc_stats *st)
 		st->shadow_surface_tests += wk[i].w.count.shadow_surface_tests;
 		st->inclusion_tests += wk[i].w.count.inclusion_tests;
 		for (int l = 0; l <= levels; l++) {
-			const vc_level_stats *a = &wk[i].level[l];
-			vc_level_stats *b = &st->level[l];
-			for (int k = 0; k < VC_ALG_COUNT; k++)
-				b->points[k] += a->points[k];
-			b->surface_tests += a->surface_tests;
-			b->inclusion_tests += a->inclusion_tests;
-			b->envelope_tests += a->envelope_tests;
-			b->retraces += a->retraces;
-			b->background_traces += a->background_traces;
-			b->occluded += a->occluded;
-			b->adaptive_traced += a->adaptive_traced;
-			b->empty_tiles += a->empty_tiles;
-			b->shadow_rays += a->shadow_rays;
-			b->certified += a->certified;
-			b->certify_tests += a->certify_tests;
-			b->pruned_background += a->pruned_background;
-			b->sweep_retraces += a->sweep_retraces;
-			b->block_tests += a->block_tests;
-			b->block_certified += a->block_certified;
-			b->block_background += a->block_background;
-			st->retraces += a->retraces;
+			add_level(&st->level[l], &wk[i].level[l]);
+			st->retraces += wk[i].level[l].retraces;
 		}
 		vc_prune_stats *ps[3] = { &st->prune_tile, &st->prune_sub,
 		                          &st->prune_block };
 		for (int k = 0; k < 3; k++) {
-			ps[k]->regions += wk[i].prune_regions[k];
-			ps[k]->nodes += wk[i].prune_nodes[k];
-			ps[k]->single += wk[i].prune_single[k];
-			ps[k]->empty += wk[i].prune_empty[k];
-			if (wk[i].prune_max[k] > ps[k]->max_nodes)
-				ps[k]->max_nodes = wk[i].prune_max[k];
+			vc_prune_stats p = {
+				wk[i].prune_regions[k], wk[i].prune_nodes[k],
+				wk[i].prune_max[k], wk[i].prune_single[k],
+				wk[i].prune_empty[k]
+			};
+			add_prune(ps[k], &p);
 		}
 	}
 }
@@ -212,56 +226,42 @@ static int band_finished(band_out *out, const vc_framebuffer *fb, int tile,
 	return stop;
 }
 
-static vc_status render(const vc_scene *s, const vc_render_options *opt,
-                        const vc_framebuffer *fb, vc_stats *stats,
-                        band_out *out);
+/* One render's state, made once and used for any number of rectangles
+ * of tiles: the checked options, the workers, the job, the pruning. */
+struct vc_tiles {
+	const vc_scene *s;
+	worker *wk;
+	int threads;
+	int levels;
+	int ntx, nty;               /* the grid of tiles */
+	int (*progress)(void *ctx, long done, long total);
+	void *progress_ctx;
+	tile_job job;
+	prune_ctx pc;
+	vc_framebuffer shape;       /* the picture's size; job.fb points here
+	                               between calls */
+};
 
-VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
-                           const vc_framebuffer *fb, vc_stats *stats)
+static void tiles_free(vc_tiles *t)
 {
-	return render(s, opt, fb, stats, NULL);
+	prune_free(t->s, &t->pc);
+	free_workers(t->s, t->wk, t->threads, t->threads, VC_OK);
 }
 
-VC_API vc_status vc_render_rows(const vc_scene *s,
-                                const vc_render_options *opt,
-                                const vc_framebuffer *shape, vc_rows_fn fn,
-                                void *ctx, vc_stats *stats)
-{
-	vpic vp;
-	vc_framebuffer fb;
-	band_out out;
-
-	if (!s || !shape || !shape->rgba || !fn)
-		return VC_ERR_MISUSE;
-	if (shape->width != s->width || shape->height != s->height)
-		return VC_ERR_MISUSE;
-	vc_status st = vpic_map(&vp, shape, &fb);
-	if (st)
-		return st;
-	memset(&out, 0, sizeof out);
-	out.fn = fn;
-	out.ctx = ctx;
-	out.vp = &vp;
-	omp_init_lock(&out.lock);
-	st = render(s, opt, &fb, stats, &out);
-	omp_destroy_lock(&out.lock);
-	vpic_unmap(&vp);
-	return st;
-}
-
-static vc_status render(const vc_scene *s, const vc_render_options *opt,
-                        const vc_framebuffer *fb, vc_stats *stats,
-                        band_out *out)
+/* Checks opt against s (a picture of s's size) and makes what every tile
+ * of the render needs.  On VC_OK t is to be freed with tiles_free(). */
+static vc_status tiles_setup(const vc_scene *s, const vc_render_options *opt,
+                             vc_tiles *t)
 {
 	vc_render_options def;
 	if (!opt) {
 		vc_render_options_default(&def);
 		opt = &def;
 	}
-	if (!s || !s->compiled || !fb || !fb->rgba)
+	if (!s || !s->compiled)
 		return VC_ERR_MISUSE;
-	if (fb->width != s->width || fb->height != s->height)
-		return VC_ERR_MISUSE;
+	memset(t, 0, sizeof *t);
+	t->s = s;
 	vc_schedule fit = opt->schedule;
 	const vc_schedule *sc = &fit;
 	if (sc->inclusion < 0 || sc->neighbour < 0 || sc->interpolate < 0 ||
@@ -274,7 +274,7 @@ static vc_status render(const vc_scene *s, const vc_render_options *opt,
 	if (tile <= 0)
 		tile = (1 << levels) > DEFAULT_TILE ? 1 << levels : DEFAULT_TILE;
 	/* scratch is sized by the tile: no larger than the image needs */
-	int side = fb->width > fb->height ? fb->width : fb->height;
+	int side = s->width > s->height ? s->width : s->height;
 	if (side < 1 << levels)
 		side = 1 << levels;
 	if (tile > side)
@@ -309,30 +309,74 @@ static vc_status render(const vc_scene *s, const vc_render_options *opt,
 	if (st)
 		return free_workers(s, wk, ready, threads, st);
 
-	tile_job job;
-	job.s = s;
-	job.fb = fb;
-	cam_setup(s, fb->width, fb->height, &job.cam);
-	job.schedule = *sc;
-	job.policy = opt->policy;
-	job.policy_ctx = opt->policy_ctx;
-	job.tile = tile;
-	job.eye_inside = csg_classify(s, &wk[0].w, job.cam.eye, -1) == 3;
+	t->wk = wk;
+	t->threads = threads;
+	t->levels = levels;
+	t->progress = opt->progress;
+	t->progress_ctx = opt->progress_ctx;
+	t->shape.width = s->width;
+	t->shape.height = s->height;
+	tile_job *job = &t->job;
+	job->s = s;
+	job->fb = &t->shape;
+	cam_setup(s, s->width, s->height, &job->cam);
+	job->schedule = *sc;
+	job->policy = opt->policy;
+	job->policy_ctx = opt->policy_ctx;
+	job->tile = tile;
+	job->eye_inside = csg_classify(s, &wk[0].w, job->cam.eye, -1) == 3;
 	memset(&wk[0].w.count, 0, sizeof wk[0].w.count);
-	job.eye_in_positive = csg_in_positive(s, job.cam.eye);
-	double t0 = omp_get_wtime();
-	prune_ctx pc;
-	if ((st = prune_setup(s, &job.cam, &pc)))
+	job->eye_in_positive = csg_in_positive(s, job->cam.eye);
+	if ((st = prune_setup(s, &job->cam, &t->pc)))
 		return free_workers(s, wk, threads, threads, st);
-	job.prune = &pc;
+	job->prune = &t->pc;
 	/* the certificate reasons about rays entering a primitive from
 	 * outside: not for an eye inside one */
-	job.certify = sc->certified > 0 && !job.eye_in_positive && !job.eye_inside;
-	job.sweeps = opt->sweeps > 0 ? opt->sweeps : 0;
-	job.quadratic = opt->quadratic != 0;
-	int ntx = (fb->width + tile - 1) / tile;
-	int nty = (fb->height + tile - 1) / tile;
-	long ntiles = (long)ntx * nty;
+	job->certify = sc->certified > 0 && !job->eye_in_positive &&
+	               !job->eye_inside;
+	job->sweeps = opt->sweeps > 0 ? opt->sweeps : 0;
+	job->quadratic = opt->quadratic != 0;
+	t->ntx = (s->width + tile - 1) / tile;
+	t->nty = (s->height + tile - 1) / tile;
+	return VC_OK;
+}
+
+/* Zeroes the workers' counters, so that a call counts its own work. */
+static void reset_counts(vc_tiles *t)
+{
+	for (int i = 0; i < t->threads; i++) {
+		worker *w = &t->wk[i];
+		w->rays = 0;
+		w->shade.shadow_rays = 0;
+		memset(&w->w.count, 0, sizeof w->w.count);
+		memset(w->level, 0, sizeof w->level);
+		memset(w->prune_nodes, 0, sizeof w->prune_nodes);
+		memset(w->prune_regions, 0, sizeof w->prune_regions);
+		memset(w->prune_single, 0, sizeof w->prune_single);
+		memset(w->prune_empty, 0, sizeof w->prune_empty);
+		memset(w->prune_max, 0, sizeof w->prune_max);
+	}
+}
+
+/* Renders the cols x rows tiles from tile (tx, ty) into fb, whose first
+ * pixel is image pixel (fx, fy), in parallel; with out, the bands of tile
+ * rows are handed out as they complete.  VC_ERR_CANCELLED when the
+ * progress callback or out asked to stop. */
+static vc_status run_tiles(vc_tiles *t, const vc_framebuffer *fb, int fx,
+                           int fy, int tx, int ty, int cols, int rows,
+                           band_out *out, vc_stats *stats)
+{
+	const vc_scene *s = t->s;
+	tile_job *job = &t->job;
+	int tile = job->tile, threads = t->threads;
+	int nty = t->nty;
+	long ntiles = (long)cols * rows;
+	vc_status st = VC_OK;
+	job->fb = fb;
+	job->fb_x = fx;
+	job->fb_y = fy;
+	reset_counts(t);
+	double t0 = omp_get_wtime();
 	if (out) {
 		out->left = vc__alloc(s, sizeof(int32_t) * (size_t)nty);
 		out->done = vc__alloc(s, (size_t)nty);
@@ -341,30 +385,31 @@ static vc_status render(const vc_scene *s, const vc_render_options *opt,
 			goto done;
 		}
 		for (int r = 0; r < nty; r++) {
-			out->left[r] = ntx;
+			out->left[r] = t->ntx;
 			out->done[r] = 0;
 		}
 	}
 	int used = 1, cancel = 0;
-	long done = 0;
+	long ndone = 0;
 #pragma omp parallel num_threads(threads)
 	{
-		worker *me = &wk[omp_get_thread_num()];
+		worker *me = &t->wk[omp_get_thread_num()];
 #pragma omp single
 		used = omp_get_num_threads();
 #pragma omp for schedule(dynamic)
-		for (long t = 0; t < ntiles; t++) {
+		for (long i = 0; i < ntiles; i++) {
 			int stop;
 #pragma omp atomic read
 			stop = cancel;
 			if (stop)
 				continue;  /* an OpenMP loop cannot break */
-			int x0 = (int)(t % ntx) * tile, y0 = (int)(t / ntx) * tile;
-			int w = x0 + tile < fb->width ? tile : fb->width - x0;
-			int h = y0 + tile < fb->height ? tile : fb->height - y0;
-			dbl_tile(&job, me, x0, y0, w, h);
+			int x0 = (tx + (int)(i % cols)) * tile;
+			int y0 = (ty + (int)(i / cols)) * tile;
+			int w = x0 + tile < s->width ? tile : s->width - x0;
+			int h = y0 + tile < s->height ? tile : s->height - y0;
+			dbl_tile(job, me, x0, y0, w, h);
 			if (out) {
-				int row = (int)(t / ntx), left;
+				int row = ty + (int)(i / cols), left;
 				/* seq_cst: the last of a band's threads to finish
 				 * sees every pixel the others wrote into it */
 #pragma omp atomic capture seq_cst
@@ -374,11 +419,11 @@ static vc_status render(const vc_scene *s, const vc_render_options *opt,
 					cancel = 1;
 				}
 			}
-			if (opt->progress) {
+			if (t->progress) {
 #pragma omp critical
 				{
-					done++;
-					if (opt->progress(opt->progress_ctx, done, ntiles)) {
+					ndone++;
+					if (t->progress(t->progress_ctx, ndone, ntiles)) {
 #pragma omp atomic write
 						cancel = 1;
 					}
@@ -391,11 +436,11 @@ static vc_status render(const vc_scene *s, const vc_render_options *opt,
 	if (stats) {
 		memset(stats, 0, sizeof *stats);
 		stats->pixels = (uint64_t)fb->width * (uint64_t)fb->height;
-		sum_stats(wk, threads, levels, stats);
+		sum_stats(t->wk, threads, t->levels, stats);
 		stats->seconds = t1 - t0;
 		stats->threads = used;
 		stats->tile = tile;
-		stats->levels = levels;
+		stats->levels = t->levels;
 	}
 	st = cancel ? VC_ERR_CANCELLED : VC_OK;
 done:
@@ -403,6 +448,145 @@ done:
 		vc__free(s, out->left, sizeof(int32_t) * (size_t)nty);
 		vc__free(s, out->done, (size_t)nty);
 	}
-	prune_free(s, &pc);
-	return free_workers(s, wk, threads, threads, st);
+	job->fb = &t->shape;
+	return st;
+}
+
+/* The whole picture into fb (with out: streamed). */
+static vc_status render(const vc_scene *s, const vc_render_options *opt,
+                        const vc_framebuffer *fb, vc_stats *stats,
+                        band_out *out)
+{
+	if (!s || !s->compiled || !fb || !fb->rgba)
+		return VC_ERR_MISUSE;
+	if (fb->width != s->width || fb->height != s->height)
+		return VC_ERR_MISUSE;
+	vc_tiles t;
+	vc_status st = tiles_setup(s, opt, &t);
+	if (st)
+		return st;
+	st = run_tiles(&t, fb, 0, 0, 0, 0, t.ntx, t.nty, out, stats);
+	tiles_free(&t);
+	return st;
+}
+
+VC_API vc_status vc_render(const vc_scene *s, const vc_render_options *opt,
+                           const vc_framebuffer *fb, vc_stats *stats)
+{
+	return render(s, opt, fb, stats, NULL);
+}
+
+VC_API vc_status vc_render_rows(const vc_scene *s,
+                                const vc_render_options *opt,
+                                const vc_framebuffer *shape, vc_rows_fn fn,
+                                void *ctx, vc_stats *stats)
+{
+	vpic vp;
+	vc_framebuffer fb;
+	band_out out;
+
+	if (!s || !shape || !shape->rgba || !fn)
+		return VC_ERR_MISUSE;
+	if (shape->width != s->width || shape->height != s->height)
+		return VC_ERR_MISUSE;
+	vc_status st = vpic_map(&vp, shape, &fb);
+	if (st)
+		return st;
+	memset(&out, 0, sizeof out);
+	out.fn = fn;
+	out.ctx = ctx;
+	out.vp = &vp;
+	omp_init_lock(&out.lock);
+	st = render(s, opt, &fb, stats, &out);
+	omp_destroy_lock(&out.lock);
+	vpic_unmap(&vp);
+	return st;
+}
+
+/* ---- a picture rendered a rectangle at a time -------------------------- */
+
+VC_API vc_status vc_tiles_new(vc_tiles **out, const vc_scene *s,
+                              const vc_render_options *opt)
+{
+	if (!out)
+		return VC_ERR_MISUSE;
+	*out = NULL;
+	if (!s || !s->compiled)
+		return VC_ERR_MISUSE;
+	vc_tiles *t = vc__alloc(s, sizeof *t);
+	if (!t)
+		return VC_ERR_NOMEM;
+	vc_status st = tiles_setup(s, opt, t);
+	if (st) {
+		vc__free(s, t, sizeof *t);
+		return st;
+	}
+	*out = t;
+	return VC_OK;
+}
+
+VC_API void vc_tiles_grid(const vc_tiles *t, int *side, int *columns,
+                          int *rows)
+{
+	if (side)
+		*side = t ? t->job.tile : 0;
+	if (columns)
+		*columns = t ? t->ntx : 0;
+	if (rows)
+		*rows = t ? t->nty : 0;
+}
+
+VC_API vc_status vc_tiles_render(vc_tiles *t, int x, int y,
+                                 const vc_framebuffer *fb, vc_stats *stats)
+{
+	if (!t || !fb || !fb->rgba)
+		return VC_ERR_MISUSE;
+	const vc_scene *s = t->s;
+	int tile = t->job.tile;
+	/* whole tiles of the grid, or those cut by the picture's edges */
+	if (x < 0 || y < 0 || x >= s->width || y >= s->height ||
+	    x % tile != 0 || y % tile != 0 || fb->width <= 0 || fb->height <= 0 ||
+	    fb->width > s->width - x || fb->height > s->height - y ||
+	    (fb->width % tile != 0 && x + fb->width != s->width) ||
+	    (fb->height % tile != 0 && y + fb->height != s->height))
+		return VC_ERR_RANGE;
+	int cols = (fb->width + tile - 1) / tile;
+	int rows = (fb->height + tile - 1) / tile;
+	return run_tiles(t, fb, x, y, x / tile, y / tile, cols, rows, NULL,
+	                 stats);
+}
+
+VC_API void vc_tiles_destroy(vc_tiles *t)
+{
+	if (!t)
+		return;
+	const vc_scene *s = t->s;
+	tiles_free(t);
+	vc__free(s, t, sizeof *t);
+}
+
+VC_API void vc_stats_add(vc_stats *sum, const vc_stats *part)
+{
+	if (!sum || !part)
+		return;
+	sum->pixels += part->pixels;
+	sum->rays += part->rays;
+	sum->shadow_rays += part->shadow_rays;
+	sum->envelope_tests += part->envelope_tests;
+	sum->surface_tests += part->surface_tests;
+	sum->shadow_surface_tests += part->shadow_surface_tests;
+	sum->inclusion_tests += part->inclusion_tests;
+	sum->retraces += part->retraces;
+	sum->seconds += part->seconds;
+	if (part->threads > sum->threads)
+		sum->threads = part->threads;
+	if (part->tile > sum->tile)
+		sum->tile = part->tile;
+	if (part->levels > sum->levels)
+		sum->levels = part->levels;
+	for (int l = 0; l <= VC_MAX_LEVELS; l++)
+		add_level(&sum->level[l], &part->level[l]);
+	add_prune(&sum->prune_tile, &part->prune_tile);
+	add_prune(&sum->prune_sub, &part->prune_sub);
+	add_prune(&sum->prune_block, &part->prune_block);
 }

@@ -50,6 +50,8 @@ typedef struct worker {
 typedef struct tile_job {
 	const vc_scene *s;
 	const vc_framebuffer *fb;
+	int fb_x, fb_y;       /* the image pixel at fb's first: 0, 0 for the
+	                         whole picture, else a rectangle's corner */
 	cam_basis cam;
 	vc_schedule schedule;
 	vc_policy_fn policy;
@@ -62,6 +64,13 @@ typedef struct tile_job {
 	int sweeps;           /* correction sweeps after the levels */
 	bool quadratic;       /* second-degree colour interpolation */
 } tile_job;
+
+/* Where image pixel (x, y) is in job->fb. */
+static inline size_t tile_pixel(const tile_job *job, int x, int y)
+{
+	return (size_t)(y - job->fb_y) * (size_t)job->fb->width +
+	       (size_t)(x - job->fb_x);
+}
 
 /* Renders the tile at (x0, y0) of size w x h with its own doubling
  * pyramid. */
