@@ -13,19 +13,30 @@
 
 /* Roots of a t^2 + b t + c = 0 without cancellation: q = -(b + sign(b)
  * sqrt(disc)) / 2, roots q/a and c/q.  disc = b^2 - 4ac comes from the
- * caller, computed without cancellation. */
+ * caller, computed without cancellation.  *shape is where a t^2 + b t + c
+ * <= 0 (enum quad_shape), read off the same numbers as the roots. */
 static int solve_quadratic(double a, double b, double c, double disc,
-                           double t[2])
+                           double t[2], int *shape)
 {
+	*shape = isnan(a) || isnan(b) || isnan(c) ? QS_UNDEFINED :
+	         a > 0 ? QS_BETWEEN : QS_OUTSIDE;
 	if (a == 0) {
 		/* linear: b t + c = 0 (disc equals b^2 only up to rounding) */
-		if (b == 0 || !isfinite(b) || !isfinite(c))
+		if (b == 0 || !isfinite(b) || !isfinite(c)) {
+			if (*shape != QS_UNDEFINED)
+				*shape = b != 0 ? QS_UNDEFINED : c <= 0 ? QS_ALL : QS_NONE;
 			return 0;
+		}
 		t[0] = -c / b;
+		if (*shape != QS_UNDEFINED)
+			*shape = b > 0 ? QS_BELOW : QS_ABOVE;
 		return 1;
 	}
-	if (disc < 0 || !isfinite(disc))
+	if (disc < 0 || !isfinite(disc)) {
+		if (*shape != QS_UNDEFINED)
+			*shape = !(disc < 0) ? QS_UNDEFINED : a > 0 ? QS_NONE : QS_ALL;
 		return 0;
+	}
 	double sq = sqrt(disc);
 	double q = -0.5 * (b + (b >= 0 ? sq : -sq));
 	if (q == 0) {
@@ -39,6 +50,8 @@ static int solve_quadratic(double a, double b, double c, double disc,
 	} else {
 		t[0] = r1; t[1] = r0;
 	}
+	if (isnan(r0) || isnan(r1))
+		*shape = QS_UNDEFINED;
 	return 2;
 }
 
@@ -56,8 +69,8 @@ void quad_local(const surface *s, const double p[3], double q[3])
 	local_rel(s, x, q);
 }
 
-int quad_roots(const surface *s, const double o[3], const double d[3],
-               double t[2])
+int quad_span(const surface *s, const double o[3], const double d[3],
+              double t[2], int *shape)
 {
 	/* o - anchor is exact for an origin near the scene, and accurate to
 	 * its own size otherwise: the roots keep the digits of the distance
@@ -65,10 +78,14 @@ int quad_roots(const surface *s, const double o[3], const double d[3],
 	double x[3];
 	v3_sub(x, o, s->o);
 	if (s->kind == SURF_PLANE) {
-		double den = v3_dot(s->n, d);
-		if (den == 0)
+		/* f = -num + t den along the ray */
+		double den = v3_dot(s->n, d), num = s->rel[0] - v3_dot(s->n, x);
+		if (den == 0) {
+			*shape = isnan(num) ? QS_UNDEFINED : num >= 0 ? QS_ALL : QS_NONE;
 			return 0;
-		t[0] = (s->rel[0] - v3_dot(s->n, x)) / den;
+		}
+		t[0] = num / den;
+		*shape = isnan(t[0]) ? QS_UNDEFINED : den > 0 ? QS_BELOW : QS_ABOVE;
 		return 1;
 	}
 	double lo[3], ld[3];
@@ -103,7 +120,14 @@ int quad_roots(const surface *s, const double o[3], const double d[3],
 		disc = 4 * (w02 * w02 + w12 * w12 - w01 * w01);
 		break;
 	}
-	return solve_quadratic(a, b, c, disc, t);
+	return solve_quadratic(a, b, c, disc, t, shape);
+}
+
+int quad_roots(const surface *s, const double o[3], const double d[3],
+               double t[2])
+{
+	int shape;
+	return quad_span(s, o, d, t, &shape);
 }
 
 double quad_eval_rel(const surface *s, const double x[3])

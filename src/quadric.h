@@ -10,6 +10,18 @@
 int quad_roots(const surface *s, const double o[3], const double d[3],
                double t[2]);
 
+/* Where f <= 0 along a ray, as quad_span gives it with the roots t0 <= t1
+ * it returns: nowhere, everywhere, t <= t0, t >= t0, t0 <= t <= t1, or
+ * outside (t0, t1); undefined when the numbers are not (NaN), which puts
+ * the ray in neither half-space, as quad_eval's NaN does. */
+enum quad_shape {
+	QS_NONE, QS_ALL, QS_BELOW, QS_ABOVE, QS_BETWEEN, QS_OUTSIDE, QS_UNDEFINED
+};
+
+/* quad_roots' roots, bit for bit, and the shape of f <= 0 between them. */
+int quad_span(const surface *s, const double o[3], const double d[3],
+              double t[2], int *shape);
+
 /* f(p): <= 0 on the surface's solid side; a signed distance for planes. */
 double quad_eval(const surface *s, const double p[3]);
 

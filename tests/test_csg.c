@@ -361,6 +361,65 @@ static void test_classify_random(void **state)
 		fail_msg("in %ld out %ld hits %ld misses %ld", in, out, hits, misses);
 }
 
+/* The first hit by intervals (span.c) is the first hit by inclusion tests
+ * (csg_resolve), bit for bit, on random trees of every primitive kind,
+ * for rays from outside, from inside and grazing the envelopes, on the
+ * whole tree and from a point of the solid.  The inclusion path is the
+ * one scenes too large for spans take. */
+static void test_span_matches_inclusion(void **state)
+{
+	(void)state;
+	uint64_t rng = 20261217;
+	long hits = 0, misses = 0, inside = 0;
+	for (int sc = 0; sc < 200; sc++) {
+		fixture fx = { vc_scene_new(), { 0 } };
+		compile(&fx, random_solid(&rng, fx.s, 1 + sc % 5));
+		assert_non_null(fx.w.span.iv);
+		span *keep = fx.w.span.iv;
+		for (int k = 0; k < 300; k++) {
+			double o[3], d[3], u[3], aim[3];
+			tu_unit(&rng, u);
+			/* from afar, or from within the scene's envelope */
+			double r = k % 3 == 0 ? tu_uniform(&rng, 0, 1) * fx.s->bounds.r : 8;
+			v3_madd(o, fx.s->bounds.c, r, u);
+			for (int i = 0; i < 3; i++)
+				aim[i] = fx.s->bounds.c[i] + tu_uniform(&rng, -1.2, 1.2) *
+				         fx.s->bounds.r;
+			v3_sub(d, aim, o);
+			if (k % 7 == 0) {
+				/* along an axis: rays parallel to faces and cylinder axes */
+				v3_set(d, 0, 0, 0);
+				d[k % 3] = k % 2 ? 1 : -1;
+			}
+			v3_normalize(d);
+			double tmin = k % 5 == 0 ? 0.5 : fx.s->tol;
+			csg_hit a, b;
+			fx.w.span.iv = keep;
+			bool ha = csg_first_hit(fx.s, &fx.w, o, d, tmin, INFINITY, &a);
+			fx.w.span.iv = NULL;
+			bool hb = csg_first_hit(fx.s, &fx.w, o, d, tmin, INFINITY, &b);
+			fx.w.span.iv = keep;
+			if (ha != hb)
+				fail_msg("scene %d ray %d: spans %s, inclusion %s", sc, k,
+				         ha ? "hit" : "miss", hb ? "hit" : "miss");
+			if (!ha) {
+				misses++;
+				continue;
+			}
+			if (a.t != b.t || a.surf != b.surf || a.side != b.side)
+				fail_msg("scene %d ray %d: spans t %.17g surf %d side %d, "
+				         "inclusion t %.17g surf %d side %d", sc, k, a.t,
+				         a.surf, a.side, b.t, b.surf, b.side);
+			hits++;
+			inside += csg_classify(fx.s, &fx.w, o, -1) == 3;
+		}
+		fx.w.span.iv = keep;
+		release(&fx);
+	}
+	if (!(hits > 20000 && misses > 5000 && inside > 500))
+		fail_msg("hits %ld misses %ld from inside %ld", hits, misses, inside);
+}
+
 /* ---- coincident faces ------------------------------------------------------- */
 
 #define RW 64
@@ -945,6 +1004,7 @@ int main(void)
 		cmocka_unit_test(test_classify_box),
 		cmocka_unit_test(test_classify_difference),
 		cmocka_unit_test(test_classify_random),
+		cmocka_unit_test(test_span_matches_inclusion),
 		cmocka_unit_test(test_coincident_difference),
 		cmocka_unit_test(test_coincident_union),
 		cmocka_unit_test(test_coincident_cylinders),

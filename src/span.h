@@ -1,0 +1,67 @@
+/* span.h - the solid along one ray as sorted closed intervals (Roth's ray
+ * casting): each leaf's from its surfaces' roots, combined up the tree by
+ * the set operations.  A first hit then costs one pass over the tree,
+ * instead of one inclusion test for every candidate root in front of it. */
+#ifndef VC_SPAN_H
+#define VC_SPAN_H
+
+#include "internal.h"
+
+/* One interval [lo, hi] of the ray in the solid; each end is a root of
+ * surface s (-1: infinite), with the solid on side d of it there (1: on
+ * f <= 0, 2: on f >= 0), as csg_classify's masks mean it. */
+typedef struct span {
+	double lo, hi;
+	int32_t slo, shi;
+	uint8_t dlo, dhi;
+} span;
+
+/* Per-surface roots of the current ray. */
+typedef struct span_root {
+	double t[2];
+	int8_t n, shape;
+} span_root;
+
+typedef struct span_frame {
+	int32_t node, base, left;
+	uint8_t phase;
+} span_frame;
+
+/* Where the work is counted: the thread's counters. */
+typedef struct span_tally {
+	uint64_t *envelope_tests, *surface_tests;
+} span_tally;
+
+/* Per-thread scratch; all NULL for a scene too large for it (span_fits). */
+typedef struct span_scratch {
+	span *iv;
+	size_t cap;
+	span_root *root;
+	uint32_t *stamp;
+	uint32_t ray;
+	span_frame *frames;
+} span_scratch;
+
+/* Whether the scene's trees are small enough for spans: the intervals a
+ * ray can need are bounded by its primitives' half-spaces. */
+bool span_fits(const vc_scene *s);
+vc_status span_scratch_init(const vc_scene *s, span_scratch *w);
+void span_scratch_free(const vc_scene *s, span_scratch *w);
+
+/* Whether the ray o + t d (d of unit length) meets envelope e, inflated
+ * by tol, for some t in [tmin, tmax].  The distance of the centre from
+ * the line is computed directly, so a far-away ray does not lose it to
+ * cancellation. */
+bool span_env_meets(const sphere_env *e, double tol, const double o[3],
+                    const double d[3], double tmin, double tmax);
+
+/* The first boundary point in (tmin, tmax) of the tree nodes[0..root]
+ * (post-order) along o + t d: 1 with *t, *surf and *side, 0 when there is
+ * none, -1 when some root met is not a number (overflow): the caller then
+ * asks the inclusion test. */
+int span_first_hit(const vc_scene *s, span_scratch *w, span_tally *tally,
+                   const node *nodes, int32_t root, const double o[3],
+                   const double d[3], double tmin, double tmax, double *t,
+                   int32_t *surf, uint8_t *side);
+
+#endif
