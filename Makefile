@@ -38,11 +38,15 @@ PNG_CFLAGS := $(shell pkg-config --cflags libpng 2>/dev/null)
 PNG_LIBS   := $(shell pkg-config --libs libpng 2>/dev/null || echo -lpng16)
 ZLIB_LIBS  := $(shell pkg-config --libs zlib libdeflate 2>/dev/null || echo -lz -ldeflate)
 CMOCKA_LIBS := $(shell pkg-config --libs cmocka 2>/dev/null || echo -lcmocka)
+# text() of OpenSCAD models: glyph outlines (lang/openscad/text.c)
+FONT_CFLAGS := $(shell pkg-config --cflags freetype2 fontconfig 2>/dev/null || echo -I/usr/include/freetype2)
+FONT_LIBS   := $(shell pkg-config --libs freetype2 fontconfig 2>/dev/null || echo -lfreetype -lfontconfig)
 
 CPPFLAGS += -D_POSIX_C_SOURCE=200809L -Iinclude -Isrc
 CFLAGS  += $(WARN) $(OPT) -fopenmp -fPIC -fvisibility=hidden $(SANFLAGS) \
-           $(EXR_CFLAGS) $(PNG_CFLAGS)
-LDLIBS  := -fopenmp $(SANFLAGS) -lOpenEXRCore-3_1 $(PNG_LIBS) $(ZLIB_LIBS) -lm
+           $(EXR_CFLAGS) $(PNG_CFLAGS) $(FONT_CFLAGS)
+LDLIBS  := -fopenmp $(SANFLAGS) -lOpenEXRCore-3_1 $(PNG_LIBS) $(ZLIB_LIBS) \
+           $(FONT_LIBS) -lm
 
 LIB_SRC := $(sort $(wildcard src/*.c) $(wildcard lang/*.c lang/*/*.c))
 LIB_OBJ := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)

@@ -182,6 +182,36 @@ vc_status vc_transform(vc_scene *s, vc_solid a, const double m[12],
 /* Materials: colour (linear RGB albedo), ambient and diffuse factors. */
 vc_status vc_material_new(vc_scene *s, const double color[3], double ambient,
                           double diffuse, vc_material *out);
+/* What a material adds to ambient and diffuse: the paper's reflection
+ * and refraction, and a highlight (the shading equation is vecino(5),
+ * SHADING).  Colours are linear RGB weights >= 0, every number finite.
+ * specular: the Blinn-Phong highlight's colour, with exponent shininess
+ * (> 0); reflection: the mirror's weight; transmission: the weight of
+ * the ray refracted into (or out of) the solid, bent by ior (> 0; 1: not
+ * bent), and absorbed inside it by exp(-absorption * distance) per
+ * channel (Beer-Lambert); fresnel non-zero: reflection is weighted by the
+ * dielectric Fresnel reflectance F of ior at each hit, transmission by
+ * 1 - F.  Under total internal reflection the transmission's weight goes
+ * to the reflected ray.  Outside every solid the index is 1. */
+typedef struct vc_optics {
+	double specular[3];
+	double shininess;
+	double reflection[3];
+	double transmission[3];
+	double ior;
+	double absorption[3];
+	int fresnel;
+} vc_optics;
+
+/* All off: no highlight (shininess 50 when one is given), no reflection,
+ * no transmission, ior 1, no absorption, no Fresnel weights. */
+void vc_optics_default(vc_optics *o);
+
+/* Gives material m the optics o (copied), before or after compile;
+ * VC_ERR_RANGE for values out of their domain, VC_ERR_MISUSE for no such
+ * material. */
+vc_status vc_material_optics(vc_scene *s, vc_material m, const vc_optics *o);
+
 /* A solid painted with a material; materials painted deeper inside win. */
 vc_status vc_paint(vc_scene *s, vc_solid a, vc_material m, vc_solid *out);
 
@@ -210,6 +240,14 @@ vc_status vc_set_light(vc_scene *s, int index, const double position[3],
 vc_status vc_set_background(vc_scene *s, const double color[3]);
 vc_status vc_set_ambient(vc_scene *s, double intensity);
 vc_status vc_set_shadows(vc_scene *s, int on);
+/* Secondary rays (reflected and refracted): at most max_depth of them in
+ * a row from a primary hit (0 to VC_MAX_TRACE_DEPTH; 0: none), and none
+ * whose weight, the largest channel of the product of the weights along
+ * its path, is below cutoff (>= 0).  Defaults 5 and 1/255. */
+#define VC_MAX_TRACE_DEPTH 64
+#define VC_DEFAULT_TRACE_DEPTH 5
+#define VC_DEFAULT_CUTOFF (1.0 / 255)
+vc_status vc_set_trace(vc_scene *s, int max_depth, double cutoff);
 
 /* Freezes the scene: expands solids into flat node arrays, merges
  * coincident surfaces, computes envelopes, rebalances long CSG chains,
@@ -423,6 +461,20 @@ typedef struct vc_stats {
 	vc_prune_stats prune_sub;  /* their 16 x 16 sub-tiles' trees */
 	vc_prune_stats prune_block; /* the 4 x 4 blocks' trees, which the
 	                               primary rays walk */
+	/* Secondary rays, cast only from reflective or transparent
+	 * materials, by kind; their surface tests are counted apart. */
+	uint64_t secondary_rays;   /* reflection + refraction + internal */
+	uint64_t reflection_rays;  /* mirror reflections */
+	uint64_t refraction_rays;  /* transmissions into or out of a solid */
+	uint64_t internal_reflection_rays; /* total internal reflections */
+	uint64_t secondary_surface_tests;
+	uint64_t shadow_transmissions; /* shadow rays that went through a
+	                                  transparent solid */
+	uint64_t optics_traced;    /* interpolation points traced by
+	                              neighbourhood + inclusion instead, for
+	                              their neighbours' secondary rays saw
+	                              different surfaces */
+	uint64_t aov_buffers;      /* AOV buffers the render wrote */
 } vc_stats;
 
 /* Renders the compiled scene into fb, whose size must match the scene's

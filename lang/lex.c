@@ -15,11 +15,13 @@
 
 /* Sorted: the index of a word plus LEX_FIRST_RESERVED is its kind. */
 static const char *const reserved[] = {
-	"ambient", "background", "box", "camera", "center", "color", "cone",
-	"cylinder", "difference", "diffuse", "eye", "fov", "from", "image",
-	"intersection", "light", "material", "max", "min", "normal", "object",
-	"off", "offset", "on", "plane", "position", "radius", "rotate", "scale",
-	"shadows", "solid", "sphere", "target", "to", "translate", "union", "up"
+	"absorption", "ambient", "background", "box", "camera", "center",
+	"color", "cone", "cutoff", "cylinder", "difference", "diffuse", "eye",
+	"fov", "fresnel", "from", "image", "intersection", "ior", "light",
+	"material", "max", "max_depth", "min", "normal", "object", "off",
+	"offset", "on", "plane", "position", "radius", "reflection", "rotate",
+	"scale", "shadows", "shininess", "solid", "specular", "sphere",
+	"target", "to", "translate", "transmission", "union", "up"
 };
 
 #define NRESERVED ((int)(sizeof reserved / sizeof reserved[0]))

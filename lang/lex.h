@@ -25,24 +25,29 @@ enum lex_kind {
 	TK_EQUALS,        /* = */
 	TK_NUMBER,
 	TK_NAME,          /* an identifier that is not a reserved word */
-	TK_AMBIENT,       /* first reserved word */
+	TK_ABSORPTION,    /* first reserved word */
+	TK_AMBIENT,
 	TK_BACKGROUND,
 	TK_BOX,
 	TK_CAMERA,
 	TK_CENTER,
 	TK_COLOR,
 	TK_CONE,
+	TK_CUTOFF,
 	TK_CYLINDER,
 	TK_DIFFERENCE,
 	TK_DIFFUSE,
 	TK_EYE,
 	TK_FOV,
+	TK_FRESNEL,
 	TK_FROM,
 	TK_IMAGE,
 	TK_INTERSECTION,
+	TK_IOR,
 	TK_LIGHT,
 	TK_MATERIAL,
 	TK_MAX,
+	TK_MAX_DEPTH,
 	TK_MIN,
 	TK_NORMAL,
 	TK_OBJECT,
@@ -52,19 +57,23 @@ enum lex_kind {
 	TK_PLANE,
 	TK_POSITION,
 	TK_RADIUS,
+	TK_REFLECTION,
 	TK_ROTATE,
 	TK_SCALE,
 	TK_SHADOWS,
+	TK_SHININESS,
 	TK_SOLID,
+	TK_SPECULAR,
 	TK_SPHERE,
 	TK_TARGET,
 	TK_TO,
 	TK_TRANSLATE,
+	TK_TRANSMISSION,
 	TK_UNION,
 	TK_UP              /* last reserved word */
 };
 
-#define LEX_FIRST_RESERVED TK_AMBIENT
+#define LEX_FIRST_RESERVED TK_ABSORPTION
 #define LEX_LAST_RESERVED  TK_UP
 
 /* The longest token text shown in a message; longer ones are cut to

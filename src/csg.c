@@ -33,10 +33,6 @@ vc_status csg_scratch_init(const vc_scene *s, csg_scratch *w)
 	}
 	memset(w->stamp, 0, sizeof(uint32_t) * (size_t)s->nsurf);
 	csg_use_tree(s, w, NULL, 0);
-	if (span_scratch_init(s, &w->span) != VC_OK) {
-		csg_scratch_free(s, w);
-		return VC_ERR_NOMEM;
-	}
 	return VC_OK;
 }
 
@@ -55,7 +51,6 @@ void csg_scratch_free(const vc_scene *s, csg_scratch *w)
 	vc__free(s, w->frames, sizeof(struct csg_frame) * (depth + 1));
 	vc__free(s, w->stamp, sizeof(uint32_t) * (size_t)s->nsurf);
 	vc__free(s, w->cand_at, sizeof(int32_t) * (size_t)s->nsurf);
-	span_scratch_free(s, &w->span);
 	memset(w, 0, sizeof *w);
 }
 
@@ -82,14 +77,27 @@ static bool point_in_env(const vc_scene *s, csg_scratch *w, const node *n,
 }
 
 /* Whether the ray meets the envelope somewhere in [tmin, tmax]; d is of
- * unit length. */
+ * unit length.  The distance of the centre from the line is computed
+ * directly, so a far-away ray does not lose it to cancellation. */
 static bool ray_in_env(const vc_scene *s, csg_scratch *w, const node *n,
                        const double o[3], const double d[3], double tmin,
                        double tmax)
 {
-	if (n->env.r < INFINITY)
-		w->count.envelope_tests++;
-	return span_env_meets(&n->env, s->tol, o, d, tmin, tmax);
+	if (n->env.r == INFINITY)
+		return true;
+	if (n->env.r < 0)
+		return false;
+	w->count.envelope_tests++;
+	double oc[3], perp[3];
+	v3_sub(oc, n->env.c, o);
+	double tc = v3_dot(oc, d);
+	v3_madd(perp, oc, -tc, d);
+	double r = n->env.r + s->tol;
+	double h2 = r * r - v3_dot(perp, perp);
+	if (h2 < 0)
+		return false;
+	double h = sqrt(h2);
+	return tc + h >= tmin && tc - h <= tmax;
 }
 
 static unsigned prim_classify(const vc_scene *s, const prim *pr,
@@ -329,15 +337,6 @@ bool csg_first_hit_primary(const vc_scene *s, csg_scratch *w, const double o[3],
                            bool origin_in_positive, csg_hit *hit)
 {
 	int32_t n;
-	if (w->span.iv) {
-		span_tally tally = { &w->count.envelope_tests,
-		                     &w->count.surface_tests };
-		w->count.inclusion_tests++;
-		int k = span_first_hit(s, &w->span, &tally, w->nodes, w->root, o, d,
-		                       tmin, tmax, &hit->t, &hit->surf, &hit->side);
-		if (k >= 0)
-			return k;
-	}
 	next_ray(s, w);
 	if (!gather(s, w, o, d, tmin, tmax, NULL, origin_in_positive, &n))
 		return false;
@@ -414,6 +413,17 @@ bool csg_in_positive(const vc_scene *s, const double p[3])
 	return false;
 }
 
+/* The tolerance of a segment from p to distance tmax (csg_blocked's):
+ * the coincidence tolerance plus the rounding of the world coordinates
+ * its ends are given in. */
+static double segment_tend(const vc_scene *s, const double p[3], double tmax)
+{
+	double ext = fmax(fabs(p[0]), fmax(fabs(p[1]), fabs(p[2])));
+	if (tmax < INFINITY)
+		ext += tmax;
+	return s->tol + 8 * DBL_EPSILON * ext;
+}
+
 bool csg_blocked(const vc_scene *s, csg_scratch *w, const double p[3],
                  const double d[3], double tmax, int32_t from)
 {
@@ -422,8 +432,7 @@ bool csg_blocked(const vc_scene *s, csg_scratch *w, const double p[3],
 	 * surface touches it there, and its root rounds to either side of
 	 * tmax): neither counts.  tend is the tolerance plus the rounding of
 	 * the world coordinates the segment's ends are given in. */
-	double ext = fmax(fabs(p[0]), fmax(fabs(p[1]), fabs(p[2]))) + tmax;
-	double tend = s->tol + 8 * DBL_EPSILON * ext;
+	double tend = segment_tend(s, p, tmax);
 	int32_t sp = 0;
 	next_ray(s, w);
 	w->stack[sp++] = s->nnodes - 1;
@@ -460,6 +469,41 @@ bool csg_blocked(const vc_scene *s, csg_scratch *w, const double p[3],
 		}
 	}
 	return false;
+}
+
+bool csg_first_hit_from(const vc_scene *s, csg_scratch *w, const double p[3],
+                        const double d[3], double tmax, int32_t from,
+                        uint64_t *tests_into, csg_hit *hit)
+{
+	const node *keep = w->nodes;
+	int32_t keep_root = w->root;
+	uint64_t tests = w->count.surface_tests;
+	double tend = segment_tend(s, p, tmax);
+	csg_use_tree(s, w, NULL, 0);
+	next_ray(s, w);
+	/* from's roots are judged here, not by gather: of those, the one
+	 * nearest p is p itself (csg_blocked's rule) */
+	w->stamp[from] = w->ray;
+	w->cand_at[from] = -1;
+	int32_t n;
+	gather(s, w, p, d, tend, tmax - tend, NULL, true, &n);
+	double t[2];
+	w->count.surface_tests++;
+	int nr = quad_roots(&s->surf[from], p, d, t);
+	int skip = (nr == 2 && fabs(t[1]) < fabs(t[0])) ? 1 : 0;
+	for (int i = 0; i < nr; i++)
+		if (i != skip && t[i] > tend && t[i] < tmax - tend &&
+		    !(i == 1 && t[1] == t[0])) {
+			w->cand[n].t = t[i];
+			w->cand[n].surf = from;
+			n++;
+		}
+	bool found = csg_resolve(s, w, p, d, w->cand, n, hit);
+	w->nodes = keep;
+	w->root = keep_root;
+	*tests_into += w->count.surface_tests - tests;
+	w->count.surface_tests = tests;
+	return found;
 }
 
 int32_t csg_owner(const vc_scene *s, const csg_hit *hit, const double p[3])

@@ -3,7 +3,6 @@
 #define VC_CSG_H
 
 #include "internal.h"
-#include "span.h"
 
 /* A ray-surface intersection waiting for the inclusion test. */
 typedef struct cand {
@@ -15,6 +14,8 @@ typedef struct cand {
 typedef struct csg_count {
 	uint64_t envelope_tests, surface_tests, inclusion_tests;
 	uint64_t shadow_surface_tests;  /* of shadow rays, apart */
+	uint64_t secondary_surface_tests; /* of reflected and refracted
+	                                     rays, apart */
 } csg_count;
 
 /* Per-thread scratch, sized for one scene, allocated once per render. */
@@ -27,7 +28,6 @@ typedef struct csg_scratch {
 	int32_t *cand_at;    /* per surface: where its roots for that ray are */
 	uint32_t ray;
 	csg_count count;
-	span_scratch span;   /* first hits by intervals, when the scene fits */
 	/* The tree primary queries (csg_classify, the first-hit searches)
 	 * walk: the scene's, or a region's pruned copy (prune.h), which gives
 	 * the same answers for the region's rays.  Shadow rays always walk the
@@ -115,6 +115,17 @@ bool csg_in_positive(const vc_scene *s, const double p[3]);
  * The root of from that is p itself is left out instead of offsetting p. */
 bool csg_blocked(const vc_scene *s, csg_scratch *w, const double p[3],
                  const double d[3], double tmax, int32_t from);
+
+/* The first boundary point of the ray from p, a point on surface from,
+ * along d (unit length) before tmax, on the scene's whole tree whatever
+ * the primary queries walk, from anywhere (inside a solid too): a
+ * secondary ray's hit.  As in csg_blocked, the root of from that is p
+ * itself is left out, and so is any root within the segment's tolerance
+ * of either end, instead of offsetting p.  Its surface tests are added
+ * to *tests_into (a counter of w->count), not to surface_tests. */
+bool csg_first_hit_from(const vc_scene *s, csg_scratch *w, const double p[3],
+                        const double d[3], double tmax, int32_t from,
+                        uint64_t *tests_into, csg_hit *hit);
 
 /* The primitive whose face the hit at p is on: the first of the surface's
  * primitives whose other half-spaces hold p (merged surfaces are shared). */

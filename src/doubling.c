@@ -48,6 +48,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "secondary.h"
 #include "tile.h"
 #include "vec.h"
 
@@ -89,6 +90,8 @@ static void store_miss(const tile_job *job, worker *wk, const where *at)
 	wk->id[at->li] = -1;
 	wk->side[at->li] = 0;
 	wk->lit[at->li] = 0;
+	if (wk->sec)
+		wk->sec[at->li] = 0;
 }
 
 /* Stores a hit whose point p and outward normal n are known, on a face of
@@ -102,6 +105,11 @@ static void store_hit_at(const tile_job *job, worker *wk, const where *at,
 		owner = csg_owner(job->s, hit, p);
 	wk->lit[at->li] = shade_owned(job->s, &wk->w, &wk->shade, hit, owner, p,
 	                              n, d, rgb);
+	/* reflective and transparent materials: secondary rays, per pixel
+	 * whatever settled its hit, so exact doubling stays exact */
+	if (wk->sec)
+		wk->sec[at->li] = sec_add(job->s, &wk->w, &wk->shade, hit, owner, p,
+		                          n, d, rgb);
 	put_pixel(job->fb, at->gi, rgb, hit->t, n, hit->surf);
 	wk->id[at->li] = hit->surf;
 	wk->side[at->li] = hit->side;
@@ -267,6 +275,8 @@ static void interpolate(const tile_job *job, worker *wk, const where *at,
 	wk->id[at->li] = id;
 	wk->side[at->li] = wk->side[nb[best]];
 	wk->lit[at->li] = wk->lit[nb[best]];
+	if (wk->sec)
+		wk->sec[at->li] = wk->sec[nb[best]];
 }
 
 /* Adaptive interpolation: interpolate where every neighbour saw the same
@@ -278,6 +288,19 @@ static void interpolate(const tile_job *job, worker *wk, const where *at,
 #ifndef ADAPTIVE_BG_SPACING
 #define ADAPTIVE_BG_SPACING 2
 #endif
+/* The rule of reflective and transparent pixels: colour is interpolated
+ * only between neighbours whose first secondary rays saw the same
+ * surfaces (sec_add's key; always, in a scene that casts none). */
+static bool same_seen(const worker *wk, const int *nb, int nn)
+{
+	if (!wk->sec)
+		return true;
+	for (int i = 1; i < nn; i++)
+		if (wk->sec[nb[i]] != wk->sec[nb[0]])
+			return false;
+	return true;
+}
+
 static bool uniform(const worker *wk, const int *nb, int nn, int h)
 {
 	if (nn < 2 || (wk->id[nb[0]] < 0 && h > ADAPTIVE_BG_SPACING))
@@ -286,7 +309,7 @@ static bool uniform(const worker *wk, const int *nb, int nn, int h)
 		if (wk->id[nb[i]] != wk->id[nb[0]] || wk->side[nb[i]] != wk->side[nb[0]] ||
 		    wk->lit[nb[i]] != wk->lit[nb[0]])
 			return false;
-	return true;
+	return same_seen(wk, nb, nn);
 }
 
 static void snapshot(const worker *wk, vc_level_stats *t)
@@ -523,7 +546,9 @@ static void compute(pyramid *py, int x, int y, const int dx[4],
 		compute_exact(py, &hd, &at);
 		return;
 	}
-	if (py->alg == VC_ALG_INTERPOLATE ||
+	bool seen = py->alg != VC_ALG_INTERPOLATE || same_seen(wk, nb, nn);
+	wk->optics_traced += !seen;
+	if ((py->alg == VC_ALG_INTERPOLATE && seen) ||
 	    (py->alg == VC_ALG_ADAPTIVE && uniform(wk, nb, nn, py->spacing))) {
 		interpolate(job, wk, &at, nb, hd.gnb, nn);
 		if (job->quadratic)

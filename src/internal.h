@@ -110,9 +110,21 @@ typedef struct node {
  * stay finite: every pixel a render writes is finite. */
 #define VC_COLOR_MAX (FLT_MAX / 2)
 
+/* What a material adds to ambient and diffuse (optics.h); a material
+ * with none of these bits shades as the paper's one level does. */
+enum { MAT_SPECULAR = 1, MAT_REFLECT = 2, MAT_TRANSMIT = 4 };
+
 typedef struct material {
 	float color[3];
 	float ambient, diffuse;
+	uint8_t optics;       /* MAT_* bits: which of the rest are in use */
+	uint8_t fresnel;      /* reflect and transmit weighted by F and 1 - F */
+	float specular[3];    /* Blinn-Phong highlight colour */
+	float shininess;      /* its exponent */
+	float reflect[3];     /* mirror weight */
+	float transmit[3];    /* transparency weight */
+	float absorb[3];      /* Beer-Lambert coefficients inside, per unit */
+	double ior;           /* index of refraction (outside: 1) */
 } material;
 
 typedef struct light {
@@ -144,6 +156,8 @@ struct vc_scene {
 	float background[3];
 	float ambient;
 	bool shadows;
+	int max_depth;        /* of secondary rays (reflection, refraction) */
+	float cutoff;         /* the weight below which they are not cast */
 
 	/* compiled */
 	bool compiled;

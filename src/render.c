@@ -76,6 +76,7 @@ static void free_worker(const vc_scene *s, worker *wk)
 	vc__free(s, wk->side, wk->cap);
 	vc__free(s, wk->gen, wk->cap);
 	vc__free(s, wk->exact, wk->cap);
+	vc__free(s, wk->sec, sizeof(uint64_t) * wk->cap);
 }
 
 /* Frees the first ready of n workers and their array; returns st. */
@@ -108,6 +109,12 @@ static vc_status init_worker(const vc_scene *s, worker *wk, int tile,
 	wk->blk = vc__alloc(s, sizeof(sub_tree) * (size_t)wk->nblk_cap);
 	wk->cert_try = vc__alloc(s, sizeof(uint32_t) * (size_t)wk->nsub_cap);
 	wk->cert_ok = vc__alloc(s, sizeof(uint32_t) * (size_t)wk->nsub_cap);
+	/* what secondary rays saw, only where some material casts them */
+	if (wk->shade.optics &&
+	    !(wk->sec = vc__alloc(s, sizeof(uint64_t) * wk->cap))) {
+		free_worker(s, wk);
+		return VC_ERR_NOMEM;
+	}
 
 	wk->sub = vc__alloc(s, sizeof(sub_tree) * (size_t)wk->nsub_cap);
 	wk->pscratch = vc__alloc(s, sizeof(int32_t) * 3 * (size_t)s->nnodes);
@@ -154,6 +161,25 @@ static void add_prune(vc_prune_stats *b, const vc_prune_stats *a)
 	b->empty += a->empty;
 	if (a->max_nodes > b->max_nodes)
 		b->max_nodes = a->max_nodes;
+}
+
+/* The optical model's counters, and the AOV buffers fb asked for. */
+static void sum_optics(const worker *wk, int n, const vc_framebuffer *fb,
+                       vc_stats *st)
+{
+	for (int i = 0; i < n; i++) {
+		const shade_ctx *c = &wk[i].shade;
+		st->reflection_rays += c->secondary[SEC_REFLECT];
+		st->refraction_rays += c->secondary[SEC_REFRACT];
+		st->internal_reflection_rays += c->secondary[SEC_INTERNAL];
+		st->shadow_transmissions += c->shadow_transmissions;
+		st->secondary_surface_tests += wk[i].w.count.secondary_surface_tests;
+		st->optics_traced += wk[i].optics_traced;
+	}
+	st->secondary_rays = st->reflection_rays + st->refraction_rays +
+	                     st->internal_reflection_rays;
+	st->aov_buffers = (uint64_t)(fb->depth != NULL) + (fb->normal != NULL) +
+	                  (fb->id != NULL);
 }
 
 static void sum_stats(const worker *wk, int n, int levels, vc_stats *st)
@@ -348,6 +374,9 @@ static void reset_counts(vc_tiles *t)
 		worker *w = &t->wk[i];
 		w->rays = 0;
 		w->shade.shadow_rays = 0;
+		w->shade.shadow_transmissions = 0;
+		memset(w->shade.secondary, 0, sizeof w->shade.secondary);
+		w->optics_traced = 0;
 		memset(&w->w.count, 0, sizeof w->w.count);
 		memset(w->level, 0, sizeof w->level);
 		memset(w->prune_nodes, 0, sizeof w->prune_nodes);
@@ -437,6 +466,7 @@ static vc_status run_tiles(vc_tiles *t, const vc_framebuffer *fb, int fx,
 		memset(stats, 0, sizeof *stats);
 		stats->pixels = (uint64_t)fb->width * (uint64_t)fb->height;
 		sum_stats(t->wk, threads, t->levels, stats);
+		sum_optics(t->wk, threads, fb, stats);
 		stats->seconds = t1 - t0;
 		stats->threads = used;
 		stats->tile = tile;
@@ -589,4 +619,13 @@ VC_API void vc_stats_add(vc_stats *sum, const vc_stats *part)
 	add_prune(&sum->prune_tile, &part->prune_tile);
 	add_prune(&sum->prune_sub, &part->prune_sub);
 	add_prune(&sum->prune_block, &part->prune_block);
+	sum->secondary_rays += part->secondary_rays;
+	sum->reflection_rays += part->reflection_rays;
+	sum->refraction_rays += part->refraction_rays;
+	sum->internal_reflection_rays += part->internal_reflection_rays;
+	sum->secondary_surface_tests += part->secondary_surface_tests;
+	sum->shadow_transmissions += part->shadow_transmissions;
+	sum->optics_traced += part->optics_traced;
+	if (part->aov_buffers > sum->aov_buffers)
+		sum->aov_buffers = part->aov_buffers;
 }

@@ -41,6 +41,8 @@ VC_API vc_scene *vc_scene_new_with_allocator(vc_alloc_fn alloc, void *ud)
 	s->background[1] = 0.1f;
 	s->background[2] = 0.12f;
 	s->ambient = 0.1f;
+	s->max_depth = VC_DEFAULT_TRACE_DEPTH;
+	s->cutoff = (float)VC_DEFAULT_CUTOFF;
 	return s;
 }
 
@@ -412,6 +414,8 @@ VC_API vc_status vc_rotate(vc_scene *s, vc_solid a, const double deg[3],
 	return vc_transform(s, a, m, out);
 }
 
+static void put_optics(material *m, const vc_optics *o);
+
 static bool valid_material(const vc_scene *s, vc_material m)
 {
 	return m == VC_NO_MATERIAL || (m >= 0 && m < s->nmat);
@@ -433,7 +437,66 @@ VC_API vc_status vc_material_new(vc_scene *s, const double color[3],
 		m->color[i] = color_value(color[i]);
 	m->ambient = color_value(ambient);
 	m->diffuse = color_value(diffuse);
+	vc_optics o;
+	vc_optics_default(&o);
+	put_optics(m, &o);
 	*out = s->nmat++;
+	return VC_OK;
+}
+
+VC_API void vc_optics_default(vc_optics *o)
+{
+	if (!o)
+		return;
+	memset(o, 0, sizeof *o);
+	o->shininess = 50;
+	o->ior = 1;
+}
+
+static bool colour_ok(const double c[3])
+{
+	return v3_finite(c) && c[0] >= 0 && c[1] >= 0 && c[2] >= 0;
+}
+
+static bool any_above_zero(const float c[3])
+{
+	return c[0] > 0 || c[1] > 0 || c[2] > 0;
+}
+
+static void put_optics(material *m, const vc_optics *o)
+{
+	for (int i = 0; i < 3; i++) {
+		m->specular[i] = color_value(o->specular[i]);
+		m->reflect[i] = color_value(o->reflection[i]);
+		m->transmit[i] = color_value(o->transmission[i]);
+		m->absorb[i] = color_value(o->absorption[i]);
+	}
+	m->shininess = color_value(o->shininess);
+	m->ior = o->ior;
+	m->fresnel = o->fresnel != 0;
+	m->optics = (uint8_t)((any_above_zero(m->specular) ? MAT_SPECULAR : 0) |
+	                      (any_above_zero(m->reflect) ? MAT_REFLECT : 0) |
+	                      (any_above_zero(m->transmit) ? MAT_TRANSMIT : 0));
+}
+
+VC_API vc_status vc_material_optics(vc_scene *s, vc_material m,
+                                    const vc_optics *o)
+{
+	if (!s || !o)
+		return VC_ERR_MISUSE;
+	if (m < 0 || m >= s->nmat)
+		return fail(s, VC_ERR_MISUSE, "no such material");
+	if (!colour_ok(o->specular) || !colour_ok(o->reflection) ||
+	    !colour_ok(o->transmission) || !colour_ok(o->absorption))
+		return fail(s, VC_ERR_RANGE,
+		            "material: colours must be finite and >= 0");
+	if (!(o->shininess > 0 && o->shininess <= 1e6))
+		return fail(s, VC_ERR_RANGE,
+		            "material: shininess must be > 0 and at most 1e6");
+	if (!(o->ior > 0 && o->ior <= 1e6))
+		return fail(s, VC_ERR_RANGE,
+		            "material: ior must be > 0 and at most 1e6");
+	put_optics(&s->mat[m], o);
 	return VC_OK;
 }
 
@@ -600,6 +663,19 @@ VC_API vc_status vc_set_shadows(vc_scene *s, int on)
 	if (!s)
 		return VC_ERR_MISUSE;
 	s->shadows = on != 0;
+	return VC_OK;
+}
+
+VC_API vc_status vc_set_trace(vc_scene *s, int max_depth, double cutoff)
+{
+	if (!s)
+		return VC_ERR_MISUSE;
+	if (max_depth < 0 || max_depth > VC_MAX_TRACE_DEPTH)
+		return fail(s, VC_ERR_RANGE, "max_depth must be 0 to 64");
+	if (!(cutoff >= 0 && cutoff <= 1e30))
+		return fail(s, VC_ERR_RANGE, "cutoff must be finite and >= 0");
+	s->max_depth = max_depth;
+	s->cutoff = (float)cutoff;
 	return VC_OK;
 }
 

@@ -4,20 +4,32 @@
 
 #include "csg.h"
 
+/* Kinds of secondary rays (secondary.h). */
+enum { SEC_REFLECT, SEC_REFRACT, SEC_INTERNAL, SEC_KINDS };
+
 typedef struct shade_ctx {
 	const light *lights;
 	int32_t nlights;
 	light headlight;     /* used when the scene has no light */
 	bool shadows;
+	bool transparent;    /* some primitive's material transmits: shadow
+	                        rays pass through it (optics.h) */
+	bool optics;         /* some primitive's material reflects or
+	                        transmits: hits cast secondary rays */
+	int max_depth;       /* the scene's */
+	float cutoff;
 	uint64_t shadow_rays;
+	uint64_t shadow_transmissions;
+	uint64_t secondary[SEC_KINDS];  /* rays cast, by kind */
 } shade_ctx;
 
 void shade_setup(const vc_scene *s, bool shadows, shade_ctx *c);
 
 /* The colour of a hit at p with outward normal n, seen along dir: ambient
- * plus Lambert diffuse from each light, shadow rays only when shadows are
- * on and the light faces the surface.  Returns the lights that reach the
- * point, light k as bit k mod 32. */
+ * plus Lambert diffuse from each light, and the material's Blinn-Phong
+ * highlight, shadow rays only when shadows are on and the light faces the
+ * surface (through transparent solids, attenuated).  Returns the lights
+ * that reach the point, light k as bit k mod 32. */
 uint32_t shade_hit(const vc_scene *s, csg_scratch *w, shade_ctx *c,
                    const csg_hit *hit, const double p[3], const double n[3],
                    const double dir[3], float rgb[3]);

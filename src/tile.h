@@ -32,6 +32,10 @@ typedef struct worker {
 	uint32_t *lit;       /* the lights reaching each point (shade_hit) */
 	uint8_t *side, *gen;
 	uint8_t *exact;      /* whether each point holds the exact hit */
+	uint64_t *sec;       /* what each point's first secondary rays saw
+	                        (sec_add); NULL when the scene casts none */
+	uint64_t optics_traced; /* interpolation points traced instead, for
+	                           what their neighbours' secondary rays saw */
 	size_t cap;
 	/* pruning: the tile's tree, its sub-tiles' trees in a pool, and the
 	 * scratch of prune_tree */

@@ -867,9 +867,10 @@ static void test_errors(void **state)
 		  VC_ERR_SYNTAX, 1, 1, "unsupported OpenSCAD construct "
 		  "'linear_extrude' with different x and y scales (curved sides)" },
 
-		{ "text(\"a\"); cube(1);\nsurface(file = \"x\"); text(\"b\");",
-		  VC_ERR_SYNTAX, 1, 1, "unsupported OpenSCAD construct 'text' "
-		  "(2 times); also 'surface' at 2:1" },
+		{ "text(\"a\", direction = \"ttb\"); cube(1);\nsurface(file = \"x\"); "
+		  "text(\"b\", direction = \"btt\");",
+		  VC_ERR_SYNTAX, 1, 1, "unsupported OpenSCAD construct 'text' with a "
+		  "vertical direction (2 times); also 'surface' at 2:1" },
 		{ "linear_extrude(height = 1) cube(1);", VC_ERR_SYNTAX, 1, 28,
 		  "cube: a 3D object inside linear_extrude" },
 		{ "rotate_extrude() square(2, center = true);", VC_ERR_RANGE, 1, 18,
@@ -893,7 +894,7 @@ static void test_errors(void **state)
 		  "[1, 0, 0], [1, 1, 0], [0, 1, 0], [0.5, 0.5, 1], [0.5, 0.5, 0.5]], "
 		  "faces = [[0, 1, 4], [1, 2, 5], [2, 3, 4], [3, 0, 4], [0, 3, 2, 1]]); }",
 		  VC_ERR_SYNTAX, 1, 37, "unsupported OpenSCAD construct 'polyhedron' "
-		  "that is not convex (a mesh primitive in the core is missing)" },
+		  "that is not closed (an edge of one face)" },
 
 		/* .scad sources */
 		{ "translate([1, 0, 0]) cube(1);", VC_ERR_SYNTAX, 1, 1,
@@ -1263,15 +1264,18 @@ static void test_skip(void **state)
 	(void)state;
 	warnings w;
 	vc_info in;
-	vc_scene *s = osc_warned("text(\"a\"); cube(1);\nsurface(file = \"x\"); "
-	                         "difference() { sphere(2); text(\"b\"); }", 1, &w);
+	vc_scene *s = osc_warned("text(\"a\", direction = \"ttb\"); cube(1);\n"
+	                         "surface(file = \"x\"); difference() { sphere(2); "
+	                         "text(\"b\", direction = \"btt\"); }", 1, &w);
 	info_of(s, &in);
 	assert_int_equal(in.objects, 2);
 	assert_int_equal(in.spheres, 1);
 	assert_string_equal(w.text,
-	    "w.csg:1:1: skipped unsupported OpenSCAD construct 'text'\n"
+	    "w.csg:1:1: skipped unsupported OpenSCAD construct 'text' with a "
+	    "vertical direction\n"
 	    "w.csg:2:1: skipped unsupported OpenSCAD construct 'surface'\n"
-	    "w.csg:2:48: skipped unsupported OpenSCAD construct 'text'\n");
+	    "w.csg:2:48: skipped unsupported OpenSCAD construct 'text' with a "
+	    "vertical direction\n");
 	vc_scene_destroy(s);
 
 	s = osc_warned("multmatrix([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 0, 0], "
@@ -1444,6 +1448,52 @@ static vc_scene *load_beside(const char *name, const char *text, vc_status want,
 	return s;
 }
 
+#define L_POINTS "[[0, 0, 0], [4, 0, 0], [4, 1, 0], [1, 1, 0], [1, 3, 0], " \
+	"[0, 3, 0], [0, 0, 2], [4, 0, 2], [4, 1, 2], [1, 1, 2], [1, 3, 2], [0, 3, 2]]"
+
+/* A polyhedron of n x n unit squares of heights 5 to 8 (each split into
+ * two triangles) over a flat bottom at 0, closed by its four sides: not
+ * convex; the caller frees the text. */
+static char *terrain(int n)
+{
+	size_t size = 64 * (size_t)(n + 1) * (size_t)(n + 1) * 8, len = 0;
+	char *t = malloc(size);
+	assert_non_null(t);
+	len += (size_t)snprintf(t + len, size - len, "polyhedron(points = [");
+	unsigned r = 12345;
+	for (int b = 0; b < 2; b++)
+		for (int i = 0; i <= n; i++)
+			for (int j = 0; j <= n; j++) {
+				r = r * 1103515245u + 12345u;
+				len += (size_t)snprintf(t + len, size - len, "%s[%d, %d, %g]",
+				                        b || i || j ? ", " : "", i, j,
+				                        b ? 0.0 : 5 + (double)(r >> 16 & 1023) / 341);
+			}
+	len += (size_t)snprintf(t + len, size - len, "], faces = [");
+	const int base = (n + 1) * (n + 1);
+	for (int i = 0; i < n; i++)
+		for (int j = 0; j < n; j++) {
+			const int a = i * (n + 1) + j, b = a + n + 1, c = b + 1, d = a + 1;
+			len += (size_t)snprintf(t + len, size - len, "%s[%d, %d, %d], [%d, %d, %d], "
+			                        "[%d, %d, %d], [%d, %d, %d]", i || j ? ", " : "",
+			                        a, c, b, a, d, c, base + a, base + b, base + c,
+			                        base + a, base + c, base + d);
+		}
+	for (int k = 0; k < 4 * n; k++) {  /* the rim, once round */
+		int p[2];
+		for (int e = 0; e < 2; e++) {
+			const int q = (k + e) % (4 * n);
+			const int i = q < n ? q : q < 2 * n ? n : q < 3 * n ? 3 * n - q : 0;
+			const int j = q < n ? 0 : q < 2 * n ? q - n : q < 3 * n ? n : 4 * n - q;
+			p[e] = i * (n + 1) + j;
+		}
+		len += (size_t)snprintf(t + len, size - len, ", [%d, %d, %d, %d]", p[0],
+		                        p[1], base + p[1], base + p[0]);
+	}
+	snprintf(t + len, size - len, "]);");
+	return t;
+}
+
 /* mesh.scad: the pyramid (its base and four sides through the apex, in
  * its box), the box of the STL and the box of the OFF; the STL cube with
  * a hole is refused, and a DXF outline. */
@@ -1464,16 +1514,99 @@ static void test_mesh(void **state)
 	compare_built(m, t, 0, "mesh");
 	vc_scene_destroy(m);
 	vc_scene_destroy(t);
-	vc_scene_destroy(load_beside("h.csg", "import(file = \"holed.stl\");",
-	                             VC_ERR_SYNTAX, "unsupported OpenSCAD construct "
-	                             "'import' that is not convex (a mesh primitive "
-	                             "in the core is missing)"));
+	/* holed.stl, not convex: the cube 0..10 less OpenSCAD's octagonal
+	 * cylinder of radius 2 about its z edge (corners (2, 0), (1.41421,
+	 * 1.41421), (0, 2), as the STL writes them) */
+	m = load_beside("h.csg", "import(file = \"holed.stl\");", VC_OK, NULL);
+	t = vc_scene_new();
+	assert_non_null(t);
+	const double q0[3] = { 2, 0, 0 }, q1[3] = { 1.41421, 1.41421, 0 };
+	const double q2[3] = { 0, 2, 0 }, up0[3] = { 2, 0, 1 }, up1[3] = { 1.41421, 1.41421, 1 };
+	const double o[3] = { 0, 0, 0 };
+	vc_solid hole[3] = { plane3(t, q0, q1, up0, o), plane3(t, q1, q2, up1, o),
+	                     box(t, -1, -1, -1, 3, 3, 11) };
+	assert_int_equal(vc_object(t, op2(t, VC_DIFFERENCE, box(t, 0, 0, 0, 10, 10, 10),
+	                                  meet(t, hole, 3)), VC_NO_MATERIAL), VC_OK);
+	compare_built(m, t, 0, "holed.stl");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
+	/* an L-shaped prism as a polyhedron, faces wound as OpenSCAD winds
+	 * them: two convex cells, against two boxes */
+	m = osc("polyhedron(points = " L_POINTS ", faces = [[5, 4, 3, 2, 1, 0], [6, 7, 8, 9, "
+	        "10, 11], [0, 1, 7, 6], [1, 2, 8, 7], [2, 3, 9, 8], [3, 4, 10, 9], "
+	        "[4, 5, 11, 10], [5, 0, 6, 11]]);");
+	t = vc_scene_new();
+	assert_non_null(t);
+	assert_int_equal(vc_object(t, op2(t, VC_UNION, box(t, 0, 0, 0, 4, 1, 2),
+	                                  box(t, 0, 1, 0, 1, 3, 2)), VC_NO_MATERIAL), VC_OK);
+	compare_built(m, t, 0, "L polyhedron");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
+	/* a mesh too big for its cells is refused at once: a closed terrain
+	 * of 50 x 50 squares of uneven heights */
+	char *big = terrain(50);
+	vc_scene_destroy(load_beside("big.csg", big, VC_ERR_SYNTAX,
+	                             "unsupported OpenSCAD construct 'polyhedron' "
+	                             "that would take more than 30000 half-spaces as "
+	                             "convex cells"));
+	free(big);
+	big = terrain(6);  /* and a small one renders, as its columns */
+	m = load_beside("big.csg", big, VC_OK, NULL);
+	free(big);
+	vc_info in6;
+	info_of(m, &in6);
+	assert_true(in6.primitives > 36);
+	vc_scene_destroy(m);
+	/* the L with one face turned, and without one */
+	vc_scene_destroy(load_beside("h.csg", "polyhedron(points = " L_POINTS ", "
+	        "faces = [[5, 4, 3, 2, 1, 0], [6, 7, 8, 9, 10, 11], [6, 7, 1, 0], "
+	        "[1, 2, 8, 7], [2, 3, 9, 8], [3, 4, 10, 9], [4, 5, 11, 10], "
+	        "[5, 0, 6, 11]]);", VC_ERR_SYNTAX,
+	        "unsupported OpenSCAD construct 'polyhedron' whose faces do not "
+	        "wind alike (an edge both faces run the same way)"));
+	vc_scene_destroy(load_beside("h.csg", "polyhedron(points = " L_POINTS ", "
+	        "faces = [[5, 4, 3, 2, 1, 0], [6, 7, 8, 9, 10, 11], [0, 1, 7, 6], "
+	        "[1, 2, 8, 7], [2, 3, 9, 8], [3, 4, 10, 9], [4, 5, 11, 10]]);",
+	        VC_ERR_SYNTAX, "unsupported OpenSCAD construct 'polyhedron' that "
+	        "is not closed (an edge of one face)"));
 	vc_scene_destroy(load_beside("h.csg", "import(file = \"a.svg\");",
 	                             VC_ERR_SYNTAX, "unsupported OpenSCAD construct "
 	                             "'import' of a file other than STL, OFF or DXF "
 	                             "(an SVG outline)"));
 	vc_scene_destroy(load_beside("h.csg", "import(file = \"missing.stl\");",
 	                             VC_ERR_IO, NULL));
+}
+
+/* text.scad: text() of DejaVu Sans, regular and bold, with curves
+ * (16 fragments: 3 pieces a curve), holes (e, o, 8, B), alignments and
+ * spacing, against OpenSCAD's own polygons of the same text (text.dxf,
+ * its DXF export of text2d.scad), extruded alike.  OpenSCAD hints the
+ * outline and vecino does not (text.c): points differ by up to 0.03 of
+ * the size 8 or 10, hence the depth tolerance; a few silhouette rays
+ * may differ. */
+static void test_text(void **state)
+{
+	(void)state;
+	vc_scene *m = load_beside("text.csg", NULL, VC_OK, NULL);
+	vc_scene *t = load_beside("t.csg", "linear_extrude(height = 2) "
+	                          "import(file = \"text.dxf\");", VC_OK, NULL);
+	compare_rays_ids(m, t, 5e-4, 8, 0, "text");
+	vc_info a, b;
+	info_of(m, &a);
+	info_of(t, &b);
+	for (int i = 0; i < 3; i++)  /* the same frame, to the DXF's digits */
+		assert_true(fabs(a.target[i] - b.target[i]) < 0.03);
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
+	/* no glyphs, no solid; a vertical direction is refused */
+	vc_scene_destroy(load_beside("t.csg", "linear_extrude(height = 1) "
+	                             "text(text = \"\"); cube(1);", VC_OK, NULL));
+	vc_scene_destroy(load_beside("t.csg", "linear_extrude(height = 1) "
+	                             "text(text = \"ab\", direction = \"ttb\");",
+	                             VC_ERR_SYNTAX, "unsupported OpenSCAD construct "
+	                             "'text' with a vertical direction"));
+	vc_scene_destroy(load_beside("t.csg", "text(text = 3);", VC_ERR_SYNTAX,
+	                             "text: 'text' must be a string near '3'"));
 }
 
 /* dxf.scad: outline.dxf's layer L, an L missing its last side (closed by
@@ -1554,6 +1687,7 @@ int main(void)
 		cmocka_unit_test(test_hull),
 		cmocka_unit_test(test_mesh),
 		cmocka_unit_test(test_dxf),
+		cmocka_unit_test(test_text),
 		cmocka_unit_test(test_twist),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);

@@ -122,7 +122,8 @@ int osc_construct(const osc_node *nd)
 		{ "polygon", K_POLYGON }, { "linear_extrude", K_LINEAR_EXTRUDE },
 		{ "rotate_extrude", K_ROTATE_EXTRUDE }, { "hull", K_HULL },
 		{ "minkowski", K_MINKOWSKI }, { "offset", K_OFFSET },
-		{ "polyhedron", K_POLYHEDRON }, { "import", K_IMPORT }
+		{ "polyhedron", K_POLYHEDRON }, { "import", K_IMPORT },
+		{ "text", K_TEXT }
 	};
 	for (size_t i = 0; i < sizeof c / sizeof c[0]; i++)
 		if (nd->len == strlen(c[i].name)

@@ -415,7 +415,7 @@ static NOINLINE vc_status enter(osc_parser *P, int32_t ni, int *open)
 	const int solid = kind == K_SPHERE || kind == K_CUBE || kind == K_CYLINDER
 	                  || kind == K_POLYHEDRON || (kind == K_IMPORT && !dxf);
 	const int shape = kind == K_CIRCLE || kind == K_SQUARE || kind == K_POLYGON
-	                  || dxf;
+	                  || kind == K_TEXT || dxf;
 	if ((solid || shape) && nd->child >= 0)
 		return no_children(P, nd);
 	if (solid && P->ext.ni >= 0)
@@ -431,7 +431,8 @@ static NOINLINE vc_status enter(osc_parser *P, int32_t ni, int *open)
 	case K_CYLINDER:   return build_cylinder(P, nd);
 	case K_CIRCLE:
 	case K_SQUARE:
-	case K_POLYGON:    return osc_build_shape(P, ni);
+	case K_POLYGON:
+	case K_TEXT:       return osc_build_shape(P, ni);
 	case K_HULL:
 	case K_MINKOWSKI:
 	case K_OFFSET:     return osc_build_hull(P, ni);

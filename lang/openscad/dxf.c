@@ -310,7 +310,7 @@ vc_status osc_build_dxf(osc_parser *P, const osc_node *nd)
 			lo[c] = fmin(lo[c], xy[2 * i + c]), hi[c] = fmax(hi[c], xy[2 * i + c]);
 		}
 	if (st == VC_OK)
-		st = osc_loops_shape(P, nd, xy, count, nloops, lo, hi);
+		st = osc_loops_shape(P, nd, xy, count, NULL, nloops, lo, hi);
 	free(g.s);
 	free(xy);
 	free(count);

@@ -1,10 +1,9 @@
 /*
  * mesh.c - polyhedron() and import() of STL or OFF meshes: their points
  * and faces, and, for a closed convex mesh, its solid, the intersection
- * of its face planes (polytope.c).  A mesh that is not convex needs a
- * primitive of its own (a planar polyhedral solid with an inclusion test
- * of its own) that the core does not have: it is refused.  DXF and SVG
- * outlines are refused too.
+ * of its face planes (polytope.c); for a closed mesh that is not convex,
+ * a union of convex cells (faces.c, cells.c).  SVG outlines are
+ * refused.
  */
 #include <ctype.h>
 #include <math.h>
@@ -297,16 +296,23 @@ static int convex(const mesh *m)
 	return 1;
 }
 
+/* A polyhedron or imported mesh into m; *refused when it cannot be
+ * read. */
+static vc_status read_mesh(osc_parser *P, int32_t ni, mesh *m, int *refused)
+{
+	*refused = 0;
+	return osc_construct(&P->node[ni]) == K_POLYHEDRON
+	     ? read_polyhedron(P, &P->node[ni], m)
+	     : read_import(P, ni, m, refused);
+}
+
 /* The points of a polyhedron or imported mesh (caller frees *out);
  * *refused when it cannot be read. */
 vc_status osc_mesh_points(osc_parser *P, int32_t ni, double **out,
                           size_t *n, int *convex_out, int *refused)
 {
 	mesh m = { NULL, 0, 0, NULL, 0, 0 };
-	*refused = 0;
-	vc_status st = osc_construct(&P->node[ni]) == K_POLYHEDRON
-	             ? read_polyhedron(P, &P->node[ni], &m)
-	             : read_import(P, ni, &m, refused);
+	vc_status st = read_mesh(P, ni, &m, refused);
 	*convex_out = st == VC_OK && convex(&m);
 	free(m.f);
 	*out = m.p;
@@ -319,43 +325,68 @@ vc_status osc_mesh_points(osc_parser *P, int32_t ni, double **out,
 	return st;
 }
 
-/* polyhedron or import: a convex mesh as its hull's planes; another is
- * refused (it needs a planar polyhedral primitive in the core). */
+/* A mesh that is not convex: welded, checked closed, and cut into
+ * convex cells; what is no closed solid, or too big, is refused. */
+static vc_status nonconvex(osc_parser *P, int32_t ni, mesh *m, vc_solid *out)
+{
+	const osc_node *nd = &P->node[ni];
+	int32_t *faces;
+	size_t nfaces;
+	const char *why;
+	double bad[6];
+	*out = NOTHING;
+	if (!osc_mesh_faces(m->p, &m->np, m->f, m->nf, &faces, &nfaces, &why, bad))
+		return osc_no_memory(P);
+	if (why) {
+		osc_warn(P, nd->line, nd->col, NAMEF ": the edge from (%g, %g, %g) "
+		         "to (%g, %g, %g) makes the mesh no closed solid", NAMEA(nd),
+		         bad[0], bad[1], bad[2], bad[3], bad[4], bad[5]);
+		return osc_refuse(P, ni, why);
+	}
+	int big;
+	vc_status st = osc_mesh_cells(P, nd, m->p, m->np, faces, nfaces, out, &big);
+	free(faces);
+	if (st == VC_OK && big)
+		st = osc_refuse(P, ni, "that would take more than 30000 half-spaces "
+		                "as convex cells");
+	return st;
+}
+
+/* polyhedron or import: a convex mesh as its hull's planes, another as
+ * a union of convex cells. */
 vc_status osc_build_mesh(osc_parser *P, int32_t ni)
 {
 	const osc_node *nd = &P->node[ni];
-	double *p, lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
-	size_t n;
-	int cvx, refused;
+	double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
+	mesh m = { NULL, 0, 0, NULL, 0, 0 };
+	int refused;
 	P->has = 0;
 	P->result = NOTHING;
 	osc_box_empty(&P->resbox);
-	vc_status st = osc_mesh_points(P, ni, &p, &n, &cvx, &refused);
-	if (st != VC_OK || refused || n == 0) {
-		free(p);
-		return st;
+	vc_status st = read_mesh(P, ni, &m, &refused);
+	if (st != VC_OK || refused || m.np == 0)
+		goto done;
+	if (m.np > OSC_MAXMESH) {
+		st = osc_refuse(P, ni, "of more than 60000 points");
+		goto done;
 	}
-	if (n > OSC_MAXMESH) {
-		free(p);
-		return osc_refuse(P, ni, "of more than 6000 vertices");
-	}
-	if (!cvx) {
-		free(p);
-		return osc_refuse(P, ni, "that is not convex (a mesh primitive in the "
-		                  "core is missing)");
-	}
-	for (size_t i = 0; i < n; i++)
+	for (size_t i = 0; i < m.np; i++)
 		for (int c = 0; c < 3; c++)
-			lo[c] = fmin(lo[c], p[3 * i + c]), hi[c] = fmax(hi[c], p[3 * i + c]);
+			lo[c] = fmin(lo[c], m.p[3 * i + c]), hi[c] = fmax(hi[c], m.p[3 * i + c]);
 	vc_solid s = NOTHING;
 	const size_t nref = P->nrefused;
-	if (!P->ghost)
-		st = osc_convex_solid(P, nd, p, (int32_t)(n < INT32_MAX ? n : INT32_MAX), &s);
-	free(p);
+	/* a convex mesh of many points is one cell of the partition */
+	if (!P->ghost && m.np <= 3 * OSC_MAXHULL && convex(&m))
+		st = osc_convex_solid(P, nd, m.p, (int32_t)(m.np < INT32_MAX ? m.np : INT32_MAX), &s);
+	else if (!P->ghost)
+		st = nonconvex(P, ni, &m, &s);
 	if (st != VC_OK || P->nrefused != nref || (!P->ghost && s == NOTHING))
-		return st;
+		goto done;
 	P->has = 1;
 	P->result = s;
 	osc_frame_box(P, lo, hi, &P->resbox);
-	return VC_OK;
+done:
+	free(m.p);
+	free(m.f);
+	return st;
 }

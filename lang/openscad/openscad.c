@@ -97,6 +97,7 @@ VC_API vc_status vc_scene_parse_openscad_v2(vc_scene *scene, const char *text,
 	free(P.refused);
 	free(P.pt);
 	free(P.piece);
+	osc_text_free(&P);
 	return st;
 }
 

@@ -25,8 +25,15 @@
  *               and which exact solid they make
  *   polytope.c  convex hulls of points from planes, grown by a ball or a
  *               disc (rounded boxes), and capsules
- *   mesh.c      polyhedron and import of STL and OFF: convex meshes
+ *   mesh.c      polyhedron and import of STL and OFF: their points and
+ *               faces, and the solid of a convex or a non-convex mesh
+ *   faces.c     a mesh welded, checked closed, turned outward, its faces
+ *               flat and convex
+ *   cells.c     a closed mesh as a union of convex cells (a binary space
+ *               partition by its face planes)
  *   dxf.c       import of DXF outlines as 2D shapes
+ *   text.c      text(): glyph outlines (FreeType, fontconfig) as 2D
+ *               shapes, polygonized as OpenSCAD does
  *   frame.c     boxes, world matrices, what OpenSCAD's preview frames,
  *               and the default camera from it
  */
@@ -42,9 +49,11 @@
 
 #define OSC_MAXDEPTH 20000                  /* nested calls; nested vectors */
 #define OSC_MAXINPUT ((size_t)256 << 20)    /* bytes of text */
-#define OSC_MAXPARAM 8                      /* parameters of a construct */
+#define OSC_MAXPARAM 9                      /* parameters of a construct */
 #define OSC_MAXHULL 200                     /* distinct vertices of a hull */
-#define OSC_MAXMESH 6000                    /* vertices of a mesh, as read */
+#define OSC_MAXMESH 60000                   /* points of a mesh, as read */
+#define OSC_MAXCELLS 30000                  /* half-spaces of a mesh's cells */
+#define OSC_MAXCELLDEPTH 1000               /* planes on a path to a cell */
 
 #if defined(__GNUC__)
 #define NOINLINE __attribute__((noinline))
@@ -215,6 +224,7 @@ typedef struct osc_parser {
 	osc_box tbox;                 /* the box of its twisted slices */
 	double *pt; size_t npt, ptsize;  /* 2D points (x, y pairs): polygons */
 	struct osc_piece *piece; size_t npiece, piecesize;  /* shape2d.c */
+	struct osc_fonts *fonts;      /* text.c: FreeType, fontconfig, faces */
 } osc_parser;
 
 /* What a .scad source instead of a CSG export is told. */
@@ -224,7 +234,7 @@ typedef struct osc_parser {
 enum { K_SPHERE, K_CUBE, K_CYLINDER, K_MULTMATRIX, K_COLOR, K_UNION,
        K_DIFFERENCE, K_INTERSECTION, K_RENDER, K_CIRCLE, K_SQUARE,
        K_POLYGON, K_LINEAR_EXTRUDE, K_ROTATE_EXTRUDE, K_HULL, K_MINKOWSKI,
-       K_OFFSET, K_POLYHEDRON, K_IMPORT, K_OTHER };
+       K_OFFSET, K_POLYHEDRON, K_IMPORT, K_TEXT, K_OTHER };
 
 /* The parameters of a construct: names in order, the first npos of them
  * also positional. */
@@ -352,10 +362,11 @@ void osc_sphere_points(double r, int n, double *out);
 /* circle, square, polygon: built inside an extrusion. */
 vc_status osc_build_shape(osc_parser *P, int32_t ni);
 /* Closed loops (count[k] points each, in xy) of the node's frame as its
- * shape, filled even-odd; lo..hi their box. */
+ * shape, filled even-odd among the loops of one group (group[k]; NULL:
+ * all one), the groups united; lo..hi their box. */
 vc_status osc_loops_shape(osc_parser *P, const osc_node *nd, const double *xy,
-                          const int32_t *count, int32_t nloops,
-                          const double lo[2], const double hi[2]);
+                          const int32_t *count, const int32_t *group,
+                          int32_t nloops, const double lo[2], const double hi[2]);
 /* square's corners lo..hi. */
 vc_status osc_square_args(osc_parser *P, const osc_node *nd, double lo[2],
                           double hi[2]);
@@ -421,12 +432,40 @@ vc_status osc_mesh_points(osc_parser *P, int32_t ni, double **out, size_t *n,
 vc_status osc_read_beside(osc_parser *P, const osc_node *nd, int32_t vi,
                           char **text, size_t *len);
 
+/* ---- faces.c ---------------------------------------------------------- */
+
+/* The mesh's *np points welded in place (*np becomes their count) and
+ * its nf face ints (each face a count, then indices) rewritten as flat
+ * convex faces over them, wound outward, into *out (caller frees).
+ * *why: what makes the mesh no solid (not closed, not manifold), with
+ * the ends of the edge at fault in bad; 0 when memory is short. */
+int osc_mesh_faces(double *p, size_t *np, const int32_t *f, size_t nf,
+                   int32_t **out, size_t *nout, const char **why,
+                   double bad[6]);
+/* Newell's normal (not unit) of the k points p[idx[j]] of a loop. */
+void osc_newell(const double *p, const int32_t *idx, int32_t k, double n[3]);
+
+/* ---- cells.c ---------------------------------------------------------- */
+
+/* Those faces' solid as a union of convex cells; *big, and nothing
+ * built, when it needs more than OSC_MAXCELLS half-spaces. */
+vc_status osc_mesh_cells(osc_parser *P, const osc_node *nd, const double *p,
+                         size_t np, const int32_t *f, size_t nf, vc_solid *out,
+                         int *big);
+
 /* ---- dxf.c ------------------------------------------------------------ */
 
 /* Whether the import node reads a DXF outline (a 2D shape). */
 int osc_import_2d(const osc_parser *P, const osc_node *nd);
 /* That outline as the node's shape. */
 vc_status osc_build_dxf(osc_parser *P, const osc_node *nd);
+
+/* ---- text.c ----------------------------------------------------------- */
+
+/* text(): its glyphs' loops as the node's shape. */
+vc_status osc_build_text(osc_parser *P, int32_t ni);
+/* The fonts the parse loaded, closed. */
+void osc_text_free(osc_parser *P);
 
 /* ---- hull.c ----------------------------------------------------------- */
 

@@ -279,17 +279,20 @@ static int inside(const double *p, int32_t n, const double *q)
 	return in;
 }
 
-/* A path: its points at P->pt + 2 off, and how many paths hold it. */
+/* A path: its points at P->pt + 2 off, how many paths of its group
+ * hold it, and the group (a glyph of a text; paths of different groups
+ * are united, not filled together). */
 typedef struct path {
 	size_t off;
 	int32_t n;
 	int depth;
 	vc_solid solid;
+	int32_t group;
 } path;
 
 /* The region of npath paths (counter-clockwise, deduplicated, each
- * with area) filled even-odd: the union of each path at an even depth
- * minus the paths one deeper inside it. */
+ * with area) filled even-odd within each group: the union of each path
+ * at an even depth minus the paths of its group one deeper inside it. */
 static vc_status region_solid(osc_parser *P, const osc_node *nd, path *pa,
                               int32_t npath, vc_solid *out)
 {
@@ -297,8 +300,8 @@ static vc_status region_solid(osc_parser *P, const osc_node *nd, path *pa,
 	for (int32_t i = 0; i < npath; i++) {
 		pa[i].depth = 0;
 		for (int32_t j = 0; j < npath; j++)
-			if (j != i && inside(P->pt + 2 * pa[j].off, pa[j].n,
-			                     P->pt + 2 * pa[i].off))
+			if (j != i && pa[j].group == pa[i].group
+			    && inside(P->pt + 2 * pa[j].off, pa[j].n, P->pt + 2 * pa[i].off))
 				pa[i].depth++;
 	}
 	for (int32_t i = 0; i < npath && st == VC_OK; i++)
@@ -315,7 +318,7 @@ static vc_status region_solid(osc_parser *P, const osc_node *nd, path *pa,
 		kids[nk++] = pa[i].solid;
 		for (int32_t j = 0; j < npath; j++)
 			if (pa[j].depth == pa[i].depth + 1 && pa[j].solid != NOTHING
-			    && inside(P->pt + 2 * pa[i].off, pa[i].n, P->pt + 2 * pa[j].off))
+			    && pa[j].group == pa[i].group && inside(P->pt + 2 * pa[i].off, pa[i].n, P->pt + 2 * pa[j].off))
 				kids[nk++] = pa[j].solid;
 		vc_solid s = kids[0];
 		if (nk > 1 && (st = vc_csg_n(P->scene, VC_DIFFERENCE, kids, nk, &s)) != VC_OK)
@@ -368,7 +371,7 @@ static void shape_result(osc_parser *P, vc_solid s, const double lo[2],
 static vc_status convex_result(osc_parser *P, const osc_node *nd, size_t off,
                                const double lo[2], const double hi[2])
 {
-	path pa = { off, 0, 0, NOTHING };
+	path pa = { off, 0, 0, NOTHING, 0 };
 	vc_solid s = NOTHING;
 	vc_status st = VC_OK;
 	if (!P->ghost && close_path(P, &pa))
@@ -516,6 +519,7 @@ static vc_status build_polygon(osc_parser *P, const osc_node *nd)
 			break;
 		}
 		pa[got].off = P->npt;
+		pa[got].group = 0;
 		int32_t ie = iv ? iv->first : -1;
 		for (int32_t i = 0; i < n; i++) {
 			int32_t j = i;
@@ -557,8 +561,8 @@ static vc_status build_polygon(osc_parser *P, const osc_node *nd)
  * each, one after the other in xy) as a shape filled even-odd, the
  * node's result; its box is lo..hi of that frame. */
 vc_status osc_loops_shape(osc_parser *P, const osc_node *nd, const double *xy,
-                          const int32_t *count, int32_t nloops,
-                          const double lo[2], const double hi[2])
+                          const int32_t *count, const int32_t *group,
+                          int32_t nloops, const double lo[2], const double hi[2])
 {
 	path *pa = malloc(((size_t)nloops + 1) * sizeof *pa);
 	if (!pa)
@@ -572,6 +576,7 @@ vc_status osc_loops_shape(osc_parser *P, const osc_node *nd, const double *xy,
 			break;
 		}
 		pa[got].off = P->npt;
+		pa[got].group = group ? group[k] : 0;
 		for (int32_t i = 0; i < count[k]; i++, xy += 2)
 			put(P, xy[0], xy[1]);
 		got += close_path(P, &pa[got]);
@@ -596,6 +601,7 @@ vc_status osc_build_shape(osc_parser *P, int32_t ni)
 	case K_CIRCLE: return build_circle(P, nd);
 	case K_SQUARE: return build_square(P, nd);
 	case K_IMPORT: return osc_build_dxf(P, nd);
+	case K_TEXT:   return osc_build_text(P, ni);
 	default:       return build_polygon(P, nd);
 	}
 }

@@ -31,6 +31,8 @@ VC_API vc_status vc_scene_parse(vc_scene *scene, const char *text, size_t len,
 	P.scene = scene;
 	P.file = file;
 	P.result = -1;
+	P.trace[0] = VC_DEFAULT_TRACE_DEPTH;
+	P.trace[1] = VC_DEFAULT_CUTOFF;
 	st = lex_init(&P.ls, text, len);
 	st = st != VC_OK ? parse_lex_failed(&P) : parse_scene(&P);
 	if (st == VC_OK && (st = vc_scene_compile(scene)) != VC_OK)

@@ -21,7 +21,7 @@
 #define PARSE_MAXDEPTH 20000                  /* nested solids */
 #define PARSE_MAXINPUT ((size_t)256 << 20)    /* bytes of scene text */
 #define PARSE_MAXPIXELS ((int64_t)1 << 30)
-#define NPARAMS_MAX 10                        /* numbers of a block_spec */
+#define NPARAMS_MAX 24                        /* numbers of a block_spec */
 
 #if defined(__GNUC__)
 #define NOINLINE __attribute__((noinline))
@@ -63,8 +63,8 @@ typedef struct block_param {
 /* What a block of keyword-value pairs accepts, and the defaults. */
 typedef struct block_spec {
 	int kind;                  /* the keyword opening the construct */
-	block_param param[5];      /* ended by tok 0 */
-	double defaults[10];       /* the values of all params, in order */
+	block_param param[12];     /* ended by tok 0 */
+	double defaults[NPARAMS_MAX]; /* the values of all params, in order */
 } block_spec;
 
 /* A CSG block being read: its keyword, where its children and items
@@ -77,7 +77,8 @@ typedef struct parse_open {
 } parse_open;
 
 /* The top-level settings that may be given once (P->setting_line). */
-enum { SET_IMAGE, SET_BACKGROUND, SET_AMBIENT, SET_SHADOWS, SET_CAMERA, NSET };
+enum { SET_IMAGE, SET_BACKGROUND, SET_AMBIENT, SET_SHADOWS, SET_CAMERA,
+       SET_MAX_DEPTH, SET_CUTOFF, NSET };
 
 typedef struct parser {
 	vc_scene *scene;
@@ -93,6 +94,7 @@ typedef struct parser {
 	size_t nopen, opensize;
 	name_table solids, materials;
 	int setting_line[NSET];     /* where each setting was given, or 0 */
+	double trace[2];            /* max_depth and cutoff as given so far */
 	int64_t objects;
 } parser;
 

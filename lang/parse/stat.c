@@ -17,9 +17,14 @@ static const block_spec spec_light = {
 	{ 0, 0, 0, 1, 1, 1 }
 };
 static const block_spec spec_material = {
-	TK_MATERIAL, { { TK_COLOR, 3 }, { TK_AMBIENT, 1 }, { TK_DIFFUSE, 1 } },
-	{ 0.8, 0.8, 0.8, 1, 1 }
+	TK_MATERIAL, { { TK_COLOR, 3 }, { TK_AMBIENT, 1 }, { TK_DIFFUSE, 1 },
+	               { TK_SPECULAR, 3 }, { TK_SHININESS, 1 },
+	               { TK_REFLECTION, 3 }, { TK_TRANSMISSION, 3 },
+	               { TK_IOR, 1 }, { TK_ABSORPTION, 3 }, { TK_FRESNEL, 0 } },
+	{ 0.8, 0.8, 0.8, 1, 1,  0, 0, 0, 50,  0, 0, 0,  0, 0, 0,  1,  0, 0, 0 }
 };
+/* the bit parse_block sets for fresnel, the last of spec_material */
+#define SEEN_FRESNEL (1u << 9)
 
 /* A setting given twice is an error; the first place is in the message. */
 static vc_status once(parser *P, int which)
@@ -153,8 +158,11 @@ static vc_status stat_light(parser *P)
 }
 
 /* material = "material" NAME "{" { "color" vec3 | "ambient" NUMBER
- *                                | "diffuse" NUMBER } "}" .
- * Defaults: color 0.8 0.8 0.8, ambient 1, diffuse 1. */
+ *            | "diffuse" NUMBER | "specular" vec3 | "shininess" NUMBER
+ *            | "reflection" vec3 | "transmission" vec3 | "ior" NUMBER
+ *            | "absorption" vec3 | "fresnel" } "}" .
+ * Defaults: color 0.8 0.8 0.8, ambient 1, diffuse 1, shininess 50, ior 1,
+ * the rest 0 (off). */
 static vc_status stat_material(parser *P)
 {
 	const int line = P->ls.t.line, col = P->ls.t.col;
@@ -180,8 +188,41 @@ static vc_status stat_material(parser *P)
 		return st;
 	if ((st = vc_material_new(P->scene, v, v[3], v[4], &m)) != VC_OK)
 		return parse_relay(P, st, line, col);
+	vc_optics o;
+	vc_optics_default(&o);
+	for (int i = 0; i < 3; i++) {
+		o.specular[i] = v[5 + i];
+		o.reflection[i] = v[9 + i];
+		o.transmission[i] = v[12 + i];
+		o.absorption[i] = v[16 + i];
+	}
+	o.shininess = v[8];
+	o.ior = v[15];
+	o.fresnel = (seen & SEEN_FRESNEL) != 0;
+	if ((st = vc_material_optics(P->scene, m, &o)) != VC_OK)
+		return parse_relay(P, st, line, col);
 	if (!names_add(&P->materials, name.text, name.len, m, name.line))
 		return parse_no_memory(P);
+	return VC_OK;
+}
+
+/* trace = "max_depth" NUMBER | "cutoff" NUMBER .  (secondary rays) */
+static vc_status stat_trace(parser *P)
+{
+	const int line = P->ls.t.line, col = P->ls.t.col;
+	int depth = P->ls.t.kind == TK_MAX_DEPTH;
+	double v = 0;
+	vc_status st;
+	if ((st = once(P, depth ? SET_MAX_DEPTH : SET_CUTOFF)) != VC_OK ||
+	    (st = parse_number(P, &v)) != VC_OK)
+		return st;
+	if (depth && !(v >= 0 && v <= VC_MAX_TRACE_DEPTH && v == floor(v)))
+		return parse_error(P, VC_ERR_RANGE, line, col,
+		                   "max_depth must be an integer from 0 to %d",
+		                   VC_MAX_TRACE_DEPTH);
+	P->trace[!depth] = v;
+	if ((st = vc_set_trace(P->scene, (int)P->trace[0], P->trace[1])) != VC_OK)
+		return parse_relay(P, st, line, col);
 	return VC_OK;
 }
 
@@ -239,7 +280,7 @@ static vc_status stat_object(parser *P)
 }
 
 /* statement = image | background | ambient | shadows | camera | light
- *           | material | soliddef | object . */
+ *           | material | trace | soliddef | object . */
 static vc_status statement(parser *P)
 {
 	switch (P->ls.t.kind) {
@@ -250,6 +291,8 @@ static vc_status statement(parser *P)
 	case TK_CAMERA:     return stat_camera(P);
 	case TK_LIGHT:      return stat_light(P);
 	case TK_MATERIAL:   return stat_material(P);
+	case TK_MAX_DEPTH:
+	case TK_CUTOFF:     return stat_trace(P);
 	case TK_SOLID:      return stat_solid(P);
 	case TK_OBJECT:     return stat_object(P);
 	default:            return parse_unexpected(P, TK_EOF, NULL, 0);

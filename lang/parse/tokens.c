@@ -131,7 +131,8 @@ int parse_is_stray(int kind)
 {
 	switch (kind) {
 	case TK_IMAGE: case TK_BACKGROUND: case TK_SHADOWS: case TK_CAMERA:
-	case TK_LIGHT: case TK_SOLID: case TK_OBJECT:
+	case TK_LIGHT: case TK_SOLID: case TK_OBJECT: case TK_MAX_DEPTH:
+	case TK_CUTOFF:
 		return 0;
 	default:
 		return is_word(kind);

@@ -49,6 +49,12 @@ static void print_stats(const vc_stats *st, int w, int h, double write_s)
 	fprintf(stderr, "  pixels            %llu\n", (unsigned long long)st->pixels);
 	fprintf(stderr, "  primary rays      %llu\n", (unsigned long long)st->rays);
 	fprintf(stderr, "  shadow rays       %llu\n", (unsigned long long)st->shadow_rays);
+	fprintf(stderr, "  secondary rays    %llu (%llu reflected, %llu refracted, "
+	        "%llu internally reflected)\n",
+	        (unsigned long long)st->secondary_rays,
+	        (unsigned long long)st->reflection_rays,
+	        (unsigned long long)st->refraction_rays,
+	        (unsigned long long)st->internal_reflection_rays);
 	fprintf(stderr, "  envelope tests    %llu (%.2f per pixel)\n",
 	        (unsigned long long)st->envelope_tests, st->envelope_tests / px);
 	fprintf(stderr, "  surface tests     %llu (%.2f per pixel)\n",
@@ -113,11 +119,19 @@ static const counter stats_counter[] = {
 	COUNTER(vc_stats, pixels),
 	COUNTER(vc_stats, rays),
 	COUNTER(vc_stats, shadow_rays),
+	COUNTER(vc_stats, secondary_rays),
+	COUNTER(vc_stats, reflection_rays),
+	COUNTER(vc_stats, refraction_rays),
+	COUNTER(vc_stats, internal_reflection_rays),
+	COUNTER(vc_stats, shadow_transmissions),
 	COUNTER(vc_stats, envelope_tests),
 	COUNTER(vc_stats, surface_tests),
 	COUNTER(vc_stats, shadow_surface_tests),
 	COUNTER(vc_stats, inclusion_tests),
 	COUNTER(vc_stats, retraces),
+	COUNTER(vc_stats, secondary_surface_tests),
+	COUNTER(vc_stats, optics_traced),
+	COUNTER(vc_stats, aov_buffers),
 };
 
 static const counter level_counter[] = {

@@ -19,7 +19,8 @@ FUZZ_RENDER_SECONDS ?= $(FUZZ_SECONDS)
 FUZZ_BUILD    := $(BUILD)/fuzz
 FUZZ_SAN      := -fsanitize=address,undefined -fno-sanitize-recover=all \
                  -fno-omit-frame-pointer
-FUZZ_CFLAGS   := $(WARN) -g -O1 -fopenmp $(FUZZ_SAN) $(EXR_CFLAGS) $(PNG_CFLAGS)
+FUZZ_CFLAGS   := $(WARN) -g -O1 -fopenmp $(FUZZ_SAN) $(EXR_CFLAGS) $(PNG_CFLAGS) \
+                 $(FONT_CFLAGS)
 FUZZ_LIB_OBJ  := $(LIB_SRC:%.c=$(FUZZ_BUILD)/obj/%.o)
 FUZZ_BIN      := $(FUZZ_BUILD)/fuzz_parse $(FUZZ_BUILD)/fuzz_openscad \
                  $(FUZZ_BUILD)/fuzz_render
@@ -37,7 +38,7 @@ $(FUZZ_BUILD)/obj/%.o: %.c
 $(FUZZ_BIN): $(FUZZ_BUILD)/%: tests/fuzz/%.c tests/fuzz/fuzz_text.h $(FUZZ_LIB_OBJ)
 	@mkdir -p $(dir $@)
 	$(FUZZ_CC) $(CPPFLAGS) $(FUZZ_CFLAGS) -fsanitize=fuzzer -o $@ $< \
-	    $(FUZZ_LIB_OBJ) -lOpenEXRCore-3_1 $(PNG_LIBS) $(ZLIB_LIBS) -lm
+	    $(FUZZ_LIB_OBJ) -lOpenEXRCore-3_1 $(PNG_LIBS) $(ZLIB_LIBS) $(FONT_LIBS) -lm
 
 fuzz: $(FUZZ_BIN)
 	@mkdir -p $(FUZZ_BUILD)/corpus-parse $(FUZZ_BUILD)/corpus-openscad \

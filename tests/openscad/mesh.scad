@@ -1,7 +1,6 @@
 // Meshes: a polyhedron (a square pyramid, OpenSCAD's example011),
 // imports of a box as STL and as OFF (convex: the planes of their
-// faces), and an STL cube with an octagonal hole (not convex: refused
-// until the core has a mesh primitive).
+// faces).  test_openscad.c imports holed.stl (not convex) by itself.
 polyhedron(points = [[10, 0, 0], [0, 10, 0], [-10, 0, 0], [0, -10, 0], [0, 0, 10]],
            faces = [[0, 1, 2, 3], [4, 1, 0], [4, 2, 1], [4, 3, 2], [4, 0, 3]]);
 translate([20, 0, 0]) import("cube.stl");

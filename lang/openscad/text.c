@@ -1,0 +1,413 @@
+/*
+ * text.c - text(): the glyph outlines of a font, polygonized as
+ * OpenSCAD 2021.01 polygonizes them, as 2D shapes (each glyph filled
+ * even-odd, the glyphs united) that the extrusions sweep like any
+ * polygon.  The font is found by fontconfig from OpenSCAD's font name
+ * ("Liberation Sans" when empty, "Name:style=Bold") and read by
+ * FreeType.
+ *
+ * OpenSCAD's measures (facts of its FreetypeRenderer, checked against
+ * its DXF export): the font is set to 1000 size points (26.6) at 100
+ * dpi, and the outline FreeType loads at that size is divided by 1000.
+ * Advances (unhinted, as HarfBuzz takes them from FreeType) and the
+ * grid-fitted boxes of the hinted glyphs that align the text are
+ * divided by 64 and 16 instead, 1024.  OpenSCAD loads the outline
+ * hinted; at that size the hinting moves a point by less than 1/300 of
+ * the size, and its DXF export of DejaVu Sans lies between the hinted
+ * and the unhinted outline, nearer the unhinted one, which is taken.  Each curve of the outline is cut into
+ * max(floor(n / 8 + 1), 2) straight pieces at equal steps of its
+ * parameter, n the fragments of a circle of radius size.  Kerning and
+ * shaping beyond one glyph per character are HarfBuzz's and are not
+ * done here; vertical directions are refused.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <ft2build.h>
+#include FT_FREETYPE_H
+#include FT_OUTLINE_H
+#include FT_ADVANCES_H
+#include <fontconfig/fontconfig.h>
+
+#include "osc.h"
+
+static const osc_params params_text = {
+	{ "text", "size", "font", "direction", "language", "script", "halign",
+	  "valign", "spacing" }, 9
+};
+
+/* The fonts a model has asked for, each loaded once. */
+typedef struct font {
+	char *name;
+	FT_Face face;        /* NULL: fontconfig found no scalable font */
+} font;
+
+typedef struct osc_fonts {
+	FT_Library ft;
+	FcConfig *fc;
+	font *f; size_t n, size;
+} osc_fonts;
+
+/* The outline being read: points in model units, loops of them, the
+ * glyph each loop is of. */
+typedef struct outline {
+	double *xy; size_t n, size;
+	int32_t *count, *group; size_t nloop, loopsize, groupsize;
+	double k, ox, oy;    /* font units to the model, the glyph's origin */
+	int segments;
+	double pen[2];       /* the last point, in font units */
+	int32_t glyph;
+	int nomem;
+} outline;
+
+static int add_point(outline *o, double u, double v)
+{
+	if (!lex_grow((void **)&o->xy, &o->size, 2 * (o->n + 1), sizeof *o->xy)) {
+		o->nomem = 1;
+		return 0;
+	}
+	o->xy[2 * o->n] = o->ox + o->k * u;
+	o->xy[2 * o->n + 1] = o->oy + o->k * v;
+	o->n++;
+	o->count[o->nloop - 1]++;
+	o->pen[0] = u, o->pen[1] = v;
+	return 1;
+}
+
+static int move_to(const FT_Vector *to, void *user)
+{
+	outline *o = user;
+	if (!lex_grow((void **)&o->count, &o->loopsize, o->nloop + 1, sizeof *o->count)
+	    || !lex_grow((void **)&o->group, &o->groupsize, o->nloop + 1, sizeof *o->group)) {
+		o->nomem = 1;
+		return 1;
+	}
+	o->count[o->nloop] = 0;
+	o->group[o->nloop++] = o->glyph;
+	return !add_point(o, (double)to->x, (double)to->y);
+}
+
+static int line_to(const FT_Vector *to, void *user)
+{
+	outline *o = user;
+	return o->nloop == 0 || !add_point(o, (double)to->x, (double)to->y);
+}
+
+/* A quadratic or cubic Bezier curve from the pen through the control
+ * points c (nc of them) to its end, cut into o->segments pieces. */
+static int curve(outline *o, const FT_Vector *const *c, int nc)
+{
+	if (o->nloop == 0)
+		return 1;
+	const double p0[2] = { o->pen[0], o->pen[1] };
+	for (int i = 1; i <= o->segments; i++) {
+		const double a = i * (1.0 / o->segments), b = 1 - a;
+		double x, y;
+		if (nc == 2) {
+			x = p0[0] * b * b + (double)c[0]->x * 2 * b * a + (double)c[1]->x * a * a;
+			y = p0[1] * b * b + (double)c[0]->y * 2 * b * a + (double)c[1]->y * a * a;
+		} else {
+			x = p0[0] * b * b * b + (double)c[0]->x * 3 * b * b * a
+			  + (double)c[1]->x * 3 * b * a * a + (double)c[2]->x * a * a * a;
+			y = p0[1] * b * b * b + (double)c[0]->y * 3 * b * b * a
+			  + (double)c[1]->y * 3 * b * a * a + (double)c[2]->y * a * a * a;
+		}
+		if (!add_point(o, x, y))
+			return 1;
+	}
+	return 0;
+}
+
+static int conic_to(const FT_Vector *c1, const FT_Vector *to, void *user)
+{
+	const FT_Vector *c[2] = { c1, to };
+	return curve(user, c, 2);
+}
+
+static int cubic_to(const FT_Vector *c1, const FT_Vector *c2,
+                    const FT_Vector *to, void *user)
+{
+	const FT_Vector *c[3] = { c1, c2, to };
+	return curve(user, c, 3);
+}
+
+void osc_text_free(osc_parser *P)
+{
+	osc_fonts *F = P->fonts;
+	if (!F)
+		return;
+	for (size_t i = 0; i < F->n; i++) {
+		if (F->f[i].face)
+			FT_Done_Face(F->f[i].face);
+		free(F->f[i].name);
+	}
+	free(F->f);
+	if (F->ft)
+		FT_Done_FreeType(F->ft);
+	if (F->fc)
+		FcConfigDestroy(F->fc);
+	free(F);
+	P->fonts = NULL;
+}
+
+/* The face of OpenSCAD font name (len bytes), loaded on first use;
+ * *face NULL when there is none. */
+static vc_status find_font(osc_parser *P, const osc_node *nd, const char *name,
+                           size_t len, FT_Face *face)
+{
+	*face = NULL;
+	if (!P->fonts) {
+		osc_fonts *F = calloc(1, sizeof *F);
+		if (!F)
+			return osc_no_memory(P);
+		P->fonts = F;
+		if (FT_Init_FreeType(&F->ft) != 0) {
+			F->ft = NULL;
+			return osc_error(P, VC_ERR_IO, nd->line, nd->col,
+			                 "text: FreeType cannot start");
+		}
+		if (!(F->fc = FcInitLoadConfigAndFonts()))
+			return osc_error(P, VC_ERR_IO, nd->line, nd->col,
+			                 "text: fontconfig cannot start");
+	}
+	osc_fonts *F = P->fonts;
+	if (!F->ft || !F->fc)
+		return osc_error(P, VC_ERR_IO, nd->line, nd->col,
+		                 "text: FreeType or fontconfig cannot start");
+	if (len == 0)
+		name = "Liberation Sans", len = strlen(name);
+	for (size_t i = 0; i < F->n; i++)
+		if (strlen(F->f[i].name) == len && memcmp(F->f[i].name, name, len) == 0) {
+			*face = F->f[i].face;
+			return VC_OK;
+		}
+	if (!lex_grow((void **)&F->f, &F->size, F->n + 1, sizeof *F->f))
+		return osc_no_memory(P);
+	font *f = &F->f[F->n];
+	if (!(f->name = malloc(len + 1)))
+		return osc_no_memory(P);
+	memcpy(f->name, name, len);
+	f->name[len] = '\0';
+	f->face = NULL;
+	F->n++;
+	FcPattern *pat = FcNameParse((const FcChar8 *)f->name);
+	if (!pat)
+		return VC_OK;
+	FcPatternAddBool(pat, FC_SCALABLE, FcTrue);
+	FcConfigSubstitute(F->fc, pat, FcMatchPattern);
+	FcDefaultSubstitute(pat);
+	FcResult res;
+	FcPattern *m = FcFontMatch(F->fc, pat, &res);
+	FcChar8 *file;
+	int index = 0;
+	if (m && FcPatternGetString(m, FC_FILE, 0, &file) == FcResultMatch) {
+		FcPatternGetInteger(m, FC_INDEX, 0, &index);
+		if (FT_New_Face(F->ft, (const char *)file, index, &f->face) != 0
+		    || !FT_IS_SCALABLE(f->face)) {
+			if (f->face)
+				FT_Done_Face(f->face);
+			f->face = NULL;
+		}
+	}
+	if (m)
+		FcPatternDestroy(m);
+	FcPatternDestroy(pat);
+	*face = f->face;
+	return VC_OK;
+}
+
+/* The string value's characters, its escapes undone (caller frees). */
+static char *unquote(const osc_value *v, size_t *len)
+{
+	char *s = malloc(v->len + 1);
+	size_t n = 0;
+	if (!s)
+		return NULL;
+	for (size_t i = 1; i + 1 < v->len; i++) {
+		char c = v->text[i];
+		if (c == '\\' && i + 2 < v->len) {
+			c = v->text[++i];
+			c = c == 'n' ? '\n' : c == 't' ? '\t' : c == 'r' ? '\r' : c;
+		}
+		s[n++] = c;
+	}
+	s[n] = '\0';
+	*len = n;
+	return s;
+}
+
+/* The next code point of UTF-8 text at *i (which moves past it), or -1
+ * for a malformed sequence. */
+static long utf8_next(const unsigned char *s, size_t len, size_t *i)
+{
+	const unsigned c = s[(*i)++];
+	const int more = c < 0x80 ? 0 : (c & 0xe0) == 0xc0 ? 1 : (c & 0xf0) == 0xe0 ? 2
+	               : (c & 0xf8) == 0xf0 ? 3 : -1;
+	if (more < 0)
+		return -1;
+	long cp = more == 0 ? (long)c : (long)(c & (0x3f >> more));
+	for (int k = 0; k < more; k++) {
+		if (*i >= len || (s[*i] & 0xc0) != 0x80)
+			return -1;
+		cp = cp << 6 | (s[(*i)++] & 0x3f);
+	}
+	return cp;
+}
+
+/* A string parameter (its text between the quotes), or "" when absent. */
+static vc_status string_arg(osc_parser *P, const osc_node *nd, int32_t vi,
+                            const char *pname, char **out, size_t *len)
+{
+	*out = NULL, *len = 0;
+	if (vi >= 0 && P->val[vi].kind != V_STRING)
+		return osc_bad_value(P, VC_ERR_SYNTAX, vi, nd, pname);
+	static const osc_value empty = { V_STRING, "\"\"", 2, 0, 0, 0, 0, 0, -1 };
+	if (!(*out = unquote(vi >= 0 ? &P->val[vi] : &empty, len)))
+		return osc_no_memory(P);
+	return VC_OK;
+}
+
+/* The glyphs of the text laid out along x, each its loops in o. */
+static vc_status lay_out(osc_parser *P, const osc_node *nd, FT_Face face,
+                         const char *text, size_t len, double size,
+                         double spacing, const char *halign,
+                         const char *valign, int rtl, outline *o)
+{
+	long *cp = malloc((len + 1) * sizeof *cp);
+	size_t ncp = 0;
+	if (!cp)
+		return osc_no_memory(P);
+	for (size_t i = 0; i < len; ) {
+		const long c = utf8_next((const unsigned char *)text, len, &i);
+		if (c < 0) {
+			free(cp);
+			osc_warn(P, nd->line, nd->col, "text: not UTF-8, left out");
+			return VC_OK;
+		}
+		cp[ncp++] = c;
+	}
+	if (rtl)  /* HarfBuzz lays right-to-left text out in visual order */
+		for (size_t a = 0, b = ncp ? ncp - 1 : 0; a < b; a++, b--) {
+			const long t = cp[a];
+			cp[a] = cp[b], cp[b] = t;
+		}
+	/* the first pass measures, at OpenSCAD's size: the advances (in 26.6,
+	 * unhinted, as HarfBuzz takes them from FreeType) and the box of the
+	 * hinted outline, grid-fitted */
+	double width = 0, ascend = 0, descend = 0;
+	double *adv = malloc((ncp + 1) * sizeof *adv);
+	if (!adv || FT_Set_Char_Size(face, 0, (FT_F26Dot6)(size * 1000), 100, 100) != 0) {
+		free(cp);
+		free(adv);
+		return adv ? osc_error(P, VC_ERR_RANGE, nd->line, nd->col,
+		                       "text: FreeType cannot take size %g", size)
+		           : osc_no_memory(P);
+	}
+	for (size_t i = 0; i < ncp; i++) {
+		const FT_UInt g = FT_Get_Char_Index(face, (FT_ULong)cp[i]);
+		FT_Fixed a16 = 0;
+		adv[i] = 0;
+		if (FT_Get_Advance(face, g, FT_LOAD_NO_HINTING, &a16) == 0)
+			adv[i] = (double)((a16 + 512) >> 10) / 1024 * spacing;
+		width += adv[i];
+		if (FT_Load_Glyph(face, g, FT_LOAD_DEFAULT) != 0
+		    || face->glyph->format != FT_GLYPH_FORMAT_OUTLINE)
+			continue;
+		FT_BBox b;
+		FT_Outline_Get_CBox(&face->glyph->outline, &b);
+		ascend = fmax(ascend, (double)((b.yMax + 63) & -64) / 1024);
+		descend = fmax(descend, -(double)(b.yMin & -64) / 1024);
+	}
+	double x = strcmp(halign, "right") == 0 ? -width
+	         : strcmp(halign, "center") == 0 ? -width / 2 : 0;
+	const double y = strcmp(valign, "top") == 0 ? -ascend
+	               : strcmp(valign, "center") == 0 ? descend / 2 - ascend / 2
+	               : strcmp(valign, "bottom") == 0 ? descend : 0;
+	FT_Outline_Funcs fn = { move_to, line_to, conic_to, cubic_to, 0, 0 };
+	o->k = 1.0 / 1000;  /* the outline's 26.6 units to the model */
+	for (size_t i = 0; i < ncp && !o->nomem; i++) {
+		if (FT_Load_Glyph(face, FT_Get_Char_Index(face, (FT_ULong)cp[i]),
+		                  FT_LOAD_NO_HINTING) != 0
+		    || face->glyph->format != FT_GLYPH_FORMAT_OUTLINE)
+			continue;
+		o->ox = x, o->oy = y;
+		o->glyph = (int32_t)i;
+		FT_Outline_Decompose(&face->glyph->outline, &fn, o);
+		x += adv[i];
+	}
+	free(cp);
+	free(adv);
+	return o->nomem ? osc_no_memory(P) : VC_OK;
+}
+
+vc_status osc_build_text(osc_parser *P, int32_t ni)
+{
+	const osc_node *nd = &P->node[ni];
+	int32_t v[OSC_MAXPARAM];
+	vc_status st;
+	P->has = 0;
+	P->result = NOTHING;
+	osc_box_empty(&P->resbox);
+	if ((st = osc_bind(P, nd, &params_text, v)) != VC_OK)
+		return st;
+	double size = 10, spacing = 1;
+	if ((st = osc_get_number(P, nd, "size", v[1], &size)) != VC_OK
+	    || (st = osc_get_number(P, nd, "spacing", v[8], &spacing)) != VC_OK)
+		return st;
+	if (!(size > 0 && size < 1e12) || !(fabs(spacing) < 1e12))
+		return osc_error(P, VC_ERR_RANGE, nd->line, nd->col,
+		                 "text: size must be > 0 and spacing finite");
+	char *s[5] = { NULL, NULL, NULL, NULL, NULL };
+	size_t len[5];
+	static const int which[5] = { 0, 2, 3, 6, 7 };
+	static const char *const what[5] = {
+		"'text' must be a string", "'font' must be a string",
+		"'direction' must be a string", "'halign' must be a string",
+		"'valign' must be a string"
+	};
+	for (int i = 0; i < 5 && st == VC_OK; i++)
+		st = string_arg(P, nd, v[which[i]], what[i], &s[i], &len[i]);
+	const char *dir = s[2] ? s[2] : "";
+	if (st == VC_OK && strcmp(dir, "") != 0 && strcmp(dir, "ltr") != 0
+	    && strcmp(dir, "rtl") != 0) {
+		st = osc_refuse(P, ni, "with a vertical direction");
+		goto done;
+	}
+	for (int i = 3; i < 5 && st == VC_OK; i++) {
+		static const char *const ok[2][5] = { { "", "left", "right", "center", NULL },
+		                                      { "", "baseline", "top", "center", "bottom" } };
+		int j = 0;
+		while (j < 5 && ok[i - 3][j] && strcmp(ok[i - 3][j], s[i]) != 0)
+			j++;
+		if (j == 5 || !ok[i - 3][j])
+			osc_warn(P, nd->line, nd->col, "text: unknown %s '%s', taken as %s",
+			         i == 3 ? "halign" : "valign", s[i], i == 3 ? "left" : "baseline");
+	}
+	FT_Face face = NULL;
+	if (st == VC_OK && len[0] > 0
+	    && (st = find_font(P, nd, s[1], len[1], &face)) == VC_OK && !face)
+		st = osc_error(P, VC_ERR_IO, nd->line, nd->col,
+		               "text: no scalable font matches '%s'", len[1] ? s[1] : "Liberation Sans");
+	outline o;
+	memset(&o, 0, sizeof o);
+	const int n = osc_fragments(P, nd, size);
+	o.segments = (int)fmax(floor(n / 8.0 + 1), 2);
+	if (st == VC_OK && face)
+		st = lay_out(P, nd, face, s[0], len[0], size, spacing, s[3], s[4],
+		             strcmp(dir, "rtl") == 0, &o);
+	if (st == VC_OK && o.nloop > 0) {
+		double lo[2] = { HUGE_VAL, HUGE_VAL }, hi[2] = { -HUGE_VAL, -HUGE_VAL };
+		for (size_t i = 0; i < o.n; i++)
+			for (int c = 0; c < 2; c++)
+				lo[c] = fmin(lo[c], o.xy[2 * i + c]), hi[c] = fmax(hi[c], o.xy[2 * i + c]);
+		st = osc_loops_shape(P, nd, o.xy, o.count, o.group, (int32_t)o.nloop, lo, hi);
+	}
+	free(o.xy);
+	free(o.count);
+	free(o.group);
+done:
+	for (int i = 0; i < 5; i++)
+		free(s[i]);
+	return st;
+}

@@ -1,0 +1,127 @@
+/*
+ * optics.c - the formulas of the optical model (PAPER.md section 8's one
+ * level of shading widened to its Fig. 1-2: reflection and refraction):
+ * Fresnel, the mirror and Snell directions, a material's weights, and
+ * shadow rays through transparent solids.  Outside every solid the index
+ * is 1.
+ */
+#include <math.h>
+
+#include "optics.h"
+#include "vec.h"
+
+static const material default_material = {
+	{ 0.8f, 0.8f, 0.8f }, 1.0f, 1.0f, 0, 0, { 0, 0, 0 }, 50.0f,
+	{ 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 }, 1.0
+};
+
+const material *opt_material(const vc_scene *s, int32_t owner)
+{
+	int32_t mi = s->prims[owner].material;
+	return mi >= 0 ? &s->mat[mi] : &default_material;
+}
+
+/* 1 - sin^2 of the refracted angle: negative under total internal
+ * reflection.  One expression for opt_fresnel, opt_refract and
+ * opt_weights, so that they agree on where it starts. */
+static double cos_t_squared(double cos_i, double n1, double n2)
+{
+	double eta = n1 / n2;
+	return 1 - eta * eta * (1 - cos_i * cos_i);
+}
+
+double opt_fresnel(double cos_i, double n1, double n2)
+{
+	double k = cos_t_squared(cos_i, n1, n2);
+	if (k < 0)
+		return 1;
+	double cos_t = sqrt(k);
+	double rs = (n1 * cos_i - n2 * cos_t) / (n1 * cos_i + n2 * cos_t);
+	double rp = (n1 * cos_t - n2 * cos_i) / (n1 * cos_t + n2 * cos_i);
+	return (rs * rs + rp * rp) / 2;
+}
+
+void opt_reflect(double r[3], const double d[3], const double n[3])
+{
+	v3_madd(r, d, -2 * v3_dot(d, n), n);
+	v3_normalize(r);
+}
+
+bool opt_refract(double t[3], const double d[3], const double n[3], double n1,
+                 double n2)
+{
+	double c1 = -v3_dot(d, n);
+	double k = cos_t_squared(c1, n1, n2);
+	if (k < 0)
+		return false;
+	double eta = n1 / n2;
+	v3_scale(t, d, eta);
+	v3_madd(t, t, eta * c1 - sqrt(k), n);
+	v3_normalize(t);
+	return true;
+}
+
+void opt_weights(const material *m, const double d[3], const double n[3],
+                 opt_split *out)
+{
+	double dn = v3_dot(d, n);
+	out->entering = dn < 0;
+	v3_scale(out->nf, n, out->entering ? 1 : -1);
+	double cos_i = fmin(fabs(dn), 1.0);
+	out->n1 = out->entering ? 1 : m->ior;
+	out->n2 = out->entering ? m->ior : 1;
+	double F = m->fresnel ? opt_fresnel(cos_i, out->n1, out->n2) : 0;
+	out->tir = (m->optics & MAT_TRANSMIT) &&
+	           cos_t_squared(cos_i, out->n1, out->n2) < 0;
+	for (int i = 0; i < 3; i++) {
+		float r = m->fresnel ? (float)(m->reflect[i] * F) : m->reflect[i];
+		float t = m->fresnel ? (float)(m->transmit[i] * (1 - F)) : m->transmit[i];
+		out->refl[i] = out->tir ? r + t : r;
+		out->refr[i] = out->tir ? 0 : t;
+	}
+}
+
+static float largest(const float c[3])
+{
+	return fmaxf(c[0], fmaxf(c[1], c[2]));
+}
+
+bool opt_transmittance(const vc_scene *s, csg_scratch *w, const double p[3],
+                       const double L[3], double dist, int32_t from,
+                       float cutoff, float att[3], bool *crossed)
+{
+	double q[3];
+	v3_copy(q, p);
+	att[0] = att[1] = att[2] = 1;
+	*crossed = false;
+	/* a line crosses each quadric at most twice, and each step moves on
+	 * along it past a root: the loop ends */
+	for (;;) {
+		csg_hit h;
+		if (!csg_first_hit_from(s, w, q, L, dist, from,
+		                        &w->count.shadow_surface_tests, &h))
+			return true;
+		double x[3], n[3];
+		v3_madd(x, q, h.t, L);
+		csg_normal(s, &h, x, n);
+		const material *m = opt_material(s, csg_owner(s, &h, x));
+		if (!(m->optics & MAT_TRANSMIT))
+			break;
+		opt_split sp;
+		opt_weights(m, L, n, &sp);
+		for (int i = 0; i < 3; i++) {
+			double a = sp.refr[i];
+			if (!sp.entering)  /* the stretch just gone was inside */
+				a *= exp(-(double)m->absorb[i] * h.t);
+			att[i] = (float)(att[i] * a);
+		}
+		*crossed = true;
+		if (!(largest(att) >= cutoff) || largest(att) == 0)
+			break;
+		v3_copy(q, x);
+		from = h.surf;
+		dist -= h.t;
+	}
+	att[0] = att[1] = att[2] = 0;
+	return false;
+}

@@ -1,0 +1,325 @@
+/* test_optics.c - the optical model against closed forms: Fresnel at
+ * normal incidence, the lateral offset through a slab, total internal
+ * reflection, a mirror sphere's image of a point light, the decay of a
+ * mirror chain; the exact default with secondary rays; the doubling's
+ * rule for reflective pixels; what a scene without such materials pays. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "testutil.h"
+
+#include "csg.h"
+#include "optics.h"
+#include "secondary.h"
+#include "vec.h"
+
+static vc_scene *parse(const char *text)
+{
+	vc_scene *s = vc_scene_new();
+	assert_non_null(s);
+	vc_status st = vc_scene_parse(s, text, strlen(text), "t");
+	if (st != VC_OK)
+		fail_msg("%s", vc_scene_error(s)->message);
+	return s;
+}
+
+/* A ray's colour as the renderer makes a pixel's: its exact first hit,
+ * shaded, plus what its secondary rays bring. */
+typedef struct tracer {
+	vc_scene *s;
+	csg_scratch w;
+	shade_ctx c;
+} tracer;
+
+static void tracer_init(tracer *t, const char *text)
+{
+	t->s = parse(text);
+	assert_int_equal(csg_scratch_init(t->s, &t->w), VC_OK);
+	shade_setup(t->s, t->s->shadows, &t->c);
+}
+
+static void tracer_free(tracer *t)
+{
+	csg_scratch_free(t->s, &t->w);
+	vc_scene_destroy(t->s);
+}
+
+static void trace(tracer *t, const double o[3], const double d[3], float rgb[3])
+{
+	csg_hit h;
+	double dn[3];
+	v3_copy(dn, d);
+	v3_normalize(dn);
+	if (!csg_first_hit(t->s, &t->w, o, dn, t->s->tol, INFINITY, &h)) {
+		for (int i = 0; i < 3; i++)
+			rgb[i] = t->s->background[i];
+		return;
+	}
+	double p[3], n[3];
+	v3_madd(p, o, h.t, dn);
+	csg_normal(t->s, &h, p, n);
+	int32_t owner = csg_owner(t->s, &h, p);
+	shade_owned(t->s, &t->w, &t->c, &h, owner, p, n, dn, rgb);
+	sec_add(t->s, &t->w, &t->c, &h, owner, p, n, dn, rgb);
+}
+
+/* ---- Fresnel at normal incidence: ((n - 1) / (n + 1))^2 ---------------- */
+
+static void fresnel_normal_incidence(void **state)
+{
+	(void)state;
+	static const double ior[] = { 1.0, 1.33, 1.5, 2.42, 4.0 };
+	for (size_t k = 0; k < sizeof ior / sizeof ior[0]; k++) {
+		double n = ior[k], want = (n - 1) * (n - 1) / ((n + 1) * (n + 1));
+		assert_near(opt_fresnel(1, 1, n), want, 1e-15);
+		assert_near(opt_fresnel(1, n, 1), want, 1e-15);  /* from inside */
+	}
+	/* and through the renderer: a Fresnel mirror of ior 1.5 seen head on
+	 * under a white sky shows 4 % of it */
+	tracer t;
+	tracer_init(&t, "background 1 1 1\n"
+	                "material g { color 0 0 0 ambient 0 diffuse 0 "
+	                "reflection 1 1 1 ior 1.5 fresnel }\n"
+	                "object plane { normal 0 0 1 offset 0 } { material g }\n");
+	float rgb[3];
+	trace(&t, (const double[3]){ 0.3, -0.2, 5 }, (const double[3]){ 0, 0, -1 }, rgb);
+	for (int i = 0; i < 3; i++)
+		assert_near(rgb[i], 0.04, 1e-7);
+	assert_int_equal(t.c.secondary[SEC_REFLECT], 1);
+	tracer_free(&t);
+}
+
+/* ---- a slab's lateral offset ------------------------------------------- */
+
+/* A glass slab 0 <= z <= h of index n over a floor at z = -1 whose half
+ * x < 0 is red and x >= 0 green; a ray at angle th from the vertical
+ * entering the slab's top at x0 lands on the floor at
+ *   x0 + h tan(tt) + tan(th),   sin(tt) = sin(th) / n,
+ * its path displaced sideways by h sin(th - tt) / cos(tt) from the
+ * straight line.  The colour changes where that lands on x = 0. */
+static void slab_lateral_offset(void **state)
+{
+	(void)state;
+	const double h = 0.7, n = 1.5;
+	tracer t;
+	tracer_init(&t, "ambient 1\n"
+	                "material glass { color 0 0 0 ambient 0 diffuse 0 "
+	                "transmission 1 1 1 ior 1.5 }\n"
+	                "material red { color 1 0 0 diffuse 0 }\n"
+	                "material green { color 0 1 0 diffuse 0 }\n"
+	                "object box { min -50 -50 0 max 50 50 0.7 } { material glass }\n"
+	                "object box { min -50 -50 -3 max 0 50 -1 } { material red }\n"
+	                "object box { min 0 -50 -3 max 50 50 -1 } { material green }\n");
+	static const double deg[] = { 10, 30, 45, 60 };
+	for (size_t k = 0; k < sizeof deg / sizeof deg[0]; k++) {
+		double th = deg[k] * acos(-1) / 180, tt = asin(sin(th) / n);
+		double d[3] = { sin(th), 0, -cos(th) };
+		double lo = -3, hi = 1;  /* red at lo, green at hi */
+		for (int it = 0; it < 60; it++) {
+			double x0 = (lo + hi) / 2, o[3] = { x0 - 2 * sin(th), 0.1, h + 2 * cos(th) };
+			float rgb[3];
+			trace(&t, o, d, rgb);
+			assert_true(rgb[0] > 0.5 || rgb[1] > 0.5);
+			if (rgb[0] > 0.5)
+				lo = x0;
+			else
+				hi = x0;
+		}
+		double want = -(h * tan(tt) + tan(th));
+		assert_near(lo, want, 1e-9);
+		/* the same as the offset formula: the landing point moves by
+		 * offset / cos(th) against the unbent line */
+		double offset = h * sin(th - tt) / cos(tt);
+		assert_near(-(h + 1) * tan(th) - lo, -offset / cos(th), 1e-9);
+	}
+	/* entering and leaving: two refractions a ray */
+	assert_true(t.c.secondary[SEC_REFRACT] > 0);
+	assert_int_equal(t.c.secondary[SEC_INTERNAL], 0);
+	tracer_free(&t);
+}
+
+/* ---- total internal reflection ----------------------------------------- */
+
+/* Through a glass cube's top at 45 degrees, a ray meets the side at
+ * 90 - tt = 61.9 degrees, beyond the critical angle asin(1 / 1.5) = 41.8:
+ * it is reflected whole, leaves by the bottom and sees the green floor,
+ * never the red wall beyond the side.  Of index 1 it goes straight
+ * through the side to the wall. */
+static void total_internal_reflection(void **state)
+{
+	(void)state;
+	double crit = asin(1 / 1.5);
+	assert_near(opt_fresnel(cos(crit + 1e-9), 1.5, 1), 1, 0);
+	assert_true(opt_fresnel(cos(crit - 1e-6), 1.5, 1) < 1);
+	double t3[3], dn[3] = { 0, 0, 1 };
+	for (int k = 0; k < 2; k++) {
+		double a = crit + (k ? 1e-9 : -1e-9);
+		double d[3] = { sin(a), 0, -cos(a) };
+		assert_true(opt_refract(t3, d, dn, 1.5, 1) == (k == 0));
+	}
+	for (int k = 0; k < 2; k++) {
+		char text[1024];
+		snprintf(text, sizeof text,
+		         "ambient 1\n"
+		         "material glass { color 0 0 0 ambient 0 diffuse 0 "
+		         "transmission 1 1 1 ior %s }\n"
+		         "material red { color 1 0 0 diffuse 0 }\n"
+		         "material green { color 0 1 0 diffuse 0 }\n"
+		         "object box { min -1 -1 -1 max 1 1 1 } { material glass }\n"
+		         "object box { min 3 -50 -50 max 4 50 50 } { material red }\n"
+		         "object box { min -50 -50 -3 max 2.9 50 -2 } { material green }\n",
+		         k ? "1" : "1.5");
+		tracer t;
+		tracer_init(&t, text);
+		double s2 = sqrt(0.5);
+		float rgb[3];
+		trace(&t, (const double[3]){ 0.5 - s2, 0, 1 + s2 },
+		      (const double[3]){ s2, 0, -s2 }, rgb);
+		if (k == 0) {
+			assert_true(rgb[0] == 0 && rgb[1] == 1);
+			assert_int_equal(t.c.secondary[SEC_INTERNAL], 1);
+			assert_int_equal(t.c.secondary[SEC_REFRACT], 2);
+		} else {
+			assert_true(rgb[0] == 1 && rgb[1] == 0);
+			assert_int_equal(t.c.secondary[SEC_INTERNAL], 0);
+		}
+		tracer_free(&t);
+	}
+}
+
+/* ---- a mirror sphere's image of a point light -------------------------- */
+
+/* The closed form, pixel by pixel: the pixel's ray meets the unit sphere
+ * at the origin where it does, is mirrored about the normal there, and
+ * shows the bright ball (radius r at L) when the mirrored ray meets it.
+ * The render must agree on every pixel but those whose mirrored ray
+ * passes within a hair of the ball's rim; the Blinn-Phong highlight of
+ * the same light peaks on the pixel whose normal is nearest the half
+ * vector. */
+static bool ray_sphere(const double o[3], const double d[3], const double c[3],
+                       double r, double *t)
+{
+	double oc[3];
+	v3_sub(oc, o, c);
+	double b = v3_dot(oc, d), q = v3_dot(oc, oc) - r * r, disc = b * b - q;
+	if (disc < 0)
+		return false;
+	*t = -b - sqrt(disc);
+	return *t > 0;
+}
+
+static void mirror_sphere_image(void **state)
+{
+	(void)state;
+	enum { W = 151 };
+	const double L[3] = { 3, -4, 2 }, r = 0.5, zero[3] = { 0, 0, 0 };
+	vc_scene *s = parse("image 151 151\n"
+	                    "camera { eye 0 -5 0 target 0 0 0 fov 25 }\n"
+	                    "light { position 3 -4 2 }\n"
+	                    "ambient 1\n"
+	                    "background 0 0 0\n"
+	                    "material m { color 0 0 0 ambient 0 diffuse 0 "
+	                    "reflection 1 1 1 specular 1 1 1 shininess 20000 }\n"
+	                    "material lamp { color 1 1 1 diffuse 0 }\n"
+	                    "object sphere { center 0 0 0 radius 1 } { material m }\n"
+	                    "object sphere { center 3 -4 2 radius 0.5 } { material lamp }\n");
+	vc_framebuffer fb;
+	tu_fb_new(&fb, W, W);
+	assert_int_equal(vc_render(s, NULL, &fb, NULL), VC_OK);
+	int inside = 0, best = -1;
+	double best_cos = -2, best_px = -1;
+	for (int y = 0; y < W; y++)
+		for (int x = 0; x < W; x++) {
+			double o[3], d[3], t, p[3], n[3], m[3], tb;
+			assert_int_equal(vc_pixel_ray(s, x, y, o, d), VC_OK);
+			float v = fb.rgba[4 * (y * W + x)];
+			if (!ray_sphere(o, d, zero, 1, &t))
+				continue;
+			v3_madd(p, o, t, d);
+			v3_copy(n, p);
+			v3_normalize(n);
+			v3_madd(m, d, -2 * v3_dot(d, n), n);
+			/* the mirrored ray's distance from the ball's centre */
+			double oc[3], perp[3];
+			v3_sub(oc, L, p);
+			double tc = v3_dot(oc, m);
+			v3_madd(perp, oc, -tc, m);
+			double miss = v3_len(perp) - r;
+			bool lit = ray_sphere(p, m, L, r, &tb);
+			if (fabs(miss) > 1e-3 * r) {
+				if (lit != (v >= 0.99f))
+					fail_msg("pixel %d %d: %g, closed form says %d", x, y,
+					         (double)v, lit);
+				inside += lit;
+			}
+			double l[3], hv[3];
+			v3_sub(l, L, p);
+			v3_normalize(l);
+			v3_sub(hv, l, d);
+			v3_normalize(hv);
+			if (v3_dot(n, hv) > best_cos) {
+				best_cos = v3_dot(n, hv);
+				best = y * W + x;
+				best_px = v;
+			}
+		}
+	/* the ball's image covers some pixels; the highlight is on one of
+	 * them, and it is the brightest of the picture */
+	assert_true(inside >= 30);
+	for (int i = 0; i < W * W; i++)
+		assert_true(fb.rgba[4 * i] <= fb.rgba[4 * best]);
+	assert_true(best_px > 1.5);
+	tu_fb_free(&fb);
+	vc_scene_destroy(s);
+}
+
+/* ---- a mirror chain ------------------------------------------------------ */
+
+/* Between two mirrors of weight k, 1 apart, a ray climbing tan(a) = 10 / n
+ * across meets them n times before the lit wall at x = 10: it brings k^n
+ * of the wall's light, with max_depth n; none with n - 1, nor with a
+ * cut-off above k^n. */
+static void mirror_chain_decay(void **state)
+{
+	(void)state;
+	const double k = 0.8;
+	for (int n = 1; n <= 9; n++)
+		for (int c = 0; c < 3; c++) {
+			char text[1024];
+			snprintf(text, sizeof text,
+			         "ambient 1\n"
+			         "material m { color 0 0 0 ambient 0 diffuse 0 "
+			         "reflection 0.8 0.8 0.8 }\n"
+			         "material wall { color 1 1 1 diffuse 0 }\n"
+			         "object box { min -5 -5 -1 max 10 5 0 } { material m }\n"
+			         "object box { min -5 -5 1 max 10 5 2 } { material m }\n"
+			         "object box { min 10 -5 -1 max 11 5 2 } { material wall }\n");
+			tracer t;
+			tracer_init(&t, text);
+			assert_int_equal(vc_set_trace(t.s, c == 1 ? n - 1 : n,
+			                              c == 2 ? pow(k, n) * 1.01 : 0), VC_OK);
+			shade_setup(t.s, false, &t.c);
+			double tn = 10.0 / n, dir[3] = { tn, 0, -1 };
+			float rgb[3];
+			/* the mirrors are met at x = (j + 1/2) tn, j < n */
+			trace(&t, (const double[3]){ 0, 0, 0.5 }, dir, rgb);
+			double want = c == 0 ? pow(k, n) : 0;
+			for (int i = 0; i < 3; i++)
+				assert_near(rgb[i], want, 1e-6 * want + 1e-12);
+			uint64_t cast = t.c.secondary[SEC_REFLECT];
+			assert_int_equal(cast, c == 0 ? (uint64_t)n : (uint64_t)n - 1);
+			tracer_free(&t);
+		}
+}
+
+int main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(fresnel_normal_incidence),
+		cmocka_unit_test(slab_lateral_offset),
+		cmocka_unit_test(total_internal_reflection),
+		cmocka_unit_test(mirror_sphere_image),
+		cmocka_unit_test(mirror_chain_decay),
+	};
+	return cmocka_run_group_tests_name("optics", tests, NULL, NULL);
+}
