@@ -33,6 +33,10 @@ vc_status csg_scratch_init(const vc_scene *s, csg_scratch *w)
 	}
 	memset(w->stamp, 0, sizeof(uint32_t) * (size_t)s->nsurf);
 	csg_use_tree(s, w, NULL, 0);
+	if (span_scratch_init(s, &w->span) != VC_OK) {
+		csg_scratch_free(s, w);
+		return VC_ERR_NOMEM;
+	}
 	return VC_OK;
 }
 
@@ -51,6 +55,7 @@ void csg_scratch_free(const vc_scene *s, csg_scratch *w)
 	vc__free(s, w->frames, sizeof(struct csg_frame) * (depth + 1));
 	vc__free(s, w->stamp, sizeof(uint32_t) * (size_t)s->nsurf);
 	vc__free(s, w->cand_at, sizeof(int32_t) * (size_t)s->nsurf);
+	span_scratch_free(s, &w->span);
 	memset(w, 0, sizeof *w);
 }
 
@@ -77,27 +82,14 @@ static bool point_in_env(const vc_scene *s, csg_scratch *w, const node *n,
 }
 
 /* Whether the ray meets the envelope somewhere in [tmin, tmax]; d is of
- * unit length.  The distance of the centre from the line is computed
- * directly, so a far-away ray does not lose it to cancellation. */
+ * unit length. */
 static bool ray_in_env(const vc_scene *s, csg_scratch *w, const node *n,
                        const double o[3], const double d[3], double tmin,
                        double tmax)
 {
-	if (n->env.r == INFINITY)
-		return true;
-	if (n->env.r < 0)
-		return false;
-	w->count.envelope_tests++;
-	double oc[3], perp[3];
-	v3_sub(oc, n->env.c, o);
-	double tc = v3_dot(oc, d);
-	v3_madd(perp, oc, -tc, d);
-	double r = n->env.r + s->tol;
-	double h2 = r * r - v3_dot(perp, perp);
-	if (h2 < 0)
-		return false;
-	double h = sqrt(h2);
-	return tc + h >= tmin && tc - h <= tmax;
+	if (n->env.r < INFINITY)
+		w->count.envelope_tests++;
+	return span_env_meets(&n->env, s->tol, o, d, tmin, tmax);
 }
 
 static unsigned prim_classify(const vc_scene *s, const prim *pr,
@@ -337,6 +329,15 @@ bool csg_first_hit_primary(const vc_scene *s, csg_scratch *w, const double o[3],
                            bool origin_in_positive, csg_hit *hit)
 {
 	int32_t n;
+	if (w->span.iv) {
+		span_tally tally = { &w->count.envelope_tests,
+		                     &w->count.surface_tests };
+		w->count.inclusion_tests++;
+		int k = span_first_hit(s, &w->span, &tally, w->nodes, w->root, o, d,
+		                       tmin, tmax, &hit->t, &hit->surf, &hit->side);
+		if (k >= 0)
+			return k;
+	}
 	next_ray(s, w);
 	if (!gather(s, w, o, d, tmin, tmax, NULL, origin_in_positive, &n))
 		return false;

@@ -3,6 +3,7 @@
 #define VC_CSG_H
 
 #include "internal.h"
+#include "span.h"
 
 /* A ray-surface intersection waiting for the inclusion test. */
 typedef struct cand {
@@ -28,6 +29,7 @@ typedef struct csg_scratch {
 	int32_t *cand_at;    /* per surface: where its roots for that ray are */
 	uint32_t ray;
 	csg_count count;
+	span_scratch span;   /* first hits by intervals, when the scene fits */
 	/* The tree primary queries (csg_classify, the first-hit searches)
 	 * walk: the scene's, or a region's pruned copy (prune.h), which gives
 	 * the same answers for the region's rays.  Shadow rays always walk the
