@@ -1623,6 +1623,20 @@ static void test_dxf(void **state)
 	compare_built(m, t, 0, "dxf");
 	vc_scene_destroy(m);
 	vc_scene_destroy(t);
+	/* blocks.dxf: the block sq, the square (1, 1)..(2, 2), inserted as
+	 * it is and at (5, 0) scaled by 2 and turned by 90 degrees, which
+	 * OpenSCAD (its DXF export of the import) makes (1, 2)..(3, 4): the
+	 * block's base point is not subtracted */
+	m = load_beside("b.csg", "linear_extrude(height = 1) "
+	                "import(file = \"blocks.dxf\");", VC_OK, NULL);
+	t = vc_scene_new();
+	assert_non_null(t);
+	assert_int_equal(vc_object(t, op2(t, VC_UNION, box(t, 1, 1, 0, 2, 2, 1),
+	                                  box(t, 1, 2, 0, 3, 4, 1)), VC_NO_MATERIAL),
+	                 VC_OK);
+	compare_built(m, t, 0, "dxf blocks");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
 }
 
 /* twist, by slices: a square turned 90 degrees clockwise in 4 slices is

@@ -4,8 +4,11 @@
  * (all of them for an empty layer), arcs and circles as OpenSCAD's
  * polygons of them ($fn, $fa, $fs of the import), the segments chained
  * into closed loops by their shared ends, filled even-odd (shape2d.c).
- * Points are (x - origin) * scale, as OpenSCAD reads them.  Blocks and
- * their INSERTs, splines and text are not read.
+ * Points are (x - origin) * scale, as OpenSCAD reads them.  An INSERT
+ * of a block (of the BLOCKS section) adds the block's segments scaled,
+ * turned and moved by the insertion point; OpenSCAD leaves the block's
+ * base point out, and so does vecino.
+ * Splines, ellipses, old POLYLINEs and text are not read.
  */
 #include <ctype.h>
 #include <math.h>
@@ -59,21 +62,60 @@ static int arc(const osc_parser *P, const osc_node *nd, segs *g, double cx,
 /* One entity's numbers, as its group codes gave them. */
 typedef struct entity {
 	char type[16];
+	char name[64];          /* a BLOCK's or an INSERT's block name */
 	int on;                 /* on the layer asked for */
 	double x[2], y[2], r, a[2];
+	double sx, sy;          /* an INSERT's scales */
 	int flags;
 	double *pv; size_t npv, pvsize;  /* LWPOLYLINE vertices */
 } entity;
 
+/* A block of the BLOCKS section: its name and segments. */
+typedef struct block {
+	char name[64];
+	segs g;
+} block;
+
+typedef struct blocks {
+	block *b; size_t n, size;
+} blocks;
+
+/* An INSERT: block name's segments, scaled, turned and moved by the
+ * insertion point, appended to g. */
+static int insert(const blocks *bl, const entity *e, segs *g)
+{
+	const double c = osc_cos_deg(e->a[0]), s = osc_sin_deg(e->a[0]);
+	for (size_t i = 0; i < bl->n; i++) {
+		const block *b = &bl->b[i];
+		if (strcmp(b->name, e->name) != 0)
+			continue;
+		for (size_t k = 0; k < b->g.n; k++) {
+			double q[4];
+			for (int j = 0; j < 2; j++) {
+				const double x = b->g.s[4 * k + 2 * j] * e->sx;
+				const double y = b->g.s[4 * k + 2 * j + 1] * e->sy;
+				q[2 * j] = e->x[0] + c * x - s * y;
+				q[2 * j + 1] = e->y[0] + s * x + c * y;
+			}
+			if (!seg(g, q[0], q[1], q[2], q[3]))
+				return 0;
+		}
+		return 1;
+	}
+	return 1;  /* no such block: nothing, as OpenSCAD draws nothing */
+}
+
 /* The entity read so far, into segments; *other for one that is not
  * read. */
-static int flush(const osc_parser *P, const osc_node *nd, entity *e, segs *g,
-                 int *other)
+static int flush(const osc_parser *P, const osc_node *nd, const blocks *bl,
+                 entity *e, segs *g, int *other)
 {
 	if (!e->on)
 		return 1;
-	*other |= strcmp(e->type, "INSERT") == 0 || strcmp(e->type, "SPLINE") == 0
-	          || strcmp(e->type, "ELLIPSE") == 0 || strcmp(e->type, "POLYLINE") == 0;
+	*other |= strcmp(e->type, "SPLINE") == 0 || strcmp(e->type, "ELLIPSE") == 0
+	          || strcmp(e->type, "POLYLINE") == 0;
+	if (strcmp(e->type, "INSERT") == 0)
+		return insert(bl, e, g);
 	if (strcmp(e->type, "LINE") == 0)
 		return seg(g, e->x[0], e->y[0], e->x[1], e->y[1]);
 	if (strcmp(e->type, "CIRCLE") == 0 && e->r > 0)
@@ -110,6 +152,32 @@ static const char *line(const char *t, const char *end, char *buf, size_t size)
 	return e < end ? e + 1 : end;
 }
 
+/* The entity just read, in the BLOCKS section (section 2): a BLOCK
+ * starts block *cur, ENDBLK ends it, another entity goes into it (on
+ * every layer: the INSERT's layer counts). */
+static int block_entity(const osc_parser *P, const osc_node *nd, blocks *bl,
+                        entity *e, long *cur, int *other)
+{
+	if (strcmp(e->type, "BLOCK") == 0) {
+		if (!lex_grow((void **)&bl->b, &bl->size, bl->n + 1, sizeof *bl->b))
+			return 0;
+		block *b = &bl->b[bl->n];
+		memset(b, 0, sizeof *b);
+		memcpy(b->name, e->name, sizeof b->name);
+		*cur = (long)bl->n++;
+		return 1;
+	}
+	if (strcmp(e->type, "ENDBLK") == 0 || *cur < 0) {
+		*cur = -1;
+		return 1;
+	}
+	e->on = 1;
+	segs into = bl->b[*cur].g;  /* flush() may read the blocks: a copy */
+	const int ok = flush(P, nd, bl, e, &into, other);
+	bl->b[*cur].g = into;
+	return ok;
+}
+
 /* The segments of the DXF text on layer (NULL: every layer). */
 static int read_dxf(const osc_parser *P, const osc_node *nd, const char *t,
                     size_t len, const char *layer, size_t llen, segs *g,
@@ -117,18 +185,24 @@ static int read_dxf(const osc_parser *P, const osc_node *nd, const char *t,
 {
 	const char *end = t + len;
 	char code[32], val[256];
-	int section = 0;  /* 1 in ENTITIES */
+	int section = 0;  /* 1 in ENTITIES, 2 in BLOCKS */
 	entity e;
 	memset(&e, 0, sizeof e);
+	blocks bl = { NULL, 0, 0 };
+	long cur = -1;
 	int ok = 1, prev2 = 0;
 	while (t < end && ok) {
 		t = line(t, end, code, sizeof code);
 		t = line(t, end, val, sizeof val);
 		const int c = atoi(code);
 		if (c == 0) {
-			ok = section != 1 || flush(P, nd, &e, g, other);
+			if (section == 1)
+				ok = flush(P, nd, &bl, &e, g, other);
+			else if (section == 2)
+				ok = block_entity(P, nd, &bl, &e, &cur, other);
 			free(e.pv);
 			memset(&e, 0, sizeof e);
+			e.sx = e.sy = 1;
 			const size_t tl = strlen(val) < sizeof e.type - 1 ? strlen(val)
 			                                                  : sizeof e.type - 1;
 			memcpy(e.type, val, tl);  /* longer names are no type we read */
@@ -140,11 +214,11 @@ static int read_dxf(const osc_parser *P, const osc_node *nd, const char *t,
 			continue;
 		}
 		if (c == 2 && prev2) {
-			section = strcmp(val, "ENTITIES") == 0;
+			section = strcmp(val, "ENTITIES") == 0 ? 1 : strcmp(val, "BLOCKS") == 0 ? 2 : 0;
 			prev2 = 0;
 			continue;
 		}
-		if (section != 1)
+		if (section == 0)
 			continue;
 		const double v = atof(val);
 		switch (c) {
@@ -166,6 +240,12 @@ static int read_dxf(const osc_parser *P, const osc_node *nd, const char *t,
 				e.pv[2 * e.npv - 1] = v;
 			e.y[0] = v;
 			break;
+		case 2:
+			if (strlen(val) < sizeof e.name)
+				memcpy(e.name, val, strlen(val) + 1);
+			break;
+		case 41: e.sx = v; break;
+		case 42: e.sy = v; break;
 		case 11: e.x[1] = v; break;
 		case 21: e.y[1] = v; break;
 		case 40: e.r = v; break;
@@ -176,6 +256,9 @@ static int read_dxf(const osc_parser *P, const osc_node *nd, const char *t,
 		}
 	}
 	free(e.pv);
+	for (size_t i = 0; i < bl.n; i++)
+		free(bl.b[i].g.s);
+	free(bl.b);
 	return ok;
 }
 
@@ -298,7 +381,7 @@ vc_status osc_build_dxf(osc_parser *P, const osc_node *nd)
 		P->has = 0, P->result = NOTHING;
 		osc_box_empty(&P->resbox);
 		return osc_refuse(P, (int32_t)(nd - P->node), "of a DXF outline with "
-		                  "blocks, splines, ellipses or old polylines");
+		                  "splines, ellipses or old polylines");
 	}
 	double lo[2] = { HUGE_VAL, HUGE_VAL }, hi[2] = { -HUGE_VAL, -HUGE_VAL };
 	int32_t total = 0;
