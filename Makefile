@@ -53,11 +53,21 @@ LIB_OBJ := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 # The command, apart from the library (src/cli/cli.h lists its files).
 CLI_SRC := $(sort $(wildcard src/cli/*.c))
 CLI_OBJ := $(CLI_SRC:%.c=$(BUILD)/obj/%.o)
+# MPI=1: vecino-mpi, the command across MPI ranks (src/mpi/dist.h), with
+# Open MPI's compiler flags; its own main instead of src/cli/main.c.
+ifeq ($(MPI),1)
+MPI_PKGS   := libopenmpi-dev openmpi-bin
+MPI_CFLAGS := $(shell mpicc --showme:compile 2>/dev/null)
+MPI_LIBS   := $(shell mpicc --showme:link 2>/dev/null || echo -lmpi)
+MPI_SRC    := $(sort $(wildcard src/mpi/*.c))
+MPI_OBJ    := $(MPI_SRC:%.c=$(BUILD)/obj/%.o)
+MPI_BIN    := $(BUILD)/vecino-mpi
+endif
 TEST_SRC := $(sort $(wildcard tests/test_*.c))
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 
 .PHONY: all deps demo test check clean lint-man bench bench-peer hard-report
-all: $(BUILD)/vecino $(BUILD)/libvecino.a $(BUILD)/libvecino.so
+all: $(BUILD)/vecino $(BUILD)/libvecino.a $(BUILD)/libvecino.so $(MPI_BIN)
 
 $(BUILD)/obj/%.o: %.c
 	@mkdir -p $(dir $@)
@@ -72,6 +82,13 @@ $(BUILD)/libvecino.so: $(LIB_OBJ)
 
 $(BUILD)/vecino: $(CLI_OBJ) $(BUILD)/libvecino.a
 	$(CC) -o $@ $^ $(LDLIBS)
+
+ifeq ($(MPI),1)
+$(MPI_OBJ): CFLAGS += $(MPI_CFLAGS)
+$(BUILD)/vecino-mpi: $(MPI_OBJ) $(filter-out %/main.o,$(CLI_OBJ)) \
+                     $(BUILD)/libvecino.a
+	$(CC) -o $@ $^ $(LDLIBS) $(MPI_LIBS) -pthread
+endif
 
 # Unit tests link the static library so they may reach internal functions.
 $(BUILD)/tests/%: tests/%.c $(BUILD)/libvecino.a tests/testutil.h
@@ -140,6 +157,13 @@ bench-turntable: all
 	@sh .ci/install-deps bc
 	VECINO=$(BUILD)/vecino sh tests/bench/turntable.sh tests/bench
 
+# vecino-mpi on 1, 2 and 4 ranks, its scaling model validated and its
+# predictions for 16 to 256 ranks (tests/bench/mpi.sh; MPI=1).
+.PHONY: bench-mpi
+bench-mpi: $(BUILD)/vecino $(MPI_BIN)
+	@sh .ci/install-deps bc $(MPI_PKGS)
+	VECINO_MPI=$(MPI_BIN) sh tests/bench/mpi.sh tests/bench
+
 # Peak RSS of streamed 32768x32768 renders to PNG and EXR
 # (tests/bench/memory.sh; minutes on 2 cores).
 .PHONY: bench-memory
@@ -162,7 +186,7 @@ bench-compile: all
 	    $(BUILD)/vecino tests/bench
 
 deps:
-	@sh .ci/install-deps
+	@sh .ci/install-deps $(MPI_PKGS)
 
 # `make test` installs what is missing, builds, and runs every test.
 test: deps
@@ -183,7 +207,17 @@ check: all $(TEST_BIN) $(BUILD)/hard
 	VECINO=$(BUILD)/vecino sh tests/test_writers.sh
 	VECINO=$(BUILD)/vecino sh tests/test_frames.sh
 	$(MAKE) --no-print-directory embed-test
+	@if [ "$(MPI)" = 1 ]; then $(MAKE) --no-print-directory mpi-check; fi
 	@echo "all tests passed"
+
+# MPI=1: vecino-mpi against vecino on 1, 2 and 4 ranks (tests/test_mpi.sh);
+# mpi-test installs Open MPI first, as test does.
+.PHONY: mpi-test mpi-check
+mpi-test: deps
+	$(MAKE) --no-print-directory mpi-check
+mpi-check: $(BUILD)/vecino $(MPI_BIN)
+	@if [ "$(MPI)" != 1 ]; then echo "mpi-check: build with MPI=1"; exit 1; fi
+	VECINO=$(BUILD)/vecino VECINO_MPI=$(MPI_BIN) sh tests/test_mpi.sh
 
 demo: deps
 	$(MAKE) all
@@ -288,4 +322,4 @@ memcheck: $(BUILD)/vecino $(BUILD)/tests/test_parse $(BUILD)/tests/test_png_exr 
 clean:
 	rm -rf build out
 
--include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d)
+-include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(MPI_OBJ:.o=.d)

@@ -13,6 +13,9 @@
  *   interrupt.c  the termination signals: stop between tiles, hold the write
  *   report.c     --info and --stats
  *
+ * vecino-mpi (make MPI=1, src/mpi/dist.h) is these files with another
+ * main.c, which runs the same stages over the ranks of MPI.
+ *
  * A function that can end the run returns 0 to go on, or the exit status
  * (cli_parse_args() -1 to go on, as --help ends the run with 0).
  */
@@ -87,6 +90,25 @@ int cli_write(const options *o, const vc_framebuffer *fb, double *seconds);
 #define CLI_STREAM_BYTES ((double)(512 << 20))
 int cli_streamed(const options *o, int w, int h);
 
+/* Placeholder buffers of a w x h picture with o's AOVs, for the checks
+ * and writers that read only which buffers there are. */
+vc_framebuffer cli_shape(const options *o, int w, int h);
+
+/* A streamed picture's writer: open, fed band by band through
+ * cli_stream_rows (a vc_rows_fn), then closed (renamed into place) with
+ * the signals held; a failed band keeps its status for the close's
+ * message.  open and close print their errors and return 0 or the exit
+ * status; close frees the writer either way, and *seconds gets its time. */
+typedef struct cli_stream {
+	vc_writer *w;
+	vc_status st;   /* of the first failed band */
+	int err;        /* errno of that failure, in the thread it failed */
+	int sink_err;   /* errno of a failed write to standard output */
+} cli_stream;
+int cli_stream_open(const options *o, int w, int h, cli_stream *c);
+int cli_stream_rows(void *ctx, const vc_framebuffer *rows, int y);
+int cli_stream_close(const options *o, cli_stream *c, double *seconds);
+
 /* Renders s streamed into o's output: the writer opened first, each band
  * written as it is done, the file closed (renamed into place) with the
  * signals held; a signal during the render stops it, and nothing is
@@ -102,6 +124,16 @@ int cli_render_stream(const vc_scene *s, const options *o, int w, int h,
  * returned. */
 int cli_load_scene(const options *o, vc_scene **out);
 
+/* Opens o's scene (standard input for none or "-"), refusing a
+ * directory; *name is its name in messages.  0, or 1 with the message
+ * printed. */
+int cli_open_scene(const options *o, FILE **in, const char **name);
+
+/* cli_load_scene() from text already read (name as for messages); with
+ * quiet, nothing is printed, warnings included, and a failure is 1. */
+int cli_scene_from_text(const options *o, const char *text, size_t len,
+                        const char *name, int quiet, vc_scene **out);
+
 /* ---- frame.c ----------------------------------------------------------- */
 
 /* Allocates fb's buffers for a w x h image with o's AOVs, refusing one
@@ -109,6 +141,9 @@ int cli_load_scene(const options *o, vc_scene **out);
  * to be freed with cli_free_frame() either way. */
 int cli_alloc_frame(const options *o, int w, int h, vc_framebuffer *fb);
 void cli_free_frame(vc_framebuffer *fb);
+
+/* The render options o asks for. */
+void cli_render_options(const options *o, vc_render_options *ro);
 
 /* Renders s into fb with o's settings; a signal stops it between tiles.
  * With rows, streamed (vc_render_rows(), fb only a shape) into rows.

@@ -172,19 +172,24 @@ static int check_interrupt(void *ctx, long done, long total)
 	return on_progress(ctx, done, total);
 }
 
+void cli_render_options(const options *o, vc_render_options *ro)
+{
+	vc_render_options_default(ro);
+	ro->threads = o->threads;
+	ro->shadows = o->shadows;
+	ro->tile = o->tile;
+	ro->schedule = o->schedule;
+	ro->sweeps = o->sweeps;
+	ro->quadratic = o->quadratic;
+	if (o->auto_schedule)
+		ro->policy = vc_policy_auto;
+}
+
 int cli_render(const vc_scene *s, const options *o, const vc_framebuffer *fb,
                vc_rows_fn rows, void *rows_ctx, vc_stats *stats)
 {
 	vc_render_options ro;
-	vc_render_options_default(&ro);
-	ro.threads = o->threads;
-	ro.shadows = o->shadows;
-	ro.tile = o->tile;
-	ro.schedule = o->schedule;
-	ro.sweeps = o->sweeps;
-	ro.quadratic = o->quadratic;
-	if (o->auto_schedule)
-		ro.policy = vc_policy_auto;
+	cli_render_options(o, &ro);
 	progress pr;
 	memset(&pr, 0, sizeof pr);
 	pr.bar = !o->quiet && isatty(STDERR_FILENO);

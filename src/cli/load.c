@@ -65,6 +65,64 @@ static void print_warning(void *ctx, const char *file, int line, int col,
 	fprintf(stderr, "%s:%d:%d: warning: %s\n", file, line, col, message);
 }
 
+int cli_open_scene(const options *o, FILE **in, const char **name)
+{
+	*name = "<stdin>";
+	*in = stdin;
+	if (o->scene && strcmp(o->scene, "-") != 0) {
+		*name = o->scene;
+		*in = fopen(o->scene, "rb");
+		if (!*in) {
+			fprintf(stderr, "vecino: cannot open '%s': %s\n", o->scene, strerror(errno));
+			return 1;
+		}
+	}
+	/* A directory opens, then fails at the first read: say so by name. */
+	struct stat sb;
+	if (fstat(fileno(*in), &sb) == 0 && S_ISDIR(sb.st_mode)) {
+		fprintf(stderr, "vecino: cannot read '%s': %s\n", *name, strerror(EISDIR));
+		if (*in != stdin)
+			fclose(*in);
+		*in = NULL;
+		return 1;
+	}
+	return 0;
+}
+
+/* The parser o asks for, and its options. */
+static int scene_input(const options *o, int quiet, vc_openscad_options *oo)
+{
+	int input = o->input;
+	if (input == IN_AUTO)
+		input = o->scene && cli_ends_with(o->scene, ".csg") ? IN_OPENSCAD : IN_SCN;
+	vc_openscad_options_default(oo);
+	oo->skip_unsupported = o->skip_unsupported;
+	oo->facets = o->facets;
+	oo->look = o->look;
+	oo->warn = quiet ? NULL : print_warning;
+	return input;
+}
+
+/* After the parse (status st): the overrides, and the error, if any,
+ * printed unless quiet.  On 0, *out is s; otherwise s is destroyed. */
+static int settle_scene(const options *o, vc_scene *s, vc_status st, int quiet,
+                        vc_scene **out)
+{
+	if (!st)
+		st = apply_size(s, o);
+	if (!st)
+		st = apply_lights(s, o);
+	if (!st)
+		st = apply_camera(s, o);
+	if (st) {
+		int rc = quiet ? 1 : report_scene_error(s, st);
+		vc_scene_destroy(s);
+		return rc;
+	}
+	*out = s;
+	return 0;
+}
+
 int cli_load_scene(const options *o, vc_scene **out)
 {
 	*out = NULL;
@@ -73,35 +131,14 @@ int cli_load_scene(const options *o, vc_scene **out)
 		fprintf(stderr, "vecino: out of memory\n");
 		return 1;
 	}
-	const char *name = "<stdin>";
-	FILE *in = stdin;
-	if (o->scene && strcmp(o->scene, "-") != 0) {
-		name = o->scene;
-		in = fopen(o->scene, "rb");
-		if (!in) {
-			fprintf(stderr, "vecino: cannot open '%s': %s\n", o->scene, strerror(errno));
-			vc_scene_destroy(s);
-			return 1;
-		}
-	}
-	/* A directory opens, then fails at the first read: say so by name. */
-	struct stat sb;
-	if (fstat(fileno(in), &sb) == 0 && S_ISDIR(sb.st_mode)) {
-		fprintf(stderr, "vecino: cannot read '%s': %s\n", name, strerror(EISDIR));
-		if (in != stdin)
-			fclose(in);
+	const char *name;
+	FILE *in;
+	if (cli_open_scene(o, &in, &name) != 0) {
 		vc_scene_destroy(s);
 		return 1;
 	}
-	int input = o->input;
-	if (input == IN_AUTO)
-		input = o->scene && cli_ends_with(o->scene, ".csg") ? IN_OPENSCAD : IN_SCN;
 	vc_openscad_options oo;
-	vc_openscad_options_default(&oo);
-	oo.skip_unsupported = o->skip_unsupported;
-	oo.facets = o->facets;
-	oo.look = o->look;
-	oo.warn = print_warning;
+	int input = scene_input(o, 0, &oo);
 	errno = 0;
 	vc_status st = input == IN_OPENSCAD ? vc_scene_parse_openscad_file_v2(s, in, name, &oo)
 	                                    : vc_scene_parse_file(s, in, name);
@@ -113,17 +150,23 @@ int cli_load_scene(const options *o, vc_scene **out)
 		vc_scene_destroy(s);
 		return 1;
 	}
-	if (!st)
-		st = apply_size(s, o);
-	if (!st)
-		st = apply_lights(s, o);
-	if (!st)
-		st = apply_camera(s, o);
-	if (st) {
-		int rc = report_scene_error(s, st);
-		vc_scene_destroy(s);
-		return rc;
+	return settle_scene(o, s, st, 0, out);
+}
+
+int cli_scene_from_text(const options *o, const char *text, size_t len,
+                        const char *name, int quiet, vc_scene **out)
+{
+	*out = NULL;
+	vc_scene *s = vc_scene_new();
+	if (!s) {
+		if (!quiet)
+			fprintf(stderr, "vecino: out of memory\n");
+		return 1;
 	}
-	*out = s;
-	return 0;
+	vc_openscad_options oo;
+	int input = scene_input(o, quiet, &oo);
+	vc_status st = input == IN_OPENSCAD
+	               ? vc_scene_parse_openscad_v2(s, text, len, name, &oo)
+	               : vc_scene_parse(s, text, len, name);
+	return settle_scene(o, s, st, quiet, out);
 }

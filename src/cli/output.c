@@ -48,23 +48,29 @@ int cli_choose_output(options *o)
 	return 0;
 }
 
-int cli_check_output(const options *o, int w, int h)
+vc_framebuffer cli_shape(const options *o, int w, int h)
 {
-	/* The checks read no pixel, only which buffers there are: one
-	 * placeholder stands for each, and nothing is allocated yet. */
+	/* placeholders that stand for the buffers: no pixel is read */
 	static float px[4];
 	static int32_t id;
 	const vc_framebuffer shape = {
 		w, h, px, o->aov_z ? px : NULL, o->aov_normal ? px : NULL,
 		o->aov_id ? &id : NULL
 	};
+	return shape;
+}
+
+int cli_check_output(const options *o, int w, int h)
+{
+	const vc_framebuffer shape = cli_shape(o, w, h);
 	unsigned flags = o->png16 ? VC_PNG_16BIT : 0;
 	vc_status st = o->format == FMT_EXR ? vc_write_exr_check(&shape, o->exr_flags)
 	                                    : vc_write_png_check(&shape, flags);
 	int dwaa = (o->exr_flags & VC_EXR_COMPRESSION_MASK) ==
 	           VC_EXR_COMPRESSION(VC_EXR_DWAA);
 	if (st == VC_ERR_LIMIT && o->format == FMT_EXR && dwaa &&
-	    vc_write_exr_check(&(vc_framebuffer){1, 1, px, NULL, NULL, NULL},
+	    vc_write_exr_check(&(vc_framebuffer){1, 1, shape.rgba, NULL, NULL,
+	                                         NULL},
 	                       o->exr_flags) == VC_ERR_LIMIT)
 		fprintf(stderr, "vecino: this OpenEXR library cannot write DWAA "
 		        "(its C core has it from version 3.1.8 on)\n");
@@ -147,17 +153,9 @@ int cli_streamed(const options *o, int w, int h)
 	return o->stream || bytes > CLI_STREAM_BYTES;
 }
 
-/* vc_render_rows's callback: the band into the writer; a failed write
- * stops the render (its status is kept for the message). */
-typedef struct stream_ctx {
-	vc_writer *w;
-	vc_status st;
-	int err;        /* errno of a failed write, in the thread it failed */
-} stream_ctx;
-
-static int stream_rows(void *ctx, const vc_framebuffer *rows, int y)
+int cli_stream_rows(void *ctx, const vc_framebuffer *rows, int y)
 {
-	stream_ctx *c = ctx;
+	cli_stream *c = ctx;
 	(void)y;
 	errno = 0;
 	c->st = vc_writer_rows(c->w, rows);
@@ -165,52 +163,45 @@ static int stream_rows(void *ctx, const vc_framebuffer *rows, int y)
 	return c->st != VC_OK;
 }
 
-int cli_render_stream(const vc_scene *s, const options *o, int w, int h,
-                      vc_stats *stats, double *seconds)
+int cli_stream_open(const options *o, int w, int h, cli_stream *c)
 {
 	const char *shown = strcmp(o->out, "-") ? o->out : "<stdout>";
-	static float px[4];
-	static int32_t id;
-	const vc_framebuffer shape = {
-		w, h, px, o->aov_z ? px : NULL, o->aov_normal ? px : NULL,
-		o->aov_id ? &id : NULL
-	};
+	const vc_framebuffer shape = cli_shape(o, w, h);
 	int format = o->format == FMT_EXR ? VC_FORMAT_EXR : VC_FORMAT_PNG;
 	unsigned flags = o->format == FMT_EXR ? o->exr_flags
 	                                      : o->png16 ? VC_PNG_16BIT : 0;
-	stream_ctx c = {NULL, VC_OK, 0};
-	int err = 0;
-	struct timespec w0, w1;
-
+	memset(c, 0, sizeof *c);
 	errno = 0;
 	vc_status st = o->to_stdout
-	               ? vc_writer_open_to(&c.w, stdout_sink, &err, format,
-	                                   &shape, flags)
-	               : vc_writer_open(&c.w, o->out, format, &shape, flags);
-	if (!o->to_stdout)
-		err = errno;
+	               ? vc_writer_open_to(&c->w, stdout_sink, &c->sink_err,
+	                                   format, &shape, flags)
+	               : vc_writer_open(&c->w, o->out, format, &shape, flags);
+	int err = o->to_stdout ? c->sink_err : errno;
 	if (st) {
 		fprintf(stderr, "vecino: cannot write '%s': %s\n", shown,
 		        st == VC_ERR_IO && err ? strerror(err) : vc_status_str(st));
 		return 1;
 	}
-	int rc = cli_render(s, o, &shape, stream_rows, &c, stats);
-	if (rc) {
-		vc_writer_abort(c.w);
-		return rc;
-	}
+	return 0;
+}
+
+int cli_stream_close(const options *o, cli_stream *c, double *seconds)
+{
+	const char *shown = strcmp(o->out, "-") ? o->out : "<stdout>";
+	struct timespec w0, w1;
+	int err = 0;
 	cli_hold_signals(1);
 	clock_gettime(CLOCK_MONOTONIC, &w0);
 	errno = 0;
-	st = c.st;
+	vc_status st = c->st;
 	if (st) {
-		vc_writer_abort(c.w);
-		err = o->to_stdout ? err : c.err;
+		vc_writer_abort(c->w);
+		err = o->to_stdout ? c->sink_err : c->err;
 	} else {
-		st = vc_writer_close(c.w);
-		if (!o->to_stdout)
-			err = errno;
+		st = vc_writer_close(c->w);
+		err = o->to_stdout ? c->sink_err : errno;
 	}
+	c->w = NULL;
 	if (!st && o->to_stdout && fflush(stdout) != 0) {
 		err = errno;
 		st = VC_ERR_IO;
@@ -226,4 +217,19 @@ int cli_render_stream(const vc_scene *s, const options *o, int w, int h,
 		return cli_report_interrupt(shown);
 	*seconds = (w1.tv_sec - w0.tv_sec) + 1e-9 * (w1.tv_nsec - w0.tv_nsec);
 	return 0;
+}
+
+int cli_render_stream(const vc_scene *s, const options *o, int w, int h,
+                      vc_stats *stats, double *seconds)
+{
+	const vc_framebuffer shape = cli_shape(o, w, h);
+	cli_stream c;
+	if (cli_stream_open(o, w, h, &c) != 0)
+		return 1;
+	int rc = cli_render(s, o, &shape, cli_stream_rows, &c, stats);
+	if (rc) {
+		vc_writer_abort(c.w);
+		return rc;
+	}
+	return cli_stream_close(o, &c, seconds);
 }

@@ -1,0 +1,62 @@
+#!/bin/sh
+# mpi.sh - vecino-mpi's scaling (issue 15): three jobs on 1, 2 and 4 ranks
+# of one thread, each run logged (VECINO_MPI_LOG), then the model
+# (mpi_model.py) validated against them and its predictions for 16, 64 and
+# 256 ranks.  Writes OUT/mpi.md and keeps the logs in OUT/mpi-logs/.
+#
+# Usage: VECINO_MPI=build/vecino-mpi sh tests/bench/mpi.sh OUT
+#   (make bench-mpi MPI=1 runs it; minutes on 2 cores)
+set -eu
+out=${1:-tests/bench}
+root=$(cd "$(dirname "$0")/../.." && pwd)
+mpi=${VECINO_MPI:-build/vecino-mpi}
+scene=${MPI_SCENE:-$root/scenes/paper/ansi.scn}
+logs=$out/mpi-logs
+mkdir -p "$logs"
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/vecino-mpi-bench.XXXXXX")
+trap 'rm -rf "$tmp"' EXIT
+MPIRUN="mpirun --oversubscribe --allow-run-as-root --mca btl self,vader"
+
+# run NAME NP ARGS...: one logged run; its wall time from mpirun's start
+run() {
+	name=$1 np=$2
+	shift 2
+	t0=$(date +%s.%N)
+	VECINO_MPI_LOG=$logs/$name-np$np.log $MPIRUN -np "$np" "$mpi" -q \
+		--threads 1 "$@" "$scene"
+	t1=$(date +%s.%N)
+	echo "$name np=$np mpirun wall $(echo "$t1 - $t0" | bc) s" >>"$logs/wall.txt"
+}
+
+: >"$logs/wall.txt"
+for np in 1 2 4; do
+	run 1080p "$np" -W 1920 -H 1080 -o "$tmp/a.png"
+	run seq100 "$np" -W 480 -H 270 --frames 100 --orbit 360 -o "$tmp/s_%03d.png"
+done
+run 8k 1 -W 7680 -H 4320 -o "$tmp/b.png"
+
+py=$root/tests/bench/mpi_model.py
+{
+	echo "# vecino-mpi: measured and modelled ($(date -u +%Y-%m-%d), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg))"
+	echo
+	echo "Scene $(basename "$scene"), one thread a rank; logs in mpi-logs/."
+	echo "Measured: from MPI_Init to the end of rank 0 (mpirun's own start is in mpi-logs/wall.txt)."
+	for job in 1080p seq100; do
+		echo
+		echo "## $job: validation on this machine"
+		echo
+		python3 "$py" validate "$logs/$job-np1.log" "$logs/$job-np1.log" \
+			"$logs/$job-np2.log" "$logs/$job-np4.log"
+	done
+	for net in 10g 100g; do
+		echo
+		echo "## predictions, network $net"
+		for job in 1080p 8k; do
+			echo
+			python3 "$py" predict "$logs/$job-np1.log" --net "$net"
+		done
+		echo
+		python3 "$py" predict "$logs/1080p-np1.log" --net "$net" --frames 100
+	done
+} >"$out/mpi.md"
+cat "$out/mpi.md"
