@@ -1577,6 +1577,60 @@ static void test_mesh(void **state)
 	                             VC_ERR_IO, NULL));
 }
 
+/* projection() of meshes: the section (cut) and the shadow of
+ * holed.stl, the cube less a notch along its z edge, both the square
+ * less the notch; the shadow of the L polyhedron; a cube's section.
+ * Extruded 1 high, against boxes and planes. */
+static void test_projection(void **state)
+{
+	(void)state;
+	static const char *const holed[2] = {
+		"linear_extrude(height = 1) projection(cut = true) multmatrix([[1, 0, 0, "
+		"0], [0, 1, 0, 0], [0, 0, 1, -5], [0, 0, 0, 1]]) import(file = \"holed.stl\");",
+		"linear_extrude(height = 1) projection() import(file = \"holed.stl\");"
+	};
+	for (int k = 0; k < 2; k++) {
+		vc_scene *m = load_beside("p.csg", holed[k], VC_OK, NULL), *t = vc_scene_new();
+		assert_non_null(t);
+		const double q0[3] = { 2, 0, 0 }, q1[3] = { 1.41421, 1.41421, 0 };
+		const double q2[3] = { 0, 2, 0 }, up0[3] = { 2, 0, 1 }, up1[3] = { 1.41421, 1.41421, 1 };
+		const double o[3] = { 0, 0, 0 };
+		vc_solid hole[3] = { plane3(t, q0, q1, up0, o), plane3(t, q1, q2, up1, o),
+		                     box(t, -1, -1, -1, 3, 3, 2) };
+		assert_int_equal(vc_object(t, op2(t, VC_DIFFERENCE, box(t, 0, 0, 0, 10, 10, 1),
+		                                  meet(t, hole, 3)), VC_NO_MATERIAL), VC_OK);
+		compare_built(m, t, 0, k ? "shadow" : "section");
+		vc_scene_destroy(m);
+		vc_scene_destroy(t);
+	}
+	/* the L prism's shadow, turned on its side first: its side faces
+	 * look up, and their union is the 4 x 2 and 1 x 2 rectangles */
+	vc_scene *m = osc("linear_extrude(height = 1) projection() multmatrix([[1, 0, "
+	                  "0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]]) "
+	                  "polyhedron(points = " L_POINTS ", faces = [[5, 4, 3, 2, 1, "
+	                  "0], [6, 7, 8, 9, 10, 11], [0, 1, 7, 6], [1, 2, 8, 7], [2, 3, "
+	                  "9, 8], [3, 4, 10, 9], [4, 5, 11, 10], [5, 0, 6, 11]]);");
+	vc_scene *t = vc_scene_new();
+	assert_non_null(t);
+	assert_int_equal(vc_object(t, box(t, 0, -2, 0, 4, 0, 1), VC_NO_MATERIAL), VC_OK);
+	compare_built(m, t, 0, "L shadow");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
+	/* a cube cut through its middle */
+	m = osc("linear_extrude(height = 1) projection(cut = true) multmatrix([[1, 0, "
+	        "0, 0], [0, 1, 0, 0], [0, 0, 1, -1], [0, 0, 0, 1]]) cube([4, 3, 2]);");
+	t = vc_scene_new();
+	assert_non_null(t);
+	assert_int_equal(vc_object(t, box(t, 0, 0, 0, 4, 3, 1), VC_NO_MATERIAL), VC_OK);
+	compare_built(m, t, 0, "cube section");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
+	vc_scene_destroy(load_beside("p.csg", "projection() sphere(1);", VC_ERR_SYNTAX,
+	                             "unsupported OpenSCAD construct 'projection' of a "
+	                             "construct other than meshes, cubes, unions and "
+	                             "moves"));
+}
+
 /* text.scad: text() of DejaVu Sans, regular and bold, with curves
  * (16 fragments: 3 pieces a curve), holes (e, o, 8, B), alignments and
  * spacing, against OpenSCAD's own polygons of the same text (text.dxf,
@@ -1702,6 +1756,7 @@ int main(void)
 		cmocka_unit_test(test_mesh),
 		cmocka_unit_test(test_dxf),
 		cmocka_unit_test(test_text),
+		cmocka_unit_test(test_projection),
 		cmocka_unit_test(test_twist),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);

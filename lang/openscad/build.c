@@ -423,7 +423,7 @@ static NOINLINE vc_status enter(osc_parser *P, int32_t ni, int *open)
 		                 NAMEF ": a 3D object inside %s", NAMEA(nd),
 		                 P->ext.kind == K_LINEAR_EXTRUDE ? "linear_extrude"
 		                                                 : "rotate_extrude");
-	if ((shape || kind == K_OFFSET) && P->ext.ni < 0)
+	if ((shape || kind == K_OFFSET || kind == K_PROJECTION) && P->ext.ni < 0)
 		return osc_build_flat(P, ni);
 	switch (kind) {
 	case K_SPHERE:     return build_sphere(P, nd);
@@ -433,6 +433,7 @@ static NOINLINE vc_status enter(osc_parser *P, int32_t ni, int *open)
 	case K_SQUARE:
 	case K_POLYGON:
 	case K_TEXT:       return osc_build_shape(P, ni);
+	case K_PROJECTION: return osc_build_projection(P, ni);
 	case K_HULL:
 	case K_MINKOWSKI:
 	case K_OFFSET:     return osc_build_hull(P, ni);

@@ -336,6 +336,20 @@ static int chain(segs *g, double **xy, int32_t **count, int32_t *nloops)
 	return 1;
 }
 
+int osc_chain_segments(const double *s, size_t n, double **xy,
+                       int32_t **count, int32_t *nloops)
+{
+	segs g = { NULL, 0, 0 };
+	for (size_t i = 0; i < n; i++)
+		if (!seg(&g, s[4 * i], s[4 * i + 1], s[4 * i + 2], s[4 * i + 3])) {
+			free(g.s);
+			return 0;
+		}
+	const int ok = chain(&g, xy, count, nloops);
+	free(g.s);
+	return ok;
+}
+
 /* Whether node nd imports a DXF file (a 2D shape). */
 int osc_import_2d(const osc_parser *P, const osc_node *nd)
 {

@@ -306,6 +306,21 @@ static vc_status read_mesh(osc_parser *P, int32_t ni, mesh *m, int *refused)
 	     : read_import(P, ni, m, refused);
 }
 
+vc_status osc_mesh_read(osc_parser *P, int32_t ni, double **p, size_t *np,
+                        int32_t **f, size_t *nf, int *refused)
+{
+	mesh m = { NULL, 0, 0, NULL, 0, 0 };
+	vc_status st = read_mesh(P, ni, &m, refused);
+	if (st == VC_OK && !*refused && m.np > OSC_MAXMESH)
+		st = osc_refuse(P, ni, "of more than 60000 points"), *refused = 1;
+	if (st != VC_OK || *refused) {
+		free(m.p), free(m.f);
+		m.p = NULL, m.f = NULL, m.np = m.nf = 0;
+	}
+	*p = m.p, *np = m.np, *f = m.f, *nf = m.nf;
+	return st;
+}
+
 /* The points of a polyhedron or imported mesh (caller frees *out);
  * *refused when it cannot be read. */
 vc_status osc_mesh_points(osc_parser *P, int32_t ni, double **out,

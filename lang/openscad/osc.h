@@ -32,6 +32,8 @@
  *   cells.c     a closed mesh as a union of convex cells (a binary space
  *               partition by its face planes)
  *   dxf.c       import of DXF outlines as 2D shapes
+ *   project.c   projection() of meshes: sections and shadows as 2D
+ *               shapes
  *   text.c      text(): glyph outlines (FreeType, fontconfig) as 2D
  *               shapes, polygonized as OpenSCAD does
  *   frame.c     boxes, world matrices, what OpenSCAD's preview frames,
@@ -234,7 +236,7 @@ typedef struct osc_parser {
 enum { K_SPHERE, K_CUBE, K_CYLINDER, K_MULTMATRIX, K_COLOR, K_UNION,
        K_DIFFERENCE, K_INTERSECTION, K_RENDER, K_CIRCLE, K_SQUARE,
        K_POLYGON, K_LINEAR_EXTRUDE, K_ROTATE_EXTRUDE, K_HULL, K_MINKOWSKI,
-       K_OFFSET, K_POLYHEDRON, K_IMPORT, K_TEXT, K_OTHER };
+       K_OFFSET, K_POLYHEDRON, K_IMPORT, K_TEXT, K_PROJECTION, K_OTHER };
 
 /* The parameters of a construct: names in order, the first npos of them
  * also positional. */
@@ -428,6 +430,11 @@ vc_status osc_build_mesh(osc_parser *P, int32_t ni);
 vc_status osc_mesh_points(osc_parser *P, int32_t ni, double **out, size_t *n,
                           int *convex, int *refused);
 
+/* Their points and faces as read (each face a count, then indices;
+ * caller frees both); *refused for a file vecino does not read. */
+vc_status osc_mesh_read(osc_parser *P, int32_t ni, double **p, size_t *np,
+                        int32_t **f, size_t *nf, int *refused);
+
 /* The file a string value names, beside the model, read whole. */
 vc_status osc_read_beside(osc_parser *P, const osc_node *nd, int32_t vi,
                           char **text, size_t *len);
@@ -459,6 +466,17 @@ vc_status osc_mesh_cells(osc_parser *P, const osc_node *nd, const double *p,
 int osc_import_2d(const osc_parser *P, const osc_node *nd);
 /* That outline as the node's shape. */
 vc_status osc_build_dxf(osc_parser *P, const osc_node *nd);
+/* n segments (x0 y0 x1 y1 each) chained into closed loops by their
+ * shared ends, an open chain closed: *xy and *count (caller frees), as
+ * osc_loops_shape() takes them.  0 when memory is short. */
+int osc_chain_segments(const double *s, size_t n, double **xy,
+                       int32_t **count, int32_t *nloops);
+
+/* ---- project.c -------------------------------------------------------- */
+
+/* projection(cut) of meshes and cubes: the section or the shadow on
+ * z = 0 as the node's shape; other subtrees are refused. */
+vc_status osc_build_projection(osc_parser *P, int32_t ni);
 
 /* ---- text.c ----------------------------------------------------------- */
 

@@ -602,6 +602,7 @@ vc_status osc_build_shape(osc_parser *P, int32_t ni)
 	case K_SQUARE: return build_square(P, nd);
 	case K_IMPORT: return osc_build_dxf(P, nd);
 	case K_TEXT:   return osc_build_text(P, ni);
+	case K_PROJECTION: return osc_build_projection(P, ni);
 	default:       return build_polygon(P, nd);
 	}
 }
