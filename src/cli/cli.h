@@ -22,6 +22,8 @@
 #ifndef VC_CLI_H
 #define VC_CLI_H
 
+#include <time.h>
+
 #include "vecino.h"
 
 enum { EXIT_USAGE = 2 };
@@ -141,6 +143,21 @@ int cli_scene_from_text(const options *o, const char *text, size_t len,
  * to be freed with cli_free_frame() either way. */
 int cli_alloc_frame(const options *o, int w, int h, vc_framebuffer *fb);
 void cli_free_frame(vc_framebuffer *fb);
+
+/* The progress bar: a line on standard error, when it is a terminal and
+ * there is no --quiet, redrawn in place at most every 0.1 s with the
+ * tiles done and the time left, and wiped by clear (drawn again by the
+ * next draw). */
+typedef struct cli_bar {
+	int bar;                /* draw it */
+	struct timespec start;  /* of the render */
+	double last;            /* seconds from start to the last redraw; < 0
+	                           before the first */
+	int shown;              /* characters of the line now on the terminal */
+} cli_bar;
+void cli_bar_start(cli_bar *b, const options *o);
+void cli_bar_draw(cli_bar *b, long done, long total);
+void cli_bar_clear(cli_bar *b);
 
 /* The render options o asks for. */
 void cli_render_options(const options *o, vc_render_options *ro);

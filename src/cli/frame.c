@@ -85,13 +85,13 @@ void cli_free_frame(vc_framebuffer *fb)
 enum { BAR_CELLS = 20 };
 #define BAR_PERIOD 0.1
 
-typedef struct progress {
-	int bar;                /* draw it: stderr is a terminal, no --quiet */
-	struct timespec start;  /* of the render */
-	double last;            /* seconds from start to the last redraw; < 0
-	                           before the first */
-	int shown;              /* characters of the line now on the terminal */
-} progress;
+void cli_bar_start(cli_bar *p, const options *o)
+{
+	memset(p, 0, sizeof *p);
+	p->bar = !o->quiet && isatty(STDERR_FILENO);
+	p->last = -1;
+	clock_gettime(CLOCK_MONOTONIC, &p->start);
+}
 
 static double seconds_since(const struct timespec *t0)
 {
@@ -112,8 +112,10 @@ static void format_duration(char *buf, size_t size, double seconds)
 
 /* Redraws the bar for done of total tiles, unless the last redraw is less
  * than BAR_PERIOD old; the last tile is always drawn. */
-static void bar_draw(progress *p, long done, long total)
+void cli_bar_draw(cli_bar *p, long done, long total)
 {
+	if (!p->bar)
+		return;
 	double now = seconds_since(&p->start);
 	if (done < total && p->last >= 0 && now - p->last < BAR_PERIOD)
 		return;
@@ -142,7 +144,7 @@ static void bar_draw(progress *p, long done, long total)
 }
 
 /* Wipes the bar off its line, leaving the cursor at the line's start. */
-static void bar_clear(progress *p)
+void cli_bar_clear(cli_bar *p)
 {
 	if (p->shown > 0)
 		fprintf(stderr, "\r%*s\r", p->shown, "");
@@ -156,9 +158,7 @@ static void bar_clear(progress *p)
  * this is where a request to stop (an interrupt) is to be answered. */
 static int on_progress(void *ctx, long done, long total)
 {
-	progress *p = ctx;
-	if (p->bar)
-		bar_draw(p, done, total);
+	cli_bar_draw(ctx, done, total);
 	return 0;
 }
 
@@ -190,17 +190,14 @@ int cli_render(const vc_scene *s, const options *o, const vc_framebuffer *fb,
 {
 	vc_render_options ro;
 	cli_render_options(o, &ro);
-	progress pr;
-	memset(&pr, 0, sizeof pr);
-	pr.bar = !o->quiet && isatty(STDERR_FILENO);
-	pr.last = -1;
-	clock_gettime(CLOCK_MONOTONIC, &pr.start);
+	cli_bar pr;
+	cli_bar_start(&pr, o);
 	ro.progress = check_interrupt;
 	cli_defer_signals();  /* from here a signal stops the render between tiles */
 	ro.progress_ctx = &pr;
 	vc_status st = rows ? vc_render_rows(s, &ro, fb, rows, rows_ctx, stats)
 	                    : vc_render(s, &ro, fb, stats);
-	bar_clear(&pr);
+	cli_bar_clear(&pr);
 	if (cli_interrupted())
 		return cli_report_interrupt(NULL);
 	if (st == VC_ERR_CANCELLED && rows)

@@ -53,9 +53,12 @@ typedef struct master {
 	long *heads, *answered, *given;
 	int *threads;                /* the most a rank's unit used */
 	int *want;                   /* of its deferred requests */
-	int *queue, qhead, qlen;     /* ranks waiting for a unit, in order */
+	int *queue, qhead, qlen;     /* requests waiting for a unit, in order:
+	                                a ring of size * DIST_PREFETCH */
 	void *buf;                   /* a unit's pixels as they come */
 	size_t cap;
+	cli_bar bar;                 /* over every tile of the job */
+	long tiles_done;
 } master;
 
 static slot *slot_of(master *m, int frame)
@@ -83,6 +86,7 @@ static int open_slot(master *m, int f)
 {
 	const dist_run *run = m->run;
 	slot *sl = slot_of(m, f);
+	cli_bar_clear(&m->bar);  /* what follows may print */
 	memset(sl, 0, sizeof *sl);
 	sl->frame = f;
 	sl->fo = *m->o;
@@ -164,7 +168,7 @@ static void answer(master *m, int src, int want)
 	int got = next_unit(m, want, &u);
 	if (got == 0) {
 		m->want[src] = want;
-		m->queue[(m->qhead + m->qlen++) % m->run->size] = src;
+		m->queue[(m->qhead + m->qlen++) % (m->run->size * DIST_PREFETCH)] = src;
 		return;
 	}
 	if (got < 0)
@@ -231,6 +235,7 @@ static int take(master *m, const dist_unit *u, const vc_stats *st)
 		if (!sl->band[r]) {
 			sl->band[r] = malloc(dist_pixel_bytes(m->o, run->width, u->h));
 			if (!sl->band[r]) {
+				cli_bar_clear(&m->bar);
 				fprintf(stderr, "vecino: out of memory\n");
 				return 1;
 			}
@@ -241,6 +246,7 @@ static int take(master *m, const dist_unit *u, const vc_stats *st)
 		if (write_bands(m, sl)) {
 			/* the writer failed: its close says why */
 			double s;
+			cli_bar_clear(&m->bar);
 			sl->open = 0;
 			return cli_stream_close(&sl->fo, &sl->stream, &s);
 		}
@@ -259,6 +265,7 @@ static int finish_frames(master *m)
 		slot *sl = slot_of(m, m->oldest);
 		if (sl->frame != m->oldest || sl->tiles_left > 0)
 			return 0;
+		cli_bar_clear(&m->bar);
 		double write_s = 0;
 		int rc;
 		if (m->streamed) {
@@ -291,7 +298,7 @@ static void serve_queue(master *m)
 		if (!m->failed && m->frame < m->run->frames &&
 		    m->frame >= m->oldest + m->window)
 			return;
-		m->qhead = (m->qhead + 1) % m->run->size;
+		m->qhead = (m->qhead + 1) % (m->run->size * DIST_PREFETCH);
 		m->qlen--;
 		answer(m, src, m->want[src]);
 	}
@@ -368,7 +375,8 @@ int dist_serve(const dist_run *run, int *clean)
 	m.given = calloc(n, sizeof *m.given);
 	m.threads = calloc(n, sizeof *m.threads);
 	m.want = calloc(n, sizeof *m.want);
-	m.queue = calloc(n, sizeof *m.queue);
+	/* a rank has at most DIST_PREFETCH requests out */
+	m.queue = calloc(n * DIST_PREFETCH, sizeof *m.queue);
 	if (!m.slots || !m.heads || !m.answered || !m.given || !m.threads ||
 	    !m.want || !m.queue) {
 		fprintf(stderr, "vecino: out of memory\n");
@@ -378,6 +386,8 @@ int dist_serve(const dist_run *run, int *clean)
 	}
 	for (int i = 0; i < m.window; i++)
 		m.slots[i].frame = -1;
+	cli_bar_start(&m.bar, m.o);
+	long total = (long)run->columns * run->rows * run->frames;
 
 	dist_head head;
 	MPI_Status status;
@@ -415,7 +425,10 @@ int dist_serve(const dist_run *run, int *clean)
 			int rc = m.failed ? 0 : take(&m, u, &head.stats);
 			if (rc)
 				fail(&m, rc);
+			else if (!m.failed)
+				cli_bar_draw(&m.bar, m.tiles_done += u->tiles, total);
 		} else if (head.kind == HEAD_FAILED && !m.failed) {
+			cli_bar_clear(&m.bar);
 			if (head.rc > 128)
 				fprintf(stderr, "vecino: rank %d was interrupted\n", src);
 			else
@@ -431,6 +444,7 @@ int dist_serve(const dist_run *run, int *clean)
 		answer(&m, src, head.want);
 		serve_queue(&m);
 	}
+	cli_bar_clear(&m.bar);
 	int rc = m.failed;
 	if (cli_interrupted()) {
 		fail(&m, 128 + cli_interrupted());

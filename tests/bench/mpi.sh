@@ -5,16 +5,29 @@
 # 256 ranks.  Writes OUT/mpi.md and keeps the logs in OUT/mpi-logs/.
 #
 # Usage: VECINO_MPI=build/vecino-mpi sh tests/bench/mpi.sh OUT
-#   (make bench-mpi MPI=1 runs it; minutes on 2 cores)
+#   (make bench-mpi MPI=1 runs it; minutes on 2 cores).  The jobs: a
+#   1920x1080 frame and 100 frames of 320x180 on 1, 2 and 4 ranks, and a
+#   7680x4320 frame on 1; the model predicts 100 frames of 1920x1080 from
+#   the 1920x1080 frame's tiles.
 set -eu
 out=${1:-tests/bench}
 root=$(cd "$(dirname "$0")/../.." && pwd)
 mpi=${VECINO_MPI:-build/vecino-mpi}
-scene=${MPI_SCENE:-$root/scenes/paper/ansi.scn}
 logs=$out/mpi-logs
 mkdir -p "$logs"
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/vecino-mpi-bench.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
+# the turntable's model (turntable.sh): 100 x 100 cylinders on a plate,
+# 0.2 s of compile, every tile with work in it; MPI_SCENE for another
+scene=${MPI_SCENE:-$tmp/model.scn}
+[ -n "${MPI_SCENE:-}" ] || awk 'BEGIN {
+	print "light { position 80 -120 90 }"
+	print "object box { min -2 -2 -1  max 101 101 0 } { color 0.6 0.6 0.65 }"
+	for (i = 0; i < 100; i++)
+		for (j = 0; j < 100; j++)
+			printf "object cylinder { from %d %d 0  to %d %d %.2f  radius 0.3 }\n",
+			       i, j, i, j, 1 + (i * 7 + j * 13) % 10 / 4
+}' >"$scene"
 MPIRUN="mpirun --oversubscribe --allow-run-as-root --mca btl self,vader"
 
 # run NAME NP ARGS...: one logged run; its wall time from mpirun's start
@@ -31,7 +44,7 @@ run() {
 : >"$logs/wall.txt"
 for np in 1 2 4; do
 	run 1080p "$np" -W 1920 -H 1080 -o "$tmp/a.png"
-	run seq100 "$np" -W 480 -H 270 --frames 100 --orbit 360 -o "$tmp/s_%03d.png"
+	run seq100 "$np" -W 320 -H 180 --frames 100 --orbit 360 -o "$tmp/s_%03d.png"
 done
 run 8k 1 -W 7680 -H 4320 -o "$tmp/b.png"
 
@@ -39,7 +52,7 @@ py=$root/tests/bench/mpi_model.py
 {
 	echo "# vecino-mpi: measured and modelled ($(date -u +%Y-%m-%d), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg))"
 	echo
-	echo "Scene $(basename "$scene"), one thread a rank; logs in mpi-logs/."
+	echo "Scene: ${MPI_SCENE:-the turntable's 10,000 cylinders}, one thread a rank; logs in mpi-logs/."
 	echo "Measured: from MPI_Init to the end of rank 0 (mpirun's own start is in mpi-logs/wall.txt)."
 	for job in 1080p seq100; do
 		echo
