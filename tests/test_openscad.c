@@ -867,10 +867,10 @@ static void test_errors(void **state)
 		  VC_ERR_SYNTAX, 1, 1, "unsupported OpenSCAD construct "
 		  "'linear_extrude' with different x and y scales (curved sides)" },
 
-		{ "text(\"a\", direction = \"ttb\"); cube(1);\nsurface(file = \"x\"); "
+		{ "text(\"a\", direction = \"ttb\"); cube(1);\nresize(newsize = 1); "
 		  "text(\"b\", direction = \"btt\");",
 		  VC_ERR_SYNTAX, 1, 1, "unsupported OpenSCAD construct 'text' with a "
-		  "vertical direction (2 times); also 'surface' at 2:1" },
+		  "vertical direction (2 times); also 'resize' at 2:1" },
 		{ "linear_extrude(height = 1) cube(1);", VC_ERR_SYNTAX, 1, 28,
 		  "cube: a 3D object inside linear_extrude" },
 		{ "rotate_extrude() square(2, center = true);", VC_ERR_RANGE, 1, 18,
@@ -1265,7 +1265,7 @@ static void test_skip(void **state)
 	warnings w;
 	vc_info in;
 	vc_scene *s = osc_warned("text(\"a\", direction = \"ttb\"); cube(1);\n"
-	                         "surface(file = \"x\"); difference() { sphere(2); "
+	                         "resize(newsize = 1); difference() { sphere(2); "
 	                         "text(\"b\", direction = \"btt\"); }", 1, &w);
 	info_of(s, &in);
 	assert_int_equal(in.objects, 2);
@@ -1273,7 +1273,7 @@ static void test_skip(void **state)
 	assert_string_equal(w.text,
 	    "w.csg:1:1: skipped unsupported OpenSCAD construct 'text' with a "
 	    "vertical direction\n"
-	    "w.csg:2:1: skipped unsupported OpenSCAD construct 'surface'\n"
+	    "w.csg:2:1: skipped unsupported OpenSCAD construct 'resize'\n"
 	    "w.csg:2:48: skipped unsupported OpenSCAD construct 'text' with a "
 	    "vertical direction\n");
 	vc_scene_destroy(s);
@@ -1631,6 +1631,44 @@ static void test_projection(void **state)
 	                             "moves"));
 }
 
+/* surface(): flat.dat, heights 2 on a 3 x 3 grid, centred: the box
+ * from the bottom at 0 (the least of 0 and 2 - 1) to 2; bump.dat, a
+ * height of 3 in the middle of zeros, cut at 1.5: the octagon through
+ * the middles of the edges to the top and two thirds of the way to the
+ * cells' centres (at 3 / 4), as OpenSCAD's DXF export of it has it. */
+static void test_surface(void **state)
+{
+	(void)state;
+	vc_scene *m = load_beside("s.csg", "surface(file = \"flat.dat\", center = true);",
+	                          VC_OK, NULL);
+	vc_scene *t = vc_scene_new();
+	assert_non_null(t);
+	assert_int_equal(vc_object(t, box(t, -1, -1, 0, 1, 1, 2), VC_NO_MATERIAL), VC_OK);
+	compare_built(m, t, 0, "flat surface");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
+	m = load_beside("s.csg", "linear_extrude(height = 1) projection(cut = true) "
+	                "multmatrix([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, -1.5], [0, 0, "
+	                "0, 1]]) surface(file = \"bump.dat\");", VC_OK, NULL);
+	t = osc("linear_extrude(height = 1) polygon(points = [[0.5, 1], "
+	        "[0.66666666666666663, 0.66666666666666663], [1, 0.5], "
+	        "[1.3333333333333333, 0.66666666666666663], [1.5, 1], "
+	        "[1.3333333333333333, 1.3333333333333333], [1, 1.5], "
+	        "[0.66666666666666663, 1.3333333333333333]]);");
+	compare_rays_ids(m, t, 1e-9, 0, 0, "bump section");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
+	/* the bump as a solid: not convex, its cells */
+	m = load_beside("s.csg", "surface(file = \"bump.dat\");", VC_OK, NULL);
+	vc_info in;
+	info_of(m, &in);
+	assert_true(in.primitives > 4);
+	vc_scene_destroy(m);
+	vc_scene_destroy(load_beside("s.csg", "surface(file = \"text.csg\");",
+	                             VC_ERR_SYNTAX, "surface: 'text.csg' holds no grid "
+	                             "of heights 2 x 2 or more"));
+}
+
 /* text.scad: text() of DejaVu Sans, regular and bold, with curves
  * (16 fragments: 3 pieces a curve), holes (e, o, 8, B), alignments and
  * spacing, against OpenSCAD's own polygons of the same text (text.dxf,
@@ -1757,6 +1795,7 @@ int main(void)
 		cmocka_unit_test(test_dxf),
 		cmocka_unit_test(test_text),
 		cmocka_unit_test(test_projection),
+		cmocka_unit_test(test_surface),
 		cmocka_unit_test(test_twist),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);

@@ -123,7 +123,8 @@ int osc_construct(const osc_node *nd)
 		{ "rotate_extrude", K_ROTATE_EXTRUDE }, { "hull", K_HULL },
 		{ "minkowski", K_MINKOWSKI }, { "offset", K_OFFSET },
 		{ "polyhedron", K_POLYHEDRON }, { "import", K_IMPORT },
-		{ "text", K_TEXT }, { "projection", K_PROJECTION }
+		{ "text", K_TEXT }, { "projection", K_PROJECTION },
+		{ "surface", K_SURFACE }
 	};
 	for (size_t i = 0; i < sizeof c / sizeof c[0]; i++)
 		if (nd->len == strlen(c[i].name)

@@ -413,7 +413,8 @@ static NOINLINE vc_status enter(osc_parser *P, int32_t ni, int *open)
 	}
 	const int dxf = kind == K_IMPORT && osc_import_2d(P, nd);
 	const int solid = kind == K_SPHERE || kind == K_CUBE || kind == K_CYLINDER
-	                  || kind == K_POLYHEDRON || (kind == K_IMPORT && !dxf);
+	                  || kind == K_POLYHEDRON || kind == K_SURFACE
+	                  || (kind == K_IMPORT && !dxf);
 	const int shape = kind == K_CIRCLE || kind == K_SQUARE || kind == K_POLYGON
 	                  || kind == K_TEXT || dxf;
 	if ((solid || shape) && nd->child >= 0)
@@ -437,7 +438,8 @@ static NOINLINE vc_status enter(osc_parser *P, int32_t ni, int *open)
 	case K_HULL:
 	case K_MINKOWSKI:
 	case K_OFFSET:     return osc_build_hull(P, ni);
-	case K_POLYHEDRON: return osc_build_mesh(P, ni);
+	case K_POLYHEDRON:
+	case K_SURFACE:    return osc_build_mesh(P, ni);
 	case K_IMPORT:     return dxf ? osc_build_shape(P, ni) : osc_build_mesh(P, ni);
 	case K_LINEAR_EXTRUDE:
 	case K_ROTATE_EXTRUDE: {

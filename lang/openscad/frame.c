@@ -164,6 +164,7 @@ static int visit(osc_parser *P, int32_t ni, const osc_box *ctx, int odd)
 	case K_HULL:
 	case K_MINKOWSKI:
 	case K_POLYHEDRON:
+	case K_SURFACE:
 	case K_IMPORT:
 	case K_CIRCLE:          /* flat, outside an extrusion */
 	case K_SQUARE:

@@ -301,6 +301,13 @@ static int convex(const mesh *m)
 static vc_status read_mesh(osc_parser *P, int32_t ni, mesh *m, int *refused)
 {
 	*refused = 0;
+	if (osc_construct(&P->node[ni]) == K_SURFACE) {
+		const size_t nref = P->nrefused;
+		vc_status st = osc_surface_mesh(P, ni, &m->p, &m->np, &m->f, &m->nf);
+		*refused = P->nrefused != nref;
+		m->psize = 3 * m->np, m->fsize = m->nf;
+		return st;
+	}
 	return osc_construct(&P->node[ni]) == K_POLYHEDRON
 	     ? read_polyhedron(P, &P->node[ni], m)
 	     : read_import(P, ni, m, refused);

@@ -32,6 +32,7 @@
  *   cells.c     a closed mesh as a union of convex cells (a binary space
  *               partition by its face planes)
  *   dxf.c       import of DXF outlines as 2D shapes
+ *   surface.c   surface(): a height map (.dat, PNG) as OpenSCAD's mesh
  *   project.c   projection() of meshes: sections and shadows as 2D
  *               shapes
  *   text.c      text(): glyph outlines (FreeType, fontconfig) as 2D
@@ -236,7 +237,8 @@ typedef struct osc_parser {
 enum { K_SPHERE, K_CUBE, K_CYLINDER, K_MULTMATRIX, K_COLOR, K_UNION,
        K_DIFFERENCE, K_INTERSECTION, K_RENDER, K_CIRCLE, K_SQUARE,
        K_POLYGON, K_LINEAR_EXTRUDE, K_ROTATE_EXTRUDE, K_HULL, K_MINKOWSKI,
-       K_OFFSET, K_POLYHEDRON, K_IMPORT, K_TEXT, K_PROJECTION, K_OTHER };
+       K_OFFSET, K_POLYHEDRON, K_IMPORT, K_TEXT, K_PROJECTION, K_SURFACE,
+       K_OTHER };
 
 /* The parameters of a construct: names in order, the first npos of them
  * also positional. */
@@ -471,6 +473,14 @@ vc_status osc_build_dxf(osc_parser *P, const osc_node *nd);
  * osc_loops_shape() takes them.  0 when memory is short. */
 int osc_chain_segments(const double *s, size_t n, double **xy,
                        int32_t **count, int32_t *nloops);
+
+/* ---- surface.c -------------------------------------------------------- */
+
+/* surface()'s height map as OpenSCAD meshes it: points and faces as
+ * osc_mesh_read() gives them (caller frees); a grid too big is refused
+ * (nothing returned). */
+vc_status osc_surface_mesh(osc_parser *P, int32_t ni, double **p, size_t *np,
+                           int32_t **f, size_t *nf);
 
 /* ---- project.c -------------------------------------------------------- */
 

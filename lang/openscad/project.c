@@ -1,6 +1,7 @@
 /*
  * project.c - projection() of planar solids onto z = 0, exactly, as a 2D
- * shape: its subtree's meshes (polyhedra, STL and OFF imports, cubes)
+ * shape: its subtree's meshes (polyhedra, STL and OFF imports, height
+ * maps, cubes)
  * under unions, moves and colours, carried to the projection's frame.
  *
  * cut = true: each face crossing z = 0 leaves a segment there (a point
@@ -140,7 +141,7 @@ static vc_status leaf_mesh(osc_parser *P, int32_t ni, double **p, size_t *np,
 		int refused;
 		if ((st = osc_mesh_read(P, ni, p, np, &raw, &nraw, &refused)) != VC_OK
 		    || refused) {
-			*why = refused ? "of an outline vecino does not read" : NULL;
+			*why = refused ? "of a mesh vecino does not read" : NULL;
 			free(raw);
 			return st;
 		}
@@ -191,7 +192,7 @@ static vc_status gather(osc_parser *P, int32_t ni, int cut, loops *L,
 				memcpy(stack[n++].m, m, sizeof m);
 			}
 			break;
-		case K_CUBE: case K_POLYHEDRON: case K_IMPORT: {
+		case K_CUBE: case K_POLYHEDRON: case K_IMPORT: case K_SURFACE: {
 			double *p;
 			int32_t *f;
 			size_t np, nf;
