@@ -546,9 +546,12 @@ static void compute(pyramid *py, int x, int y, const int dx[4],
 		compute_exact(py, &hd, &at);
 		return;
 	}
-	bool seen = py->alg != VC_ALG_INTERPOLATE || same_seen(wk, nb, nn);
-	wk->optics_traced += !seen;
-	if ((py->alg == VC_ALG_INTERPOLATE && seen) ||
+	bool interp = py->alg == VC_ALG_INTERPOLATE;
+	if (interp && !same_seen(wk, nb, nn)) {
+		interp = false;
+		wk->optics_traced++;
+	}
+	if (interp ||
 	    (py->alg == VC_ALG_ADAPTIVE && uniform(wk, nb, nn, py->spacing))) {
 		interpolate(job, wk, &at, nb, hd.gnb, nn);
 		if (job->quadratic)

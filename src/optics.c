@@ -10,16 +10,10 @@
 #include "optics.h"
 #include "vec.h"
 
-static const material default_material = {
+const material opt_default_material = {
 	{ 0.8f, 0.8f, 0.8f }, 1.0f, 1.0f, 0, 0, { 0, 0, 0 }, 50.0f,
 	{ 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 }, 1.0
 };
-
-const material *opt_material(const vc_scene *s, int32_t owner)
-{
-	int32_t mi = s->prims[owner].material;
-	return mi >= 0 ? &s->mat[mi] : &default_material;
-}
 
 /* 1 - sin^2 of the refracted angle: negative under total internal
  * reflection.  One expression for opt_fresnel, opt_refract and

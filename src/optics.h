@@ -46,6 +46,11 @@ bool opt_transmittance(const vc_scene *s, csg_scratch *w, const double p[3],
                        float cutoff, float att[3], bool *crossed);
 
 /* The material of primitive owner's face (the default grey for none). */
-const material *opt_material(const vc_scene *s, int32_t owner);
+extern const material opt_default_material;
+static inline const material *opt_material(const vc_scene *s, int32_t owner)
+{
+	int32_t mi = s->prims[owner].material;
+	return mi >= 0 ? &s->mat[mi] : &opt_default_material;
+}
 
 #endif

@@ -11,6 +11,14 @@
 #include "shade.h"
 #include "vec.h"
 
+#if defined(__GNUC__)
+#define NOINLINE __attribute__((noinline))
+#define ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define NOINLINE
+#define ALWAYS_INLINE inline
+#endif
+
 void shade_setup(const vc_scene *s, bool shadows, shade_ctx *c)
 {
 	c->lights = s->lights;
@@ -43,18 +51,12 @@ uint32_t shade_hit(const vc_scene *s, csg_scratch *w, shade_ctx *c,
 	return shade_owned(s, w, c, hit, csg_owner(s, hit, p), p, n, dir, rgb);
 }
 
-/* Whether light L (unit, dist away) reaches p; att is what of it does
- * (1 unless it went through a transparent solid). */
-static bool light_reaches(const vc_scene *s, csg_scratch *w, shade_ctx *c,
+/* Whether light L (unit, dist away) reaches p through transparent
+ * solids; att is what of it does. */
+static bool light_through(const vc_scene *s, csg_scratch *w, shade_ctx *c,
                           const csg_hit *hit, const double p[3],
                           const double L[3], double dist, float att[3])
 {
-	att[0] = att[1] = att[2] = 1;
-	if (!c->shadows)
-		return true;
-	c->shadow_rays++;
-	if (!c->transparent)
-		return !csg_blocked(s, w, p, L, dist, hit->surf);
 	bool crossed;
 	bool lit = opt_transmittance(s, w, p, L, dist, hit->surf, c->cutoff, att,
 	                             &crossed);
@@ -62,13 +64,48 @@ static bool light_reaches(const vc_scene *s, csg_scratch *w, shade_ctx *c,
 	return lit;
 }
 
-uint32_t shade_owned(const vc_scene *s, csg_scratch *w, shade_ctx *c,
-                     const csg_hit *hit, int32_t owner, const double p[3],
-                     const double n[3], const double dir[3], float rgb[3])
+/* The Blinn-Phong highlight of light l along L (unit) at a point of
+ * viewer-facing normal ns seen along dir, added to hl; kept out of the
+ * loop of shade_owned so that plain materials pay nothing for it. */
+static NOINLINE void highlight(const material *m, const light *l,
+                               const double L[3], const double ns[3],
+                               const double dir[3], const float att[3],
+                               double hl[3])
+{
+	double H[3];
+	v3_sub(H, L, dir);
+	/* L and -dir are unit: H is as long as 2 cos of half their angle, 0
+	 * only for a light straight behind the point, which gives none */
+	double len = v3_len(H);
+	double nh = len > 0 ? v3_dot(ns, H) / len : 0;
+	double g = nh > 0 ? pow(nh, m->shininess) : 0;
+	for (int i = 0; i < 3; i++)
+		hl[i] += g * m->specular[i] * l->color[i] * att[i];
+}
+
+/* v3_normalize, bit for bit, with its common case inline in both copies
+ * of shade_body (GCC otherwise calls it out of line there). */
+static ALWAYS_INLINE double to_unit(double a[3])
+{
+	double l = v3_len(a);
+	if (!(l > 1e-150 && l < 1e150))
+		return v3_normalize(a);
+	v3_scale(a, a, 1.0 / l);
+	return l;
+}
+
+/* The shading of shade_owned, for material m; with optics false (a
+ * constant where it is inlined) the highlight and the transparent
+ * shadows compile away, so that plain scenes run the paper's loop. */
+static ALWAYS_INLINE uint32_t shade_body(const vc_scene *s, csg_scratch *w,
+                                         shade_ctx *c, const csg_hit *hit,
+                                         const material *m, const double p[3],
+                                         const double n[3], const double dir[3],
+                                         float rgb[3], bool optics)
 {
 	uint32_t lit = 0;
-	const material *m = opt_material(s, owner);
-	bool specular = (m->optics & MAT_SPECULAR) != 0;
+	bool specular = optics && (m->optics & MAT_SPECULAR);
+	bool through = optics && c->transparent;
 	double ns[3];
 	v3_copy(ns, n);
 	if (v3_dot(ns, dir) > 0)
@@ -80,30 +117,25 @@ uint32_t shade_owned(const vc_scene *s, csg_scratch *w, shade_ctx *c,
 		const light *l = &c->lights[k];
 		double L[3];
 		v3_sub(L, l->pos, p);
-		double dist = v3_normalize(L);
+		double dist = to_unit(L);
 		double ndl = v3_dot(ns, L);
 		if (!(ndl > 0))
 			continue;
-		float att[3];
-		if (!light_reaches(s, w, c, hit, p, L, dist, att))
-			continue;
-		if (c->transparent)
+		float att[3] = { 1, 1, 1 };
+		if (c->shadows) {
+			c->shadow_rays++;
+			if (through ? !light_through(s, w, c, hit, p, L, dist, att)
+			            : csg_blocked(s, w, p, L, dist, hit->surf))
+				continue;
+		}
+		if (through)
 			for (int i = 0; i < 3; i++)
 				acc[i] += m->diffuse * ndl * l->color[i] * att[i];
 		else
 			for (int i = 0; i < 3; i++)
 				acc[i] += m->diffuse * ndl * l->color[i];
-		if (specular) {
-			/* Blinn-Phong: the half vector between the light and the
-			 * eye's direction */
-			double H[3];
-			v3_sub(H, L, dir);
-			v3_normalize(H);
-			double nh = v3_dot(ns, H);
-			double g = nh > 0 ? pow(nh, m->shininess) : 0;
-			for (int i = 0; i < 3; i++)
-				hl[i] += g * m->specular[i] * l->color[i] * att[i];
-		}
+		if (specular)
+			highlight(m, l, L, ns, dir, att, hl);
 		lit |= 1u << (k % 32);
 	}
 	/* Saturate: bright materials and lights may overflow a float. */
@@ -114,4 +146,23 @@ uint32_t shade_owned(const vc_scene *s, csg_scratch *w, shade_ctx *c,
 		rgb[i] = v < VC_COLOR_MAX ? (float)v : (float)VC_COLOR_MAX;
 	}
 	return lit;
+}
+
+static NOINLINE uint32_t shade_optics(const vc_scene *s, csg_scratch *w,
+                                      shade_ctx *c, const csg_hit *hit,
+                                      const material *m, const double p[3],
+                                      const double n[3], const double dir[3],
+                                      float rgb[3])
+{
+	return shade_body(s, w, c, hit, m, p, n, dir, rgb, true);
+}
+
+uint32_t shade_owned(const vc_scene *s, csg_scratch *w, shade_ctx *c,
+                     const csg_hit *hit, int32_t owner, const double p[3],
+                     const double n[3], const double dir[3], float rgb[3])
+{
+	const material *m = opt_material(s, owner);
+	if ((m->optics & MAT_SPECULAR) || c->transparent)
+		return shade_optics(s, w, c, hit, m, p, n, dir, rgb);
+	return shade_body(s, w, c, hit, m, p, n, dir, rgb, false);
 }

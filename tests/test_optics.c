@@ -312,6 +312,235 @@ static void mirror_chain_decay(void **state)
 		}
 }
 
+/* ---- the doubling with secondary rays --------------------------------- */
+
+static const char pole_scene[] =
+	"image 128 96\n"
+	"camera { eye 0 -6 2.2  target 0 0 0.3  fov 40 }\n"
+	"light { position 4 -5 8 }\n"
+	"background 0.6 0.7 0.9\n"
+	"material mirror { color 0.05 0.05 0.05 reflection 0.9 0.9 0.9 }\n"
+	"material pole { color 0.9 0.1 0.1 }\n"
+	"object box { min -5 -5 -1 max 5 5 0 } { material mirror }\n"
+	"object cylinder { from 0.3 1.5 0 to 0.3 1.5 3 radius 0.12 } "
+	"{ material pole }\n";
+
+static void render_code(vc_scene *s, const char *code, vc_framebuffer *fb,
+                        vc_stats *st)
+{
+	vc_render_options opt;
+	vc_render_options_default(&opt);
+	assert_int_equal(vc_schedule_parse(code, &opt.schedule), VC_OK);
+	assert_int_equal(vc_render(s, &opt, fb, st), VC_OK);
+}
+
+/* A mirror floor reflects a pole 5 pixels wide.  Interpolating doublings
+ * (2 levels of adaptive, or of the paper's interpolation) see the mirror
+ * as one surface everywhere; the rule that neighbours must agree on what
+ * their first secondary rays hit makes them trace where the reflection
+ * begins and ends.  What is left is interpolation's own error on the
+ * pole's shading, inside the reflection as on the pole seen directly:
+ * no mirror pixel beside the reflection's edge is more than 0.05 off,
+ * and no more of the reflection than of the pole.  (Without the rule,
+ * 0002 has 150 of the reflection's 166 pixels off, up to 0.39.) */
+static bool reddish(const float *px)
+{
+	return px[0] > 2 * px[1];
+}
+
+static void mirror_reflects_pole(void **state)
+{
+	(void)state;
+	enum { W = 128, H = 96 };
+	vc_scene *s = parse(pole_scene);
+	vc_framebuffer ex, fb;
+	tu_fb_new(&ex, W, H);
+	tu_fb_new(&fb, W, H);
+	vc_stats st;
+	render_code(s, "000", &ex, &st);
+	int32_t floor_id = ex.id[(H - 1) * W + 2], pole_id = -1;
+	for (int x = 0; x < W; x++)
+		if (ex.id[20 * W + x] >= 0 && ex.id[20 * W + x] != ex.id[20 * W])
+			pole_id = ex.id[20 * W + x];
+	assert_true(pole_id >= 0);
+	static const char *const codes[] = { "0002", "002" };
+	for (int k = 0; k < 2; k++) {
+		render_code(s, codes[k], &fb, &st);
+		int refl = 0, refl_off = 0, edge_off = 0, pole_off = 0;
+		for (int y = 1; y < H - 1; y++)
+			for (int x = 1; x < W - 1; x++) {
+				int i = y * W + x;
+				float e = 0;
+				for (int c = 0; c < 3; c++)
+					e = fmaxf(e, fabsf(fb.rgba[4 * i + c] - ex.rgba[4 * i + c]));
+				if (ex.id[i] == pole_id)
+					pole_off += e > 0.05f;
+				if (ex.id[i] != floor_id)
+					continue;
+				bool r = reddish(&ex.rgba[4 * i]), edge = false;
+				for (int dy = -1; dy <= 1; dy++)
+					for (int dx = -1; dx <= 1; dx++)
+						edge |= reddish(&ex.rgba[4 * (i + dy * W + dx)]) != r;
+				refl += r;
+				refl_off += r && e > 0.05f;
+				edge_off += edge && e > 0.05f;
+			}
+		assert_true(refl > 100);
+		if (edge_off != 0 || refl_off > pole_off)
+			fail_msg("%s: %d pixels off at the reflection's edges, %d of its "
+			         "%d inside, %d on the pole", codes[k], edge_off, refl_off,
+			         refl, pole_off);
+		/* the pure interpolation traced where the rule said so */
+		if (k == 1)
+			assert_true(st.optics_traced > 0);
+	}
+	tu_fb_free(&ex);
+	tu_fb_free(&fb);
+	vc_scene_destroy(s);
+}
+
+/* The exact default stays exact with secondary rays: every buffer of
+ * auto equals 000's, at one and two threads; so does the streamed
+ * render's counters. */
+static void exact_default_with_glass(void **state)
+{
+	(void)state;
+	vc_scene *s = parse("image 96 72\n"
+	                    "camera { eye 0 -8 3  target 0 0 0.8  fov 40 }\n"
+	                    "light { position 5 -6 9 }\n"
+	                    "shadows\n"
+	                    "material mirror { color 0.1 0.1 0.1 reflection 0.8 0.8 0.8 }\n"
+	                    "material glass { color 0 0 0 ambient 0 diffuse 0 "
+	                    "specular 1 1 1 shininess 200 reflection 1 1 1 "
+	                    "transmission 1 1 1 ior 1.5 absorption 0.3 0.05 0.3 fresnel }\n"
+	                    "material red { color 0.8 0.1 0.1 specular 0.4 0.4 0.4 }\n"
+	                    "object box { min -4 -4 -0.5 max 4 4 0 } { material mirror }\n"
+	                    "object difference { sphere { center 0 0 1 radius 1 } "
+	                    "sphere { center 0 0 1 radius 0.8 } } { material glass }\n"
+	                    "object cylinder { from 1.8 1 0 to 1.8 1 2.5 radius 0.08 } "
+	                    "{ material red }\n");
+	vc_framebuffer ex, fb;
+	tu_fb_new(&ex, 96, 72);
+	tu_fb_new(&fb, 96, 72);
+	vc_stats a, b;
+	render_code(s, "000", &ex, &a);
+	for (int threads = 1; threads <= 2; threads++) {
+		vc_render_options opt;
+		vc_render_options_default(&opt);
+		opt.threads = threads;
+		assert_int_equal(vc_render(s, &opt, &fb, &b), VC_OK);
+		assert_int_equal(tu_fb_differ(&ex, &fb), 0);
+		/* the certificates settled hits there, blocks among them */
+		uint64_t cert = 0, blocks = 0;
+		for (int l = 0; l <= b.levels; l++) {
+			cert += b.level[l].certified;
+			blocks += b.level[l].block_certified;
+		}
+		assert_true(cert > 1000 && blocks > 0);
+		/* the same secondary rays, however the hits were settled */
+		assert_int_equal(a.secondary_rays, b.secondary_rays);
+		assert_int_equal(a.refraction_rays, b.refraction_rays);
+		assert_true(b.internal_reflection_rays > 0 && b.shadow_transmissions > 0);
+		assert_int_equal(b.secondary_rays, b.reflection_rays + b.refraction_rays +
+		                 b.internal_reflection_rays);
+		assert_int_equal(b.aov_buffers, 3);
+	}
+	tu_fb_free(&ex);
+	tu_fb_free(&fb);
+	vc_scene_destroy(s);
+}
+
+/* A scene of none of these materials pays nothing: no secondary ray, no
+ * secondary surface test; with shadows off no shadow ray; no AOV buffer
+ * written when none was given; a highlight alone casts no secondary ray. */
+static void pay_only_for_use(void **state)
+{
+	(void)state;
+	static const char *const scenes[] = {
+		"image 64 48\nobject sphere { center 0 0 0 radius 1 }\n",
+		"image 64 48\nmaterial m { specular 1 1 1 }\n"
+		"object sphere { center 0 0 0 radius 1 } { material m }\n",
+		/* a mirror that max_depth 0 turns off */
+		"image 64 48\nmax_depth 0\nmaterial m { reflection 1 1 1 }\n"
+		"object sphere { center 0 0 0 radius 1 } { material m }\n",
+	};
+	for (int k = 0; k < 3; k++) {
+		vc_scene *s = parse(scenes[k]);
+		float rgba[64 * 48 * 4];
+		vc_framebuffer fb = { 64, 48, rgba, NULL, NULL, NULL };
+		vc_stats st;
+		assert_int_equal(vc_render(s, NULL, &fb, &st), VC_OK);
+		assert_int_equal(st.secondary_rays, 0);
+		assert_int_equal(st.secondary_surface_tests, 0);
+		assert_int_equal(st.shadow_rays, 0);
+		assert_int_equal(st.shadow_transmissions, 0);
+		assert_int_equal(st.aov_buffers, 0);
+		assert_true(st.rays > 0);
+		vc_scene_destroy(s);
+	}
+	/* and a mirror does cast them */
+	vc_scene *s = parse("image 64 48\nmaterial m { reflection 1 1 1 }\n"
+	                    "object sphere { center 0 0 0 radius 1 } { material m }\n");
+	float rgba[64 * 48 * 4];
+	vc_framebuffer fb = { 64, 48, rgba, NULL, NULL, NULL };
+	vc_stats st;
+	assert_int_equal(vc_render(s, NULL, &fb, &st), VC_OK);
+	assert_true(st.reflection_rays > 0);
+	assert_int_equal(st.refraction_rays, 0);
+	vc_scene_destroy(s);
+}
+
+/* The builder refuses what the language refuses. */
+static void optics_refused(void **state)
+{
+	(void)state;
+	vc_scene *s = vc_scene_new();
+	vc_material m;
+	assert_int_equal(vc_material_new(s, (const double[3]){ 1, 1, 1 }, 1, 1, &m), VC_OK);
+	vc_optics o;
+	vc_optics_default(&o);
+	assert_int_equal(vc_material_optics(s, m, &o), VC_OK);
+	assert_int_equal(vc_material_optics(s, m + 1, &o), VC_ERR_MISUSE);
+	o.ior = 0;
+	assert_int_equal(vc_material_optics(s, m, &o), VC_ERR_RANGE);
+	vc_optics_default(&o);
+	o.reflection[1] = -0.5;
+	assert_int_equal(vc_material_optics(s, m, &o), VC_ERR_RANGE);
+	vc_optics_default(&o);
+	o.absorption[2] = NAN;
+	assert_int_equal(vc_material_optics(s, m, &o), VC_ERR_RANGE);
+	vc_optics_default(&o);
+	o.shininess = 0;
+	assert_int_equal(vc_material_optics(s, m, &o), VC_ERR_RANGE);
+	assert_int_equal(vc_set_trace(s, -1, 0.1), VC_ERR_RANGE);
+	assert_int_equal(vc_set_trace(s, VC_MAX_TRACE_DEPTH + 1, 0.1), VC_ERR_RANGE);
+	assert_int_equal(vc_set_trace(s, 3, -1), VC_ERR_RANGE);
+	assert_int_equal(vc_set_trace(s, 3, INFINITY), VC_ERR_RANGE);
+	assert_int_equal(vc_set_trace(s, VC_MAX_TRACE_DEPTH, 0), VC_OK);
+	vc_scene_destroy(s);
+	static const struct { const char *text, *msg; } bad[] = {
+		{ "material m { ior -1 }\nobject sphere { radius 1 }\n",
+		  "t:1:1: material: ior must be > 0 and at most 1e6" },
+		{ "material m { fresnel fresnel }\nobject sphere { radius 1 }\n",
+		  "t:1:22: duplicate 'fresnel'" },
+		{ "max_depth 2.5\nobject sphere { radius 1 }\n",
+		  "t:1:1: max_depth must be an integer from 0 to 64" },
+		{ "cutoff 1\ncutoff 2\nobject sphere { radius 1 }\n",
+		  "t:2:1: duplicate 'cutoff' (first given at line 1)" },
+	};
+	for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+		vc_scene *t = vc_scene_new();
+		assert_int_not_equal(vc_scene_parse(t, bad[i].text, strlen(bad[i].text), "t"),
+		                     VC_OK);
+		const vc_error *e = vc_scene_error(t);
+		char got[256];
+		snprintf(got, sizeof got, "%s:%d:%d: %s", e->file, e->line, e->col,
+		         e->message);
+		assert_string_equal(got, bad[i].msg);
+		vc_scene_destroy(t);
+	}
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -320,6 +549,10 @@ int main(void)
 		cmocka_unit_test(total_internal_reflection),
 		cmocka_unit_test(mirror_sphere_image),
 		cmocka_unit_test(mirror_chain_decay),
+		cmocka_unit_test(mirror_reflects_pole),
+		cmocka_unit_test(exact_default_with_glass),
+		cmocka_unit_test(pay_only_for_use),
+		cmocka_unit_test(optics_refused),
 	};
 	return cmocka_run_group_tests_name("optics", tests, NULL, NULL);
 }
