@@ -1699,6 +1699,9 @@ static void test_text(void **state)
 	                             "'text' with a vertical direction"));
 	vc_scene_destroy(load_beside("t.csg", "text(text = 3);", VC_ERR_SYNTAX,
 	                             "text: 'text' must be a string near '3'"));
+	vc_scene_destroy(load_beside("t.csg", "text(text = \"oo\", $fn = 1e9);",
+	                             VC_ERR_LIMIT, "text: more than 32768 points "
+	                             "(each curve in 32768 pieces)"));
 }
 
 /* dxf.scad: outline.dxf's layer L, an L missing its last side (closed by

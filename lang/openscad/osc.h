@@ -57,6 +57,7 @@
 #define OSC_MAXMESH 60000                   /* points of a mesh, as read */
 #define OSC_MAXCELLS 30000                  /* half-spaces of a mesh's cells */
 #define OSC_MAXCELLDEPTH 1000               /* planes on a path to a cell */
+#define OSC_MAXTEXT (1 << 15)               /* points of one text() */
 
 #if defined(__GNUC__)
 #define NOINLINE __attribute__((noinline))
@@ -366,7 +367,7 @@ void osc_sphere_points(double r, int n, double *out);
 /* circle, square, polygon: built inside an extrusion. */
 vc_status osc_build_shape(osc_parser *P, int32_t ni);
 /* Closed loops (count[k] points each, in xy) of the node's frame as its
- * shape, filled even-odd among the loops of one group (group[k]; NULL:
+ * shape, filled even-odd among the loops of one group (group[k], a group's loops one after another; NULL:
  * all one), the groups united; lo..hi their box. */
 vc_status osc_loops_shape(osc_parser *P, const osc_node *nd, const double *xy,
                           const int32_t *count, const int32_t *group,

@@ -281,7 +281,7 @@ static int inside(const double *p, int32_t n, const double *q)
 
 /* A path: its points at P->pt + 2 off, how many paths of its group
  * hold it, and the group (a glyph of a text; paths of different groups
- * are united, not filled together). */
+ * are united, not filled together; a group's paths are consecutive). */
 typedef struct path {
 	size_t off;
 	int32_t n;
@@ -290,6 +290,15 @@ typedef struct path {
 	int32_t group;
 } path;
 
+/* Where the run of paths of path i's group, which starts at i, ends. */
+static int32_t group_end(const path *pa, int32_t npath, int32_t i)
+{
+	int32_t e = i + 1;
+	while (e < npath && pa[e].group == pa[i].group)
+		e++;
+	return e;
+}
+
 /* The region of npath paths (counter-clockwise, deduplicated, each
  * with area) filled even-odd within each group: the union of each path
  * at an even depth minus the paths of its group one deeper inside it. */
@@ -297,11 +306,15 @@ static vc_status region_solid(osc_parser *P, const osc_node *nd, path *pa,
                               int32_t npath, vc_solid *out)
 {
 	vc_status st = VC_OK;
+	/* a group's paths come one after another: each path is compared
+	 * with its own group's, from g0 to g1 */
+	int32_t g0 = 0, g1 = 0;
 	for (int32_t i = 0; i < npath; i++) {
+		if (i >= g1)
+			g0 = i, g1 = group_end(pa, npath, i);
 		pa[i].depth = 0;
-		for (int32_t j = 0; j < npath; j++)
-			if (j != i && pa[j].group == pa[i].group
-			    && inside(P->pt + 2 * pa[j].off, pa[j].n, P->pt + 2 * pa[i].off))
+		for (int32_t j = g0; j < g1; j++)
+			if (j != i && inside(P->pt + 2 * pa[j].off, pa[j].n, P->pt + 2 * pa[i].off))
 				pa[i].depth++;
 	}
 	for (int32_t i = 0; i < npath && st == VC_OK; i++)
@@ -311,14 +324,17 @@ static vc_status region_solid(osc_parser *P, const osc_node *nd, path *pa,
 	size_t nouter = 0;
 	if (st == VC_OK && (!kids || !outer))
 		st = osc_no_memory(P);
+	g0 = g1 = 0;
 	for (int32_t i = 0; i < npath && st == VC_OK; i++) {
+		if (i >= g1)
+			g0 = i, g1 = group_end(pa, npath, i);
 		if (pa[i].depth % 2 || pa[i].solid == NOTHING)
 			continue;
 		size_t nk = 0;
 		kids[nk++] = pa[i].solid;
-		for (int32_t j = 0; j < npath; j++)
+		for (int32_t j = g0; j < g1; j++)
 			if (pa[j].depth == pa[i].depth + 1 && pa[j].solid != NOTHING
-			    && pa[j].group == pa[i].group && inside(P->pt + 2 * pa[i].off, pa[i].n, P->pt + 2 * pa[j].off))
+			    && inside(P->pt + 2 * pa[i].off, pa[i].n, P->pt + 2 * pa[j].off))
 				kids[nk++] = pa[j].solid;
 		vc_solid s = kids[0];
 		if (nk > 1 && (st = vc_csg_n(P->scene, VC_DIFFERENCE, kids, nk, &s)) != VC_OK)

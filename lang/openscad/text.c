@@ -59,10 +59,15 @@ typedef struct outline {
 	double pen[2];       /* the last point, in font units */
 	int32_t glyph;
 	int nomem;
+	int big;             /* more than OSC_MAXTEXT points */
 } outline;
 
 static int add_point(outline *o, double u, double v)
 {
+	if (o->n >= OSC_MAXTEXT) {
+		o->big = 1;
+		return 0;
+	}
 	if (!lex_grow((void **)&o->xy, &o->size, 2 * (o->n + 1), sizeof *o->xy)) {
 		o->nomem = 1;
 		return 0;
@@ -326,7 +331,7 @@ static vc_status lay_out(osc_parser *P, const osc_node *nd, FT_Face face,
 	               : strcmp(valign, "bottom") == 0 ? descend : 0;
 	FT_Outline_Funcs fn = { move_to, line_to, conic_to, cubic_to, 0, 0 };
 	o->k = 1.0 / 1000;  /* the outline's 26.6 units to the model */
-	for (size_t i = 0; i < ncp && !o->nomem; i++) {
+	for (size_t i = 0; i < ncp && !o->nomem && !o->big; i++) {
 		if (FT_Load_Glyph(face, FT_Get_Char_Index(face, (FT_ULong)cp[i]),
 		                  FT_LOAD_NO_HINTING) != 0
 		    || face->glyph->format != FT_GLYPH_FORMAT_OUTLINE)
@@ -338,6 +343,9 @@ static vc_status lay_out(osc_parser *P, const osc_node *nd, FT_Face face,
 	}
 	free(cp);
 	free(adv);
+	if (o->big)
+		return osc_error(P, VC_ERR_LIMIT, nd->line, nd->col, "text: more than "
+		                 "%d points (each curve in %d pieces)", OSC_MAXTEXT, o->segments);
 	return o->nomem ? osc_no_memory(P) : VC_OK;
 }
 
@@ -392,7 +400,7 @@ vc_status osc_build_text(osc_parser *P, int32_t ni)
 	outline o;
 	memset(&o, 0, sizeof o);
 	const int n = osc_fragments(P, nd, size);
-	o.segments = (int)fmax(floor(n / 8.0 + 1), 2);
+	o.segments = (int)fmin(fmax(floor(n / 8.0 + 1), 2), OSC_MAXTEXT);
 	if (st == VC_OK && face)
 		st = lay_out(P, nd, face, s[0], len[0], size, spacing, s[3], s[4],
 		             strcmp(dir, "rtl") == 0, &o);
