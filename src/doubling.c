@@ -431,12 +431,13 @@ static void compute_exact(pyramid *py, const hood *hd, const where *at)
 		int ns = neighbour_surfaces(wk, hd->nb, hd->nn, surf, side);
 		for (int i = 0; i < ns; i++) {
 			csg_hit hit;
+			/* a sphere or cylinder with the solid outside it is seen at
+			 * its far wall, through solid a pixel cannot prove away */
+			if (s->surf[surf[i]].kind != SURF_PLANE && side[i] == 2)
+				continue;
 			py->ls->certify_tests++;
-			/* a sphere or cylinder with the solid outside it: its far
-			 * wall */
-			int root = s->surf[surf[i]].kind != SURF_PLANE && side[i] == 2;
 			if (prune_certify(s, job->prune, &wk->w, rt->nodes, rt->n,
-			                  wk->pscratch, surf[i], root, o, d, &hit)) {
+			                  wk->pscratch, surf[i], o, d, &hit)) {
 				wk->cert_ok[si]++;
 				py->ls->certified++;
 				store_hit(job, wk, at, o, d, &hit, -1);
@@ -824,16 +825,38 @@ static void certify_blocks(pyramid *py)
 			int nc = coarse_surfaces(py, sx, sy, SUB_TILE, cs, cside);
 			int ex = sx + SUB_TILE < py->w ? sx + SUB_TILE - 1 : py->w - 1;
 			int ey = sy + SUB_TILE < py->h ? sy + SUB_TILE - 1 : py->h - 1;
-			const sub_tree *t = &wk->sub[sy / SUB_TILE * ks + sx / SUB_TILE];
-			if (settle(py, t, sx, sy, ex, ey, cs, cside, nc))
+			settle(py, &wk->sub[sy / SUB_TILE * ks + sx / SUB_TILE], sx, sy, ex,
+			       ey, cs, cside, nc);
+		}
+}
+
+/* Once the lattice of stride BLOCK is traced, each 4 x 4 block not
+ * settled yet whose four lattice corners saw one surface from one side
+ * (or all missed) tries that proof on its own pruned tree: blocks across
+ * an edge, where a proof would fail, are not tried. */
+static void certify_corner_blocks(pyramid *py)
+{
+	const worker *wk = py->wk;
+	for (int by = 0; by < py->h; by += BLOCK)
+		for (int bx = 0; bx < py->w; bx += BLOCK) {
+			int x1 = bx + BLOCK < py->w ? bx + BLOCK : py->w - 1;
+			int y1 = by + BLOCK < py->h ? by + BLOCK : py->h - 1;
+			if (x1 == bx || y1 == by ||
+			    wk->gen[(by + 1) * py->w + bx + 1] != GEN_NONE)
 				continue;
-			for (int by = sy; by <= ey; by += BLOCK)
-				for (int bx = sx; bx <= ex; bx += BLOCK) {
-					const sub_tree *b = region_of(py, bx, by);
-					int bx1 = bx + BLOCK - 1 < ex ? bx + BLOCK - 1 : ex;
-					int by1 = by + BLOCK - 1 < ey ? by + BLOCK - 1 : ey;
-					settle(py, b, bx, by, bx1, by1, cs, cside, nc);
-				}
+			const int li[4] = { by * py->w + bx, by * py->w + x1,
+			                    y1 * py->w + bx, y1 * py->w + x1 };
+			int32_t id = wk->id[li[0]];
+			uint8_t side = wk->side[li[0]];
+			bool same = true;
+			for (int k = 1; k < 4 && same; k++)
+				same = wk->id[li[k]] == id && (id < 0 || wk->side[li[k]] == side);
+			if (!same)
+				continue;
+			int ex = bx + BLOCK - 1 < py->w ? bx + BLOCK - 1 : py->w - 1;
+			int ey = by + BLOCK - 1 < py->h ? by + BLOCK - 1 : py->h - 1;
+			settle(py, region_of(py, bx, by), bx, by, ex, ey, &id, &side,
+			       id >= 0);
 		}
 }
 
@@ -982,7 +1005,8 @@ void dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
 	snapshot(wk, &t0);
 	vc_tile_view view;
 	coarse_level(&py, 1 << k, &view);
-	if (job->certify && sc.certified == k && !job->policy)
+	bool certify = job->certify && sc.certified == k && !job->policy;
+	if (certify)
 		certify_blocks(&py);
 	add_since(wk, &t0, &wk->level[0]);
 	if (job->policy) {
@@ -1002,6 +1026,8 @@ void dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
 		         VC_ALG_INTERPOLATE;
 		py.ls = &wk->level[l];
 		snapshot(wk, &t0);
+		if (certify && (1 << (k - l)) == BLOCK / 2)
+			certify_corner_blocks(&py);
 		double_level(&py, 1 << (k - l));
 		if (l == k && job->sweeps)
 			sweep(&py);

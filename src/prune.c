@@ -667,11 +667,10 @@ static void clip_quadratic(double A, double B, double C, bool outer,
 
 /* With loose, half-spaces that are not convex along the ray are passed
  * over instead of failing, the near span then bounding a larger set, and
- * the inside span is not computed (left empty).  Surface skip (-1: none)
- * is left out. */
+ * the inside span is not computed (left empty). */
 static bool span_of(const vc_scene *s, const prune_ctx *pc, const prim *pr,
                     const double o[3], const double d[3], double need,
-                    bool loose, int32_t skip, leaf_span *ls)
+                    bool loose, leaf_span *ls)
 {
 	ls->near0 = ls->in0 = -INFINITY;
 	ls->near1 = ls->in1 = INFINITY;
@@ -680,8 +679,6 @@ static bool span_of(const vc_scene *s, const prune_ctx *pc, const prim *pr,
 	for (int32_t j = 0; j < pr->count; j++) {
 		const surfref *r = &s->refs[pr->first + j];
 		const surface *sf = &s->surf[r->surf];
-		if (r->surf == skip)
-			continue;
 		if (sf->kind == SURF_PLANE) {
 			double f0 = r->sign * pc->feye[r->surf];
 			double k = r->sign * v3_dot(sf->n, d);
@@ -730,7 +727,7 @@ static bool segment_misses(const vc_scene *s, const prune_ctx *pc,
 	if (!segment_meets(s, env, o, d, t))
 		return true;
 	leaf_span ls;
-	span_of(s, pc, pr, o, d, need, true, -1, &ls);
+	span_of(s, pc, pr, o, d, need, true, &ls);
 	return ls.near0 > ls.near1 || ls.near1 < 0 || ls.near0 > t;
 }
 
@@ -754,22 +751,13 @@ static int tri_op(int op, int a, int b)
 #define SPAN_MAX_LEAVES 16
 #define SWEEP_MAX_CUTS 12
 
-/* The wall a ray hits at its second root: leaf (an index of the tree)
- * holds the one primitive bounded by surf. */
-typedef struct hole_wall {
-	int32_t leaf, surf;
-} hole_wall;
-
 /* Whether the tree in[0..n) is robustly out at every point of the ray
  * with t in (t0, t1): each leaf's states change only at the ends of its
  * spans, so the tree is evaluated, three-valued, once between each two
- * consecutive ends.  Leaves marked in skip are out there whatever their
- * spans say (the ray enters them at t1 through a surface crossed at a
- * clear angle). */
+ * consecutive ends. */
 static bool out_between(const vc_scene *s, const prune_ctx *pc,
                         const node *in, int32_t n, const double o[3],
-                        const double d[3], double t0, double t1,
-                        const bool *skip, const hole_wall *hole, int32_t *tri)
+                        const double d[3], double t0, double t1, int32_t *tri)
 {
 	leaf_span sp[SPAN_MAX_LEAVES];
 	int32_t nl = 0;
@@ -792,16 +780,8 @@ static bool out_between(const vc_scene *s, const prune_ctx *pc,
 			continue;
 		const prim *pr = &s->prims[in[i].left];
 		if (nl == SPAN_MAX_LEAVES ||
-		    !span_of(s, pc, pr, o, d, need, false, -1, &sp[nl]))
+		    !span_of(s, pc, pr, o, d, need, false, &sp[nl]))
 			return false;
-		if (hole && hole->leaf == i) {
-			/* inside up to the far root itself, as far as its other
-			 * half-spaces hold */
-			leaf_span other;
-			if (!span_of(s, pc, pr, o, d, need, false, hole->surf, &other))
-				return false;
-			sp[nl].in1 = dmin(t1, other.in1);
-		}
 		nl++;
 	}
 	/* the solid lies in its positive primitives: where each of them is
@@ -812,8 +792,7 @@ static bool out_between(const vc_scene *s, const prune_ctx *pc,
 		if (in[i].op != N_LEAF)
 			continue;
 		const leaf_span *q = &sp[l];
-		if (s->prims[in[i].left].positive && !(skip && skip[l]) &&
-		    q->near0 <= q->near1) {
+		if (s->prims[in[i].left].positive && q->near0 <= q->near1) {
 			lo = dmin(lo, q->near0);
 			hi = dmax(hi, q->near1);
 		}
@@ -858,8 +837,7 @@ static bool out_between(const vc_scene *s, const prune_ctx *pc,
 				continue;
 			}
 			const leaf_span *q = &sp[l];
-			tri[i] = skip && skip[l] ? TRI_OUT :
-			         t >= q->in0 && t <= q->in1 ? TRI_IN :
+			tri[i] = t >= q->in0 && t <= q->in1 ? TRI_IN :
 			         t < q->near0 || t > q->near1 ? TRI_OUT : TRI_UNKNOWN;
 			l++;
 		}
@@ -883,18 +861,17 @@ bool prune_certify_miss(const vc_scene *s, const prune_ctx *pc,
 		                        INFINITY, need);
 	}
 	return missed ||
-	       out_between(s, pc, in, n, o, d, s->tol, INFINITY, NULL, NULL, scratch);
+	       out_between(s, pc, in, n, o, d, s->tol, INFINITY, scratch);
 }
 
 
 bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
                    const node *in, int32_t n, int32_t *mask, int32_t surf,
-                   int root, const double o[3], const double d[3],
-                   csg_hit *hit)
+                   const double o[3], const double d[3], csg_hit *hit)
 {
 	double q[3], t;
 	int sign;
-	if (n == 0 || !entering_root(s, w, surf, root, o, d, q, &t, &sign))
+	if (n == 0 || !entering_root(s, w, surf, 0, o, d, q, &t, &sign))
 		return false;
 	double need = CERT_TOL * s->tol;
 	int side = tree_side(s, pc, in, n, mask, surf, (const double (*)[3])q, 1, q,
@@ -903,40 +880,22 @@ bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
 	if (!side || (side == 1) != (sign > 0))
 		return false;
 	/* ... and is out of it before: those primitives bounded by surf on
-	 * the solid's side are entered at q; either every other positive one
-	 * is missed on the way, or the three-valued sweep of the tree along
-	 * the segment finds it out everywhere (a hole's wall, seen through
-	 * its opening: at a second root the hole is in up to q) */
-	bool entered[SPAN_MAX_LEAVES], clear = true;
-	hole_wall hole = { -1, surf };
-	int32_t nl = 0;
+	 * the solid's side are entered at q, every other positive one must be
+	 * missed on the way (where a sweep of the tree along the ray would be
+	 * needed, the exact trace costs less) */
 	for (int32_t i = 0; i < n; i++) {
 		const node *nd = &in[i];
-		if (nd->op != N_LEAF)
+		if (nd->op != N_LEAF || !s->prims[nd->left].positive)
 			continue;
 		const prim *pr = &s->prims[nd->left];
-		bool e = false, bounds = false;
+		bool entered = false;
 		for (int32_t j = 0; j < pr->count; j++) {
 			const surfref *rf = &s->refs[pr->first + j];
-			bounds |= rf->surf == surf;
-			e |= !root && rf->surf == surf && (rf->sign > 0) == (side == 1);
+			entered |= rf->surf == surf && (rf->sign > 0) == (side == 1);
 		}
-		if (root && bounds) {
-			if (hole.leaf >= 0)
-				return false;
-			hole.leaf = i;
-		}
-		if (nl < SPAN_MAX_LEAVES)
-			entered[nl] = e;
-		nl++;
-		if (clear && pr->positive && !e &&
-		    !segment_misses(s, pc, pr, &nd->env, o, d, t, need))
-			clear = false;
+		if (!entered && !segment_misses(s, pc, pr, &nd->env, o, d, t, need))
+			return false;
 	}
-	if (!clear && (nl > SPAN_MAX_LEAVES ||
-	               !out_between(s, pc, in, n, o, d, s->tol, t, entered,
-	                            root ? &hole : NULL, mask)))
-		return false;
 	hit->t = t;
 	hit->surf = surf;
 	hit->side = (uint8_t)side;

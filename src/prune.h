@@ -56,19 +56,16 @@ void prune_tree(const prune_ctx *pc, const node *in, const int32_t *in_orig,
 /* The certificate of the exact doubling.  For a primary ray from o along
  * d (from outside every positive primitive) whose region's pruned tree is
  * in[0..n), and a guess surf of the surface it hits (its neighbours'),
- * whether the exact trace's first hit is surf's root q (its entering
- * root; with root 1 the second root of a sphere or cylinder, the far wall
- * of a hole): surf met at a clear angle, every other half-space of the
- * tree deciding q by a margin far beyond rounding, q on the solid's
- * boundary, and no solid before q (those primitives bounded by surf on
- * the solid's side are entered at q; each other positive one is kept off
- * the segment by one of its half-spaces or its envelope, or a sweep of
- * the tree along it finds it out everywhere).  On true *hit is that hit,
- * bit for bit what the exact trace returns.  mask holds n. */
+ * whether the exact trace's first hit is surf's entering root q: surf met
+ * at a clear angle, every other half-space of the tree deciding q by a
+ * margin far beyond rounding, q on the solid's boundary, and no solid
+ * before q (those primitives bounded by surf on the solid's side are
+ * entered at q; each other positive one is kept off the segment by one
+ * of its half-spaces or its envelope).  On true *hit is that hit, bit for
+ * bit what the exact trace returns.  mask holds n. */
 bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
                    const node *in, int32_t n, int32_t *mask, int32_t surf,
-                   int root, const double o[3], const double d[3],
-                   csg_hit *hit);
+                   const double o[3], const double d[3], csg_hit *hit);
 
 /* Whether that ray misses the solid for certain: every positive
  * primitive of the tree is kept off it by one of its half-spaces or its

@@ -66,25 +66,6 @@ void span_scratch_free(const vc_scene *s, span_scratch *w)
 	memset(w, 0, sizeof *w);
 }
 
-bool span_env_meets(const sphere_env *e, double tol, const double o[3],
-                    const double d[3], double tmin, double tmax)
-{
-	if (e->r == INFINITY)
-		return true;
-	if (e->r < 0)
-		return false;
-	double oc[3], perp[3];
-	v3_sub(oc, e->c, o);
-	double tc = v3_dot(oc, d);
-	v3_madd(perp, oc, -tc, d);
-	double r = e->r + tol;
-	double h2 = r * r - v3_dot(perp, perp);
-	if (h2 < 0)
-		return false;
-	double h = sqrt(h2);
-	return tc + h >= tmin && tc - h <= tmax;
-}
-
 static const span whole = { -INFINITY, INFINITY, -1, -1, 0, 0 };
 
 /* Whether an interval of one point is kept: both its ends on one side of
@@ -243,6 +224,47 @@ static size_t half_space(const span_root *r, int32_t sf, int sign,
 	return complement(f, n, out);
 }
 
+/* Clips the one interval x to a half-space that is one interval too, or
+ * nothing or everything: 1 when x is kept, 0 when it is emptied, -1 when
+ * the half-space is two intervals.  The ends and ties are meet's. */
+static int clip_convex(span *x, const span_root *r, int32_t sf, int sign)
+{
+	int shape = r->shape;
+	if (sign < 0) {
+		/* f >= 0, the closure of the complement */
+		static const int8_t flip[] = {
+			[QS_NONE] = QS_ALL, [QS_ALL] = QS_NONE, [QS_BELOW] = QS_ABOVE,
+			[QS_ABOVE] = QS_BELOW, [QS_BETWEEN] = -1,
+			[QS_OUTSIDE] = QS_BETWEEN, [QS_UNDEFINED] = -1
+		};
+		shape = flip[shape];
+	}
+	if (shape < 0 || shape == QS_OUTSIDE)
+		return -1;
+	if (shape == QS_ALL)
+		return 1;
+	if (shape == QS_NONE)
+		return 0;
+	uint8_t side = sign > 0 ? 1 : 2;
+	if (shape != QS_BELOW) {
+		double t = r->t[0];
+		if (t > x->lo || (t == x->lo && x->slo > sf)) {
+			x->lo = t;
+			x->slo = sf;
+			x->dlo = side;
+		}
+	}
+	if (shape != QS_ABOVE) {
+		double t = r->t[shape == QS_BETWEEN];
+		if (t < x->hi || (t == x->hi && x->shi > sf)) {
+			x->hi = t;
+			x->shi = sf;
+			x->dhi = side;
+		}
+	}
+	return kept(x);
+}
+
 /* Primitive pr's intervals, into out (room for count + 1 and as much
  * again to work in); -1 when a root is not a number. */
 static long leaf_spans(const vc_scene *s, span_scratch *w, span_tally *tally,
@@ -256,16 +278,15 @@ static long leaf_spans(const vc_scene *s, span_scratch *w, span_tally *tally,
 		const span_root *r = roots_of(s, w, tally, rf->surf, o, d);
 		if (r->shape == QS_UNDEFINED)
 			return -1;
+		if (n == 1) {
+			int c = clip_convex(&out[0], r, rf->surf, rf->sign);
+			if (c >= 0) {
+				n = (size_t)c;
+				continue;
+			}
+		}
 		span h[2];
 		size_t nh = half_space(r, rf->surf, rf->sign, h);
-		if (nh == 1 && n == 1) {
-			span x;
-			later_lo(&x, &out[0], &h[0]);
-			earlier_hi(&x, &out[0], &h[0]);
-			n = kept(&x);
-			out[0] = x;
-			continue;
-		}
 		size_t m = meet(out, n, h, nh, out + n);
 		memmove(out, out + n, m * sizeof *out);
 		n = m;

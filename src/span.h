@@ -5,7 +5,10 @@
 #ifndef VC_SPAN_H
 #define VC_SPAN_H
 
+#include <math.h>
+
 #include "internal.h"
+#include "vec.h"
 
 /* One interval [lo, hi] of the ray in the solid; each end is a root of
  * surface s (-1: infinite), with the solid on side d of it there (1: on
@@ -52,8 +55,25 @@ void span_scratch_free(const vc_scene *s, span_scratch *w);
  * by tol, for some t in [tmin, tmax].  The distance of the centre from
  * the line is computed directly, so a far-away ray does not lose it to
  * cancellation. */
-bool span_env_meets(const sphere_env *e, double tol, const double o[3],
-                    const double d[3], double tmin, double tmax);
+static inline bool span_env_meets(const sphere_env *e, double tol,
+                                  const double o[3], const double d[3],
+                                  double tmin, double tmax)
+{
+	if (e->r == INFINITY)
+		return true;
+	if (e->r < 0)
+		return false;
+	double oc[3], perp[3];
+	v3_sub(oc, e->c, o);
+	double tc = v3_dot(oc, d);
+	v3_madd(perp, oc, -tc, d);
+	double r = e->r + tol;
+	double h2 = r * r - v3_dot(perp, perp);
+	if (h2 < 0)
+		return false;
+	double h = sqrt(h2);
+	return tc + h >= tmin && tc - h <= tmax;
+}
 
 /* The first boundary point in (tmin, tmax) of the tree nodes[0..root]
  * (post-order) along o + t d: 1 with *t, *surf and *side, 0 when there is

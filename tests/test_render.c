@@ -254,10 +254,11 @@ static void test_sphere_head_on(void **state)
 	assert_true(hits > 100);
 	assert_int_equal(st.pixels, 31 * 31);
 	/* the default: a ray for every pixel but those of blocks whose
-	 * pruned tree is empty */
+	 * pruned tree is empty or whose rays are proved to miss */
 	uint64_t pruned = 0;
 	for (int l = 0; l <= st.levels; l++)
-		pruned += st.level[l].pruned_background;
+		pruned += st.level[l].pruned_background +
+		          st.level[l].block_background;
 	assert_int_equal(st.rays + pruned, 31 * 31);
 	assert_int_equal(st.shadow_rays, 0);
 	assert_true(st.surface_tests > 0 && st.inclusion_tests > 0);
