@@ -117,10 +117,15 @@ typedef enum vc_facets { VC_FACETS_AUTO, VC_FACETS_EXACT,
  * the light stays at the eye, as OpenSCAD's follows its camera. */
 typedef enum vc_look { VC_LOOK_VECINO, VC_LOOK_OPENSCAD } vc_look;
 
+struct vc_optics;
 typedef struct vc_openscad_options {
 	int skip_unsupported;
 	vc_facets facets;
 	vc_look look;
+	/* NULL: none; else the optics (vc_material_optics()) given to every
+	 * material of the model: its colours, the look's, and under
+	 * VC_LOOK_VECINO a grey 0.8 for what no color() paints */
+	const struct vc_optics *optics;
 	void (*warn)(void *ctx, const char *file, int line, int col,
 	             const char *message);
 	void *warn_ctx;

@@ -2,7 +2,8 @@
 # test_cli_extra.sh - the vecino command in scripts and at a terminal: the
 # progress bar (drawn on a terminal only, silenced by --quiet, at most
 # about ten redraws a second), pipelines through standard input and
-# output, --stats=json, and the man pages covering every option of src/cli/args.c
+# output, --stats=json and what its counters prove of the optical model
+# (issue 14), and the man pages covering every option of src/cli/args.c
 # and every reserved word of the scene language.
 #
 # Usage, from the repository root:  VECINO=build/vecino sh tests/test_cli_extra.sh
@@ -275,6 +276,82 @@ if [ "$rc" -eq 0 ] && grep -q '"pixels":768' "$T/stderr"; then
 	ok "--quiet does not silence --stats=json"
 else
 	bad "--quiet does not silence --stats=json (exit $rc)"
+fi
+
+# ---- what the counters prove (issue 14) ------------------------------------
+
+# json_field NAME: the value of "NAME": in $T/stderr.
+json_field() {
+	sed -n "s/.*\"$1\":\([0-9]*\).*/\1/p" "$T/stderr"
+}
+
+# A scene of plain materials with shadows off: no secondary ray, no
+# shadow ray, no AOV buffer.
+run --stats=json -q --no-shadows -W 64 -H 48 "$scene" -o "$T/plain.png"
+if [ "$rc" -eq 0 ] && [ "$(json_field secondary_rays)" = 0 ] &&
+   [ "$(json_field secondary_surface_tests)" = 0 ] &&
+   [ "$(json_field shadow_rays)" = 0 ] && [ "$(json_field aov_buffers)" = 0 ] &&
+   [ "$(json_field rays)" -gt 0 ]; then
+	ok "plain materials, shadows off, no --aov: 0 secondary rays, 0 shadow rays, 0 AOV buffers"
+else
+	bad "plain materials, shadows off, no --aov: counters (exit $rc): $(head -c 300 "$T/stderr")"
+fi
+run --stats=json -q --shadows --aov z,normal,id -W 64 -H 48 "$scene" -o "$T/aov.exr"
+if [ "$rc" -eq 0 ] && [ "$(json_field secondary_rays)" = 0 ] &&
+   [ "$(json_field shadow_rays)" -gt 0 ] && [ "$(json_field aov_buffers)" = 3 ]; then
+	ok "shadows on and three AOVs asked: shadow rays counted, 3 AOV buffers, still 0 secondary rays"
+else
+	bad "shadows on and three AOVs asked: counters (exit $rc)"
+fi
+
+# Mirrors and glass: secondary rays of every kind, each kind beside the
+# total, shadow rays through the glass.
+cat >"$T/glass.scn" <<'SCN'
+image 64 48
+camera { eye 0 -8 3  target 0 0 0.8  fov 40 }
+light { position 5 -6 9 }
+shadows
+material mirror { color 0.1 0.1 0.1 reflection 0.8 0.8 0.8 }
+material glass { color 0 0 0 ambient 0 diffuse 0 reflection 1 1 1
+                 transmission 1 1 1 ior 1.5 fresnel }
+object box { min -4 -4 -0.5 max 4 4 0 } { material mirror }
+object sphere { center -1.2 0 1 radius 1 } { material glass }
+object box { min 0.5 -0.8 0 max 2.1 0.8 1.6 } { material glass rotate 0 0 30 }
+SCN
+run --stats=json -q "$T/glass.scn" -o "$T/glass.png"
+sec=$(json_field secondary_rays); rl=$(json_field reflection_rays)
+rr=$(json_field refraction_rays); ri=$(json_field internal_reflection_rays)
+if [ "$rc" -eq 0 ] && [ "$rl" -gt 0 ] && [ "$rr" -gt 0 ] && [ "$ri" -gt 0 ] &&
+   [ "$sec" -eq $((rl + rr + ri)) ] && [ "$(json_field shadow_transmissions)" -gt 0 ]; then
+	ok "mirror and glass: secondary_rays $sec = $rl reflected + $rr refracted + $ri internal"
+else
+	bad "mirror and glass: secondary ray counters (exit $rc): $sec $rl $rr $ri"
+fi
+run --stats=json -q --schedule 000 "$T/glass.scn" -o "$T/glass000.png"
+if [ "$rc" -eq 0 ] && cmp -s "$T/glass.png" "$T/glass000.png" &&
+   [ "$(json_field secondary_rays)" = "$sec" ]; then
+	ok "mirror and glass: the exact default is 000's picture, with as many secondary rays"
+else
+	bad "mirror and glass: the exact default differs from 000 (exit $rc)"
+fi
+
+# --material gives an OpenSCAD model's materials optics; words it does
+# not know are a usage error.
+csg=$root/tests/openscad/color.csg
+run --stats=json -q -W 64 -H 48 "$csg" -o "$T/m0.png"
+m0=$(json_field secondary_rays)
+run --stats=json -q -W 64 -H 48 --material 'reflection 0.3 0.3 0.3, fresnel ior 1.5' \
+    "$csg" -o "$T/m1.png"
+if [ "$rc" -eq 0 ] && [ "$m0" = 0 ] && [ "$(json_field reflection_rays)" -gt 0 ]; then
+	ok "--material gives an OpenSCAD model mirrors (0 secondary rays without it)"
+else
+	bad "--material on an OpenSCAD model (exit $rc, $m0 secondary rays without)"
+fi
+run --material 'shiny 1' "$csg" -o "$T/m2.png"
+if [ "$rc" -eq 2 ] && grep -q -- "--material needs" "$T/stderr" && ! [ -e "$T/m2.png" ]; then
+	ok "--material with an unknown word exits 2 and writes nothing"
+else
+	bad "--material with an unknown word (exit $rc)"
 fi
 
 # ---- the man pages ---------------------------------------------------------

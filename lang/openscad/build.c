@@ -348,6 +348,17 @@ static NOINLINE vc_status multmatrix_end(osc_parser *P, const osc_node *nd)
 	return VC_OK;
 }
 
+/* A material of albedo lin, ambient and diffuse 1, with the options'
+ * optics if any. */
+static vc_status new_material(osc_parser *P, const double lin[3],
+                              vc_material *out)
+{
+	vc_status st = vc_material_new(P->scene, lin, 1, 1, out);
+	if (st == VC_OK && P->opt.optics)
+		st = vc_material_optics(P->scene, *out, P->opt.optics);
+	return st;
+}
+
 /* color, before its children: when it paints, the material in P->paint
  * and P->painter = ni.  OpenSCAD's outermost colour wins: inside a
  * painting color(), the others are plain unions, so one material is
@@ -362,7 +373,7 @@ static NOINLINE vc_status color_begin(osc_parser *P, int32_t ni)
 		return st;
 	if (!paint || P->painter >= 0 || P->ghost)
 		return VC_OK;
-	if ((st = vc_material_new(P->scene, lin, 1, 1, &P->paint)) != VC_OK)
+	if ((st = new_material(P, lin, &P->paint)) != VC_OK)
 		return osc_relay(P, st, nd);
 	P->painter = ni;
 	return VC_OK;
@@ -631,13 +642,18 @@ static vc_status look_begin(osc_parser *P)
 	double lin[3][3];
 	vc_status st;
 	P->look[0] = P->look[1] = VC_NO_MATERIAL;
-	if (P->opt.look != VC_LOOK_OPENSCAD)
+	if (P->opt.look != VC_LOOK_OPENSCAD) {
+		/* optics for the default grey need a material of its own */
+		static const double grey[3] = { 0.8, 0.8, 0.8 };
+		if (P->opt.optics && (st = new_material(P, grey, &P->look[0])) != VC_OK)
+			return osc_relay(P, st, NULL);
 		return VC_OK;
+	}
 	for (int k = 0; k < 3; k++)
 		for (int i = 0; i < 3; i++)
 			lin[k][i] = srgb_to_linear(look_rgb[k][i]);
-	if ((st = vc_material_new(P->scene, lin[0], 1, 1, &P->look[0])) != VC_OK
-	    || (st = vc_material_new(P->scene, lin[1], 1, 1, &P->look[1])) != VC_OK
+	if ((st = new_material(P, lin[0], &P->look[0])) != VC_OK
+	    || (st = new_material(P, lin[1], &P->look[1])) != VC_OK
 	    || (st = vc_set_background(P->scene, lin[2])) != VC_OK)
 		return osc_relay(P, st, NULL);
 	return VC_OK;

@@ -19,7 +19,8 @@ enum {
 	OPT_EYE, OPT_TARGET, OPT_UP, OPT_FOV, OPT_SCHEDULE,
 	OPT_INPUT_FORMAT, OPT_SWEEPS, OPT_INTERPOLATION, OPT_SKIP_UNSUPPORTED,
 	OPT_FACETS, OPT_EXR_COMPRESSION, OPT_EXR_FLOAT, OPT_FRAMES, OPT_ORBIT,
-	OPT_HEADLIGHT, OPT_STREAM, OPT_LOOK, OPT_BACKGROUND, OPT_LIGHT
+	OPT_HEADLIGHT, OPT_STREAM, OPT_LOOK, OPT_BACKGROUND, OPT_LIGHT,
+	OPT_MATERIAL
 };
 
 static const char usage_text[] =
@@ -57,6 +58,8 @@ static const char usage_text[] =
 "      --headlight      the scene's lights turn with the camera\n"
 "      --look L         OpenSCAD: vecino (grey) or openscad (its preview's\n"
 "                       yellow, green cut faces, background)\n"
+"      --material M     OpenSCAD: optics for every material, as vecino(5)'s\n"
+"                       words: 'reflection 0.3 0.3 0.3 fresnel ior 1.5'\n"
 "      --background R,G,B  background colour (linear), over the scene's\n"
 "      --light X,Y,Z[,R,G,B]  a light (up to 8), added to the scene's\n"
 "      --stream         write the picture band by band as it renders\n"
@@ -255,6 +258,7 @@ int cli_parse_args(int argc, char **argv, options *o)
 		{ "facets", required_argument, NULL, OPT_FACETS },
 		{ "look", required_argument, NULL, OPT_LOOK },
 		{ "background", required_argument, NULL, OPT_BACKGROUND },
+		{ "material", required_argument, NULL, OPT_MATERIAL },
 		{ "light", required_argument, NULL, OPT_LIGHT },
 		{ "aov", required_argument, NULL, OPT_AOV },
 		{ "exr-compression", required_argument, NULL, OPT_EXR_COMPRESSION },
@@ -351,6 +355,13 @@ int cli_parse_args(int argc, char **argv, options *o)
 			if (strcmp(optarg, "vecino") && strcmp(optarg, "openscad"))
 				return cli_usage_error("unknown look '%s' (vecino or openscad)", optarg);
 			o->look = strcmp(optarg, "openscad") ? VC_LOOK_VECINO : VC_LOOK_OPENSCAD;
+			break;
+		case OPT_MATERIAL:
+			if (!cli_parse_material(optarg, &o->optics))
+				return cli_usage_error("--material needs material keywords "
+				                       "such as 'reflection 0.5 0.5 0.5 fresnel "
+				                       "ior 1.5', not '%s'", optarg);
+			o->have_optics = 1;
 			break;
 		case OPT_BACKGROUND:
 			if (!parse_vec3(optarg, o->background))

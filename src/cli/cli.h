@@ -12,6 +12,7 @@
  *   frames.c     a sequence: the orbiting camera and lights, the names
  *   interrupt.c  the termination signals: stop between tiles, hold the write
  *   report.c     --info and --stats
+ *   material.c   --material
  *
  * vecino-mpi (make MPI=1, src/mpi/dist.h) is these files with another
  * main.c, which runs the same stages over the ranks of MPI.
@@ -57,6 +58,8 @@ typedef struct options {
 	int skip_unsupported;   /* OpenSCAD: render the rest, listing them */
 	vc_facets facets;       /* OpenSCAD: circles as polygons or true */
 	vc_look look;           /* OpenSCAD: its preview's colours */
+	vc_optics optics;       /* OpenSCAD: --material, when have_optics */
+	int have_optics;
 	double background[3];   /* linear RGB, when have_background */
 	int have_background;
 	double light[8][6];     /* --light: position, colour */
@@ -70,6 +73,13 @@ int cli_parse_args(int argc, char **argv, options *o);
 
 /* Prints "vecino: " fmt (with arg) and the --help hint; returns EXIT_USAGE. */
 int cli_usage_error(const char *fmt, const char *arg);
+
+/* ---- material.c -------------------------------------------------------- */
+
+/* Reads --material's words into o (from vc_optics_default()); 0 for an
+ * unknown or repeated keyword, a missing or malformed number, or no
+ * keyword.  The values' ranges are vc_material_optics()'s to check. */
+int cli_parse_material(const char *spec, vc_optics *o);
 
 /* Whether s ends with suffix, ignoring case. */
 int cli_ends_with(const char *s, const char *suffix);

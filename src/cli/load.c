@@ -99,6 +99,7 @@ static int scene_input(const options *o, int quiet, vc_openscad_options *oo)
 	oo->skip_unsupported = o->skip_unsupported;
 	oo->facets = o->facets;
 	oo->look = o->look;
+	oo->optics = o->have_optics ? &o->optics : NULL;
 	oo->warn = quiet ? NULL : print_warning;
 	return input;
 }
