@@ -442,16 +442,16 @@ else
 fi
 run --input-format scn --info "$csg"
 expect_rc 1 "--input-format scn reads a .csg file as the scene language"
-printf 'cube(1);\nsurface(file = "x.dat");\n' >"$T/bad.csg"
+printf 'cube(1);\nresize(newsize = 1);\n' >"$T/bad.csg"
 run --info "$T/bad.csg"
-if [ "$rc" -eq 1 ] && grep -qx "$T/bad.csg:2:1: unsupported OpenSCAD construct 'surface'" "$T/stderr"; then
+if [ "$rc" -eq 1 ] && grep -qx "$T/bad.csg:2:1: unsupported OpenSCAD construct 'resize'" "$T/stderr"; then
 	ok "an unsupported OpenSCAD construct is reported at its place"
 else
 	bad "an unsupported OpenSCAD construct is reported at its place (exit $rc)"
 fi
 run --info --skip-unsupported "$T/bad.csg"
 if [ "$rc" -eq 0 ] && grep -qx 'primitives 1' "$T/stdout" \
-   && grep -qx "$T/bad.csg:2:1: warning: skipped unsupported OpenSCAD construct 'surface'" "$T/stderr"; then
+   && grep -qx "$T/bad.csg:2:1: warning: skipped unsupported OpenSCAD construct 'resize'" "$T/stderr"; then
 	ok "--skip-unsupported renders the rest and names what it left out"
 else
 	bad "--skip-unsupported renders the rest and names what it left out (exit $rc)"
