@@ -445,17 +445,6 @@ static void compute_exact(pyramid *py, const hood *hd, const where *at)
 				return;
 			}
 		}
-		if (ns == 0) {
-			py->ls->certify_tests++;
-			if (prune_certify_miss(s, job->prune, rt->nodes, rt->n,
-			                       wk->pscratch, o, d)) {
-				wk->cert_ok[si]++;
-				py->ls->certified++;
-				store_miss(job, wk, at);
-				wk->exact[at->li] = 1;
-				return;
-			}
-		}
 	}
 	use_region(py, rt);
 	trace_exact(job, wk, at, o, d);

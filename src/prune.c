@@ -278,13 +278,11 @@ vc_status prune_setup(const vc_scene *s, const cam_basis *cam, prune_ctx *pc)
 	pc->nnodes = s->nnodes;
 	pc->nsurf = s->nsurf;
 	pc->nprims = 0;
-	pc->convex = NULL;
 	pc->fp = vc__alloc(s, sizeof(prune_rect) * (size_t)s->nnodes);
 	pc->gain = vc__alloc(s, sizeof(double) * (size_t)s->nsurf);
 	pc->feye = vc__alloc(s, sizeof(double) * (size_t)s->nsurf);
 	pc->lip = vc__alloc(s, sizeof(double) * (size_t)s->nsurf);
 	pc->nprims = s->nprims;
-	pc->convex = vc__alloc(s, (size_t)s->nprims);
 	pc->box = NULL;
 	pc->has_box = NULL;
 	if (s->nprims <= PRUNE_BOX_CACHE) {
@@ -293,7 +291,7 @@ vc_status prune_setup(const vc_scene *s, const cam_basis *cam, prune_ctx *pc)
 		if (pc->has_box)
 			memset(pc->has_box, 0, (size_t)s->nprims);
 	}
-	if (!pc->fp || !pc->gain || !pc->feye || !pc->lip || !pc->convex ||
+	if (!pc->fp || !pc->gain || !pc->feye || !pc->lip ||
 	    (s->nprims <= PRUNE_BOX_CACHE && (!pc->box || !pc->has_box))) {
 		prune_free(s, pc);
 		return VC_ERR_NOMEM;
@@ -302,17 +300,6 @@ vc_status prune_setup(const vc_scene *s, const cam_basis *cam, prune_ctx *pc)
 		pc->gain[i] = s->surf[i].kind == SURF_PLANE ? 1 : frobenius(s->surf[i].m);
 		pc->lip[i] = s->surf[i].kind == SURF_PLANE ? 1 : op_norm(&s->surf[i]);
 		pc->feye[i] = quad_eval(&s->surf[i], cam->eye);
-	}
-	for (int32_t i = 0; i < s->nprims; i++) {
-		const prim *pr = &s->prims[i];
-		bool c = true;
-		for (int32_t j = 0; j < pr->count && c; j++) {
-			const surfref *r = &s->refs[pr->first + j];
-			int k = s->surf[r->surf].kind;
-			c = k == SURF_PLANE ||
-			    (r->sign > 0 && (k == SURF_SPHERE || k == SURF_CYLINDER));
-		}
-		pc->convex[i] = c;
 	}
 	for (int32_t i = 0; i < s->nnodes; i++) {
 		const node *nd = &s->nodes[i];
@@ -334,14 +321,12 @@ void prune_free(const vc_scene *s, prune_ctx *pc)
 	vc__free(s, pc->gain, sizeof(double) * (size_t)pc->nsurf);
 	vc__free(s, pc->feye, sizeof(double) * (size_t)pc->nsurf);
 	vc__free(s, pc->lip, sizeof(double) * (size_t)pc->nsurf);
-	vc__free(s, pc->convex, (size_t)pc->nprims);
 	if (pc->has_box)
 		vc__free(s, pc->has_box, (size_t)pc->nprims);
 	if (pc->box)
 		vc__free(s, pc->box, sizeof *pc->box * (size_t)pc->nprims);
 	pc->box = NULL;
 	pc->has_box = NULL;
-	pc->convex = NULL;
 	pc->fp = NULL;
 	pc->gain = NULL;
 	pc->feye = NULL;
@@ -614,25 +599,13 @@ static bool segment_meets(const vc_scene *s, const sphere_env *e,
 }
 
 
-/* Where the ray o + t d is robustly inside a convex primitive (every
- * half-space holds by need: t in [in0, in1]) and where it may be near it
- * (some half-space within need: [near0, near1]); outside the latter it is
- * robustly outside.  False when a half-space is not convex along the ray
- * (a cone, or a quadric bounding the solid on its outside). */
-typedef struct leaf_span {
-	double near0, near1, in0, in1;
-} leaf_span;
-
-/* Cuts [*lo, *hi] to where f0 + t k <= c.  What cannot be computed
- * leaves a near span (outer) as it is and empties an inside one. */
-static void clip_half_line(double f0, double k, double c, bool outer,
-                           double *lo, double *hi)
+/* Cuts [*lo, *hi] to where f0 + t k <= c; what cannot be computed
+ * leaves it as it is. */
+static void clip_half_line(double f0, double k, double c, double *lo,
+                           double *hi)
 {
-	if (!isfinite(f0) || !isfinite(k)) {
-		if (!outer)
-			*hi = -INFINITY;
+	if (!isfinite(f0) || !isfinite(k))
 		return;
-	}
 	if (k == 0) {
 		if (f0 > c)
 			*hi = -INFINITY;
@@ -646,15 +619,12 @@ static void clip_half_line(double f0, double k, double c, bool outer,
 }
 
 /* The same for A t^2 + B t + C <= 0, A > 0. */
-static void clip_quadratic(double A, double B, double C, bool outer,
-                           double *lo, double *hi)
+static void clip_quadratic(double A, double B, double C, double *lo,
+                           double *hi)
 {
 	double disc = B * B - 4 * A * C;
-	if (!isfinite(disc)) {
-		if (!outer)
-			*hi = -INFINITY;
+	if (!isfinite(disc))
 		return;
-	}
 	if (disc < 0) {
 		*hi = -INFINITY;
 		return;
@@ -665,34 +635,28 @@ static void clip_quadratic(double A, double B, double C, bool outer,
 	*hi = dmin(*hi, dmax(r1, r2));
 }
 
-/* With loose, half-spaces that are not convex along the ray are passed
- * over instead of failing, the near span then bounding a larger set, and
- * the inside span is not computed (left empty). */
-static bool span_of(const vc_scene *s, const prune_ctx *pc, const prim *pr,
-                    const double o[3], const double d[3], double need,
-                    bool loose, leaf_span *ls)
+/* [*near0, *near1]: where the ray o + t d may be within need of convex
+ * primitive pr (every plane, sphere and cylinder half-space of it within
+ * need); outside it the ray is robustly outside.  Half-spaces that are not
+ * convex along the ray (a cone, or a quadric bounding the solid on its
+ * outside) are passed over, so it bounds a larger set. */
+static void near_span(const vc_scene *s, const prune_ctx *pc, const prim *pr,
+                      const double o[3], const double d[3], double need,
+                      double *near0, double *near1)
 {
-	ls->near0 = ls->in0 = -INFINITY;
-	ls->near1 = ls->in1 = INFINITY;
-	if (loose)
-		ls->in1 = -INFINITY;
+	*near0 = -INFINITY;
+	*near1 = INFINITY;
 	for (int32_t j = 0; j < pr->count; j++) {
 		const surfref *r = &s->refs[pr->first + j];
 		const surface *sf = &s->surf[r->surf];
 		if (sf->kind == SURF_PLANE) {
 			double f0 = r->sign * pc->feye[r->surf];
 			double k = r->sign * v3_dot(sf->n, d);
-			clip_half_line(f0, k, need, true, &ls->near0, &ls->near1);
-			if (!loose)
-				clip_half_line(f0, k, -need, false, &ls->in0, &ls->in1);
+			clip_half_line(f0, k, need, near0, near1);
 			continue;
 		}
-		if (r->sign < 0 || (sf->kind != SURF_SPHERE && sf->kind != SURF_CYLINDER)) {
-			if (!loose)
-				return false;
-			ls->in1 = -INFINITY;
+		if (r->sign < 0 || (sf->kind != SURF_SPHERE && sf->kind != SURF_CYLINDER))
 			continue;
-		}
 		double ol[3], dl[3];
 		quad_local(sf, o, ol);
 		m34_vector(dl, sf->m, d);
@@ -702,17 +666,12 @@ static bool span_of(const vc_scene *s, const prune_ctx *pc, const prim *pr,
 		double C = v3_dot(ol, ol) - 1, g = need * pc->gain[r->surf];
 		if (!(A > 0) || !isfinite(C)) {
 			/* along the axis: f is constant */
-			if (!(C <= -g))
-				ls->in1 = -INFINITY;
 			if (C > g)
-				ls->near1 = -INFINITY;
+				*near1 = -INFINITY;
 			continue;
 		}
-		clip_quadratic(A, B, C - g, true, &ls->near0, &ls->near1);
-		if (!loose)
-			clip_quadratic(A, B, C + g, false, &ls->in0, &ls->in1);
+		clip_quadratic(A, B, C - g, near0, near1);
 	}
-	return true;
 }
 
 /* Whether the segment from the eye o to o + t d (t = INFINITY: the whole
@@ -726,9 +685,9 @@ static bool segment_misses(const vc_scene *s, const prune_ctx *pc,
 {
 	if (!segment_meets(s, env, o, d, t))
 		return true;
-	leaf_span ls;
-	span_of(s, pc, pr, o, d, need, true, &ls);
-	return ls.near0 > ls.near1 || ls.near1 < 0 || ls.near0 > t;
+	double near0, near1;
+	near_span(s, pc, pr, o, d, need, &near0, &near1);
+	return near0 > near1 || near1 < 0 || near0 > t;
 }
 
 /* Three-valued membership: out, in, or too close to call. */
@@ -747,123 +706,6 @@ static int tri_op(int op, int a, int b)
 		return TRI_OUT;
 	return a == TRI_IN && b == TRI_IN ? TRI_IN : TRI_UNKNOWN;
 }
-
-#define SPAN_MAX_LEAVES 16
-#define SWEEP_MAX_CUTS 12
-
-/* Whether the tree in[0..n) is robustly out at every point of the ray
- * with t in (t0, t1): each leaf's states change only at the ends of its
- * spans, so the tree is evaluated, three-valued, once between each two
- * consecutive ends. */
-static bool out_between(const vc_scene *s, const prune_ctx *pc,
-                        const node *in, int32_t n, const double o[3],
-                        const double d[3], double t0, double t1, int32_t *tri)
-{
-	leaf_span sp[SPAN_MAX_LEAVES];
-	int32_t nl = 0;
-	double cut[4 * SPAN_MAX_LEAVES + 2];
-	int nc = 0;
-	double need = CERT_TOL * s->tol;
-	/* a union of primitives is out only where each is: the callers have
-	 * tried that already; only intersections and differences can cut a
-	 * primitive's span short */
-	bool cuts_short = false;
-	for (int32_t i = 0; i < n; i++) {
-		if (in[i].op == N_LEAF && !pc->convex[in[i].left])
-			return false;
-		cuts_short |= in[i].op == N_INTERSECTION || in[i].op == N_DIFFERENCE;
-	}
-	if (!cuts_short)
-		return false;
-	for (int32_t i = 0; i < n; i++) {
-		if (in[i].op != N_LEAF)
-			continue;
-		const prim *pr = &s->prims[in[i].left];
-		if (nl == SPAN_MAX_LEAVES ||
-		    !span_of(s, pc, pr, o, d, need, false, &sp[nl]))
-			return false;
-		nl++;
-	}
-	/* the solid lies in its positive primitives: where each of them is
-	 * out, so is the tree, and only the hull of their near spans needs a
-	 * look */
-	double lo = INFINITY, hi = -INFINITY;
-	for (int32_t l = 0, i = 0; i < n; i++) {
-		if (in[i].op != N_LEAF)
-			continue;
-		const leaf_span *q = &sp[l];
-		if (s->prims[in[i].left].positive && q->near0 <= q->near1) {
-			lo = dmin(lo, q->near0);
-			hi = dmax(hi, q->near1);
-		}
-		l++;
-	}
-	t0 = dmax(t0, lo);
-	t1 = dmin(t1, hi);
-	if (!(t0 < t1))
-		return true;
-	cut[nc++] = t0;
-	cut[nc++] = t1;
-	for (int32_t l = 0; l < nl; l++) {
-		/* a span that is empty changes nothing along the ray */
-		leaf_span *q = &sp[l];
-		if (q->in0 > q->in1)
-			q->in0 = INFINITY, q->in1 = -INFINITY;
-		if (q->near0 > q->near1)
-			q->near0 = INFINITY, q->near1 = -INFINITY;
-		const double e[4] = { q->near0, q->near1, q->in0, q->in1 };
-		for (int k = 0; k < 4; k++)
-			if (e[k] > t0 && e[k] < t1)
-				cut[nc++] = e[k];
-	}
-	/* a sweep of many pieces costs more than the exact trace it saves */
-	if (nc > SWEEP_MAX_CUTS)
-		return false;
-	/* sort the cuts */
-	for (int i = 1; i < nc; i++)
-		for (int j = i; j > 0 && cut[j] < cut[j - 1]; j--) {
-			double x = cut[j];
-			cut[j] = cut[j - 1];
-			cut[j - 1] = x;
-		}
-	for (int c = 0; c + 1 < nc; c++) {
-		if (!(cut[c + 1] > cut[c]))
-			continue;
-		double t = cut[c + 1] < INFINITY ? 0.5 * (cut[c] + cut[c + 1])
-		                                 : cut[c] + 1 + fabs(cut[c]);
-		for (int32_t l = 0, i = 0; i < n; i++) {
-			if (in[i].op != N_LEAF) {
-				tri[i] = tri_op(in[i].op, tri[in[i].left], tri[in[i].right]);
-				continue;
-			}
-			const leaf_span *q = &sp[l];
-			tri[i] = t >= q->in0 && t <= q->in1 ? TRI_IN :
-			         t < q->near0 || t > q->near1 ? TRI_OUT : TRI_UNKNOWN;
-			l++;
-		}
-		if (tri[n - 1] != TRI_OUT)
-			return false;
-	}
-	return true;
-}
-
-bool prune_certify_miss(const vc_scene *s, const prune_ctx *pc,
-                        const node *in, int32_t n, int32_t *scratch,
-                        const double o[3], const double d[3])
-{
-	double need = CERT_TOL * s->tol;
-	bool missed = true;
-	for (int32_t i = 0; i < n && missed; i++) {
-		const node *nd = &in[i];
-		if (nd->op != N_LEAF || !s->prims[nd->left].positive)
-			continue;
-		missed = segment_misses(s, pc, &s->prims[nd->left], &nd->env, o, d,
-		                        INFINITY, need);
-	}
-	return missed ||
-	       out_between(s, pc, in, n, o, d, s->tol, INFINITY, scratch);
-}
-
 
 bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
                    const node *in, int32_t n, int32_t *mask, int32_t surf,

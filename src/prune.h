@@ -25,9 +25,6 @@ typedef struct prune_ctx {
 	double (*box)[8][3]; /* per primitive: its box (prim_box), when
 	                        has_box; NULL in large scenes */
 	uint8_t *has_box;
-	uint8_t *convex;     /* per primitive: every half-space convex along
-	                        any line (planes, spheres and cylinders
-	                        bounding the solid on their inside) */
 	int32_t nprims;
 	int32_t nnodes, nsurf;
 } prune_ctx;
@@ -66,15 +63,6 @@ void prune_tree(const prune_ctx *pc, const node *in, const int32_t *in_orig,
 bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
                    const node *in, int32_t n, int32_t *mask, int32_t surf,
                    const double o[3], const double d[3], csg_hit *hit);
-
-/* Whether that ray misses the solid for certain: every positive
- * primitive of the tree is kept off it by one of its half-spaces or its
- * envelope (the solid lies in their union), or a three-valued sweep of
- * the tree along the ray, from each convex primitive's spans of robust
- * inside and robust outside, finds it out everywhere.  scratch holds n. */
-bool prune_certify_miss(const vc_scene *s, const prune_ctx *pc,
-                        const node *in, int32_t n, int32_t *scratch,
-                        const double o[3], const double d[3]);
 
 /* The same certificate proved at once for every pixel ray of rectangle r
  * (the pixels' own rays, through their centres), on r's pruned tree
