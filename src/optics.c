@@ -101,11 +101,14 @@ bool opt_transmittance(const vc_scene *s, csg_scratch *w, const double p[3],
 		const material *m = opt_material(s, csg_owner(s, &h, x));
 		if (!(m->optics & MAT_TRANSMIT))
 			break;
-		opt_split sp;
-		opt_weights(m, L, n, &sp);
+		/* a shadow ray goes straight, so it meets no critical angle:
+		 * its Fresnel term is that of light entering at its angle,
+		 * whichever way it crosses */
+		double dn = v3_dot(L, n);
+		double F = m->fresnel ? opt_fresnel(fmin(fabs(dn), 1.0), 1, m->ior) : 0;
 		for (int i = 0; i < 3; i++) {
-			double a = sp.refr[i];
-			if (!sp.entering)  /* the stretch just gone was inside */
+			double a = m->transmit[i] * (1 - F);
+			if (dn > 0)  /* leaving: the stretch just gone was inside */
 				a *= exp(-(double)m->absorb[i] * h.t);
 			att[i] = (float)(att[i] * a);
 		}

@@ -37,7 +37,8 @@ void opt_weights(const material *m, const double d[3], const double n[3],
 /* The light a shadow ray from p (on surface from) along unit L carries
  * to distance dist, each channel in [0, 1] in att: through each
  * transparent boundary it crosses the material's transmission weight
- * (with 1 - F under fresnel, 0 under total internal reflection), inside
+ * (with 1 - F under fresnel, F of light entering at the ray's angle: the
+ * ray goes straight, so there is no total internal reflection), inside
  * each stretch exp(-absorption * length); an opaque boundary, or an
  * attenuation whose largest channel falls below cutoff, gives false.
  * *crossed is set when it went through a transparent solid. */

@@ -273,6 +273,40 @@ static void mirror_sphere_image(void **state)
 	vc_scene_destroy(s);
 }
 
+/* ---- shadows through glass ---------------------------------------------- */
+
+/* A light straight above a white floor, a glass slab 1 thick between: the
+ * shadow ray crosses the slab at normal incidence twice, so the floor
+ * gets kt^2 (1 - F0)^2 exp(-sigma) of the light, F0 = 0.04 for ior 1.5;
+ * beside the slab, all of it. */
+static void shadow_through_glass(void **state)
+{
+	(void)state;
+	tracer t;
+	tracer_init(&t, "ambient 0\nshadows\n"
+	                "light { position 0 0 10 }\n"
+	                "material white { color 1 1 1 ambient 0 diffuse 1 }\n"
+	                "material glass { color 0 0 0 ambient 0 diffuse 0 "
+	                "transmission 0.9 0.8 0.7 absorption 0.1 0.2 0.3 ior 1.5 fresnel }\n"
+	                "object plane { normal 0 0 1 offset 0 } { material white }\n"
+	                "object box { min -5 -5 1 max 5 5 2 } { material glass }\n");
+	static const double kt[3] = { 0.9, 0.8, 0.7 }, sigma[3] = { 0.1, 0.2, 0.3 };
+	float rgb[3];
+	/* from under the slab to the floor at the origin */
+	trace(&t, (const double[3]){ -3, 0, 0.5 }, (const double[3]){ 3, 0, -0.5 }, rgb);
+	for (int i = 0; i < 3; i++)
+		assert_near(rgb[i], kt[i] * kt[i] * 0.96 * 0.96 * exp(-sigma[i]), 1e-6);
+	assert_int_equal(t.c.shadow_rays, 1);
+	assert_int_equal(t.c.shadow_transmissions, 1);
+	assert_int_equal(t.c.secondary[SEC_REFLECT] + t.c.secondary[SEC_REFRACT], 0);
+	/* far beside the slab the light is whole */
+	trace(&t, (const double[3]){ 20, 0, 0.5 }, (const double[3]){ -3, 0, -0.5 }, rgb);
+	double ndl = 10 / sqrt(17 * 17 + 100.0);
+	for (int i = 0; i < 3; i++)
+		assert_near(rgb[i], ndl, 1e-6);
+	tracer_free(&t);
+}
+
 /* ---- a mirror chain ------------------------------------------------------ */
 
 /* Between two mirrors of weight k, 1 apart, a ray climbing tan(a) = 10 / n
@@ -549,6 +583,7 @@ int main(void)
 		cmocka_unit_test(total_internal_reflection),
 		cmocka_unit_test(mirror_sphere_image),
 		cmocka_unit_test(mirror_chain_decay),
+		cmocka_unit_test(shadow_through_glass),
 		cmocka_unit_test(mirror_reflects_pole),
 		cmocka_unit_test(exact_default_with_glass),
 		cmocka_unit_test(pay_only_for_use),
