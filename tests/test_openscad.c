@@ -1448,6 +1448,19 @@ static vc_scene *load_beside(const char *name, const char *text, vc_status want,
 	return s;
 }
 
+/* holed.stl's twin, h high: the box 0..10 x 0..10 x 0..h less the notch
+ * of OpenSCAD's octagonal cylinder of radius 2 about the z axis (its
+ * corners (2, 0), (1.41421, 1.41421), (0, 2), as the STL writes them). */
+static vc_solid holed_twin(vc_scene *t, double h)
+{
+	const double q0[3] = { 2, 0, 0 }, q1[3] = { 1.41421, 1.41421, 0 };
+	const double q2[3] = { 0, 2, 0 }, up0[3] = { 2, 0, 1 }, up1[3] = { 1.41421, 1.41421, 1 };
+	const double o[3] = { 0, 0, 0 };
+	vc_solid hole[3] = { plane3(t, q0, q1, up0, o), plane3(t, q1, q2, up1, o),
+	                     box(t, -1, -1, -1, 3, 3, h + 1) };
+	return op2(t, VC_DIFFERENCE, box(t, 0, 0, 0, 10, 10, h), meet(t, hole, 3));
+}
+
 #define L_POINTS "[[0, 0, 0], [4, 0, 0], [4, 1, 0], [1, 1, 0], [1, 3, 0], " \
 	"[0, 3, 0], [0, 0, 2], [4, 0, 2], [4, 1, 2], [1, 1, 2], [1, 3, 2], [0, 3, 2]]"
 
@@ -1520,13 +1533,7 @@ static void test_mesh(void **state)
 	m = load_beside("h.csg", "import(file = \"holed.stl\");", VC_OK, NULL);
 	t = vc_scene_new();
 	assert_non_null(t);
-	const double q0[3] = { 2, 0, 0 }, q1[3] = { 1.41421, 1.41421, 0 };
-	const double q2[3] = { 0, 2, 0 }, up0[3] = { 2, 0, 1 }, up1[3] = { 1.41421, 1.41421, 1 };
-	const double o[3] = { 0, 0, 0 };
-	vc_solid hole[3] = { plane3(t, q0, q1, up0, o), plane3(t, q1, q2, up1, o),
-	                     box(t, -1, -1, -1, 3, 3, 11) };
-	assert_int_equal(vc_object(t, op2(t, VC_DIFFERENCE, box(t, 0, 0, 0, 10, 10, 10),
-	                                  meet(t, hole, 3)), VC_NO_MATERIAL), VC_OK);
+	assert_int_equal(vc_object(t, holed_twin(t, 10), VC_NO_MATERIAL), VC_OK);
 	compare_built(m, t, 0, "holed.stl");
 	vc_scene_destroy(m);
 	vc_scene_destroy(t);
@@ -1592,13 +1599,7 @@ static void test_projection(void **state)
 	for (int k = 0; k < 2; k++) {
 		vc_scene *m = load_beside("p.csg", holed[k], VC_OK, NULL), *t = vc_scene_new();
 		assert_non_null(t);
-		const double q0[3] = { 2, 0, 0 }, q1[3] = { 1.41421, 1.41421, 0 };
-		const double q2[3] = { 0, 2, 0 }, up0[3] = { 2, 0, 1 }, up1[3] = { 1.41421, 1.41421, 1 };
-		const double o[3] = { 0, 0, 0 };
-		vc_solid hole[3] = { plane3(t, q0, q1, up0, o), plane3(t, q1, q2, up1, o),
-		                     box(t, -1, -1, -1, 3, 3, 2) };
-		assert_int_equal(vc_object(t, op2(t, VC_DIFFERENCE, box(t, 0, 0, 0, 10, 10, 1),
-		                                  meet(t, hole, 3)), VC_NO_MATERIAL), VC_OK);
+		assert_int_equal(vc_object(t, holed_twin(t, 1), VC_NO_MATERIAL), VC_OK);
 		compare_built(m, t, 0, k ? "shadow" : "section");
 		vc_scene_destroy(m);
 		vc_scene_destroy(t);
