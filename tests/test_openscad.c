@@ -1564,6 +1564,46 @@ static void test_mesh(void **state)
 	info_of(m, &in6);
 	assert_true(in6.primitives > 36);
 	vc_scene_destroy(m);
+	/* a convex polyhedron of many points, a prism of 400 sides: its faces'
+	 * planes, against the 400 half-spaces of the sides by hand */
+	{
+		const int n = 400;
+		size_t size = 64 * 1024, len = 0;
+		char *txt = malloc(size);
+		assert_non_null(txt);
+		len += (size_t)snprintf(txt + len, size - len, "polyhedron(points = [");
+		for (int z = 0; z < 2; z++)
+			for (int j = 0; j < n; j++)
+				len += (size_t)snprintf(txt + len, size - len, "%s[%.17g, %.17g, %d]",
+				                        z || j ? ", " : "", cos(2 * PI * j / n),
+				                        sin(2 * PI * j / n), z);
+		len += (size_t)snprintf(txt + len, size - len, "], faces = [[");
+		for (int j = n - 1; j >= 0; j--)
+			len += (size_t)snprintf(txt + len, size - len, "%s%d", j < n - 1 ? ", " : "", j);
+		len += (size_t)snprintf(txt + len, size - len, "], [");
+		for (int j = 0; j < n; j++)
+			len += (size_t)snprintf(txt + len, size - len, "%s%d", j ? ", " : "", n + j);
+		len += (size_t)snprintf(txt + len, size - len, "]");
+		for (int j = 0; j < n; j++)
+			len += (size_t)snprintf(txt + len, size - len, ", [%d, %d, %d, %d]", j,
+			                        (j + 1) % n, n + (j + 1) % n, n + j);
+		snprintf(txt + len, size - len, "]);");
+		m = osc(txt);
+		free(txt);
+		t = vc_scene_new();
+		assert_non_null(t);
+		vc_solid k[401];
+		for (int j = 0; j < n; j++) {
+			const double a = 2 * PI * (j + 0.5) / n;
+			const double nn[3] = { cos(a), sin(a), 0 };
+			assert_int_equal(vc_halfspace(t, nn, cos(PI / n), &k[j]), VC_OK);
+		}
+		k[n] = box(t, -1, -1, 0, 1, 1, 1);
+		assert_int_equal(vc_object(t, meet(t, k, 401), VC_NO_MATERIAL), VC_OK);
+		compare_built(m, t, 0, "400-gon prism");
+		vc_scene_destroy(m);
+		vc_scene_destroy(t);
+	}
 	/* the L with one face turned, and without one */
 	vc_scene_destroy(load_beside("h.csg", "polyhedron(points = " L_POINTS ", "
 	        "faces = [[5, 4, 3, 2, 1, 0], [6, 7, 8, 9, 10, 11], [6, 7, 1, 0], "

@@ -374,6 +374,46 @@ static vc_status nonconvex(osc_parser *P, int32_t ni, mesh *m, vc_solid *out)
 	return st;
 }
 
+/* A convex mesh of many faces: the half-spaces of its faces' planes,
+ * each facing away from the mean of the points, within the box lo..hi;
+ * refused past OSC_MAXCELLS faces. */
+static vc_status face_planes(osc_parser *P, const osc_node *nd, const mesh *m,
+                             const double lo[3], const double hi[3], vc_solid *out)
+{
+	size_t nface = 0;
+	double c[3] = { 0, 0, 0 };
+	for (size_t i = 0; i < m->nf; i += 1 + (size_t)m->f[i])
+		nface++;
+	if (nface > OSC_MAXCELLS)
+		return osc_refuse(P, (int32_t)(nd - P->node), "that would take more than "
+		                  "30000 half-spaces as convex cells");
+	for (size_t i = 0; i < m->np; i++)
+		for (int a = 0; a < 3; a++)
+			c[a] += m->p[3 * i + a] / (double)m->np;
+	vc_solid *k = malloc((nface + 1) * sizeof *k);
+	if (!k)
+		return osc_no_memory(P);
+	vc_status st = vc_box(P->scene, lo, hi, &k[0]);
+	size_t nk = 1;
+	for (size_t i = 0; i < m->nf && st == VC_OK; i += 1 + (size_t)m->f[i]) {
+		double n[3];
+		osc_newell(m->p, m->f + i + 1, m->f[i], n);
+		const double len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+		if (!(len > 0))
+			continue;  /* a face of no area bounds nothing */
+		const double *a = m->p + 3 * m->f[i + 1];
+		double d = (n[0] * a[0] + n[1] * a[1] + n[2] * a[2]) / len;
+		double u[3] = { n[0] / len, n[1] / len, n[2] / len };
+		if (u[0] * c[0] + u[1] * c[1] + u[2] * c[2] > d)
+			u[0] = -u[0], u[1] = -u[1], u[2] = -u[2], d = -d;
+		st = vc_halfspace(P->scene, u, d, &k[nk++]);
+	}
+	if (st == VC_OK)
+		st = vc_csg_n(P->scene, VC_INTERSECTION, k, nk, out);
+	free(k);
+	return st == VC_OK ? VC_OK : osc_relay(P, st, nd);
+}
+
 /* polyhedron or import: a convex mesh as its hull's planes, another as
  * a union of convex cells. */
 vc_status osc_build_mesh(osc_parser *P, int32_t ni)
@@ -397,9 +437,12 @@ vc_status osc_build_mesh(osc_parser *P, int32_t ni)
 			lo[c] = fmin(lo[c], m.p[3 * i + c]), hi[c] = fmax(hi[c], m.p[3 * i + c]);
 	vc_solid s = NOTHING;
 	const size_t nref = P->nrefused;
-	/* a convex mesh of many points is one cell of the partition */
-	if (!P->ghost && m.np <= 3 * OSC_MAXHULL && convex(&m))
+	/* a convex mesh of few points is its hull; of many, its faces' planes */
+	const int cvx = !P->ghost && convex(&m);
+	if (cvx && m.np <= 3 * OSC_MAXHULL)
 		st = osc_convex_solid(P, nd, m.p, (int32_t)(m.np < INT32_MAX ? m.np : INT32_MAX), &s);
+	else if (cvx)
+		st = face_planes(P, nd, &m, lo, hi, &s);
 	else if (!P->ghost)
 		st = nonconvex(P, ni, &m, &s);
 	if (st != VC_OK || P->nrefused != nref || (!P->ghost && s == NOTHING))
