@@ -1624,6 +1624,30 @@ static void test_mesh(void **state)
 	                             VC_ERR_IO, NULL));
 }
 
+/* render() is one mesh in OpenSCAD's preview, so what a difference
+ * inside it subtracts does not come back into the frame when the
+ * render() is itself subtracted (Old_example016): the frame is the
+ * outer cube's, as for the cube alone. */
+static void test_render_frame(void **state)
+{
+	(void)state;
+	vc_scene *m = osc("difference() { cube(size = [65, 28, 28], center = true); "
+	                  "render(convexity = 12) difference() { multmatrix([[1, 0, 0, "
+	                  "0], [0, 1, 0, 0], [0, 0, 1, 7.5], [0, 0, 0, 1]]) cube(size = "
+	                  "[60, 28, 14], center = true); cube(size = [8, 32, 32], center "
+	                  "= true); } }");
+	vc_scene *t = osc("cube(size = [65, 28, 28], center = true);");
+	vc_info a, b;
+	info_of(m, &a);
+	info_of(t, &b);
+	for (int i = 0; i < 3; i++) {
+		assert_true(fabs(a.eye[i] - b.eye[i]) < 1e-9 * fabs(b.eye[i]) + 1e-12);
+		assert_true(fabs(a.target[i] - b.target[i]) < 1e-12);
+	}
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
+}
+
 /* projection() of meshes: the section (cut) and the shadow of
  * holed.stl, the cube less a notch along its z edge, both the square
  * less the notch; the shadow of the L polyhedron; a cube's section.
@@ -1838,6 +1862,7 @@ int main(void)
 		cmocka_unit_test(test_mesh),
 		cmocka_unit_test(test_dxf),
 		cmocka_unit_test(test_text),
+		cmocka_unit_test(test_render_frame),
 		cmocka_unit_test(test_projection),
 		cmocka_unit_test(test_surface),
 		cmocka_unit_test(test_twist),

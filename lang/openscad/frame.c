@@ -171,6 +171,7 @@ static int visit(osc_parser *P, int32_t ni, const osc_box *ctx, int odd)
 	case K_POLYGON:
 	case K_TEXT:
 	case K_PROJECTION:
+	case K_RENDER:          /* one mesh in OpenSCAD's preview: a leaf */
 	case K_OFFSET:
 		c = P->nbox[ni];
 		osc_box_intersect(&c, ctx);
