@@ -1,0 +1,100 @@
+#!/bin/sh
+# optics_peer.sh - the paper's five objects in glass over a mirror floor
+# and as mirrors over a grey floor, rendered by vecino and by POV-Ray 3.7
+# with the same materials (vecino(5), SHADING), camera and lights, shadows
+# on (and the glass once more with shadows off): picture agreement as PSNR and the count of pixels that differ at
+# all in the 8-bit PNGs.  The variants are made from scenes/paper/*.scn
+# and tests/bench/povray/*.pov by the seds below: the object's colour
+# becomes the variant's material, POV-Ray's unions become merges (a
+# union keeps its inner surfaces, which glass shows), and a floor box is
+# laid just under the object's bounding sphere.  POV-Ray counts the
+# primary ray in max_trace_level, vecino does not: max_trace_level 6 is
+# max_depth 5.  No times: see optics_peer.md.
+#
+# usage: VECINO=build/vecino sh tests/bench/optics_peer.sh [outdir]
+# Writes outdir/optics_peer.md's table to standard output and
+# outdir/side_optics/<object>_<variant>.png (POV-Ray left, vecino right).
+set -eu
+
+vecino=${VECINO:-build/vecino}
+out=${1:-tests/bench}
+size=${OPTICS_SIZE:-640x480}
+w=${size%x*}
+h=${size#*x}
+objects="ansi botella decaucho dif_cilin empaque"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT HUP INT TERM
+mkdir -p "$out/side_optics"
+command -v povray >/dev/null || { echo "optics_peer.sh: povray not found" >&2; exit 1; }
+command -v compare >/dev/null || { echo "optics_peer.sh: ImageMagick not found" >&2; exit 1; }
+
+# the materials, in both languages
+scn_glass='material optic { color 0 0 0  ambient 0  diffuse 0  specular 1 1 1
+  shininess 200  reflection 1 1 1  transmission 1 1 1  ior 1.5  fresnel }
+material floor { color 0.3 0.3 0.32  reflection 0.6 0.6 0.6 }'
+pov_glass='#declare Optic = material {
+  texture { pigment { color rgbt <0, 0, 0, 1> }
+    finish { ambient 0 diffuse 0 specular 1 roughness 1/200 phong 0
+             reflection { 0, 1 fresnel on } conserve_energy } }
+  interior { ior 1.5 } }
+#declare Floor = texture { pigment { color rgb <0.3, 0.3, 0.32> }
+  finish { ambient 1 diffuse 1 specular 0 phong 0 reflection { 0.6 } } }'
+scn_mirror='material optic { color 0.2 0.2 0.22  diffuse 0.3  specular 0.8 0.8 0.8
+  shininess 60  reflection 0.6 0.6 0.6 }
+material floor { color 0.6 0.6 0.6 }'
+pov_mirror='#declare Optic = material {
+  texture { pigment { color rgb <0.2, 0.2, 0.22> }
+    finish { ambient 1 diffuse 0.3 specular 0.8 roughness 1/60 phong 0
+             reflection { 0.6 } } } }
+#declare Floor = texture { pigment { color rgb <0.6, 0.6, 0.6> }
+  finish { ambient 1 diffuse 1 specular 0 phong 0 } }'
+
+echo "| object | variant | PSNR (dB) | pixels that differ | of |"
+echo "|---|---|---|---|---|"
+for o in $objects; do
+	scn=scenes/paper/$o.scn
+	pov=tests/bench/povray/$o.pov
+	# the floor: a slab under the bounding sphere, four radii wide
+	set -- $("$vecino" --info "$scn" | sed -n 's/^bounds //p')
+	cx=$1 cy=$2 cz=$3 r=$4
+	fl=$(awk -v x="$cx" -v y="$cy" -v z="$cz" -v r="$r" 'BEGIN {
+		printf "%.9g %.9g %.9g %.9g %.9g %.9g", x - 4 * r, y - 4 * r,
+		       z - 1.25 * r, x + 4 * r, y + 4 * r, z - r }')
+	set -- $fl
+	for v in glass glass-unlit mirror; do
+		sh=1 sflag=--shadows
+		case $v in
+		glass) sm=$scn_glass; pm=$pov_glass ;;
+		mirror) sm=$scn_mirror; pm=$pov_mirror ;;
+		*)	# shadows off, so without highlights: POV-Ray's shadowless
+			# lights make none
+			sm=$(printf '%s\n' "$scn_glass" | sed 's/specular 1 1 1//')
+			pm=$(printf '%s\n' "$pov_glass" | sed 's/specular 1 roughness 1\/200/specular 0/')
+			sh=0 sflag=--no-shadows ;;
+		esac
+		{
+			printf '%s\n' "max_depth 5" "$sm"
+			sed 's/^} { color [0-9. ]* }$/} { material optic }/' "$scn"
+			echo "object box { min $1 $2 $3  max $4 $5 $6 } { material floor }"
+		} > "$tmp/v.scn"
+		# the variant's declarations, after #version
+		printf '%s\n' "$pm" > "$tmp/decl.inc"
+		{
+			sed -e 's/union {/merge {/g' -e 's/texture { Paint }/material { Optic }/' \
+			    -e 's/^global_settings {/global_settings { max_trace_level 6 /' \
+			    -e "/^#version/r $tmp/decl.inc" "$pov"
+			echo "box { <$1, $2, $3>, <$4, $5, $6> texture { Floor } }"
+		} > "$tmp/v.pov"
+		grep -q 'material optic' "$tmp/v.scn" && grep -q 'material { Optic }' "$tmp/v.pov" || {
+			echo "optics_peer.sh: $o: the object's paint was not found" >&2; exit 1; }
+		povray +I"$tmp/v.pov" +O"$tmp/p.png" +W"$w" +H"$h" -D -A +WT2 \
+			Declare=SHADOWS=$sh > "$tmp/p.log" 2>&1 || {
+			echo "optics_peer.sh: povray failed on $o $v" >&2; cat "$tmp/p.log" >&2; exit 1; }
+		"$vecino" -q $sflag --threads 2 -W "$w" -H "$h" "$tmp/v.scn" -o "$tmp/v.png"
+		psnr=$(compare -metric PSNR "$tmp/p.png" "$tmp/v.png" "$tmp/d.png" 2>&1 || true)
+		ae=$(compare -metric AE "$tmp/p.png" "$tmp/v.png" null: 2>&1 || true)
+		montage "$tmp/p.png" "$tmp/v.png" -tile 2x1 -geometry +2+0 \
+			"$out/side_optics/${o}_$v.png"
+		echo "| $o | $v | $psnr | $ae | $((w * h)) |"
+	done
+done
