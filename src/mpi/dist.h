@@ -28,6 +28,10 @@
 
 enum { TAG_HEAD = 1, TAG_PIXELS, TAG_UNIT };
 
+/* The pause between polls of a waiting rank: short beside a tile
+ * (milliseconds), long enough that waiting costs next to nothing. */
+#define DIST_POLL_NS 100000L
+
 /* Requests a worker keeps out, so that its next unit is there when it
  * finishes one. */
 enum { DIST_PREFETCH = 2 };
@@ -47,6 +51,8 @@ typedef struct dist_head {
 	int32_t want;                /* tiles it asks for next: its threads */
 	int32_t rc;                  /* HEAD_FAILED: exit status */
 	dist_unit unit;              /* the unit it answers */
+	double setup_seconds;        /* for the log: the frame's vc_tiles_new */
+	double wait_seconds;         /* ... the wait for the unit */
 	vc_status st;                /* ... the render's status */
 	vc_stats stats;              /* HEAD_RESULT: the unit's counters */
 } dist_head;

@@ -17,11 +17,18 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <omp.h>
 
 #include "dist.h"
+
+/* A unit's pixels on their way to rank 0. */
+typedef struct pending {
+	dist_head head;
+	void *buf;
+} pending;
 
 /* A frame in flight. */
 typedef struct slot {
@@ -55,8 +62,6 @@ typedef struct master {
 	int *want;                   /* of its deferred requests */
 	int *queue, qhead, qlen;     /* requests waiting for a unit, in order:
 	                                a ring of size * DIST_PREFETCH */
-	void *buf;                   /* a unit's pixels as they come */
-	size_t cap;
 	cli_bar bar;                 /* over every tile of the job */
 	long tiles_done;
 } master;
@@ -221,12 +226,12 @@ static int write_bands(master *m, slot *sl)
 	return 0;
 }
 
-/* Puts a unit's pixels (in m->buf) in its frame. */
-static int take(master *m, const dist_unit *u, const vc_stats *st)
+/* Puts a unit's pixels, buf, in its frame. */
+static int take(master *m, const dist_unit *u, const vc_stats *st, void *buf)
 {
 	const dist_run *run = m->run;
 	slot *sl = slot_of(m, u->frame);
-	vc_framebuffer fb = dist_unpack(m->o, u->w, u->h, m->buf);
+	vc_framebuffer fb = dist_unpack(m->o, u->w, u->h, buf);
 	vc_stats_add(&sl->stats, st);
 	if (!m->streamed)
 		place(u, &fb, &sl->fb, 0);
@@ -349,7 +354,6 @@ static void free_master(master *m)
 	free(m->threads);
 	free(m->want);
 	free(m->queue);
-	free(m->buf);
 }
 
 int dist_serve(const dist_run *run, int *clean)
@@ -389,44 +393,99 @@ int dist_serve(const dist_run *run, int *clean)
 	cli_bar_start(&m.bar, m.o);
 	long total = (long)run->columns * run->rows * run->frames;
 
+	/* the header being received, then the pixels on their way: req[0]
+	 * for the header, req[1 + i] for pend[i] */
+	int npend = 0, cpend = 2 * run->size;
+	pending *pend = malloc(sizeof *pend * (size_t)cpend);
+	MPI_Request *req = malloc(sizeof *req * (size_t)(cpend + 1));
+	if (!pend || !req) {
+		fprintf(stderr, "vecino: out of memory\n");
+		free(pend);
+		free(req);
+		free_master(&m);
+		*clean = 0;
+		return 1;
+	}
 	dist_head head;
-	MPI_Status status;
-	while (!all_answered(&m)) {
-		MPI_Request req;
-		MPI_Irecv(&head, (int)sizeof head, MPI_BYTE, MPI_ANY_SOURCE, TAG_HEAD,
-		          run->comm, &req);
-		if (dist_wait(&req, &status))
-			break;  /* a signal: main.c ends every rank */
+	MPI_Irecv(&head, (int)sizeof head, MPI_BYTE, MPI_ANY_SOURCE, TAG_HEAD,
+	          run->comm, &req[0]);
+	int broken = 0;
+	while (!broken && (!all_answered(&m) || npend > 0)) {
+		int idx = MPI_UNDEFINED, flag = 0;
+		MPI_Status status;
+		/* pixels first, so that what came is put away before more comes */
+		if (npend > 0)
+			MPI_Testany(npend, req + 1, &idx, &flag, MPI_STATUS_IGNORE);
+		if (flag && idx != MPI_UNDEFINED)
+			idx++;
+		else if (req[0] != MPI_REQUEST_NULL) {
+			MPI_Test(&req[0], &flag, &status);
+			idx = flag ? 0 : MPI_UNDEFINED;
+		}
+		if (!flag || idx == MPI_UNDEFINED) {
+			if (cli_interrupted())
+				break;  /* main.c ends every rank */
+			struct timespec ts = { 0, DIST_POLL_NS };
+			nanosleep(&ts, NULL);
+			continue;
+		}
+		if (idx > 0) {
+			/* a unit's pixels are in */
+			pending *pd = &pend[idx - 1];
+			const dist_unit *u = &pd->head.unit;
+			int rc = m.failed ? 0 : take(&m, u, &pd->head.stats, pd->buf);
+			if (rc)
+				fail(&m, rc);
+			else if (!m.failed)
+				cli_bar_draw(&m.bar, m.tiles_done += u->tiles, total);
+			free(pd->buf);
+			*pd = pend[npend - 1];
+			req[idx] = req[npend];
+			npend--;
+			if (!m.failed && (rc = finish_frames(&m)) != 0)
+				fail(&m, rc);
+			serve_queue(&m);
+			continue;
+		}
 		int src = status.MPI_SOURCE;
 		m.heads[src]++;
 		if (head.kind == HEAD_RESULT) {
 			const dist_unit *u = &head.unit;
 			size_t bytes = dist_pixel_bytes(m.o, u->w, u->h);
-			if (bytes > m.cap) {
-				free(m.buf);
-				m.buf = malloc(bytes);
-				m.cap = m.buf ? bytes : 0;
+			if (npend == cpend) {
+				/* eager sends complete at once: a fast rank may have
+				 * several on their way */
+				pending *np = realloc(pend, sizeof *pend * (size_t)(2 * cpend));
+				if (np)
+					pend = np;
+				MPI_Request *nr = np ? realloc(req, sizeof *req *
+				                               (size_t)(2 * cpend + 1)) : NULL;
+				if (nr) {
+					req = nr;
+					cpend *= 2;
+				}
 			}
-			if (!m.buf) {
+			pending *pd = &pend[npend];
+			pd->buf = npend < cpend ? malloc(bytes) : NULL;
+			if (!pd->buf) {
 				fprintf(stderr, "vecino: out of memory\n");
+				broken = 1;
 				break;
 			}
-			if (dist_recv(m.buf, bytes, src, TAG_PIXELS, run->comm))
-				break;
+			pd->head = head;
+			MPI_Irecv(pd->buf, (int)bytes, MPI_BYTE, src, TAG_PIXELS,
+			          run->comm, &req[1 + npend]);
+			npend++;
 			if (head.stats.threads > m.threads[src])
 				m.threads[src] = head.stats.threads;
 			if (run->log)
 				fprintf(run->log, "unit rank=%d frame=%d x=%d y=%d w=%d "
-				        "h=%d tiles=%d seconds=%.6f rays=%llu bytes=%zu "
-				        "at=%.6f\n", src, u->frame, u->x, u->y, u->w, u->h,
-				        u->tiles, head.stats.seconds,
+				        "h=%d tiles=%d seconds=%.6f setup=%.6f wait=%.6f "
+				        "rays=%llu bytes=%zu at=%.6f\n", src, u->frame, u->x,
+				        u->y, u->w, u->h, u->tiles, head.stats.seconds,
+				        head.setup_seconds, head.wait_seconds,
 				        (unsigned long long)head.stats.rays, bytes,
 				        MPI_Wtime() - run->t0);
-			int rc = m.failed ? 0 : take(&m, u, &head.stats);
-			if (rc)
-				fail(&m, rc);
-			else if (!m.failed)
-				cli_bar_draw(&m.bar, m.tiles_done += u->tiles, total);
 		} else if (head.kind == HEAD_FAILED && !m.failed) {
 			cli_bar_clear(&m.bar);
 			if (head.rc > 128)
@@ -436,21 +495,30 @@ int dist_serve(const dist_run *run, int *clean)
 				        vc_status_str(head.st));
 			fail(&m, head.rc);
 		}
-		if (!m.failed) {
-			int rc = finish_frames(&m);
-			if (rc)
-				fail(&m, rc);
-		}
+		/* the next unit goes out at once: it needs no pixel of this one */
 		answer(&m, src, head.want);
 		serve_queue(&m);
+		if (!all_answered(&m))
+			MPI_Irecv(&head, (int)sizeof head, MPI_BYTE, MPI_ANY_SOURCE,
+			          TAG_HEAD, run->comm, &req[0]);
+		else
+			req[0] = MPI_REQUEST_NULL;
 	}
+	if (req[0] != MPI_REQUEST_NULL) {
+		MPI_Cancel(&req[0]);
+		MPI_Wait(&req[0], MPI_STATUS_IGNORE);
+	}
+	for (int i = 0; i < npend; i++)
+		free(pend[i].buf);  /* left only when every rank is ended */
+	free(pend);
+	free(req);
 	cli_bar_clear(&m.bar);
 	int rc = m.failed;
 	if (cli_interrupted()) {
 		fail(&m, 128 + cli_interrupted());
 		rc = cli_report_interrupt(NULL);
 	}
-	*clean = all_answered(&m);
+	*clean = all_answered(&m) && !broken && npend == 0;
 	if (!rc && !*clean)
 		rc = 1;
 	free_master(&m);

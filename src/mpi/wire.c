@@ -40,10 +40,6 @@ vc_framebuffer dist_unpack(const options *o, int w, int h, void *buf)
 	return fb;
 }
 
-/* The pause between polls: short beside a tile (milliseconds), long
- * enough that a waiting rank costs next to nothing. */
-#define POLL_NS 100000L
-
 int dist_wait(MPI_Request *req, MPI_Status *status)
 {
 	for (;;) {
@@ -53,7 +49,7 @@ int dist_wait(MPI_Request *req, MPI_Status *status)
 			return 0;
 		if (cli_interrupted())
 			return 1;
-		struct timespec ts = { 0, POLL_NS };
+		struct timespec ts = { 0, DIST_POLL_NS };
 		nanosleep(&ts, NULL);
 	}
 }

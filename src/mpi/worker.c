@@ -3,8 +3,10 @@
  * renders each unit rank 0 sends with a vc_tiles handle of the unit's
  * frame (made anew when the frame changes, as the camera turns), on the
  * rank's threads; the pixels go back with the counters, and the message
- * asks for the next unit.  On rank 0 this runs on a thread of its own
- * beside the queue (MPI_THREAD_MULTIPLE).
+ * asks for the next unit.  The sends do not wait: a unit renders into one
+ * of two outboxes while the other one's pixels are still on their way
+ * (rank 0 takes them when its queue gets to them).  On rank 0 this runs on
+ * a thread of its own beside the queue (MPI_THREAD_MULTIPLE).
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,15 +25,46 @@ static int check_interrupt(void *ctx, long done, long total)
 	return cli_interrupted() != 0;
 }
 
+/* A message on its way to rank 0: its header, its pixels. */
+typedef struct outbox {
+	dist_head head;
+	void *buf;
+	size_t cap;
+	MPI_Request req[2];
+	int sent;                    /* requests in req to complete */
+} outbox;
+
 typedef struct renderer {
 	const dist_run *run;
 	vc_render_options ro;
 	vc_tiles *tiles;
 	int frame;                   /* the frame tiles was made for; -1 */
 	cli_rig rig;
-	void *buf;
-	size_t cap;
+	outbox box[2];
+	int next;                    /* the outbox of the next unit */
 } renderer;
+
+/* Waits until b's message is out, so that b may be written again; non-zero
+ * when a signal came first. */
+static int drain(outbox *b)
+{
+	for (int i = 0; i < b->sent; i++)
+		if (dist_wait(&b->req[i], NULL))
+			return 1;
+	b->sent = 0;
+	return 0;
+}
+
+/* Sends b: its header, and with a result its pixels. */
+static void post(const dist_run *run, outbox *b, size_t bytes)
+{
+	MPI_Isend(&b->head, (int)sizeof b->head, MPI_BYTE, 0, TAG_HEAD, run->comm,
+	          &b->req[0]);
+	b->sent = 1;
+	if (b->head.kind == HEAD_RESULT)
+		MPI_Isend(b->buf, (int)bytes, MPI_BYTE, 0, TAG_PIXELS, run->comm,
+		          &b->req[b->sent++]);
+}
 
 /* Makes r ready for frame f: the camera and lights of f, a new handle. */
 static vc_status set_frame(renderer *r, int f)
@@ -49,20 +82,24 @@ static vc_status set_frame(renderer *r, int f)
 	return vc_tiles_new(&r->tiles, run->scene, &r->ro);
 }
 
-/* Renders unit u into r's buffer; head gets the counters or the failure. */
-static void render_unit(renderer *r, const dist_unit *u, dist_head *head)
+/* Renders unit u into outbox b; its header gets the counters or the
+ * failure. */
+static void render_unit(renderer *r, const dist_unit *u, outbox *b)
 {
 	const options *o = r->run->o;
+	dist_head *head = &b->head;
 	size_t bytes = dist_pixel_bytes(o, u->w, u->h);
 	head->unit = *u;
-	if (bytes > r->cap) {
-		free(r->buf);
-		r->buf = malloc(bytes);
-		r->cap = r->buf ? bytes : 0;
+	if (bytes > b->cap) {
+		free(b->buf);
+		b->buf = malloc(bytes);
+		b->cap = b->buf ? bytes : 0;
 	}
-	vc_status st = r->buf ? set_frame(r, u->frame) : VC_ERR_NOMEM;
+	double t0 = MPI_Wtime();
+	vc_status st = b->buf ? set_frame(r, u->frame) : VC_ERR_NOMEM;
+	head->setup_seconds = MPI_Wtime() - t0;
 	if (!st) {
-		vc_framebuffer fb = dist_unpack(o, u->w, u->h, r->buf);
+		vc_framebuffer fb = dist_unpack(o, u->w, u->h, b->buf);
 		st = vc_tiles_render(r->tiles, u->x, u->y, &fb, &head->stats);
 	}
 	if (st == VC_ERR_CANCELLED || cli_interrupted()) {
@@ -92,39 +129,51 @@ int dist_work(const dist_run *run)
 		if (cli_frames_init(run->scene, &info, &r.rig) != 0)
 			return 1;
 	}
-	dist_head head;
-	memset(&head, 0, sizeof head);
-	head.kind = HEAD_REQUEST;
-	head.want = run->o->threads > 0 ? run->o->threads : omp_get_max_threads();
-	int rc = 0, waiting = 0;
+	dist_head request;
+	memset(&request, 0, sizeof request);
+	request.kind = HEAD_REQUEST;
+	request.want = run->o->threads > 0 ? run->o->threads
+	                                   : omp_get_max_threads();
+	int rc = 0, waiting = 0, stopped = 0;
 	for (int i = 0; i < DIST_PREFETCH; i++, waiting++)
-		if (dist_send(&head, sizeof head, 0, TAG_HEAD, run->comm))
+		if (dist_send(&request, sizeof request, 0, TAG_HEAD, run->comm)) {
+			stopped = 1;
 			break;
-	while (waiting > 0 && !cli_interrupted()) {
+		}
+	while (!stopped && waiting > 0 && !cli_interrupted()) {
 		dist_unit u;
+		double t0 = MPI_Wtime();
 		if (dist_recv(&u, sizeof u, 0, TAG_UNIT, run->comm))
 			break;
 		waiting--;
 		if (u.frame < 0)
 			continue;  /* a stop: the other answers still come */
+		outbox *box = &r.box[r.next];
+		r.next ^= 1;
+		if (drain(box))
+			break;
+		box->head = request;
+		box->head.wait_seconds = MPI_Wtime() - t0;
 		if (rc) {
 			/* failed before: no more renders, only answers */
-			head.kind = HEAD_FAILED;
-			head.unit = u;
+			box->head.kind = HEAD_FAILED;
+			box->head.rc = rc;
+			box->head.unit = u;
 		} else
-			render_unit(&r, &u, &head);
-		if (head.kind == HEAD_FAILED && !rc)
-			rc = head.rc;
-		if (dist_send(&head, sizeof head, 0, TAG_HEAD, run->comm))
-			break;
+			render_unit(&r, &u, box);
+		if (box->head.kind == HEAD_FAILED && !rc)
+			rc = box->head.rc;
+		post(run, box, dist_pixel_bytes(run->o, u.w, u.h));
 		waiting++;
-		if (head.kind == HEAD_RESULT &&
-		    dist_send(r.buf, dist_pixel_bytes(run->o, u.w, u.h), 0,
-		              TAG_PIXELS, run->comm))
-			break;
+	}
+	/* the last messages out before their buffers go; a signal leaves
+	 * them, as main.c then ends every rank */
+	for (int i = 0; i < 2; i++) {
+		if (!cli_interrupted())
+			drain(&r.box[i]);
+		free(r.box[i].buf);
 	}
 	vc_tiles_destroy(r.tiles);
-	free(r.buf);
 	if (!rc && cli_interrupted())
 		rc = 128 + cli_interrupted();
 	return rc;

@@ -42,9 +42,19 @@ run() {
 }
 
 : >"$logs/wall.txt"
+vecino=${VECINO:-$(dirname "$mpi")/vecino}
+# one process, the alternative on one machine: 1 and 2 threads
+for th in 1 2; do
+	t0=$(date +%s.%N)
+	"$vecino" -q --threads "$th" -W 1920 -H 1080 "$scene" -o "$tmp/v.png"
+	t1=$(date +%s.%N)
+	echo "1080p vecino --threads $th wall $(echo "$t1 - $t0" | bc) s" >>"$logs/wall.txt"
+done
 for np in 1 2 4; do
 	run 1080p "$np" -W 1920 -H 1080 -o "$tmp/a.png"
 	run seq100 "$np" -W 320 -H 180 --frames 100 --orbit 360 -o "$tmp/s_%03d.png"
+	# the exact renderer on every pixel: tiles that cost more
+	run 1080p-exact "$np" --schedule 000 -W 1920 -H 1080 -o "$tmp/e.png"
 done
 run 8k 1 -W 7680 -H 4320 -o "$tmp/b.png"
 
@@ -53,8 +63,10 @@ py=$root/tests/bench/mpi_model.py
 	echo "# vecino-mpi: measured and modelled ($(date -u +%Y-%m-%d), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg))"
 	echo
 	echo "Scene: ${MPI_SCENE:-the turntable's 10,000 cylinders}, one thread a rank; logs in mpi-logs/."
-	echo "Measured: from MPI_Init to the end of rank 0 (mpirun's own start is in mpi-logs/wall.txt)."
-	for job in 1080p seq100; do
+	echo "Measured: from MPI_Init to the end of rank 0; with mpirun's own start, and one vecino process:"
+	echo
+	sed 's/^/    /' "$logs/wall.txt"
+	for job in 1080p 1080p-exact seq100; do
 		echo
 		echo "## $job: validation on this machine"
 		echo
@@ -64,7 +76,7 @@ py=$root/tests/bench/mpi_model.py
 	for net in 10g 100g; do
 		echo
 		echo "## predictions, network $net"
-		for job in 1080p 8k; do
+		for job in 1080p 1080p-exact 8k; do
 			echo
 			python3 "$py" predict "$logs/$job-np1.log" --net "$net"
 		done

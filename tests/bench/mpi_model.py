@@ -17,7 +17,8 @@ The job on P ranks, as vecino-mpi runs it:
            link takes one message at a time (bytes / bandwidth + latency +
            rank 0's copy), the rank waiting for its send as vecino-mpi's
            does; its next tile was asked for before (prefetch), so the
-           request's round trip costs nothing
+           request's round trip costs nothing; a rank's first tile of a
+           frame costs the frame's setup too (camera, vc_tiles_new)
   writes   rank 0 writes each frame when its last tile is in, holding its
            link meanwhile (the queue waits), as vecino-mpi's single
            thread of messages does
@@ -69,22 +70,17 @@ def read_log(path):
     return run, units, frames, end
 
 
-def one_process(run, units, frames):
-    """The single-process time: compile, every tile on one thread, writes."""
-    return (run["compile_seconds"] + sum(u["seconds"] for u in units) +
-            sum(f["write_seconds"] for f in frames))
-
-
-def simulate(run, tiles, writes, P, net, stretch=1.0):
+def simulate(start, tiles, writes, setups, P, net, stretch=1.0):
     """Wall time of the job on P ranks.  tiles: (frame, seconds, bytes) in
-    hand-out order; writes: each frame's write time."""
-    lat, bw = NETS[net] if isinstance(net, str) else net
-    hops = math.ceil(math.log2(P)) if P > 1 else 0
-    start = hops * (lat + run["scene_bytes"] / bw) + run["compile_seconds"]
+    hand-out order; writes: each frame's write time; setups: the time a
+    rank takes to set up for a frame (its camera, vc_tiles_new), paid at
+    its first tile of the frame; start: when the first tile can go out."""
+    lat, bw = NETS[net]
     left = {}
     for fr, _, _ in tiles:
         left[fr] = left.get(fr, 0) + 1
     free = [(start, r) for r in range(P)]   # (time a rank is free, rank)
+    on = [-1] * P                           # the frame each rank is set for
     heapq.heapify(free)
     busy = []                               # (render done, rank, frame, bytes)
     link = start                            # rank 0's link free from
@@ -95,6 +91,9 @@ def simulate(run, tiles, writes, P, net, stretch=1.0):
         while i < len(tiles) and free and (not busy or free[0][0] <= busy[0][0]):
             t, r = heapq.heappop(free)
             fr, sec, nbytes = tiles[i]
+            if on[r] != fr:
+                sec += setups.get(fr, 0.0)
+                on[r] = fr
             heapq.heappush(busy, (t + sec * stretch, r, fr, nbytes))
             i += 1
         t, r, fr, nbytes = heapq.heappop(busy)
@@ -109,15 +108,37 @@ def simulate(run, tiles, writes, P, net, stretch=1.0):
     return max(done_at, link)
 
 
-def job(run, units, frames, repeat=1):
+def start_on(run, P, net):
+    """When rank 0 hands out the first tile on P ranks: its start as the
+    logged run measured it (options, read, compile, checks), with the
+    broadcast over ceil(log2 P) hops of a binomial tree added."""
+    lat, bw = NETS[net]
+    hops = math.ceil(math.log2(P)) if P > 1 else 0
+    return run["start_seconds"] + hops * (lat + run["scene_bytes"] / bw)
+
+
+def job(run, units, frames, end, repeat=1):
+    """The tiles, writes and setups of a logged run.  What the one-rank run
+    spent beyond them (rank 0's frame buffers, its bookkeeping) is charged
+    to each frame's write, evenly: it is rank 0's serial time."""
     tiles = [(u["frame"], u["seconds"], u["bytes"]) for u in units]
     writes = {f["frame"]: f["write_seconds"] for f in frames}
+    # a frame's setup, as the first rank to render it paid it
+    setups = {}
+    for u in sorted(units, key=lambda u: u["at"]):
+        setups.setdefault(u["frame"], u.get("setup", 0.0))
+    if run["ranks"] == 1 and end and writes:
+        rest = end["seconds"] - simulate(run["start_seconds"], tiles, writes,
+                                         setups, 1, "shm")
+        for fr in writes:
+            writes[fr] += max(0.0, rest) / len(writes)
     if repeat > 1:
         # a sequence of `repeat` frames like the logged one(s)
         nf = max(writes) + 1 if writes else 1
         tiles = [(fr + k * nf, s, b) for k in range(repeat) for fr, s, b in tiles]
         writes = {fr + k * nf: w for k in range(repeat) for fr, w in writes.items()}
-    return tiles, writes
+        setups = {fr + k * nf: w for k in range(repeat) for fr, w in setups.items()}
+    return tiles, writes, setups
 
 
 def predict(argv):
@@ -131,10 +152,12 @@ def predict(argv):
             repeat = int(args.pop(0))
         elif a == "--ranks":
             ranks = [int(x) for x in args.pop(0).split(",")]
-    run, units, frames, _ = read_log(path)
-    tiles, writes = job(run, units, frames, repeat)
-    t1 = (run["compile_seconds"] + sum(s for _, s, _ in tiles) +
-          sum(writes.values()))
+    run, units, frames, end = read_log(path)
+    tiles, writes, setups = job(run, units, frames, end, repeat)
+    t1 = (run["start_seconds"] + sum(s for _, s, _ in tiles) +
+          sum(writes.values()) + sum(setups.values()))
+    if repeat == 1 and end:
+        t1 = end["seconds"]  # measured
     work = sum(s for _, s, _ in tiles)
     gbytes = sum(b for _, _, b in tiles)
     print(f"job: {run['width']}x{run['height']}, {len(writes)} frame(s), "
@@ -142,10 +165,21 @@ def predict(argv):
           f"compile {run['compile_seconds']:.3f} s, writes "
           f"{sum(writes.values()):.2f} s, gather {gbytes / 1e6:.0f} MB; "
           f"one process {t1:.2f} s; network {net}")
+    lat, bw = NETS[net]
+    per_tile = gbytes / len(tiles)
+    link = lat + per_tile / bw + per_tile / COPY_BW + PER_UNIT
+    serial = run["start_seconds"] + sum(writes.values())
+    print(f"rank 0 takes a tile in {1e6 * link:.0f} us against "
+          f"{1e3 * work / len(tiles):.2f} ms to render one: the gather feeds "
+          f"{work / len(tiles) / link:.0f} ranks at most; start + writes "
+          f"({serial:.2f} s) stay serial, each rank sets up each frame "
+          f"({1e3 * sum(setups.values()) / len(writes):.1f} ms), so the speed-up stays below "
+          f"{t1 / (serial + gbytes * (1 / bw + 1 / COPY_BW)):.1f}")
+    print()
     print("| ranks | predicted s | speed-up | efficiency |")
     print("|---:|---:|---:|---:|")
     for P in ranks:
-        tp = simulate(run, tiles, writes, P, net)
+        tp = simulate(start_on(run, P, net), tiles, writes, setups, P, net)
         print(f"| {P} | {tp:.3f} | {t1 / tp:.1f} | {t1 / (P * tp):.2f} |")
 
 
@@ -159,17 +193,24 @@ def validate(argv):
         else:
             paths.append(a)
     run1, units1, frames1, end1 = read_log(paths[0])
-    tiles, writes = job(run1, units1, frames1)
-    print("| ranks | measured s | predicted s | error |")
-    print("|---:|---:|---:|---:|")
+    tiles, writes, setups = job(run1, units1, frames1, end1)
+    print("| ranks | measured s | from 1 rank's tiles | error | from its own tiles | error |")
+    print("|---:|---:|---:|---:|---:|---:|")
     for p in paths:
-        run, _, _, end = read_log(p)
+        run, units, frames, end = read_log(p)
         P = run["ranks"]
         # measured: from MPI_Init on rank 0 to its end
         meas = end["seconds"]
         # rank 0's queue thread takes little; the renderers share the cores
-        pred = simulate(run1, tiles, writes, P, "shm", max(1.0, P / cores))
-        print(f"| {P} | {meas:.3f} | {pred:.3f} | {100 * (pred - meas) / meas:+.0f}% |")
+        pred = simulate(start_on(run1, P, "shm"), tiles, writes, setups, P,
+                        "shm", max(1.0, P / cores))
+        # the same model over the tile and write times this run measured,
+        # which carry the sharing of the cores and the load: the queue,
+        # gather and writes alone are modelled
+        own_t, own_w, own_s = job(run, units, frames, end)
+        own = simulate(run["start_seconds"], own_t, own_w, own_s, P, "shm")
+        print(f"| {P} | {meas:.3f} | {pred:.3f} | {100 * (pred - meas) / meas:+.0f}% "
+              f"| {own:.3f} | {100 * (own - meas) / meas:+.0f}% |")
 
 
 if __name__ == "__main__":
