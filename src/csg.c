@@ -334,7 +334,8 @@ bool csg_first_hit_primary(const vc_scene *s, csg_scratch *w, const double o[3],
 		                     &w->count.surface_tests };
 		w->count.inclusion_tests++;
 		int k = span_first_hit(s, &w->span, &tally, w->nodes, w->root, o, d,
-		                       tmin, tmax, &hit->t, &hit->surf, &hit->side);
+		                       tmin, tmax, -1, 0, &hit->t, &hit->surf,
+		                       &hit->side);
 		if (k >= 0)
 			return k;
 	}
@@ -434,6 +435,23 @@ bool csg_blocked(const vc_scene *s, csg_scratch *w, const double p[3],
 	 * tmax): neither counts.  tend is the tolerance plus the rounding of
 	 * the world coordinates the segment's ends are given in. */
 	double tend = segment_tend(s, p, tmax);
+	if (w->span.iv) {
+		/* the same test by spans: a boundary point strictly between
+		 * the two ends, but the root of from at p */
+		double t[2], skip_t = 0;
+		int nr = quad_roots(&s->surf[from], p, d, t);
+		if (nr > 0)
+			skip_t = t[(nr == 2 && fabs(t[1]) < fabs(t[0])) ? 1 : 0];
+		span_tally tally = { &w->count.envelope_tests,
+		                     &w->count.shadow_surface_tests };
+		csg_hit hit;
+		w->count.inclusion_tests++;
+		int k = span_first_hit(s, &w->span, &tally, s->nodes, s->nnodes - 1, p,
+		                       d, tend, tmax - tend, nr > 0 ? from : -1,
+		                       skip_t, &hit.t, &hit.surf, &hit.side);
+		if (k >= 0)
+			return k;
+	}
 	int32_t sp = 0;
 	next_ray(s, w);
 	w->stack[sp++] = s->nnodes - 1;

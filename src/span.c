@@ -305,7 +305,8 @@ static bool covers(const span *a, size_t n, double tmin, double tmax)
 
 int span_first_hit(const vc_scene *s, span_scratch *w, span_tally *tally,
                    const node *nodes, int32_t root, const double o[3],
-                   const double d[3], double tmin, double tmax, double *t,
+                   const double d[3], double tmin, double tmax,
+                   int32_t skip_surf, double skip_t, double *t,
                    int32_t *surf, uint8_t *side)
 {
 	if (++w->ray == 0) {
@@ -384,13 +385,15 @@ done:
 		const span *x = &w->iv[i];
 		if (x->lo >= tmax)
 			break;
-		if (x->lo > tmin && x->slo >= 0) {
+		if (x->lo > tmin && x->slo >= 0 &&
+		    !(x->slo == skip_surf && x->lo == skip_t)) {
 			*t = x->lo;
 			*surf = x->slo;
 			*side = x->dlo;
 			return 1;
 		}
-		if (x->hi > tmin && x->hi < tmax && x->shi >= 0) {
+		if (x->hi > tmin && x->hi < tmax && x->shi >= 0 &&
+		    !(x->shi == skip_surf && x->hi == skip_t)) {
 			*t = x->hi;
 			*surf = x->shi;
 			*side = x->dhi;

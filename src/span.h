@@ -76,12 +76,14 @@ static inline bool span_env_meets(const sphere_env *e, double tol,
 }
 
 /* The first boundary point in (tmin, tmax) of the tree nodes[0..root]
- * (post-order) along o + t d: 1 with *t, *surf and *side, 0 when there is
- * none, -1 when some root met is not a number (overflow): the caller then
- * asks the inclusion test. */
+ * (post-order) along o + t d, but the root skip_t of surface skip_surf
+ * (-1: none): 1 with *t, *surf and *side, 0 when there is none, -1 when
+ * some root met is not a number (overflow): the caller then asks the
+ * inclusion test. */
 int span_first_hit(const vc_scene *s, span_scratch *w, span_tally *tally,
                    const node *nodes, int32_t root, const double o[3],
-                   const double d[3], double tmin, double tmax, double *t,
+                   const double d[3], double tmin, double tmax,
+                   int32_t skip_surf, double skip_t, double *t,
                    int32_t *surf, uint8_t *side);
 
 #endif

@@ -420,6 +420,67 @@ static void test_span_matches_inclusion(void **state)
 		fail_msg("hits %ld misses %ld from inside %ld", hits, misses, inside);
 }
 
+/* Shadow rays by spans (csg_blocked) answer as by inclusion tests, from
+ * first hits on random trees towards random lights, near and far, and
+ * with the light on the far side of the solid. */
+static void test_span_blocked_matches_inclusion(void **state)
+{
+	(void)state;
+	uint64_t rng = 1217;
+	long blocked = 0, lit = 0;
+	for (int sc = 0; sc < 150; sc++) {
+		fixture fx = { vc_scene_new(), { 0 } };
+		compile(&fx, random_solid(&rng, fx.s, 1 + sc % 5));
+		span *keep = fx.w.span.iv;
+		for (int k = 0; k < 200; k++) {
+			double o[3], d[3], u[3], aim[3];
+			tu_unit(&rng, u);
+			v3_madd(o, fx.s->bounds.c, 8, u);
+			for (int i = 0; i < 3; i++)
+				aim[i] = fx.s->bounds.c[i] + tu_uniform(&rng, -1, 1) *
+				         fx.s->bounds.r;
+			v3_sub(d, aim, o);
+			v3_normalize(d);
+			csg_hit hit;
+			if (!csg_first_hit(fx.s, &fx.w, o, d, 0, INFINITY, &hit))
+				continue;
+			double p[3], light[3], L[3];
+			v3_madd(p, o, hit.t, d);
+			tu_unit(&rng, u);
+			double r = k % 2 ? 10 : tu_uniform(&rng, 0.2, 1.5) * fx.s->bounds.r;
+			v3_madd(light, fx.s->bounds.c, r, u);
+			if (k % 3 == 0) {
+				/* grazing: a light all but in the tangent plane, where
+				 * the root at p itself strays from 0 */
+				double n[3], tg[3];
+				csg_normal(fx.s, &hit, p, n);
+				v3_cross(tg, n, u);
+				if (v3_len(tg) > 0.1) {
+					v3_normalize(tg);
+					v3_madd(tg, tg, tu_uniform(&rng, -1e-7, 1e-7), n);
+					v3_madd(light, p, 5, tg);
+				}
+			}
+			v3_sub(L, light, p);
+			double dist = v3_len(L);
+			v3_scale(L, L, 1 / dist);
+			fx.w.span.iv = keep;
+			bool a = csg_blocked(fx.s, &fx.w, p, L, dist, hit.surf);
+			fx.w.span.iv = NULL;
+			bool b = csg_blocked(fx.s, &fx.w, p, L, dist, hit.surf);
+			fx.w.span.iv = keep;
+			if (a != b)
+				fail_msg("scene %d ray %d: spans %s, inclusion %s", sc, k,
+				         a ? "blocked" : "lit", b ? "blocked" : "lit");
+			blocked += a;
+			lit += !a;
+		}
+		release(&fx);
+	}
+	if (!(blocked > 2000 && lit > 5000))
+		fail_msg("blocked %ld lit %ld", blocked, lit);
+}
+
 /* ---- coincident faces ------------------------------------------------------- */
 
 #define RW 64
@@ -1005,6 +1066,7 @@ int main(void)
 		cmocka_unit_test(test_classify_difference),
 		cmocka_unit_test(test_classify_random),
 		cmocka_unit_test(test_span_matches_inclusion),
+		cmocka_unit_test(test_span_blocked_matches_inclusion),
 		cmocka_unit_test(test_coincident_difference),
 		cmocka_unit_test(test_coincident_union),
 		cmocka_unit_test(test_coincident_cylinders),
