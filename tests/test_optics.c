@@ -273,6 +273,39 @@ static void mirror_sphere_image(void **state)
 	vc_scene_destroy(s);
 }
 
+/* ---- from inside a difference ------------------------------------------- */
+
+/* A hollow glass ball (a ball minus a smaller one) before a green wall: a
+ * ray along a diameter meets its four surfaces head on, so it goes
+ * straight, refracted four times (in, out into the hollow, in, out), and
+ * shows the wall with the absorption of the two walls' 2 x 0.3 of glass;
+ * a ray off the axis, bent, still comes out (the wall, never black). */
+static void through_a_difference(void **state)
+{
+	(void)state;
+	tracer t;
+	tracer_init(&t, "ambient 1\n"
+	                "material glass { color 0 0 0 ambient 0 diffuse 0 "
+	                "transmission 1 1 1 ior 1.5 absorption 0.5 0.5 0.5 }\n"
+	                "material green { color 0 1 0 diffuse 0 }\n"
+	                "object difference { sphere { center 0 0 0 radius 1 }\n"
+	                "  sphere { center 0 0 0 radius 0.7 } } { material glass }\n"
+	                "object box { min -50 5 -50 max 50 6 50 } { material green }\n");
+	float rgb[3];
+	trace(&t, (const double[3]){ 0, -5, 0 }, (const double[3]){ 0, 1, 0 }, rgb);
+	assert_int_equal(t.c.secondary[SEC_REFRACT], 4);
+	assert_int_equal(t.c.secondary[SEC_INTERNAL], 0);
+	assert_near(rgb[1], exp(-0.5 * 0.6), 1e-6);
+	assert_true(rgb[0] == 0 && rgb[2] == 0);
+	for (int k = 1; k <= 8; k++) {
+		double off = 0.1 * k;
+		trace(&t, (const double[3]){ off, -5, 0.03 * k }, (const double[3]){ 0, 1, 0 },
+		      rgb);
+		assert_true(rgb[1] > 0.2 && rgb[0] == 0);
+	}
+	tracer_free(&t);
+}
+
 /* ---- shadows through glass ---------------------------------------------- */
 
 /* A light straight above a white floor, a glass slab 1 thick between: the
@@ -584,6 +617,7 @@ int main(void)
 		cmocka_unit_test(mirror_sphere_image),
 		cmocka_unit_test(mirror_chain_decay),
 		cmocka_unit_test(shadow_through_glass),
+		cmocka_unit_test(through_a_difference),
 		cmocka_unit_test(mirror_reflects_pole),
 		cmocka_unit_test(exact_default_with_glass),
 		cmocka_unit_test(pay_only_for_use),
