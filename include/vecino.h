@@ -455,7 +455,8 @@ typedef struct vc_stats {
 	uint64_t envelope_tests;   /* ray-sphere and point-sphere envelope tests */
 	uint64_t surface_tests;    /* ray-surface intersections of primary rays */
 	uint64_t shadow_surface_tests;  /* ... of shadow rays */
-	uint64_t inclusion_tests;  /* point classifications against the tree */
+	uint64_t inclusion_tests;  /* classifications against the tree: of
+	                              a ray's intervals, or of a point */
 	uint64_t retraces;         /* exact re-traces inside doubling levels */
 	double seconds;            /* wall-clock time of the render */
 	int threads;               /* threads actually used */
