@@ -32,6 +32,12 @@ enum { TAG_HEAD = 1, TAG_PIXELS, TAG_UNIT };
  * (milliseconds), long enough that waiting costs next to nothing. */
 #define DIST_POLL_NS 100000L
 
+/* A unit's render time a worker aims at, by the tiles it asks for (as
+ * many as its threads at least, DIST_MAX_WANT at most; a unit never
+ * passes the end of its tile row). */
+#define DIST_UNIT_SECONDS 0.01
+enum { DIST_MAX_WANT = 64 };
+
 /* Requests a worker keeps out, so that its next unit is there when it
  * finishes one. */
 enum { DIST_PREFETCH = 2 };
@@ -48,7 +54,7 @@ enum { HEAD_REQUEST, HEAD_RESULT, HEAD_FAILED };
 /* A worker's message to rank 0; HEAD_RESULT's pixels follow. */
 typedef struct dist_head {
 	int32_t kind;
-	int32_t want;                /* tiles it asks for next: its threads */
+	int32_t want;                /* tiles it asks for next (worker.c) */
 	int32_t rc;                  /* HEAD_FAILED: exit status */
 	dist_unit unit;              /* the unit it answers */
 	double setup_seconds;        /* for the log: the frame's vc_tiles_new */

@@ -1,8 +1,9 @@
 /*
  * master.c - rank 0's work queue.  The units are the runs of tiles of
  * each tile row of each frame, in order (frame, row, column), as long as
- * the rank that asks has threads (its request says how many): a rank
- * that renders slowly asks less often, so none waits for another.  A
+ * the rank that asks wants (its threads, or more when its tiles are
+ * fast: worker.c): a rank that renders slowly asks less often, so none
+ * waits for another.  A
  * sequence keeps a few frames in flight at once, so that ranks go on to
  * the next frame while the last tiles of one are rendered elsewhere.
  *

@@ -114,6 +114,19 @@ static void render_unit(renderer *r, const dist_unit *u, outbox *b)
 		head->kind = HEAD_RESULT;
 }
 
+/* The tiles to ask for next: enough for DIST_UNIT_SECONDS at the pace of
+ * the unit just rendered, a multiple of the threads, so that a unit of
+ * fast tiles is not mostly messages (and rank 0's answers, late on a
+ * loaded machine, do not starve the rank). */
+static int next_want(const dist_head *h, int threads)
+{
+	double per_tile = h->stats.seconds / (h->unit.tiles > 0 ? h->unit.tiles : 1);
+	double n = per_tile > 0 ? DIST_UNIT_SECONDS / per_tile : DIST_MAX_WANT;
+	int want = n >= DIST_MAX_WANT ? DIST_MAX_WANT : (int)n;
+	want = (want + threads - 1) / threads * threads;
+	return want < threads ? threads : want;
+}
+
 int dist_work(const dist_run *run)
 {
 	renderer r;
@@ -132,8 +145,9 @@ int dist_work(const dist_run *run)
 	dist_head request;
 	memset(&request, 0, sizeof request);
 	request.kind = HEAD_REQUEST;
-	request.want = run->o->threads > 0 ? run->o->threads
-	                                   : omp_get_max_threads();
+	int threads = run->o->threads > 0 ? run->o->threads
+	                                  : omp_get_max_threads();
+	request.want = threads;
 	int rc = 0, waiting = 0, stopped = 0;
 	for (int i = 0; i < DIST_PREFETCH; i++, waiting++)
 		if (dist_send(&request, sizeof request, 0, TAG_HEAD, run->comm)) {
@@ -163,6 +177,8 @@ int dist_work(const dist_run *run)
 			render_unit(&r, &u, box);
 		if (box->head.kind == HEAD_FAILED && !rc)
 			rc = box->head.rc;
+		else if (box->head.kind == HEAD_RESULT)
+			box->head.want = request.want = next_want(&box->head, threads);
 		post(run, box, dist_pixel_bytes(run->o, u.w, u.h));
 		waiting++;
 	}
