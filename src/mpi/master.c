@@ -148,7 +148,12 @@ static int next_unit(master *m, int want, dist_unit *u)
 			return -1;
 		}
 	}
+	/* at most a quarter of a frame's share of a rank in one unit, so
+	 * that every rank has units however fast the tiles */
+	int share = (int)((long)run->columns * run->rows / (4L * run->size));
 	int n = want < 1 ? 1 : want > m->max_run ? m->max_run : want;
+	if (n > share)
+		n = share > 1 ? share : 1;
 	if (n > run->columns - m->col)
 		n = run->columns - m->col;
 	u->frame = m->frame;

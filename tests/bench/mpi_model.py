@@ -108,6 +108,25 @@ def simulate(start, tiles, writes, setups, P, net, stretch=1.0):
     return max(done_at, link)
 
 
+def regroup(run, units, P):
+    """The units vecino-mpi hands out on P ranks, from a log's: each logged
+    unit split into its tiles (time and bytes shared evenly), then cut
+    into runs of at most a quarter of a rank's share of a frame, as
+    master.c caps them (the size a rank asks for, worker.c, is the
+    logged unit's)."""
+    share = max(1, run["columns"] * run["rows"] // (4 * P))
+    out = []
+    for u in units:
+        n = u["tiles"]
+        for k in range(0, n, share):
+            m = min(share, n - k)
+            v = dict(u)
+            v["tiles"], v["seconds"], v["bytes"] = (m, u["seconds"] * m / n,
+                                                    u["bytes"] * m // n)
+            out.append(v)
+    return out
+
+
 def start_on(run, P, net):
     """When rank 0 hands out the first tile on P ranks: its start as the
     logged run measured it (options, read, compile, checks), with the
@@ -117,11 +136,15 @@ def start_on(run, P, net):
     return run["start_seconds"] + hops * (lat + run["scene_bytes"] / bw)
 
 
-def job(run, units, frames, end, repeat=1):
+def job(run, units, frames, end, repeat=1, P=None):
     """The tiles, writes and setups of a logged run.  What the one-rank run
     spent beyond them (rank 0's frame buffers, its bookkeeping) is charged
-    to each frame's write, evenly: it is rank 0's serial time."""
+    to each frame's write, evenly: it is rank 0's serial time.  With P,
+    the units are those of P ranks (regroup())."""
     tiles = [(u["frame"], u["seconds"], u["bytes"]) for u in units]
+    if P is not None:
+        units_p = regroup(run, units, P)
+        tiles_p = [(u["frame"], u["seconds"], u["bytes"]) for u in units_p]
     writes = {f["frame"]: f["write_seconds"] for f in frames}
     # a frame's setup, as the first rank to render it paid it
     setups = {}
@@ -132,6 +155,8 @@ def job(run, units, frames, end, repeat=1):
                                          setups, 1, "shm")
         for fr in writes:
             writes[fr] += max(0.0, rest) / len(writes)
+    if P is not None:
+        tiles = tiles_p
     if repeat > 1:
         # a sequence of `repeat` frames like the logged one(s)
         nf = max(writes) + 1 if writes else 1
@@ -154,6 +179,7 @@ def predict(argv):
             ranks = [int(x) for x in args.pop(0).split(",")]
     run, units, frames, end = read_log(path)
     tiles, writes, setups = job(run, units, frames, end, repeat)
+    ntiles = sum(u["tiles"] for u in units) * repeat
     t1 = (run["start_seconds"] + sum(s for _, s, _ in tiles) +
           sum(writes.values()) + sum(setups.values()))
     if repeat == 1 and end:
@@ -161,17 +187,17 @@ def predict(argv):
     work = sum(s for _, s, _ in tiles)
     gbytes = sum(b for _, _, b in tiles)
     print(f"job: {run['width']}x{run['height']}, {len(writes)} frame(s), "
-          f"{len(tiles)} tiles of {run['tile']}, work {work:.2f} s, "
+          f"{ntiles} tiles of {run['tile']}, work {work:.2f} s, "
           f"compile {run['compile_seconds']:.3f} s, writes "
           f"{sum(writes.values()):.2f} s, gather {gbytes / 1e6:.0f} MB; "
           f"one process {t1:.2f} s; network {net}")
     lat, bw = NETS[net]
-    per_tile = gbytes / len(tiles)
+    per_tile = gbytes / ntiles
     link = lat + per_tile / bw + per_tile / COPY_BW + PER_UNIT
     serial = run["start_seconds"] + sum(writes.values())
     print(f"rank 0 takes a tile in {1e6 * link:.0f} us against "
-          f"{1e3 * work / len(tiles):.2f} ms to render one: the gather feeds "
-          f"{work / len(tiles) / link:.0f} ranks at most; start + writes "
+          f"{1e3 * work / ntiles:.2f} ms to render one: the gather feeds "
+          f"{work / ntiles / link:.0f} ranks at most; start + writes "
           f"({serial:.2f} s) stay serial, each rank sets up each frame "
           f"({1e3 * sum(setups.values()) / len(writes):.1f} ms), so the speed-up stays below "
           f"{t1 / (serial + gbytes * (1 / bw + 1 / COPY_BW)):.1f}")
@@ -179,7 +205,8 @@ def predict(argv):
     print("| ranks | predicted s | speed-up | efficiency |")
     print("|---:|---:|---:|---:|")
     for P in ranks:
-        tp = simulate(start_on(run, P, net), tiles, writes, setups, P, net)
+        tp_t, _, _ = job(run, units, frames, end, repeat, P)
+        tp = simulate(start_on(run, P, net), tp_t, writes, setups, P, net)
         print(f"| {P} | {tp:.3f} | {t1 / tp:.1f} | {t1 / (P * tp):.2f} |")
 
 
@@ -193,7 +220,7 @@ def validate(argv):
         else:
             paths.append(a)
     run1, units1, frames1, end1 = read_log(paths[0])
-    tiles, writes, setups = job(run1, units1, frames1, end1)
+    _, writes, setups = job(run1, units1, frames1, end1)
     print("| ranks | measured s | from 1 rank's tiles | error | from its own tiles | error |")
     print("|---:|---:|---:|---:|---:|---:|")
     for p in paths:
@@ -202,6 +229,7 @@ def validate(argv):
         # measured: from MPI_Init on rank 0 to its end
         meas = end["seconds"]
         # rank 0's queue thread takes little; the renderers share the cores
+        tiles, _, _ = job(run1, units1, frames1, end1, 1, P)
         pred = simulate(start_on(run1, P, "shm"), tiles, writes, setups, P,
                         "shm", max(1.0, P / cores))
         # the same model over the tile and write times this run measured,
