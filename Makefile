@@ -176,6 +176,14 @@ bench-peer: all
 	@sh .ci/install-deps povray imagemagick bc
 	VECINO=$(BUILD)/vecino sh tests/bench/peer.sh tests/bench
 
+# The optical model against POV-Ray: the paper's objects in glass and as
+# mirrors, PSNR and pixels that differ (tests/bench/optics_peer.sh; no
+# times); prints the table of tests/bench/optics_peer.md.
+.PHONY: bench-optics
+bench-optics: all
+	@sh .ci/install-deps povray imagemagick
+	VECINO=$(BUILD)/vecino sh tests/bench/optics_peer.sh tests/bench
+
 # Compile growth (tests/bench/compile.sh): parse + compile time of 10^3 to
 # 10^6 primitives per family, COMPILE_OLD (built in a git worktree) and
 # this tree in one run; writes tests/bench/compile.md and compile.csv.
