@@ -162,7 +162,8 @@ bench-turntable: all
 .PHONY: bench-mpi
 bench-mpi: $(BUILD)/vecino $(MPI_BIN)
 	@sh .ci/install-deps bc $(MPI_PKGS)
-	VECINO_MPI=$(MPI_BIN) sh tests/bench/mpi.sh tests/bench
+	MPI_LOGS=$(BUILD)/mpi-logs VECINO_MPI=$(MPI_BIN) sh tests/bench/mpi.sh \
+	    tests/bench
 
 # Peak RSS of streamed 32768x32768 renders to PNG and EXR
 # (tests/bench/memory.sh; minutes on 2 cores).

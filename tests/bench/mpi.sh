@@ -2,7 +2,8 @@
 # mpi.sh - vecino-mpi's scaling (issue 15): three jobs on 1, 2 and 4 ranks
 # of one thread, each run logged (VECINO_MPI_LOG), then the model
 # (mpi_model.py) validated against them and its predictions for 16, 64 and
-# 256 ranks.  Writes OUT/mpi.md and keeps the logs in OUT/mpi-logs/.
+# 256 ranks.  Writes OUT/mpi.md and keeps the logs in $MPI_LOGS (default
+# OUT/mpi-logs/).
 #
 # Usage: VECINO_MPI=build/vecino-mpi sh tests/bench/mpi.sh OUT
 #   (make bench-mpi MPI=1 runs it; minutes on 2 cores).  The jobs: a
@@ -13,7 +14,7 @@ set -eu
 out=${1:-tests/bench}
 root=$(cd "$(dirname "$0")/../.." && pwd)
 mpi=${VECINO_MPI:-build/vecino-mpi}
-logs=$out/mpi-logs
+logs=${MPI_LOGS:-$out/mpi-logs}
 mkdir -p "$logs"
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/vecino-mpi-bench.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
@@ -62,7 +63,7 @@ py=$root/tests/bench/mpi_model.py
 {
 	echo "# vecino-mpi: measured and modelled ($(date -u +%Y-%m-%d), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg))"
 	echo
-	echo "Scene: ${MPI_SCENE:-the turntable's 10,000 cylinders}, one thread a rank; logs in mpi-logs/."
+	echo "Scene: ${MPI_SCENE:-the turntable's 10,000 cylinders}, one thread a rank."
 	echo "Measured: from MPI_Init to the end of rank 0; with mpirun's own start, and one vecino process:"
 	echo
 	sed 's/^/    /' "$logs/wall.txt"
