@@ -494,10 +494,26 @@ bool csg_first_hit_from(const vc_scene *s, csg_scratch *w, const double p[3],
                         const double d[3], double tmax, int32_t from,
                         uint64_t *tests_into, csg_hit *hit)
 {
+	double tend = segment_tend(s, p, tmax);
+	if (w->span.iv) {
+		/* by spans, as csg_blocked: the first boundary point strictly
+		 * between the ends, but the root of from at p */
+		double t[2], skip_t = 0;
+		int nr = quad_roots(&s->surf[from], p, d, t);
+		if (nr > 0)
+			skip_t = t[(nr == 2 && fabs(t[1]) < fabs(t[0])) ? 1 : 0];
+		span_tally tally = { &w->count.envelope_tests, tests_into };
+		(*tests_into)++;
+		w->count.inclusion_tests++;
+		int k = span_first_hit(s, &w->span, &tally, s->nodes, s->nnodes - 1, p,
+		                       d, tend, tmax - tend, nr > 0 ? from : -1,
+		                       skip_t, &hit->t, &hit->surf, &hit->side);
+		if (k >= 0)
+			return k;
+	}
 	const node *keep = w->nodes;
 	int32_t keep_root = w->root;
 	uint64_t tests = w->count.surface_tests;
-	double tend = segment_tend(s, p, tmax);
 	csg_use_tree(s, w, NULL, 0);
 	next_ray(s, w);
 	/* from's roots are judged here, not by gather: of those, the one
