@@ -209,6 +209,7 @@ check: all $(TEST_BIN) $(BUILD)/hard
 	VECINO=$(BUILD)/vecino sh tests/test_badinput.sh
 	VECINO=$(BUILD)/vecino sh tests/test_lang_stack.sh
 	VECINO=$(BUILD)/vecino sh tests/test_paper.sh
+	VECINO=$(BUILD)/vecino sh tests/test_exact_scenes.sh
 	@if [ "$(SANITIZE)" != 1 ]; then sh tests/test_symbols.sh $(BUILD)/libvecino.so; fi
 	VECINO=$(BUILD)/vecino sh tests/test_cli_extra.sh
 	VECINO=$(BUILD)/vecino sh tests/test_io_files.sh
