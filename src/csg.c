@@ -109,8 +109,10 @@ static unsigned prim_classify(const vc_scene *s, const prim *pr,
 	return mask;
 }
 
+/* With only >= 0, the primitives of other materials count as empty. */
 static unsigned classify(const vc_scene *s, csg_scratch *w, const node *nodes,
-                         int32_t root, const double p[3], int32_t on)
+                         int32_t root, const double p[3], int32_t on,
+                         int32_t only)
 {
 	struct csg_frame *st = w->frames;
 	int32_t sp = 0, n = root;
@@ -121,7 +123,9 @@ static unsigned classify(const vc_scene *s, csg_scratch *w, const node *nodes,
 		if (!point_in_env(s, w, nd, p)) {
 			val = 0;
 		} else if (nd->op == N_LEAF) {
-			val = prim_classify(s, &s->prims[nd->left], p, on);
+			const prim *pr = &s->prims[nd->left];
+			val = only < 0 || pr->material == only ?
+			      prim_classify(s, pr, p, on) : 0;
 		} else {
 			st[sp].node = n;
 			st[sp].phase = 0;
@@ -162,7 +166,7 @@ static unsigned classify(const vc_scene *s, csg_scratch *w, const node *nodes,
 unsigned csg_classify(const vc_scene *s, csg_scratch *w, const double p[3],
                       int32_t on)
 {
-	return classify(s, w, w->nodes, w->root, p, on);
+	return classify(s, w, w->nodes, w->root, p, on, -1);
 }
 
 int32_t csg_surface_cands(const vc_scene *s, csg_scratch *w, int32_t surf,
@@ -481,7 +485,7 @@ bool csg_blocked(const vc_scene *s, csg_scratch *w, const double p[3],
 					continue;
 				double q[3];
 				v3_madd(q, p, t[i], d);
-				unsigned m = classify(s, w, s->nodes, s->nnodes - 1, q, sf);
+				unsigned m = classify(s, w, s->nodes, s->nnodes - 1, q, sf, -1);
 				if (m == 1 || m == 2)
 					return true;
 			}
@@ -541,13 +545,40 @@ bool csg_first_hit_from(const vc_scene *s, csg_scratch *w, const double p[3],
 	return found;
 }
 
-int32_t csg_owner(const vc_scene *s, const csg_hit *hit, const double p[3])
+bool csg_owners_mixed(const vc_scene *s, int32_t surf)
+{
+	int32_t a = s->owner_first[surf], b = s->owner_first[surf + 1];
+	for (int32_t i = a + 1; i < b; i++)
+		if (s->prims[s->owners[i]].material != s->prims[s->owners[a]].material)
+			return true;
+	return false;
+}
+
+int32_t csg_owner(const vc_scene *s, csg_scratch *w, const csg_hit *hit,
+                  const double p[3])
 {
 	int32_t a = s->owner_first[hit->surf], b = s->owner_first[hit->surf + 1];
-	for (int32_t i = a; b - a > 1 && i < b; i++)
-		if (prim_classify(s, &s->prims[s->owners[i]], p, hit->surf))
+	if (b - a <= 1)
+		return s->owners[a];
+	/* a face merged from solids of several materials is the one whose
+	 * solid alone has p on its boundary: a primitive's own half-spaces
+	 * may hold far beyond its solid (a slab that an intersection cuts) */
+	bool mixed = csg_owners_mixed(s, hit->surf);
+	int32_t first = -1;
+	for (int32_t i = a; i < b; i++) {
+		const prim *pr = &s->prims[s->owners[i]];
+		if (!prim_classify(s, pr, p, hit->surf))
+			continue;
+		if (!mixed)
 			return s->owners[i];
-	return s->owners[a];
+		if (first < 0)
+			first = s->owners[i];
+		unsigned m = classify(s, w, s->nodes, s->nnodes - 1, p, hit->surf,
+		                      pr->material);
+		if (m == 1 || m == 2)
+			return s->owners[i];
+	}
+	return first >= 0 ? first : s->owners[a];
 }
 
 void csg_normal(const vc_scene *s, const csg_hit *hit, const double p[3],

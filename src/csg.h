@@ -130,8 +130,13 @@ bool csg_first_hit_from(const vc_scene *s, csg_scratch *w, const double p[3],
                         uint64_t *tests_into, csg_hit *hit);
 
 /* The primitive whose face the hit at p is on: the first of the surface's
- * primitives whose other half-spaces hold p (merged surfaces are shared). */
-int32_t csg_owner(const vc_scene *s, const csg_hit *hit, const double p[3]);
+ * primitives whose other half-spaces hold p (merged surfaces are shared);
+ * where they are of several materials, the first whose material's solids
+ * alone have p on their boundary. */
+int32_t csg_owner(const vc_scene *s, csg_scratch *w, const csg_hit *hit,
+                  const double p[3]);
+/* Whether surface surf's primitives are of more than one material. */
+bool csg_owners_mixed(const vc_scene *s, int32_t surf);
 
 /* The outward unit normal at a hit point; within the tolerance of a
  * cone's apex, the cone's axis pointing out of the apex. */

@@ -102,7 +102,7 @@ static void store_hit_at(const tile_job *job, worker *wk, const where *at,
 {
 	float rgb[3];
 	if (owner < 0)
-		owner = csg_owner(job->s, hit, p);
+		owner = csg_owner(job->s, &wk->w, hit, p);
 	wk->lit[at->li] = shade_owned(job->s, &wk->w, &wk->shade, hit, owner, p,
 	                              n, d, rgb);
 	/* reflective and transparent materials: secondary rays, per pixel

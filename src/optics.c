@@ -98,7 +98,7 @@ bool opt_transmittance(const vc_scene *s, csg_scratch *w, const double p[3],
 		double x[3], n[3];
 		v3_madd(x, q, h.t, L);
 		csg_normal(s, &h, x, n);
-		const material *m = opt_material(s, csg_owner(s, &h, x));
+		const material *m = opt_material(s, csg_owner(s, w, &h, x));
 		if (!(m->optics & MAT_TRANSMIT))
 			break;
 		/* a shadow ray goes straight, so it meets no critical angle:

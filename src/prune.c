@@ -1156,6 +1156,9 @@ static int32_t block_owner(const vc_scene *s, const node *in, int32_t n,
                            const int32_t *mask, int32_t surf)
 {
 	int32_t a = s->owner_first[surf], b = s->owner_first[surf + 1];
+	/* a face of several materials is settled pixel by pixel (csg_owner) */
+	if (b - a > 1 && csg_owners_mixed(s, surf))
+		return -1;
 	for (int32_t i = a; b - a > 1 && i < b; i++)
 		for (int32_t j = 0; j < n; j++)
 			if (in[j].op == N_LEAF && in[j].left == s->owners[i] && mask[j])

@@ -69,8 +69,9 @@ bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
  * in[0..n): then each of those rays' first hit is surf's root number root
  * (0 or 1: the far wall of a sphere or cylinder, as a hole's is seen
  * through its opening), on the side *side, and on a face of primitive
- * *owner (csg_owner's answer for each of those hits).  As cheap as a few
- * pixel certificates.  mask holds n. */
+ * *owner (csg_owner's answer for each of those hits; -1 where surf is a
+ * face of several materials, which each pixel asks csg_owner for).  As
+ * cheap as a few pixel certificates.  mask holds n. */
 bool prune_certify_block(const vc_scene *s, const prune_ctx *pc,
                          const cam_basis *cam, const node *in, int32_t n,
                          int32_t *mask, int32_t surf, int root,

@@ -86,7 +86,7 @@ void sec_radiance(const vc_scene *s, csg_scratch *w, shade_ctx *c,
 		t = h.t;
 		v3_madd(q, p, h.t, d);
 		csg_normal(s, &h, q, n);
-		int32_t owner = csg_owner(s, &h, q);
+		int32_t owner = csg_owner(s, w, &h, q);
 		shade_owned(s, w, c, &h, owner, q, n, d, out);
 		int32_t seen[2];
 		bounce(s, w, c, &h, opt_material(s, owner), q, n, d, depth, wt, sigma,

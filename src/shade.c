@@ -48,7 +48,7 @@ uint32_t shade_hit(const vc_scene *s, csg_scratch *w, shade_ctx *c,
                    const csg_hit *hit, const double p[3], const double n[3],
                    const double dir[3], float rgb[3])
 {
-	return shade_owned(s, w, c, hit, csg_owner(s, hit, p), p, n, dir, rgb);
+	return shade_owned(s, w, c, hit, csg_owner(s, w, hit, p), p, n, dir, rgb);
 }
 
 /* Whether light L (unit, dist away) reaches p through transparent

@@ -803,6 +803,77 @@ static void test_coincident_cylinders(void **state)
 	vc_scene_destroy(s);
 }
 
+/* Two boxes of two colours stacked along z, each the intersection of six
+ * half-spaces, so that their side planes merge into surfaces shared by
+ * both while each half-space alone holds all along them: every side pixel
+ * takes the colour of the box it lies on, under 000 and the default
+ * (whose block fills leave such faces to each pixel), the same bytes. */
+static void test_coincident_colours(void **state)
+{
+	(void)state;
+	static const char text[] =
+	    "background 0.2 0.2 0.2\n"
+	    "camera { eye 6 -9 1  target 0 0 0  up 0 0 1  fov 40 }\n"
+	    "light { position 4 -10 6 }\n"
+	    "object intersection {\n"
+	    "  plane { normal 1 0 0  offset 1 }  plane { normal -1 0 0  offset 1 }\n"
+	    "  plane { normal 0 1 0  offset 1 }  plane { normal 0 -1 0  offset 1 }\n"
+	    "  plane { normal 0 0 1  offset -0.2 }  plane { normal 0 0 -1  offset 2 }\n"
+	    "} { color 1 0 0 }\n"
+	    "object intersection {\n"
+	    "  plane { normal 1 0 0  offset 1 }  plane { normal -1 0 0  offset 1 }\n"
+	    "  plane { normal 0 1 0  offset 1 }  plane { normal 0 -1 0  offset 1 }\n"
+	    "  plane { normal 0 0 1  offset 2 }  plane { normal 0 0 -1  offset -0.2 }\n"
+	    "} { color 0 0 1 }\n";
+	image *im[2];
+	vc_scene *scene[2];
+	for (int k = 0; k < 2; k++) {
+		vc_scene *s = scene[k] = vc_scene_new();
+		assert_int_equal(vc_scene_parse(s, text, sizeof text - 1, "stack"),
+		                 VC_OK);
+		assert_int_equal(vc_set_image(s, RW, RH), VC_OK);
+		im[k] = malloc(sizeof *im[k]);
+		assert_non_null(im[k]);
+		memset(im[k], 0, sizeof *im[k]);
+		im[k]->fb.width = RW;
+		im[k]->fb.height = RH;
+		im[k]->fb.rgba = im[k]->rgba;
+		im[k]->fb.depth = im[k]->depth;
+		im[k]->fb.id = im[k]->id;
+		vc_render_options opt;
+		vc_render_options_default(&opt);
+		if (k == 0)
+			assert_int_equal(vc_schedule_parse("000", &opt.schedule), VC_OK);
+		assert_int_equal(vc_render(s, &opt, &im[k]->fb, NULL), VC_OK);
+	}
+	assert_memory_equal(im[0]->rgba, im[1]->rgba, sizeof im[0]->rgba);
+	/* every lit pixel: above the gap blue, below it red, by world z
+	 * from the ray's depth */
+	long above = 0, below = 0;
+	for (int y = 0; y < RH; y++)
+		for (int x = 0; x < RW; x++) {
+			int i = y * RW + x;
+			if (im[0]->id[i] < 0)
+				continue;
+			double o[3], d[3];
+			assert_int_equal(vc_pixel_ray(scene[0], x, y, o, d), VC_OK);
+			double z = o[2] + im[0]->depth[i] * d[2];
+			const float *c = &im[0]->rgba[4 * i];
+			if (z > 0.3) {
+				assert_true(c[2] > c[0]);
+				above++;
+			} else if (z < -0.3) {
+				assert_true(c[0] > c[2]);
+				below++;
+			}
+		}
+	assert_true(above > 300 && below > 300);
+	for (int k = 0; k < 2; k++) {
+		vc_scene_destroy(scene[k]);
+		free(im[k]);
+	}
+}
+
 /* ---- csg_first_hit ----------------------------------------------------------- */
 
 static bool first_hit(fixture *fx, double ox, double oy, double oz, double dx,
@@ -1070,6 +1141,7 @@ int main(void)
 		cmocka_unit_test(test_coincident_difference),
 		cmocka_unit_test(test_coincident_union),
 		cmocka_unit_test(test_coincident_cylinders),
+		cmocka_unit_test(test_coincident_colours),
 		cmocka_unit_test(test_first_hit_hollow),
 		cmocka_unit_test(test_first_hit_holes),
 		cmocka_unit_test(test_first_hit_inside),
