@@ -9,7 +9,9 @@
 # union keeps its inner surfaces, which glass shows), and a floor box is
 # laid just under the object's bounding sphere.  POV-Ray counts the
 # primary ray in max_trace_level, vecino does not: max_trace_level 6 is
-# max_depth 5.  No times: see optics_peer.md.
+# max_depth 5.  Times are each program's own (vecino's "render seconds",
+# POV-Ray's "Trace Time"), the second of two runs; OPTICS_THREADS sets both
+# programs' threads (default 2).
 #
 # usage: VECINO=build/vecino sh tests/bench/optics_peer.sh [outdir]
 # Writes outdir/optics_peer.md's table to standard output and
@@ -21,6 +23,7 @@ out=${1:-tests/bench}
 size=${OPTICS_SIZE:-640x480}
 w=${size%x*}
 h=${size#*x}
+threads=${OPTICS_THREADS:-2}
 objects="ansi botella decaucho dif_cilin empaque"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT HUP INT TERM
@@ -49,8 +52,13 @@ pov_mirror='#declare Optic = material {
 #declare Floor = texture { pigment { color rgb <0.6, 0.6, 0.6> }
   finish { ambient 1 diffuse 1 specular 0 phong 0 } }'
 
-echo "| object | variant | PSNR (dB) | pixels that differ | of |"
-echo "|---|---|---|---|---|"
+# povray_time FILE: POV-Ray's own trace time in seconds, from its report
+povray_time() {
+	sed -n 's/^ *Trace Time:.*(\([0-9.]*\) seconds).*/\1/p' "$1" | tail -n 1
+}
+
+echo "| object | variant | PSNR (dB) | pixels that differ | of | POV-Ray s | vecino s | POV-Ray / vecino |"
+echo "|---|---|---|---|---|---|---|---|"
 for o in $objects; do
 	scn=scenes/paper/$o.scn
 	pov=tests/bench/povray/$o.pov
@@ -87,14 +95,20 @@ for o in $objects; do
 		} > "$tmp/v.pov"
 		grep -q 'material optic' "$tmp/v.scn" && grep -q 'material { Optic }' "$tmp/v.pov" || {
 			echo "optics_peer.sh: $o: the object's paint was not found" >&2; exit 1; }
-		povray +I"$tmp/v.pov" +O"$tmp/p.png" +W"$w" +H"$h" -D -A +WT2 \
-			Declare=SHADOWS=$sh > "$tmp/p.log" 2>&1 || {
-			echo "optics_peer.sh: povray failed on $o $v" >&2; cat "$tmp/p.log" >&2; exit 1; }
-		"$vecino" -q $sflag --threads 2 -W "$w" -H "$h" "$tmp/v.scn" -o "$tmp/v.png"
+		for i in 1 2; do
+			povray +I"$tmp/v.pov" +O"$tmp/p.png" +W"$w" +H"$h" -D -A +WT$threads \
+				Declare=SHADOWS=$sh > "$tmp/p.log" 2>&1 || {
+				echo "optics_peer.sh: povray failed on $o $v" >&2; cat "$tmp/p.log" >&2; exit 1; }
+			"$vecino" -q $sflag --threads "$threads" -W "$w" -H "$h" --stats \
+				"$tmp/v.scn" -o "$tmp/v.png" 2> "$tmp/v.log"
+		done
+		pt=$(povray_time "$tmp/p.log")
+		vt=$(sed -n 's/^ *render seconds *\([0-9.]*\)/\1/p' "$tmp/v.log")
+		ratio=$(awk -v p="$pt" -v v="$vt" 'BEGIN { if (v > 0) printf "%.2f", p / v }')
 		psnr=$(compare -metric PSNR "$tmp/p.png" "$tmp/v.png" "$tmp/d.png" 2>&1 || true)
 		ae=$(compare -metric AE "$tmp/p.png" "$tmp/v.png" null: 2>&1 || true)
 		montage "$tmp/p.png" "$tmp/v.png" -tile 2x1 -geometry +2+0 \
 			"$out/side_optics/${o}_$v.png"
-		echo "| $o | $v | $psnr | $ae | $((w * h)) |"
+		echo "| $o | $v | $psnr | $ae | $((w * h)) | $pt | $vt | $ratio |"
 	done
 done
