@@ -218,6 +218,7 @@ typedef struct band_out {
 	int32_t *left;  /* tiles still to render, per band */
 	uint8_t *done;  /* per band: all its tiles rendered */
 	int next;       /* the first band not yet handed out */
+	int stopped;    /* fn asked to stop: no band goes out after that */
 } band_out;
 
 /* Called by the thread that rendered band row's last tile: hands out, in
@@ -227,11 +228,14 @@ typedef struct band_out {
 static int band_finished(band_out *out, const vc_framebuffer *fb, int tile,
                          int nty, int row)
 {
-	int stop = 0;
+	int stop;
 	/* a lock of its own, not a named critical section (which would
 	 * export a symbol) nor the progress callback's */
 	omp_set_lock(&out->lock);
 	{
+		/* a thread that finishes a band after fn asked to stop, its
+		 * tile begun before the stop was seen, hands out nothing */
+		stop = out->stopped;
 		out->done[row] = 1;
 		while (!stop && out->next < nty && out->done[out->next]) {
 			int y0 = out->next * tile;
@@ -247,6 +251,7 @@ static int band_finished(band_out *out, const vc_framebuffer *fb, int tile,
 			out->next++;
 			vpic_release(out->vp, at + (size_t)h * (size_t)fb->width);
 		}
+		out->stopped = stop;
 	}
 	omp_unset_lock(&out->lock);
 	return stop;
