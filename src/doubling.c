@@ -399,6 +399,9 @@ typedef struct hood {
  * which a sub-tile where it succeeds less than one time in three stops. */
 #define CERTIFY_MAX_NODES 64
 #define CERTIFY_TRIAL 16
+/* 4 x 4 block proofs stop in a tile where fewer than one in this many
+ * of the first CERTIFY_TRIAL or more succeeded */
+#define CERTIFY_BLOCK_RATIO 10
 
 /* A point of an exact-doubling level, on its block's tree: background
  * without a ray where that is empty; else the certificate (prune.h)
@@ -826,6 +829,7 @@ static void certify_blocks(pyramid *py)
 static void certify_corner_blocks(pyramid *py)
 {
 	const worker *wk = py->wk;
+	int tried = 0, ok = 0;
 	for (int by = 0; by < py->h; by += BLOCK)
 		for (int bx = 0; bx < py->w; bx += BLOCK) {
 			int x1 = bx + BLOCK < py->w ? bx + BLOCK : py->w - 1;
@@ -842,10 +846,16 @@ static void certify_corner_blocks(pyramid *py)
 				same = wk->id[li[k]] == id && (id < 0 || wk->side[li[k]] == side);
 			if (!same)
 				continue;
+			/* where the proofs keep failing (walls behind windows, where
+			 * the corners agree and the proof cannot follow), the tile
+			 * stops paying for them: a choice of work, never of result */
+			if (tried >= CERTIFY_TRIAL && ok * CERTIFY_BLOCK_RATIO < tried)
+				return;
 			int ex = bx + BLOCK - 1 < py->w ? bx + BLOCK - 1 : py->w - 1;
 			int ey = by + BLOCK - 1 < py->h ? by + BLOCK - 1 : py->h - 1;
-			settle(py, region_of(py, bx, by), bx, by, ex, ey, &id, &side,
-			       id >= 0);
+			tried++;
+			ok += settle(py, region_of(py, bx, by), bx, by, ex, ey, &id, &side,
+			             id >= 0);
 		}
 }
 
