@@ -430,6 +430,35 @@ static double segment_tend(const vc_scene *s, const double p[3], double tmax)
 	return s->tol + 8 * DBL_EPSILON * ext;
 }
 
+/* Which of a segment's roots of from, its starting surface, is its start
+ * p itself: the one nearest 0. */
+static int own_root(int nr, const double t[2])
+{
+	return nr == 2 && fabs(t[1]) < fabs(t[0]) ? 1 : 0;
+}
+
+/* A segment's first boundary point by spans, on the scene's whole tree,
+ * strictly between tend and tmax - tend and not p's own root of from; -1
+ * when the spans cannot tell (the caller asks the inclusion tests).  Its
+ * surface tests go to *tests. */
+static int segment_span(const vc_scene *s, csg_scratch *w, const double p[3],
+                        const double d[3], double tend, double tmax,
+                        int32_t from, uint64_t *tests, csg_hit *hit)
+{
+	if (!w->span.iv)
+		return -1;
+	double t[2], skip_t = 0;
+	int nr = quad_roots(&s->surf[from], p, d, t);
+	if (nr > 0)
+		skip_t = t[own_root(nr, t)];
+	span_tally tally = { &w->count.envelope_tests, tests };
+	(*tests)++;
+	w->count.inclusion_tests++;
+	return span_first_hit(s, &w->span, &tally, s->nodes, s->nnodes - 1, p, d,
+	                      tend, tmax - tend, nr > 0 ? from : -1, skip_t,
+	                      &hit->t, &hit->surf, &hit->side);
+}
+
 bool csg_blocked(const vc_scene *s, csg_scratch *w, const double p[3],
                  const double d[3], double tmax, int32_t from)
 {
@@ -439,23 +468,11 @@ bool csg_blocked(const vc_scene *s, csg_scratch *w, const double p[3],
 	 * tmax): neither counts.  tend is the tolerance plus the rounding of
 	 * the world coordinates the segment's ends are given in. */
 	double tend = segment_tend(s, p, tmax);
-	if (w->span.iv) {
-		/* the same test by spans: a boundary point strictly between
-		 * the two ends, but the root of from at p */
-		double t[2], skip_t = 0;
-		int nr = quad_roots(&s->surf[from], p, d, t);
-		if (nr > 0)
-			skip_t = t[(nr == 2 && fabs(t[1]) < fabs(t[0])) ? 1 : 0];
-		span_tally tally = { &w->count.envelope_tests,
-		                     &w->count.shadow_surface_tests };
-		csg_hit hit;
-		w->count.inclusion_tests++;
-		int k = span_first_hit(s, &w->span, &tally, s->nodes, s->nnodes - 1, p,
-		                       d, tend, tmax - tend, nr > 0 ? from : -1,
-		                       skip_t, &hit.t, &hit.surf, &hit.side);
-		if (k >= 0)
-			return k;
-	}
+	csg_hit hit;
+	int k = segment_span(s, w, p, d, tend, tmax, from,
+	                     &w->count.shadow_surface_tests, &hit);
+	if (k >= 0)
+		return k;
 	int32_t sp = 0;
 	next_ray(s, w);
 	w->stack[sp++] = s->nnodes - 1;
@@ -479,7 +496,7 @@ bool csg_blocked(const vc_scene *s, csg_scratch *w, const double p[3],
 			int nr = quad_roots(&s->surf[sf], p, d, t);
 			int skip = -1;
 			if (sf == from && nr > 0)  /* the root at p itself */
-				skip = (nr == 2 && fabs(t[1]) < fabs(t[0])) ? 1 : 0;
+				skip = own_root(nr, t);
 			for (int i = 0; i < nr; i++) {
 				if (i == skip || !(t[i] > tend && t[i] < tmax - tend))
 					continue;
@@ -499,22 +516,9 @@ bool csg_first_hit_from(const vc_scene *s, csg_scratch *w, const double p[3],
                         uint64_t *tests_into, csg_hit *hit)
 {
 	double tend = segment_tend(s, p, tmax);
-	if (w->span.iv) {
-		/* by spans, as csg_blocked: the first boundary point strictly
-		 * between the ends, but the root of from at p */
-		double t[2], skip_t = 0;
-		int nr = quad_roots(&s->surf[from], p, d, t);
-		if (nr > 0)
-			skip_t = t[(nr == 2 && fabs(t[1]) < fabs(t[0])) ? 1 : 0];
-		span_tally tally = { &w->count.envelope_tests, tests_into };
-		(*tests_into)++;
-		w->count.inclusion_tests++;
-		int k = span_first_hit(s, &w->span, &tally, s->nodes, s->nnodes - 1, p,
-		                       d, tend, tmax - tend, nr > 0 ? from : -1,
-		                       skip_t, &hit->t, &hit->surf, &hit->side);
-		if (k >= 0)
-			return k;
-	}
+	int k = segment_span(s, w, p, d, tend, tmax, from, tests_into, hit);
+	if (k >= 0)
+		return k;
 	const node *keep = w->nodes;
 	int32_t keep_root = w->root;
 	uint64_t tests = w->count.surface_tests;
@@ -529,7 +533,7 @@ bool csg_first_hit_from(const vc_scene *s, csg_scratch *w, const double p[3],
 	double t[2];
 	w->count.surface_tests++;
 	int nr = quad_roots(&s->surf[from], p, d, t);
-	int skip = (nr == 2 && fabs(t[1]) < fabs(t[0])) ? 1 : 0;
+	int skip = own_root(nr, t);
 	for (int i = 0; i < nr; i++)
 		if (i != skip && t[i] > tend && t[i] < tmax - tend &&
 		    !(i == 1 && t[1] == t[0])) {
