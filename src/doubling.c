@@ -696,13 +696,33 @@ static int coarse_surfaces(const pyramid *py, int x0, int y0, int n,
 /* Fills the points of [x0, x1] x [y0, y1] not computed yet with surf's
  * root number root; a point whose ray finds another count of roots (it
  * cannot, but the levels are there) is left to the levels. */
+/* The lights every shadow ray of a certified block reaches, bit k for
+ * light k (prune_certify_lit). */
+static uint32_t lit_block(pyramid *py, int32_t surf, const prune_hits *hits)
+{
+	worker *wk = py->wk;
+	const shade_ctx *c = &wk->shade;
+	if (!c->shadows || c->transparent || hits->nv == 0)
+		return 0;
+	uint32_t lit = 0;
+	for (int32_t k = 0; k < c->nlights && k < 32; k++) {
+		wk->lit_tests++;
+		if (prune_certify_lit(py->job->s, py->job->prune, wk->pscratch, surf,
+		                      hits, c->lights[k].pos))
+			lit |= 1u << k;
+	}
+	return lit;
+}
+
 static void fill_block(pyramid *py, int x0, int y0, int x1, int y1,
-                       int32_t surf, int root, uint8_t side, int32_t owner)
+                       int32_t surf, int root, uint8_t side, int32_t owner,
+                       const prune_hits *hits)
 {
 	worker *wk = py->wk;
 	const tile_job *job = py->job;
 	const vc_scene *s = job->s;
 	const surface *sf = &s->surf[surf];
+	uint32_t lit = lit_block(py, surf, hits);
 	bool plane = sf->kind == SURF_PLANE;
 	/* a plane's root is quad_roots' quotient, whose numerator the eye
 	 * fixes, and its normal csg_normal's, which nothing changes */
@@ -731,6 +751,7 @@ static void fill_block(pyramid *py, int x0, int y0, int x1, int y1,
 					continue;
 				double p[3];
 				v3_madd(p, o, hit.t, d);
+				wk->shade.lit_known = lit;
 				store_hit_at(job, wk, &at, p, nrm, d, &hit, owner);
 			} else {
 				cand *c = wk->w.cand;
@@ -738,6 +759,7 @@ static void fill_block(pyramid *py, int x0, int y0, int x1, int y1,
 				                      0) != 2)
 					continue;
 				hit.t = c[root].t;
+				wk->shade.lit_known = lit;
 				store_hit(job, wk, &at, o, d, &hit, owner);
 			}
 			wk->exact[at.li] = 1;
@@ -759,11 +781,12 @@ static bool certify_rect(pyramid *py, const sub_tree *t, int x0, int y0,
 		int root = job->s->surf[cs[i]].kind != SURF_PLANE && cside[i] == 2;
 		uint8_t side;
 		int32_t owner;
+		prune_hits hits;
 		py->ls->block_tests++;
-		if (prune_certify_block(job->s, job->prune, &job->cam, t->nodes, t->n,
-		                        py->wk->pscratch, cs[i], root, &r, &side,
-		                        &owner)) {
-			fill_block(py, x0, y0, x1, y1, cs[i], root, side, owner);
+		if (prune_certify_block_hits(job->s, job->prune, &job->cam, t->nodes,
+		                             t->n, py->wk->pscratch, cs[i], root, &r,
+		                             &side, &owner, &hits)) {
+			fill_block(py, x0, y0, x1, y1, cs[i], root, side, owner, &hits);
 			return true;
 		}
 	}

@@ -883,35 +883,54 @@ static int block_hits(const vc_scene *s, const prune_ctx *pc, int32_t surf,
 typedef struct pyramid {
 	double side[4][3];
 	int nside;
-	double axis[3], reach;
+	double axis[3], near, reach;  /* its points' (x - o) . axis range */
 	far_plane far;
+	const double *apex;           /* o, or NULL: o is the eye */
 } pyramid;
 
-static void pyramid_of(const double o[3], const double (*d)[3],
-                       const double (*v)[3], int nv, pyramid *py)
+static void pyramid_extent(const double o[3], const double (*v)[3], int nv,
+                           pyramid *py)
+{
+	py->near = 0;
+	py->reach = 0;
+	for (int k = 0; k < nv; k++) {
+		double e[3];
+		v3_sub(e, v[k], o);
+		py->near = dmin(py->near, v3_dot(e, py->axis));
+		py->reach = dmax(py->reach, v3_dot(e, py->axis));
+	}
+}
+
+/* The side planes through the apex of the pyramid whose edges from it run
+ * along e[0..4) (corners in image order), with unit outward normals; a
+ * side whose two edges coincide is left out.  mean points inside. */
+static void pyramid_sides(const double (*e)[3], const double mean[3],
+                          pyramid *py)
 {
 	static const int ring[5] = { 0, 1, 3, 2, 0 };
-	double mean[3] = { 0, 0, 0 };
-	for (int k = 0; k < 4; k++)
-		v3_add(mean, mean, d[k]);
 	py->nside = 0;
 	for (int k = 0; k < 4; k++) {
 		double *nk = py->side[py->nside];
-		v3_cross(nk, d[ring[k]], d[ring[k + 1]]);
+		v3_cross(nk, e[ring[k]], e[ring[k + 1]]);
 		if (!(v3_normalize(nk) > 1e-12))
 			continue;
 		if (v3_dot(nk, mean) > 0)
 			v3_scale(nk, nk, -1);
 		py->nside++;
 	}
+}
+
+static void pyramid_of(const double o[3], const double (*d)[3],
+                       const double (*v)[3], int nv, pyramid *py)
+{
+	double mean[3] = { 0, 0, 0 };
+	for (int k = 0; k < 4; k++)
+		v3_add(mean, mean, d[k]);
+	pyramid_sides(d, mean, py);
 	v3_copy(py->axis, mean);
 	v3_normalize(py->axis);
-	py->reach = 0;
-	for (int k = 0; k < nv; k++) {
-		double e[3];
-		v3_sub(e, v[k], o);
-		py->reach = dmax(py->reach, v3_dot(e, py->axis));
-	}
+	pyramid_extent(o, v, nv, py);
+	py->apex = NULL;
 }
 
 /* Whether the hull of the eye o and v[0..nv) lies outside sphere or
@@ -983,17 +1002,21 @@ static const double (*prune_box(const vc_scene *s, const prune_ctx *pc,
 	                                          : NULL;
 }
 
-/* Whether one of pr's plane half-spaces holds off, by need, the eye, the
- * points v[0..nv) and the rays from the eye along d[0..nd) (none goes
- * towards it), and so everything convex they span. */
+/* Whether one of pr's plane half-spaces holds off, by need, the apex (NULL:
+ * the eye), the points v[0..nv) and the rays from the apex along d[0..nd)
+ * (none goes towards it), and so everything convex they span. */
 static bool plane_keeps_off(const vc_scene *s, const prune_ctx *pc,
-                            const prim *pr, const double (*v)[3], int nv,
+                            const prim *pr, const double *apex,
+                            const double (*v)[3], int nv,
                             const double (*d)[3], int nd, double need)
 {
 	for (int32_t j = 0; j < pr->count; j++) {
 		const surfref *r = &s->refs[pr->first + j];
 		const surface *sf = &s->surf[r->surf];
-		if (sf->kind != SURF_PLANE || !(r->sign * pc->feye[r->surf] > need))
+		if (sf->kind != SURF_PLANE)
+			continue;
+		double fa = apex ? quad_eval(sf, apex) : pc->feye[r->surf];
+		if (!(r->sign * fa > need))
 			continue;
 		int k = 0;
 		while (k < nv && r->sign * quad_eval(sf, v[k]) > need)
@@ -1118,7 +1141,7 @@ static bool pyramid_misses(const vc_scene *s, const prune_ctx *pc,
                            const double o[3], const double (*v)[3], int nv,
                            const pyramid *py, double need)
 {
-	if (plane_keeps_off(s, pc, pr, v, nv, NULL, 0, need))
+	if (plane_keeps_off(s, pc, pr, py->apex, v, nv, NULL, 0, need))
 		return true;
 	if (quadric_keeps_off(s, pc, pr, o, v, nv, need))
 		return true;
@@ -1146,7 +1169,9 @@ static bool pyramid_misses(const vc_scene *s, const prune_ctx *pc,
 			return true;
 	}
 	double oc[3], R = env_reach(s, env, o, need, oc);
-	return v3_dot(oc, py->axis) - R > py->reach || env_outside_side(py, oc, R);
+	double along = v3_dot(oc, py->axis);
+	return along - R > py->reach || along + R < py->near ||
+	       env_outside_side(py, oc, R);
 }
 
 /* csg_owner for every hit of the hull, from the tree's leaf masks: the
@@ -1216,7 +1241,7 @@ static bool cone_misses(const vc_scene *s, const prune_ctx *pc,
                         const double o[3], const double (*d)[3],
                         const pyramid *py, double need)
 {
-	if (plane_keeps_off(s, pc, pr, NULL, 0, d, 4, need))
+	if (plane_keeps_off(s, pc, pr, NULL, NULL, 0, d, 4, need))
 		return true;
 	if (!(env->r < INFINITY))
 		return false;
@@ -1281,6 +1306,17 @@ bool prune_certify_block(const vc_scene *s, const prune_ctx *pc,
                          const prune_rect *r, uint8_t *side_out,
                          int32_t *owner)
 {
+	prune_hits hits;
+	return prune_certify_block_hits(s, pc, cam, in, n, mask, surf, root, r,
+	                                side_out, owner, &hits);
+}
+
+bool prune_certify_block_hits(const vc_scene *s, const prune_ctx *pc,
+                              const cam_basis *cam, const node *in, int32_t n,
+                              int32_t *mask, int32_t surf, int root,
+                              const prune_rect *r, uint8_t *side_out,
+                              int32_t *owner, prune_hits *hits)
+{
 	if (n == 0)
 		return false;
 	double o[3], d[4][3], v[HULL_MAX][3], v0[HULL_MAX][3];
@@ -1340,5 +1376,112 @@ bool prune_certify_block(const vc_scene *s, const prune_ctx *pc,
 	if (!mask[n - 1])
 		return false;
 	*side_out = (uint8_t)side;
+	memcpy(hits->v, v, sizeof(double) * 3 * (size_t)nv);
+	hits->nv = root ? 0 : nv;
+	hits->sign = sign;
 	return true;
+}
+
+/* ---- the shadow certificate ---------------------------------------------
+ *
+ * The shadow rays of a certified block run from its hits, which lie in
+ * the hull of hits->v, to a point light lp: within the pyramid from lp to
+ * that hull.  Where the solid is on the convex side K of surf (a plane, or
+ * the inside of a sphere or cylinder) and lp is clearly outside K, each
+ * ray leaves K at its start, so a primitive inside K has no point on it
+ * past the start's own root; every other positive primitive the pyramid
+ * keeps off by need, as the eye's pyramid does.  Then the solid has no
+ * boundary point on any of those rays: every pixel is lit, as csg_blocked
+ * finds. */
+
+/* Whether lp is outside K, the side hits->sign of surf, by a clear angle
+ * from every hit, and K is convex. */
+static bool light_leaves(const vc_scene *s, int32_t surf, const prune_hits *h,
+                         const double lp[3], double need)
+{
+	const surface *sf = &s->surf[surf];
+	double far = 0;
+	for (int k = 0; k < h->nv; k++)
+		far = dmax(far, v3_dist(lp, h->v[k]));
+	if (sf->kind == SURF_PLANE)
+		return h->sign * quad_eval(sf, lp) >
+		       CERT_COS * v3_len(sf->n) * far + need;
+	if ((sf->kind != SURF_SPHERE && sf->kind != SURF_CYLINDER) || h->sign < 0)
+		return false;
+	/* on the unit sphere (circle), x . (L - x) = x . L - 1 is linear in x:
+	 * the hull's vertices bound it over the hits */
+	double L[3], lo = INFINITY, wide = 0;
+	quad_local(sf, lp, L);
+	if (sf->kind == SURF_CYLINDER)
+		L[2] = 0;
+	for (int k = 0; k < h->nv; k++) {
+		double x[3];
+		quad_local(sf, h->v[k], x);
+		if (sf->kind == SURF_CYLINDER)
+			x[2] = 0;
+		lo = dmin(lo, v3_dot(x, L) - 1);
+		wide = dmax(wide, v3_dist(x, L));
+	}
+	return lo > CERT_COS * wide && isfinite(wide);
+}
+
+/* The pyramid from lp to the hull of hits->v: for a plane's quadrilateral
+ * (corners in ring order) its four sides, for a quadric's slab only its
+ * extent along the mean direction; its far plane is surf's plane. */
+static void light_pyramid(const vc_scene *s, int32_t surf, const prune_hits *h,
+                          const double lp[3], pyramid *py)
+{
+	double mean[3] = { 0, 0, 0 }, e[HULL_MAX][3];
+	for (int k = 0; k < h->nv; k++) {
+		v3_sub(e[k], h->v[k], lp);
+		v3_add(mean, mean, e[k]);
+	}
+	v3_copy(py->axis, mean);
+	v3_normalize(py->axis);
+	pyramid_extent(lp, (const double (*)[3])h->v, h->nv, py);
+	py->apex = lp;
+	py->nside = 0;
+	const surface *sf = &s->surf[surf];
+	if (sf->kind != SURF_PLANE) {
+		py->far.slack = INFINITY;
+		return;
+	}
+	pyramid_sides((const double (*)[3])e, mean, py);
+	v3_scale(py->far.n, sf->n, h->sign);
+	v3_copy(py->far.p, h->v[0]);
+	py->far.slack = 1e-12 * (v3_len(h->v[0]) + v3_dist(lp, h->v[0])) + s->tol;
+}
+
+bool prune_certify_lit(const vc_scene *s, const prune_ctx *pc, int32_t *mask,
+                       int32_t surf, const prune_hits *h, const double lp[3])
+{
+	const node *in = s->nodes;
+	int32_t n = s->nnodes;
+	double need = CERT_TOL * s->tol;
+	if (n == 0 || n > PRUNE_LIT_MAX_NODES || h->nv == 0 ||
+	    !light_leaves(s, surf, h, lp, need))
+		return false;
+	pyramid py;
+	light_pyramid(s, surf, h, lp, &py);
+	for (int32_t i = 0; i < n; i++) {
+		const node *nd = &in[i];
+		if (nd->op != N_LEAF) {
+			mask[i] = tree_missed(nd, mask);
+			continue;
+		}
+		const prim *pr = &s->prims[nd->left];
+		if (!pr->positive) {
+			mask[i] = 0;
+			continue;
+		}
+		bool inside_k = false;
+		for (int32_t j = 0; j < pr->count && !inside_k; j++) {
+			const surfref *rf = &s->refs[pr->first + j];
+			inside_k = rf->surf == surf && rf->sign == h->sign;
+		}
+		mask[i] = inside_k || pyramid_misses(s, pc, pr, &nd->env, lp,
+		                                     (const double (*)[3])h->v, h->nv,
+		                                     &py, need);
+	}
+	return mask[n - 1];
 }

@@ -72,10 +72,34 @@ bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
  * *owner (csg_owner's answer for each of those hits; -1 where surf is a
  * face of several materials, which each pixel asks csg_owner for).  As
  * cheap as a few pixel certificates.  mask holds n. */
+typedef struct prune_hits {
+	double v[8][3];  /* vertices of a convex set around the hits */
+	int nv;          /* 0: none kept (a second root) */
+	int sign;        /* the solid's side of surf: +1 f <= 0, -1 f >= 0 */
+} prune_hits;
+
 bool prune_certify_block(const vc_scene *s, const prune_ctx *pc,
                          const cam_basis *cam, const node *in, int32_t n,
                          int32_t *mask, int32_t surf, int root,
                          const prune_rect *r, uint8_t *side, int32_t *owner);
+
+/* The same, keeping the hull of the hits in *hits for the shadow
+ * certificate. */
+bool prune_certify_block_hits(const vc_scene *s, const prune_ctx *pc,
+                              const cam_basis *cam, const node *in, int32_t n,
+                              int32_t *mask, int32_t surf, int root,
+                              const prune_rect *r, uint8_t *side,
+                              int32_t *owner, prune_hits *hits);
+
+/* Trees larger than this are not tried by prune_certify_lit. */
+#define PRUNE_LIT_MAX_NODES 256
+
+/* After prune_certify_block: whether every shadow ray of those pixels
+ * towards the point light lp reaches it, i.e. csg_blocked from each hit
+ * (starting surface surf) is false, proved on the scene's whole tree at
+ * once.  mask holds the scene's node count. */
+bool prune_certify_lit(const vc_scene *s, const prune_ctx *pc, int32_t *mask,
+                       int32_t surf, const prune_hits *hits, const double lp[3]);
 
 /* Whether every pixel ray of rectangle r misses the solid, whose pruned
  * tree for r is in[0..n): the tree is missed by the cone of those rays

@@ -187,6 +187,8 @@ static void sum_stats(const worker *wk, int n, int levels, vc_stats *st)
 	for (int i = 0; i < n; i++) {
 		st->rays += wk[i].rays;
 		st->shadow_rays += wk[i].shade.shadow_rays;
+		st->shadow_certified += wk[i].shade.shadow_certified;
+		st->lit_tests += wk[i].lit_tests;
 		st->envelope_tests += wk[i].w.count.envelope_tests;
 		st->surface_tests += wk[i].w.count.surface_tests;
 		st->shadow_surface_tests += wk[i].w.count.shadow_surface_tests;
@@ -379,7 +381,9 @@ static void reset_counts(vc_tiles *t)
 		worker *w = &t->wk[i];
 		w->rays = 0;
 		w->shade.shadow_rays = 0;
+		w->shade.shadow_certified = 0;
 		w->shade.shadow_transmissions = 0;
+		w->lit_tests = 0;
 		memset(w->shade.secondary, 0, sizeof w->shade.secondary);
 		w->optics_traced = 0;
 		memset(&w->w.count, 0, sizeof w->w.count);
@@ -607,6 +611,8 @@ VC_API void vc_stats_add(vc_stats *sum, const vc_stats *part)
 	sum->pixels += part->pixels;
 	sum->rays += part->rays;
 	sum->shadow_rays += part->shadow_rays;
+	sum->shadow_certified += part->shadow_certified;
+	sum->lit_tests += part->lit_tests;
 	sum->envelope_tests += part->envelope_tests;
 	sum->surface_tests += part->surface_tests;
 	sum->shadow_surface_tests += part->shadow_surface_tests;

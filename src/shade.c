@@ -30,7 +30,9 @@ void shade_setup(const vc_scene *s, bool shadows, shade_ctx *c)
 		c->nlights = 1;
 	}
 	c->shadows = shadows;
+	c->lit_known = 0;
 	c->shadow_rays = 0;
+	c->shadow_certified = 0;
 	c->shadow_transmissions = 0;
 	memset(c->secondary, 0, sizeof c->secondary);
 	c->max_depth = s->max_depth;
@@ -101,7 +103,8 @@ static ALWAYS_INLINE uint32_t shade_body(const vc_scene *s, csg_scratch *w,
                                          shade_ctx *c, const csg_hit *hit,
                                          const material *m, const double p[3],
                                          const double n[3], const double dir[3],
-                                         float rgb[3], bool optics)
+                                         float rgb[3], uint32_t known,
+                                         bool optics)
 {
 	uint32_t lit = 0;
 	bool specular = optics && (m->optics & MAT_SPECULAR);
@@ -122,7 +125,9 @@ static ALWAYS_INLINE uint32_t shade_body(const vc_scene *s, csg_scratch *w,
 		if (!(ndl > 0))
 			continue;
 		float att[3] = { 1, 1, 1 };
-		if (c->shadows) {
+		if (c->shadows && !through && k < 32 && (known >> k & 1)) {
+			c->shadow_certified++;
+		} else if (c->shadows) {
 			c->shadow_rays++;
 			if (through ? !light_through(s, w, c, hit, p, L, dist, att)
 			            : csg_blocked(s, w, p, L, dist, hit->surf))
@@ -152,9 +157,9 @@ static NOINLINE uint32_t shade_optics(const vc_scene *s, csg_scratch *w,
                                       shade_ctx *c, const csg_hit *hit,
                                       const material *m, const double p[3],
                                       const double n[3], const double dir[3],
-                                      float rgb[3])
+                                      float rgb[3], uint32_t known)
 {
-	return shade_body(s, w, c, hit, m, p, n, dir, rgb, true);
+	return shade_body(s, w, c, hit, m, p, n, dir, rgb, known, true);
 }
 
 uint32_t shade_owned(const vc_scene *s, csg_scratch *w, shade_ctx *c,
@@ -162,7 +167,9 @@ uint32_t shade_owned(const vc_scene *s, csg_scratch *w, shade_ctx *c,
                      const double n[3], const double dir[3], float rgb[3])
 {
 	const material *m = opt_material(s, owner);
+	uint32_t known = c->lit_known;
+	c->lit_known = 0;
 	if ((m->optics & MAT_SPECULAR) || c->transparent)
-		return shade_optics(s, w, c, hit, m, p, n, dir, rgb);
-	return shade_body(s, w, c, hit, m, p, n, dir, rgb, false);
+		return shade_optics(s, w, c, hit, m, p, n, dir, rgb, known);
+	return shade_body(s, w, c, hit, m, p, n, dir, rgb, known, false);
 }

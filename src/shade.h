@@ -18,7 +18,11 @@ typedef struct shade_ctx {
 	                        transmits: hits cast secondary rays */
 	int max_depth;       /* the scene's */
 	float cutoff;
+	uint32_t lit_known;  /* lights a shadow certificate proved to reach
+	                        the next point shaded (bit k: light k);
+	                        that shading clears it */
 	uint64_t shadow_rays;
+	uint64_t shadow_certified;  /* shadow rays lit_known saved */
 	uint64_t shadow_transmissions;
 	uint64_t secondary[SEC_KINDS];  /* rays cast, by kind */
 } shade_ctx;

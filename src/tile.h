@@ -36,6 +36,7 @@ typedef struct worker {
 	                        (sec_add); NULL when the scene casts none */
 	uint64_t optics_traced; /* interpolation points traced instead, for
 	                           what their neighbours' secondary rays saw */
+	uint64_t lit_tests;     /* shadow certificates tried */
 	size_t cap;
 	/* pruning: the tile's tree, its sub-tiles' trees in a pool, and the
 	 * scratch of prune_tree */

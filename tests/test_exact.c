@@ -54,7 +54,7 @@ static vc_scene *parse(const char *name, const char *text)
 	return s;
 }
 
-static uint64_t blocks_settled;
+static uint64_t blocks_settled, lit_settled;
 
 /* Renders s with 000 and the default at w x h and compares. */
 static void compare(const char *name, vc_scene *s, int w, int h, int threads,
@@ -79,6 +79,7 @@ static void compare(const char *name, vc_scene *s, int w, int h, int threads,
 		         "differ from 000", name, w, h, threads, shadows, tile, bad);
 	*cert += certified(&sb);
 	blocks_settled += block_certified(&sb);
+	lit_settled += sb.shadow_certified;
 	tu_fb_free(&a);
 	tu_fb_free(&b);
 }
@@ -166,26 +167,83 @@ static void adversary(char *buf, size_t cap, int k, double off)
 	         off, off);
 }
 
-static void block_adversaries(void **state)
+/* Renders each of 16 phases of a scene maker at three offsets from the
+ * origin, at two sizes and tilings, against 000; the proof the scenes are
+ * made against must settle at least need of what *settled counts. */
+typedef void (*scene_maker)(char *buf, size_t cap, int k, double off);
+
+static void each_phase(const char *what, scene_maker make, int shadows,
+                       const uint64_t *settled, uint64_t need)
 {
-	(void)state;
 	static const double offs[3] = { 0, 1e5, -3e6 };
 	for (int i = 0; i < 3; i++)
 		for (int k = 0; k < 16; k++) {
 			char text[4096], name[64];
-			adversary(text, sizeof text, k, offs[i]);
-			snprintf(name, sizeof name, "adversary-%d-%d", i, k);
+			make(text, sizeof text, k, offs[i]);
+			snprintf(name, sizeof name, "%s-%d-%d", what, i, k);
 			vc_scene *s = parse(name, text);
 			uint64_t cert = 0;
-			blocks_settled = 0;
-			compare(name, s, 256, 192, 2, -1, 0, &cert);
-			compare(name, s, 203, 157, 1, 0, 64, &cert);
-			/* the wall and the plate are settled by blocks */
-			if (blocks_settled < 2000)
-				fail_msg("%s: only %llu points settled by blocks", name,
-				         (unsigned long long)blocks_settled);
+			blocks_settled = lit_settled = 0;
+			compare(name, s, 256, 192, 2, shadows ? 1 : -1, 0, &cert);
+			compare(name, s, 203, 157, 1, shadows, 64, &cert);
+			if (*settled < need)
+				fail_msg("%s: only %llu settled by the proofs", name,
+				         (unsigned long long)*settled);
 			vc_scene_destroy(s);
 		}
+}
+
+static void block_adversaries(void **state)
+{
+	(void)state;
+	/* the wall and the plate are settled by blocks */
+	each_phase("adversary", adversary, 0, &blocks_settled, 2000);
+}
+
+/* Scenes made against the shadow certificate, which proves a settled
+ * block's shadow rays all reach a light: thin occluders between the light
+ * and a wall whose shadows are narrower than a pixel, at every phase; a
+ * light grazing the wall, one just off it, one inside a solid; curved
+ * faces lit past their terminator; a box on the wall, its back face the
+ * wall's; the whole moved by off. */
+static void shadow_adversary(char *buf, size_t cap, int k, double off)
+{
+	double ph = k / 16.0 * 0.4;
+	snprintf(buf, cap,
+	         "camera { eye %g %g %g  target %g %g %g  up 0 0 1  fov 40 }\n"
+	         "light { position %g %g %g }\n"
+	         "light { position %g %g %g  color 0.3 0.3 0.3 }\n"
+	         "light { position %g %g %g  color 0.2 0.2 0.2 }\n"
+	         "light { position %g %g %g  color 0.2 0.2 0.2 }\n"
+	         "object box { min -6 3 -4  max 6 3.5 4  translate %g %g %g }\n"
+	         "object union { cylinder { from %g 1.5 -4  to %g 1.5 4  radius 0.01 }\n"
+	         "  cylinder { from %g 1.2 -4  to %g 1.2 4  radius 0.03 }\n"
+	         "  cylinder { from -6 2 %g  to 6 2 %g  radius 0.008 }\n"
+	         "  sphere { center %g 2.2 %g  radius 0.02 }\n"
+	         "  box { min %g 1 -3.5  max %g 2.8 -2.5 }\n"
+	         "  translate %g %g %g }\n"
+	         "object sphere { center -3.5 0 -2  radius 1  translate %g %g %g }\n"
+	         "object cylinder { from 3.5 0 -3.5  to 3.5 0 -1  radius 0.8"
+	         "  translate %g %g %g }\n"
+	         "object box { min -0.4 -2 -4  max 0.4 -1 -3.4  translate %g %g %g }\n"
+	         "object box { min %g 2.2 0.5  max %g 3 1.5  translate %g %g %g }\n",
+	         off, -12 + off, 5 + off, off, off, -1 + off,
+	         8 + off, -10 + off, 10 + off,
+	         -5 + off, 2.999 + off, 3 + off,
+	         5 + off, 2.95 + off, -3.9 + off,
+	         off, -1.5 + off, -3.7 + off,
+	         off, off, off,
+	         -2.2 + ph, -2.2 + ph, 1.3 + ph, 1.3 + ph, 0.7 + ph, 0.7 + ph,
+	         2.9 + ph, 1.1 + ph, 1.6 + ph, 1.61 + ph,
+	         off, off, off, off, off, off, off, off, off, off, off, off,
+	         3.5 + ph, 4.5 + ph, off, off, off);
+}
+
+static void shadow_adversaries(void **state)
+{
+	(void)state;
+	/* the lit wall's shadow rays are settled by shadow proofs */
+	each_phase("shadow-adversary", shadow_adversary, 1, &lit_settled, 20000);
 }
 
 int main(void)
@@ -194,6 +252,7 @@ int main(void)
 		cmocka_unit_test(scenes_dir),
 		cmocka_unit_test(paper_objects),
 		cmocka_unit_test(block_adversaries),
+		cmocka_unit_test(shadow_adversaries),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -48,7 +48,10 @@ static void print_stats(const vc_stats *st, int w, int h, double write_s)
 	fprintf(stderr, "  write seconds     %.4f\n", write_s);
 	fprintf(stderr, "  pixels            %llu\n", (unsigned long long)st->pixels);
 	fprintf(stderr, "  primary rays      %llu\n", (unsigned long long)st->rays);
-	fprintf(stderr, "  shadow rays       %llu\n", (unsigned long long)st->shadow_rays);
+	fprintf(stderr, "  shadow rays       %llu (%llu more proved lit by %llu "
+	        "block proofs)\n", (unsigned long long)st->shadow_rays,
+	        (unsigned long long)st->shadow_certified,
+	        (unsigned long long)st->lit_tests);
 	fprintf(stderr, "  secondary rays    %llu (%llu reflected, %llu refracted, "
 	        "%llu internally reflected)\n",
 	        (unsigned long long)st->secondary_rays,
@@ -119,6 +122,8 @@ static const counter stats_counter[] = {
 	COUNTER(vc_stats, pixels),
 	COUNTER(vc_stats, rays),
 	COUNTER(vc_stats, shadow_rays),
+	COUNTER(vc_stats, shadow_certified),
+	COUNTER(vc_stats, lit_tests),
 	COUNTER(vc_stats, secondary_rays),
 	COUNTER(vc_stats, reflection_rays),
 	COUNTER(vc_stats, refraction_rays),
