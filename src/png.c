@@ -1,34 +1,37 @@
 /*
- * png.c - PNG writer, encoded here with zlib rather than through libpng:
- * one zlib stream may be cut into pieces that are deflated independently
- * and joined (each piece but the last ends on a sync flush, at a byte
- * boundary; the Adler-32 sums combine), so bands of rows are filtered and
- * deflated on several threads at once, and a picture can be written band
- * by band while the rest of it renders (png_rows()).
+ * png.c - PNG writer, encoded here rather than through libpng: the one
+ * zlib stream is cut into pieces of rows that are filtered and deflated
+ * independently on several threads (libdeflate, a stream each) and
+ * joined, every piece but the last reopened after its final block
+ * (dfjoin.c) and the Adler-32 sums combined, so that a picture can also
+ * be written band by band while the rest of it renders (png_rows()).
  *
  * What renders look like decides the settings: large flat backgrounds and
- * smooth shading, where the Up filter turns most bytes to zeros and
- * zlib's level 1 finds the runs; measured in tests/bench/write.c against
- * libpng's defaults (adaptive filters, level 6), at most 1.3 times the
- * bytes for a fraction of the time.  The chunks are those libpng's
- * simplified API writes: sRGB for 8-bit sRGB, gAMA 1.0 and cHRM for
- * 16-bit linear.
+ * smooth shading, where the Up filter turns most bytes to zeros.  Measured
+ * on the paper objects at 1920x1080 (callgrind, one thread) against
+ * libpng's defaults (adaptive filters, zlib level 6): libdeflate's level
+ * 6 takes about half of zlib's instructions at level 6 for 0.99 to 1.11
+ * times libpng's bytes; its levels 1 to 4 save little more and give up to
+ * 1.6 times the bytes (decaucho), past the 1.3 allowed.  The chunks are
+ * those libpng's simplified API writes: sRGB for 8-bit sRGB, gAMA 1.0
+ * and cHRM for 16-bit linear.
  */
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include <libdeflate.h>
 #include <png.h>
 #include <zlib.h>
 
+#include "dfjoin.h"
 #include "internal.h"
 #include "outfile.h"
 #include "threads.h"
 #include "writer.h"
 
-#define PNG_LEVEL 6                 /* zlib level: see the top comment */
-#define PNG_BATCH (64 << 10)        /* filtered bytes deflated at a time */
+#define PNG_LEVEL 6                 /* libdeflate's: see the top comment */
 #define PNG_PIECE_BYTES (256 << 10) /* raw bytes a piece has at least */
 #define PNG_PIECE_MAX (16 << 20)   /* ... and at most, rows allowing */
 #define PNG_IDAT_MAX (1u << 30)     /* bytes in one IDAT chunk at most */
@@ -157,67 +160,49 @@ typedef struct png_piece {
 	int rows, last;        /* last: the stream ends with it */
 	uint8_t *z;            /* its deflated bytes, cap of them at most */
 	size_t nz, cap;
-	uLong adler;           /* of its filtered bytes */
+	uint32_t adler;        /* of its filtered bytes */
 	size_t nraw;
 	int err;               /* VC_OK or a vc_status */
 } png_piece;
 
-/* A thread's scratch: a batch of filtered rows, and two rows as they are
+/* A thread's scratch: a piece's filtered rows, and two rows as they are
  * in the file, the one above and the current one. */
 typedef struct png_scratch {
 	uint8_t *buf, *prev, *cur;
 } png_scratch;
 
-/* Filters (Up) and deflates one piece, a batch of rows at a time, so
- * that the filtered bytes stay in cache; thread-safe.  Its memory is
- * allocated before, on the calling thread, so that an allocation can
- * fail only there (zlib's own state aside). */
-static void png_piece_run(const png_state *p, png_piece *pc, png_scratch *sc)
+/* Filters (Up) and deflates one piece, with compressor ld; thread-safe.
+ * Its memory is allocated before, on the calling thread, so that nothing
+ * here can fail for want of it. */
+static void png_piece_run(const png_state *p, png_piece *pc, png_scratch *sc,
+                          struct libdeflate_compressor *ld)
 {
 	size_t rb = p->rowbytes, line = rb + 1;
-	int batch = line < PNG_BATCH ? (int)(PNG_BATCH / line) : 1;
 	uint8_t *prev = sc->prev, *cur = sc->cur;
-	z_stream zs;
-	int zr = Z_OK;
 
-	pc->err = VC_ERR_NOMEM;  /* zlib fails only for want of memory */
 	pc->nraw = line * (size_t)pc->rows;
-	pc->adler = adler32(0L, Z_NULL, 0);
-	memset(&zs, 0, sizeof zs);
-	if (deflateInit2(&zs, PNG_LEVEL, Z_DEFLATED, -15, 8,
-	                 Z_DEFAULT_STRATEGY) != Z_OK)
-		return;
-	zs.next_out = pc->z;
-	zs.avail_out = (uInt)pc->cap;
 	if (pc->above != NULL)
 		png_convert(p, prev, pc->above, (size_t)p->width);
 	else
 		memset(prev, 0, rb);  /* the filter's row above the first */
-	for (int r = 0; r < pc->rows; r += batch) {
-		int k = pc->rows - r < batch ? pc->rows - r : batch;
-		for (int j = 0; j < k; j++) {
-			uint8_t *out = sc->buf + line * (size_t)j, *t;
-			png_convert(p, cur, pc->rgba + (size_t)(r + j) * 4 *
-			            (size_t)p->width, (size_t)p->width);
-			out[0] = 2;  /* Up */
-			for (size_t i = 0; i < rb; i++)
-				out[1 + i] = (uint8_t)(cur[i] - prev[i]);
-			t = prev;
-			prev = cur;
-			cur = t;
-		}
-		pc->adler = adler32(pc->adler, sc->buf, (uInt)(line * (size_t)k));
-		zs.next_in = sc->buf;
-		zs.avail_in = (uInt)(line * (size_t)k);
-		zr = deflate(&zs, r + k < pc->rows ? Z_NO_FLUSH
-		                  : pc->last ? Z_FINISH : Z_SYNC_FLUSH);
-		if (zs.avail_in != 0 || (zr != Z_OK && zr != Z_STREAM_END))
-			break;
+	for (int r = 0; r < pc->rows; r++) {
+		uint8_t *out = sc->buf + line * (size_t)r, *t;
+		png_convert(p, cur, pc->rgba + (size_t)r * 4 * (size_t)p->width,
+		            (size_t)p->width);
+		out[0] = 2;  /* Up */
+		for (size_t i = 0; i < rb; i++)
+			out[1 + i] = (uint8_t)(cur[i] - prev[i]);
+		t = prev;
+		prev = cur;
+		cur = t;
 	}
-	pc->nz = pc->cap - zs.avail_out;
-	if (zs.avail_in == 0 && (pc->last ? zr == Z_STREAM_END : zr == Z_OK))
-		pc->err = VC_OK;
-	deflateEnd(&zs);
+	pc->adler = libdeflate_adler32(1, sc->buf, pc->nraw);
+	pc->nz = libdeflate_deflate_compress(ld, sc->buf, pc->nraw, pc->z,
+	                                     pc->cap - DFJOIN_EXTRA);
+	if (pc->nz > 0 && !pc->last)
+		pc->nz = dfjoin_reopen(pc->z, pc->nz);
+	/* neither fails on a buffer of the bound's size: an internal error */
+	pc->err = pc->nz > 0 ? VC_OK : VC_ERR_IO;
 }
 
 typedef struct png_wave {
@@ -229,7 +214,7 @@ typedef struct png_wave {
 static void png_piece_task(void *ctx, int i, int thread)
 {
 	png_wave *w = ctx;
-	png_piece_run(w->p, &w->pc[i], &w->sc[thread]);
+	png_piece_run(w->p, &w->pc[i], &w->sc[thread], w->p->ld[thread]);
 }
 
 static void png_put32(uint8_t *b, uint32_t v)
@@ -329,6 +314,12 @@ vc_status png_begin(png_state *p, vc_write_fn write, void *ctx,
 	p->rowbytes = (size_t)p->width * (p->bits16 ? 8 : 4);
 	p->adler = adler32(0L, Z_NULL, 0);
 	p->threads = thr_writer();
+	p->ld = calloc((size_t)p->threads, sizeof *p->ld);
+	if (p->ld == NULL)
+		return VC_ERR_NOMEM;
+	for (int i = 0; i < p->threads; i++)
+		if ((p->ld[i] = libdeflate_alloc_compressor(PNG_LEVEL)) == NULL)
+			return VC_ERR_NOMEM;
 	if (!p->bits16) {
 		p->srgb = malloc(sizeof *p->srgb);
 		if (p->srgb == NULL)
@@ -359,11 +350,10 @@ vc_status png_begin(png_state *p, vc_write_fn write, void *ctx,
 	return st;
 }
 
-/* The bytes deflate may make of n: its bound for a stream of unknown
- * settings, plus the empty stored block of a sync flush. */
-static size_t png_bound(size_t n)
+/* The bytes a piece of n filtered bytes may take, reopened. */
+static size_t png_bound(const png_state *p, size_t n)
 {
-	return (size_t)deflateBound(Z_NULL, (uLong)n) + 16;
+	return libdeflate_deflate_compress_bound(p->ld[0], n) + DFJOIN_EXTRA;
 }
 
 vc_status png_rows(png_state *p, const float *rgba, int rows)
@@ -372,7 +362,6 @@ vc_status png_rows(png_state *p, const float *rgba, int rows)
 	int per = (int)((PNG_PIECE_BYTES + wide - 1) / wide);
 	int most = (int)(PNG_PIECE_MAX / wide) > 1 ? (int)(PNG_PIECE_MAX / wide) : 1;
 	int threads = p->threads;
-	int batch = wide < PNG_BATCH ? (int)(PNG_BATCH / wide) : 1;
 	vc_status st = VC_OK;
 
 	if (rows <= 0 || rows > p->height - p->y)
@@ -392,13 +381,14 @@ vc_status png_rows(png_state *p, const float *rgba, int rows)
 	png_scratch *sc = calloc((size_t)threads, sizeof *sc);
 	if (pc == NULL || sc == NULL)
 		st = VC_ERR_NOMEM;
+	size_t most_bytes = wide * (size_t)(rows < per ? rows : per);
 	for (int i = 0; st == VC_OK && i < wave; i++) {
-		pc[i].cap = png_bound(wide * (size_t)(rows < per ? rows : per));
+		pc[i].cap = png_bound(p, most_bytes);
 		if ((pc[i].z = malloc(pc[i].cap)) == NULL)
 			st = VC_ERR_NOMEM;
 	}
 	for (int i = 0; st == VC_OK && i < threads; i++) {
-		sc[i].buf = malloc(wide * (size_t)batch);
+		sc[i].buf = malloc(most_bytes);
 		sc[i].prev = malloc(p->rowbytes);
 		sc[i].cur = malloc(p->rowbytes);
 		if (!sc[i].buf || !sc[i].prev || !sc[i].cur)
@@ -446,6 +436,10 @@ vc_status png_rows(png_state *p, const float *rgba, int rows)
 
 void png_end(png_state *p)
 {
+	for (int i = 0; p->ld != NULL && i < p->threads; i++)
+		libdeflate_free_compressor(p->ld[i]);
+	free(p->ld);
+	p->ld = NULL;
 	free(p->srgb);
 	free(p->above);
 	p->srgb = NULL;

@@ -13,6 +13,7 @@
 /* ---- png.c --------------------------------------------------------------- */
 
 struct png_srgb;
+struct libdeflate_compressor;
 
 typedef struct png_state {
 	vc_write_fn write;
@@ -25,6 +26,7 @@ typedef struct png_state {
 	unsigned long adler;    /* of the filtered bytes so far */
 	float *above;           /* the last row written, for the filter */
 	struct png_srgb *srgb;  /* the 8-bit sRGB tables; NULL for 16-bit */
+	struct libdeflate_compressor **ld;  /* one a thread */
 } png_state;
 
 /* Checks shape and flags as vc_write_png_check() does, and writes the
