@@ -177,6 +177,14 @@ bench-peer: all
 	@sh .ci/install-deps povray imagemagick bc
 	VECINO=$(BUILD)/vecino sh tests/bench/peer.sh tests/bench
 
+# Anti-aliasing (issue 12): a 16 x 16 reference, vecino --aa 1/2/4/8 and
+# POV-Ray's +AM1 / +AM2, on the paper objects and tests/bench/aa/thin.scn
+# at 1920x1080; writes tests/bench/aa.md, aa.csv and aa_error.png.
+.PHONY: bench-aa
+bench-aa: all
+	@sh .ci/install-deps povray imagemagick bc gnuplot-nox
+	VECINO=$(BUILD)/vecino sh tests/bench/aa.sh tests/bench
+
 # The optical model against POV-Ray: the paper's objects in glass and as
 # mirrors, PSNR and pixels that differ (tests/bench/optics_peer.sh; no
 # times); prints the table of tests/bench/optics_peer.md.
@@ -212,6 +220,7 @@ check: all $(TEST_BIN) $(BUILD)/hard
 	VECINO=$(BUILD)/vecino sh tests/test_exact_scenes.sh
 	@if [ "$(SANITIZE)" != 1 ]; then sh tests/test_symbols.sh $(BUILD)/libvecino.so; fi
 	VECINO=$(BUILD)/vecino sh tests/test_cli_extra.sh
+	VECINO=$(BUILD)/vecino sh tests/test_aa_cli.sh
 	VECINO=$(BUILD)/vecino sh tests/test_io_files.sh
 	VECINO=$(BUILD)/vecino sh tests/test_io_sizes.sh
 	VECINO=$(BUILD)/vecino sh tests/test_writers.sh

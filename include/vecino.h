@@ -245,6 +245,9 @@ vc_status vc_set_light(vc_scene *s, int index, const double position[3],
 vc_status vc_set_background(vc_scene *s, const double color[3]);
 vc_status vc_set_ambient(vc_scene *s, double intensity);
 vc_status vc_set_shadows(vc_scene *s, int on);
+/* on non-zero: a transparent background (`background none`), as
+ * vc_render_options.transparent describes; default off. */
+vc_status vc_set_transparent(vc_scene *s, int on);
 /* Secondary rays (reflected and refracted): at most max_depth of them in
  * a row from a primary hit (0 to VC_MAX_TRACE_DEPTH; 0: none), and none
  * whose weight, the largest channel of the product of the weights along
@@ -289,7 +292,8 @@ vc_status vc_pixel_ray(const vc_scene *s, double x, double y,
 /* ---- rendering --------------------------------------------------------- */
 
 /* Pixel buffers, row-major from the top-left, all owned by the caller.
- * rgba (4 floats a pixel, linear light) is required; an AOV is produced
+ * rgba (4 floats a pixel, linear light, colour premultiplied by alpha,
+ * which is 1 but with a transparent background) is required; an AOV is produced
  * only when its pointer is non-NULL. */
 typedef struct vc_framebuffer {
 	int width, height;
@@ -391,7 +395,36 @@ typedef struct vc_render_options {
 	 * instead of linearly.  0: off. */
 	int sweeps;
 	int quadratic;
+	/* Anti-aliasing by doubling below the pixel (vecino(1), --aa): at
+	 * most aa x aa samples a pixel, aa a power of two up to VC_AA_MAX;
+	 * 0 or 1: one ray per pixel, the picture of a render without these
+	 * fields, bit for bit.  A pixel keeps its one ray where a certificate
+	 * proves its whole square one surface (or background) and its
+	 * neighbours on that surface agree with it on lights and on colour
+	 * within aa_threshold (in sRGB, 0 to 1; vc_render_options_default
+	 * sets VC_AA_THRESHOLD); any other pixel is subdivided, its samples
+	 * traced or proved, so that nothing a uniform aa x aa grid would see
+	 * is lost.  aa_filter: VC_FILTER_BOX or VC_FILTER_TENT.  aa_uniform
+	 * non-zero: every pixel's aa x aa samples traced, no proofs (the
+	 * reference the bench measures against).  depth, normal and id stay
+	 * those of the pixel's centre ray. */
+	int aa;
+	double aa_threshold;
+	int aa_filter;
+	int aa_uniform;
+	/* -1: as the scene says (`background none`); 0: the background
+	 * colour, alpha 1; 1: transparent: alpha is the covered fraction of
+	 * the pixel and rgba is premultiplied by it (a miss is 0 0 0 0). */
+	int transparent;
 } vc_render_options;
+
+/* The anti-aliasing limits and defaults, and its filters: the box, the
+ * mean of the pixel's samples (support: the pixel), and the tent, weights
+ * (1 - |dx|)(1 - |dy|) in pixels from the centre (support: 2 x 2 pixels,
+ * the pixel and half of each neighbour). */
+#define VC_AA_MAX 16
+#define VC_AA_THRESHOLD 0.1
+enum { VC_FILTER_BOX, VC_FILTER_TENT };
 void vc_render_options_default(vc_render_options *opt);
 
 /* The algorithms a point can be computed by. */
@@ -484,6 +517,17 @@ typedef struct vc_stats {
 	                              their neighbours' secondary rays saw
 	                              different surfaces */
 	uint64_t aov_buffers;      /* AOV buffers the render wrote */
+	/* Anti-aliasing (vc_render_options.aa). */
+	int aa;                    /* samples a side at most; 1: none */
+	uint64_t aa_subdivided;    /* pixels given more than their one ray */
+	uint64_t aa_samples;       /* their samples that cast a ray */
+	uint64_t aa_traced;        /* ... of them traced exactly (the rest
+	                              found on a proved surface) */
+	uint64_t aa_interpolated;  /* samples without a ray: in a proved
+	                              square whose corners agree */
+	uint64_t aa_proofs;        /* certificates tried over squares */
+	uint64_t aa_proved;        /* pixels whose square one settled */
+	uint64_t aa_apron;         /* rays of the ring around each tile */
 } vc_stats;
 
 /* Renders the compiled scene into fb, whose size must match the scene's

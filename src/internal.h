@@ -156,6 +156,7 @@ struct vc_scene {
 	float background[3];
 	float ambient;
 	bool shadows;
+	bool transparent;     /* background none */
 	int max_depth;        /* of secondary rays (reflection, refraction) */
 	float cutoff;         /* the weight below which they are not cast */
 

@@ -126,6 +126,17 @@ static uint8_t png_srgb_lookup(const struct png_srgb *t, float v)
 	return (uint8_t)code;
 }
 
+/* Channel c of the pixel px as PNG stores it: the framebuffer holds
+ * colour premultiplied by alpha (vecino.h), PNG straight alpha; alpha 1
+ * (every opaque picture) is left alone, bit for bit. */
+static float png_straight(const float *px, int c)
+{
+	float a = px[3];
+	if (c == 3 || !(a < 1))
+		return px[c];
+	return a > 0 ? px[c] / a : 0;
+}
+
 /* One row of n pixels in the file's layout.  8-bit: colour sRGB-encoded,
  * alpha straight and linear.  16-bit: linear, straight alpha, big-endian. */
 static void png_convert(const png_state *p, uint8_t *dst, const float *src,
@@ -140,14 +151,14 @@ static void png_convert(const png_state *p, uint8_t *dst, const float *src,
 				continue;
 			}
 			for (int c = 0; c < 3; c++)
-				dst[c] = png_srgb_lookup(p->srgb, src[c]);
+				dst[c] = png_srgb_lookup(p->srgb, png_straight(src, c));
 			dst[3] = png_code8(png_clamp01(src[3]));
 		}
 		return;
 	}
 	for (size_t i = 0; i < n; i++, src += 4, dst += 8)
 		for (int c = 0; c < 4; c++) {
-			uint16_t v = png_code16(png_clamp01(src[c]));
+			uint16_t v = png_code16(png_clamp01(png_straight(src, c)));
 			dst[2 * c] = (uint8_t)(v >> 8);
 			dst[2 * c + 1] = (uint8_t)v;
 		}

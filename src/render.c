@@ -27,6 +27,9 @@ VC_API void vc_render_options_default(vc_render_options *opt)
 	memset(opt, 0, sizeof *opt);
 	opt->shadows = -1;
 	opt->schedule = vc_schedule_default();
+	opt->aa = 1;
+	opt->aa_threshold = VC_AA_THRESHOLD;
+	opt->transparent = -1;
 }
 
 /* The pool of sub-tile and block trees: many times the scene's tree,
@@ -77,6 +80,7 @@ static void free_worker(const vc_scene *s, worker *wk)
 	vc__free(s, wk->gen, wk->cap);
 	vc__free(s, wk->exact, wk->cap);
 	vc__free(s, wk->sec, sizeof(uint64_t) * wk->cap);
+	aa_scratch_free(s, wk->aa);
 }
 
 /* Frees the first ready of n workers and their array; returns st. */
@@ -330,6 +334,10 @@ static vc_status tiles_setup(const vc_scene *s, const vc_render_options *opt,
 	threads = thr_startable(threads < VC_THREAD_LIMIT ? threads
 	                                                  : VC_THREAD_LIMIT);
 	bool shadows = opt->shadows < 0 ? s->shadows : opt->shadows != 0;
+	aa_params aa;
+	vc_status ast = aa_setup(s, opt, &aa);
+	if (ast)
+		return ast;
 
 	worker *wk = vc__alloc(s, sizeof(worker) * (size_t)threads);
 	if (!wk)
@@ -341,6 +349,11 @@ static vc_status tiles_setup(const vc_scene *s, const vc_render_options *opt,
 			break;
 	if (st)
 		return free_workers(s, wk, ready, threads, st);
+	for (int i = 0; i < threads && aa_wanted(&aa) && !st; i++)
+		if (!(wk[i].aa = aa_scratch_new(s, &aa, tile)))
+			st = VC_ERR_NOMEM;
+	if (st)
+		return free_workers(s, wk, threads, threads, st);
 
 	t->wk = wk;
 	t->threads = threads;
@@ -369,6 +382,7 @@ static vc_status tiles_setup(const vc_scene *s, const vc_render_options *opt,
 	               !job->eye_inside;
 	job->sweeps = opt->sweeps > 0 ? opt->sweeps : 0;
 	job->quadratic = opt->quadratic != 0;
+	job->aa = aa;
 	t->ntx = (s->width + tile - 1) / tile;
 	t->nty = (s->height + tile - 1) / tile;
 	return VC_OK;
@@ -393,6 +407,7 @@ static void reset_counts(vc_tiles *t)
 		memset(w->prune_single, 0, sizeof w->prune_single);
 		memset(w->prune_empty, 0, sizeof w->prune_empty);
 		memset(w->prune_max, 0, sizeof w->prune_max);
+		aa_reset(w->aa);
 	}
 }
 
@@ -446,6 +461,7 @@ static vc_status run_tiles(vc_tiles *t, const vc_framebuffer *fb, int fx,
 			int w = x0 + tile < s->width ? tile : s->width - x0;
 			int h = y0 + tile < s->height ? tile : s->height - y0;
 			dbl_tile(job, me, x0, y0, w, h);
+			aa_tile(job, me, x0, y0, w, h);
 			if (out) {
 				int row = ty + (int)(i / cols), left;
 				/* seq_cst: the last of a band's threads to finish
@@ -480,6 +496,9 @@ static vc_status run_tiles(vc_tiles *t, const vc_framebuffer *fb, int fx,
 		stats->threads = used;
 		stats->tile = tile;
 		stats->levels = t->levels;
+		stats->aa = job->aa.n;
+		for (int i = 0; i < threads; i++)
+			aa_stats_add(t->wk[i].aa, stats);
 	}
 	st = cancel ? VC_ERR_CANCELLED : VC_OK;
 done:
@@ -639,4 +658,13 @@ VC_API void vc_stats_add(vc_stats *sum, const vc_stats *part)
 	sum->optics_traced += part->optics_traced;
 	if (part->aov_buffers > sum->aov_buffers)
 		sum->aov_buffers = part->aov_buffers;
+	if (part->aa > sum->aa)
+		sum->aa = part->aa;
+	sum->aa_subdivided += part->aa_subdivided;
+	sum->aa_samples += part->aa_samples;
+	sum->aa_traced += part->aa_traced;
+	sum->aa_interpolated += part->aa_interpolated;
+	sum->aa_proofs += part->aa_proofs;
+	sum->aa_proved += part->aa_proved;
+	sum->aa_apron += part->aa_apron;
 }

@@ -666,6 +666,14 @@ VC_API vc_status vc_set_shadows(vc_scene *s, int on)
 	return VC_OK;
 }
 
+VC_API vc_status vc_set_transparent(vc_scene *s, int on)
+{
+	if (!s)
+		return VC_ERR_MISUSE;
+	s->transparent = on != 0;
+	return VC_OK;
+}
+
 VC_API vc_status vc_set_trace(vc_scene *s, int max_depth, double cutoff)
 {
 	if (!s)

@@ -3,6 +3,7 @@
 #ifndef VC_TILE_H
 #define VC_TILE_H
 
+#include "aa.h"
 #include "camera.h"
 #include "csg.h"
 #include "prune.h"
@@ -49,6 +50,7 @@ typedef struct worker {
 	uint64_t prune_nodes[3], prune_regions[3], prune_single[3];
 	uint64_t prune_empty[3];
 	uint64_t prune_max[3];
+	struct aa_scratch *aa;  /* the anti-aliasing pass's (aa.h), or NULL */
 } worker;
 
 /* One render's read-only inputs. */
@@ -68,6 +70,7 @@ typedef struct tile_job {
 	bool certify;         /* exact doubling may take neighbours' faces */
 	int sweeps;           /* correction sweeps after the levels */
 	bool quadratic;       /* second-degree colour interpolation */
+	aa_params aa;         /* the pass after the pyramid (aa.h) */
 } tile_job;
 
 /* Where image pixel (x, y) is in job->fb. */

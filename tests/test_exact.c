@@ -16,19 +16,6 @@
 #include "testutil.h"
 #include "vecino.h"
 
-static vc_scene *load(const char *path)
-{
-	FILE *f = fopen(path, "rb");
-	assert_non_null(f);
-	vc_scene *s = vc_scene_new();
-	assert_non_null(s);
-	vc_status st = vc_scene_parse_file(s, f, path);
-	fclose(f);
-	if (st)
-		fail_msg("%s: %s", path, vc_scene_error(s)->message);
-	return s;
-}
-
 static uint64_t certified(const vc_stats *st)
 {
 	uint64_t c = 0;
@@ -99,7 +86,7 @@ static void each_scene(const char *dir, bool big)
 			continue;
 		char file[4096 + 512];
 		snprintf(file, sizeof file, "%s/%s", path, e->d_name);
-		vc_scene *s = load(file);
+		vc_scene *s = tu_load(file);
 		uint64_t cert = 0;
 		compare(e->d_name, s, 333, 197, 2, -1, 0, &cert);
 		compare(e->d_name, s, 333, 197, 1, 0, 0, &cert);

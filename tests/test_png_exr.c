@@ -227,6 +227,16 @@ static int expect8(float v)
 	return (int)floor(s * 255.0 + 0.5);
 }
 
+/* Channel c of pixel px as PNG stores it: the framebuffer's colour is
+ * premultiplied by alpha, PNG's straight. */
+static float straight(const float *px, int c)
+{
+	float a = px[3];
+	if (c == 3 || !(a < 1))
+		return px[c];
+	return a > 0 ? px[c] / a : 0;
+}
+
 static int expect16(float v, float a)
 {
 	return (int)floor(clamp01(v) * clamp01(a) * 65535.0 + 0.5);
@@ -272,7 +282,7 @@ static void test_png8_roundtrip(void **state)
 	assert_int_equal(fmt & PNG_FORMAT_FLAG_ALPHA, PNG_FORMAT_FLAG_ALPHA);
 	for (i = 0; i < W * H; i++) {
 		for (c = 0; c < 3; c++) {
-			int want = expect8(im.rgba[4 * i + c]);
+			int want = expect8(straight(&im.rgba[4 * i], c));
 			if (abs(px[4 * i + c] - want) > 1)
 				fail_msg("pixel %d chan %d: %d, want %d", i, c,
 				         px[4 * i + c], want);
@@ -295,7 +305,8 @@ static void test_png8_roundtrip(void **state)
 	free(px);
 }
 
-/* 16-bit linear: premultiplied codes read back within 1; the file itself
+/* 16-bit linear: premultiplied codes (libpng's linear reading) of the
+ * straight colour read back within 1; the file itself
  * is 16-bit. */
 static void test_png16_roundtrip(void **state)
 {
@@ -313,7 +324,7 @@ static void test_png16_roundtrip(void **state)
 	for (i = 0; i < W * H; i++) {
 		float a = im.rgba[4 * i + 3];
 		for (c = 0; c < 3; c++) {
-			int want = expect16(im.rgba[4 * i + c], a);
+			int want = expect16(straight(&im.rgba[4 * i], c), a);
 			if (abs(px[4 * i + c] - want) > 1)
 				fail_msg("pixel %d chan %d: %d, want %d", i, c,
 				         px[4 * i + c], want);
@@ -581,6 +592,66 @@ static void test_exr_roundtrip_aovs(void **state)
 	assert_true(id[6] == -1.0f);
 	assert_true(id[W * H - 1] == 16777215.0f);
 	free_exr(&e);
+}
+
+/* A render's alpha with a transparent background (`background none`,
+ * 4 x 4 anti-aliasing: coverage): straight in an 8-bit PNG, the
+ * framebuffer's premultiplied values in a float EXR, both read back. */
+static void test_alpha_coverage_roundtrip(void **state)
+{
+	static const char *text =
+	        "image 7 37\n"
+	        "camera { eye 0 -10 0  target 0 0 0  up 0 0 1  fov 40 }\n"
+	        "background none\n"
+	        "object sphere { radius 1.2 } { color 0.8 0.3 0.1 }\n";
+	image im;
+	vc_scene *s = vc_scene_new();
+	vc_render_options o;
+	const char *png = path_in_tmp("alpha.png"), *exr = path_in_tmp("alpha.exr");
+	png_uint_32 fmt;
+	exr_image e;
+	int i, c, part = 0;
+
+	(void)state;
+	assert_non_null(s);
+	assert_int_equal(vc_scene_parse(s, text, strlen(text), "<alpha>"), VC_OK);
+	make_image(&im, 0);
+	vc_render_options_default(&o);
+	o.aa = 4;
+	assert_int_equal(vc_render(s, &o, &im.fb, NULL), VC_OK);
+	for (i = 0; i < W * H; i++) {
+		float a = im.rgba[4 * i + 3];
+		part += a > 0 && a < 1;
+		if (a == 0)
+			for (c = 0; c < 3; c++)
+				assert_true(im.rgba[4 * i + c] == 0);
+	}
+	assert_true(part >= 4);  /* the sphere's outline, top and bottom */
+
+	assert_int_equal(vc_write_png(png, &im.fb, 0), VC_OK);
+	uint8_t *px = read_png(png, PNG_FORMAT_RGBA, &fmt);
+	for (i = 0; i < W * H; i++) {
+		float a = im.rgba[4 * i + 3];
+		assert_int_equal(px[4 * i + 3], (int)floor(clamp01(a) * 255 + .5));
+		for (c = 0; c < 3; c++) {
+			int want = expect8(straight(&im.rgba[4 * i], c));
+			if (abs(px[4 * i + c] - want) > 1)
+				fail_msg("pixel %d chan %d: %d, want %d", i, c,
+				         px[4 * i + c], want);
+		}
+	}
+	free(px);
+
+	assert_int_equal(vc_write_exr(exr, &im.fb, VC_EXR_FLOAT), VC_OK);
+	read_exr(exr, &e);
+	static const char *rgba[4] = {"R", "G", "B", "A"};
+	for (c = 0; c < 4; c++) {
+		const float *v = e.data[find_channel(&e, rgba[c])];
+		for (i = 0; i < W * H; i++)
+			assert_memory_equal(&v[i], &im.rgba[4 * i + c], sizeof(float));
+	}
+	free_exr(&e);
+	vc_scene_destroy(s);
 }
 
 /* Without AOV buffers: exactly A B G R. */
@@ -1434,6 +1505,7 @@ int main(void)
 		cmocka_unit_test(test_png8_roundtrip),
 		cmocka_unit_test(test_png8_table_exact),
 		cmocka_unit_test(test_png16_roundtrip),
+		cmocka_unit_test(test_alpha_coverage_roundtrip),
 		cmocka_unit_test(test_png_sink_matches_file),
 		cmocka_unit_test(test_failing_sink),
 		cmocka_unit_test(test_exr_roundtrip_aovs),

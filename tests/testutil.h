@@ -99,6 +99,21 @@ static inline void tu_unit(uint64_t *state, double v[3])
 		v[i] *= k;
 }
 
+/* The scene file at path, parsed and compiled (the test fails with the
+ * parser's message otherwise); caller destroys it. */
+static inline vc_scene *tu_load(const char *path)
+{
+	FILE *f = fopen(path, "rb");
+	assert_non_null(f);
+	vc_scene *s = vc_scene_new();
+	assert_non_null(s);
+	vc_status st = vc_scene_parse_file(s, f, path);
+	fclose(f);
+	if (st)
+		fail_msg("%s: %s", path, vc_scene_error(s)->message);
+	return s;
+}
+
 /* A w x h framebuffer with every AOV, filled with garbage (0xa5 bytes)
  * so that a pixel nobody writes shows. */
 static inline void tu_fb_new(vc_framebuffer *fb, int w, int h)

@@ -6,6 +6,8 @@
 #include <math.h>
 #include <stdint.h>
 
+#include <string.h>
+
 #include "parser.h"
 
 static const block_spec spec_camera = {
@@ -58,13 +60,22 @@ static vc_status stat_image(parser *P)
 	return VC_OK;
 }
 
-/* background = "background" vec3 . */
+/* background = "background" ( vec3 | "none" ) . */
 static vc_status stat_background(parser *P)
 {
 	const int line = P->ls.t.line, col = P->ls.t.col;
 	double c[3];
 	vc_status st;
-	if ((st = once(P, SET_BACKGROUND)) != VC_OK || (st = parse_vec3(P, c)) != VC_OK)
+	if ((st = once(P, SET_BACKGROUND)) != VC_OK)
+		return st;
+	/* "none" is not reserved: a solid may still be called none */
+	const lex_token *t = &P->ls.t;
+	if (t->kind == TK_NAME && t->len == 4 && !memcmp(t->text, "none", 4)) {
+		if ((st = vc_set_transparent(P->scene, 1)) != VC_OK)
+			return parse_relay(P, st, line, col);
+		return parse_next(P);
+	}
+	if ((st = parse_vec3(P, c)) != VC_OK)
 		return st;
 	if ((st = vc_set_background(P->scene, c)) != VC_OK)
 		return parse_relay(P, st, line, col);

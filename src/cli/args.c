@@ -17,7 +17,8 @@ enum {
 	OPT_FORMAT = 256, OPT_SHADOWS, OPT_NO_SHADOWS, OPT_AOV, OPT_INFO,
 	OPT_STATS, OPT_THREADS, OPT_TILE, OPT_HELP, OPT_VERSION, OPT_PNG16,
 	OPT_EYE, OPT_TARGET, OPT_UP, OPT_FOV, OPT_SCHEDULE,
-	OPT_INPUT_FORMAT, OPT_SWEEPS, OPT_INTERPOLATION, OPT_SKIP_UNSUPPORTED,
+	OPT_INPUT_FORMAT, OPT_SWEEPS, OPT_INTERPOLATION, OPT_AA, OPT_AA_THRESHOLD,
+	OPT_AA_FILTER, OPT_AA_UNIFORM, OPT_TRANSPARENT, OPT_SKIP_UNSUPPORTED,
 	OPT_FACETS, OPT_EXR_COMPRESSION, OPT_EXR_FLOAT, OPT_FRAMES, OPT_ORBIT,
 	OPT_HEADLIGHT, OPT_STREAM, OPT_LOOK, OPT_BACKGROUND, OPT_LIGHT,
 	OPT_MATERIAL
@@ -60,7 +61,10 @@ static const char usage_text[] =
 "                       yellow, green cut faces, background)\n"
 "      --material M     OpenSCAD: optics for every material, as vecino(5)'s\n"
 "                       words: 'reflection 0.3 0.3 0.3 fresnel ior 1.5'\n"
-"      --background R,G,B  background colour (linear), over the scene's\n"
+"      --background R,G,B  background colour (linear), over the scene's;\n"
+"                       none: transparent, as --transparent\n"
+"      --transparent    no background: alpha is the covered fraction of\n"
+"                       each pixel (straight in PNG, premultiplied in EXR)\n"
 "      --light X,Y,Z[,R,G,B]  a light (up to 8), added to the scene's\n"
 "      --stream         write the picture band by band as it renders\n"
 "                       (the default above 512 MiB of pixel buffers)\n"
@@ -75,6 +79,20 @@ static const char usage_text[] =
 "                       re-trace pixels standing out from their neighbours\n"
 "      --interpolation linear|quadratic\n"
 "                       the degree of colour interpolation (default linear)\n"
+"";
+
+/* The rest of the help: ISO C99 promises string literals of 4095 bytes
+ * only. */
+static const char usage_text2[] =
+"      --aa N           anti-aliasing: up to N x N samples (N 1, 2, 4, 8 or\n"
+"                       16) in the pixels an edge, a shadow or a contrast\n"
+"                       crosses, none lost that a uniform N x N grid sees\n"
+"                       (default 1: one ray per pixel)\n"
+"      --aa-threshold T colour contrast (sRGB, 0 to 1) between neighbours\n"
+"                       on one surface that subdivides (default 0.1)\n"
+"      --aa-filter F    box (the default: the pixel's mean) or tent\n"
+"                       (support 2 x 2 pixels)\n"
+"      --aa-uniform     every pixel's N x N samples traced (a reference)\n"
 "      --threads N      render with N threads (default: all cores)\n"
 "      --tile N         tile side in pixels (default 64, or 2^levels)\n"
 "      --info           print the scene's counts and exit\n"
@@ -86,6 +104,9 @@ static const char usage_text[] =
 "      --version        print the version and exit\n"
 "\n"
 "Exit status: 0 success, 1 scene or I/O error, 2 usage error.\n";
+
+/* stdout's buffer for the help: all of it, stdout's own being smaller */
+static char help_buf[sizeof usage_text + sizeof usage_text2];
 
 int cli_usage_error(const char *fmt, const char *arg)
 {
@@ -275,6 +296,11 @@ int cli_parse_args(int argc, char **argv, options *o)
 		{ "fov", required_argument, NULL, OPT_FOV },
 		{ "schedule", required_argument, NULL, OPT_SCHEDULE },
 		{ "sweeps", required_argument, NULL, OPT_SWEEPS },
+		{ "aa", required_argument, NULL, OPT_AA },
+		{ "aa-threshold", required_argument, NULL, OPT_AA_THRESHOLD },
+		{ "aa-filter", required_argument, NULL, OPT_AA_FILTER },
+		{ "aa-uniform", no_argument, NULL, OPT_AA_UNIFORM },
+		{ "transparent", no_argument, NULL, OPT_TRANSPARENT },
 		{ "interpolation", required_argument, NULL, OPT_INTERPOLATION },
 		{ "threads", required_argument, NULL, OPT_THREADS },
 		{ "tile", required_argument, NULL, OPT_TILE },
@@ -289,6 +315,9 @@ int cli_parse_args(int argc, char **argv, options *o)
 	memset(o, 0, sizeof *o);
 	o->shadows = -1;
 	o->schedule = vc_schedule_default();
+	o->aa = 1;
+	o->aa_threshold = VC_AA_THRESHOLD;
+	o->transparent = -1;
 	opterr = 0;
 	while ((c = getopt_long(argc, argv, ":o:W:H:hq", longopts, NULL)) != -1) {
 		switch (c) {
@@ -364,9 +393,17 @@ int cli_parse_args(int argc, char **argv, options *o)
 			o->have_optics = 1;
 			break;
 		case OPT_BACKGROUND:
+			if (!strcmp(optarg, "none")) {
+				o->transparent = 1;
+				break;
+			}
 			if (!parse_vec3(optarg, o->background))
 				return cli_usage_error("--background needs R,G,B, not '%s'", optarg);
 			o->have_background = 1;
+			o->transparent = 0;
+			break;
+		case OPT_TRANSPARENT:
+			o->transparent = 1;
 			break;
 		case OPT_LIGHT:
 			if (o->nlights == 8 || !parse_light(optarg, o->light[o->nlights]))
@@ -419,6 +456,27 @@ int cli_parse_args(int argc, char **argv, options *o)
 			if (!parse_int(optarg, 0, 16, &o->sweeps))
 				return cli_usage_error("bad sweep count '%s' (0 to 16)", optarg);
 			break;
+		case OPT_AA:
+			if (!parse_int(optarg, 1, VC_AA_MAX, &o->aa) ||
+			    (o->aa & (o->aa - 1)) != 0)
+				return cli_usage_error("bad anti-aliasing '%s' (1, 2, 4, 8 or 16)", optarg);
+			break;
+		case OPT_AA_THRESHOLD:
+			if (!parse_double(optarg, &o->aa_threshold) ||
+			    !(o->aa_threshold >= 0 && o->aa_threshold <= 1))
+				return cli_usage_error("bad anti-aliasing threshold '%s' (0 to 1)", optarg);
+			break;
+		case OPT_AA_FILTER:
+			if (!strcmp(optarg, "box"))
+				o->aa_filter = VC_FILTER_BOX;
+			else if (!strcmp(optarg, "tent"))
+				o->aa_filter = VC_FILTER_TENT;
+			else
+				return cli_usage_error("bad filter '%s' (box or tent)", optarg);
+			break;
+		case OPT_AA_UNIFORM:
+			o->aa_uniform = 1;
+			break;
 		case OPT_INTERPOLATION:
 			if (!strcmp(optarg, "linear"))
 				o->quadratic = 0;
@@ -437,7 +495,13 @@ int cli_parse_args(int argc, char **argv, options *o)
 				return cli_usage_error("unknown --stats format '%s' (text or json)", optarg);
 			break;
 		case 'q': o->quiet = 1; break;
-		case 'h': fputs(usage_text, stdout); return 0;
+		case 'h':
+			/* the whole help in stdout's buffer, so that a failed
+			 * write shows at the flush, with its errno */
+			setvbuf(stdout, help_buf, _IOFBF, sizeof help_buf);
+			fputs(usage_text, stdout);
+			fputs(usage_text2, stdout);
+			return 0;
 		case OPT_VERSION: printf("vecino %s\n", VC_VERSION); return 0;
 		case ':': return cli_usage_error("option '%s' needs a value", argv[optind - 1]);
 		default: return cli_usage_error("unknown option '%s'", argv[optind - 1]);

@@ -51,6 +51,10 @@ typedef struct options {
 	int quiet;              /* no progress bar */
 	int threads, tile;
 	int sweeps, quadratic;   /* the paper's future work, for lossy codes */
+	int aa;                 /* --aa: samples a side at most */
+	double aa_threshold;
+	int aa_filter, aa_uniform;
+	int transparent;        /* -1 as the scene says */
 	vc_schedule schedule;
 	int auto_schedule;
 	double eye[3], target[3], up[3], fov;

@@ -181,6 +181,11 @@ void cli_render_options(const options *o, vc_render_options *ro)
 	ro->schedule = o->schedule;
 	ro->sweeps = o->sweeps;
 	ro->quadratic = o->quadratic;
+	ro->aa = o->aa;
+	ro->aa_threshold = o->aa_threshold;
+	ro->aa_filter = o->aa_filter;
+	ro->aa_uniform = o->aa_uniform;
+	ro->transparent = o->transparent;
 	if (o->auto_schedule)
 		ro->policy = vc_policy_auto;
 }

@@ -58,6 +58,15 @@ static void print_stats(const vc_stats *st, int w, int h, double write_s)
 	        (unsigned long long)st->reflection_rays,
 	        (unsigned long long)st->refraction_rays,
 	        (unsigned long long)st->internal_reflection_rays);
+	if (st->aa > 1)
+		fprintf(stderr, "  anti-aliasing     %d x %d: %llu pixels subdivided, "
+		        "%llu samples with a ray (%llu traced), %llu without, "
+		        "%.3f rays a pixel\n", st->aa, st->aa,
+		        (unsigned long long)st->aa_subdivided,
+		        (unsigned long long)st->aa_samples,
+		        (unsigned long long)st->aa_traced,
+		        (unsigned long long)st->aa_interpolated,
+		        px > 0 ? (double)st->rays / px : 0);
 	fprintf(stderr, "  envelope tests    %llu (%.2f per pixel)\n",
 	        (unsigned long long)st->envelope_tests, st->envelope_tests / px);
 	fprintf(stderr, "  surface tests     %llu (%.2f per pixel)\n",
@@ -137,6 +146,13 @@ static const counter stats_counter[] = {
 	COUNTER(vc_stats, secondary_surface_tests),
 	COUNTER(vc_stats, optics_traced),
 	COUNTER(vc_stats, aov_buffers),
+	COUNTER(vc_stats, aa_subdivided),
+	COUNTER(vc_stats, aa_samples),
+	COUNTER(vc_stats, aa_traced),
+	COUNTER(vc_stats, aa_interpolated),
+	COUNTER(vc_stats, aa_proofs),
+	COUNTER(vc_stats, aa_proved),
+	COUNTER(vc_stats, aa_apron),
 };
 
 static const counter level_counter[] = {
@@ -195,6 +211,7 @@ static void print_stats_json(const vc_stats *st, int w, int h, double write_s)
 	fprintf(stderr, "{\"width\":%d,\"height\":%d,\"threads\":%d,\"tile\":%d,"
 	        "\"levels\":%d,\"seconds\":%.6f,\"write_seconds\":%.6f",
 	        w, h, st->threads, st->tile, st->levels, st->seconds, write_s);
+	fprintf(stderr, ",\"aa\":%d", st->aa);
 	print_counters(st, stats_counter, sizeof stats_counter / sizeof stats_counter[0], true);
 	const vc_prune_stats *pr[3] = { &st->prune_tile, &st->prune_sub,
 	                                &st->prune_block };
