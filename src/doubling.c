@@ -693,9 +693,6 @@ static int coarse_surfaces(const pyramid *py, int x0, int y0, int n,
 	return ns;
 }
 
-/* Fills the points of [x0, x1] x [y0, y1] not computed yet with surf's
- * root number root; a point whose ray finds another count of roots (it
- * cannot, but the levels are there) is left to the levels. */
 /* The lights every shadow ray of a certified block reaches, bit k for
  * light k (prune_certify_lit). */
 static uint32_t lit_block(pyramid *py, int32_t surf, const prune_hits *hits)
@@ -714,6 +711,9 @@ static uint32_t lit_block(pyramid *py, int32_t surf, const prune_hits *hits)
 	return lit;
 }
 
+/* Fills the points of [x0, x1] x [y0, y1] not computed yet with surf's
+ * root number root; a point whose ray finds another count of roots (it
+ * cannot, but the levels are there) is left to the levels. */
 static void fill_block(pyramid *py, int x0, int y0, int x1, int y1,
                        int32_t surf, int root, uint8_t side, int32_t owner,
                        const prune_hits *hits)
