@@ -149,11 +149,60 @@ int lex_number_shape(const char *s, size_t n)
 	return i == n;
 }
 
+/* The value of the number token text[0, len) (of the right shape) when
+ * its digits make an integer m below 2^53 and its decimal exponent k
+ * lies within 22 of 0: m and 10^|k| are then exact doubles, and one
+ * product or quotient of them rounds once, to what strtod gives (which
+ * rounds correctly), at a fraction of its cost.  0 otherwise. */
+static int fast_number(const char *text, size_t len, double *out)
+{
+	static const double p10[23] = {
+		1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
+		1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+	const char *p = text, *end = text + len;
+	int neg = 0, k = 0;
+	uint64_t m = 0;
+	if (p < end && (*p == '+' || *p == '-'))
+		neg = *p++ == '-';
+	for (int frac = 0; p < end; p++) {
+		if (*p == '.' && !frac) {
+			frac = 1;
+			continue;
+		}
+		if (!lex_is_digit((unsigned char)*p))
+			break;
+		if (m > ((UINT64_C(1) << 53) - 10) / 10)
+			return 0;
+		m = 10 * m + (uint64_t)(*p - '0');
+		k -= frac;
+	}
+	if (p < end) {  /* the exponent */
+		int eneg = 0, e = 0;
+		p++;
+		if (p < end && (*p == '+' || *p == '-'))
+			eneg = *p++ == '-';
+		for (; p < end; p++) {
+			if (e > 1000)
+				return 0;
+			e = 10 * e + (*p - '0');
+		}
+		k += eneg ? -e : e;
+	}
+	if (k < -22 || k > 22)
+		return 0;
+	double v = (double)m;
+	v = k < 0 ? v / p10[-k] : v * p10[k];
+	*out = neg ? -v : v;
+	return 1;
+}
+
 /* Converts the number token *t (already of the right shape) with strtod.
  * strtod reads the decimal point of the current locale: when the host
  * program set one other than '.', retry with it in place of the '.'. */
 static vc_status convert_number(lex_state *ls, lex_token *t)
 {
+	if (fast_number(t->text, t->len, &t->num))
+		return VC_OK;
 	if (t->len + 1 > ls->bufsize) {
 		size_t n = ls->bufsize ? ls->bufsize : 64;
 		while (n < t->len + 1)

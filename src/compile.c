@@ -435,10 +435,12 @@ static vc_status balance(build *b, uint8_t op, centred *v, int32_t n,
 	}
 	double lo[3] = { INFINITY, INFINITY, INFINITY };
 	double hi[3] = { -INFINITY, -INFINITY, -INFINITY };
+	/* the centres are finite (make_prim): comparisons, not libm's fmin */
 	for (int32_t i = 0; i < n; i++)
 		for (int k = 0; k < 3; k++) {
-			lo[k] = fmin(lo[k], v[i].c[k]);
-			hi[k] = fmax(hi[k], v[i].c[k]);
+			double c = v[i].c[k];
+			lo[k] = c < lo[k] ? c : lo[k];
+			hi[k] = c > hi[k] ? c : hi[k];
 		}
 	int axis = 0;
 	for (int k = 1; k < 3; k++)

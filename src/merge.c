@@ -504,6 +504,38 @@ static key key_of(const merger *m, int32_t i, double extent)
 	k.nvar = 1;
 	return k;
 }
+/* A key as search_all keeps it between its two passes: the second
+ * orientation is the first negated and the radii are those of the
+ * normal (or of every number) and of the last number, so a key takes
+ * half the memory. */
+typedef struct kept_key {
+	double v[KEY_DIMS];
+	double rho, rho_last;
+	int nvar;
+} kept_key;
+
+static kept_key keep_key(const key *k)
+{
+	kept_key c;
+	memcpy(c.v, k->v[0], sizeof c.v);
+	c.rho = k->rho[0];
+	c.rho_last = k->rho[KEY_DIMS - 1];
+	c.nvar = k->nvar;
+	return c;
+}
+
+static key kept(const kept_key *c)
+{
+	key k;
+	for (int i = 0; i < KEY_DIMS; i++) {
+		k.v[0][i] = c->v[i];
+		k.v[1][i] = -c->v[i];
+		k.rho[i] = i < KEY_DIMS - 1 ? c->rho : c->rho_last;
+	}
+	k.nvar = c->nvar;
+	return k;
+}
+
 /* The primitives of each surface, in declaration order, so that a face
  * of a merged surface takes the material of the primitive it is on. */
 static vc_status index_owners(vc_scene *s)
@@ -674,6 +706,8 @@ static vc_status search_all(merger *m, int32_t nraw, bool exhaustive)
 		if (m->cls[p] == ENV_BOUNDED)
 			extent = fmax(extent, v3_len(m->penv[p].c) + m->penv[p].r);
 	bool *wild = vc__alloc(s, sizeof(bool) * (size_t)nraw);
+	/* the keys, computed once (twice was a fifth of the compile) */
+	kept_key *keys = vc__alloc(s, sizeof(kept_key) * (size_t)nraw);
 	entry *ent = NULL;
 	size_t nent = 0, capent = 0;
 	group g = { NULL, NULL, NULL, NULL, NULL, 0, 0, 0 };
@@ -684,7 +718,8 @@ static vc_status search_all(merger *m, int32_t nraw, bool exhaustive)
 	g.benv = vc__alloc(s, sizeof(sphere_env) * gsz);
 	g.mark = vc__alloc(s, sizeof(bool) * gsz);
 	vc_status st = VC_OK;
-	if (!wild || !g.ids || !g.bids || !g.others || !g.benv || !g.mark)
+	if (!wild || !keys || !g.ids || !g.bids || !g.others || !g.benv ||
+	    !g.mark)
 		goto nomem;
 	/* cell sizes per kind: the power of two above 16 times the largest
 	 * radius (of lengths, and of the plane normal's components), so that
@@ -696,6 +731,8 @@ static vc_status search_all(merger *m, int32_t nraw, bool exhaustive)
 			continue;
 		key k = key_of(m, i, extent);
 		wild[i] = k.nvar == 0;
+		if (!wild[i])
+			keys[i] = keep_key(&k);
 		int kd = m->raw[i].kind;
 		for (int c = 0; c < KEY_DIMS && !wild[i]; c++) {
 			int gi = kd == SURF_PLANE && c < 3;
@@ -710,9 +747,8 @@ static vc_status search_all(merger *m, int32_t nraw, bool exhaustive)
 		if (m->rep[i] != i || wild[i])
 			continue;
 		int kd = m->raw[i].kind;
-		/* the key again (cheaper than keeping them all); whole cell
-		 * numbers, or wild */
-		key k = key_of(m, i, extent);
+		/* whole cell numbers, or wild */
+		key k = kept(&keys[i]);
 		for (int v = 0; v < k.nvar; v++)
 			for (int c = 0; c < KEY_DIMS; c++) {
 				double hc = h[kd][kd == SURF_PLANE && c < 3];
@@ -763,6 +799,7 @@ nomem:
 	st = vc_scene_fail(s, VC_ERR_NOMEM, NULL, 0, 0, "out of memory");
 out:
 	vc__free(s, wild, sizeof(bool) * (size_t)nraw);
+	vc__free(s, keys, sizeof(kept_key) * (size_t)nraw);
 	vc__free(s, ent, sizeof(entry) * capent);
 	vc__free(s, g.ids, sizeof(int32_t) * gsz);
 	vc__free(s, g.bids, sizeof(int32_t) * gsz);
@@ -772,12 +809,15 @@ out:
 	return st;
 }
 
-static int cmp_left(const void *x, const void *y)
+/* A key whose order as an unsigned number is that of the finite double
+ * x: negatives' bits flipped, positives' sign bit set; -0 is 0, as the
+ * comparison of doubles has it. */
+static uint64_t order_key(double x)
 {
-	const double *a = x, *b = y;
-	if (a[0] != b[0])
-		return a[0] < b[0] ? -1 : 1;
-	return (a[1] > b[1]) - (a[1] < b[1]);
+	uint64_t b;
+	x += 0.0;  /* -0 + 0 is +0 */
+	memcpy(&b, &x, sizeof b);
+	return b >> 63 ? ~b : b | (UINT64_C(1) << 63);
 }
 
 vc_status merge_surfaces(vc_scene *s, surface **rawp, int32_t nraw,
@@ -800,8 +840,10 @@ vc_status merge_surfaces(vc_scene *s, surface **rawp, int32_t nraw,
 	m.last_copy = vc__alloc(s, sizeof(int32_t) * nr);
 	m.cls = vc__alloc(s, npz);
 	m.ord = vc__alloc(s, sizeof(int32_t) * npz);
-	/* the sweep's order: (left end on x, prim) for bounded prims */
-	double *sweep = vc__alloc(s, sizeof(double) * 2 * npz);
+	/* the sweep's order: (left end on x, prim) for bounded prims, by a
+	 * radix sort that keeps the order of the prims (qsort's comparisons
+	 * were a twentieth of compiling a million spheres) */
+	entry *sweep = vc__alloc(s, sizeof(entry) * npz);
 	int32_t *newid = vc__alloc(s, sizeof(int32_t) * nr);
 	vc_status st = VC_OK;
 	if (!m.parent || !m.parity || !m.owner || !m.rep || !m.ncopy ||
@@ -822,14 +864,17 @@ vc_status merge_surfaces(vc_scene *s, surface **rawp, int32_t nraw,
 		m.cls[p] = (uint8_t)env_class(&penv[p]);
 		m.ord[p] = p;
 		if (m.cls[p] == ENV_BOUNDED) {
-			sweep[2 * nb] = penv[p].c[0] - penv[p].r;
-			sweep[2 * nb + 1] = p;
+			sweep[nb].h = order_key(penv[p].c[0] - penv[p].r);
+			sweep[nb].item = p;
 			nb++;
 		}
 	}
-	qsort(sweep, (size_t)nb, 2 * sizeof(double), cmp_left);
+	if (nb > 0 && !sort_entries(s, sweep, (size_t)nb)) {
+		st = vc_scene_fail(s, VC_ERR_NOMEM, NULL, 0, 0, "out of memory");
+		goto out;
+	}
 	for (int32_t i = 0; i < nb; i++)
-		m.ord[(int32_t)sweep[2 * i + 1]] = i;
+		m.ord[sweep[i].item] = i;
 
 	st = find_copies(&m, nraw, s->merge_exhaustive);
 	if (!st)
@@ -879,7 +924,7 @@ out:
 	vc__free(s, m.last_copy, sizeof(int32_t) * nr);
 	vc__free(s, m.cls, npz);
 	vc__free(s, m.ord, sizeof(int32_t) * npz);
-	vc__free(s, sweep, sizeof(double) * 2 * npz);
+	vc__free(s, sweep, sizeof(entry) * npz);
 	vc__free(s, newid, sizeof(int32_t) * nr);
 	return st;
 }

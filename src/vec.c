@@ -1,7 +1,31 @@
 /* vec.c - the affine-map helpers of vec.h that are too big to inline. */
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 
 #include "vec.h"
+
+/* ilogb(x) for finite non-zero x, from the exponent bits when x is
+ * normal: the libm call was a fifth of compiling a million spheres. */
+static int exponent_of(double x)
+{
+	uint64_t b;
+	memcpy(&b, &x, sizeof b);
+	int e = (int)(b >> 52 & 0x7ff);
+	return e != 0 ? e - 1023 : ilogb(x);
+}
+
+/* x 2^k, which is scalbn(x, k): a product by a power of two that is a
+ * normal double rounds once, as scalbn does. */
+static double times_pow2(double x, int k)
+{
+	if (k < -1022 || k > 1023)
+		return scalbn(x, k);
+	uint64_t b = (uint64_t)(k + 1023) << 52;
+	double p;
+	memcpy(&p, &b, sizeof p);
+	return x * p;
+}
 
 void m34_identity(double m[12])
 {
@@ -37,9 +61,9 @@ int m34_invert(double r[12], const double m[12])
 		double mx = fmax(fabs(row[0]), fmax(fabs(row[1]), fabs(row[2])));
 		if (!(mx > 0) || !isfinite(mx) || !isfinite(row[3]))
 			return 0;
-		ex[i] = ilogb(mx);
+		ex[i] = exponent_of(mx);
 		for (int j = 0; j < 3; j++)
-			q[i * 3 + j] = scalbn(row[j], -ex[i]);
+			q[i * 3 + j] = times_pow2(row[j], -ex[i]);
 	}
 	double a = q[0], b = q[1], c = q[2];
 	double d = q[3], e = q[4], f = q[5];
@@ -51,7 +75,7 @@ int m34_invert(double r[12], const double m[12])
 	 * uniform scale under 1e-102.  No upper bound: a scale of 1e300 is
 	 * invertible, the scene's extent refuses what it makes too large. */
 	if (!(fabs(det) > 0) || !isfinite(det) ||
-	    ilogb(det) + ex[0] + ex[1] + ex[2] < -1022)
+	    exponent_of(det) + ex[0] + ex[1] + ex[2] < -1022)
 		return 0;
 	double k = 1.0 / det;
 	double t[12];
@@ -61,7 +85,7 @@ int m34_invert(double r[12], const double m[12])
 	/* inverse of D M is M^-1 D^-1: column j of it times 2^-ex[j] */
 	for (int row = 0; row < 3; row++)
 		for (int j = 0; j < 3; j++)
-			t[row * 4 + j] = scalbn(t[row * 4 + j], -ex[j]);
+			t[row * 4 + j] = times_pow2(t[row * 4 + j], -ex[j]);
 	for (int row = 0; row < 3; row++) {
 		const double *w = &t[row * 4];
 		t[row * 4 + 3] = -(w[0] * m[3] + w[1] * m[7] + w[2] * m[11]);

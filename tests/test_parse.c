@@ -124,6 +124,41 @@ static void test_lex_tokens(void **state)
 	lex_free(&ls);
 }
 
+/* Numbers read as strtod reads them, bit for bit, across the shapes the
+ * lexer's fast path takes (up to 16 digits, exponents near 22) and those
+ * it leaves to strtod. */
+static void test_lex_numbers_as_strtod(void **state)
+{
+	(void)state;
+	uint64_t seed = 0xfeed5;
+	for (int i = 0; i < 20000; i++) {
+		char text[64];
+		int n = 0, digits = 1 + (int)(18 * tu_rand(&seed));
+		int point = (int)((digits + 2) * tu_rand(&seed)) - 1;
+		if (tu_rand(&seed) < 0.3)
+			text[n++] = tu_rand(&seed) < 0.5 ? '-' : '+';
+		for (int d = 0; d < digits; d++) {
+			if (d == point)
+				text[n++] = '.';
+			text[n++] = (char)('0' + (int)(10 * tu_rand(&seed)));
+		}
+		if (point == digits)
+			text[n++] = '.';
+		if (tu_rand(&seed) < 0.4)
+			n += snprintf(text + n, sizeof text - (size_t)n, "e%d",
+			              (int)(60 * tu_rand(&seed)) - 30);
+		text[n] = '\0';
+		lex_state ls;
+		assert_int_equal(lex_init(&ls, text, (size_t)n), VC_OK);
+		assert_int_equal(ls.t.kind, TK_NUMBER);
+		double want = strtod(text, NULL);
+		if (memcmp(&ls.t.num, &want, sizeof want) != 0)
+			fail_msg("'%s' read as %.17g, strtod %.17g", text, ls.t.num,
+			         want);
+		lex_free(&ls);
+	}
+}
+
 static void test_lex_numbers(void **state)
 {
 	(void)state;
@@ -963,6 +998,7 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_lex_tokens),
 		cmocka_unit_test(test_lex_numbers),
+		cmocka_unit_test(test_lex_numbers_as_strtod),
 		cmocka_unit_test(test_lex_locale),
 		cmocka_unit_test(test_lex_lookahead),
 		cmocka_unit_test(test_lex_bytes_and_show),
