@@ -1118,6 +1118,43 @@ static void test_facets(void **state)
 	vc_scene_destroy(m);
 	vc_scene_destroy(t);
 
+	/* $fn decides, not the count: the same 5 sides are the pentagonal
+	 * prism (sides at 72 j + 36 degrees, 1.5 cos 36 from the axis) when
+	 * $fn asks for them, and the true cylinder when OpenSCAD's defaults
+	 * ($fs 2 at r 1.5) make them */
+	load_facets = VC_FACETS_AUTO;
+	m = osc("cylinder(h = 2, r1 = 1.5, r2 = 1.5, center = false, $fn = 5, "
+	        "$fa = 12, $fs = 2);");
+	t = vc_scene_new();
+	assert_non_null(t);
+	n = 0;
+	for (int j = 0; j < 5; j++) {
+		const double nn[3] = { cos((72 * j + 36) * deg), sin((72 * j + 36) * deg), 0 };
+		assert_int_equal(vc_halfspace(t, nn, 1.5 * cos(36 * deg), &k[n++]), VC_OK);
+	}
+	k[n++] = box(t, -2, -2, 0, 2, 2, 2);
+	assert_int_equal(vc_object(t, meet(t, k, n), VC_NO_MATERIAL), VC_OK);
+	compare_built(m, t, 0, "pentagonal hole");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
+	static const struct { const char *text; int64_t quadrics; } th[] = {
+		{ "cylinder(h = 2, r1 = 1.5, r2 = 1.5, $fn = 0, $fa = 12, $fs = 2);", 1 },
+		{ "sphere(r = 1, $fn = 0, $fa = 12, $fs = 2);", 1 },
+		{ "cylinder(h = 1, r = 50, $fn = 0, $fa = 30, $fs = 2);", 1 },
+		{ "sphere(r = 1, $fn = 12, $fa = 12, $fs = 2);", 0 },
+		{ "sphere(r = 1, $fn = 13, $fa = 12, $fs = 2);", 1 },
+		{ "cylinder(h = 1, r = 1, $fn = 12.9, $fa = 12, $fs = 2);", 0 },
+	};
+	for (size_t i = 0; i < sizeof th / sizeof th[0]; i++) {
+		m = osc(th[i].text);
+		info_of(m, &in);
+		if (in.cylinders + in.spheres != th[i].quadrics)
+			fail_msg("%s: %lld quadrics", th[i].text,
+			         (long long)(in.cylinders + in.spheres));
+		vc_scene_destroy(m);
+	}
+	load_facets = VC_FACETS_EXACT;
+
 	/* the true quadrics, forced or above 12 sides; OpenSCAD's polygons,
 	 * forced */
 	load_facets = VC_FACETS_EXACT;
@@ -1832,6 +1869,41 @@ static void test_twist(void **state)
 	assert_near(h.t, 12, 1e-9);
 	csg_scratch_free(m, &w);
 	vc_scene_destroy(m);
+	/* OpenSCAD's count of slices: |twist| / 360 $fn, $fn not rounded
+	 * (4.5: 5 slices, not 4); one per 120 degrees at least; |twist| /
+	 * $fa without $fn */
+	static const struct { const char *a, *b; } same[] = {
+		{ "twist = 360, $fn = 4.5", "twist = 360, slices = 5" },
+		{ "twist = 360, $fn = 1", "twist = 360, slices = 3" },
+		{ "twist = 90, $fn = 0, $fa = 12, $fs = 2", "twist = 90, slices = 8" },
+	};
+	for (size_t i = 0; i < sizeof same / sizeof same[0]; i++) {
+		vc_info ia, ib;
+		for (int k = 0; k < 2; k++) {
+			char text[256];
+			snprintf(text, sizeof text, "linear_extrude(height = 8, %s) "
+			         "square(10, center = true);", k ? same[i].b : same[i].a);
+			m = osc(text);
+			info_of(m, k ? &ib : &ia);
+			vc_scene_destroy(m);
+		}
+		if (ia.primitives != ib.primitives || ia.csg_nodes != ib.csg_nodes)
+			fail_msg("%s: %lld primitives, %s: %lld", same[i].a,
+			         (long long)ia.primitives, same[i].b, (long long)ib.primitives);
+	}
+	m = osc("linear_extrude(height = 8, twist = 360, slices = 4) square(10, center = true);");
+	info_of(m, &in);
+	assert_int_equal(in.primitives, 4 * (1 + 8));
+	vc_scene_destroy(m);
+	/* twist.scad: sides that fold inwards (one near the axis, the L's
+	 * pocket, a hole's), against OpenSCAD's own mesh of it (twist.stl);
+	 * the slices' hulls alone differ in depth there */
+	m = load_beside("twist.csg", NULL, VC_OK, NULL);
+	vc_scene *t = load_beside("t.csg", "import(file = \"twist.stl\");", VC_OK,
+	                          NULL);
+	compare_rays_ids(m, t, 1e-5, 2, 0, "twist folds");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
 }
 
 int main(void)

@@ -43,14 +43,20 @@ static double special(const osc_parser *P, const osc_node *nd,
 	return def;
 }
 
+void osc_specials(const osc_parser *P, const osc_node *nd, double *fn,
+                  double *fa, double *fs)
+{
+	*fn = special(P, nd, "$fn", 0);
+	*fa = fmax(special(P, nd, "$fa", 12), 0.01);
+	*fs = fmax(special(P, nd, "$fs", 2), 0.01);
+}
+
 /* How many sides OpenSCAD gives a circle of radius r (at least 3, and
  * kept below a billion here). */
 int osc_fragments(const osc_parser *P, const osc_node *nd, double r)
 {
-	const double fn = special(P, nd, "$fn", 0);
-	const double fa = fmax(special(P, nd, "$fa", 12), 0.01);
-	const double fs = fmax(special(P, nd, "$fs", 2), 0.01);
-	double n;
+	double fn, fa, fs, n;
+	osc_specials(P, nd, &fn, &fa, &fs);
 	if (r < 0x1p-20 || !isfinite(fn))
 		return 3;
 	if (fn > 0)
@@ -80,7 +86,10 @@ void osc_circle_extremes(int n, double ext[4])
 /* The facets rule: OpenSCAD's polygon when the options say so, or by
  * default when $fn itself asks for at most VC_FACETS_POLYGON sides (a
  * hexagonal nut trap); the true circle otherwise, $fa and $fs being
- * OpenSCAD's speed settings rather than shapes. */
+ * OpenSCAD's speed settings rather than shapes.  The count alone cannot
+ * decide: OpenSCAD's defaults give every radius below 1.6 five sides,
+ * and a rounded box's 5-sided ball would be a polygon its user never
+ * asked for (and a minkowski sum of more than 200 vertices). */
 int osc_polygonal(const osc_parser *P, const osc_node *nd, double r, int *n)
 {
 	*n = osc_fragments(P, nd, r);

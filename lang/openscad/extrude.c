@@ -12,8 +12,8 @@
  * sides' half-planes, and its revolution the intersection of their
  * revolutions, each made finite inside the cylinder that bounds the
  * profile.  A scale that differs between x and y makes curved sides: it
- * is refused.  So does twist, which is approximated as OpenSCAD
- * approximates it, by slices: each the convex hull of its two ends.
+ * is refused.  A twist makes ruled surfaces, approximated as OpenSCAD
+ * approximates them, by slices (twist.c).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -71,13 +71,24 @@ vc_status osc_extrude_begin(osc_parser *P, int32_t ni, int *refused)
 		e.z1 = e.z0 + h;
 		e.f1 = scale[0];
 		e.twist = twist;
-		/* twist: the slices given, else as many as OpenSCAD's circle of
-		 * radius 10 has sides per turn (it counts them from the shape's
-		 * own radius) */
-		e.slices = v[4] >= 0 && slices >= 1 && slices < 1e4 ? (int)slices
-		         : (int)ceil(fabs(twist) / 360 * osc_fragments(P, nd, 10));
-		if (e.slices < 1)
-			e.slices = 1;
+		/* twist: the slices given, else OpenSCAD's count: at least one
+		 * per 120 degrees; |twist| / 360 $fn; or the fewer of |twist| /
+		 * $fa and the helix of the shape's farthest vertex over $fs,
+		 * which vecino does not measure before it builds the shape: it
+		 * takes |twist| / $fa, the fewer unless the shape stays within
+		 * 180 $fs / (pi $fa) of the axis (9.5 at OpenSCAD's defaults)
+		 * and the height is under |twist| $fs / $fa */
+		double fn, fa, fs, ns;
+		const double turn = fmin(fabs(twist), 1e6);
+		osc_specials(P, nd, &fn, &fa, &fs);
+		if (v[4] >= 0 && slices >= 1 && slices < 1e4)
+			ns = floor(slices);
+		else if (isfinite(fn) && fn > 0)
+			ns = ceil(turn / 360 * fmin(fn, 1e6));
+		else
+			ns = isfinite(fn) ? ceil(turn / fa) : 1;
+		ns = fmax(ns, ceil(turn / 120));
+		e.slices = ns < 1 ? 1 : ns > 1e4 ? 10000 : (int)ns;
 	} else {
 		if ((st = osc_bind(P, nd, &params_rotate, v)) != VC_OK
 		    || (st = osc_get_number(P, nd, "angle", v[0], &e.angle)) != VC_OK)
@@ -329,116 +340,13 @@ static vc_status revolve(osc_parser *P, const osc_node *nd, const double *pts,
 	return st;
 }
 
-/* The convex hull of the convex polygons A at za and B at zb (n points
- * each, counter-clockwise, x, y, z) into *out: its caps, and for each
- * side of either the plane through it and the vertex of the other that
- * lies farthest out along the side's normal (the plane through the side
- * that touches the other polygon), met in their box. */
-static vc_status hull_between(osc_parser *P, const osc_node *nd,
-                              const double *q, int n, vc_solid *out)
-{
-	vc_solid *kids = malloc((2 * (size_t)n + 3) * sizeof *kids);
-	if (!kids)
-		return osc_no_memory(P);
-	int nk = 0;
-	double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
-	double c[3] = { 0, 0, 0 };
-	for (int i = 0; i < 2 * n; i++)
-		for (int k = 0; k < 3; k++) {
-			lo[k] = fmin(lo[k], q[3 * i + k]), hi[k] = fmax(hi[k], q[3 * i + k]);
-			c[k] += q[3 * i + k] / (2 * n);
-		}
-	if (P->ext.ni >= 0)
-		for (int k = 0; k < 3; k++) {
-			P->tbox.lo[k] = fmin(P->tbox.lo[k], lo[k]);
-			P->tbox.hi[k] = fmax(P->tbox.hi[k], hi[k]);
-		}
-	vc_status st = osc_bound(P, nd, lo, hi, kids, &nk);  /* and the caps */
-	for (int side = 0; side < 2 && st == VC_OK; side++) {
-		const double *a = q + 3 * (size_t)(side * n), *b = q + 3 * (size_t)((1 - side) * n);
-		for (int i = 0; i < n && st == VC_OK; i++) {
-			const double *p0 = a + 3 * i, *p1 = a + 3 * ((i + 1) % n);
-			const double ex = p1[0] - p0[0], ey = p1[1] - p0[1];
-			if (ex == 0 && ey == 0)
-				continue;
-			int best = 0;
-			for (int j = 1; j < n; j++)
-				if (ey * b[3 * j] - ex * b[3 * j + 1] > ey * b[3 * best] - ex * b[3 * best + 1])
-					best = j;
-			const double *t = b + 3 * best;
-			double u[3] = { p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2] };
-			double w[3] = { t[0] - p0[0], t[1] - p0[1], t[2] - p0[2] };
-			double nn[3] = { u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
-			                 u[0] * w[1] - u[1] * w[0] };
-			const double len = sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
-			if (!(len > 0))
-				continue;
-			double d = (nn[0] * p0[0] + nn[1] * p0[1] + nn[2] * p0[2]) / len;
-			for (int k = 0; k < 3; k++)
-				nn[k] /= len;
-			if (nn[0] * c[0] + nn[1] * c[1] + nn[2] * c[2] > d) {  /* face out */
-				for (int k = 0; k < 3; k++)
-					nn[k] = -nn[k];
-				d = -d;
-			}
-			if ((st = vc_halfspace(P->scene, nn, d, &kids[nk])) != VC_OK)
-				st = osc_relay(P, st, nd);
-			nk++;
-		}
-	}
-	if (st == VC_OK && (st = vc_csg_n(P->scene, VC_INTERSECTION, kids, (size_t)nk,
-	                                  out)) != VC_OK)
-		st = osc_relay(P, st, nd);
-	free(kids);
-	return st;
-}
-
-/* A twisted extrusion, approximated as OpenSCAD approximates it, by
- * slices: each the convex hull of its bottom and top sections (the
- * polygon turned and scaled as at those heights), the slices joined. */
-static vc_status twisted(osc_parser *P, const osc_node *nd, const double *pts,
-                         int n, vc_solid *out)
-{
-	const osc_extrude *e = &P->ext;
-	const int ns = e->slices;
-	vc_solid *kids = malloc((size_t)ns * sizeof *kids);
-	double *q = malloc(6 * (size_t)n * sizeof *q);
-	vc_status st = kids && q ? VC_OK : osc_no_memory(P);
-	int nk = 0;
-	for (int k = 0; k < ns && st == VC_OK; k++) {
-		for (int end = 0; end < 2; end++) {
-			const double t = (double)(k + end) / ns;
-			const double a = -e->twist * t, f = e->f0 + (e->f1 - e->f0) * t;
-			const double c = osc_cos_deg(a), s = osc_sin_deg(a);
-			for (int i = 0; i < n; i++) {
-				double *r = q + 3 * ((size_t)end * (size_t)n + (size_t)i);
-				r[0] = f * (c * pts[2 * i] - s * pts[2 * i + 1]);
-				r[1] = f * (s * pts[2 * i] + c * pts[2 * i + 1]);
-				r[2] = e->z0 + (e->z1 - e->z0) * t;
-			}
-		}
-		vc_solid sl;
-		if ((st = hull_between(P, nd, q, n, &sl)) == VC_OK)
-			kids[nk++] = sl;
-	}
-	*out = NOTHING;
-	if (st == VC_OK && nk == 1)
-		*out = kids[0];
-	else if (st == VC_OK && nk > 1
-	         && (st = vc_csg_n(P->scene, VC_UNION, kids, (size_t)nk, out)) != VC_OK)
-		st = osc_relay(P, st, nd);
-	free(kids);
-	free(q);
-	return st;
-}
-
 vc_status osc_sweep_convex(osc_parser *P, const osc_node *nd,
-                           const double *pts, int n, vc_solid *out)
+                           const double *pts, int n, int sides, vc_solid *out)
 {
 	if (P->ext.kind == K_ROTATE_EXTRUDE)
 		return revolve(P, nd, pts, n, out);
 	if (P->ext.twist != 0)
-		return twisted(P, nd, pts, n, out);
+		return osc_twisted(P, nd, pts, n, sides, out);
 	return osc_prism(P, nd, pts, n, P->ext.z0, P->ext.z1, P->ext.f0,
 	                 P->ext.f1, out);
 }
@@ -475,7 +383,7 @@ vc_status osc_sweep_disc(osc_parser *P, const osc_node *nd, double r,
 				q[2 * i] = q[2 * j], q[2 * i + 1] = q[2 * j + 1];
 				q[2 * j] = x, q[2 * j + 1] = y;
 			}
-		st = twisted(P, nd, q, n, out);
+		st = osc_twisted(P, nd, q, n, 0, out);
 		free(q);
 		return st;
 	}

@@ -332,6 +332,9 @@ double osc_sin_deg(double a);
 double osc_cos_deg(double a);
 /* How many sides OpenSCAD gives a circle of radius r on node nd. */
 int osc_fragments(const osc_parser *P, const osc_node *nd, double r);
+/* $fn, $fa and $fs on the node as osc_fragments() takes them. */
+void osc_specials(const osc_parser *P, const osc_node *nd, double *fn,
+                  double *fa, double *fs);
 /* { min cos, max cos, min sin, max sin } over the n vertices of
  * OpenSCAD's circle. */
 void osc_circle_extremes(int n, double ext[4]);
@@ -390,9 +393,18 @@ vc_status osc_build_flat(osc_parser *P, int32_t ni);
 vc_status osc_extrude_begin(osc_parser *P, int32_t ni, int *refused);
 vc_status osc_extrude_end(osc_parser *P, int32_t ni);
 /* The solid the extrusion makes of the convex polygon pts (n x, y
- * pairs in its frame, counter-clockwise). */
+ * pairs in its frame, counter-clockwise).  sides says how OpenSCAD's
+ * outline runs along the polygon's sides, which a twist needs to split
+ * them as OpenSCAD does: OSC_SIDES_TAKEN when the polygon is taken away
+ * from the region (its sides run clockwise in the outline), plus
+ * OSC_SIDES_HOLE when they belong to a hole's outline. */
+#define OSC_SIDES_TAKEN 1
+#define OSC_SIDES_HOLE 2
 vc_status osc_sweep_convex(osc_parser *P, const osc_node *nd,
-                           const double *pts, int n, vc_solid *out);
+                           const double *pts, int n, int sides, vc_solid *out);
+/* ... twisted (P->ext.twist != 0), in P->ext.slices slices (twist.c). */
+vc_status osc_twisted(osc_parser *P, const osc_node *nd, const double *pts,
+                      int n, int sides, vc_solid *out);
 /* ... and of the disc of radius r carried by the 2D map m (x' = m0 x +
  * m1 y + m2, y' = m3 x + m4 y + m5): linear extrusions only. */
 vc_status osc_sweep_disc(osc_parser *P, const osc_node *nd, double r,

@@ -414,7 +414,7 @@ static vc_status sweep(osc_parser *P, const osc_node *nd, double *q, int n,
 			q[2 * j] = x, q[2 * j + 1] = y;
 		}
 	vc_solid s;
-	vc_status st = osc_sweep_convex(P, nd, q, n, &s);
+	vc_status st = osc_sweep_convex(P, nd, q, n, 0, &s);
 	return st != VC_OK || s == NOTHING ? st : add(P, k, s);
 }
 

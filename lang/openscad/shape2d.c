@@ -174,9 +174,10 @@ static vc_status add_piece(osc_parser *P, size_t off, int32_t n, int32_t parent)
 /* The region of the simple counter-clockwise polygon of n points at
  * P->pt + 2 off into *out (NOTHING when it has no area): its convex hull
  * difference tree, grown breadth first on P->piece (a node's pockets
- * side by side), then built from the leaves up. */
+ * side by side), then built from the leaves up.  hole: the polygon is a
+ * hole of the region (for the sides of a twist). */
 static vc_status path_solid(osc_parser *P, const osc_node *nd, size_t off,
-                            int32_t n, vc_solid *out)
+                            int32_t n, int hole, vc_solid *out)
 {
 	const size_t base = P->npiece;
 	vc_status st = add_piece(P, off, n, -1);
@@ -240,8 +241,14 @@ static vc_status path_solid(osc_parser *P, const osc_node *nd, size_t off,
 		osc_piece *pc = &P->piece[q];
 		if (pc->hn < 3)
 			continue;
+		/* a pocket at an odd depth is taken away from the region */
+		int depth = 0;
+		for (int32_t up = pc->parent; up >= 0; up = P->piece[up].parent)
+			depth++;
+		const int sides = (hole ? OSC_SIDES_HOLE : 0)
+		                | ((depth + hole) % 2 ? OSC_SIDES_TAKEN : 0);
 		vc_solid s;
-		st = osc_sweep_convex(P, nd, P->pt + 2 * pc->hoff, pc->hn, &s);
+		st = osc_sweep_convex(P, nd, P->pt + 2 * pc->hoff, pc->hn, sides, &s);
 		if (st != VC_OK)
 			break;
 		size_t nk = 1;
@@ -318,7 +325,7 @@ static vc_status region_solid(osc_parser *P, const osc_node *nd, path *pa,
 				pa[i].depth++;
 	}
 	for (int32_t i = 0; i < npath && st == VC_OK; i++)
-		st = path_solid(P, nd, pa[i].off, pa[i].n, &pa[i].solid);
+		st = path_solid(P, nd, pa[i].off, pa[i].n, pa[i].depth % 2, &pa[i].solid);
 	vc_solid *kids = malloc(((size_t)npath + 1) * sizeof *kids);
 	vc_solid *outer = malloc(((size_t)npath + 1) * sizeof *outer);
 	size_t nouter = 0;
@@ -391,7 +398,7 @@ static vc_status convex_result(osc_parser *P, const osc_node *nd, size_t off,
 	vc_solid s = NOTHING;
 	vc_status st = VC_OK;
 	if (!P->ghost && close_path(P, &pa))
-		st = osc_sweep_convex(P, nd, P->pt + 2 * off, pa.n, &s);
+		st = osc_sweep_convex(P, nd, P->pt + 2 * off, pa.n, 0, &s);
 	P->npt = off;
 	if (st == VC_OK)
 		shape_result(P, s, lo, hi);
