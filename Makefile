@@ -38,9 +38,9 @@ PNG_CFLAGS := $(shell pkg-config --cflags libpng 2>/dev/null)
 PNG_LIBS   := $(shell pkg-config --libs libpng 2>/dev/null || echo -lpng16)
 ZLIB_LIBS  := $(shell pkg-config --libs zlib libdeflate 2>/dev/null || echo -lz -ldeflate)
 CMOCKA_LIBS := $(shell pkg-config --libs cmocka 2>/dev/null || echo -lcmocka)
-# text() of OpenSCAD models: glyph outlines (lang/openscad/text.c)
-FONT_CFLAGS := $(shell pkg-config --cflags freetype2 fontconfig 2>/dev/null || echo -I/usr/include/freetype2)
-FONT_LIBS   := $(shell pkg-config --libs freetype2 fontconfig 2>/dev/null || echo -lfreetype -lfontconfig)
+# text() of OpenSCAD models: glyph outlines and shaping (lang/openscad/text.c)
+FONT_CFLAGS := $(shell pkg-config --cflags freetype2 fontconfig harfbuzz 2>/dev/null || echo -I/usr/include/freetype2 -I/usr/include/harfbuzz)
+FONT_LIBS   := $(shell pkg-config --libs freetype2 fontconfig harfbuzz 2>/dev/null || echo -lfreetype -lfontconfig -lharfbuzz)
 
 CPPFLAGS += -D_POSIX_C_SOURCE=200809L -Iinclude -Isrc
 CFLAGS  += $(WARN) $(OPT) -fopenmp -fPIC -fvisibility=hidden $(SANFLAGS) \

@@ -1772,24 +1772,22 @@ static void test_surface(void **state)
 }
 
 /* text.scad: text() of DejaVu Sans, regular and bold, with curves
- * (16 fragments: 3 pieces a curve), holes (e, o, 8, B), alignments and
- * spacing, against OpenSCAD's own polygons of the same text (text.dxf,
- * its DXF export of text2d.scad), extruded alike.  OpenSCAD hints the
- * outline and vecino does not (text.c): points differ by up to 0.03 of
- * the size 8 or 10, hence the depth tolerance; a few silhouette rays
- * may differ. */
+ * (16 fragments: 3 pieces a curve), holes (e, o, 8, B), alignments,
+ * spacing, kerning and a ligature, against OpenSCAD's own polygons of
+ * the same text (text.dxf, its DXF export of text2d.scad), extruded
+ * alike: the same points to the DXF's 6 digits. */
 static void test_text(void **state)
 {
 	(void)state;
 	vc_scene *m = load_beside("text.csg", NULL, VC_OK, NULL);
 	vc_scene *t = load_beside("t.csg", "linear_extrude(height = 2) "
 	                          "import(file = \"text.dxf\");", VC_OK, NULL);
-	compare_rays_ids(m, t, 5e-4, 8, 0, "text");
+	compare_rays_ids(m, t, 1e-6, 0, 0, "text");
 	vc_info a, b;
 	info_of(m, &a);
 	info_of(t, &b);
 	for (int i = 0; i < 3; i++)  /* the same frame, to the DXF's digits */
-		assert_true(fabs(a.target[i] - b.target[i]) < 0.03);
+		assert_true(fabs(a.target[i] - b.target[i]) < 1e-4);
 	vc_scene_destroy(m);
 	vc_scene_destroy(t);
 	/* no glyphs, no solid; a vertical direction is refused */

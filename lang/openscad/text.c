@@ -1,24 +1,20 @@
 /*
- * text.c - text(): the glyph outlines of a font, polygonized as
- * OpenSCAD 2021.01 polygonizes them, as 2D shapes (each glyph filled
- * even-odd, the glyphs united) that the extrusions sweep like any
- * polygon.  The font is found by fontconfig from OpenSCAD's font name
- * ("Liberation Sans" when empty, "Name:style=Bold") and read by
- * FreeType.
+ * text.c - text(): the glyph outlines of a font, shaped and polygonized
+ * as OpenSCAD 2021.01 shapes and polygonizes them, as 2D shapes (each
+ * glyph filled even-odd, the glyphs united) that the extrusions sweep
+ * like any polygon.  The font is found by fontconfig from OpenSCAD's
+ * font name ("Liberation Sans" when empty, "Name:style=Bold"), read by
+ * FreeType and shaped by HarfBuzz (kerning, ligatures, marks,
+ * right-to-left order), the three libraries OpenSCAD itself uses.
  *
  * OpenSCAD's measures (facts of its FreetypeRenderer, checked against
- * its DXF export): the font is set to 1000 size points (26.6) at 100
- * dpi, and the outline FreeType loads at that size is divided by 1000.
- * Advances (unhinted, as HarfBuzz takes them from FreeType) and the
- * grid-fitted boxes of the hinted glyphs that align the text are
- * divided by 64 and 16 instead, 1024.  OpenSCAD loads the outline
- * hinted; at that size the hinting moves a point by less than 1/300 of
- * the size, and its DXF export of DejaVu Sans lies between the hinted
- * and the unhinted outline, nearer the unhinted one, which is taken.  Each curve of the outline is cut into
- * max(floor(n / 8 + 1), 2) straight pieces at equal steps of its
- * parameter, n the fragments of a circle of radius size.  Kerning and
- * shaping beyond one glyph per character are HarfBuzz's and are not
- * done here; vertical directions are refused.
+ * its DXF export): the font is set to 1e5 (26.6) at 100 dpi; the
+ * outline FreeType loads at that size, hinted, is divided by 1e5, and
+ * HarfBuzz's advances and offsets and the grid-fitted boxes of the
+ * glyphs that align the text by 1.024e5 instead, all times the size.
+ * Each curve of the outline is cut into max(floor(n / 8 + 1), 2)
+ * straight pieces at equal steps of its parameter, n the fragments of a
+ * circle of radius size.  Vertical directions are refused.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -27,8 +23,9 @@
 #include <ft2build.h>
 #include FT_FREETYPE_H
 #include FT_OUTLINE_H
-#include FT_ADVANCES_H
 #include <fontconfig/fontconfig.h>
+#include <hb.h>
+#include <hb-ft.h>
 
 #include "osc.h"
 
@@ -273,76 +270,77 @@ static vc_status string_arg(osc_parser *P, const osc_node *nd, int32_t vi,
 	return VC_OK;
 }
 
-/* The glyphs of the text laid out along x, each its loops in o. */
+/* OpenSCAD's scale: the font set to 1e5 (26.6) at 100 dpi, outlines
+ * divided by 1e5 and HarfBuzz's positions and the grid-fitted boxes by
+ * 1.024e5, times the size. */
+#define TEXT_SCALE 1e5
+#define TEXT_UNSCALE 1.024e5
+
+/* The glyphs of the text laid out as HarfBuzz shapes it (kerning,
+ * ligatures, marks, right-to-left order), each its loops in o. */
 static vc_status lay_out(osc_parser *P, const osc_node *nd, FT_Face face,
                          const char *text, size_t len, double size,
-                         double spacing, const char *halign,
-                         const char *valign, int rtl, outline *o)
+                         double spacing, const char *const prop[3],
+                         const char *halign, const char *valign, outline *o)
 {
-	long *cp = malloc((len + 1) * sizeof *cp);
-	size_t ncp = 0;
-	if (!cp)
-		return osc_no_memory(P);
-	for (size_t i = 0; i < len; ) {
-		const long c = utf8_next((const unsigned char *)text, len, &i);
-		if (c < 0) {
-			free(cp);
+	for (size_t i = 0; i < len; )
+		if (utf8_next((const unsigned char *)text, len, &i) < 0) {
 			osc_warn(P, nd->line, nd->col, "text: not UTF-8, left out");
 			return VC_OK;
 		}
-		cp[ncp++] = c;
-	}
-	if (rtl)  /* HarfBuzz lays right-to-left text out in visual order */
-		for (size_t a = 0, b = ncp ? ncp - 1 : 0; a < b; a++, b--) {
-			const long t = cp[a];
-			cp[a] = cp[b], cp[b] = t;
-		}
-	/* the first pass measures, at OpenSCAD's size: the advances (in 26.6,
-	 * unhinted, as HarfBuzz takes them from FreeType) and the box of the
-	 * hinted outline, grid-fitted */
+	if (FT_Set_Char_Size(face, 0, (FT_F26Dot6)TEXT_SCALE, 100, 100) != 0)
+		return osc_error(P, VC_ERR_RANGE, nd->line, nd->col,
+		                 "text: FreeType cannot take size %g", size);
+	/* OpenSCAD shapes the text up to its first NUL */
+	const size_t n = strnlen(text, len);
+	hb_font_t *hf = hb_ft_font_create(face, NULL);
+	hb_buffer_t *buf = hb_buffer_create();
+	hb_buffer_set_direction(buf, hb_direction_from_string(prop[0], -1));
+	hb_buffer_set_script(buf, hb_script_from_string(prop[1], -1));
+	hb_buffer_set_language(buf, hb_language_from_string(prop[2], -1));
+	hb_buffer_add_utf8(buf, text, (int)n, 0, (int)n);
+	hb_shape(hf, buf, NULL, 0);
+	unsigned ng = 0;
+	const hb_glyph_info_t *info = hb_buffer_get_glyph_infos(buf, &ng);
+	const hb_glyph_position_t *pos = hb_buffer_get_glyph_positions(buf, &ng);
+	vc_status st = VC_OK;
+	if (!hb_buffer_allocation_successful(buf) || (ng > 0 && (!info || !pos)))
+		st = osc_no_memory(P);
+	/* the first pass measures: the advances and the box of the hinted
+	 * outline, grid-fitted */
 	double width = 0, ascend = 0, descend = 0;
-	double *adv = malloc((ncp + 1) * sizeof *adv);
-	if (!adv || FT_Set_Char_Size(face, 0, (FT_F26Dot6)(size * 1000), 100, 100) != 0) {
-		free(cp);
-		free(adv);
-		return adv ? osc_error(P, VC_ERR_RANGE, nd->line, nd->col,
-		                       "text: FreeType cannot take size %g", size)
-		           : osc_no_memory(P);
-	}
-	for (size_t i = 0; i < ncp; i++) {
-		const FT_UInt g = FT_Get_Char_Index(face, (FT_ULong)cp[i]);
-		FT_Fixed a16 = 0;
-		adv[i] = 0;
-		if (FT_Get_Advance(face, g, FT_LOAD_NO_HINTING, &a16) == 0)
-			adv[i] = (double)((a16 + 512) >> 10) / 1024 * spacing;
-		width += adv[i];
-		if (FT_Load_Glyph(face, g, FT_LOAD_DEFAULT) != 0
+	for (unsigned i = 0; i < ng && st == VC_OK; i++) {
+		width += pos[i].x_advance / TEXT_UNSCALE * size * spacing;
+		if (FT_Load_Glyph(face, info[i].codepoint, FT_LOAD_DEFAULT) != 0
 		    || face->glyph->format != FT_GLYPH_FORMAT_OUTLINE)
 			continue;
 		FT_BBox b;
 		FT_Outline_Get_CBox(&face->glyph->outline, &b);
-		ascend = fmax(ascend, (double)((b.yMax + 63) & -64) / 1024);
-		descend = fmax(descend, -(double)(b.yMin & -64) / 1024);
+		ascend = fmax(ascend, (double)((b.yMax + 63) & -64) / TEXT_UNSCALE * size);
+		descend = fmax(descend, -(double)(b.yMin & -64) / TEXT_UNSCALE * size);
 	}
 	double x = strcmp(halign, "right") == 0 ? -width
 	         : strcmp(halign, "center") == 0 ? -width / 2 : 0;
-	const double y = strcmp(valign, "top") == 0 ? -ascend
-	               : strcmp(valign, "center") == 0 ? descend / 2 - ascend / 2
-	               : strcmp(valign, "bottom") == 0 ? descend : 0;
+	double y = strcmp(valign, "top") == 0 ? -ascend
+	         : strcmp(valign, "center") == 0 ? descend / 2 - ascend / 2
+	         : strcmp(valign, "bottom") == 0 ? descend : 0;
 	FT_Outline_Funcs fn = { move_to, line_to, conic_to, cubic_to, 0, 0 };
-	o->k = 1.0 / 1000;  /* the outline's 26.6 units to the model */
-	for (size_t i = 0; i < ncp && !o->nomem && !o->big; i++) {
-		if (FT_Load_Glyph(face, FT_Get_Char_Index(face, (FT_ULong)cp[i]),
-		                  FT_LOAD_NO_HINTING) != 0
-		    || face->glyph->format != FT_GLYPH_FORMAT_OUTLINE)
-			continue;
-		o->ox = x, o->oy = y;
-		o->glyph = (int32_t)i;
-		FT_Outline_Decompose(&face->glyph->outline, &fn, o);
-		x += adv[i];
+	o->k = size / TEXT_SCALE;  /* the outline's 26.6 units to the model */
+	for (unsigned i = 0; i < ng && st == VC_OK && !o->nomem && !o->big; i++) {
+		const double u = size / TEXT_UNSCALE;
+		if (FT_Load_Glyph(face, info[i].codepoint, FT_LOAD_DEFAULT) == 0
+		    && face->glyph->format == FT_GLYPH_FORMAT_OUTLINE) {
+			o->ox = x + pos[i].x_offset * u, o->oy = y + pos[i].y_offset * u;
+			o->glyph = (int32_t)i;
+			FT_Outline_Decompose(&face->glyph->outline, &fn, o);
+		}
+		x += pos[i].x_advance * u * spacing;
+		y += pos[i].y_advance * u * spacing;
 	}
-	free(cp);
-	free(adv);
+	hb_buffer_destroy(buf);
+	hb_font_destroy(hf);
+	if (st != VC_OK)
+		return st;
 	if (o->big)
 		return osc_error(P, VC_ERR_LIMIT, nd->line, nd->col, "text: more than "
 		                 "%d points (each curve in %d pieces)", OSC_MAXTEXT, o->segments);
@@ -366,15 +364,16 @@ vc_status osc_build_text(osc_parser *P, int32_t ni)
 	if (!(size > 0 && size < 1e12) || !(fabs(spacing) < 1e12))
 		return osc_error(P, VC_ERR_RANGE, nd->line, nd->col,
 		                 "text: size must be > 0 and spacing finite");
-	char *s[5] = { NULL, NULL, NULL, NULL, NULL };
-	size_t len[5];
-	static const int which[5] = { 0, 2, 3, 6, 7 };
-	static const char *const what[5] = {
+	char *s[7] = { NULL, NULL, NULL, NULL, NULL, NULL, NULL };
+	size_t len[7];
+	static const int which[7] = { 0, 2, 3, 6, 7, 4, 5 };
+	static const char *const what[7] = {
 		"'text' must be a string", "'font' must be a string",
 		"'direction' must be a string", "'halign' must be a string",
-		"'valign' must be a string"
+		"'valign' must be a string", "'language' must be a string",
+		"'script' must be a string"
 	};
-	for (int i = 0; i < 5 && st == VC_OK; i++)
+	for (int i = 0; i < 7 && st == VC_OK; i++)
 		st = string_arg(P, nd, v[which[i]], what[i], &s[i], &len[i]);
 	const char *dir = s[2] ? s[2] : "";
 	if (st == VC_OK && strcmp(dir, "") != 0 && strcmp(dir, "ltr") != 0
@@ -401,9 +400,12 @@ vc_status osc_build_text(osc_parser *P, int32_t ni)
 	memset(&o, 0, sizeof o);
 	const int n = osc_fragments(P, nd, size);
 	o.segments = (int)fmin(fmax(floor(n / 8.0 + 1), 2), OSC_MAXTEXT);
+	/* OpenSCAD's defaults: left to right, Latin, English */
+	const char *prop[3] = { *dir ? dir : "ltr", s[6] && *s[6] ? s[6] : "Latn",
+	                        s[5] && *s[5] ? s[5] : "en" };
 	if (st == VC_OK && face)
-		st = lay_out(P, nd, face, s[0], len[0], size, spacing, s[3], s[4],
-		             strcmp(dir, "rtl") == 0, &o);
+		st = lay_out(P, nd, face, s[0], len[0], size, spacing, prop, s[3],
+		             s[4], &o);
 	if (st == VC_OK && o.nloop > 0) {
 		double lo[2] = { HUGE_VAL, HUGE_VAL }, hi[2] = { -HUGE_VAL, -HUGE_VAL };
 		for (size_t i = 0; i < o.n; i++)
@@ -415,7 +417,7 @@ vc_status osc_build_text(osc_parser *P, int32_t ni)
 	free(o.count);
 	free(o.group);
 done:
-	for (int i = 0; i < 5; i++)
+	for (int i = 0; i < 7; i++)
 		free(s[i]);
 	return st;
 }
