@@ -75,6 +75,7 @@ typedef struct onepx {
 	int32_t id;
 	uint8_t side, valid, proved;
 	uint8_t traced;      /* a ring pixel's ray is traced when needed */
+	uint8_t encoded;     /* srgb holds rgb encoded (when needed) */
 	uint32_t lit;
 	uint64_t sec;
 	proof pf;
@@ -239,6 +240,7 @@ typedef struct pass {
 	const node *tn;        /* the tree the current pixel's rays walk */
 	const int32_t *to;
 	int32_t tnn;
+	int alone_tried, alone_ok; /* the current sub-tile's pixel proofs */
 } pass;
 
 static onepx *region(const pass *ps, int x, int y)
@@ -564,14 +566,25 @@ static void one_colour(const pass *ps, const onepx *p, float one[4])
 	one[3] = clear ? 0 : 1;
 }
 
-static const onepx *region_traced(pass *ps, int x, int y);
+static onepx *region_traced(pass *ps, int x, int y);
+
+/* p's colour sRGB-encoded, for the contrast test, the first time it is
+ * asked for (most pixels never are). */
+static const float *encoded(onepx *p)
+{
+	if (!p->encoded)
+		for (int c = 0; c < 3; c++)
+			p->srgb[c] = srgb(p->rgb[c]);
+	p->encoded = 1;
+	return p->srgb;
+}
 
 /* Whether region pixel (x, y) keeps its one ray: proved, and like its
  * neighbours on the same surface.  Proved background is all background,
  * whatever its neighbours. */
 static bool keeps(pass *ps, int x, int y)
 {
-	const onepx *p = region(ps, x, y);
+	onepx *p = region(ps, x, y);
 	if (ps->a->p.uniform || !p->proved)
 		return false;
 	if (p->id < 0)
@@ -582,11 +595,11 @@ static bool keeps(pass *ps, int x, int y)
 			if ((!dx && !dy) || nx < -1 || ny < -1 || nx > ps->w ||
 			    ny > ps->h)
 				continue;
-			const onepx *q = region_traced(ps, nx, ny);
+			onepx *q = region_traced(ps, nx, ny);
 			if (!q->valid || q->id != p->id || q->side != p->side)
 				continue;
 			if (q->lit != p->lit || q->sec != p->sec ||
-			    contrast(q->srgb, p->srgb, ps->a->p.threshold))
+			    contrast(encoded(q), encoded(p), ps->a->p.threshold))
 				return false;
 		}
 	return true;
@@ -642,17 +655,27 @@ static bool prove_pixels(pass *ps, int x0, int y0, int x1, int y1)
 
 /* A pixel's own proof, on its own ray's surface: where an edge crosses
  * the pixel it fails, beside one it is what spares the pixel its
- * samples. */
+ * samples.  Where the proofs keep failing (faces the certificate cannot
+ * follow), a sub-tile stops paying for them after ALONE_TRIAL tries with
+ * fewer than one in ALONE_RATIO proved: a choice of work, never of
+ * result, since an unproved pixel takes all its samples. */
+#define ALONE_TRIAL 16
+#define ALONE_RATIO 4
 static void prove_alone(pass *ps, int x, int y)
 {
-	if (!region(ps, x, y)->proved && !ps->a->p.uniform)
-		prove_pixels(ps, x, y, x, y);
+	if (region(ps, x, y)->proved || ps->a->p.uniform)
+		return;
+	if (ps->alone_tried >= ALONE_TRIAL &&
+	    ps->alone_ok * ALONE_RATIO < ps->alone_tried)
+		return;
+	ps->alone_tried++;
+	ps->alone_ok += prove_pixels(ps, x, y, x, y);
 }
 
 /* A ring pixel's ray, traced the first time it is asked for (on the
  * ring-wide tree): beside proved background and unproved pixels nobody
  * asks. */
-static const onepx *region_traced(pass *ps, int x, int y)
+static onepx *region_traced(pass *ps, int x, int y)
 {
 	onepx *p = region(ps, x, y);
 	if (!p->valid || p->traced)
@@ -675,8 +698,6 @@ static const onepx *region_traced(pass *ps, int x, int y)
 		p->lit = 0;
 		p->sec = 0;
 	}
-	for (int c = 0; c < 3; c++)
-		p->srgb[c] = srgb(p->rgb[c]);
 	p->traced = 1;
 	ps->tn = tn;
 	ps->to = to;
@@ -717,8 +738,6 @@ static void gather(pass *ps)
 				p->lit = wk->lit[li];
 				p->sec = wk->sec ? wk->sec[li] : 0;
 			}
-			for (int c = 0; c < 3; c++)
-				p->srgb[c] = srgb(p->rgb[c]);
 		}
 }
 
@@ -770,6 +789,7 @@ static void tile_pixels(pass *ps)
 			const node *sn = ps->tn;
 			const int32_t *so = ps->to;
 			int32_t snn = ps->tnn;
+			ps->alone_tried = ps->alone_ok = 0;
 			if (!a->p.uniform)
 				prove_pixels(ps, sx, sy, ex, ey);
 			for (int by = sy; by <= ey; by += BLOCK)
@@ -796,6 +816,7 @@ static void ring_pixels(pass *ps)
 	ps->tn = ps->a->ttree.nodes;
 	ps->to = ps->a->ttree.orig;
 	ps->tnn = ps->a->ttree.n;
+	ps->alone_tried = ps->alone_ok = 0;
 	for (int y = -1; y <= ps->h; y++)
 		for (int x = -1; x <= ps->w; x++) {
 			bool inside = x >= 0 && y >= 0 && x < ps->w && y < ps->h;
@@ -823,7 +844,7 @@ void aa_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
 	struct aa_scratch *a = wk->aa;
 	if (!a)
 		return;
-	pass ps = { job, wk, a, x0, y0, w, h, w + 2, NULL, NULL, 0 };
+	pass ps = { job, wk, a, x0, y0, w, h, w + 2, NULL, NULL, 0, 0, 0 };
 	/* the tree of every ray of the tile's pixels and of its ring */
 	prune_rect r = { x0 - 1.5, y0 - 1.5, x0 + w + 0.5, y0 + h + 0.5 };
 	prune_tree(job->prune, job->s->nodes, NULL, job->s->nnodes, &r,
