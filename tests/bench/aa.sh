@@ -54,7 +54,7 @@ vecino_run() {
 	done
 	vt=$(sed -n 's/.*"seconds":\([0-9.]*\),.*/\1/p' "$tmp/$name.json")
 	rays=$(sed -n 's/.*"rays":\([0-9]*\),.*/\1/p' "$tmp/$name.json")
-	vr=$(echo "scale=3; $rays / ($w * $h)" | bc)
+	vr=$(awk -v r="$rays" -v n="$((w * h))" 'BEGIN { printf "%.3f", r / n }')
 }
 
 # povray_run NAME POV ARGS...: the same for POV-Ray; sets pt and pr
@@ -120,7 +120,7 @@ done
 	echo
 	echo "| object | renderer | setting | rays/pixel | seconds | RMSE | max |"
 	echo "|---|---|---|---:|---:|---:|---:|"
-	tail -n +2 "$csv" | tr ',' '|' | sed 's/^/| /; s/$/ |/'
+	tail -n +2 "$csv" | sed 's/,/ | /g; s/^/| /; s/$/ |/'
 } > "$out/aa.md"
 
 if command -v gnuplot >/dev/null; then

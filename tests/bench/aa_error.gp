@@ -13,9 +13,9 @@ set grid
 set key top right
 set ylabel 'RMSE, 8-bit sRGB'
 set xlabel 'primary rays a pixel'
-plot datafile using ($2 eq 'vecino1' || $2 eq 'vecino2' || $2 eq 'vecino4' || $2 eq 'vecino8' ? $3 : 1/0):5 with points pt 7 ps 1.2 title 'vecino --aa 1/2/4/8', \
-     datafile using ($2 eq 'povraynone' || $2 eq 'povray1' || $2 eq 'povray2' ? $3 : 1/0):5 with points pt 5 ps 1.2 title 'POV-Ray -A, +AM1, +AM2'
+plot datafile using (strcol(2) eq 'vecino1' || strcol(2) eq 'vecino2' || strcol(2) eq 'vecino4' || strcol(2) eq 'vecino8' ? $3 : 1/0):5 with points pt 7 ps 1.2 title 'vecino --aa 1/2/4/8', \
+     datafile using (strcol(2) eq 'povraynone' || strcol(2) eq 'povray1' || strcol(2) eq 'povray2' ? $3 : 1/0):5 with points pt 5 ps 1.2 title 'POV-Ray -A, +AM1, +AM2'
 set xlabel 'render seconds'
-plot datafile using ($2 eq 'vecino1' || $2 eq 'vecino2' || $2 eq 'vecino4' || $2 eq 'vecino8' ? $4 : 1/0):5 with points pt 7 ps 1.2 title 'vecino --aa 1/2/4/8', \
-     datafile using ($2 eq 'povraynone' || $2 eq 'povray1' || $2 eq 'povray2' ? $4 : 1/0):5 with points pt 5 ps 1.2 title 'POV-Ray -A, +AM1, +AM2'
+plot datafile using (strcol(2) eq 'vecino1' || strcol(2) eq 'vecino2' || strcol(2) eq 'vecino4' || strcol(2) eq 'vecino8' ? $4 : 1/0):5 with points pt 7 ps 1.2 title 'vecino --aa 1/2/4/8', \
+     datafile using (strcol(2) eq 'povraynone' || strcol(2) eq 'povray1' || strcol(2) eq 'povray2' ? $4 : 1/0):5 with points pt 5 ps 1.2 title 'POV-Ray -A, +AM1, +AM2'
 unset multiplot
