@@ -43,12 +43,12 @@ errors() {
 	echo "$(echo "$r * 255" | bc -l | xargs printf '%.3f') $(echo "$m * 255" | bc -l | xargs printf '%.0f')"
 }
 
-# vecino_run NAME ARGS...: renders twice, keeps the second; sets vt
-# (render seconds) and vr (primary rays a pixel)
+# vecino_run NAME ARGS...: renders $runs times (2), keeps the last;
+# sets vt (render seconds) and vr (primary rays a pixel)
 vecino_run() {
 	name=$1
 	shift
-	for i in 1 2; do
+	for i in $(seq "$runs"); do
 		"$vecino" -q --threads "$threads" -W "$w" -H "$h" --stats=json "$@" \
 			-o "$tmp/$name.png" 2> "$tmp/$name.json"
 	done
@@ -73,6 +73,7 @@ povray_run() {
 	pr=$(echo "$px" | awk -v n="$((w * h))" '{ printf "%.3f", ($1 + $2) / n }')
 }
 
+runs=2
 csv="$out/aa.csv"
 dat="$out/aa.dat"
 echo "object,renderer,setting,rays_per_pixel,seconds,rmse,max" > "$csv"
@@ -80,7 +81,10 @@ echo "object,renderer,setting,rays_per_pixel,seconds,rmse,max" > "$csv"
 for o in $objects; do
 	scn=$(scene_of "$o")
 	pov=tests/bench/povray/$o.pov
+	# the reference is not timed against anything: one run
+	runs=1
 	vecino_run ref "$scn" --aa 16 --aa-uniform
+	runs=2
 	echo "$o,vecino,reference 16x16 uniform,$vr,$vt,0,0" >> "$csv"
 	for n in 1 2 4 8; do
 		vecino_run "v$n" "$scn" --aa "$n"
