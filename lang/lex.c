@@ -53,11 +53,19 @@ static int word_kind(const char *text, size_t len)
 	int lo = 0, hi = NRESERVED - 1;
 	while (lo <= hi) {
 		int mid = (lo + hi) / 2;
+		/* the order of memcmp, the shorter first on a tie, compared
+		 * here: strlen and memcmp were calls for every word */
 		const char *w = reserved[mid];
-		size_t wlen = strlen(w);
-		int c = memcmp(text, w, len < wlen ? len : wlen);
-		if (c == 0)
-			c = len < wlen ? -1 : len > wlen;
+		size_t i = 0;
+		while (i < len && w[i] != '\0' && text[i] == w[i])
+			i++;
+		int c;
+		if (i == len)
+			c = w[i] != '\0' ? -1 : 0;
+		else if (w[i] == '\0')
+			c = 1;
+		else
+			c = (unsigned char)text[i] < (unsigned char)w[i] ? -1 : 1;
 		if (c == 0)
 			return LEX_FIRST_RESERVED + mid;
 		if (c < 0)

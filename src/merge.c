@@ -677,19 +677,22 @@ static int32_t key_cells(const key *k, int kind, const double h[2],
 			lo[c] = (int64_t)floor((k->v[var][c] - k->rho[c]) / hc + 0.5);
 			hi[c] = (int64_t)floor((k->v[var][c] + k->rho[c]) / hc + 0.5);
 		}
+		/* the corners that differ from the first only where the box
+		 * spans two cells, in order: mostly the first alone */
+		int split = 0;
+		for (int c = 0; c < KEY_DIMS; c++)
+			split |= (hi[c] != lo[c]) << c;
 		for (int corner = 0; corner < 1 << KEY_DIMS; corner++) {
+			if (corner & ~split)
+				continue;
 			uint64_t hs = 0x84222325cbf29ce4u ^ (uint64_t)kind;
-			bool ok = true;
 			for (int c = 0; c < KEY_DIMS; c++) {
 				int64_t v = (corner >> c & 1) ? hi[c] : lo[c];
-				ok &= !(corner >> c & 1) || hi[c] != lo[c];
 				hs = (hs ^ (uint64_t)v) * 0x100000001b3u;
 				hs ^= hs >> 29;
 			}
-			if (ok) {
-				e[n].h = hs;
-				e[n++].item = item;
-			}
+			e[n].h = hs;
+			e[n++].item = item;
 		}
 	}
 	return n;

@@ -77,22 +77,32 @@ static int32_t level_of(const sphere_env *e, double tol)
 static cellkey cell_of(const double p[3], int32_t level)
 {
 	cellkey k;
-	k.ix = (int64_t)floor(ldexp(p[0], -level));
-	k.iy = (int64_t)floor(ldexp(p[1], -level));
-	k.iz = (int64_t)floor(ldexp(p[2], -level));
+	k.ix = (int64_t)floor(times_pow2(p[0], -level));
+	k.iy = (int64_t)floor(times_pow2(p[1], -level));
+	k.iz = (int64_t)floor(times_pow2(p[2], -level));
 	k.level = level;
 	return k;
-}
-
-static int cmp_int32(const void *x, const void *y)
-{
-	int32_t a = *(const int32_t *)x, b = *(const int32_t *)y;
-	return (a > b) - (a < b);
 }
 
 static bool marked(const grid *g, int32_t i)
 {
 	return !g->mark || g->mark[i];
+}
+
+/* The first and last cells of level that sphere i can touch a sphere of
+ * radius rmax in: a little more than the reach, for the roundings of the
+ * cells. */
+static void reach_cells(const sphere_env *env, int32_t i, int32_t level,
+                        double rmax, double tol, cellkey *a, cellkey *b)
+{
+	double reach = (env[i].r + rmax + tol) * (1 + 1e-9);
+	double lo[3], hi[3];
+	for (int k = 0; k < 3; k++) {
+		lo[k] = env[i].c[k] - reach;
+		hi[k] = env[i].c[k] + reach;
+	}
+	*a = cell_of(lo, level);
+	*b = cell_of(hi, level);
 }
 
 /* Reports the partners of sphere i among the spheres of one level at or
@@ -103,15 +113,9 @@ static void query(const grid *g, const sphere_env *env, int32_t i,
                   int32_t level, double rmax, double tol, spatial_fn fn,
                   void *ctx)
 {
-	/* a little more than the reach, for the roundings of the cells */
-	double reach = (env[i].r + rmax + tol) * (1 + 1e-9);
-	double lo[3], hi[3];
-	for (int k = 0; k < 3; k++) {
-		lo[k] = env[i].c[k] - reach;
-		hi[k] = env[i].c[k] + reach;
-	}
 	bool mi = marked(g, i);
-	cellkey a = cell_of(lo, level), b = cell_of(hi, level), k;
+	cellkey a, b, k;
+	reach_cells(env, i, level, rmax, tol, &a, &b);
 	k.level = level;
 	for (k.ix = a.ix; k.ix <= b.ix; k.ix++)
 		for (k.iy = a.iy; k.iy <= b.iy; k.iy++)
@@ -134,6 +138,44 @@ static void query(const grid *g, const sphere_env *env, int32_t i,
 				}
 }
 
+/* query() when every sphere is marked, as merge.c's search by keys has
+ * them: a pair within one level is reported from the member whose cell
+ * comes first (in the order of ix, iy, iz), or from the lower position
+ * in one cell, so only the cells from the sphere's own on are looked in,
+ * about half of them. */
+static void query_all(const grid *g, const sphere_env *env, int32_t i,
+                      int32_t level, double rmax, double tol, spatial_fn fn,
+                      void *ctx)
+{
+	bool own_level = level == g->level[i];
+	cellkey a, b, k;
+	reach_cells(env, i, level, rmax, tol, &a, &b);
+	cellkey own = cell_of(env[i].c, level);
+	if (own_level)
+		a.ix = own.ix;  /* the cells before are all behind */
+	k.level = level * 2;
+	for (k.ix = a.ix; k.ix <= b.ix; k.ix++)
+		for (k.iy = a.iy; k.iy <= b.iy; k.iy++) {
+			if (own_level && k.ix == own.ix && k.iy < own.iy)
+				continue;
+			for (k.iz = a.iz; k.iz <= b.iz; k.iz++) {
+				bool mine = own_level && k.ix == own.ix &&
+				            k.iy == own.iy;
+				if (mine && k.iz < own.iz)
+					continue;
+				mine = mine && k.iz == own.iz;
+				uint32_t sl = find_slot(g, &k);
+				for (int32_t j = g->head[sl]; j >= 0; j = g->next[j]) {
+					if (mine && j <= i)
+						continue;
+					if (v3_dist(env[i].c, env[j].c) <=
+					    (env[i].r + env[j].r + tol) * (1 + 1e-9))
+						fn(ctx, i, j);
+				}
+			}
+		}
+}
+
 vc_status spatial_pairs(vc_scene *s, const sphere_env *env, int32_t n,
                         const bool *mark, double tol, spatial_fn fn,
                         void *ctx)
@@ -152,6 +194,8 @@ vc_status spatial_pairs(vc_scene *s, const sphere_env *env, int32_t n,
 	g.level = vc__alloc(s, sizeof(int32_t) * (size_t)n);
 	int32_t *levels = vc__alloc(s, sizeof(int32_t) * (size_t)n);
 	double *rmax = vc__alloc(s, sizeof(double) * (size_t)n);
+	int32_t *at = NULL;   /* per level from the least: its place in levels */
+	size_t span = 0;
 	vc_status st = VC_OK;
 	if (!g.key || !g.head || !g.next || !g.level || !levels || !rmax) {
 		st = vc_scene_fail(s, VC_ERR_NOMEM, NULL, 0, 0, "out of memory");
@@ -159,7 +203,7 @@ vc_status spatial_pairs(vc_scene *s, const sphere_env *env, int32_t n,
 	}
 	memset(g.head, 0xff, sizeof(int32_t) * slots);
 	for (int32_t i = 0; i < n; i++) {
-		g.level[i] = levels[i] = level_of(&env[i], tol);
+		g.level[i] = level_of(&env[i], tol);
 		/* the marked and the unmarked spheres of a cell apart: the
 		 * level's even and odd numbers */
 		cellkey k = cell_of(env[i].c, g.level[i]);
@@ -169,25 +213,40 @@ vc_status spatial_pairs(vc_scene *s, const sphere_env *env, int32_t n,
 		g.next[i] = g.head[sl];
 		g.head[sl] = i;
 	}
-	/* the distinct levels, ascending */
-	qsort(levels, (size_t)n, sizeof(int32_t), cmp_int32);
-	int32_t nl = 0;
+	/* the distinct levels, ascending: exponents of doubles, within a
+	 * few thousand of each other, so counted rather than sorted */
+	int32_t lmin = g.level[0], lmax = g.level[0];
+	for (int32_t i = 1; i < n; i++) {
+		lmin = g.level[i] < lmin ? g.level[i] : lmin;
+		lmax = g.level[i] > lmax ? g.level[i] : lmax;
+	}
+	span = (size_t)((int64_t)lmax - lmin) + 1;
+	at = vc__alloc(s, sizeof(int32_t) * span);
+	if (!at) {
+		st = vc_scene_fail(s, VC_ERR_NOMEM, NULL, 0, 0, "out of memory");
+		goto out;
+	}
+	for (size_t k = 0; k < span; k++)
+		at[k] = -1;
 	for (int32_t i = 0; i < n; i++)
-		if (nl == 0 || levels[nl - 1] != levels[i]) {
+		at[g.level[i] - lmin] = 0;
+	int32_t nl = 0;
+	for (size_t k = 0; k < span; k++)
+		if (at[k] == 0) {
+			at[k] = nl;
 			rmax[nl] = 0;
-			levels[nl++] = levels[i];
+			levels[nl++] = lmin + (int32_t)k;
 		}
 	/* each level's largest radius, which is all a query needs of it */
 	for (int32_t i = 0; i < n; i++) {
-		int32_t l = 0;
-		while (levels[l] != g.level[i])
-			l++;
+		int32_t l = at[g.level[i] - lmin];
 		rmax[l] = fmax(rmax[l], env[i].r);
 	}
 	for (int32_t i = 0; i < n; i++)
 		for (int32_t l = 0; l < nl; l++)
 			if (levels[l] >= g.level[i])
-				query(&g, env, i, levels[l], rmax[l], tol, fn, ctx);
+				(mark ? query : query_all)(&g, env, i, levels[l],
+				                           rmax[l], tol, fn, ctx);
 out:
 	vc__free(s, g.key, sizeof(cellkey) * slots);
 	vc__free(s, g.head, sizeof(int32_t) * slots);
@@ -195,5 +254,6 @@ out:
 	vc__free(s, g.level, sizeof(int32_t) * (size_t)n);
 	vc__free(s, levels, sizeof(int32_t) * (size_t)n);
 	vc__free(s, rmax, sizeof(double) * (size_t)n);
+	vc__free(s, at, sizeof(int32_t) * span);
 	return st;
 }

@@ -15,17 +15,6 @@ static int exponent_of(double x)
 	return e != 0 ? e - 1023 : ilogb(x);
 }
 
-/* x 2^k, which is scalbn(x, k): a product by a power of two that is a
- * normal double rounds once, as scalbn does. */
-static double times_pow2(double x, int k)
-{
-	if (k < -1022 || k > 1023)
-		return scalbn(x, k);
-	uint64_t b = (uint64_t)(k + 1023) << 52;
-	double p;
-	memcpy(&p, &b, sizeof p);
-	return x * p;
-}
 
 void m34_identity(double m[12])
 {

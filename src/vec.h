@@ -3,6 +3,21 @@
 #define VC_VEC_H
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+/* x 2^k, which is scalbn(x, k) and ldexp(x, k): a product by a power of
+ * two that is a normal double rounds once, as they do, without a libm
+ * call (they were a fifth of compiling a million spheres). */
+static inline double times_pow2(double x, int k)
+{
+	if (k < -1022 || k > 1023)
+		return scalbn(x, k);
+	uint64_t b = (uint64_t)(k + 1023) << 52;
+	double p;
+	memcpy(&p, &b, sizeof p);
+	return x * p;
+}
 
 static inline void v3_set(double r[3], double x, double y, double z)
 {
