@@ -488,9 +488,10 @@ typedef struct vc_stats {
 	uint64_t envelope_tests;   /* ray-sphere and point-sphere envelope tests */
 	uint64_t surface_tests;    /* ray-surface intersections of primary rays */
 	uint64_t shadow_surface_tests;  /* ... of shadow rays */
-	uint64_t shadow_certified; /* shadow rays not cast: a block's proof
-	                              showed the light reaches its pixels */
-	uint64_t lit_tests;        /* those proofs tried, per block and light */
+	uint64_t shadow_certified; /* shadow rays not cast: a proof showed the
+	                              light reaches the pixels' hits */
+	uint64_t lit_tests;        /* those proofs tried, per block or pixel
+	                              and light */
 	uint64_t inclusion_tests;  /* classifications against the tree: of
 	                              a ray's intervals, or of a point */
 	uint64_t retraces;         /* exact re-traces inside doubling levels */

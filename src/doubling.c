@@ -338,6 +338,7 @@ typedef struct pyramid {
 	int spacing;          /* its neighbours are this many pixels away */
 	uint8_t step;         /* gen value written by the current step */
 	vc_level_stats *ls;
+	int lit_try, lit_ok;  /* one-pixel shadow proofs tried, and proved */
 } pyramid;
 
 /* The pruned tree of the block holding tile point (x, y). */
@@ -403,6 +404,55 @@ typedef struct hood {
  * of the first CERTIFY_TRIAL or more succeeded */
 #define CERTIFY_BLOCK_RATIO 10
 
+/* The lights every shadow ray from the hits in the hull hits reaches, bit
+ * k for light k (prune_certify_lit). */
+static uint32_t lit_hull(pyramid *py, int32_t surf, const prune_hits *hits)
+{
+	worker *wk = py->wk;
+	const shade_ctx *c = &wk->shade;
+	if (!c->shadows || c->transparent || hits->nv == 0)
+		return 0;
+	uint32_t lit = 0;
+	for (int32_t k = 0; k < c->nlights && k < 32; k++) {
+		wk->lit_tests++;
+		if (prune_certify_lit(py->job->s, py->job->prune, wk->pscratch, surf,
+		                      hits, c->lights[k].pos))
+			lit |= 1u << k;
+	}
+	return lit;
+}
+
+/* The one-pixel shadow proofs a tile tries before it keeps to those that
+ * succeed at least one time in LIT_RATIO (a choice of work only). */
+#define LIT_TRIAL 32
+#define LIT_RATIO 3
+
+/* The same for one pixel's hit p, exact or certified. */
+static uint32_t lit_point(pyramid *py, const csg_hit *hit, const double p[3])
+{
+	if (py->lit_try >= LIT_TRIAL && py->lit_ok * LIT_RATIO < py->lit_try)
+		return 0;
+	prune_hits h;
+	v3_copy(h.v[0], p);
+	h.nv = 1;
+	h.sign = hit->side == 1 ? 1 : -1;
+	uint32_t lit = lit_hull(py, hit->surf, &h);
+	py->lit_try++;
+	py->lit_ok += lit != 0;
+	return lit;
+}
+
+/* store_hit for a point of an exact-doubling level, with the lights
+ * proved to reach it. */
+static void store_proved(pyramid *py, const where *at, const double o[3],
+                         const double d[3], const csg_hit *hit)
+{
+	double p[3];
+	v3_madd(p, o, hit->t, d);
+	py->wk->shade.lit_known = lit_point(py, hit, p);
+	store_hit(py->job, py->wk, at, o, d, hit, -1);
+}
+
 /* A point of an exact-doubling level, on its block's tree: background
  * without a ray where that is empty; else the certificate (prune.h)
  * confirms one of its neighbours' surfaces with one root and a few
@@ -443,14 +493,20 @@ static void compute_exact(pyramid *py, const hood *hd, const where *at)
 			                  wk->pscratch, surf[i], o, d, &hit)) {
 				wk->cert_ok[si]++;
 				py->ls->certified++;
-				store_hit(job, wk, at, o, d, &hit, -1);
+				store_proved(py, at, o, d, &hit);
 				wk->exact[at->li] = 1;
 				return;
 			}
 		}
 	}
 	use_region(py, rt);
-	trace_exact(job, wk, at, o, d);
+	csg_hit hit;
+	if (csg_first_hit_primary(s, &wk->w, o, d, s->tol, INFINITY,
+	                          job->eye_in_positive, &hit))
+		store_proved(py, at, o, d, &hit);
+	else
+		store_miss(job, wk, at);
+	wk->exact[at->li] = 1;
 }
 
 /* Second-degree interpolation of colour (the paper's future work): along
@@ -693,24 +749,6 @@ static int coarse_surfaces(const pyramid *py, int x0, int y0, int n,
 	return ns;
 }
 
-/* The lights every shadow ray of a certified block reaches, bit k for
- * light k (prune_certify_lit). */
-static uint32_t lit_block(pyramid *py, int32_t surf, const prune_hits *hits)
-{
-	worker *wk = py->wk;
-	const shade_ctx *c = &wk->shade;
-	if (!c->shadows || c->transparent || hits->nv == 0)
-		return 0;
-	uint32_t lit = 0;
-	for (int32_t k = 0; k < c->nlights && k < 32; k++) {
-		wk->lit_tests++;
-		if (prune_certify_lit(py->job->s, py->job->prune, wk->pscratch, surf,
-		                      hits, c->lights[k].pos))
-			lit |= 1u << k;
-	}
-	return lit;
-}
-
 /* Fills the points of [x0, x1] x [y0, y1] not computed yet with surf's
  * root number root; a point whose ray finds another count of roots (it
  * cannot, but the levels are there) is left to the levels. */
@@ -722,7 +760,7 @@ static void fill_block(pyramid *py, int x0, int y0, int x1, int y1,
 	const tile_job *job = py->job;
 	const vc_scene *s = job->s;
 	const surface *sf = &s->surf[surf];
-	uint32_t lit = lit_block(py, surf, hits);
+	uint32_t lit = lit_hull(py, surf, hits);
 	bool plane = sf->kind == SURF_PLANE;
 	/* a plane's root is quad_roots' quotient, whose numerator the eye
 	 * fixes, and its normal csg_normal's, which nothing changes */
@@ -1022,7 +1060,7 @@ void dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
 	vc_schedule sc = job->schedule;
 	int k = vc_schedule_levels(&sc);
 	memset(wk->gen, GEN_NONE, (size_t)w * (size_t)h);
-	pyramid py = { job, wk, x0, y0, w, h, VC_ALG_EXACT, 0, 1, &wk->level[0] };
+	pyramid py = { job, wk, x0, y0, w, h, VC_ALG_EXACT, 0, 1, &wk->level[0], 0, 0 };
 	vc_level_stats t0;
 	snapshot(wk, &t0);
 	vc_tile_view view;

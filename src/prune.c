@@ -641,8 +641,8 @@ static void clip_quadratic(double A, double B, double C, double *lo,
  * convex along the ray (a cone, or a quadric bounding the solid on its
  * outside) are passed over, so it bounds a larger set. */
 static void near_span(const vc_scene *s, const prune_ctx *pc, const prim *pr,
-                      const double o[3], const double d[3], double need,
-                      double *near0, double *near1)
+                      const double o[3], bool at_eye, const double d[3],
+                      double need, double *near0, double *near1)
 {
 	*near0 = -INFINITY;
 	*near1 = INFINITY;
@@ -650,7 +650,7 @@ static void near_span(const vc_scene *s, const prune_ctx *pc, const prim *pr,
 		const surfref *r = &s->refs[pr->first + j];
 		const surface *sf = &s->surf[r->surf];
 		if (sf->kind == SURF_PLANE) {
-			double f0 = r->sign * pc->feye[r->surf];
+			double f0 = r->sign * (at_eye ? pc->feye[r->surf] : quad_eval(sf, o));
 			double k = r->sign * v3_dot(sf->n, d);
 			clip_half_line(f0, k, need, near0, near1);
 			continue;
@@ -674,19 +674,19 @@ static void near_span(const vc_scene *s, const prune_ctx *pc, const prim *pr,
 	}
 }
 
-/* Whether the segment from the eye o to o + t d (t = INFINITY: the whole
- * ray) stays, by a margin, outside primitive pr: outside its envelope, or
- * at every point outside one of its half-spaces by more than need (its
- * near span misses the segment). */
+/* Whether the segment from o (the eye when at_eye) to o + t d (t =
+ * INFINITY: the whole ray) stays, by a margin, outside primitive pr:
+ * outside its envelope, or at every point outside one of its half-spaces
+ * by more than need (its near span misses the segment). */
 static bool segment_misses(const vc_scene *s, const prune_ctx *pc,
                            const prim *pr, const sphere_env *env,
-                           const double o[3], const double d[3], double t,
-                           double need)
+                           const double o[3], bool at_eye, const double d[3],
+                           double t, double need)
 {
 	if (!segment_meets(s, env, o, d, t))
 		return true;
 	double near0, near1;
-	near_span(s, pc, pr, o, d, need, &near0, &near1);
+	near_span(s, pc, pr, o, at_eye, d, need, &near0, &near1);
 	return near0 > near1 || near1 < 0 || near0 > t;
 }
 
@@ -735,7 +735,8 @@ bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
 			const surfref *rf = &s->refs[pr->first + j];
 			entered |= rf->surf == surf && (rf->sign > 0) == (side == 1);
 		}
-		if (!entered && !segment_misses(s, pc, pr, &nd->env, o, d, t, need))
+		if (!entered &&
+		    !segment_misses(s, pc, pr, &nd->env, o, true, d, t, need))
 			return false;
 	}
 	hit->t = t;
@@ -1395,7 +1396,11 @@ bool prune_certify_block_hits(const vc_scene *s, const prune_ctx *pc,
  * finds. */
 
 /* Whether lp is outside K, the side hits->sign of surf, by a clear angle
- * from every hit, and K is convex. */
+ * from every hit (more than 5.7 degrees: then a shadow ray's own root of
+ * surf is within rounding of its start, far inside csg_blocked's end
+ * tolerance), and K is convex. */
+#define LIT_COS 0.1
+
 static bool light_leaves(const vc_scene *s, int32_t surf, const prune_hits *h,
                          const double lp[3], double need)
 {
@@ -1405,7 +1410,7 @@ static bool light_leaves(const vc_scene *s, int32_t surf, const prune_hits *h,
 		far = dmax(far, v3_dist(lp, h->v[k]));
 	if (sf->kind == SURF_PLANE)
 		return h->sign * quad_eval(sf, lp) >
-		       CERT_COS * v3_len(sf->n) * far + need;
+		       LIT_COS * v3_len(sf->n) * far + need;
 	if ((sf->kind != SURF_SPHERE && sf->kind != SURF_CYLINDER) || h->sign < 0)
 		return false;
 	/* on the unit sphere (circle), x . (L - x) = x . L - 1 is linear in x:
@@ -1422,7 +1427,7 @@ static bool light_leaves(const vc_scene *s, int32_t surf, const prune_hits *h,
 		lo = dmin(lo, v3_dot(x, L) - 1);
 		wide = dmax(wide, v3_dist(x, L));
 	}
-	return lo > CERT_COS * wide && isfinite(wide);
+	return lo > LIT_COS * wide && isfinite(wide);
 }
 
 /* The pyramid from lp to the hull of hits->v: for a plane's quadrilateral
@@ -1446,7 +1451,8 @@ static void light_pyramid(const vc_scene *s, int32_t surf, const prune_hits *h,
 		py->far.slack = INFINITY;
 		return;
 	}
-	pyramid_sides((const double (*)[3])e, mean, py);
+	if (h->nv == 4)
+		pyramid_sides((const double (*)[3])e, mean, py);
 	v3_scale(py->far.n, sf->n, h->sign);
 	v3_copy(py->far.p, h->v[0]);
 	py->far.slack = 1e-12 * (v3_len(h->v[0]) + v3_dist(lp, h->v[0])) + s->tol;
@@ -1461,8 +1467,15 @@ bool prune_certify_lit(const vc_scene *s, const prune_ctx *pc, int32_t *mask,
 	if (n == 0 || n > PRUNE_LIT_MAX_NODES || h->nv == 0 ||
 	    !light_leaves(s, surf, h, lp, need))
 		return false;
+	/* one hit: the segment to the light itself */
 	pyramid py;
-	light_pyramid(s, surf, h, lp, &py);
+	double L[3], len = 0;
+	if (h->nv == 1) {
+		v3_sub(L, lp, h->v[0]);
+		len = v3_normalize(L);
+	} else {
+		light_pyramid(s, surf, h, lp, &py);
+	}
 	for (int32_t i = 0; i < n; i++) {
 		const node *nd = &in[i];
 		if (nd->op != N_LEAF) {
@@ -1479,9 +1492,12 @@ bool prune_certify_lit(const vc_scene *s, const prune_ctx *pc, int32_t *mask,
 			const surfref *rf = &s->refs[pr->first + j];
 			inside_k = rf->surf == surf && rf->sign == h->sign;
 		}
-		mask[i] = inside_k || pyramid_misses(s, pc, pr, &nd->env, lp,
-		                                     (const double (*)[3])h->v, h->nv,
-		                                     &py, need);
+		const double (*v)[3] = (const double (*)[3])h->v;
+		mask[i] = inside_k ||
+		          (h->nv == 1 ? segment_misses(s, pc, pr, &nd->env, v[0], false,
+		                                       L, len, need)
+		                      : pyramid_misses(s, pc, pr, &nd->env, lp, v, h->nv,
+		                                       &py, need));
 	}
 	return mask[n - 1];
 }

@@ -94,8 +94,9 @@ bool prune_certify_block_hits(const vc_scene *s, const prune_ctx *pc,
 /* Trees larger than this are not tried by prune_certify_lit. */
 #define PRUNE_LIT_MAX_NODES 256
 
-/* After prune_certify_block: whether every shadow ray of those pixels
- * towards the point light lp reaches it, i.e. csg_blocked from each hit
+/* Whether every shadow ray towards the point light lp from a hit on surf
+ * in the hull *hits (a block's, from prune_certify_block_hits, or one
+ * pixel's hit alone) reaches it, i.e. csg_blocked from each of them
  * (starting surface surf) is false, proved on the scene's whole tree at
  * once.  mask holds the scene's node count. */
 bool prune_certify_lit(const vc_scene *s, const prune_ctx *pc, int32_t *mask,

@@ -49,7 +49,7 @@ static void print_stats(const vc_stats *st, int w, int h, double write_s)
 	fprintf(stderr, "  pixels            %llu\n", (unsigned long long)st->pixels);
 	fprintf(stderr, "  primary rays      %llu\n", (unsigned long long)st->rays);
 	fprintf(stderr, "  shadow rays       %llu (%llu more proved lit by %llu "
-	        "block proofs)\n", (unsigned long long)st->shadow_rays,
+	        "proofs)\n", (unsigned long long)st->shadow_rays,
 	        (unsigned long long)st->shadow_certified,
 	        (unsigned long long)st->lit_tests);
 	fprintf(stderr, "  secondary rays    %llu (%llu reflected, %llu refracted, "
