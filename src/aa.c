@@ -48,8 +48,10 @@
 #include "tile.h"
 #include "vec.h"
 
-/* The largest tree a proof is tried on, as for the pyramid's. */
+/* The largest tree a proof is tried on, as for the pyramid's, and the
+ * nodes of the pool of pruned trees at most. */
 #define AA_PROOF_MAX_NODES 64
+#define AA_POOL_MAX (1 << 18)
 
 /* A square's state in the sample grid. */
 enum { S_NONE, S_RAY, S_LERP };
@@ -91,7 +93,6 @@ struct aa_scratch {
 	float wsum[3];         /* their sums over i */
 	ptree ttree, pool;     /* the ring-wide tile tree; a sub-tile's and a
 	                          block's trees */
-	int32_t nnodes;
 	uint64_t subdivided, samples, traced, interpolated, proofs, proved;
 	uint64_t apron;
 };
@@ -163,15 +164,16 @@ struct aa_scratch *aa_scratch_new(const vc_scene *s, const aa_params *p,
 	memset(a, 0, sizeof *a);
 	a->p = *p;
 	a->cap_side = tile + 2;
-	a->nnodes = s->nnodes;
 	size_t np = (size_t)a->cap_side * (size_t)a->cap_side;
 	a->px = vc__alloc(s, sizeof(onepx) * np);
 	a->out = vc__alloc(s, sizeof(float) * out_floats(p) * np);
 	a->grid = vc__alloc(s, sizeof(sample) * (size_t)p->n * (size_t)p->n);
 	/* a sub-tile's tree and one block's at a time, each at most the
-	 * tile's */
+	 * tile's, within reason (a region that does not fit walks its
+	 * parent's tree, as the pyramid's do) */
+	int32_t pool = s->nnodes < AA_POOL_MAX / 2 ? 2 * s->nnodes : AA_POOL_MAX;
 	bool ok = tree_alloc(s, &a->ttree, s->nnodes) &&
-	          tree_alloc(s, &a->pool, 2 * s->nnodes);
+	          tree_alloc(s, &a->pool, pool > 0 ? pool : 1);
 	if (!ok || !a->px || !a->out || !a->grid) {
 		aa_scratch_free(s, a);
 		return NULL;
@@ -332,12 +334,13 @@ static prune_rect footprint(const pass *ps, int x0, int y0, int x1, int y1)
 }
 
 /* Prunes the tree of [x0, x1] x [y0, y1]'s footprint from parent's into
- * the pool at at, and makes it current (a full pool keeps parent's). */
+ * the pool from node base, and makes it current (where the pool is too
+ * small, parent's stays current). */
 static void use_pruned(pass *ps, const node *pn, const int32_t *po,
-                       int32_t pnn, int at, int x0, int y0, int x1, int y1)
+                       int32_t pnn, int32_t base, int x0, int y0, int x1,
+                       int y1)
 {
 	struct aa_scratch *a = ps->a;
-	int32_t base = at ? a->nnodes : 0;
 	ps->tn = pn;
 	ps->to = po;
 	ps->tnn = pnn;
@@ -796,7 +799,9 @@ static void tile_pixels(pass *ps)
 				for (int bx = sx; bx <= ex; bx += BLOCK) {
 					int fx = bx + BLOCK - 1 < ex ? bx + BLOCK - 1 : ex;
 					int fy = by + BLOCK - 1 < ey ? by + BLOCK - 1 : ey;
-					use_pruned(ps, sn, so, snn, 1, bx, by, fx, fy);
+					/* after the sub-tile's tree when it is in the pool */
+					int32_t base = sn == a->pool.nodes ? snn : 0;
+					use_pruned(ps, sn, so, snn, base, bx, by, fx, fy);
 					if (!a->p.uniform && !region(ps, bx, by)->proved) {
 						if (!prove_pixels(ps, bx, by, fx, fy))
 							for (int y = by; y <= fy; y++)

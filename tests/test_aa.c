@@ -389,6 +389,53 @@ static void shadow_edges(void **state)
 	vc_scene_destroy(s);
 }
 
+/* An allocator that fails the fail_at-th allocation it is asked for
+ * (counting from 0; -1: none). */
+static long fail_at = -1, allocs;
+static void *failing_alloc(void *ud, void *ptr, size_t osize, size_t nsize)
+{
+	(void)ud;
+	(void)osize;
+	if (nsize == 0) {
+		free(ptr);
+		return NULL;
+	}
+	if (fail_at >= 0 && allocs++ == fail_at)
+		return NULL;
+	return realloc(ptr, nsize);
+}
+
+/* Each allocation of an anti-aliased render failed in turn: VC_ERR_NOMEM
+ * and nothing leaked (the sanitizer build), until the render succeeds. */
+static void nomem(void **state)
+{
+	(void)state;
+	static const char *text = "image 40 30\n" CAMERA "background none\n"
+	                          "object sphere { radius 2 }\n";
+	vc_scene *s = vc_scene_new_with_allocator(failing_alloc, NULL);
+	assert_non_null(s);
+	assert_int_equal(vc_scene_parse(s, text, strlen(text), "<nomem>"), VC_OK);
+	vc_framebuffer fb;
+	tu_fb_new(&fb, 40, 30);
+	vc_render_options o;
+	vc_render_options_default(&o);
+	o.aa = 4;
+	o.aa_filter = VC_FILTER_TENT;
+	o.threads = 2;
+	vc_status st = VC_ERR_NOMEM;
+	long k = 0;
+	for (; st == VC_ERR_NOMEM && k < 10000; k++) {
+		allocs = 0;
+		fail_at = k;
+		st = vc_render(s, &o, &fb, NULL);
+		fail_at = -1;
+	}
+	assert_int_equal(st, VC_OK);
+	assert_true(k > 5);  /* the scratch's allocations were each failed */
+	tu_fb_free(&fb);
+	vc_scene_destroy(s);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -400,6 +447,7 @@ int main(void)
 		cmocka_unit_test(bad_options),
 		cmocka_unit_test(edges_not_area),
 		cmocka_unit_test(shadow_edges),
+		cmocka_unit_test(nomem),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
