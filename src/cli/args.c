@@ -398,7 +398,7 @@ int cli_parse_args(int argc, char **argv, options *o)
 				break;
 			}
 			if (!parse_vec3(optarg, o->background))
-				return cli_usage_error("--background needs R,G,B, not '%s'", optarg);
+				return cli_usage_error("--background needs R,G,B or none, not '%s'", optarg);
 			o->have_background = 1;
 			o->transparent = 0;
 			break;
