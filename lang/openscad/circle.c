@@ -87,9 +87,10 @@ void osc_circle_extremes(int n, double ext[4])
  * default when $fn itself asks for at most VC_FACETS_POLYGON sides (a
  * hexagonal nut trap); the true circle otherwise, $fa and $fs being
  * OpenSCAD's speed settings rather than shapes.  The count alone cannot
- * decide: OpenSCAD's defaults give every radius below 1.6 five sides,
- * and a rounded box's 5-sided ball would be a polygon its user never
- * asked for (and a minkowski sum of more than 200 vertices). */
+ * decide: OpenSCAD's defaults give every radius up to 3.8 at most 12
+ * sides (5 below 1.6), and a rounded box's ball of radius 2 would be a
+ * 7-sided polyhedron its user never asked for (and its minkowski sum
+ * with a box more than 200 vertices). */
 int osc_polygonal(const osc_parser *P, const osc_node *nd, double r, int *n)
 {
 	*n = osc_fragments(P, nd, r);

@@ -12,6 +12,9 @@
 # Usage: VECINO=build/vecino sh tests/openscad/coverage.sh OUTDIR [vecino options]
 # Writes OUTDIR/coverage.txt (one line an example: name, ok and IoU, or
 # refused and the message) and OUTDIR/montage.png (OpenSCAD | vecino).
+# A render still going 10 s after the minute's SIGTERM (vecino reads that
+# signal only while it renders, not while it builds a big model) is
+# killed.
 
 set -u
 out=${1:?usage: coverage.sh OUTDIR [vecino options]}
@@ -28,7 +31,7 @@ for f in "$ex"/*/*.scad; do
 	(cd "$d" && openscad -o "$out/csg/$b.raw.csg" "$(basename "$f")" >/dev/null 2>&1)
 	sed -e 's/^\([[:space:]!*]*\)#/\1/' -e 's/^\([[:space:]!*#]*\)%/\1*/' \
 	    "$out/csg/$b.raw.csg" >"$out/csg/$b.csg"
-	if err=$(timeout 60 "$V" -q "$@" "$out/csg/$b.csg" -o "$out/png/$b.png" 2>&1 >/dev/null); then
+	if err=$(timeout -k 10 60 "$V" -q "$@" "$out/csg/$b.csg" -o "$out/png/$b.png" 2>&1 >/dev/null); then
 		[ -f "$out/ref/$b.png" ] || (cd "$out/csg" && timeout 200 xvfb-run -a openscad \
 		    --viewall --autocenter --imgsize=640,480 -o "$out/ref/$b.png" "$b.csg" >/dev/null 2>&1)
 		echo "$b ok $(python3 "$here/iou.py" "$out/ref/$b.png" "$out/png/$b.png")" >>"$out/coverage.txt"
