@@ -153,15 +153,18 @@ static vc_status make_prim(build *b, const bnode *bn, const double *m,
 	vc_scene *s = b->s;
 	double id[12], inv[12], ainv[12], af[3];
 	if (!m) {
+		/* untransformed: the identity is its own inverse (anchored_inv
+		 * reads only the linear part) */
 		m34_identity(id);
 		m = id;
+		memcpy(inv, id, sizeof inv);
 	}
 	for (int i = 0; i < 12; i++)
 		if (!isfinite(m[i]))
 			return vc_scene_fail(s, VC_ERR_RANGE, NULL, 0, 0,
 			                     "transforms overflow: their product is "
 			                     "beyond the range of a double");
-	if (!m34_invert(inv, m))
+	if (m != id && !m34_invert(inv, m))
 		return vc_scene_fail(s, VC_ERR_RANGE, NULL, 0, 0,
 		                     "transform is singular (zero scale?)");
 	if (!GROW(b, prims, capprim, s->nprims + 1) ||
