@@ -430,7 +430,9 @@ static uint32_t lit_hull(pyramid *py, int32_t surf, const prune_hits *hits)
 /* The same for one pixel's hit p, exact or certified. */
 static uint32_t lit_point(pyramid *py, const csg_hit *hit, const double p[3])
 {
-	if (py->lit_try >= LIT_TRIAL && py->lit_ok * LIT_RATIO < py->lit_try)
+	const shade_ctx *c = &py->wk->shade;
+	if (!c->shadows || c->transparent ||
+	    (py->lit_try >= LIT_TRIAL && py->lit_ok * LIT_RATIO < py->lit_try))
 		return 0;
 	prune_hits h;
 	v3_copy(h.v[0], p);
@@ -447,10 +449,11 @@ static uint32_t lit_point(pyramid *py, const csg_hit *hit, const double p[3])
 static void store_proved(pyramid *py, const where *at, const double o[3],
                          const double d[3], const csg_hit *hit)
 {
-	double p[3];
+	double p[3], n[3];
 	v3_madd(p, o, hit->t, d);
+	csg_normal(py->job->s, hit, p, n);
 	py->wk->shade.lit_known = lit_point(py, hit, p);
-	store_hit(py->job, py->wk, at, o, d, hit, -1);
+	store_hit_at(py->job, py->wk, at, p, n, d, hit, -1);
 }
 
 /* A point of an exact-doubling level, on its block's tree: background
