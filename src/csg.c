@@ -441,9 +441,10 @@ static int own_root(int nr, const double t[2])
  * strictly between tend and tmax - tend and not p's own root of from; -1
  * when the spans cannot tell (the caller asks the inclusion tests).  Its
  * surface tests go to *tests. */
-static int segment_span(const vc_scene *s, csg_scratch *w, const double p[3],
-                        const double d[3], double tend, double tmax,
-                        int32_t from, uint64_t *tests, csg_hit *hit)
+static int segment_span(const vc_scene *s, csg_scratch *w, const node *nodes,
+                        int32_t root, const double p[3], const double d[3],
+                        double tend, double tmax, int32_t from,
+                        uint64_t *tests, csg_hit *hit)
 {
 	if (!w->span.iv)
 		return -1;
@@ -454,13 +455,20 @@ static int segment_span(const vc_scene *s, csg_scratch *w, const double p[3],
 	span_tally tally = { &w->count.envelope_tests, tests };
 	(*tests)++;
 	w->count.inclusion_tests++;
-	return span_first_hit(s, &w->span, &tally, s->nodes, s->nnodes - 1, p, d,
+	return span_first_hit(s, &w->span, &tally, nodes, root, p, d,
 	                      tend, tmax - tend, nr > 0 ? from : -1, skip_t,
 	                      &hit->t, &hit->surf, &hit->side);
 }
 
 bool csg_blocked(const vc_scene *s, csg_scratch *w, const double p[3],
                  const double d[3], double tmax, int32_t from)
+{
+	return csg_blocked_in(s, w, s->nodes, s->nnodes - 1, p, d, tmax, from);
+}
+
+bool csg_blocked_in(const vc_scene *s, csg_scratch *w, const node *nodes,
+                    int32_t root, const double p[3], const double d[3],
+                    double tmax, int32_t from)
 {
 	/* Both ends alike: a root within tend of p is p's own point, one
 	 * within tend of the light the light's own (a light on a solid's
@@ -469,7 +477,7 @@ bool csg_blocked(const vc_scene *s, csg_scratch *w, const double p[3],
 	 * the world coordinates the segment's ends are given in. */
 	double tend = segment_tend(s, p, tmax);
 	csg_hit hit;
-	int k = segment_span(s, w, p, d, tend, tmax, from,
+	int k = segment_span(s, w, nodes, root, p, d, tend, tmax, from,
 	                     &w->count.shadow_surface_tests, &hit);
 	if (k >= 0)
 		return k;
@@ -515,8 +523,18 @@ bool csg_first_hit_from(const vc_scene *s, csg_scratch *w, const double p[3],
                         const double d[3], double tmax, int32_t from,
                         uint64_t *tests_into, csg_hit *hit)
 {
+	return csg_first_hit_from_in(s, w, s->nodes, s->nnodes - 1, p, d, tmax,
+	                             from, tests_into, hit);
+}
+
+bool csg_first_hit_from_in(const vc_scene *s, csg_scratch *w,
+                           const node *nodes, int32_t root, const double p[3],
+                           const double d[3], double tmax, int32_t from,
+                           uint64_t *tests_into, csg_hit *hit)
+{
 	double tend = segment_tend(s, p, tmax);
-	int k = segment_span(s, w, p, d, tend, tmax, from, tests_into, hit);
+	int k = segment_span(s, w, nodes, root, p, d, tend, tmax, from,
+	                     tests_into, hit);
 	if (k >= 0)
 		return k;
 	const node *keep = w->nodes;

@@ -129,6 +129,18 @@ bool csg_first_hit_from(const vc_scene *s, csg_scratch *w, const double p[3],
                         const double d[3], double tmax, int32_t from,
                         uint64_t *tests_into, csg_hit *hit);
 
+/* csg_blocked and csg_first_hit_from by spans on the tree nodes[0..root]
+ * (post-order) instead of the scene's: a tree that gives the segment the
+ * same answers (cull.h's, pruned to what it can meet).  Where spans cannot
+ * tell, they fall back on the scene's tree as those do. */
+bool csg_blocked_in(const vc_scene *s, csg_scratch *w, const node *nodes,
+                    int32_t root, const double p[3], const double d[3],
+                    double tmax, int32_t from);
+bool csg_first_hit_from_in(const vc_scene *s, csg_scratch *w,
+                           const node *nodes, int32_t root, const double p[3],
+                           const double d[3], double tmax, int32_t from,
+                           uint64_t *tests_into, csg_hit *hit);
+
 /* The primitive whose face the hit at p is on: the first of the surface's
  * primitives whose other half-spaces hold p (merged surfaces are shared);
  * where they are of several materials, the first whose material's solids

@@ -80,9 +80,10 @@ static float largest(const float c[3])
 	return fmaxf(c[0], fmaxf(c[1], c[2]));
 }
 
-bool opt_transmittance(const vc_scene *s, csg_scratch *w, const double p[3],
-                       const double L[3], double dist, int32_t from,
-                       float cutoff, float att[3], bool *crossed)
+bool opt_transmittance(const vc_scene *s, csg_scratch *w, const cull *c,
+                       const double p[3], const double L[3], double dist,
+                       int32_t from, float cutoff, float att[3],
+                       bool *crossed)
 {
 	double q[3];
 	v3_copy(q, p);
@@ -92,8 +93,8 @@ bool opt_transmittance(const vc_scene *s, csg_scratch *w, const double p[3],
 	 * along it past a root: the loop ends */
 	for (;;) {
 		csg_hit h;
-		if (!csg_first_hit_from(s, w, q, L, dist, from,
-		                        &w->count.shadow_surface_tests, &h))
+		if (!cull_first_hit_from(s, c, w, q, L, dist, from,
+		                         &w->count.shadow_surface_tests, &h))
 			return true;
 		double x[3], n[3];
 		v3_madd(x, q, h.t, L);

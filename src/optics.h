@@ -4,7 +4,7 @@
 #ifndef VC_OPTICS_H
 #define VC_OPTICS_H
 
-#include "csg.h"
+#include "cull.h"
 
 /* The dielectric Fresnel reflectance, unpolarised, of light meeting a
  * boundary from index n1 into index n2 at cos_i (> 0) of the normal: the
@@ -41,10 +41,13 @@ void opt_weights(const material *m, const double d[3], const double n[3],
  * ray goes straight, so there is no total internal reflection), inside
  * each stretch exp(-absorption * length); an opaque boundary, or an
  * attenuation whose largest channel falls below cutoff, gives false.
- * *crossed is set when it went through a transparent solid. */
-bool opt_transmittance(const vc_scene *s, csg_scratch *w, const double p[3],
-                       const double L[3], double dist, int32_t from,
-                       float cutoff, float att[3], bool *crossed);
+ * *crossed is set when it went through a transparent solid.  Each
+ * crossing is found on the tree c prunes for what is left of the segment
+ * (c NULL: on the scene's). */
+bool opt_transmittance(const vc_scene *s, csg_scratch *w, const cull *c,
+                       const double p[3], const double L[3], double dist,
+                       int32_t from, float cutoff, float att[3],
+                       bool *crossed);
 
 /* The material of primitive owner's face (the default grey for none). */
 extern const material opt_default_material;

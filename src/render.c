@@ -275,6 +275,7 @@ struct vc_tiles {
 	void *progress_ctx;
 	tile_job job;
 	prune_ctx pc;
+	cull culling;               /* of shadow and secondary rays' trees */
 	vc_framebuffer shape;       /* the picture's size; job.fb points here
 	                               between calls */
 };
@@ -282,7 +283,25 @@ struct vc_tiles {
 static void tiles_free(vc_tiles *t)
 {
 	prune_free(t->s, &t->pc);
+	cull_free(t->s, &t->culling);
 	free_workers(t->s, t->wk, t->threads, t->threads, VC_OK);
+}
+
+/* The pruning of shadow and secondary rays' trees, when the render casts
+ * such rays and some leaf is worth a test.  On failure it frees the
+ * pruning of primary rays and the workers, as tiles_setup does. */
+static vc_status cull_setup(const vc_scene *s, vc_tiles *t)
+{
+	if (s->nnodes == 0 || !(t->wk[0].shade.shadows || t->wk[0].shade.optics))
+		return VC_OK;
+	vc_status st = cull_build(s, &t->pc, &t->culling);
+	if (st) {
+		prune_free(s, &t->pc);
+		return free_workers(s, t->wk, t->threads, t->threads, st);
+	}
+	for (int i = 0; i < t->threads && t->culling.n > 0; i++)
+		t->wk[i].shade.culling = &t->culling;
+	return VC_OK;
 }
 
 /* Checks opt against s (a picture of s's size) and makes what every tile
@@ -376,6 +395,8 @@ static vc_status tiles_setup(const vc_scene *s, const vc_render_options *opt,
 	if ((st = prune_setup(s, &job->cam, &t->pc)))
 		return free_workers(s, wk, threads, threads, st);
 	job->prune = &t->pc;
+	if ((st = cull_setup(s, t)))
+		return st;
 	/* the certificate reasons about rays entering a primitive from
 	 * outside: not for an eye inside one */
 	job->certify = sc->certified > 0 && !job->eye_in_positive &&

@@ -44,6 +44,7 @@ void shade_setup(const vc_scene *s, bool shadows, shade_ctx *c)
 		used |= opt_material(s, i)->optics;
 	c->transparent = (used & MAT_TRANSMIT) != 0;
 	c->optics = (used & (MAT_REFLECT | MAT_TRANSMIT)) != 0 && s->max_depth > 0;
+	c->culling = NULL;
 }
 
 uint32_t shade_hit(const vc_scene *s, csg_scratch *w, shade_ctx *c,
@@ -60,8 +61,8 @@ static bool light_through(const vc_scene *s, csg_scratch *w, shade_ctx *c,
                           const double L[3], double dist, float att[3])
 {
 	bool crossed;
-	bool lit = opt_transmittance(s, w, p, L, dist, hit->surf, c->cutoff, att,
-	                             &crossed);
+	bool lit = opt_transmittance(s, w, c->culling, p, L, dist, hit->surf,
+	                             c->cutoff, att, &crossed);
 	c->shadow_transmissions += crossed;
 	return lit;
 }
@@ -130,7 +131,8 @@ static ALWAYS_INLINE uint32_t shade_body(const vc_scene *s, csg_scratch *w,
 		} else if (c->shadows) {
 			c->shadow_rays++;
 			if (through ? !light_through(s, w, c, hit, p, L, dist, att)
-			            : csg_blocked(s, w, p, L, dist, hit->surf))
+			            : cull_blocked(s, c->culling, w, p, L, dist,
+			                           hit->surf))
 				continue;
 		}
 		if (through)

@@ -2,12 +2,15 @@
 #ifndef VC_SHADE_H
 #define VC_SHADE_H
 
-#include "csg.h"
+#include "cull.h"
 
 /* Kinds of secondary rays (secondary.h). */
 enum { SEC_REFLECT, SEC_REFRACT, SEC_INTERNAL, SEC_KINDS };
 
 typedef struct shade_ctx {
+	/* the render's pruning of shadow and secondary rays' trees; NULL:
+	 * they walk the scene's */
+	const cull *culling;
 	const light *lights;
 	int32_t nlights;
 	light headlight;     /* used when the scene has no light */

@@ -52,6 +52,16 @@ pov_mirror='#declare Optic = material {
 #declare Floor = texture { pigment { color rgb <0.6, 0.6, 0.6> }
   finish { ambient 1 diffuse 1 specular 0 phong 0 } }'
 
+# Faces that coincide inside a merge, which POV-Ray keeps in part as
+# inner surfaces that glass shows (vecino merges them): botella's body
+# cylinder and shoulder cone share the disc z = 3, empaque's plate and
+# tab their top and bottom faces.  As botella.pov does for its inner
+# cone, POV-Ray's copy moves one of each pair off the other, the shape
+# changing by under 0.001 (vecino's pictures of the moved shapes differ
+# from its own on 4 pixels of 307,200 each).
+pov_apart='s|cone     { <0, 0, 3>,   1, <0, 0, 4>, 0.36 }|cone     { <0, 0, 3 - 0.001>, 1 + 0.001 * 0.64, <0, 0, 4>, 0.36 }|
+s|box { <-0.65, -2.45, 0>, <0.65, -1.8, 0.15> }|box { <-0.65, -2.45, 0.0001>, <0.65, -1.8, 0.1499> }|'
+
 # povray_time FILE: POV-Ray's own trace time in seconds, from its report
 povray_time() {
 	sed -n 's/^ *Trace Time:.*(\([0-9.]*\) seconds).*/\1/p' "$1" | tail -n 1
@@ -89,6 +99,7 @@ for o in $objects; do
 		printf '%s\n' "$pm" > "$tmp/decl.inc"
 		{
 			sed -e 's/union {/merge {/g' -e 's/texture { Paint }/material { Optic }/' \
+			    -e "$pov_apart" \
 			    -e 's/^global_settings {/global_settings { max_trace_level 6 /' \
 			    -e "/^#version/r $tmp/decl.inc" "$pov"
 			echo "box { <$1, $2, $3>, <$4, $5, $6> texture { Floor } }"

@@ -1,0 +1,291 @@
+/*
+ * cull.c - shadow and secondary segments on the scene's tree pruned to
+ * what they can meet.  The primary rays' pruned trees (prune.c) answer
+ * only for their regions' pixels; a reflected, refracted or shadow ray
+ * goes anywhere, and on the whole tree its spans took the roots of every
+ * leaf whose bounding sphere it crossed: a floor slab's sphere holds most
+ * of a scene, and every ray leaving the floor starts inside it.  Testing
+ * every leaf's box per ray, through a hierarchy, cost as much as it saved
+ * on these small trees (span.c's sphere tests are cheap): only the leaves
+ * whose boxes are far tighter than their spheres are worth a test, and
+ * with few of them the pruned trees are made once, one per set of those
+ * missed, so that a ray pays for a few box tests and nothing else.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "cull.h"
+#include "quadric.h"
+#include "vec.h"
+
+/* The most nodes the trees of one render may take. */
+#define CULL_NODES ((int64_t)1 << 18)
+
+/* The margin boxes get beyond rounding: prim_box's. */
+static double margin_at(const vc_scene *s, const double c[3], double r)
+{
+	double ext = fmax(fabs(c[0]), fmax(fabs(c[1]), fabs(c[2])));
+	return 4 * s->tol + 64 * DBL_EPSILON * (ext + r);
+}
+
+/* Primitive pr's box from the pruning's, with a margin; false for none. */
+static bool prim_aabb(const vc_scene *s, const prune_ctx *pc, int32_t pr,
+                      double b[2][3])
+{
+	if (!pc || !pc->has_box || pr >= pc->nprims || !pc->has_box[pr])
+		return false;
+	const double (*c)[3] = (const double (*)[3])pc->box[pr];
+	v3_copy(b[0], c[0]);
+	v3_copy(b[1], c[0]);
+	for (int k = 1; k < 8; k++)
+		for (int i = 0; i < 3; i++) {
+			b[0][i] = fmin(b[0][i], c[k][i]);
+			b[1][i] = fmax(b[1][i], c[k][i]);
+		}
+	double mid[3], r = 0;
+	for (int i = 0; i < 3; i++) {
+		mid[i] = 0.5 * (b[0][i] + b[1][i]);
+		r = fmax(r, b[1][i] - b[0][i]);
+	}
+	double m = margin_at(s, mid, r);
+	for (int i = 0; i < 3; i++) {
+		b[0][i] -= m;
+		b[1][i] += m;
+	}
+	return isfinite(b[0][0] + b[0][1] + b[0][2] + b[1][0] + b[1][1] + b[1][2]);
+}
+
+/* What testing leaf nd's box saves: the mean area a random ray sees of its
+ * sphere but not of its box (a convex body's mean projection is a quarter
+ * of its surface); 0 when not worth a test.  Unbounded leaves have no
+ * box (a half-space would be culled only for rays leaving it at their
+ * start, too seldom to pay for the test). */
+static double worth(const vc_scene *s, const prune_ctx *pc, const node *nd,
+                    double b[2][3])
+{
+	if (!(nd->env.r >= 0 && nd->env.r < INFINITY) ||
+	    !prim_aabb(s, pc, nd->left, b))
+		return 0;
+	double e[3];
+	for (int i = 0; i < 3; i++)
+		e[i] = b[1][i] - b[0][i];
+	double sphere = 3.14159265358979323846 * nd->env.r * nd->env.r;
+	double box = (e[0] * e[1] + e[1] * e[2] + e[2] * e[0]) / 2;
+	/* a cube's box saves a third of its sphere: not enough */
+	return sphere - box > 0.4 * sphere ? sphere - box : 0;
+}
+
+/* The tree without the leaves of set miss (bit k: the k-th tested), into
+ * out from 0, post-order; returns its root, -1 when empty.  map holds a
+ * node's index in out per scene node. */
+static int32_t make_tree(const vc_scene *s, const cull *c,
+                         const int32_t *leaf, unsigned miss, node *out,
+                         int32_t *map, int32_t *count)
+{
+	int32_t n = 0;
+	for (int32_t i = 0; i < s->nnodes; i++) {
+		const node *nd = &s->nodes[i];
+		int32_t v = -1;
+		if (nd->op == N_LEAF) {
+			int b = c->bit[nd->left];
+			if (b < 0 || !(miss >> b & 1) || leaf[b] != i)
+				v = n++;
+		} else {
+			int32_t l = map[nd->left], r = map[nd->right];
+			if (nd->op == N_UNION)
+				v = l < 0 ? r : r < 0 ? l : n++;
+			else if (nd->op == N_INTERSECTION)
+				v = l < 0 || r < 0 ? -1 : n++;
+			else
+				v = l < 0 ? -1 : r < 0 ? l : n++;
+			/* A u 0 = A - 0 = A, A n 0 = 0 - B = 0: only a new node is
+			 * written */
+			if (v >= 0 && v != l && v != r) {
+				out[v] = *nd;
+				out[v].left = l;
+				out[v].right = r;
+			}
+		}
+		if (nd->op == N_LEAF && v >= 0)
+			out[v] = *nd;
+		map[i] = v;
+	}
+	*count = n;
+	return s->nnodes > 0 ? map[s->nnodes - 1] : -1;
+}
+
+void cull_free(const vc_scene *s, cull *c)
+{
+	vc__free(s, c->bit, sizeof(int8_t) * (size_t)c->nprims);
+	vc__free(s, c->nodes, sizeof(node) * (size_t)c->cap);
+	vc__free(s, c->first, sizeof(int32_t) << c->n);
+	vc__free(s, c->root, sizeof(int32_t) << c->n);
+	memset(c, 0, sizeof *c);
+}
+
+vc_status cull_build(const vc_scene *s, const prune_ctx *pc, cull *c)
+{
+	memset(c, 0, sizeof *c);
+	c->nprims = s->nprims;
+	c->bit = vc__alloc(s, sizeof(int8_t) * (size_t)s->nprims);
+	int32_t *map = vc__alloc(s, sizeof(int32_t) * (size_t)s->nnodes);
+	if (!c->bit || !map)
+		goto nomem;
+	memset(c->bit, -1, sizeof(int8_t) * (size_t)s->nprims);
+	/* the leaves most worth a test, by insertion: as many as CULL_MAX, and
+	 * as the trees' nodes allow */
+	int kmax = 0;
+	while (kmax < CULL_MAX && ((int64_t)s->nnodes << (kmax + 1)) <= CULL_NODES)
+		kmax++;
+	int32_t leaf[CULL_MAX];
+	double gain[CULL_MAX];
+	for (int32_t i = 0; i < s->nnodes; i++) {
+		const node *nd = &s->nodes[i];
+		double b[2][3];
+		double g = nd->op == N_LEAF ? worth(s, pc, nd, b) : 0;
+		if (!(g > 0) || kmax == 0 || (c->n == kmax && !(g > gain[kmax - 1])))
+			continue;
+		int k = c->n < kmax ? c->n++ : kmax - 1;
+		for (; k > 0 && g > gain[k - 1]; k--) {
+			gain[k] = gain[k - 1];
+			leaf[k] = leaf[k - 1];
+			memcpy(c->box[k], c->box[k - 1], sizeof c->box[k]);
+		}
+		gain[k] = g;
+		leaf[k] = i;
+		memcpy(c->box[k], b, sizeof b);
+	}
+	for (int k = 0; k < c->n; k++)
+		c->bit[s->nodes[leaf[k]].left] = (int8_t)k;
+	if (c->n == 0) {  /* nothing to test: no trees */
+		vc__free(s, map, sizeof(int32_t) * (size_t)s->nnodes);
+		return VC_OK;
+	}
+	size_t sets = (size_t)1 << c->n;
+	c->cap = (int32_t)sets * s->nnodes;
+	c->nodes = vc__alloc(s, sizeof(node) * (size_t)c->cap);
+	c->first = vc__alloc(s, sizeof(int32_t) * sets);
+	c->root = vc__alloc(s, sizeof(int32_t) * sets);
+	if (!c->nodes || !c->first || !c->root)
+		goto nomem;
+	int32_t at = 0;
+	for (size_t m = 0; m < sets; m++) {
+		int32_t used;
+		c->first[m] = at;
+		c->root[m] = make_tree(s, c, leaf, (unsigned)m, c->nodes + at, map,
+		                       &used);
+		at += used;
+	}
+	vc__free(s, map, sizeof(int32_t) * (size_t)s->nnodes);
+	return VC_OK;
+nomem:
+	vc__free(s, map, sizeof(int32_t) * (size_t)s->nnodes);
+	cull_free(s, c);
+	return VC_ERR_NOMEM;
+}
+
+/* Whether the segment o + t d, 0 <= t <= tmax, meets box b.  Where d has
+ * a zero component its reciprocal is infinite, and a bound through o
+ * gives a NaN, which the comparisons pass over: the box counts as met. */
+static bool box_met(const double b[2][3], const double o[3],
+                    const double inv[3], const int near[3], double tmax)
+{
+	double t0 = 0, t1 = tmax;
+	for (int i = 0; i < 3; i++) {
+		double a = (b[near[i]][i] - o[i]) * inv[i];
+		double z = (b[1 - near[i]][i] - o[i]) * inv[i];
+		t0 = a > t0 ? a : t0;
+		t1 = z < t1 ? z : t1;
+	}
+	return t0 <= t1;
+}
+
+/* Whether the half-space of sign (surfref's) of a surface whose f <= 0
+ * lies along the ray as shape between roots t[0] <= t[1] (quad_span's)
+ * has no point beyond h. */
+static bool ends_by(int shape, const double t[2], int32_t sign, double h)
+{
+	if (sign > 0)
+		return shape == QS_NONE || (shape == QS_BELOW && t[0] <= h) ||
+		       (shape == QS_BETWEEN && t[1] <= h);
+	/* f >= 0: the closure of the complement */
+	return shape == QS_ALL || (shape == QS_ABOVE && t[0] <= h) ||
+	       (shape == QS_OUTSIDE && t[1] <= h);
+}
+
+/* The tested leaves bounded by surface from whose half-space the ray from
+ * p leaves for good at p, added to miss: by quad_span's roots, those
+ * span.c takes, the half-space ends within the coincidence tolerance,
+ * before the segment's start, so the leaf is empty along it. */
+static unsigned leaves_left(const vc_scene *s, const cull *c,
+                            const double p[3], const double d[3],
+                            int32_t from, unsigned miss)
+{
+	bool rooted = false;
+	double t[2];
+	int shape = QS_UNDEFINED;
+	for (int32_t i = s->owner_first[from]; i < s->owner_first[from + 1]; i++) {
+		int32_t pi = s->owners[i];
+		int b = c->bit[pi];
+		if (b < 0 || (miss >> b & 1))
+			continue;
+		if (!rooted) {
+			quad_span(&s->surf[from], p, d, t, &shape);
+			rooted = true;
+		}
+		const prim *pr = &s->prims[pi];
+		for (int32_t k = 0; k < pr->count; k++) {
+			const surfref *r = &s->refs[pr->first + k];
+			if (r->surf == from && ends_by(shape, t, r->sign, s->tol)) {
+				miss |= 1u << b;
+				break;
+			}
+		}
+	}
+	return miss;
+}
+
+const node *cull_tree(const vc_scene *s, const cull *c, const double p[3],
+                      const double d[3], double tmax, int32_t from,
+                      int32_t *root)
+{
+	unsigned miss = 0;
+	if (c->n > 0) {
+		double inv[3];
+		int near[3];
+		for (int i = 0; i < 3; i++) {
+			inv[i] = 1 / d[i];
+			near[i] = inv[i] < 0;
+		}
+		for (int k = 0; k < c->n; k++)
+			if (!box_met((const double (*)[3])c->box[k], p, inv, near, tmax))
+				miss |= 1u << k;
+		if (from >= 0)
+			miss = leaves_left(s, c, p, d, from, miss);
+	}
+	*root = c->root[miss];
+	return c->nodes + c->first[miss];
+}
+
+bool cull_first_hit_from(const vc_scene *s, const cull *c, csg_scratch *w,
+                         const double p[3], const double d[3], double tmax,
+                         int32_t from, uint64_t *tests_into, csg_hit *hit)
+{
+	if (!c)
+		return csg_first_hit_from(s, w, p, d, tmax, from, tests_into, hit);
+	int32_t root;
+	const node *t = cull_tree(s, c, p, d, tmax, from, &root);
+	return root >= 0 && csg_first_hit_from_in(s, w, t, root, p, d, tmax, from,
+	                                          tests_into, hit);
+}
+
+bool cull_blocked(const vc_scene *s, const cull *c, csg_scratch *w,
+                  const double p[3], const double d[3], double tmax,
+                  int32_t from)
+{
+	if (!c)
+		return csg_blocked(s, w, p, d, tmax, from);
+	int32_t root;
+	const node *t = cull_tree(s, c, p, d, tmax, from, &root);
+	return root >= 0 && csg_blocked_in(s, w, t, root, p, d, tmax, from);
+}
