@@ -182,6 +182,25 @@ typedef struct png_scratch {
 	uint8_t *buf, *prev, *cur;
 } png_scratch;
 
+/* The Up filter, d[i] = c[i] - u[i] for i < n: eight bytes at a time in
+ * a 64-bit word, whose bytes' differences cannot borrow from each other
+ * (each minuend's top bit set, each subtrahend's cleared, the true top
+ * bits put back after), so the word's byte order does not matter. */
+static void png_up(uint8_t *d, const uint8_t *c, const uint8_t *u, size_t n)
+{
+	const uint64_t top = 0x8080808080808080u;
+	size_t i = 0;
+	for (; i + 8 <= n; i += 8) {
+		uint64_t a, b, r;
+		memcpy(&a, c + i, sizeof a);
+		memcpy(&b, u + i, sizeof b);
+		r = ((a | top) - (b & ~top)) ^ ((a ^ ~b) & top);
+		memcpy(d + i, &r, sizeof r);
+	}
+	for (; i < n; i++)
+		d[i] = (uint8_t)(c[i] - u[i]);
+}
+
 /* Filters (Up) and deflates one piece, with compressor ld; thread-safe.
  * Its memory is allocated before, on the calling thread, so that nothing
  * here can fail for want of it. */
@@ -201,8 +220,7 @@ static void png_piece_run(const png_state *p, png_piece *pc, png_scratch *sc,
 		png_convert(p, cur, pc->rgba + (size_t)r * 4 * (size_t)p->width,
 		            (size_t)p->width);
 		out[0] = 2;  /* Up */
-		for (size_t i = 0; i < rb; i++)
-			out[1 + i] = (uint8_t)(cur[i] - prev[i]);
+		png_up(out + 1, cur, prev, rb);
 		t = prev;
 		prev = cur;
 		cur = t;
