@@ -28,17 +28,23 @@ static const char *const reserved[] = {
 
 /* The C library's ctype functions depend on the locale; the languages
  * are defined over ASCII bytes. */
-int lex_is_digit(int c) { return c >= '0' && c <= '9'; }
-int lex_is_alpha(int c)
+/* The classes, inline for this file's loops (calls per character were
+ * a tenth of reading a large scene); the exported functions wrap them. */
+static inline int is_digit(int c) { return c >= '0' && c <= '9'; }
+static inline int is_alpha(int c)
 {
 	return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
 }
-int lex_is_alnum(int c) { return lex_is_alpha(c) || lex_is_digit(c); }
-int lex_is_space(int c)
+static inline int is_alnum(int c) { return is_alpha(c) || is_digit(c); }
+static inline int is_space(int c)
 {
 	return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v'
 	    || c == '\f';
 }
+int lex_is_digit(int c) { return is_digit(c); }
+int lex_is_alpha(int c) { return is_alpha(c); }
+int lex_is_alnum(int c) { return is_alnum(c); }
+int lex_is_space(int c) { return is_space(c); }
 
 const char *lex_reserved_word(int kind)
 {
@@ -118,7 +124,7 @@ const char *lex_number_run(const char *p, const char *end)
 	const char *q = p + 1;
 	while (q < end) {
 		unsigned char d = (unsigned char)*q;
-		if (lex_is_alnum(d) || d == '.')
+		if (is_alnum(d) || d == '.')
 			q++;
 		else if ((d == '+' || d == '-') && (q[-1] == 'e' || q[-1] == 'E'))
 			q++;
@@ -135,11 +141,11 @@ int lex_number_shape(const char *s, size_t n)
 	size_t i = 0, mant = 0;
 	if (i < n && (s[i] == '+' || s[i] == '-'))
 		i++;
-	while (i < n && lex_is_digit(s[i]))
+	while (i < n && is_digit(s[i]))
 		i++, mant++;
 	if (i < n && s[i] == '.') {
 		i++;
-		while (i < n && lex_is_digit(s[i]))
+		while (i < n && is_digit(s[i]))
 			i++, mant++;
 	}
 	if (mant == 0)
@@ -149,7 +155,7 @@ int lex_number_shape(const char *s, size_t n)
 		i++;
 		if (i < n && (s[i] == '+' || s[i] == '-'))
 			i++;
-		while (i < n && lex_is_digit(s[i]))
+		while (i < n && is_digit(s[i]))
 			i++, exp++;
 		if (exp == 0)
 			return 0;
@@ -177,7 +183,7 @@ static int fast_number(const char *text, size_t len, double *out)
 			frac = 1;
 			continue;
 		}
-		if (!lex_is_digit((unsigned char)*p))
+		if (!is_digit((unsigned char)*p))
 			break;
 		if (m > ((UINT64_C(1) << 53) - 10) / 10)
 			return 0;
@@ -255,9 +261,9 @@ static int number_start(const char *p, const char *end)
 {
 	if (p < end && (*p == '+' || *p == '-'))
 		p++;
-	if (p < end && lex_is_digit((unsigned char)*p))
+	if (p < end && is_digit((unsigned char)*p))
 		return 1;
-	return p + 1 < end && p[0] == '.' && lex_is_digit((unsigned char)p[1]);
+	return p + 1 < end && p[0] == '.' && is_digit((unsigned char)p[1]);
 }
 
 /* Reads one token into *t. */
@@ -267,7 +273,7 @@ static vc_status read_token(lex_state *ls, lex_token *t)
 	t->num = 0;
 	for (;;) {
 		/* skip blanks and comments */
-		while (p < end && lex_is_space((unsigned char)*p)) {
+		while (p < end && is_space((unsigned char)*p)) {
 			if (*p == '\n') {
 				ls->line++;
 				ls->linestart = p + 1;
@@ -304,9 +310,9 @@ static vc_status read_token(lex_state *ls, lex_token *t)
 		ls->p = p + 1;
 		return VC_OK;
 	}
-	if (lex_is_alpha(c)) {
+	if (is_alpha(c)) {
 		const char *q = p + 1;
-		while (q < end && lex_is_alnum((unsigned char)*q))
+		while (q < end && is_alnum((unsigned char)*q))
 			q++;
 		t->len = (size_t)(q - p);
 		t->kind = word_kind(p, t->len);

@@ -18,23 +18,32 @@ static int exponent_of(double x)
 
 void m34_identity(double m[12])
 {
-	for (int i = 0; i < 12; i++)
-		m[i] = (i % 5 == 0) ? 1.0 : 0.0;
+	static const double id[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};
+	memcpy(m, id, sizeof id);
 }
 
 void m34_mul(double r[12], const double a[12], const double b[12])
 {
+	/* the sums in the order of the loops they were written as (from
+	 * 0.0, or the translation, then k = 0, 1, 2), spelt out: the loops
+	 * with their test of the last column cost four times as much */
 	double t[12];
 	for (int i = 0; i < 3; i++) {
-		for (int j = 0; j < 4; j++) {
-			double v = (j == 3) ? a[i * 4 + 3] : 0.0;
-			for (int k = 0; k < 3; k++)
-				v += a[i * 4 + k] * b[k * 4 + j];
+		const double *ai = &a[i * 4];
+		for (int j = 0; j < 3; j++) {
+			double v = 0.0;
+			v += ai[0] * b[j];
+			v += ai[1] * b[4 + j];
+			v += ai[2] * b[8 + j];
 			t[i * 4 + j] = v;
 		}
+		double v = ai[3];
+		v += ai[0] * b[3];
+		v += ai[1] * b[7];
+		v += ai[2] * b[11];
+		t[i * 4 + 3] = v;
 	}
-	for (int i = 0; i < 12; i++)
-		r[i] = t[i];
+	memcpy(r, t, sizeof t);
 }
 
 int m34_invert(double r[12], const double m[12])
