@@ -411,6 +411,60 @@ static exr_result_t exr_capture(exr_encode_pipeline_t *enc)
 	return EXR_ERR_SUCCESS;
 }
 
+/* z[0, h) = the even bytes of src[0, 2h), z[h, 2h) the odd ones; eight
+ * of each at a time from two 64-bit words on a little-endian host (the
+ * bytes of a word being its values' from the least significant). */
+static void exr_split(uint8_t *z, const uint8_t *src, size_t h)
+{
+	const uint64_t m8 = 0x00ff00ff00ff00ffu, m16 = 0x0000ffff0000ffffu;
+	const uint16_t one = 1;
+	uint8_t le;
+	size_t i = 0;
+	memcpy(&le, &one, 1);
+	for (; le == 1 && i + 8 <= h; i += 8) {
+		uint64_t x[2], e[2], o[2];
+		memcpy(x, src + 2 * i, sizeof x);
+		for (int k = 0; k < 2; k++) {
+			e[k] = x[k] & m8;
+			o[k] = x[k] >> 8 & m8;
+			e[k] = (e[k] | e[k] >> 8) & m16;
+			o[k] = (o[k] | o[k] >> 8) & m16;
+			e[k] = (e[k] | e[k] >> 16) & 0xffffffffu;
+			o[k] = (o[k] | o[k] >> 16) & 0xffffffffu;
+		}
+		e[0] |= e[1] << 32;
+		o[0] |= o[1] << 32;
+		memcpy(z + i, &e[0], 8);
+		memcpy(z + h + i, &o[0], 8);
+	}
+	for (; i < h; i++) {
+		z[i] = src[2 * i];
+		z[h + i] = src[2 * i + 1];
+	}
+}
+
+/* z[i] - z[i - 1] + 128 in place of z[i], for i from n - 1 down to 1:
+ * eight at a time in a 64-bit word, whose bytes' differences cannot
+ * borrow from each other (each minuend's top bit set, each subtrahend's
+ * cleared, the true top bits put back after), so the word's byte order
+ * does not matter.  With exr_split, a third of the byte loop's
+ * instructions. */
+static void exr_delta(uint8_t *z, size_t n)
+{
+	const uint64_t top = 0x8080808080808080u;
+	size_t i = n;
+	for (; i >= 9; i -= 8) {
+		uint64_t a, b, d;
+		memcpy(&a, z + i - 8, sizeof a);
+		memcpy(&b, z + i - 9, sizeof b);
+		/* + 128 flips each top bit: (a ^ ~b) & top becomes (a ^ b) & top */
+		d = ((a | top) - (b & ~top)) ^ ((a ^ b) & top);
+		memcpy(z + i - 8, &d, sizeof d);
+	}
+	for (; i > 1; i--)
+		z[i - 1] = (uint8_t)(z[i - 1] - z[i - 2] + 128);
+}
+
 /* ZIP and ZIPS as the format defines them (a chunk's bytes split into
  * the even-numbered then the odd-numbered ones, each byte replaced by its
  * difference from the one before plus 128, then a zlib stream; stored
@@ -429,14 +483,10 @@ static exr_result_t exr_zip(exr_encode_pipeline_t *enc)
 	uint8_t *z = th->zip;
 	if (n % 2 == 0 && n > 0) {
 		/* samples are 2 or 4 bytes: the even bytes are the low ones
-		 * of little-endian 16-bit words, the odd the high ones */
-		const uint8_t *lo = src, *hi = src + 1;
-		z[0] = lo[0];
-		z[h] = (uint8_t)(hi[0] - lo[2 * (h - 1)] + 128);
-		for (i = 1; i < h; i++) {
-			z[i] = (uint8_t)(lo[2 * i] - lo[2 * i - 2] + 128);
-			z[h + i] = (uint8_t)(hi[2 * i] - hi[2 * i - 2] + 128);
-		}
+		 * of little-endian 16-bit words, the odd the high ones; each
+		 * byte then less the one before it, across the two halves */
+		exr_split(z, src, h);
+		exr_delta(z, n);
 	} else {
 		/* no sample has an odd size: only an empty chunk */
 		memcpy(z, src, n);
