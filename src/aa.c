@@ -122,21 +122,6 @@ bool aa_wanted(const aa_params *p)
 	return p->n > 1 || p->transparent;
 }
 
-static void tree_free(const vc_scene *s, ptree *t)
-{
-	vc__free(s, t->nodes, sizeof(node) * (size_t)t->cap);
-	vc__free(s, t->orig, sizeof(int32_t) * (size_t)t->cap);
-}
-
-static bool tree_alloc(const vc_scene *s, ptree *t, int32_t cap)
-{
-	t->cap = cap;
-	t->n = 0;
-	t->nodes = vc__alloc(s, sizeof(node) * (size_t)cap);
-	t->orig = vc__alloc(s, sizeof(int32_t) * (size_t)cap);
-	return t->nodes && t->orig;
-}
-
 static size_t out_floats(const aa_params *p)
 {
 	return p->filter == VC_FILTER_TENT ? 36 : 4;
@@ -150,8 +135,8 @@ void aa_scratch_free(const vc_scene *s, struct aa_scratch *a)
 	vc__free(s, a->px, sizeof(onepx) * np);
 	vc__free(s, a->out, sizeof(float) * out_floats(&a->p) * np);
 	vc__free(s, a->grid, sizeof(sample) * (size_t)a->p.n * (size_t)a->p.n);
-	tree_free(s, &a->ttree);
-	tree_free(s, &a->pool);
+	ptree_free(s, &a->ttree);
+	ptree_free(s, &a->pool);
 	vc__free(s, a, sizeof *a);
 }
 
@@ -172,8 +157,8 @@ struct aa_scratch *aa_scratch_new(const vc_scene *s, const aa_params *p,
 	 * tile's, within reason (a region that does not fit walks its
 	 * parent's tree, as the pyramid's do) */
 	int32_t pool = s->nnodes < AA_POOL_MAX / 2 ? 2 * s->nnodes : AA_POOL_MAX;
-	bool ok = tree_alloc(s, &a->ttree, s->nnodes) &&
-	          tree_alloc(s, &a->pool, pool > 0 ? pool : 1);
+	bool ok = ptree_alloc(s, &a->ttree, s->nnodes) &&
+	          ptree_alloc(s, &a->pool, pool > 0 ? pool : 1);
 	if (!ok || !a->px || !a->out || !a->grid) {
 		aa_scratch_free(s, a);
 		return NULL;
@@ -263,7 +248,7 @@ static uint32_t shade_sample(const pass *ps, const double o[3],
 	csg_normal(s, hit, p, n);
 	if (owner < 0)
 		owner = csg_owner(s, &wk->w, hit, p);
-	uint32_t lit = shade_owned(s, &wk->w, &wk->shade, hit, owner, p, n, d,
+	uint32_t lit = shade_owned(s, &wk->w, &wk->shade, hit, owner, 0, p, n, d,
 	                           rgb);
 	*sec = wk->shade.optics ? sec_add(s, &wk->w, &wk->shade, hit, owner, p,
 	                                  n, d, rgb)

@@ -95,16 +95,18 @@ static void store_miss(const tile_job *job, worker *wk, const where *at)
 }
 
 /* Stores a hit whose point p and outward normal n are known, on a face of
- * primitive owner (-1: not known). */
+ * primitive owner (-1: not known), which the lights in known reach
+ * (shade_owned). */
 static void store_hit_at(const tile_job *job, worker *wk, const where *at,
                          const double p[3], const double n[3],
-                         const double d[3], const csg_hit *hit, int32_t owner)
+                         const double d[3], const csg_hit *hit, int32_t owner,
+                         uint32_t known)
 {
 	float rgb[3];
 	if (owner < 0)
 		owner = csg_owner(job->s, &wk->w, hit, p);
-	wk->lit[at->li] = shade_owned(job->s, &wk->w, &wk->shade, hit, owner, p,
-	                              n, d, rgb);
+	wk->lit[at->li] = shade_owned(job->s, &wk->w, &wk->shade, hit, owner,
+	                              known, p, n, d, rgb);
 	/* reflective and transparent materials: secondary rays, per pixel
 	 * whatever settled its hit, so exact doubling stays exact */
 	if (wk->sec)
@@ -117,12 +119,12 @@ static void store_hit_at(const tile_job *job, worker *wk, const where *at,
 
 static void store_hit(const tile_job *job, worker *wk, const where *at,
                       const double o[3], const double d[3], const csg_hit *hit,
-                      int32_t owner)
+                      int32_t owner, uint32_t known)
 {
 	double p[3], n[3];
 	v3_madd(p, o, hit->t, d);
 	csg_normal(job->s, hit, p, n);
-	store_hit_at(job, wk, at, p, n, d, hit, owner);
+	store_hit_at(job, wk, at, p, n, d, hit, owner, known);
 }
 
 /* The heavy algorithm for one point, on the tree of its region (set by
@@ -133,7 +135,7 @@ static void trace_exact(const tile_job *job, worker *wk, const where *at,
 	csg_hit hit;
 	if (csg_first_hit_primary(job->s, &wk->w, o, d, job->s->tol, INFINITY,
 	                          job->eye_in_positive, &hit))
-		store_hit(job, wk, at, o, d, &hit, -1);
+		store_hit(job, wk, at, o, d, &hit, -1, 0);
 	else
 		store_miss(job, wk, at);
 	wk->exact[at->li] = 1;
@@ -204,7 +206,7 @@ static void trace_neighbours(const tile_job *job, worker *wk, const where *at,
 			v3_madd(p, o, hit.t, d);
 			csg_normal(s, &hit, p, nr);
 			if ((v3_dot(nr, d) < 0) != job->eye_inside) {
-				store_hit_at(job, wk, at, p, nr, d, &hit, -1);
+				store_hit_at(job, wk, at, p, nr, d, &hit, -1, 0);
 				return;
 			}
 		}
@@ -228,7 +230,7 @@ static void trace_neighbours(const tile_job *job, worker *wk, const where *at,
 		v3_madd(p, o, hit.t, d);
 		csg_normal(s, &hit, p, g);
 		if ((v3_dot(g, d) < 0) != job->eye_inside) {
-			store_hit_at(job, wk, at, p, g, d, &hit, -1);
+			store_hit_at(job, wk, at, p, g, d, &hit, -1, 0);
 			return;
 		}
 	}
@@ -449,11 +451,9 @@ static uint32_t lit_point(pyramid *py, const csg_hit *hit, const double p[3])
 static void store_proved(pyramid *py, const where *at, const double o[3],
                          const double d[3], const csg_hit *hit)
 {
-	double p[3], n[3];
+	double p[3];
 	v3_madd(p, o, hit->t, d);
-	csg_normal(py->job->s, hit, p, n);
-	py->wk->shade.lit_known = lit_point(py, hit, p);
-	store_hit_at(py->job, py->wk, at, p, n, d, hit, -1);
+	store_hit(py->job, py->wk, at, o, d, hit, -1, lit_point(py, hit, p));
 }
 
 /* A point of an exact-doubling level, on its block's tree: background
@@ -792,16 +792,14 @@ static void fill_block(pyramid *py, int x0, int y0, int x1, int y1,
 					continue;
 				double p[3];
 				v3_madd(p, o, hit.t, d);
-				wk->shade.lit_known = lit;
-				store_hit_at(job, wk, &at, p, nrm, d, &hit, owner);
+				store_hit_at(job, wk, &at, p, nrm, d, &hit, owner, lit);
 			} else {
 				cand *c = wk->w.cand;
 				if (csg_surface_cands(s, &wk->w, surf, o, d, s->tol, INFINITY, c,
 				                      0) != 2)
 					continue;
 				hit.t = c[root].t;
-				wk->shade.lit_known = lit;
-				store_hit(job, wk, &at, o, d, &hit, owner);
+				store_hit(job, wk, &at, o, d, &hit, owner, lit);
 			}
 			wk->exact[at.li] = 1;
 			wk->gen[at.li] = 0;

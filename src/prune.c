@@ -315,6 +315,23 @@ vc_status prune_setup(const vc_scene *s, const cam_basis *cam, prune_ctx *pc)
 	return VC_OK;
 }
 
+bool ptree_alloc(const vc_scene *s, ptree *t, int32_t cap)
+{
+	t->cap = cap;
+	t->n = 0;
+	t->nodes = vc__alloc(s, sizeof(node) * (size_t)cap);
+	t->orig = vc__alloc(s, sizeof(int32_t) * (size_t)cap);
+	return t->nodes && t->orig;
+}
+
+void ptree_free(const vc_scene *s, ptree *t)
+{
+	vc__free(s, t->nodes, sizeof(node) * (size_t)t->cap);
+	vc__free(s, t->orig, sizeof(int32_t) * (size_t)t->cap);
+	t->nodes = NULL;
+	t->orig = NULL;
+}
+
 void prune_free(const vc_scene *s, prune_ctx *pc)
 {
 	vc__free(s, pc->fp, sizeof(prune_rect) * (size_t)pc->nnodes);
@@ -1405,12 +1422,13 @@ static bool light_leaves(const vc_scene *s, int32_t surf, const prune_hits *h,
                          const double lp[3], double need)
 {
 	const surface *sf = &s->surf[surf];
-	double far = 0;
-	for (int k = 0; k < h->nv; k++)
-		far = dmax(far, v3_dist(lp, h->v[k]));
-	if (sf->kind == SURF_PLANE)
+	if (sf->kind == SURF_PLANE) {
+		double far = 0;
+		for (int k = 0; k < h->nv; k++)
+			far = dmax(far, v3_dist(lp, h->v[k]));
 		return h->sign * quad_eval(sf, lp) >
 		       LIT_COS * v3_len(sf->n) * far + need;
+	}
 	if ((sf->kind != SURF_SPHERE && sf->kind != SURF_CYLINDER) || h->sign < 0)
 		return false;
 	/* on the unit sphere (circle), x . (L - x) = x . L - 1 is linear in x:

@@ -40,6 +40,11 @@ typedef struct ptree {
 	int32_t n, cap;
 } ptree;
 
+/* A tree of room for cap nodes (false: out of memory; ptree_free frees
+ * what was got), and its release. */
+bool ptree_alloc(const vc_scene *s, ptree *t, int32_t cap);
+void ptree_free(const vc_scene *s, ptree *t);
+
 /* Simplifies in (the scene's tree when in_orig is NULL) for the rays of
  * region r: a node none of r's rays can meet becomes empty, and
  * A u 0 = A, A n 0 = 0, A - 0 = A, 0 - B = 0.  For those rays every query

@@ -46,27 +46,10 @@ static size_t region_count(int tile, int side)
 	return k * k;
 }
 
-static void free_ptree(const vc_scene *s, ptree *t)
-{
-	vc__free(s, t->nodes, sizeof(node) * (size_t)t->cap);
-	vc__free(s, t->orig, sizeof(int32_t) * (size_t)t->cap);
-	t->nodes = NULL;
-	t->orig = NULL;
-}
-
-static bool alloc_ptree(const vc_scene *s, ptree *t, int32_t cap)
-{
-	t->cap = cap;
-	t->n = 0;
-	t->nodes = vc__alloc(s, sizeof(node) * (size_t)cap);
-	t->orig = vc__alloc(s, sizeof(int32_t) * (size_t)cap);
-	return t->nodes && t->orig;
-}
-
 static void free_worker(const vc_scene *s, worker *wk)
 {
-	free_ptree(s, &wk->ttree);
-	free_ptree(s, &wk->pool);
+	ptree_free(s, &wk->ttree);
+	ptree_free(s, &wk->pool);
 	vc__free(s, wk->sub, sizeof(sub_tree) * (size_t)wk->nsub_cap);
 	vc__free(s, wk->blk, sizeof(sub_tree) * (size_t)wk->nblk_cap);
 	vc__free(s, wk->cert_try, sizeof(uint32_t) * (size_t)wk->nsub_cap);
@@ -122,8 +105,8 @@ static vc_status init_worker(const vc_scene *s, worker *wk, int tile,
 
 	wk->sub = vc__alloc(s, sizeof(sub_tree) * (size_t)wk->nsub_cap);
 	wk->pscratch = vc__alloc(s, sizeof(int32_t) * 3 * (size_t)s->nnodes);
-	bool trees = alloc_ptree(s, &wk->ttree, s->nnodes) &&
-	             alloc_ptree(s, &wk->pool, pool_cap(s));
+	bool trees = ptree_alloc(s, &wk->ttree, s->nnodes) &&
+	             ptree_alloc(s, &wk->pool, pool_cap(s));
 	if (!wk->id || !wk->scratch || !wk->lit || !wk->side || !wk->gen ||
 	    !wk->exact ||
 	    !wk->sub || !wk->blk || !wk->cert_try || !wk->cert_ok ||

@@ -103,9 +103,9 @@ static bool shadows_moot(const vc_scene *s, csg_scratch *w, shade_ctx *c,
 	float dark[3];
 	int32_t nl = c->nlights;
 	c->shadows = false;
-	shade_owned(s, w, c, h, owner, q, n, d, rgb);
+	shade_owned(s, w, c, h, owner, 0, q, n, d, rgb);
 	c->nlights = 0;
-	shade_owned(s, w, c, h, owner, q, n, d, dark);
+	shade_owned(s, w, c, h, owner, 0, q, n, d, dark);
 	c->nlights = nl;
 	c->shadows = true;
 	return memcmp(rgb, dark, sizeof dark) == 0;
@@ -126,7 +126,7 @@ void sec_radiance(const vc_scene *s, csg_scratch *w, shade_ctx *c,
 		csg_normal(s, &h, q, n);
 		int32_t owner = csg_owner(s, w, &h, q);
 		if (!shadows_moot(s, w, c, &h, owner, q, n, d, out))
-			shade_owned(s, w, c, &h, owner, q, n, d, out);
+			shade_owned(s, w, c, &h, owner, 0, q, n, d, out);
 		int32_t seen[2];
 		bounce(s, w, c, &h, opt_material(s, owner), q, n, d, depth, wt, sigma,
 		       out, seen);

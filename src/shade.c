@@ -30,7 +30,6 @@ void shade_setup(const vc_scene *s, bool shadows, shade_ctx *c)
 		c->nlights = 1;
 	}
 	c->shadows = shadows;
-	c->lit_known = 0;
 	c->shadow_rays = 0;
 	c->shadow_certified = 0;
 	c->shadow_transmissions = 0;
@@ -51,7 +50,8 @@ uint32_t shade_hit(const vc_scene *s, csg_scratch *w, shade_ctx *c,
                    const csg_hit *hit, const double p[3], const double n[3],
                    const double dir[3], float rgb[3])
 {
-	return shade_owned(s, w, c, hit, csg_owner(s, w, hit, p), p, n, dir, rgb);
+	return shade_owned(s, w, c, hit, csg_owner(s, w, hit, p), 0, p, n, dir,
+	                   rgb);
 }
 
 /* Whether light L (unit, dist away) reaches p through transparent
@@ -165,12 +165,11 @@ static NOINLINE uint32_t shade_optics(const vc_scene *s, csg_scratch *w,
 }
 
 uint32_t shade_owned(const vc_scene *s, csg_scratch *w, shade_ctx *c,
-                     const csg_hit *hit, int32_t owner, const double p[3],
-                     const double n[3], const double dir[3], float rgb[3])
+                     const csg_hit *hit, int32_t owner, uint32_t known,
+                     const double p[3], const double n[3],
+                     const double dir[3], float rgb[3])
 {
 	const material *m = opt_material(s, owner);
-	uint32_t known = c->lit_known;
-	c->lit_known = 0;
 	if ((m->optics & MAT_SPECULAR) || c->transparent)
 		return shade_optics(s, w, c, hit, m, p, n, dir, rgb, known);
 	return shade_body(s, w, c, hit, m, p, n, dir, rgb, known, false);

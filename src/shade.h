@@ -21,11 +21,9 @@ typedef struct shade_ctx {
 	                        transmits: hits cast secondary rays */
 	int max_depth;       /* the scene's */
 	float cutoff;
-	uint32_t lit_known;  /* lights a shadow certificate proved to reach
-	                        the next point shaded (bit k: light k);
-	                        that shading clears it */
 	uint64_t shadow_rays;
-	uint64_t shadow_certified;  /* shadow rays lit_known saved */
+	uint64_t shadow_certified;  /* shadow rays a proof saved (shade_owned's
+	                               known) */
 	uint64_t shadow_transmissions;
 	uint64_t secondary[SEC_KINDS];  /* rays cast, by kind */
 } shade_ctx;
@@ -42,9 +40,11 @@ uint32_t shade_hit(const vc_scene *s, csg_scratch *w, shade_ctx *c,
                    const double dir[3], float rgb[3]);
 
 /* The same when the primitive whose face the hit is on (csg_owner) is
- * known. */
+ * known, and the lights a shadow proof showed to reach p (bit k: light k,
+ * the first 32; opaque scenes only) cast no shadow ray. */
 uint32_t shade_owned(const vc_scene *s, csg_scratch *w, shade_ctx *c,
-                     const csg_hit *hit, int32_t owner, const double p[3],
-                     const double n[3], const double dir[3], float rgb[3]);
+                     const csg_hit *hit, int32_t owner, uint32_t known,
+                     const double p[3], const double n[3],
+                     const double dir[3], float rgb[3]);
 
 #endif

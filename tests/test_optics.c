@@ -59,7 +59,7 @@ static void trace(tracer *t, const double o[3], const double d[3], float rgb[3])
 	v3_madd(p, o, h.t, dn);
 	csg_normal(t->s, &h, p, n);
 	int32_t owner = csg_owner(t->s, &t->w, &h, p);
-	shade_owned(t->s, &t->w, &t->c, &h, owner, p, n, dn, rgb);
+	shade_owned(t->s, &t->w, &t->c, &h, owner, 0, p, n, dn, rgb);
 	sec_add(t->s, &t->w, &t->c, &h, owner, p, n, dn, rgb);
 }
 
