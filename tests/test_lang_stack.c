@@ -193,7 +193,7 @@ static void test_openscad_calls(void **state)
 	free(t);
 	/* a child without braces, and the reader's issue case of 7,500 */
 	t = nest("", "multmatrix([[1,0,0,1],[0,1,0,0],[0,0,1,0],[0,0,0,1]]) ",
-	         7500, "sphere(1);", "", "");
+	         7500, "sphere(4);", "", "");  /* 13 sides: the true sphere */
 	reads(t, 1, 1);
 	free(t);
 	/* differences and intersections deep, the framing walk too; every
@@ -201,7 +201,7 @@ static void test_openscad_calls(void **state)
 	 * faces is slow, and not what is tested here) */
 	t = nest("", "multmatrix([[1,0,0,0.37],[0,1,0,0.37],[0,0,1,0.37],"
 	         "[0,0,0,1]]) difference(){cube(2);intersection(){", 6600,
-	         "sphere(1);", "cube(3);}}", "");
+	         "sphere(1, $fn = 30);", "cube(3);}}", "");
 	reads(t, 1, 2 * 6600 + 1);
 	free(t);
 	/* '%' parts deep, measured only, and one deep inside that fails */

@@ -857,13 +857,13 @@ static void test_errors(void **state)
 		const char *msg;
 	} cases[] = {
 		/* constructs vecino cannot render exactly */
-		{ "hull() { cube(1); sphere(1); }", VC_ERR_SYNTAX, 1, 1,
+		{ "hull() { cube(1); sphere(1, $fn = 30); }", VC_ERR_SYNTAX, 1, 1,
 		  "unsupported OpenSCAD construct 'hull' of round and flat solids "
 		  "together" },
 		{ "hull() { difference() { cube(1); sphere(1); } }", VC_ERR_SYNTAX,
 		  1, 1, "unsupported OpenSCAD construct 'hull' of a construct other "
 		  "than primitives, unions and moves" },
-		{ "linear_extrude(height = 3, scale = [1, 2]) circle(1);",
+		{ "linear_extrude(height = 3, scale = [1, 2]) circle(1, $fn = 30);",
 		  VC_ERR_SYNTAX, 1, 1, "unsupported OpenSCAD construct "
 		  "'linear_extrude' with different x and y scales (curved sides)" },
 
@@ -882,7 +882,7 @@ static void test_errors(void **state)
 		{ "linear_extrude(height = 1) polygon(points = [[0, 0], [1, 0], "
 		  "[0, 1]], paths = [[0, 1, 3]]);", VC_ERR_RANGE, 1, 87,
 		  "polygon: a path index must be a point's near '3'" },
-		{ "union() { cube(1); minkowski() { cube(1); cylinder(1); } }",
+		{ "union() { cube(1); minkowski() { cube(1); cylinder(1, $fn = 30); } }",
 		  VC_ERR_SYNTAX, 1, 20, "unsupported OpenSCAD construct 'minkowski' "
 		  "other than of a convex solid and a sphere or another convex solid" },
 
@@ -1118,29 +1118,42 @@ static void test_facets(void **state)
 	vc_scene_destroy(m);
 	vc_scene_destroy(t);
 
-	/* $fn decides, not the count: the same 5 sides are the pentagonal
-	 * prism (sides at 72 j + 36 degrees, 1.5 cos 36 from the axis) when
-	 * $fn asks for them, and the true cylinder when OpenSCAD's defaults
-	 * ($fs 2 at r 1.5) make them */
+	/* the count decides, whatever sets it: the pentagonal prism (sides at
+	 * 72 j + 36 degrees, 1.5 cos 36 from the axis) when $fn asks for 5
+	 * sides and when OpenSCAD's defaults ($fs 2 at r 1.5) make them */
 	load_facets = VC_FACETS_AUTO;
-	m = osc("cylinder(h = 2, r1 = 1.5, r2 = 1.5, center = false, $fn = 5, "
-	        "$fa = 12, $fs = 2);");
-	t = vc_scene_new();
-	assert_non_null(t);
-	n = 0;
-	for (int j = 0; j < 5; j++) {
-		const double nn[3] = { cos((72 * j + 36) * deg), sin((72 * j + 36) * deg), 0 };
-		assert_int_equal(vc_halfspace(t, nn, 1.5 * cos(36 * deg), &k[n++]), VC_OK);
+	static const char *const pent[] = {
+		"cylinder(h = 2, r1 = 1.5, r2 = 1.5, center = false, $fn = 5, "
+		"$fa = 12, $fs = 2);",
+		"cylinder(h = 2, r1 = 1.5, r2 = 1.5, center = false, $fn = 0, "
+		"$fa = 12, $fs = 2);",
+	};
+	for (int p = 0; p < 2; p++) {
+		m = osc(pent[p]);
+		t = vc_scene_new();
+		assert_non_null(t);
+		n = 0;
+		for (int j = 0; j < 5; j++) {
+			const double nn[3] = { cos((72 * j + 36) * deg), sin((72 * j + 36) * deg), 0 };
+			assert_int_equal(vc_halfspace(t, nn, 1.5 * cos(36 * deg), &k[n++]), VC_OK);
+		}
+		k[n++] = box(t, -2, -2, 0, 2, 2, 2);
+		assert_int_equal(vc_object(t, meet(t, k, n), VC_NO_MATERIAL), VC_OK);
+		compare_built(m, t, 0, pent[p]);
+		vc_scene_destroy(m);
+		vc_scene_destroy(t);
 	}
-	k[n++] = box(t, -2, -2, 0, 2, 2, 2);
-	assert_int_equal(vc_object(t, meet(t, k, n), VC_NO_MATERIAL), VC_OK);
-	compare_built(m, t, 0, "pentagonal hole");
-	vc_scene_destroy(m);
-	vc_scene_destroy(t);
+	/* the threshold: 12 sides or fewer are planes, 13 or more the
+	 * quadric, by $fn, $fa (360 / 30 = 12, 360 / 29 -> 13) or $fs
+	 * (r 2: 2 pi 2 / 2 -> 7; r 5 at $fs 2.4: 13.09 -> 14) */
 	static const struct { const char *text; int64_t quadrics; } th[] = {
-		{ "cylinder(h = 2, r1 = 1.5, r2 = 1.5, $fn = 0, $fa = 12, $fs = 2);", 1 },
-		{ "sphere(r = 1, $fn = 0, $fa = 12, $fs = 2);", 1 },
-		{ "cylinder(h = 1, r = 50, $fn = 0, $fa = 30, $fs = 2);", 1 },
+		{ "cylinder(h = 2, r1 = 1.5, r2 = 1.5, $fn = 0, $fa = 12, $fs = 2);", 0 },
+		{ "sphere(r = 1, $fn = 0, $fa = 12, $fs = 2);", 0 },
+		{ "sphere(r = 2, $fn = 0, $fa = 12, $fs = 2);", 0 },
+		{ "sphere(r = 5, $fn = 0, $fa = 12, $fs = 2.4);", 1 },
+		{ "cylinder(h = 1, r = 5, $fn = 0, $fa = 12, $fs = 2);", 1 },
+		{ "cylinder(h = 1, r = 50, $fn = 0, $fa = 30, $fs = 2);", 0 },
+		{ "cylinder(h = 1, r = 50, $fn = 0, $fa = 29, $fs = 2);", 1 },
 		{ "sphere(r = 1, $fn = 12, $fa = 12, $fs = 2);", 0 },
 		{ "sphere(r = 1, $fn = 13, $fa = 12, $fs = 2);", 1 },
 		{ "cylinder(h = 1, r = 1, $fn = 12.9, $fa = 12, $fs = 2);", 0 },
@@ -1463,6 +1476,111 @@ static void test_hull(void **state)
 	assert_int_equal(in.primitives, 12 + 1);  /* and the bounding box */
 	assert_int_equal(in.planes, 12 + 6);
 	vc_scene_destroy(m);
+}
+
+/* The hull of n points (3 doubles each) the slow way: every plane
+ * through three of them with none above, in a box around them. */
+static vc_solid hull_by_triples(vc_scene *t, const double *p, int n)
+{
+	vc_solid *k = malloc((size_t)(n * n * n / 3 + 1) * sizeof *k);
+	assert_non_null(k);
+	double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
+	for (int i = 0; i < n; i++)
+		for (int c = 0; c < 3; c++)
+			lo[c] = fmin(lo[c], p[3 * i + c] - 1), hi[c] = fmax(hi[c], p[3 * i + c] + 1);
+	size_t nk = 0;
+	k[nk++] = box(t, lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+	for (int i = 0; i < n; i++)
+	for (int j = i + 1; j < n; j++)
+	for (int l = j + 1; l < n; l++) {
+		const double *a = p + 3 * i, *b = p + 3 * j, *c = p + 3 * l;
+		double u[3], v[3], nn[3];
+		for (int e = 0; e < 3; e++)
+			u[e] = b[e] - a[e], v[e] = c[e] - a[e];
+		nn[0] = u[1] * v[2] - u[2] * v[1];
+		nn[1] = u[2] * v[0] - u[0] * v[2];
+		nn[2] = u[0] * v[1] - u[1] * v[0];
+		const double len = sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
+		if (len < 1e-9)
+			continue;
+		for (int e = 0; e < 3; e++)
+			nn[e] /= len;
+		const double d = nn[0] * a[0] + nn[1] * a[1] + nn[2] * a[2];
+		int above = 0, below = 0;
+		for (int q = 0; q < n && !(above && below); q++) {
+			const double h = nn[0] * p[3 * q] + nn[1] * p[3 * q + 1] + nn[2] * p[3 * q + 2] - d;
+			above |= h > 1e-9, below |= h < -1e-9;
+		}
+		if (above && below)
+			continue;
+		const double sg = above ? -1 : 1, m[3] = { sg * nn[0], sg * nn[1], sg * nn[2] };
+		assert_int_equal(vc_halfspace(t, m, sg * d, &k[nk++]), VC_OK);
+	}
+	vc_solid r = meet(t, k, nk);
+	free(k);
+	return r;
+}
+
+/* Hulls of many points, wrapped face by face: the minkowski sum of a box
+ * and the 7-sided sphere(2) of OpenSCAD's defaults (4 rings of 7, 224
+ * sums of vertices, more than the 200 the hull once took) and the hull
+ * of 150 points, half of them on a sphere and half inside it, against
+ * the same hulls found by trying every triple of points. */
+static void test_hull_wrapped(void **state)
+{
+	(void)state;
+	const double deg = PI / 180;
+	static double p[224 * 3];
+	int n = 0;
+	for (int i = 0; i < 4; i++)
+		for (int j = 0; j < 7; j++) {
+			const double ph = (i + 0.5) * 180.0 / 4 * deg, az = 360.0 * j / 7 * deg;
+			for (int c = 0; c < 8; c++, n++) {
+				p[3 * n] = 2 * sin(ph) * cos(az) + (c & 1 ? 20 : 0);
+				p[3 * n + 1] = 2 * sin(ph) * sin(az) + (c & 2 ? 15 : 0);
+				p[3 * n + 2] = 2 * cos(ph) + (c & 4 ? 10 : 0);
+			}
+		}
+	load_facets = VC_FACETS_AUTO;
+	vc_scene *m = osc("minkowski() { cube([20, 15, 10]); sphere(r = 2, $fn = 0, "
+	                  "$fa = 12, $fs = 2); }");
+	load_facets = VC_FACETS_EXACT;
+	vc_scene *t = vc_scene_new();
+	assert_non_null(t);
+	assert_int_equal(vc_object(t, hull_by_triples(t, p, n), VC_NO_MATERIAL), VC_OK);
+	vc_info in;
+	info_of(m, &in);
+	assert_int_equal(in.spheres + in.cylinders, 0);
+	compare_built(m, t, 0, "box + 7-sided ball");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
+
+	/* 150 points from a fixed generator, as text */
+	char *text = malloc(150 * 80 + 100);
+	assert_non_null(text);
+	size_t len = (size_t)sprintf(text, "hull() { polyhedron(points = [");
+	uint32_t x = 12345;
+	for (n = 0; n < 150; n++) {
+		double v[3];
+		for (int c = 0; c < 3; c++) {
+			x = x * 1103515245u + 12345u;
+			v[c] = ((x >> 8) & 0xffff) / 32768.0 - 1;
+		}
+		const double r = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) + 1e-3;
+		for (int c = 0; c < 3; c++)
+			p[3 * n + c] = round((n & 1 ? 10 * v[c] / r : 7 * v[c]) * 1000) / 1000;
+		len += (size_t)sprintf(text + len, "%s[%.3f, %.3f, %.3f]", n ? ", " : "",
+		                       p[3 * n], p[3 * n + 1], p[3 * n + 2]);
+	}
+	sprintf(text + len, "], faces = [[0, 1, 2]]); }");
+	m = osc(text);
+	free(text);
+	t = vc_scene_new();
+	assert_non_null(t);
+	assert_int_equal(vc_object(t, hull_by_triples(t, p, n), VC_NO_MATERIAL), VC_OK);
+	compare_built(m, t, 0, "150 points");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
 }
 
 /* tests/openscad/name read with its full path as the name, so that its
@@ -1929,6 +2047,7 @@ int main(void)
 		cmocka_unit_test(test_revolve),
 		cmocka_unit_test(test_skip),
 		cmocka_unit_test(test_hull),
+		cmocka_unit_test(test_hull_wrapped),
 		cmocka_unit_test(test_mesh),
 		cmocka_unit_test(test_dxf),
 		cmocka_unit_test(test_text),

@@ -84,20 +84,17 @@ void osc_circle_extremes(int n, double ext[4])
 }
 
 /* The facets rule: OpenSCAD's polygon when the options say so, or by
- * default when $fn itself asks for at most VC_FACETS_POLYGON sides (a
- * hexagonal nut trap); the true circle otherwise, $fa and $fs being
- * OpenSCAD's speed settings rather than shapes.  The count alone cannot
- * decide: OpenSCAD's defaults give every radius up to 3.8 at most 12
- * sides (5 below 1.6), and a rounded box's ball of radius 2 would be a
- * 7-sided polyhedron its user never asked for (and its minkowski sum
- * with a box more than 200 vertices). */
+ * default when it has at most VC_FACETS_POLYGON sides, whichever of $fn,
+ * $fa and $fs set the count: a polygon that far from its circle (its
+ * sides 1 - cos(180 / n), 3.4% of the radius, or more inside it) is the
+ * shape OpenSCAD shows and exports, a hexagonal nut trap or the 5-sided
+ * sphere(1) of its defaults alike; the true circle otherwise. */
 int osc_polygonal(const osc_parser *P, const osc_node *nd, double r, int *n)
 {
 	*n = osc_fragments(P, nd, r);
 	switch (P->opt.facets) {
 	case VC_FACETS_EXACT:    return 0;
 	case VC_FACETS_OPENSCAD: return 1;
-	default:
-		return special(P, nd, "$fn", 0) >= 3 && *n <= VC_FACETS_POLYGON;
+	default:                 return *n <= VC_FACETS_POLYGON;
 	}
 }

@@ -53,7 +53,10 @@
 #define OSC_MAXDEPTH 20000                  /* nested calls; nested vectors */
 #define OSC_MAXINPUT ((size_t)256 << 20)    /* bytes of text */
 #define OSC_MAXPARAM 9                      /* parameters of a construct */
-#define OSC_MAXHULL 200                     /* distinct vertices of a hull */
+#define OSC_MAXHULL 4000                    /* distinct vertices of a hull */
+#define OSC_MAXTRIPLES 200                  /* of a flat one */
+#define OSC_STR(x) OSC_STR_(x)              /* a limit in a message */
+#define OSC_STR_(x) #x
 #define OSC_MAXMESH 60000                   /* points of a mesh, as read */
 #define OSC_MAXCELLS 30000                  /* half-spaces of a mesh's cells */
 #define OSC_MAXCELLDEPTH 1000               /* planes on a path to a cell */

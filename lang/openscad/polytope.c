@@ -111,26 +111,81 @@ int32_t osc_dedupe_points(double *p, int32_t n, int dim)
 	return m;
 }
 
-/* The faces of the convex hull of the np distinct points at p: every
- * plane through three of them with all the points on one side, each
- * once, and its points in order about it.  A flat set has two faces,
- * one each way.  Cubic in the points: meant for the few of a hull
- * (OSC_MAXHULL). */
-static vc_status hull3(osc_parser *P, const double *p, int32_t np,
-                       polytope *h)
+/* The faces being gathered for a hull, and the scratch of one face. */
+typedef struct gather {
+	polytope *h;
+	double eps;
+	size_t fsize, lsize, nloop;
+	double *flat2;       /* a face's points in its plane's basis */
+	int32_t *on, *ord;   /* their indices, their hull's order */
+} gather;
+
+/* Whether no point is more than eps above the plane n . p = d. */
+static int supports(const double *p, int32_t np, const double n[3], double d,
+                    double eps)
 {
-	memset(h, 0, sizeof *h);
-	h->p = p;
-	h->np = np;
-	const double eps = 1e-9 * (1 + extent(p, np, 3));
-	size_t fsize = 0, lsize = 0, nloop = 0;
-	double *flat2 = malloc(2 * (size_t)np * sizeof *flat2);
-	int32_t *on = malloc(2 * (size_t)np * sizeof *on), *ord = on + np;
-	if (!flat2 || !on) {
-		free(flat2);
-		free(on);
-		return osc_no_memory(P);
+	for (int32_t q = 0; q < np; q++)
+		if (dot3(n, p + 3 * q) - d > eps)
+			return 0;
+	return 1;
+}
+
+/* Adds the face on the plane nn . p <= d (nn a unit vector, every point
+ * on that side) unless the hull has it: the points within eps of the
+ * plane, in order about nn; u is a direction in the plane.  *at is the
+ * face's index. */
+static vc_status add_face(osc_parser *P, gather *g, const double nn[3],
+                          double d, const double u[3], int32_t *at)
+{
+	polytope *h = g->h;
+	const double *p = h->p;
+	int32_t f = 0;
+	for (; f < h->nf; f++)
+		if (fabs(h->f[f].n[0] - nn[0]) < 1e-9 && fabs(h->f[f].n[1] - nn[1]) < 1e-9
+		    && fabs(h->f[f].n[2] - nn[2]) < 1e-9 && fabs(h->f[f].d - d) <= g->eps)
+			break;
+	*at = f;
+	if (f < h->nf)
+		return VC_OK;  /* found already */
+	/* its points, in the plane's basis (a, b = n x a) */
+	double a[3], b[3];
+	memcpy(a, u, sizeof a);
+	const double la = sqrt(dot3(a, a));
+	for (int c = 0; c < 3; c++)
+		a[c] /= la;
+	cross3(b, nn, a);
+	int32_t m = 0, above = 0, below = 0;
+	for (int32_t q = 0; q < h->np; q++) {
+		const double e = dot3(nn, p + 3 * q) - d;
+		above += e > g->eps, below += e < -g->eps;
+		if (fabs(e) <= g->eps) {
+			g->on[m] = q;
+			g->flat2[2 * m] = dot3(a, p + 3 * q);
+			g->flat2[2 * m + 1] = dot3(b, p + 3 * q);
+			m++;
+		}
 	}
+	h->flat |= above == 0 && below == 0;
+	const int32_t hn = osc_hull2d(g->flat2, m, g->ord);
+	if (hn < 0 || !lex_grow((void **)&h->f, &g->fsize, (size_t)h->nf + 1, sizeof *h->f)
+	    || !lex_grow((void **)&h->loop, &g->lsize, g->nloop + (size_t)hn,
+	                 sizeof *h->loop))
+		return osc_no_memory(P);
+	face fc = { { nn[0], nn[1], nn[2] }, d, (int32_t)g->nloop, hn };
+	for (int32_t c = 0; c < hn; c++)
+		h->loop[g->nloop++] = g->on[g->ord[c]];
+	h->f[h->nf++] = fc;
+	return VC_OK;
+}
+
+/* Every plane through three of the points with all of them on one side,
+ * each once: cubic in the points, for the few of a flat or otherwise
+ * awkward set. */
+static vc_status faces_by_triples(osc_parser *P, gather *g)
+{
+	const double *p = g->h->p;
+	const int32_t np = g->h->np;
+	const double eps = g->eps;
 	vc_status st = VC_OK;
 	for (int32_t i = 0; i < np && st == VC_OK; i++)
 	for (int32_t j = i + 1; j < np && st == VC_OK; j++)
@@ -145,58 +200,148 @@ static vc_status hull3(osc_parser *P, const double *p, int32_t np,
 		for (int a = 0; a < 3; a++)
 			n[a] /= len;
 		const double d = dot3(n, p + 3 * i);
-		int above = 0, below = 0;
-		for (int32_t q = 0; q < np; q++) {
-			const double e = dot3(n, p + 3 * q) - d;
-			above += e > eps, below += e < -eps;
-		}
-		for (int side = 0; side < 2; side++) {
-			if (side ? below : above)
-				continue;
+		for (int side = 0; side < 2 && st == VC_OK; side++) {
 			const double sg = side ? -1 : 1;
 			const double nn[3] = { sg * n[0], sg * n[1], sg * n[2] };
-			int32_t f = 0;
-			for (; f < h->nf; f++)
-				if (fabs(h->f[f].n[0] - nn[0]) < 1e-9 && fabs(h->f[f].n[1] - nn[1]) < 1e-9
-				    && fabs(h->f[f].n[2] - nn[2]) < 1e-9 && fabs(h->f[f].d - sg * d) <= eps)
-					break;
-			if (f < h->nf)
-				continue;  /* found already */
-			h->flat |= above == 0 && below == 0;
-			/* its points, in the plane's basis (a, b = n x a) */
-			double a[3], b[3];
-			memcpy(a, u, sizeof a);
-			const double la = sqrt(dot3(a, a));
-			for (int c = 0; c < 3; c++)
-				a[c] /= la;
-			cross3(b, nn, a);
-			int32_t m = 0;
-			for (int32_t q = 0; q < np; q++)
-				if (fabs(dot3(n, p + 3 * q) - d) <= eps) {
-					on[m] = q;
-					flat2[2 * m] = dot3(a, p + 3 * q);
-					flat2[2 * m + 1] = dot3(b, p + 3 * q);
-					m++;
-				}
-			const int32_t hn = osc_hull2d(flat2, m, ord);
-			if (hn < 0) {
-				st = osc_no_memory(P);
-				break;
-			}
-			if (!lex_grow((void **)&h->f, &fsize, (size_t)h->nf + 1, sizeof *h->f)
-			    || !lex_grow((void **)&h->loop, &lsize, nloop + (size_t)hn,
-			                 sizeof *h->loop)) {
-				st = osc_no_memory(P);
-				break;
-			}
-			face fc = { { nn[0], nn[1], nn[2] }, sg * d, (int32_t)nloop, hn };
-			for (int32_t c = 0; c < hn; c++)
-				h->loop[nloop++] = on[ord[c]];
-			h->f[h->nf++] = fc;
+			int32_t at;
+			if (supports(p, np, nn, sg * d, eps))
+				st = add_face(P, g, nn, sg * d, u, &at);
 		}
 	}
-	free(flat2);
-	free(on);
+	return st;
+}
+
+/* The plane through the line a + t e, off the plane n . p = d (NULL: no
+ * such plane), that has every point on one side: turning a plane about
+ * the line, the last point it meets either way (one pass: seen from the
+ * line, the points span less than a half turn).  0 when found. */
+static int pivot(const double *p, int32_t np, const double a[3],
+                 const double e[3], const double *n, double d, double eps,
+                 double nout[3], double *dout)
+{
+	const double le = sqrt(dot3(e, e));
+	for (int way = 0; way < 2; way++) {
+		const double s = way ? -1 : 1, ee[3] = { s * e[0], s * e[1], s * e[2] };
+		double best[3] = { 0, 0, 0 };
+		int found = 0;
+		for (int32_t q = 0; q < np; q++) {
+			double w[3], c[3];
+			if (n && fabs(dot3(n, p + 3 * q) - d) <= eps)
+				continue;
+			sub3(w, p + 3 * q, a);
+			cross3(c, w, ee);
+			const double lc = sqrt(dot3(c, c));
+			if (!(lc > eps * le))
+				continue;  /* on the line */
+			if (!found || dot3(best, w) > eps * sqrt(dot3(best, best)))
+				memcpy(best, c, sizeof best), found = 1;
+		}
+		if (!found)
+			return 1;
+		const double lb = sqrt(dot3(best, best));
+		for (int c = 0; c < 3; c++)
+			nout[c] = best[c] / lb;
+		*dout = dot3(nout, a);
+		for (int flip = 0; flip < 2; flip++) {
+			if (supports(p, np, nout, *dout, eps))
+				return 0;
+			for (int c = 0; c < 3; c++)
+				nout[c] = -nout[c];
+			*dout = -*dout;
+		}
+	}
+	return 1;
+}
+
+/* Gift wrapping: a first face found from the lowest point, then each
+ * face's neighbour across each of its edges, found by pivot.  Linear in
+ * the points for each face.  1 when the set is flat or numerically
+ * awkward (a pivot finds no supporting plane). */
+static int faces_by_wrapping(osc_parser *P, gather *g, vc_status *st)
+{
+	polytope *h = g->h;
+	const double *p = h->p;
+	const int32_t np = h->np;
+	const double eps = g->eps;
+	int32_t lo = 0;
+	for (int32_t q = 1; q < np; q++)
+		if (p[3 * q] < p[3 * lo] || (p[3 * q] == p[3 * lo] && (p[3 * q + 1] < p[3 * lo + 1]
+		    || (p[3 * q + 1] == p[3 * lo + 1] && p[3 * q + 2] < p[3 * lo + 2]))))
+			lo = q;
+	const double *a = p + 3 * lo, up[3] = { 0, 0, 1 };
+	double n[3], d;
+	/* a plane through the vertical at the lowest point, then one about
+	 * the line it holds: a face */
+	if (pivot(p, np, a, up, NULL, 0, eps, n, &d))
+		return 1;
+	/* its farthest point from a: a face when another is off that line */
+	int32_t far = lo, off = 0;
+	double e[3];
+	for (int32_t q = 0; q < np; q++) {
+		double w[3];
+		sub3(w, p + 3 * q, a);
+		sub3(e, p + 3 * far, a);
+		if (fabs(dot3(n, p + 3 * q) - d) <= eps && dot3(w, w) > dot3(e, e))
+			far = q;
+	}
+	sub3(e, p + 3 * far, a);
+	for (int32_t q = 0; q < np && !off; q++) {
+		double w[3], c[3];
+		sub3(w, p + 3 * q, a);
+		cross3(c, w, e);
+		off = fabs(dot3(n, p + 3 * q) - d) <= eps && sqrt(dot3(c, c)) > eps * sqrt(dot3(e, e));
+	}
+	if (far == lo || (!off && pivot(p, np, a, e, NULL, 0, eps, n, &d)))
+		return 1;
+	int32_t at;
+	if ((*st = add_face(P, g, n, d, e, &at)) != VC_OK)
+		return 0;
+	for (int32_t f = 0; f < h->nf; f++) {
+		if (h->f[f].count < 3)
+			return 1;
+		for (int32_t i = 0; i < h->f[f].count; i++) {
+			const face fc = h->f[f];
+			const double *u = p + 3 * h->loop[fc.first + i];
+			const double *v = p + 3 * h->loop[fc.first + (i + 1) % fc.count];
+			sub3(e, v, u);
+			if (pivot(p, np, u, e, fc.n, fc.d, eps, n, &d))
+				return 1;
+			if ((*st = add_face(P, g, n, d, e, &at)) != VC_OK)
+				return 0;
+		}
+	}
+	return h->flat;
+}
+
+/* The faces of the convex hull of the np distinct points at p, each
+ * once, its points in order about it.  A flat set has two faces, one
+ * each way; a set on a line none.  Wrapped, or where that fails (a flat
+ * set) found by triples, cubic in the points: OSC_MAXTRIPLES of them. */
+static vc_status hull3(osc_parser *P, const osc_node *nd, const double *p,
+                       int32_t np, polytope *h)
+{
+	memset(h, 0, sizeof *h);
+	h->p = p;
+	h->np = np;
+	gather g = { h, 1e-9 * (1 + extent(p, np, 3)), 0, 0, 0, NULL, NULL, NULL };
+	g.flat2 = malloc(2 * (size_t)np * sizeof *g.flat2);
+	g.on = malloc(2 * (size_t)np * sizeof *g.on);
+	if (!g.flat2 || !g.on) {
+		free(g.flat2);
+		free(g.on);
+		return osc_no_memory(P);
+	}
+	g.ord = g.on + np;
+	vc_status st = VC_OK;
+	if (faces_by_wrapping(P, &g, &st) && st == VC_OK) {
+		h->nf = 0, h->flat = 0, g.nloop = 0;
+		st = np <= OSC_MAXTRIPLES ? faces_by_triples(P, &g)
+		   : osc_refuse(P, (int32_t)(nd - P->node), "of more than "
+		                OSC_STR(OSC_MAXTRIPLES) " distinct vertices, flat or "
+		                "nearly so");
+	}
+	free(g.flat2);
+	free(g.on);
 	return st;
 }
 
@@ -257,8 +402,8 @@ vc_status osc_convex_solid(osc_parser *P, const osc_node *nd, double *p,
 	np = osc_dedupe_points(p, np, 3);
 	if (np > OSC_MAXHULL)
 		return osc_refuse(P, (int32_t)(nd - P->node), "of more than "
-		                  "200 distinct vertices");
-	vc_status st = hull3(P, p, np, &h);
+		                  OSC_STR(OSC_MAXHULL) " distinct vertices");
+	vc_status st = hull3(P, nd, p, np, &h);
 	if (st == VC_OK && !h.flat && h.nf >= 4)
 		st = hull_solid(P, nd, &h, out);
 	hull3_free(&h);
@@ -354,11 +499,11 @@ vc_status osc_rounded_solid(osc_parser *P, const osc_node *nd, double *p,
 	*out = NOTHING;
 	if (np > OSC_MAXHULL)
 		return osc_refuse(P, (int32_t)(nd - P->node), "of more than "
-		                  "200 distinct vertices");
+		                  OSC_STR(OSC_MAXHULL) " distinct vertices");
 	if (np == 1)
 		return osc_capsule(P, nd, p, r, p, r, out);
 	polytope h;
-	vc_status st = hull3(P, p, np, &h);
+	vc_status st = hull3(P, nd, p, np, &h);
 	solids k = { NULL, 0, 0 };
 	if (st == VC_OK && h.nf == 0) {
 		/* on a line: its two extreme points */
