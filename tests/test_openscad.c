@@ -863,6 +863,12 @@ static void test_errors(void **state)
 		{ "hull() { difference() { cube(1); sphere(1); } }", VC_ERR_SYNTAX,
 		  1, 1, "unsupported OpenSCAD construct 'hull' of a construct other "
 		  "than primitives, unions and moves" },
+		{ "linear_extrude(height = 1, twist = 1e6) square(1);", VC_ERR_SYNTAX,
+		  1, 1, "unsupported OpenSCAD construct 'linear_extrude' twisted in "
+		  "more than 1000 slices" },
+		{ "linear_extrude(height = 1, twist = 10, slices = 1001) square(1);",
+		  VC_ERR_SYNTAX, 1, 1, "unsupported OpenSCAD construct "
+		  "'linear_extrude' twisted in more than 1000 slices" },
 		{ "linear_extrude(height = 3, scale = [1, 2]) circle(1, $fn = 30);",
 		  VC_ERR_SYNTAX, 1, 1, "unsupported OpenSCAD construct "
 		  "'linear_extrude' with different x and y scales (curved sides)" },

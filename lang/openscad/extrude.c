@@ -79,16 +79,22 @@ vc_status osc_extrude_begin(osc_parser *P, int32_t ni, int *refused)
 		 * 180 $fs / (pi $fa) of the axis (9.5 at OpenSCAD's defaults)
 		 * and the height is under |twist| $fs / $fa */
 		double fn, fa, fs, ns;
-		const double turn = fmin(fabs(twist), 1e6);
+		const double turn = fabs(twist);
 		osc_specials(P, nd, &fn, &fa, &fs);
-		if (v[4] >= 0 && slices >= 1 && slices < 1e4)
+		if (v[4] >= 0 && slices >= 1)
 			ns = floor(slices);
 		else if (isfinite(fn) && fn > 0)
-			ns = ceil(turn / 360 * fmin(fn, 1e6));
+			ns = ceil(turn / 360 * fn);
 		else
 			ns = isfinite(fn) ? ceil(turn / fa) : 1;
 		ns = fmax(ns, ceil(turn / 120));
-		e.slices = ns < 1 ? 1 : ns > 1e4 ? 10000 : (int)ns;
+		/* more would be OpenSCAD's shape, but too many solids to render */
+		if (twist != 0 && !(ns <= OSC_MAXSLICES)) {
+			*refused = 1;
+			return osc_refuse(P, ni, "twisted in more than "
+			                  OSC_STR(OSC_MAXSLICES) " slices");
+		}
+		e.slices = ns < 1 ? 1 : (int)ns;
 	} else {
 		if ((st = osc_bind(P, nd, &params_rotate, v)) != VC_OK
 		    || (st = osc_get_number(P, nd, "angle", v[0], &e.angle)) != VC_OK)

@@ -55,6 +55,7 @@
 #define OSC_MAXPARAM 9                      /* parameters of a construct */
 #define OSC_MAXHULL 4000                    /* distinct vertices of a hull */
 #define OSC_MAXTRIPLES 200                  /* of a flat one */
+#define OSC_MAXSLICES 1000                  /* of a twisted extrusion */
 #define OSC_STR(x) OSC_STR_(x)              /* a limit in a message */
 #define OSC_STR_(x) #x
 #define OSC_MAXMESH 60000                   /* points of a mesh, as read */
