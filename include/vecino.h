@@ -402,9 +402,12 @@ typedef struct vc_render_options {
 	 * proves its whole square one surface (or background) and its
 	 * neighbours on that surface agree with it on lights and on colour
 	 * within aa_threshold (in sRGB, 0 to 1; vc_render_options_default
-	 * sets VC_AA_THRESHOLD); any other pixel is subdivided, its samples
-	 * traced or proved, so that nothing a uniform aa x aa grid would see
-	 * is lost.  aa_filter: VC_FILTER_BOX or VC_FILTER_TENT.  aa_uniform
+	 * sets VC_AA_THRESHOLD), and also, unless aa_strict is non-zero, on
+	 * a surface the certificate cannot follow where all eight neighbours
+	 * agree so and no primitive of an object none of them hit can meet
+	 * the pixel; any other pixel is subdivided, its samples traced or
+	 * proved, so that nothing a uniform aa x aa grid would see there is
+	 * lost.  aa_filter: VC_FILTER_BOX or VC_FILTER_TENT.  aa_uniform
 	 * non-zero: every pixel's aa x aa samples traced, no proofs (the
 	 * reference the bench measures against).  depth, normal and id stay
 	 * those of the pixel's centre ray. */
@@ -412,6 +415,7 @@ typedef struct vc_render_options {
 	double aa_threshold;
 	int aa_filter;
 	int aa_uniform;
+	int aa_strict;
 	/* -1: as the scene says (`background none`); 0: the background
 	 * colour, alpha 1; 1: transparent: alpha is the covered fraction of
 	 * the pixel and rgba is premultiplied by it (a miss is 0 0 0 0). */

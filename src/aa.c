@@ -5,16 +5,23 @@
  * x - 1/2 + (i + 1/2) / N (and likewise in y), i = 0 .. N - 1, in the
  * coordinates of cam_ray(), where the pixel's own ray is at (x, y).
  *
- * Which pixels keep their one ray.  A pixel keeps it only when a
- * certificate (prune.h) proves that every ray of its closed square
- * [x - 1/2, x + 1/2]^2 hits one surface from one side with nothing in
- * front, or misses everything (a pinhole camera's directions are affine
- * in the image, so the four corner rays decide the whole square), and
- * when its eight neighbours on that surface agree with it on lit lights,
- * on what secondary rays saw, and on colour within the threshold.  The
- * proofs are tried on the tile's 16 x 16 squares, then 4 x 4, then per
- * pixel, each on its own pruned tree, so a face costs one proof, not one
- * per pixel.
+ * Which pixels keep their one ray.  A pixel keeps it when a certificate
+ * (prune.h) proves that every ray of its closed square [x - 1/2, x +
+ * 1/2]^2 hits one surface from one side with nothing in front, or misses
+ * everything (a pinhole camera's directions are affine in the image, so
+ * the four corner rays decide the whole square), and its eight
+ * neighbours on that surface agree with it on lit lights, on what
+ * secondary rays saw, and on colour within the threshold.  The proofs
+ * are tried on the tile's 16 x 16 squares, then 4 x 4, then per pixel,
+ * each on its own pruned tree, so a face costs one proof, not one per
+ * pixel.  Where the certificate cannot follow a face, the issue's rule
+ * decides instead: a surface pixel whose eight neighbours all hit its
+ * surface from its side, with its lights, secondary rays and colour,
+ * keeps its ray, unless a primitive of an object (a material) none of
+ * those nine rays hit can meet its square (a thin pole standing in front
+ * of the face).  That is not a proof: a sliver of an object they saw can
+ * hide in such a pixel; --aa-strict keeps only proved pixels.  Unproved
+ * background is always subdivided.
  *
  * Doubling below the pixel.  Any other pixel is a square of N x N
  * samples, solved as the pyramid solves a tile: its four corner samples
@@ -25,8 +32,9 @@
  * without rays; a proved square that does not computes each sample on
  * the proved surface (one root, no inclusion test); any other square is
  * split in four, down to single samples.  So every sample of the uniform
- * N x N grid is traced, or lies in a square proved to hold one surface:
- * no solid, hole or sliver that the grid would see is lost.  Shading
+ * N x N grid in a subdivided pixel is traced, or lies in a square proved
+ * to hold one surface: no solid, hole or sliver there that the grid
+ * would see is lost (nor anywhere with --aa-strict).  Shading
  * inside a proved square is decided by its corners, so a shadow narrower
  * than the square's corners' spacing can be lost there (documented).
  *
@@ -93,6 +101,7 @@ struct aa_scratch {
 	float wsum[3];         /* their sums over i */
 	ptree ttree, pool;     /* the ring-wide tile tree; a sub-tile's and a
 	                          block's trees */
+	ptree pxtree;          /* one pixel's tree, for the guard */
 	uint64_t subdivided, samples, traced, interpolated, proofs, proved;
 	uint64_t apron;
 };
@@ -112,6 +121,7 @@ vc_status aa_setup(const vc_scene *s, const vc_render_options *opt,
 	p->threshold = (float)opt->aa_threshold;
 	p->filter = opt->aa_filter;
 	p->uniform = opt->aa_uniform != 0;
+	p->strict = opt->aa_strict != 0;
 	p->transparent = opt->transparent < 0 ? s->transparent
 	                                      : opt->transparent != 0;
 	return VC_OK;
@@ -137,6 +147,7 @@ void aa_scratch_free(const vc_scene *s, struct aa_scratch *a)
 	vc__free(s, a->grid, sizeof(sample) * (size_t)a->p.n * (size_t)a->p.n);
 	ptree_free(s, &a->ttree);
 	ptree_free(s, &a->pool);
+	ptree_free(s, &a->pxtree);
 	vc__free(s, a, sizeof *a);
 }
 
@@ -157,8 +168,11 @@ struct aa_scratch *aa_scratch_new(const vc_scene *s, const aa_params *p,
 	 * tile's, within reason (a region that does not fit walks its
 	 * parent's tree, as the pyramid's do) */
 	int32_t pool = s->nnodes < AA_POOL_MAX / 2 ? 2 * s->nnodes : AA_POOL_MAX;
+	int32_t px = s->nnodes < AA_PROOF_MAX_NODES ? s->nnodes
+	                                            : AA_PROOF_MAX_NODES;
 	bool ok = ptree_alloc(s, &a->ttree, s->nnodes) &&
-	          ptree_alloc(s, &a->pool, pool > 0 ? pool : 1);
+	          ptree_alloc(s, &a->pool, pool > 0 ? pool : 1) &&
+	          ptree_alloc(s, &a->pxtree, px > 0 ? px : 1);
 	if (!ok || !a->px || !a->out || !a->grid) {
 		aa_scratch_free(s, a);
 		return NULL;
@@ -227,7 +241,8 @@ typedef struct pass {
 	const node *tn;        /* the tree the current pixel's rays walk */
 	const int32_t *to;
 	int32_t tnn;
-	int alone_tried, alone_ok; /* the current sub-tile's pixel proofs */
+	int alone_tried[2], alone_ok[2]; /* the current sub-tile's pixel
+	                                    proofs: of misses, of surfaces */
 } pass;
 
 static onepx *region(const pass *ps, int x, int y)
@@ -567,52 +582,104 @@ static const float *encoded(onepx *p)
 	return p->srgb;
 }
 
-/* Whether region pixel (x, y) keeps its one ray: proved, and like its
- * neighbours on the same surface.  Proved background is all background,
- * whatever its neighbours. */
-static bool keeps(pass *ps, int x, int y)
+/* Whether region pixel q's ray hit a surface bounding a primitive of
+ * material m. */
+static bool saw_material(const vc_scene *s, const onepx *q, int32_t m)
 {
-	onepx *p = region(ps, x, y);
-	if (ps->a->p.uniform || !p->proved)
+	if (!q->valid || !q->traced || q->id < 0)
 		return false;
-	if (p->id < 0)
+	for (int32_t i = s->owner_first[q->id]; i < s->owner_first[q->id + 1];
+	     i++)
+		if (s->prims[s->owners[i]].material == m)
+			return true;
+	return false;
+}
+
+/* The guard of an unproved pixel that its neighbours call uniform:
+ * whether each primitive that can meet the rays of region pixel
+ * (x, y)'s square (its tree pruned to the square) is of a material, an
+ * object, that the ray of the pixel or of a neighbour hit.  Another
+ * object none of them saw (a pole thinner than the rays' spacing in
+ * front of a face) subdivides the pixel; a solid of an object they saw
+ * may still hide in the square (documented; --aa-strict). */
+static bool seen_all(pass *ps, int x, int y)
+{
+	const vc_scene *s = ps->job->s;
+	struct aa_scratch *a = ps->a;
+	if (ps->tnn == 0)
 		return true;
-	for (int dy = -1; dy <= 1; dy++)
-		for (int dx = -1; dx <= 1; dx++) {
-			int nx = x + dx, ny = y + dy;
-			if ((!dx && !dy) || nx < -1 || ny < -1 || nx > ps->w ||
-			    ny > ps->h)
-				continue;
-			onepx *q = region_traced(ps, nx, ny);
-			if (!q->valid || q->id != p->id || q->side != p->side)
-				continue;
-			if (q->lit != p->lit || q->sec != p->sec ||
-			    contrast(encoded(q), encoded(p), ps->a->p.threshold))
-				return false;
-		}
+	if (ps->tnn > a->pxtree.cap)
+		return false;
+	prune_rect r = footprint(ps, x, y, x, y);
+	ptree t = { a->pxtree.nodes, a->pxtree.orig, 0, a->pxtree.cap };
+	prune_tree(ps->job->prune, ps->tn, ps->to, ps->tnn, &r, ps->wk->pscratch,
+	           &t);
+	int32_t last = -1;     /* the material last found seen */
+	for (int32_t i = 0; i < t.n; i++) {
+		if (t.nodes[i].op != N_LEAF)
+			continue;
+		int32_t m = s->prims[t.nodes[i].left].material;
+		bool any = m == last;
+		for (int dy = -1; dy <= 1 && !any; dy++)
+			for (int dx = -1; dx <= 1 && !any; dx++) {
+				int nx = x + dx, ny = y + dy;
+				any = nx >= -1 && ny >= -1 && nx <= ps->w && ny <= ps->h &&
+				      saw_material(s, region(ps, nx, ny), m);
+			}
+		if (!any)
+			return false;
+		last = m;
+	}
 	return true;
 }
 
-/* Decides and computes region pixel (x, y) on the current tree. */
-static void do_pixel(pass *ps, int x, int y)
+/* Whether region pixel (x, y) keeps its one ray.  Proved background is
+ * all background, whatever its neighbours.  A proved surface pixel keeps
+ * it when its neighbours on that surface agree with it on lights,
+ * secondary rays and colour; an unproved one (a face the certificate
+ * cannot follow) when all its neighbours do, the guard above holds, and
+ * --aa-strict is off.  Unproved background is subdivided: a solid
+ * thinner than the rays' spacing would hide there. */
+static bool keeps(pass *ps, int x, int y)
 {
-	struct aa_scratch *a = ps->a;
 	onepx *p = region(ps, x, y);
-	float one[4];
-	one_colour(ps, p, one);
-	if (keeps(ps, x, y)) {
-		accumulate(ps, x, y, NULL, one);
-		return;
-	}
-	a->subdivided++;
-	int n = a->p.n;
-	memset(a->grid, 0, sizeof(sample) * (size_t)n * (size_t)n);
-	static const float none[3] = { 0, 0, 0 };
-	pixel_job pj = { ps, ps->x0 + x, ps->y0 + y, n,
-	                 a->p.transparent ? none : ps->job->s->background,
-	                 a->p.transparent ? 0.0f : 1.0f };
-	solve(&pj, 0, 0, n, p->proved ? &p->pf : NULL);
-	accumulate(ps, x, y, a->grid, one);
+	if (ps->a->p.uniform || (!p->proved && (ps->a->p.strict || p->id < 0)))
+		return false;
+	if (p->proved && p->id < 0)
+		return true;
+	/* the tile's neighbours first: the ring's rays are traced only when
+	 * they still decide */
+	for (int pass_ring = 0; pass_ring < 2; pass_ring++)
+		for (int dy = -1; dy <= 1; dy++)
+			for (int dx = -1; dx <= 1; dx++) {
+				int nx = x + dx, ny = y + dy;
+				bool ring = nx < 0 || ny < 0 || nx >= ps->w || ny >= ps->h;
+				if ((!dx && !dy) || ring != (pass_ring == 1))
+					continue;
+				if (nx < -1 || ny < -1 || nx > ps->w || ny > ps->h) {
+					/* beyond a ring pixel's region: unknown */
+					if (p->proved)
+						continue;
+					return false;
+				}
+				if (!region(ps, nx, ny)->valid)
+					continue;
+				onepx *q = region_traced(ps, nx, ny);
+				if (q->id != p->id || q->side != p->side) {
+					/* a proved square holds one surface whatever
+					 * its neighbours; an unproved one may hold
+					 * the edge between them */
+					if (p->proved)
+						continue;
+					return false;
+				}
+				if (q->lit != p->lit || q->sec != p->sec ||
+				    contrast(encoded(q), encoded(p), ps->a->p.threshold))
+					return false;
+			}
+	if (!p->proved && !seen_all(ps, x, y))
+		return false;
+	return true;
 }
 
 /* Tries to prove the tile pixels [x0, x1] x [y0, y1] (clipped) one
@@ -653,11 +720,41 @@ static void prove_alone(pass *ps, int x, int y)
 {
 	if (region(ps, x, y)->proved || ps->a->p.uniform)
 		return;
-	if (ps->alone_tried >= ALONE_TRIAL &&
-	    ps->alone_ok * ALONE_RATIO < ps->alone_tried)
+	int k = region(ps, x, y)->id >= 0;
+	if (ps->alone_tried[k] >= ALONE_TRIAL &&
+	    ps->alone_ok[k] * ALONE_RATIO < ps->alone_tried[k])
 		return;
-	ps->alone_tried++;
-	ps->alone_ok += prove_pixels(ps, x, y, x, y);
+	ps->alone_tried[k]++;
+	ps->alone_ok[k] += prove_pixels(ps, x, y, x, y);
+}
+
+/* Decides and computes region pixel (x, y) on the current tree. */
+static void do_pixel(pass *ps, int x, int y)
+{
+	struct aa_scratch *a = ps->a;
+	onepx *p = region(ps, x, y);
+	float one[4];
+	one_colour(ps, p, one);
+	bool keep = keeps(ps, x, y);
+	if (!keep && !p->proved) {
+		/* a proof spares a pixel beside an edge its samples, and gives
+		 * those of one it does not spare their surface */
+		prove_alone(ps, x, y);
+		keep = p->proved && keeps(ps, x, y);
+	}
+	if (keep) {
+		accumulate(ps, x, y, NULL, one);
+		return;
+	}
+	a->subdivided++;
+	int n = a->p.n;
+	memset(a->grid, 0, sizeof(sample) * (size_t)n * (size_t)n);
+	static const float none[3] = { 0, 0, 0 };
+	pixel_job pj = { ps, ps->x0 + x, ps->y0 + y, n,
+	                 a->p.transparent ? none : ps->job->s->background,
+	                 a->p.transparent ? 0.0f : 1.0f };
+	solve(&pj, 0, 0, n, p->proved ? &p->pf : NULL);
+	accumulate(ps, x, y, a->grid, one);
 }
 
 /* A ring pixel's ray, traced the first time it is asked for (on the
@@ -777,7 +874,8 @@ static void tile_pixels(pass *ps)
 			const node *sn = ps->tn;
 			const int32_t *so = ps->to;
 			int32_t snn = ps->tnn;
-			ps->alone_tried = ps->alone_ok = 0;
+			memset(ps->alone_tried, 0, sizeof ps->alone_tried);
+			memset(ps->alone_ok, 0, sizeof ps->alone_ok);
 			if (!a->p.uniform)
 				prove_pixels(ps, sx, sy, ex, ey);
 			for (int by = sy; by <= ey; by += BLOCK)
@@ -787,12 +885,8 @@ static void tile_pixels(pass *ps)
 					/* after the sub-tile's tree when it is in the pool */
 					int32_t base = sn == a->pool.nodes ? snn : 0;
 					use_pruned(ps, sn, so, snn, base, bx, by, fx, fy);
-					if (!a->p.uniform && !region(ps, bx, by)->proved) {
-						if (!prove_pixels(ps, bx, by, fx, fy))
-							for (int y = by; y <= fy; y++)
-								for (int x = bx; x <= fx; x++)
-									prove_alone(ps, x, y);
-					}
+					if (!a->p.uniform && !region(ps, bx, by)->proved)
+						prove_pixels(ps, bx, by, fx, fy);
 					for (int y = by; y <= fy; y++)
 						for (int x = bx; x <= fx; x++)
 							do_pixel(ps, x, y);
@@ -806,13 +900,13 @@ static void ring_pixels(pass *ps)
 	ps->tn = ps->a->ttree.nodes;
 	ps->to = ps->a->ttree.orig;
 	ps->tnn = ps->a->ttree.n;
-	ps->alone_tried = ps->alone_ok = 0;
+	memset(ps->alone_tried, 0, sizeof ps->alone_tried);
+	memset(ps->alone_ok, 0, sizeof ps->alone_ok);
 	for (int y = -1; y <= ps->h; y++)
 		for (int x = -1; x <= ps->w; x++) {
 			bool inside = x >= 0 && y >= 0 && x < ps->w && y < ps->h;
 			if (inside || !region_traced(ps, x, y)->valid)
 				continue;
-			prove_alone(ps, x, y);
 			do_pixel(ps, x, y);
 		}
 }
@@ -834,7 +928,8 @@ void aa_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
 	struct aa_scratch *a = wk->aa;
 	if (!a)
 		return;
-	pass ps = { job, wk, a, x0, y0, w, h, w + 2, NULL, NULL, 0, 0, 0 };
+	pass ps = { job, wk, a, x0, y0, w, h, w + 2, NULL, NULL, 0, { 0, 0 },
+	            { 0, 0 } };
 	/* the tree of every ray of the tile's pixels and of its ring */
 	prune_rect r = { x0 - 1.5, y0 - 1.5, x0 + w + 0.5, y0 + h + 0.5 };
 	prune_tree(job->prune, job->s->nodes, NULL, job->s->nnodes, &r,

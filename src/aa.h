@@ -15,6 +15,7 @@ typedef struct aa_params {
 	float threshold;     /* colour contrast, sRGB units, that subdivides */
 	int filter;          /* VC_FILTER_BOX or VC_FILTER_TENT */
 	bool uniform;        /* every pixel's n x n samples traced */
+	bool strict;         /* only proved pixels keep their one ray */
 	bool transparent;    /* background none: alpha is coverage */
 } aa_params;
 

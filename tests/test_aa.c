@@ -2,7 +2,9 @@
  * test_aa.c - anti-aliasing by doubling below the pixel (src/aa.c): the
  * coverage of an edge against the analytic area and against the uniform
  * N x N grid, worked out here from vc_pixel_ray(); a pole narrower than
- * a pixel found wherever the uniform grid finds it; the same bytes at 1,
+ * a pixel found wherever the uniform grid finds it, over the background
+ * and (by the guard of the neighbourhood rule) in front of a face; with
+ * aa_strict, every pixel's coverage the grid's; the same bytes at 1,
  * 2 and 3 threads; --aa 1 the one-ray picture bit for bit; AOVs of the
  * centre ray; samples growing with the edges, not the area.
  */
@@ -31,21 +33,27 @@ static vc_scene *load(const char *rel)
 	return tu_load(path);
 }
 
-static void render(const vc_scene *s, int aa, int uniform, int filter,
-                   int threads, vc_framebuffer *fb, vc_stats *st)
+static void render_with(const vc_scene *s, const vc_render_options *o,
+                        vc_framebuffer *fb, vc_stats *st)
 {
 	vc_info in;
 	assert_int_equal(vc_scene_info(s, &in), VC_OK);
 	tu_fb_new(fb, in.width, in.height);
+	vc_status r = vc_render(s, o, fb, st);
+	if (r)
+		fail_msg("render: %s", vc_status_str(r));
+}
+
+static void render(const vc_scene *s, int aa, int uniform, int filter,
+                   int threads, vc_framebuffer *fb, vc_stats *st)
+{
 	vc_render_options o;
 	vc_render_options_default(&o);
 	o.aa = aa;
 	o.aa_uniform = uniform;
 	o.aa_filter = filter;
 	o.threads = threads;
-	vc_status r = vc_render(s, &o, fb, st);
-	if (r)
-		fail_msg("render: %s", vc_status_str(r));
+	render_with(s, &o, fb, st);
 }
 
 /* Sample i of n along a pixel, from its centre. */
@@ -236,6 +244,94 @@ static void thin_pole(void **state)
 		tu_fb_free(&u);
 	}
 	tu_fb_free(&one);
+	vc_scene_destroy(s);
+}
+
+/* The largest difference of a colour channel between two renders. */
+static float max_diff(const vc_framebuffer *a, const vc_framebuffer *b)
+{
+	float m = 0;
+	for (size_t i = 0; i < 4 * (size_t)a->width * a->height; i++)
+		if ((i & 3) != 3 && fabsf(a->rgba[i] - b->rgba[i]) > m)
+			m = fabsf(a->rgba[i] - b->rgba[i]);
+	return m;
+}
+
+/* Black poles 0.4 pixel wide between pixel centres, in front of a
+ * white wall, with no proofs at all (schedule 000): every wall pixel
+ * comes under the neighbourhood rule, and the guard (another object's
+ * primitive can meet the pixel) still subdivides those the poles cross,
+ * so the render stays near the uniform grid's, which the one-ray render
+ * is not. */
+static void thin_pole_before_face(void **state)
+{
+	(void)state;
+	const char *head = "image 48 16\n" CAMERA
+	                   "light { position 0 -10 0 }\n"
+	                   "object plane { normal 0 -1 0  offset -2 } { color 1 1 1 }\n";
+	vc_scene *probe = parse(head);
+	double px = world_x(probe, 1, 8, 0, NULL) - world_x(probe, 0, 8, 0, NULL);
+	char text[4096];
+	int len = snprintf(text, sizeof text, "%s", head);
+	for (int k = 0; k < 4; k++) {
+		double x = world_x(probe, 6.25 + 10 * k, 8, 0, NULL);
+		len += snprintf(text + len, sizeof text - (size_t)len,
+		                "object cylinder { from %.17g 0 -40  to %.17g 0 40  "
+		                "radius %.17g } { color 0 0 0 }\n", x, x, 0.2 * px);
+	}
+	vc_scene_destroy(probe);
+	vc_scene *s = parse(text);
+	vc_schedule none;
+	assert_int_equal(vc_schedule_parse("000", &none), VC_OK);
+	vc_framebuffer fb[3];
+	vc_stats st[3];
+	for (int k = 0; k < 3; k++) {
+		vc_render_options o;
+		vc_render_options_default(&o);
+		o.schedule = none;
+		o.aa = k ? 4 : 1;
+		o.aa_uniform = k == 2;
+		render_with(s, &o, &fb[k], &st[k]);
+	}
+	/* the one ray misses every pole (0.4 of a black pixel lost) */
+	assert_true(max_diff(&fb[0], &fb[2]) > 0.3f);
+	assert_true(max_diff(&fb[1], &fb[2]) < 0.02f);
+	/* the poles' pixels subdivided, the wall's kept */
+	assert_true(st[1].aa_subdivided >= 4 * 2 * 16);
+	assert_true(st[1].aa_subdivided < 48 * 16 / 2);
+	for (int k = 0; k < 3; k++)
+		tu_fb_free(&fb[k]);
+	vc_scene_destroy(s);
+}
+
+/* aa_strict: only proved pixels keep their ray, so every pixel's
+ * coverage is the uniform grid's, bit for bit, on the paper object whose
+ * faces the certificate follows worst; without it the neighbourhood rule
+ * spares pixels, and the picture stays near. */
+static void strict_coverage(void **state)
+{
+	(void)state;
+	vc_scene *s = load("scenes/paper/ansi.scn");
+	assert_int_equal(vc_set_image(s, 96, 72), VC_OK);
+	vc_framebuffer fb[3];
+	vc_stats st[3];
+	for (int k = 0; k < 3; k++) {
+		vc_render_options o;
+		vc_render_options_default(&o);
+		o.aa = 4;
+		o.transparent = 1;
+		o.aa_strict = k == 1;
+		o.aa_uniform = k == 2;
+		render_with(s, &o, &fb[k], &st[k]);
+	}
+	for (size_t i = 0; i < (size_t)fb[0].width * fb[0].height; i++)
+		if (fb[1].rgba[4 * i + 3] != fb[2].rgba[4 * i + 3])
+			fail_msg("strict: pixel %zu coverage %.9g, uniform grid %.9g", i,
+			         fb[1].rgba[4 * i + 3], fb[2].rgba[4 * i + 3]);
+	assert_true(st[0].aa_subdivided < st[1].aa_subdivided);
+	assert_true(max_diff(&fb[0], &fb[2]) < 0.1f);
+	for (int k = 0; k < 3; k++)
+		tu_fb_free(&fb[k]);
 	vc_scene_destroy(s);
 }
 
@@ -442,6 +538,8 @@ int main(void)
 		cmocka_unit_test(half_plane_coverage),
 		cmocka_unit_test(tent_keeps_coverage),
 		cmocka_unit_test(thin_pole),
+		cmocka_unit_test(thin_pole_before_face),
+		cmocka_unit_test(strict_coverage),
 		cmocka_unit_test(threads_same_bytes),
 		cmocka_unit_test(aa1_identical),
 		cmocka_unit_test(bad_options),

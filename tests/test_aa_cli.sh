@@ -47,6 +47,19 @@ else
 	bad "--stats=json lacks aa or aa_subdivided (exit $rc)"
 fi
 
+# --aa-strict subdivides every pixel the neighbourhood rule would spare
+sub() { sed -n 's/.*"aa_subdivided":\([0-9]*\).*/\1/p' "$T/stderr"; }
+run --stats=json -W 120 -H 90 --aa 4 "$root/scenes/paper/ansi.scn" -o "$T/r.png"
+rule=$(sub)
+run --stats=json -W 120 -H 90 --aa 4 --aa-strict "$root/scenes/paper/ansi.scn" \
+	-o "$T/st.png"
+if [ "$rc" -eq 0 ] && [ -n "$rule" ] && [ "$(sub)" -gt "$rule" ] &&
+   ! cmp -s "$T/r.png" "$T/st.png"; then
+	ok "--aa-strict subdivides more pixels ($(sub) against $rule)"
+else
+	bad "--aa-strict: exit $rc, subdivided $(sub) against $rule"
+fi
+
 for bad_arg in "--aa 3" "--aa 0" "--aa 32" "--aa x" "--aa-threshold -1" \
                "--aa-threshold 2" "--aa-filter gauss" "--background nonesuch"; do
 	# shellcheck disable=SC2086

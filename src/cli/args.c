@@ -18,7 +18,7 @@ enum {
 	OPT_STATS, OPT_THREADS, OPT_TILE, OPT_HELP, OPT_VERSION, OPT_PNG16,
 	OPT_EYE, OPT_TARGET, OPT_UP, OPT_FOV, OPT_SCHEDULE,
 	OPT_INPUT_FORMAT, OPT_SWEEPS, OPT_INTERPOLATION, OPT_AA, OPT_AA_THRESHOLD,
-	OPT_AA_FILTER, OPT_AA_UNIFORM, OPT_TRANSPARENT, OPT_SKIP_UNSUPPORTED,
+	OPT_AA_FILTER, OPT_AA_UNIFORM, OPT_AA_STRICT, OPT_TRANSPARENT, OPT_SKIP_UNSUPPORTED,
 	OPT_FACETS, OPT_EXR_COMPRESSION, OPT_EXR_FLOAT, OPT_FRAMES, OPT_ORBIT,
 	OPT_HEADLIGHT, OPT_STREAM, OPT_LOOK, OPT_BACKGROUND, OPT_LIGHT,
 	OPT_MATERIAL
@@ -86,13 +86,14 @@ static const char usage_text[] =
 static const char usage_text2[] =
 "      --aa N           anti-aliasing: up to N x N samples (N 1, 2, 4, 8 or\n"
 "                       16) in the pixels an edge, a shadow or a contrast\n"
-"                       crosses, none lost that a uniform N x N grid sees\n"
-"                       (default 1: one ray per pixel)\n"
+"                       crosses, none lost there that a uniform N x N grid\n"
+"                       sees (default 1: one ray per pixel)\n"
 "      --aa-threshold T colour contrast (sRGB, 0 to 1) between neighbours\n"
 "                       on one surface that subdivides (default 0.1)\n"
 "      --aa-filter F    box (the default: the pixel's mean) or tent\n"
 "                       (support 2 x 2 pixels)\n"
 "      --aa-uniform     every pixel's N x N samples traced (a reference)\n"
+"      --aa-strict      only pixels proved uniform keep their one ray\n"
 "      --threads N      render with N threads (default: all cores)\n"
 "      --tile N         tile side in pixels (default 64, or 2^levels)\n"
 "      --info           print the scene's counts and exit\n"
@@ -300,6 +301,7 @@ int cli_parse_args(int argc, char **argv, options *o)
 		{ "aa-threshold", required_argument, NULL, OPT_AA_THRESHOLD },
 		{ "aa-filter", required_argument, NULL, OPT_AA_FILTER },
 		{ "aa-uniform", no_argument, NULL, OPT_AA_UNIFORM },
+		{ "aa-strict", no_argument, NULL, OPT_AA_STRICT },
 		{ "transparent", no_argument, NULL, OPT_TRANSPARENT },
 		{ "interpolation", required_argument, NULL, OPT_INTERPOLATION },
 		{ "threads", required_argument, NULL, OPT_THREADS },
@@ -476,6 +478,9 @@ int cli_parse_args(int argc, char **argv, options *o)
 			break;
 		case OPT_AA_UNIFORM:
 			o->aa_uniform = 1;
+			break;
+		case OPT_AA_STRICT:
+			o->aa_strict = 1;
 			break;
 		case OPT_INTERPOLATION:
 			if (!strcmp(optarg, "linear"))

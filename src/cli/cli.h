@@ -53,7 +53,7 @@ typedef struct options {
 	int sweeps, quadratic;   /* the paper's future work, for lossy codes */
 	int aa;                 /* --aa: samples a side at most */
 	double aa_threshold;
-	int aa_filter, aa_uniform;
+	int aa_filter, aa_uniform, aa_strict;
 	int transparent;        /* -1 as the scene says */
 	vc_schedule schedule;
 	int auto_schedule;

@@ -185,6 +185,7 @@ void cli_render_options(const options *o, vc_render_options *ro)
 	ro->aa_threshold = o->aa_threshold;
 	ro->aa_filter = o->aa_filter;
 	ro->aa_uniform = o->aa_uniform;
+	ro->aa_strict = o->aa_strict;
 	ro->transparent = o->transparent;
 	if (o->auto_schedule)
 		ro->policy = vc_policy_auto;
