@@ -155,8 +155,13 @@ vc_status cull_build(const vc_scene *s, const prune_ctx *pc, cull *c)
 		leaf[k] = i;
 		memcpy(c->box[k], b, sizeof b);
 	}
-	for (int k = 0; k < c->n; k++)
+	for (int k = 0; k < c->n; k++) {
 		c->bit[s->nodes[leaf[k]].left] = (int8_t)k;
+		for (int i = 0; i < 3; i++) {
+			c->lo[i][k] = c->box[k][0][i];
+			c->hi[i][k] = c->box[k][1][i];
+		}
+	}
 	if (c->n == 0) {  /* nothing to test: no trees */
 		vc__free(s, map, sizeof(int32_t) * (size_t)s->nnodes);
 		return VC_OK;
@@ -184,20 +189,33 @@ nomem:
 	return VC_ERR_NOMEM;
 }
 
-/* Whether the segment o + t d, 0 <= t <= tmax, meets box b.  Where d has
- * a zero component its reciprocal is infinite, and a bound through o
- * gives a NaN, which the comparisons pass over: the box counts as met. */
-static bool box_met(const double b[2][3], const double o[3],
-                    const double inv[3], const int near[3], double tmax)
+/* The tested leaves whose boxes the segment p + t d, 0 <= t <= tmax,
+ * misses, as bits: slab by slab, every box at once (the boxes past c->n
+ * are zeros, whose bits are dropped).  Where d has a zero component its
+ * reciprocal is infinite, and a bound through p gives a NaN, which the
+ * comparisons pass over: the box counts as met. */
+static unsigned boxes_missed(const cull *c, const double p[3],
+                             const double d[3], double tmax)
 {
-	double t0 = 0, t1 = tmax;
-	for (int i = 0; i < 3; i++) {
-		double a = (b[near[i]][i] - o[i]) * inv[i];
-		double z = (b[1 - near[i]][i] - o[i]) * inv[i];
-		t0 = a > t0 ? a : t0;
-		t1 = z < t1 ? z : t1;
+	double t0[CULL_MAX], t1[CULL_MAX];
+	for (int k = 0; k < CULL_MAX; k++) {
+		t0[k] = 0;
+		t1[k] = tmax;
 	}
-	return t0 <= t1;
+	for (int i = 0; i < 3; i++) {
+		double inv = 1 / d[i];
+		const double *a = inv < 0 ? c->hi[i] : c->lo[i];
+		const double *z = inv < 0 ? c->lo[i] : c->hi[i];
+		for (int k = 0; k < CULL_MAX; k++) {
+			double ta = (a[k] - p[i]) * inv, tz = (z[k] - p[i]) * inv;
+			t0[k] = ta > t0[k] ? ta : t0[k];
+			t1[k] = tz < t1[k] ? tz : t1[k];
+		}
+	}
+	unsigned miss = 0;
+	for (int k = 0; k < c->n; k++)
+		miss |= (unsigned)!(t0[k] <= t1[k]) << k;
+	return miss;
 }
 
 /* Whether the half-space of sign (surfref's) of a surface whose f <= 0
@@ -251,15 +269,7 @@ const node *cull_tree(const vc_scene *s, const cull *c, const double p[3],
 {
 	unsigned miss = 0;
 	if (c->n > 0) {
-		double inv[3];
-		int near[3];
-		for (int i = 0; i < 3; i++) {
-			inv[i] = 1 / d[i];
-			near[i] = inv[i] < 0;
-		}
-		for (int k = 0; k < c->n; k++)
-			if (!box_met((const double (*)[3])c->box[k], p, inv, near, tmax))
-				miss |= 1u << k;
+		miss = boxes_missed(c, p, d, tmax);
 		if (from >= 0)
 			miss = leaves_left(s, c, p, d, from, miss);
 	}

@@ -16,6 +16,8 @@
 typedef struct cull {
 	int32_t n;                    /* leaves tested */
 	double box[CULL_MAX][2][3];   /* their boxes' lower, upper corners */
+	double lo[3][CULL_MAX], hi[3][CULL_MAX];  /* the same by axis, so
+	                                 that one loop tests every box */
 	int8_t *bit;                  /* per primitive: its leaf's number
 	                                 among those, -1: not tested */
 	node *nodes;                  /* the 2^n trees, one after another */
