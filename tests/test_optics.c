@@ -8,6 +8,7 @@
 
 #include "testutil.h"
 
+#include "camera.h"
 #include "csg.h"
 #include "optics.h"
 #include "secondary.h"
@@ -340,6 +341,124 @@ static void shadow_through_glass(void **state)
 	tracer_free(&t);
 }
 
+/* What a shadow ray from p along L to dist brings through the glass
+ * below (kt, sigma, index 1.5, Fresnel), crossing by crossing as
+ * vecino(5) puts it: each first hit from the last crossing takes
+ * kt (1 - F), and each stretch inside exp(-sigma len). */
+static const double glass_kt[3] = { 0.9, 0.8, 0.7 };
+static const double glass_sigma[3] = { 0.1, 0.2, 0.3 };
+
+static bool reference_transmittance(const vc_scene *s, csg_scratch *w,
+                                    const double p[3], const double L[3],
+                                    double dist, int32_t from, float cutoff,
+                                    double att[3])
+{
+	double q[3];
+	v3_copy(q, p);
+	for (int i = 0; i < 3; i++)
+		att[i] = 1;
+	for (int k = 0; k < 64; k++) {
+		csg_hit h;
+		uint64_t tests = 0;
+		if (!csg_first_hit_from(s, w, q, L, dist, from, &tests, &h))
+			return true;
+		for (int i = 0; i < 3; i++)
+			q[i] += h.t * L[i];
+		double n[3];
+		csg_normal(s, &h, q, n);
+		if (!(opt_material(s, csg_owner(s, w, &h, q))->optics & MAT_TRANSMIT))
+			return false;
+		double c = fabs(v3_dot(L, n));
+		double keep = 1 - opt_fresnel(c < 1 ? c : 1, 1, 1.5), big = 0;
+		bool leaving = v3_dot(L, n) > 0;  /* the stretch gone was inside */
+		for (int i = 0; i < 3; i++) {
+			att[i] *= glass_kt[i] * keep;
+			if (leaving)
+				att[i] *= exp(-glass_sigma[i] * h.t);
+			big = att[i] > big ? att[i] : big;
+		}
+		if (big == 0 || !(big >= cutoff))
+			return false;
+		from = h.surf;
+		dist -= h.t;
+	}
+	fail_msg("a shadow ray crossed 64 boundaries");
+	return false;
+}
+
+/* Shadow rays from random points of a hollow glass bottle, a glass ball,
+ * an opaque pole and block and a floor towards random lights: what opt_transmittance finds, on the
+ * scene's tree and on the pruned ones (cull.h), is the light the
+ * crossings let through one by one, and it is blocked where they are. */
+static void transmittance_by_crossings(void **state)
+{
+	(void)state;
+	vc_scene *s = parse(
+		"camera { eye 6.5 -9.5 7.5  target 0 0.6 2.3  fov 36 }\n"
+		"material glass { color 0 0 0 ambient 0 diffuse 0 "
+		"transmission 0.9 0.8 0.7 absorption 0.1 0.2 0.3 ior 1.5 fresnel }\n"
+		"object box { min -6 -5 -0.3  max 6 7 0 }\n"
+		"object difference {\n"
+		"  union { cylinder { from 0 0 0  to 0 0 3  radius 1 }\n"
+		"          cone { from 0 0 3  to 0 0 3.8  radius 1 0.38 } }\n"
+		"  union { cylinder { from 0 0 0.15  to 0 0 3  radius 0.9 }\n"
+		"          cone { from 0 0 3  to 0 0 3.72  radius 0.9 0.28 } }\n"
+		"} { material glass }\n"
+		"object sphere { center -2 1.5 1  radius 0.8 } { material glass }\n"
+		"object cylinder { from 1.6 1.2 0  to 1.6 1.2 4.2  radius 0.09 }\n"
+		"object box { min 1.5 -2.5 0  max 2.5 -1.5 2.5 }\n");
+	csg_scratch w;
+	cam_basis cam;
+	prune_ctx pc;
+	cull cl;
+	assert_int_equal(csg_scratch_init(s, &w), VC_OK);
+	cam_setup(s, 64, 48, &cam);
+	assert_int_equal(prune_setup(s, &cam, &pc), VC_OK);
+	assert_int_equal(cull_build(s, &pc, &cl), VC_OK);
+	uint64_t seed = 0x7a55ULL;
+	int through = 0, blocked = 0, clear = 0;
+	for (int k = 0; k < 6000; k++) {
+		double o[3] = { tu_uniform(&seed, -8, 8), tu_uniform(&seed, -8, 8),
+		                tu_uniform(&seed, 0.5, 8) };
+		double aim[3] = { tu_uniform(&seed, -2.5, 2.5),
+		                  tu_uniform(&seed, -2, 2.5), tu_uniform(&seed, -0.2, 4) };
+		double d[3], p[3], lp[3], L[3];
+		v3_sub(d, aim, o);
+		v3_normalize(d);
+		csg_hit h;
+		if (!csg_first_hit(s, &w, o, d, 0, INFINITY, &h))
+			continue;
+		v3_madd(p, o, h.t, d);
+		/* a light above, anywhere around the objects */
+		v3_set(lp, tu_uniform(&seed, -9, 9), tu_uniform(&seed, -9, 9),
+		       tu_uniform(&seed, 0.5, 12));
+		v3_sub(L, lp, p);
+		double dist = v3_normalize(L);
+		double want[3];
+		bool lit = reference_transmittance(s, &w, p, L, dist, h.surf, 1e-4f,
+		                                   want);
+		for (int tree = 0; tree < 2; tree++) {
+			float att[3];
+			bool crossed;
+			bool got = opt_transmittance(s, &w, tree ? &cl : NULL, p, L, dist,
+			                             h.surf, 1e-4f, att, &crossed);
+			assert_int_equal(got, lit);
+			for (int i = 0; i < 3; i++)
+				assert_near(att[i], lit ? want[i] : 0, 1e-6 * (1 + want[i]));
+			if (tree == 0) {
+				through += got && crossed;
+				blocked += !got;
+				clear += got && !crossed;
+			}
+		}
+	}
+	assert_true(through > 500 && blocked > 300 && clear > 500);
+	cull_free(s, &cl);
+	prune_free(s, &pc);
+	csg_scratch_free(s, &w);
+	vc_scene_destroy(s);
+}
+
 /* ---- a mirror chain ------------------------------------------------------ */
 
 /* Between two mirrors of weight k, 1 apart, a ray climbing tan(a) = 10 / n
@@ -617,6 +736,7 @@ int main(void)
 		cmocka_unit_test(mirror_sphere_image),
 		cmocka_unit_test(mirror_chain_decay),
 		cmocka_unit_test(shadow_through_glass),
+		cmocka_unit_test(transmittance_by_crossings),
 		cmocka_unit_test(through_a_difference),
 		cmocka_unit_test(mirror_reflects_pole),
 		cmocka_unit_test(exact_default_with_glass),
