@@ -11,7 +11,8 @@
 # primary ray in max_trace_level, vecino does not: max_trace_level 6 is
 # max_depth 5.  Times are each program's own (vecino's "render seconds",
 # POV-Ray's "Trace Time"), the second of two runs; OPTICS_THREADS sets both
-# programs' threads (default 2).
+# programs' threads (default 2), OPTICS_SIZE the pictures' (640x480) and
+# OPTICS_OBJECTS which objects are rendered (all five).
 #
 # usage: VECINO=build/vecino sh tests/bench/optics_peer.sh [outdir]
 # Writes outdir/optics_peer.md's table to standard output and
@@ -24,7 +25,7 @@ size=${OPTICS_SIZE:-640x480}
 w=${size%x*}
 h=${size#*x}
 threads=${OPTICS_THREADS:-2}
-objects="ansi botella decaucho dif_cilin empaque"
+objects=${OPTICS_OBJECTS:-"ansi botella decaucho dif_cilin empaque"}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT HUP INT TERM
 mkdir -p "$out/side_optics"
@@ -55,12 +56,18 @@ pov_mirror='#declare Optic = material {
 # Faces that coincide inside a merge, which POV-Ray keeps in part as
 # inner surfaces that glass shows (vecino merges them): botella's body
 # cylinder and shoulder cone share the disc z = 3, empaque's plate and
-# tab their top and bottom faces.  As botella.pov does for its inner
-# cone, POV-Ray's copy moves one of each pair off the other, the shape
-# changing by under 0.001 (vecino's pictures of the moved shapes differ
-# from its own on 4 pixels of 307,200 each).
+# tab their top and bottom faces, and decaucho's four bars their end
+# faces x = +-2.2 and its two boxes their bottom z = 0.  As botella.pov
+# does for its inner cone, POV-Ray's copy moves one of each pair off the
+# other, the shape changing by under 0.001 (vecino's pictures of the
+# moved shapes differ from its own on 4 pixels of 307,200 each in
+# botella and empaque); decaucho's upper box ends 0.0001 short of the
+# lower one and its cylinders 0.0002 short, so that no two of the end
+# faces meet, and its bottom is 0.0001 up.
 pov_apart='s|cone     { <0, 0, 3>,   1, <0, 0, 4>, 0.36 }|cone     { <0, 0, 3 - 0.001>, 1 + 0.001 * 0.64, <0, 0, 4>, 0.36 }|
-s|box { <-0.65, -2.45, 0>, <0.65, -1.8, 0.15> }|box { <-0.65, -2.45, 0.0001>, <0.65, -1.8, 0.1499> }|'
+s|box { <-0.65, -2.45, 0>, <0.65, -1.8, 0.15> }|box { <-0.65, -2.45, 0.0001>, <0.65, -1.8, 0.1499> }|
+s|box { <-2.2, -0.5, 0>, <2.2, 0.5, 1.5> }|box { <-2.2 + 0.0001, -0.5, 0.0001>, <2.2 - 0.0001, 0.5, 1.5> }|
+s|cylinder { <-2.2, \([ -]*0.5\), 1>, <2.2, \([ -]*0.5\), 1>, 0.5 }|cylinder { <-2.2 + 0.0002, \1, 1>, <2.2 - 0.0002, \2, 1>, 0.5 }|'
 
 # povray_time FILE: POV-Ray's own trace time in seconds, from its report
 povray_time() {
