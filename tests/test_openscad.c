@@ -863,6 +863,13 @@ static void test_errors(void **state)
 		{ "hull() { difference() { cube(1); sphere(1); } }", VC_ERR_SYNTAX,
 		  1, 1, "unsupported OpenSCAD construct 'hull' of a construct other "
 		  "than primitives, unions and moves" },
+		{ "linear_extrude(height = 1) polygon(points = [[0, 0], [2, 2], [2, 0], "
+		  "[0, 2]]);", VC_ERR_SYNTAX, 1, 28, "unsupported OpenSCAD construct "
+		  "'polygon' whose paths cross (one another or themselves)" },
+		{ "linear_extrude(height = 1) polygon(points = [[0, 0], [3, 0], [3, 3], "
+		  "[0, 3], [1, 1], [5, 1], [5, 2], [1, 2]], paths = [[0, 1, 2, 3], "
+		  "[4, 5, 6, 7]]);", VC_ERR_SYNTAX, 1, 28, "unsupported OpenSCAD "
+		  "construct 'polygon' whose paths cross (one another or themselves)" },
 		{ "linear_extrude(height = 1, twist = 1e6) square(1);", VC_ERR_SYNTAX,
 		  1, 1, "unsupported OpenSCAD construct 'linear_extrude' twisted in "
 		  "more than 1000 slices" },
@@ -2017,11 +2024,20 @@ static void test_twist(void **state)
 	info_of(m, &in);
 	assert_int_equal(in.primitives, 4 * (1 + 8));
 	vc_scene_destroy(m);
+	/* slices given are OpenSCAD's, even one for a whole turn: its top is
+	 * its bottom, and the slice the straight prism */
+	m = osc("linear_extrude(height = 8, twist = 360, slices = 1) square(10);");
+	vc_scene *t = vc_scene_new();
+	assert_non_null(t);
+	assert_int_equal(vc_object(t, box(t, 0, 0, 0, 10, 10, 8), VC_NO_MATERIAL), VC_OK);
+	compare_built(m, t, 0, "one slice for a whole turn");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
 	/* twist.scad: sides that fold inwards (one near the axis, the L's
 	 * pocket, a hole's), against OpenSCAD's own mesh of it (twist.stl);
 	 * the slices' hulls alone differ in depth there */
 	m = load_beside("twist.csg", NULL, VC_OK, NULL);
-	vc_scene *t = load_beside("t.csg", "import(file = \"twist.stl\");", VC_OK,
+	t = load_beside("t.csg", "import(file = \"twist.stl\");", VC_OK,
 	                          NULL);
 	compare_rays_ids(m, t, 1e-5, 2, 0, "twist folds");
 	vc_scene_destroy(m);

@@ -82,12 +82,11 @@ vc_status osc_extrude_begin(osc_parser *P, int32_t ni, int *refused)
 		const double turn = fabs(twist);
 		osc_specials(P, nd, &fn, &fa, &fs);
 		if (v[4] >= 0 && slices >= 1)
-			ns = floor(slices);
+			ns = floor(slices);  /* as given, even one for a whole turn */
 		else if (isfinite(fn) && fn > 0)
-			ns = ceil(turn / 360 * fn);
+			ns = fmax(ceil(turn / 360 * fn), ceil(turn / 120));
 		else
-			ns = isfinite(fn) ? ceil(turn / fa) : 1;
-		ns = fmax(ns, ceil(turn / 120));
+			ns = fmax(isfinite(fn) ? ceil(turn / fa) : 1, ceil(turn / 120));
 		/* more would be OpenSCAD's shape, but too many solids to render */
 		if (twist != 0 && !(ns <= OSC_MAXSLICES)) {
 			*refused = 1;

@@ -361,20 +361,84 @@ static vc_status region_solid(osc_parser *P, const osc_node *nd, path *pa,
 
 /* The last path appended (from off to P->npt) made ready: deduplicated,
  * counter-clockwise; false (and dropped) when it has no area. */
-static int close_path(osc_parser *P, path *pa)
+static void dedupe_path(osc_parser *P, path *pa)
+{
+	pa->n = dedupe(P->pt + 2 * pa->off, (int32_t)(P->npt - pa->off));
+	P->npt = pa->off + (size_t)pa->n;
+}
+
+/* Path pa made counter-clockwise; false when it has no area. */
+static int orient_path(osc_parser *P, path *pa)
 {
 	double *p = P->pt + 2 * pa->off;
-	int32_t n = dedupe(p, (int32_t)(P->npt - pa->off));
-	P->npt = pa->off + (size_t)n;
-	double ar = n >= 3 ? area2(p, n) : 0;
-	if (!(fabs(ar) > 0) || !isfinite(ar)) {
+	double ar = pa->n >= 3 ? area2(p, pa->n) : 0;
+	if (!(fabs(ar) > 0) || !isfinite(ar))
+		return 0;
+	if (ar < 0)
+		reverse(p, pa->n);
+	return 1;
+}
+
+static int close_path(osc_parser *P, path *pa)
+{
+	dedupe_path(P, pa);
+	if (!orient_path(P, pa)) {
 		P->npt = pa->off;
 		return 0;
 	}
-	if (ar < 0)
-		reverse(p, n);
-	pa->n = n;
 	return 1;
+}
+
+/* A side of a path for the crossing test: its ends in P->pt, its x
+ * extent. */
+typedef struct side {
+	double x0, x1;
+	size_t a, b;
+} side;
+
+static int by_x0(const void *u, const void *v)
+{
+	const side *p = u, *q = v;
+	return (p->x0 > q->x0) - (p->x0 < q->x0);
+}
+
+/* Whether two of the npath paths' sides, of one path or of two, cross
+ * at a point inside both (touching and running along each other are
+ * not crossing): the even-odd fill of such paths is not the depth of
+ * each path among the others.  Sides sorted by their least x, each
+ * tested against those that start before it ends.  -1: no memory. */
+static int paths_cross(const osc_parser *P, const path *pa, int32_t npath)
+{
+	size_t ns = 0;
+	for (int32_t k = 0; k < npath; k++)
+		ns += (size_t)pa[k].n;
+	side *sd = malloc((ns + 1) * sizeof *sd);
+	if (!sd)
+		return -1;
+	double ext = 0;
+	ns = 0;
+	for (int32_t k = 0; k < npath; k++)
+		for (int32_t i = 0; i < pa[k].n; i++) {
+			const size_t a = pa[k].off + (size_t)i;
+			const size_t b = pa[k].off + (size_t)((i + 1) % pa[k].n);
+			const double xa = P->pt[2 * a], xb = P->pt[2 * b];
+			sd[ns++] = (side){ fmin(xa, xb), fmax(xa, xb), a, b };
+			ext = fmax(ext, fmax(fabs(xa), fabs(P->pt[2 * a + 1])));
+		}
+	qsort(sd, ns, sizeof *sd, by_x0);
+	const double eps = 1e-12 * ext * ext;
+	int found = 0;
+	for (size_t i = 0; i < ns && !found; i++)
+		for (size_t j = i + 1; j < ns && sd[j].x0 <= sd[i].x1 && !found; j++) {
+			const double *a = P->pt + 2 * sd[i].a, *b = P->pt + 2 * sd[i].b;
+			const double *c = P->pt + 2 * sd[j].a, *d = P->pt + 2 * sd[j].b;
+			const double o1 = cross(a, b, c), o2 = cross(a, b, d);
+			const double o3 = cross(c, d, a), o4 = cross(c, d, b);
+			found = ((o1 > eps && o2 < -eps) || (o1 < -eps && o2 > eps))
+			     && ((o3 > eps && o4 < -eps) || (o3 < -eps && o4 > eps));
+		}
+	free(sd);
+	return found;
 }
 
 /* The shape's result: solid s (NOTHING: none) with the box lo..hi of its
@@ -559,11 +623,25 @@ static vc_status build_polygon(osc_parser *P, const osc_node *nd)
 			}
 			put(P, xy[2 * j], xy[2 * j + 1]);
 		}
-		if (st == VC_OK && close_path(P, &pa[got]))
-			got++;
+		if (st == VC_OK)
+			dedupe_path(P, &pa[got++]);
 		if (hv)
 			pe = P->val[pe].next;
 	}
+	/* paths that cross are refused; the rest, those with area, filled */
+	const int crossed = st == VC_OK ? paths_cross(P, pa, got) : 0;
+	if (crossed < 0)
+		st = osc_no_memory(P);
+	else if (crossed) {
+		st = osc_refuse(P, (int32_t)(nd - P->node), "whose paths cross "
+		                "(one another or themselves)");
+		got = 0;
+	}
+	int32_t kept = 0;
+	for (int32_t k = 0; k < got; k++)
+		if (orient_path(P, &pa[k]))
+			pa[kept++] = pa[k];
+	got = kept;
 	vc_solid s = NOTHING;
 	if (st == VC_OK && got > 0 && !P->ghost)
 		st = region_solid(P, nd, pa, got, &s);
