@@ -4,11 +4,11 @@
 # (tests/bench/aa/thin.scn), at one size.  The reference is vecino's
 # uniform 16 x 16 grid, every sample traced exactly, box-filtered
 # (--aa 16 --aa-uniform).  Against it, in 8-bit sRGB: the RMSE and the
-# largest error of vecino at --aa 1, 2, 4 and 8 and of POV-Ray at
-# +A0.1 +AM2 +R3 and +A0.1 +AM1 +R3 (and -A, one ray); primary rays a
-# pixel (vecino: --stats; POV-Ray: its pixels plus its samples); render
-# time (vecino's "render seconds", POV-Ray's "Trace Time", the second
-# of two runs).
+# largest error of vecino at --aa 1, 2, 4 and 8 (and 4 with
+# --aa-strict) and of POV-Ray at +A0.1 +AM2 +R3 and +A0.1 +AM1 +R3 (and
+# -A, one ray); primary rays a pixel (vecino: --stats; POV-Ray: its
+# pixels plus its samples); render time (vecino's "render seconds",
+# POV-Ray's "Trace Time", the second of two runs).
 #
 # usage: VECINO=build/vecino sh tests/bench/aa.sh [outdir]
 # Writes outdir/aa.md, outdir/aa.csv, outdir/aa.dat and outdir/aa_error.png
@@ -92,6 +92,11 @@ for o in $objects; do
 		echo "$o,vecino,--aa $n,$vr,$vt,$1,$2" >> "$csv"
 		echo "$o vecino$n $vr $vt $1 $2" >> "$dat"
 	done
+	# only proved pixels keep their one ray (no neighbourhood rule)
+	vecino_run v4s "$scn" --aa 4 --aa-strict
+	set -- $(errors "$tmp/ref.png" "$tmp/v4s.png")
+	echo "$o,vecino,--aa 4 --aa-strict,$vr,$vt,$1,$2" >> "$csv"
+	echo "$o vecino4s $vr $vt $1 $2" >> "$dat"
 	for am in none 1 2; do
 		if [ "$am" = none ]; then
 			povray_run "p$am" "$pov" -A
