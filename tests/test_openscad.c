@@ -1179,6 +1179,17 @@ static void test_facets(void **state)
 			         (long long)(in.cylinders + in.spheres));
 		vc_scene_destroy(m);
 	}
+	/* a $fn that is not a number is OpenSCAD's $fa and $fs count (5
+	 * sides at r 1), not 3 */
+	vc_info ia, ib;
+	m = osc("sphere(r = 1, $fn = -nan, $fa = 12, $fs = 2);");
+	info_of(m, &ia);
+	vc_scene_destroy(m);
+	m = osc("sphere(r = 1, $fn = 5);");
+	info_of(m, &ib);
+	vc_scene_destroy(m);
+	assert_int_equal(ia.planes, ib.planes);
+	assert_int_equal(ia.primitives, ib.primitives);
 	load_facets = VC_FACETS_EXACT;
 
 	/* the true quadrics, forced or above 12 sides; OpenSCAD's polygons,
@@ -1816,6 +1827,38 @@ static void test_render_frame(void **state)
 	vc_scene_destroy(t);
 }
 
+/* An offset's frame is that of the shape it makes: shrunk, or with
+ * mitred corners reaching past the grown box, as the same polygon
+ * written out. */
+static void test_offset_frame(void **state)
+{
+	(void)state;
+	static const char *const pair[][2] = {
+		{ "linear_extrude(height = 1) offset(delta = -1) square(size = [4, 4]);",
+		  "linear_extrude(height = 1) polygon(points = [[1, 1], [3, 1], [3, 3], "
+		  "[1, 3]]);" },
+		{ "linear_extrude(height = 1) offset(delta = 1) polygon(points = [[0, 0], "
+		  "[4, 0], [0, 4]]);",
+		  "linear_extrude(height = 1) polygon(points = [[-1, -1], [6.414213562373095, "
+		  "-1], [-1, 6.414213562373095]]);" },
+		{ "linear_extrude(height = 1) offset(r = -1) circle(r = 3, $fn = 40);",
+		  "linear_extrude(height = 1) circle(r = 2, $fn = 40);" },
+	};
+	for (size_t k = 0; k < sizeof pair / sizeof pair[0]; k++) {
+		vc_scene *m = osc(pair[k][0]), *t = osc(pair[k][1]);
+		vc_info a, b;
+		info_of(m, &a);
+		info_of(t, &b);
+		for (int i = 0; i < 3; i++)
+			if (!(fabs(a.eye[i] - b.eye[i]) < 1e-9 * fabs(b.eye[i]) + 1e-9
+			      && fabs(a.target[i] - b.target[i]) < 1e-9))
+				fail_msg("%s: eye %g target %g, polygon's %g %g", pair[k][0],
+				         a.eye[i], a.target[i], b.eye[i], b.target[i]);
+		vc_scene_destroy(m);
+		vc_scene_destroy(t);
+	}
+}
+
 /* projection() of meshes: the section (cut) and the shadow of
  * holed.stl, the cube less a notch along its z edge, both the square
  * less the notch; the shadow of the L polyhedron; a cube's section.
@@ -2070,6 +2113,7 @@ int main(void)
 		cmocka_unit_test(test_skip),
 		cmocka_unit_test(test_hull),
 		cmocka_unit_test(test_hull_wrapped),
+		cmocka_unit_test(test_offset_frame),
 		cmocka_unit_test(test_mesh),
 		cmocka_unit_test(test_dxf),
 		cmocka_unit_test(test_text),

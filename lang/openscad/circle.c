@@ -52,15 +52,16 @@ void osc_specials(const osc_parser *P, const osc_node *nd, double *fn,
 }
 
 /* How many sides OpenSCAD gives a circle of radius r (at least 3, and
- * kept below a billion here). */
+ * kept below a billion here; a $fn that is not a number is ignored, as
+ * OpenSCAD's fn > 0 ignores it). */
 int osc_fragments(const osc_parser *P, const osc_node *nd, double r)
 {
 	double fn, fa, fs, n;
 	osc_specials(P, nd, &fn, &fa, &fs);
-	if (r < 0x1p-20 || !isfinite(fn))
+	if (r < 0x1p-20)
 		return 3;
 	if (fn > 0)
-		n = fn >= 3 ? floor(fn) : 3;
+		n = fn >= 3 ? floor(fmin(fn, 1e9)) : 3;
 	else
 		n = ceil(fmax(fmin(360 / fa, r * 2 * 3.14159265358979323846 / fs), 5));
 	return n < 1e9 ? (int)n : 1000000000;

@@ -451,9 +451,10 @@ static int clip(const double *q, int n, double a, double b, double c,
 /* offset(r | delta, chamfer) of one convex shape: a disc grows or
  * shrinks; a polygon grown by r is rounded, by delta mitred (chamfer: its
  * corners cut delta beyond them), and shrunk by either has its sides
- * moved in. */
+ * moved in.  lo, hi: the box of the leaves grown by r or delta, made the
+ * shape's own where it is not (shrunk, mitred corners reach further). */
 static vc_status make_offset(osc_parser *P, int32_t ni, leaves *L,
-                             vc_solid *out)
+                             vc_solid *out, double lo[3], double hi[3])
 {
 	const osc_node *nd = &P->node[ni];
 	int32_t v[OSC_MAXPARAM];
@@ -471,11 +472,14 @@ static vc_status make_offset(osc_parser *P, int32_t ni, leaves *L,
 	if (L->nleaf != 1 || L->ncyl || !L->convex)
 		return osc_refuse(P, ni, "of a shape that is not one convex polygon "
 		                  "or circle");
-	if (L->nball)
+	if (L->nball) {
+		for (int i = 0; i < 2; i++)
+			lo[i] = L->ball[i] - (L->ball[2] + d), hi[i] = L->ball[i] + (L->ball[2] + d);
 		return L->ball[2] + d > 0
 		       ? osc_capsule_shape(P, nd, L->ball, L->ball[2] + d, L->ball,
 		                           L->ball[2] + d, out)
 		       : VC_OK;
+	}
 	if (round && d > 0)
 		return osc_rounded_shape(P, nd, L->pt, (int32_t)L->npt, d, out);
 	/* the hull, then its sides moved by d: a box cut by each */
@@ -517,6 +521,11 @@ static vc_status make_offset(osc_parser *P, int32_t ni, leaves *L,
 	}
 	if (m >= 3)
 		st = osc_convex_shape(P, nd, q, m, out);
+	for (int i = 0; i < 2 && m >= 3; i++) {
+		lo[i] = HUGE_VAL, hi[i] = -HUGE_VAL;
+		for (int k = 0; k < m; k++)
+			lo[i] = fmin(lo[i], q[2 * k + i]), hi[i] = fmax(hi[i], q[2 * k + i]);
+	}
 	free(h), free(q), free(w);
 	return st;
 }
@@ -624,7 +633,7 @@ vc_status osc_build_hull(osc_parser *P, int32_t ni)
 	const size_t nref = P->nrefused;
 	if (!P->ghost) {
 		if (kind == K_HULL || nsets == 1)
-			st = kind == K_OFFSET ? make_offset(P, ni, &L[0], &s)
+			st = kind == K_OFFSET ? make_offset(P, ni, &L[0], &s, lo, hi)
 			                      : make_hull(P, ni, &L[0], dim, &s);
 		else
 			st = make_minkowski(P, ni, &L[0], &L[1], dim, &s);
