@@ -24,7 +24,6 @@ static const char *const reserved[] = {
 	"target", "to", "translate", "transmission", "union", "up"
 };
 
-#define NRESERVED ((int)(sizeof reserved / sizeof reserved[0]))
 
 /* The C library's ctype functions depend on the locale; the languages
  * are defined over ASCII bytes. */
@@ -33,7 +32,8 @@ static const char *const reserved[] = {
 static inline int is_digit(int c) { return c >= '0' && c <= '9'; }
 static inline int is_alpha(int c)
 {
-	return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
+	/* c | 0x20 folds 'A'..'Z' onto 'a'..'z' and nothing else there */
+	return (unsigned)((c | 0x20) - 'a') < 26 || c == '_';
 }
 static inline int is_alnum(int c) { return is_alpha(c) || is_digit(c); }
 static inline int is_space(int c)
@@ -53,31 +53,32 @@ const char *lex_reserved_word(int kind)
 	return reserved[kind - LEX_FIRST_RESERVED];
 }
 
-/* The kind of the identifier text[0 .. len-1]: a reserved word or TK_NAME. */
+/* Where the reserved words of each first letter begin in reserved[]:
+ * those of letter c are [by_letter[c - 'a'], by_letter[c - 'a' + 1]).
+ * A wrong entry could only miss a word, which test_parse's every
+ * reserved word lexing as itself would show. */
+static const unsigned char by_letter[27] = {
+	0, 2, 4, 10, 12, 13, 16, 16, 16, 19, 19, 19, 20,   /* a .. m */
+	24, 25, 29, 31, 31, 34, 40, 44, 46, 46, 46, 46, 46, /* n .. z */
+	46
+};
+
+/* The kind of the identifier text[0 .. len-1]: a reserved word or TK_NAME.
+ * The words of its first letter only, each compared up to its end: a
+ * binary search of them all was a twentieth of reading a large scene. */
 static int word_kind(const char *text, size_t len)
 {
-	int lo = 0, hi = NRESERVED - 1;
-	while (lo <= hi) {
-		int mid = (lo + hi) / 2;
-		/* the order of memcmp, the shorter first on a tie, compared
-		 * here: strlen and memcmp were calls for every word */
-		const char *w = reserved[mid];
-		size_t i = 0;
-		while (i < len && w[i] != '\0' && text[i] == w[i])
+	unsigned l = (unsigned)((unsigned char)text[0] - 'a');
+	if (l >= 26)
+		return TK_NAME;
+	for (int k = by_letter[l]; k < by_letter[l + 1]; k++) {
+		const char *w = reserved[k];
+		size_t i = 1;
+		while (i < len && text[i] == w[i])
 			i++;
-		int c;
-		if (i == len)
-			c = w[i] != '\0' ? -1 : 0;
-		else if (w[i] == '\0')
-			c = 1;
-		else
-			c = (unsigned char)text[i] < (unsigned char)w[i] ? -1 : 1;
-		if (c == 0)
-			return LEX_FIRST_RESERVED + mid;
-		if (c < 0)
-			hi = mid - 1;
-		else
-			lo = mid + 1;
+		/* the text's bytes all matched, and the word ends there */
+		if (i == len && w[i] == '\0')
+			return LEX_FIRST_RESERVED + k;
 	}
 	return TK_NAME;
 }
@@ -163,6 +164,11 @@ int lex_number_shape(const char *s, size_t n)
 	return i == n;
 }
 
+/* The powers of ten that are exact doubles. */
+static const double p10[23] = {
+	1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
+	1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
 /* The value of the number token text[0, len) (of the right shape) when
  * its digits make an integer m below 2^53 and its decimal exponent k
  * lies within 22 of 0: m and 10^|k| are then exact doubles, and one
@@ -170,9 +176,6 @@ int lex_number_shape(const char *s, size_t n)
  * rounds correctly), at a fraction of its cost.  0 otherwise. */
 static int fast_number(const char *text, size_t len, double *out)
 {
-	static const double p10[23] = {
-		1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
-		1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 	const char *p = text, *end = text + len;
 	int neg = 0, k = 0;
 	uint64_t m = 0;
@@ -208,6 +211,41 @@ static int fast_number(const char *text, size_t len, double *out)
 	v = k < 0 ? v / p10[-k] : v * p10[k];
 	*out = neg ? -v : v;
 	return 1;
+}
+
+/* The common number, [sign] digits with at most one '.' among or after
+ * them, read in the one pass that finds its end: the end (the token's,
+ * as lex_number_run finds it) when the next byte cannot continue a
+ * number, its digits make an integer below 2^53 and at most 22 of them
+ * follow the point, with its value in *out as fast_number gives it;
+ * NULL for every other text, which the general path reads. */
+static const char *simple_number(const char *p, const char *end, double *out)
+{
+	int neg = 0, point = 0, k = 0, digits = 0;
+	uint64_t m = 0;
+	if (*p == '+' || *p == '-')
+		neg = *p++ == '-';
+	for (; p < end; p++) {
+		unsigned d = (unsigned)((unsigned char)*p - '0');
+		if (d < 10) {
+			if (m > ((UINT64_C(1) << 53) - 10) / 10)
+				return NULL;
+			m = 10 * m + d;
+			digits++;
+			k -= point;
+		} else if (*p == '.' && !point) {
+			point = 1;
+		} else {
+			break;
+		}
+	}
+	if (digits == 0 || k < -22 ||
+	    (p < end && (is_alnum((unsigned char)*p) || *p == '.')))
+		return NULL;
+	double v = (double)m;
+	v = k < 0 ? v / p10[-k] : v;
+	*out = neg ? -v : v;
+	return p;
 }
 
 /* Converts the number token *t (already of the right shape) with strtod.
@@ -320,10 +358,17 @@ static vc_status read_token(lex_state *ls, lex_token *t)
 		return VC_OK;
 	}
 	if (number_start(p, end)) {
+		const char *q = simple_number(p, end, &t->num);
+		if (q) {
+			t->kind = TK_NUMBER;
+			t->len = (size_t)(q - p);
+			ls->p = q;
+			return VC_OK;
+		}
 		/* Take the longest run that could belong to a number, as Lua
 		 * does, so that "3x" or "1.2.3" is one malformed token rather
 		 * than a number followed by something. */
-		const char *q = lex_number_run(p, end);
+		q = lex_number_run(p, end);
 		t->kind = TK_NUMBER;
 		t->len = (size_t)(q - p);
 		ls->p = q;

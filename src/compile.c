@@ -15,6 +15,7 @@
 #include "envelope.h"
 #include "merge.h"
 #include "quadric.h"
+#include "radix.h"
 #include "vec.h"
 
 /* An expanded tree node, before flattening. */
@@ -44,8 +45,11 @@ typedef struct build {
 	int32_t root_xf;      /* the world -> frame map in xf, or -1: none */
 } build;
 
+/* the test inline: a call for every element appended was 2% of a large
+ * scene's compile */
 #define GROW(b, arr, cap, need) \
-	vc__grow((b)->s, (void **)&(b)->arr, &(b)->cap, (need), sizeof *(b)->arr)
+	((need) <= (b)->cap || \
+	 vc__grow((b)->s, (void **)&(b)->arr, &(b)->cap, (need), sizeof *(b)->arr))
 
 static vc_status nomem(build *b)
 {
@@ -63,14 +67,21 @@ static vc_status add_ref(build *b, const surface *sf, int32_t pi)
 	b->rawsurf[b->nraw] = *sf;
 	surface *r = &b->rawsurf[b->nraw];
 	quad_anchor(r, b->origin);
-	bool ok = v3_finite(r->n) && isfinite(r->d) && v3_finite(r->o) &&
-	          v3_finite(r->rel);
-	for (int i = 0; i < 12; i++)
-		ok = ok && isfinite(r->m[i]);
+	/* every number finite: x * 0 is 0 for those, NaN for the others
+	 * (one sum, not a test and a branch per number) */
+	double z = r->d * 0;
+	for (int i = 0; i < 3; i++)
+		z += r->n[i] * 0 + r->o[i] * 0 + r->rel[i] * 0;
+	double lin = 0;
+	for (int i = 0; i < 12; i++) {
+		double a = fabs(r->m[i]);
+		z += a * 0;
+		if (i % 4 != 3 && a > lin)
+			lin = a;
+	}
 	/* the roots square the local direction: a quadric thinner than about
 	 * 1e-150 would overflow them */
-	for (int i = 0; i < 12 && r->kind != SURF_PLANE; i++)
-		ok = ok && (i % 4 == 3 || fabs(r->m[i]) <= 1e150);
+	bool ok = z == 0 && (r->kind == SURF_PLANE || lin <= 1e150);
 	if (!ok)
 		return vc_scene_fail(s, VC_ERR_RANGE, NULL, 0, 0,
 		                     "a primitive is too large or too thin for a "
@@ -159,7 +170,7 @@ static vc_status make_prim(build *b, const bnode *bn, const double *m,
 		m = id;
 		memcpy(inv, id, sizeof inv);
 	}
-	for (int i = 0; i < 12; i++)
+	for (int i = 0; i < 12 && m != id; i++)
 		if (!isfinite(m[i]))
 			return vc_scene_fail(s, VC_ERR_RANGE, NULL, 0, 0,
 			                     "transforms overflow: their product is "
@@ -193,7 +204,8 @@ static vc_status make_prim(build *b, const bnode *bn, const double *m,
 		quad_make(&sf, SURF_SPHERE, w2l);
 		st = add_ref(b, &sf, pi);
 		v3_copy(env->c, af);
-		env->r = q[3] * m34_norm2(m);
+		/* m34_norm2 of the identity, without its rotations */
+		env->r = q[3] * (m == id ? 1 + 1e-12 : m34_norm2(m));
 		break;
 	}
 	case B_CYLINDER:
@@ -376,87 +388,117 @@ static sphere_env combine(uint8_t op, sphere_env a, sphere_env b)
 	return a;
 }
 
-/* An emitted node and its envelope's centre, kept beside it so that the
- * levels of balance read one array in order rather than the nodes. */
-typedef struct centred {
-	double c[3];
-	int32_t id;
-} centred;
+/* A group's bounded operands being balanced: their nodes by position,
+ * and for each axis the positions in the order of (envelope centre on
+ * that axis, node), each range that balance splits kept in that order
+ * by stable partitions.  A median is then a place in a list, and the
+ * extent of a range its first and last: a selection and a pass for the
+ * extent at every level were a sixth of compiling a million spheres. */
+typedef struct balancer {
+	build *b;
+	uint8_t op;
+	const int32_t *id;    /* position -> node */
+	int32_t *ord[3];
+	int32_t *tmp;         /* scratch for a partition */
+	uint8_t *right;       /* per position: on the right of the split */
+} balancer;
 
-static bool centred_less(const centred *a, const centred *b, int axis)
+static double centre(const balancer *B, int32_t pos, int axis)
 {
-	return a->c[axis] < b->c[axis] ||
-	       (a->c[axis] == b->c[axis] && a->id < b->id);
+	return B->b->nodes[B->id[pos]].env.c[axis];
 }
 
-/* Reorders v[0..n) so that v[k] is the element of rank k in the order of
- * (centre on axis, id), those before it smaller and those after larger
- * (Hoare's selection, the pivot a median of three): a split needs only
- * which elements fall on each side, and a sort at every level of the
- * recursion made balance n log^2 n. */
-static void select_rank(centred *v, int32_t n, int32_t k, int axis)
-{
-	int32_t lo = 0, hi = n - 1;
-	while (hi > lo) {
-		int32_t mid = lo + (hi - lo) / 2;
-		centred t;
-		/* v[lo] <= v[mid] <= v[hi] */
-		if (centred_less(&v[mid], &v[lo], axis)) { t = v[mid]; v[mid] = v[lo]; v[lo] = t; }
-		if (centred_less(&v[hi], &v[lo], axis)) { t = v[hi]; v[hi] = v[lo]; v[lo] = t; }
-		if (centred_less(&v[hi], &v[mid], axis)) { t = v[hi]; v[hi] = v[mid]; v[mid] = t; }
-		centred pivot = v[mid];
-		int32_t i = lo, j = hi;
-		while (i <= j) {
-			while (centred_less(&v[i], &pivot, axis))
-				i++;
-			while (centred_less(&pivot, &v[j], axis))
-				j--;
-			if (i <= j) {
-				t = v[i]; v[i] = v[j]; v[j] = t;
-				i++;
-				j--;
-			}
-		}
-		/* now v[lo..j] <= pivot <= v[i..hi], and j < i */
-		if (k <= j)
-			hi = j;
-		else if (k >= i)
-			lo = i;
-		else
-			return;
-	}
-}
-
-/* A balanced tree of operation op over the emitted nodes v[0..n), split
- * at the median of the longest extent of their envelope centres. */
-static vc_status balance(build *b, uint8_t op, centred *v, int32_t n,
-                         int32_t *out)
+/* A balanced tree of B's operation over the positions ord[*][lo, lo + n),
+ * split at the median of the longest extent of their envelope centres
+ * (the first axis of the longest): the lower half in the order of
+ * (centre, node) on the left. */
+static vc_status balance(balancer *B, int32_t lo, int32_t n, int32_t *out)
 {
 	if (n == 1) {
-		*out = v[0].id;
+		*out = B->id[B->ord[0][lo]];
 		return VC_OK;
 	}
-	double lo[3] = { INFINITY, INFINITY, INFINITY };
-	double hi[3] = { -INFINITY, -INFINITY, -INFINITY };
-	/* the centres are finite (make_prim): comparisons, not libm's fmin */
-	for (int32_t i = 0; i < n; i++)
-		for (int k = 0; k < 3; k++) {
-			double c = v[i].c[k];
-			lo[k] = c < lo[k] ? c : lo[k];
-			hi[k] = c > hi[k] ? c : hi[k];
-		}
 	int axis = 0;
+	double ext[3];
+	for (int k = 0; k < 3; k++)
+		ext[k] = centre(B, B->ord[k][lo + n - 1], k) -
+		         centre(B, B->ord[k][lo], k);
 	for (int k = 1; k < 3; k++)
-		if (hi[k] - lo[k] > hi[axis] - lo[axis])
+		if (ext[k] > ext[axis])
 			axis = k;
 	int32_t h = n / 2, l, r;
-	select_rank(v, n, h, axis);
-	vc_status st = balance(b, op, v, h, &l);
+	const int32_t *oa = B->ord[axis] + lo;
+	for (int32_t i = 0; i < n; i++)
+		B->right[oa[i]] = i >= h;
+	for (int k = 0; k < 3; k++) {
+		if (k == axis)
+			continue;
+		/* stable: the left ones in place, the right ones after */
+		int32_t *o = B->ord[k] + lo, nl = 0, nr = 0;
+		for (int32_t i = 0; i < n; i++) {
+			int32_t p = o[i];
+			if (B->right[p])
+				B->tmp[nr++] = p;
+			else
+				o[nl++] = p;
+		}
+		memcpy(o + nl, B->tmp, sizeof(int32_t) * (size_t)nr);
+	}
+	vc_status st = balance(B, lo, h, &l);
 	if (!st)
-		st = balance(b, op, v + h, n - h, &r);
+		st = balance(B, lo + h, n - h, &r);
 	if (!st)
-		st = emit_node(b, op, l, r,
-		               combine(op, b->nodes[l].env, b->nodes[r].env), out);
+		st = emit_node(B->b, B->op, l, r,
+		               combine(B->op, B->b->nodes[l].env,
+		                       B->b->nodes[r].env), out);
+	return st;
+}
+
+/* The balanced tree of operation op over the nodes id[0..n), in *out:
+ * each axis sorted once, ties in the order of the nodes. */
+static vc_status balance_nodes(build *b, uint8_t op, const int32_t *id,
+                               int32_t n, int32_t *out)
+{
+	vc_scene *s = b->s;
+	size_t nz = (size_t)n;
+	balancer B = { b, op, id, { NULL, NULL, NULL }, NULL, NULL };
+	radix_entry *e = vc__alloc(s, sizeof(radix_entry) * nz);
+	vc_status st = VC_OK;
+	bool sorted = true;   /* the nodes come in emission order */
+	for (int32_t i = 1; i < n; i++)
+		sorted = sorted && id[i - 1] < id[i];
+	for (int k = 0; k < 3 && e; k++) {
+		B.ord[k] = vc__alloc(s, sizeof(int32_t) * nz);
+		if (!B.ord[k])
+			break;
+		for (int32_t i = 0; i < n; i++) {
+			/* ties by node: the positions in the nodes' order */
+			e[i].h = sorted ? 0 : (uint64_t)id[i];
+			e[i].item = i;
+		}
+		if (!sorted && !radix_sort(s, e, nz))
+			break;
+		for (int32_t i = 0; i < n; i++)
+			e[i].h = radix_key(centre(&B, e[i].item, k));
+		if (!radix_sort(s, e, nz)) {
+			vc__free(s, B.ord[k], sizeof(int32_t) * nz);
+			B.ord[k] = NULL;
+			break;
+		}
+		for (int32_t i = 0; i < n; i++)
+			B.ord[k][i] = e[i].item;
+	}
+	vc__free(s, e, sizeof(radix_entry) * nz);
+	B.tmp = vc__alloc(s, sizeof(int32_t) * nz);
+	B.right = vc__alloc(s, nz);
+	if (B.ord[0] && B.ord[1] && B.ord[2] && B.tmp && B.right)
+		st = balance(&B, 0, n, out);
+	else
+		st = nomem(b);
+	for (int k = 0; k < 3; k++)
+		vc__free(s, B.ord[k], sizeof(int32_t) * nz);
+	vc__free(s, B.tmp, sizeof(int32_t) * nz);
+	vc__free(s, B.right, nz);
 	return st;
 }
 
@@ -468,7 +510,8 @@ typedef struct ilist {
 
 static bool ilist_push(vc_scene *s, ilist *l, int32_t x)
 {
-	if (!vc__grow(s, (void **)&l->v, &l->cap, l->n + 1, sizeof(int32_t)))
+	if (l->n >= l->cap &&
+	    !vc__grow(s, (void **)&l->v, &l->cap, l->n + 1, sizeof(int32_t)))
 		return false;
 	l->v[l->n++] = x;
 	return true;
@@ -528,23 +571,10 @@ static void eframe_free(vc_scene *s, eframe *f)
  * unbounded ones folded on top. */
 static vc_status finish_group(build *b, eframe *f, int32_t *out)
 {
-	vc_scene *s = b->s;
 	vc_status st = VC_OK;
 	int32_t acc = -1;
-	if (f->bounded.n > 0) {
-		size_t n = (size_t)f->bounded.n;
-		centred *v = vc__alloc(s, sizeof(centred) * n);
-		if (v) {
-			for (size_t i = 0; i < n; i++) {
-				v[i].id = f->bounded.v[i];
-				v3_copy(v[i].c, b->nodes[v[i].id].env.c);
-			}
-			st = balance(b, f->op, v, f->bounded.n, &acc);
-		} else {
-			st = nomem(b);
-		}
-		vc__free(s, v, sizeof(centred) * n);
-	}
+	if (f->bounded.n > 0)
+		st = balance_nodes(b, f->op, f->bounded.v, f->bounded.n, &acc);
 	for (int32_t i = 0; i < f->unbounded.n && !st; i++) {
 		int32_t u = f->unbounded.v[i];
 		if (acc < 0)

@@ -27,6 +27,7 @@
 #include "envelope.h"
 #include "merge.h"
 #include "quadric.h"
+#include "radix.h"
 #include "spatial.h"
 #include "vec.h"
 
@@ -242,7 +243,9 @@ static void test_pair(merger *m, int32_t a, int32_t b)
 	if (p == q && m->ncopy[a] == 1 && m->ncopy[b] == 1)
 		return;  /* a primitive's own faces are never merged */
 	int ga, gb;
-	if (find(m, a, &ga) == find(m, b, &gb))
+	/* one parent is one root, without two finds: most touching pairs of
+	 * a shared cap plane are found already united */
+	if (m->parent[a] == m->parent[b] || find(m, a, &ga) == find(m, b, &gb))
 		return;  /* already one surface */
 	/* Copies share their primitive's envelope but not its place in the
 	 * order: some copy of a may come before some of b, and some after
@@ -418,6 +421,30 @@ static double frob(const double m[12])
 	return sqrt(s);
 }
 
+/* The inverse of a map whose linear part is diagonal, with entries of
+ * moderate size, as an untransformed sphere's is: 1 when it is one (and
+ * m34_invert would succeed), 0 to leave the map to m34_invert.  Within
+ * an ulp or two of m34_invert's: a key need only be that near (its radii
+ * allow four times the rule's bound), and inverting every sphere's map
+ * in general was a tenth of compiling a million spheres. */
+static int diagonal_invert(double r[12], const double m[12])
+{
+	if (m[1] != 0 || m[2] != 0 || m[4] != 0 || m[6] != 0 || m[8] != 0 ||
+	    m[9] != 0)
+		return 0;
+	for (int i = 0; i < 3; i++) {
+		double d = fabs(m[5 * i]);
+		if (!(d >= 0x1p-300 && d <= 0x1p300) || !isfinite(m[4 * i + 3]))
+			return 0;
+	}
+	memset(r, 0, sizeof(double) * 12);
+	for (int i = 0; i < 3; i++) {
+		r[5 * i] = 1 / m[5 * i];
+		r[4 * i + 3] = -m[4 * i + 3] * r[5 * i];
+	}
+	return 1;
+}
+
 static key key_of(const merger *m, int32_t i, double extent)
 {
 	const surface *f = &m->raw[i];
@@ -455,14 +482,14 @@ static key key_of(const merger *m, int32_t i, double extent)
 	double lin[12], inv[12];
 	frame_map(f, lin);
 	if (f->kind == SURF_SPHERE) {
-		if (!m34_invert(inv, lin))
+		if (!diagonal_invert(inv, lin) && !m34_invert(inv, lin))
 			return k;
-		double kappa = frob(lin) * frob(inv);
+		double finv = frob(inv), kappa = frob(lin) * finv;
 		if (!(kappa <= KAPPA_MAX))
 			return k;
 		/* the centre is where the local point is 0 */
 		v3_set(k.v[0], inv[3], inv[7], inv[11]);
-		k.v[0][3] = frob(inv) / sqrt(3.0);
+		k.v[0][3] = finv / sqrt(3.0);
 		if (!(k.v[0][3] >= SMALL * kappa * tol))
 			return k;
 		for (int c = 0; c < KEY_DIMS; c++)
@@ -564,46 +591,8 @@ static vc_status index_owners(vc_scene *s)
 
 /* ---- the search ----------------------------------------------------------- */
 
-typedef struct entry {
-	uint64_t h;        /* of the key's cell */
-	int32_t item;
-} entry;
-
-/* Sorts e[0..n) by hash, keeping the order of equal ones (the order of
- * the surfaces, as they were appended): a radix sort, four passes of 16
- * bits.  False when memory is short. */
-static bool sort_entries(const vc_scene *s, entry *e, size_t n)
-{
-	entry *tmp = vc__alloc(s, sizeof(entry) * n);
-	size_t *cnt = vc__alloc(s, sizeof(size_t) * 65536);
-	if (!tmp || !cnt) {
-		vc__free(s, tmp, sizeof(entry) * n);
-		vc__free(s, cnt, sizeof(size_t) * 65536);
-		return false;
-	}
-	entry *from = e, *to = tmp;
-	for (int pass = 0; pass < 4; pass++) {
-		int shift = 16 * pass;
-		memset(cnt, 0, sizeof(size_t) * 65536);
-		for (size_t i = 0; i < n; i++)
-			cnt[(from[i].h >> shift) & 0xffff]++;
-		size_t sum = 0;
-		for (size_t d = 0; d < 65536; d++) {
-			size_t c = cnt[d];
-			cnt[d] = sum;
-			sum += c;
-		}
-		for (size_t i = 0; i < n; i++)
-			to[cnt[(from[i].h >> shift) & 0xffff]++] = from[i];
-		entry *t = from;
-		from = to;
-		to = t;
-	}
-	/* four passes: the result is back in e */
-	vc__free(s, tmp, sizeof(entry) * n);
-	vc__free(s, cnt, sizeof(size_t) * 65536);
-	return true;
-}
+/* a surface and the hash of one of its key's cells */
+typedef radix_entry entry;
 
 typedef struct search {
 	merger *m;
@@ -773,7 +762,7 @@ static vc_status search_all(merger *m, int32_t nraw, bool exhaustive)
 		}
 		nent += (size_t)key_cells(&k, kd, h[kd], i, ent + nent);
 	}
-	if (nent && !sort_entries(s, ent, nent))
+	if (nent && !radix_sort(s, ent, nent))
 		goto nomem;
 	for (size_t a = 0; a < nent && !st;) {
 		size_t b = a;
@@ -810,17 +799,6 @@ out:
 	vc__free(s, g.benv, sizeof(sphere_env) * gsz);
 	vc__free(s, g.mark, sizeof(bool) * gsz);
 	return st;
-}
-
-/* A key whose order as an unsigned number is that of the finite double
- * x: negatives' bits flipped, positives' sign bit set; -0 is 0, as the
- * comparison of doubles has it. */
-static uint64_t order_key(double x)
-{
-	uint64_t b;
-	x += 0.0;  /* -0 + 0 is +0 */
-	memcpy(&b, &x, sizeof b);
-	return b >> 63 ? ~b : b | (UINT64_C(1) << 63);
 }
 
 vc_status merge_surfaces(vc_scene *s, surface **rawp, int32_t nraw,
@@ -867,12 +845,12 @@ vc_status merge_surfaces(vc_scene *s, surface **rawp, int32_t nraw,
 		m.cls[p] = (uint8_t)env_class(&penv[p]);
 		m.ord[p] = p;
 		if (m.cls[p] == ENV_BOUNDED) {
-			sweep[nb].h = order_key(penv[p].c[0] - penv[p].r);
+			sweep[nb].h = radix_key(penv[p].c[0] - penv[p].r);
 			sweep[nb].item = p;
 			nb++;
 		}
 	}
-	if (nb > 0 && !sort_entries(s, sweep, (size_t)nb)) {
+	if (nb > 0 && !radix_sort(s, sweep, (size_t)nb)) {
 		st = vc_scene_fail(s, VC_ERR_NOMEM, NULL, 0, 0, "out of memory");
 		goto out;
 	}

@@ -150,6 +150,10 @@ static void query_all(const grid *g, const sphere_env *env, int32_t i,
 	bool own_level = level == g->level[i];
 	cellkey a, b, k;
 	reach_cells(env, i, level, rmax, tol, &a, &b);
+	/* sphere i's numbers, kept out of memory the callback may write,
+	 * and squared distances: the margin of 1e-9 dwarfs their roundings */
+	const double cx = env[i].c[0], cy = env[i].c[1], cz = env[i].c[2];
+	const double ri = env[i].r + tol;
 	cellkey own = cell_of(env[i].c, level);
 	if (own_level)
 		a.ix = own.ix;  /* the cells before are all behind */
@@ -168,8 +172,10 @@ static void query_all(const grid *g, const sphere_env *env, int32_t i,
 				for (int32_t j = g->head[sl]; j >= 0; j = g->next[j]) {
 					if (mine && j <= i)
 						continue;
-					if (v3_dist(env[i].c, env[j].c) <=
-					    (env[i].r + env[j].r + tol) * (1 + 1e-9))
+					double dx = cx - env[j].c[0], dy = cy - env[j].c[1],
+					       dz = cz - env[j].c[2];
+					double reach = (ri + env[j].r) * (1 + 1e-9);
+					if (dx * dx + dy * dy + dz * dz <= reach * reach)
 						fn(ctx, i, j);
 				}
 			}

@@ -330,6 +330,18 @@ static void test_lex_bytes_and_show(void **state)
 		assert_int_equal(ls.t.kind, k);
 		lex_free(&ls);
 	}
+	/* and their prefixes, extensions and neighbours are names */
+	static const char *const names[] = {
+		"a", "ab", "absorptio", "absorptions", "boxes", "c", "cam",
+		"cylinders", "maxdepth", "max_", "mi", "o", "of", "offsets",
+		"s", "sphere_", "spheres", "t", "tt", "u", "upx", "v", "zeta",
+		"Sphere", "_sphere", "g", "h", "j", "k", "q", "w", "x", "y",
+	};
+	for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+		assert_int_equal(lex_init(&ls, names[i], strlen(names[i])), VC_OK);
+		assert_int_equal(ls.t.kind, TK_NAME);
+		lex_free(&ls);
+	}
 }
 
 /* ---- accepted scenes -------------------------------------------------- */
