@@ -168,8 +168,9 @@ struct aa_scratch *aa_scratch_new(const vc_scene *s, const aa_params *p,
 	 * tile's, within reason (a region that does not fit walks its
 	 * parent's tree, as the pyramid's do) */
 	int32_t pool = s->nnodes < AA_POOL_MAX / 2 ? 2 * s->nnodes : AA_POOL_MAX;
-	int32_t px = s->nnodes < AA_PROOF_MAX_NODES ? s->nnodes
-	                                            : AA_PROOF_MAX_NODES;
+	/* the guard's pixel tree: a larger tree than that walks on, and its
+	 * pixels are subdivided */
+	int32_t px = s->nnodes < AA_POOL_MAX ? s->nnodes : AA_POOL_MAX;
 	bool ok = ptree_alloc(s, &a->ttree, s->nnodes) &&
 	          ptree_alloc(s, &a->pool, pool > 0 ? pool : 1) &&
 	          ptree_alloc(s, &a->pxtree, px > 0 ? px : 1);
