@@ -1223,6 +1223,8 @@ static void test_facets(void **state)
 static void test_extrude(void **state)
 {
 	(void)state;
+	/* a polygon of no points is nothing (and reads no points array) */
+	vc_scene_destroy(osc("linear_extrude(height = 1) polygon(points = []); cube(1);"));
 	vc_scene *m = load_auto("extrude.csg"), *t = vc_scene_new();
 	assert_non_null(t);
 	vc_solid ell = op2(t, VC_UNION, box(t, 0, 0, 0, 10, 3, 5),

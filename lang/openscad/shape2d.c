@@ -359,19 +359,22 @@ static vc_status region_solid(osc_parser *P, const osc_node *nd, path *pa,
 	return st;
 }
 
-/* The last path appended (from off to P->npt) made ready: deduplicated,
- * counter-clockwise; false (and dropped) when it has no area. */
+/* The last path appended (from off to P->npt) deduplicated. */
 static void dedupe_path(osc_parser *P, path *pa)
 {
-	pa->n = dedupe(P->pt + 2 * pa->off, (int32_t)(P->npt - pa->off));
+	pa->n = 0;
+	if (P->npt > pa->off)  /* a path of no points may have no array */
+		pa->n = dedupe(P->pt + 2 * pa->off, (int32_t)(P->npt - pa->off));
 	P->npt = pa->off + (size_t)pa->n;
 }
 
 /* Path pa made counter-clockwise; false when it has no area. */
 static int orient_path(osc_parser *P, path *pa)
 {
+	if (pa->n < 3)
+		return 0;
 	double *p = P->pt + 2 * pa->off;
-	double ar = pa->n >= 3 ? area2(p, pa->n) : 0;
+	double ar = area2(p, pa->n);
 	if (!(fabs(ar) > 0) || !isfinite(ar))
 		return 0;
 	if (ar < 0)
@@ -379,6 +382,8 @@ static int orient_path(osc_parser *P, path *pa)
 	return 1;
 }
 
+/* The last path appended made ready: deduplicated, counter-clockwise;
+ * false (and dropped) when it has no area. */
 static int close_path(osc_parser *P, path *pa)
 {
 	dedupe_path(P, pa);
