@@ -12,9 +12,10 @@
 # Usage: VECINO=build/vecino sh tests/openscad/coverage.sh OUTDIR [vecino options]
 # Writes OUTDIR/coverage.txt (one line an example: name, ok and IoU, or
 # refused and the message) and OUTDIR/montage.png (OpenSCAD | vecino).
-# A render still going 10 s after the minute's SIGTERM (vecino reads that
-# signal only while it renders, not while it builds a big model) is
-# killed.
+# A render still going 10 s after the minute's SIGTERM is killed: vecino
+# answers the signal at once while it reads and compiles, but during the
+# render only between tiles, and one 64 x 64 tile of a model of 10^4
+# primitives can take longer.
 
 set -u
 out=${1:?usage: coverage.sh OUTDIR [vecino options]}
@@ -36,7 +37,11 @@ for f in "$ex"/*/*.scad; do
 		    --viewall --autocenter --imgsize=640,480 -o "$out/ref/$b.png" "$b.csg" >/dev/null 2>&1)
 		echo "$b ok $(python3 "$here/iou.py" "$out/ref/$b.png" "$out/png/$b.png")" >>"$out/coverage.txt"
 	else
-		echo "$b refused $(echo "$err" | grep -v warning | head -1 | sed 's/^[^ ]* //')" >>"$out/coverage.txt"
+		rc=$?
+		why=$(echo "$err" | grep -v warning | head -1 | sed 's/^[^ ]* //')
+		# killed after the minute's SIGTERM went unanswered (mid-tile)
+		[ "$rc" -eq 137 ] && why="over a minute (killed)"
+		echo "$b refused $why" >>"$out/coverage.txt"
 	fi
 done
 # the montage: for each example that renders, OpenSCAD's preview, then
