@@ -232,6 +232,17 @@ static bool contrast(const float a[3], const float b[3], float thr)
 	return false;
 }
 
+/* Whether linear colours a and b are surely within thr of each other in
+ * sRGB, without encoding them: the encoding's slope is at most 12.92, so
+ * 13 |a - b| (with room for powf's rounding) bounds their distance. */
+static bool surely_near(const float a[3], const float b[3], float thr)
+{
+	for (int c = 0; c < 3; c++)
+		if (!(13.0f * fabsf(a[c] - b[c]) <= thr - 1e-5f))
+			return false;
+	return true;
+}
+
 /* The tile being worked on. */
 typedef struct pass {
 	const tile_job *job;
@@ -436,18 +447,24 @@ static void eval(pixel_job *pj, int i, int j, const proof *pf)
 static bool same_shading(const pixel_job *pj, const sample *k[4])
 {
 	float thr = pj->ps->a->p.threshold;
-	float e[4][3];
-	for (int q = 0; q < 4; q++)
-		for (int c = 0; c < 3; c++)
-			e[q][c] = srgb(k[q]->rgb[c]);
+	bool near = true;
 	for (int q = 1; q < 4; q++) {
 		if (k[q]->id != k[0]->id || k[q]->side != k[0]->side ||
 		    k[q]->lit != k[0]->lit || k[q]->sec != k[0]->sec)
 			return false;
 		for (int r = 0; r < q; r++)
+			near = near && surely_near(k[q]->rgb, k[r]->rgb, thr);
+	}
+	if (near)
+		return true;
+	float e[4][3];
+	for (int q = 0; q < 4; q++)
+		for (int c = 0; c < 3; c++)
+			e[q][c] = srgb(k[q]->rgb[c]);
+	for (int q = 1; q < 4; q++)
+		for (int r = 0; r < q; r++)
 			if (contrast(e[q], e[r], thr))
 				return false;
-	}
 	return true;
 }
 
@@ -675,7 +692,8 @@ static bool keeps(pass *ps, int x, int y)
 					return false;
 				}
 				if (q->lit != p->lit || q->sec != p->sec ||
-				    contrast(encoded(q), encoded(p), ps->a->p.threshold))
+				    (!surely_near(q->rgb, p->rgb, ps->a->p.threshold) &&
+				     contrast(encoded(q), encoded(p), ps->a->p.threshold)))
 					return false;
 			}
 	if (!p->proved && !seen_all(ps, x, y))
