@@ -666,36 +666,40 @@ static bool keeps(pass *ps, int x, int y)
 	if (p->proved && p->id < 0)
 		return true;
 	/* the tile's neighbours first: the ring's rays are traced only when
-	 * they still decide */
-	for (int pass_ring = 0; pass_ring < 2; pass_ring++)
-		for (int dy = -1; dy <= 1; dy++)
-			for (int dx = -1; dx <= 1; dx++) {
-				int nx = x + dx, ny = y + dy;
-				bool ring = nx < 0 || ny < 0 || nx >= ps->w || ny >= ps->h;
-				if ((!dx && !dy) || ring != (pass_ring == 1))
+	 * they still decide (a pixel off the tile's border has none) */
+	static const int8_t ndx[8] = { -1, 0, 1, -1, 1, -1, 0, 1 };
+	static const int8_t ndy[8] = { -1, -1, -1, 0, 0, 1, 1, 1 };
+	bool inner = x > 0 && y > 0 && x < ps->w - 1 && y < ps->h - 1;
+	for (int pass_ring = 0; pass_ring < (inner ? 1 : 2); pass_ring++)
+		for (int k = 0; k < 8; k++) {
+			int nx = x + ndx[k], ny = y + ndy[k];
+			bool ring = nx < 0 || ny < 0 || nx >= ps->w || ny >= ps->h;
+			if (ring != (pass_ring == 1))
+				continue;
+			if (nx < -1 || ny < -1 || nx > ps->w || ny > ps->h) {
+				/* beyond a ring pixel's region: unknown */
+				if (p->proved)
 					continue;
-				if (nx < -1 || ny < -1 || nx > ps->w || ny > ps->h) {
-					/* beyond a ring pixel's region: unknown */
-					if (p->proved)
-						continue;
-					return false;
-				}
-				if (!region(ps, nx, ny)->valid)
-					continue;
-				onepx *q = region_traced(ps, nx, ny);
-				if (q->id != p->id || q->side != p->side) {
-					/* a proved square holds one surface whatever
-					 * its neighbours; an unproved one may hold
-					 * the edge between them */
-					if (p->proved)
-						continue;
-					return false;
-				}
-				if (q->lit != p->lit || q->sec != p->sec ||
-				    (!surely_near(q->rgb, p->rgb, ps->a->p.threshold) &&
-				     contrast(encoded(q), encoded(p), ps->a->p.threshold)))
-					return false;
+				return false;
 			}
+			onepx *q = region(ps, nx, ny);
+			if (!q->valid)
+				continue;
+			if (ring)
+				q = region_traced(ps, nx, ny);
+			if (q->id != p->id || q->side != p->side) {
+				/* a proved square holds one surface whatever its
+				 * neighbours; an unproved one may hold the edge
+				 * between them */
+				if (p->proved)
+					continue;
+				return false;
+			}
+			if (q->lit != p->lit || q->sec != p->sec ||
+			    (!surely_near(q->rgb, p->rgb, ps->a->p.threshold) &&
+			     contrast(encoded(q), encoded(p), ps->a->p.threshold)))
+				return false;
+		}
 	if (!p->proved && !seen_all(ps, x, y))
 		return false;
 	return true;
