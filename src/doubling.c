@@ -488,7 +488,8 @@ static void compute_exact(pyramid *py, const hood *hd, const where *at)
 		for (int i = 0; i < ns; i++) {
 			csg_hit hit;
 			/* a sphere or cylinder with the solid outside it is seen at
-			 * its far wall, through solid a pixel cannot prove away */
+			 * its far wall, which a pixel's proof costs more than its
+			 * trace (the blocks' proofs take it) */
 			if (s->surf[surf[i]].kind != SURF_PLANE && side[i] == 2)
 				continue;
 			py->ls->certify_tests++;

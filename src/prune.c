@@ -24,6 +24,13 @@
 #include "quadric.h"
 #include "vec.h"
 
+/* Margins that keep a certified hit far from the rounding of every test
+ * the exact trace makes near it: distances of 64 tolerances, faces met at
+ * more than 0.6 degrees, quadric chords of more than 1% of their radius. */
+#define CERT_TOL 64.0
+#define CERT_COS 1e-2
+#define CERT_CHORD 1e-2
+
 /* Scenes of up to this many primitives keep each one's box (192 bytes)
  * for the block certificates. */
 #define PRUNE_BOX_CACHE 65536
@@ -273,6 +280,100 @@ static prune_rect leaf_rect(const vc_scene *s, const cam_basis *c,
 	return r;
 }
 
+/* Three-valued membership: out, in, or too close to call. */
+enum { TRI_OUT, TRI_IN, TRI_UNKNOWN };
+
+static int tri_op(int op, int a, int b)
+{
+	if (op == N_DIFFERENCE)
+		b = b == TRI_IN ? TRI_OUT : b == TRI_OUT ? TRI_IN : TRI_UNKNOWN;
+	if (op == N_UNION) {
+		if (a == TRI_IN || b == TRI_IN)
+			return TRI_IN;
+		return a == TRI_OUT && b == TRI_OUT ? TRI_OUT : TRI_UNKNOWN;
+	}
+	if (a == TRI_OUT || b == TRI_OUT)
+		return TRI_OUT;
+	return a == TRI_IN && b == TRI_IN ? TRI_IN : TRI_UNKNOWN;
+}
+
+/* Per node, from the root down: whether with it in (CARVE_IN_OUT), or
+ * out (CARVE_OUT_OUT), the tree is out, every leaf outside it being as
+ * val says (NULL: unknown; val holds each node's three-valued membership
+ * from its leaves'); so a node CARVE_IN_OUT carves.  Loose: whether it
+ * may in a region's tree, where the other side of a union, or the right
+ * of a difference, may be empty.  Post-order: parents come after their
+ * children. */
+enum { CARVE_IN_OUT = 1, CARVE_OUT_OUT = 2, CARVE_HOLDS = 4 };
+
+static int32_t carve_flags(int op, int a, int b, int32_t f)
+{
+	int v = tri_op(op, a, b);
+	return (v == TRI_IN && f & CARVE_IN_OUT) || (v == TRI_OUT && f & CARVE_OUT_OUT);
+}
+
+static void carving(const node *in, int32_t n, bool loose, const int8_t *val,
+                    int32_t *flag)
+{
+	flag[n - 1] = CARVE_OUT_OUT;
+	for (int32_t i = n - 1; i >= 0; i--) {
+		const node *nd = &in[i];
+		if (nd->op == N_LEAF)
+			continue;
+		int32_t f = flag[i];
+		int op = nd->op;
+		if (!val && !loose) {
+			/* every other leaf unknown: a union is in where a child is,
+			 * an intersection out where a child is, a difference out
+			 * where its left is out or its right in */
+			int32_t out = f & CARVE_OUT_OUT ? CARVE_IN_OUT : 0;
+			flag[nd->left] = op == N_UNION ? f & CARVE_IN_OUT : f & CARVE_OUT_OUT;
+			flag[nd->right] = op == N_UNION ? f & CARVE_IN_OUT :
+			                  op == N_INTERSECTION ? f & CARVE_OUT_OUT : out;
+			continue;
+		}
+		int vl = val ? val[nd->left] : TRI_UNKNOWN;
+		int vr = val ? val[nd->right] : TRI_UNKNOWN;
+		if (loose && op != N_INTERSECTION)
+			vr = TRI_OUT;
+		if (loose && op == N_UNION)
+			vl = TRI_OUT;
+		flag[nd->left] = (carve_flags(op, TRI_IN, vr, f) ? CARVE_IN_OUT : 0) |
+		                 (carve_flags(op, TRI_OUT, vr, f) ? CARVE_OUT_OUT : 0);
+		flag[nd->right] = (carve_flags(op, vl, TRI_IN, f) ? CARVE_IN_OUT : 0) |
+		                  (carve_flags(op, vl, TRI_OUT, f) ? CARVE_OUT_OUT : 0);
+	}
+}
+
+/* val for carving, from each leaf's known membership (leaf_out[i] set:
+ * out; else unknown). */
+static void known_values(const node *in, int32_t n, const int32_t *leaf_out,
+                         int8_t *val)
+{
+	for (int32_t i = 0; i < n; i++)
+		val[i] = (int8_t)(in[i].op != N_LEAF ?
+		         tri_op(in[i].op, val[in[i].left], val[in[i].right]) :
+		         leaf_out[i] ? TRI_OUT : TRI_UNKNOWN);
+}
+
+/* pc->eye_in for pr, from pc->feye. */
+static uint8_t holds_eye(const vc_scene *s, const prune_ctx *pc,
+                         const prim *pr)
+{
+	if (pr->positive)
+		return 0;
+	for (int32_t j = 0; j < pr->count; j++) {
+		const surfref *r = &s->refs[pr->first + j];
+		int k = s->surf[r->surf].kind;
+		if (k != SURF_PLANE &&
+		    (r->sign < 0 || (k != SURF_SPHERE && k != SURF_CYLINDER)))
+			return 0;
+		if (!(r->sign * pc->feye[r->surf] < -CERT_TOL * s->tol * pc->gain[r->surf]))
+			return 0;
+	}
+	return 1;
+}
+
 vc_status prune_setup(const vc_scene *s, const cam_basis *cam, prune_ctx *pc)
 {
 	pc->nnodes = s->nnodes;
@@ -282,6 +383,7 @@ vc_status prune_setup(const vc_scene *s, const cam_basis *cam, prune_ctx *pc)
 	pc->gain = vc__alloc(s, sizeof(double) * (size_t)s->nsurf);
 	pc->feye = vc__alloc(s, sizeof(double) * (size_t)s->nsurf);
 	pc->lip = vc__alloc(s, sizeof(double) * (size_t)s->nsurf);
+	pc->eye_in = vc__alloc(s, (size_t)s->nprims);
 	pc->nprims = s->nprims;
 	pc->box = NULL;
 	pc->has_box = NULL;
@@ -291,7 +393,7 @@ vc_status prune_setup(const vc_scene *s, const cam_basis *cam, prune_ctx *pc)
 		if (pc->has_box)
 			memset(pc->has_box, 0, (size_t)s->nprims);
 	}
-	if (!pc->fp || !pc->gain || !pc->feye || !pc->lip ||
+	if (!pc->fp || !pc->gain || !pc->feye || !pc->lip || !pc->eye_in ||
 	    (s->nprims <= PRUNE_BOX_CACHE && (!pc->box || !pc->has_box))) {
 		prune_free(s, pc);
 		return VC_ERR_NOMEM;
@@ -301,6 +403,29 @@ vc_status prune_setup(const vc_scene *s, const cam_basis *cam, prune_ctx *pc)
 		pc->lip[i] = s->surf[i].kind == SURF_PLANE ? 1 : op_norm(&s->surf[i]);
 		pc->feye[i] = quad_eval(&s->surf[i], cam->eye);
 	}
+	/* a primitive may carve a region's tree where it lies, through
+	 * intersections only, under a node that may carve there (a region's
+	 * tree is the scene's with some parts empty) */
+	pc->any_eye_in = false;
+	memset(pc->eye_in, 0, (size_t)s->nprims);
+	int32_t *flag = vc__alloc(s, sizeof(int32_t) * (size_t)s->nnodes);
+	if (!flag) {
+		prune_free(s, pc);
+		return VC_ERR_NOMEM;
+	}
+	carving(s->nodes, s->nnodes, true, NULL, flag);
+	for (int32_t i = s->nnodes - 1; i >= 0; i--) {
+		const node *nd = &s->nodes[i];
+		if (nd->op == N_INTERSECTION && flag[i] & CARVE_IN_OUT) {
+			flag[nd->left] |= CARVE_IN_OUT;
+			flag[nd->right] |= CARVE_IN_OUT;
+		} else if (nd->op == N_LEAF && flag[i] & CARVE_IN_OUT &&
+		           holds_eye(s, pc, &s->prims[nd->left])) {
+			pc->eye_in[nd->left] = 1;
+			pc->any_eye_in = true;
+		}
+	}
+	vc__free(s, flag, sizeof(int32_t) * (size_t)s->nnodes);
 	for (int32_t i = 0; i < s->nnodes; i++) {
 		const node *nd = &s->nodes[i];
 		prune_rect r = leaf_rect(s, cam, nd, pc);
@@ -338,6 +463,7 @@ void prune_free(const vc_scene *s, prune_ctx *pc)
 	vc__free(s, pc->gain, sizeof(double) * (size_t)pc->nsurf);
 	vc__free(s, pc->feye, sizeof(double) * (size_t)pc->nsurf);
 	vc__free(s, pc->lip, sizeof(double) * (size_t)pc->nsurf);
+	vc__free(s, pc->eye_in, (size_t)pc->nprims);
 	if (pc->has_box)
 		vc__free(s, pc->has_box, (size_t)pc->nprims);
 	if (pc->box)
@@ -348,6 +474,7 @@ void prune_free(const vc_scene *s, prune_ctx *pc)
 	pc->gain = NULL;
 	pc->feye = NULL;
 	pc->lip = NULL;
+	pc->eye_in = NULL;
 }
 
 /* What node i simplifies to, PRUNE_EMPTY, a node below it, or i itself,
@@ -448,13 +575,6 @@ void prune_tree(const prune_ctx *pc, const node *in, const int32_t *in_orig,
 		out->nodes[out->n++] = nd;
 	}
 }
-
-/* Margins that keep a certified hit far from the rounding of every test
- * the exact trace makes near it: distances of 64 tolerances, faces met at
- * more than 0.6 degrees, quadric chords of more than 1% of their radius. */
-#define CERT_TOL 64.0
-#define CERT_COS 1e-2
-#define CERT_CHORD 1e-2
 
 /* The entering root of guess surf: q and its t, when the ray meets surf
  * at a clear angle (a plane) or well inside its silhouette (a sphere or
@@ -707,21 +827,70 @@ static bool segment_misses(const vc_scene *s, const prune_ctx *pc,
 	return near0 > near1 || near1 < 0 || near0 > t;
 }
 
-/* Three-valued membership: out, in, or too close to call. */
-enum { TRI_OUT, TRI_IN, TRI_UNKNOWN };
 
-static int tri_op(int op, int a, int b)
+/* Whether an inner node is missed, from its children's answers in miss:
+ * a union missed by both sides, an intersection by one, a difference by
+ * its left (the solid lies in the positive primitives). */
+static int32_t tree_missed(const node *nd, const int32_t *miss)
 {
-	if (op == N_DIFFERENCE)
-		b = b == TRI_IN ? TRI_OUT : b == TRI_OUT ? TRI_IN : TRI_UNKNOWN;
-	if (op == N_UNION) {
-		if (a == TRI_IN || b == TRI_IN)
-			return TRI_IN;
-		return a == TRI_OUT && b == TRI_OUT ? TRI_OUT : TRI_UNKNOWN;
+	if (nd->op == N_UNION)
+		return miss[nd->left] && miss[nd->right];
+	if (nd->op == N_INTERSECTION)
+		return miss[nd->left] || miss[nd->right];
+	return miss[nd->left];
+}
+
+/* Trees up to this size are tried for carvers. */
+#define CARVE_MAX 64
+
+/* Whether primitive pr holds v[0..nv) inside each of its half-spaces by
+ * need, but surf's, on which the v lie (a hit leaving pr there). */
+static bool holds_hull(const vc_scene *s, const prune_ctx *pc, const prim *pr,
+                       int32_t surf, const double (*v)[3], int nv)
+{
+	for (int32_t j = 0; j < pr->count; j++) {
+		const surfref *r = &s->refs[pr->first + j];
+		const surface *sf = &s->surf[r->surf];
+		double lim = -CERT_TOL * s->tol * pc->gain[r->surf];
+		for (int k = 0; k < nv && r->surf != surf; k++)
+			if (!(r->sign * quad_eval(sf, v[k]) < lim))
+				return false;
 	}
-	if (a == TRI_OUT || b == TRI_OUT)
-		return TRI_OUT;
-	return a == TRI_IN && b == TRI_IN ? TRI_IN : TRI_UNKNOWN;
+	return true;
+}
+
+/* Whether the hull of the eye o and v[0..nv) (the rays' points before
+ * their hits on surf) lies, but for the v on surf, inside a carving part
+ * of the tree by need: a primitive of planes and quadrics' insides outside
+ * the covering ones, or an intersection of such, whose inside the tree
+ * leaves out (carving, the leaves as val says).  Convex: its vertices
+ * decide it.  CARVED_NONE when no such part holds the hull, CARVED_NOT
+ * when one does but does not carve.  flag holds n. */
+enum { CARVED_NONE, CARVED, CARVED_NOT };
+
+static int carved_hull(const vc_scene *s, const prune_ctx *pc,
+                       const node *in, int32_t n, int32_t *flag,
+                       const int8_t *val, int32_t surf, const double (*v)[3],
+                       int nv)
+{
+	carving(in, n, false, val, flag);
+	bool held = false;
+	for (int32_t i = 0; i < n; i++) {
+		const node *nd = &in[i];
+		if (nd->op == N_LEAF) {
+			if (pc->eye_in[nd->left] &&
+			    holds_hull(s, pc, &s->prims[nd->left], surf, v, nv))
+				flag[i] |= CARVE_HOLDS;
+		} else if (nd->op == N_INTERSECTION && flag[nd->left] & CARVE_HOLDS &&
+		           flag[nd->right] & CARVE_HOLDS) {
+			flag[i] |= CARVE_HOLDS;
+		}
+		held |= (flag[i] & CARVE_HOLDS) != 0;
+		if ((flag[i] & (CARVE_IN_OUT | CARVE_HOLDS)) ==
+		    (CARVE_IN_OUT | CARVE_HOLDS))
+			return CARVED;
+	}
+	return held ? CARVED_NOT : CARVED_NONE;
 }
 
 bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
@@ -741,9 +910,13 @@ bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
 	/* ... and is out of it before: those primitives bounded by surf on
 	 * the solid's side are entered at q, every other positive one must be
 	 * missed on the way (where a sweep of the tree along the ray would be
-	 * needed, the exact trace costs less) */
-	for (int32_t i = 0; i < n; i++) {
+	 * needed, the exact trace costs less), or the way lies in a carving
+	 * part */
+	bool clear = true, carve = pc->any_eye_in && n <= CARVE_MAX, all = false;
+again:
+	for (int32_t i = 0; i < n && (clear || all); i++) {
 		const node *nd = &in[i];
+		mask[i] = 0;
 		if (nd->op != N_LEAF || !s->prims[nd->left].positive)
 			continue;
 		const prim *pr = &s->prims[nd->left];
@@ -752,10 +925,31 @@ bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
 			const surfref *rf = &s->refs[pr->first + j];
 			entered |= rf->surf == surf && (rf->sign > 0) == (side == 1);
 		}
-		if (!entered &&
-		    !segment_misses(s, pc, pr, &nd->env, o, true, d, t, need))
+		mask[i] = entered ||
+		          segment_misses(s, pc, pr, &nd->env, o, true, d, t, need);
+		clear = clear && mask[i];
+	}
+	if (!clear) {
+		/* the way in a carving part: first with every other leaf
+		 * unknown, then with those kept off it out */
+		const double (*cq)[3] = (const double (*)[3])q;
+		int8_t val[CARVE_MAX];
+		if (!carve)
+			return false;
+		if (!all) {
+			int c = carved_hull(s, pc, in, n, mask, NULL, surf, cq, 1);
+			if (c == CARVED)
+				goto proved;
+			if (c == CARVED_NONE)
+				return false;
+			all = true;
+			goto again;
+		}
+		known_values(in, n, mask, val);
+		if (carved_hull(s, pc, in, n, mask, val, surf, cq, 1) != CARVED)
 			return false;
 	}
+proved:
 	hit->t = t;
 	hit->surf = surf;
 	hit->side = (uint8_t)side;
@@ -994,18 +1188,6 @@ static bool hull_outside(const vc_scene *s, const prune_ctx *pc, int32_t surf,
 	return false;
 }
 
-/* Whether an inner node is missed, from its children's answers in miss:
- * a union missed by both sides, an intersection by one, a difference by
- * its left (the solid lies in the positive primitives). */
-static int32_t tree_missed(const node *nd, const int32_t *miss)
-{
-	if (nd->op == N_UNION)
-		return miss[nd->left] && miss[nd->right];
-	if (nd->op == N_INTERSECTION)
-		return miss[nd->left] || miss[nd->right];
-	return miss[nd->left];
-}
-
 /* Primitive pr's box (prim_box), from the cache when the scene is small
  * enough to keep one; NULL when it has none. */
 static const double (*prune_box(const vc_scene *s, const prune_ctx *pc,
@@ -1209,27 +1391,28 @@ static int32_t block_owner(const vc_scene *s, const node *in, int32_t n,
 	return s->owners[a];
 }
 
-/* For a second root: whether the rays are out of the solid between the
- * two roots, the part of them inside K, which lies in the hull of
- * v0[0..n0) and v1[0..n1): there the one primitive bounded by surf holds
- * by need in its other half-spaces (planes and the inside of spheres and
- * cylinders are convex, so their vertices decide), and the tree, with
- * that primitive in and the others unknown, is out. */
-static bool out_inside(const vc_scene *s, const prune_ctx *pc, const node *in,
-                       int32_t n, int32_t *tri, int32_t surf,
-                       const double (*v0)[3], int n0, const double (*v1)[3],
-                       int n1, double need)
+/* For a second root, the rays are out of the solid between the two
+ * roots, the part of them inside K, which lies in the hull of v0[0..n0)
+ * and v1[0..n1), when there the one primitive bounded by surf holds by
+ * need in its other half-spaces (planes and the inside of spheres and
+ * cylinders are convex, so their vertices decide): inside_leaf, its leaf
+ * or -1; and when the tree, with that leaf in and the others as val says
+ * (NULL: unknown), is out: out_with. */
+static int32_t inside_leaf(const vc_scene *s, const prune_ctx *pc,
+                           const node *in, int32_t n, int32_t surf,
+                           const double (*v0)[3], int n0,
+                           const double (*v1)[3], int n1, double need)
 {
 	int32_t leaf = -1;
 	for (int32_t i = 0; i < n; i++) {
 		if (in[i].op != N_LEAF || !bounds_surface(s, &s->prims[in[i].left], surf))
 			continue;
 		if (leaf >= 0)
-			return false;
+			return -1;
 		leaf = i;
 	}
 	if (leaf < 0)
-		return false;
+		return -1;
 	const prim *pr = &s->prims[in[leaf].left];
 	for (int32_t j = 0; j < pr->count; j++) {
 		const surfref *r = &s->refs[pr->first + j];
@@ -1237,15 +1420,21 @@ static bool out_inside(const vc_scene *s, const prune_ctx *pc, const node *in,
 		if (r->surf == surf)
 			continue;
 		if (sf->kind == SURF_CONE || (sf->kind != SURF_PLANE && r->sign < 0))
-			return false;
+			return -1;
 		double lim = -need * pc->gain[r->surf];
 		for (int k = 0; k < n0 + n1; k++)
 			if (!(r->sign * quad_eval(sf, k < n0 ? v0[k] : v1[k - n0]) < lim))
-				return false;
+				return -1;
 	}
+	return leaf;
+}
+
+static bool out_with(const node *in, int32_t n, int32_t leaf, int32_t *tri,
+                     const int8_t *val)
+{
 	for (int32_t i = 0; i < n; i++)
 		tri[i] = in[i].op != N_LEAF ? tri_op(in[i].op, tri[in[i].left], tri[in[i].right]) :
-		         i == leaf ? TRI_IN : TRI_UNKNOWN;
+		         i == leaf ? TRI_IN : val ? val[i] : TRI_UNKNOWN;
 	return tri[n - 1] == TRI_OUT;
 }
 
@@ -1363,17 +1552,46 @@ bool prune_certify_block_hits(const vc_scene *s, const prune_ctx *pc,
 	 * primitive but those entered at the hit */
 	const double (*pv)[3] = cv;
 	int pn = nv;
+	far_plane fp_hits = fp;
 	if (root) {
 		int s0, n0 = block_hits(s, pc, surf, 0, o, cd, v0, &s0, &fp);
 		pv = (const double (*)[3])v0;
-		if (!n0 || !out_inside(s, pc, in, n, mask, surf, pv, n0, cv, nv, need))
+		if (!n0)
 			return false;
+		int32_t leaf = inside_leaf(s, pc, in, n, surf, pv, n0, cv, nv, need);
+		if (leaf < 0)
+			return false;
+		if (!out_with(in, n, leaf, mask, NULL)) {
+			/* again with the leaves kept off the rays up to their hits out
+			 * (a wall behind, a part beside) */
+			int8_t val[CARVE_MAX];
+			if (n > CARVE_MAX)
+				return false;
+			pyramid pf;
+			pyramid_of(o, cd, cv, nv, &pf);
+			pf.far = fp_hits;
+			for (int32_t i = 0; i < n; i++) {
+				const node *nd = &in[i];
+				mask[i] = nd->op == N_LEAF && s->prims[nd->left].positive &&
+				          pyramid_misses(s, pc, &s->prims[nd->left], &nd->env,
+				                         o, cv, nv, &pf, need);
+			}
+			known_values(in, n, mask, val);
+			if (!out_with(in, n, leaf, mask, val))
+				return false;
+		}
 		pn = n0;
 	}
 	pyramid py;
 	pyramid_of(o, cd, pv, pn, &py);
 	py.far = fp;
-	/* missed: a leaf the pyramid keeps off, or entered at the hit */
+	/* missed: the pyramid inside a carving part; else a leaf the pyramid
+	 * keeps off, or entered at the hit */
+	int carve = pc->any_eye_in && n <= CARVE_MAX ?
+	            carved_hull(s, pc, in, n, mask, NULL, root ? -1 : surf, pv, pn) :
+	            CARVED_NONE;
+	if (carve == CARVED)
+		goto proved;
 	for (int32_t i = 0; i < n; i++) {
 		const node *nd = &in[i];
 		if (nd->op != N_LEAF)
@@ -1391,8 +1609,18 @@ bool prune_certify_block_hits(const vc_scene *s, const prune_ctx *pc,
 			                                    &py, need);
 		}
 	}
-	if (!mask[n - 1])
-		return false;
+	if (!mask[n - 1]) {
+		/* else the pyramid inside a carving part, the leaves kept off it
+		 * out */
+		int8_t val[CARVE_MAX];
+		if (carve != CARVED_NOT)
+			return false;
+		known_values(in, n, mask, val);
+		if (carved_hull(s, pc, in, n, mask, val, root ? -1 : surf, pv,
+		                pn) != CARVED)
+			return false;
+	}
+proved:
 	*side_out = (uint8_t)side;
 	memcpy(hits->v, v, sizeof(double) * 3 * (size_t)nv);
 	hits->nv = root ? 0 : nv;

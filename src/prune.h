@@ -20,6 +20,10 @@ typedef struct prune_ctx {
 	prune_rect *fp;      /* per node of the scene's tree */
 	double *gain;        /* per surface: Frobenius norm of the local map */
 	double *feye;        /* per surface: its f at the eye */
+	uint8_t *eye_in;     /* per primitive: 1 when it may carve (outside
+	                        the covering ones, its half-spaces convex)
+	                        and holds the eye inside each by a margin */
+	bool any_eye_in;     /* whether one does */
 	double *lip;         /* per surface: a bound on its local map's norm
 	                        (the rows f reads; 1 for a plane) */
 	double (*box)[8][3]; /* per primitive: its box (prim_box), when
@@ -63,8 +67,11 @@ void prune_tree(const prune_ctx *pc, const node *in, const int32_t *in_orig,
  * margin far beyond rounding, q on the solid's boundary, and no solid
  * before q (those primitives bounded by surf on the solid's side are
  * entered at q; each other positive one is kept off the segment by one
- * of its half-spaces or its envelope).  On true *hit is that hit, bit for
- * bit what the exact trace returns.  mask holds n. */
+ * of its half-spaces or its envelope; or else the segment lies in a
+ * carving part: a convex part outside the covering primitives whose
+ * inside the tree leaves out, which q leaves through surf).  On true
+ * *hit is that hit, bit for bit what the exact trace returns.  mask holds
+ * n. */
 bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
                    const node *in, int32_t n, int32_t *mask, int32_t surf,
                    const double o[3], const double d[3], csg_hit *hit);

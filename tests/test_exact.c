@@ -156,11 +156,14 @@ static void adversary(char *buf, size_t cap, int k, double off)
 
 /* Renders each of 16 phases of a scene maker at three offsets from the
  * origin, at two sizes and tilings, against 000; the proof the scenes are
- * made against must settle at least need of what *settled counts. */
+ * made against must settle at least need of what *settled counts (at the
+ * farthest offset need_far: the proofs' margins grow with the
+ * coordinates). */
 typedef void (*scene_maker)(char *buf, size_t cap, int k, double off);
 
 static void each_phase(const char *what, scene_maker make, int shadows,
-                       const uint64_t *settled, uint64_t need)
+                       const uint64_t *settled, uint64_t need,
+                       uint64_t need_far)
 {
 	static const double offs[3] = { 0, 1e5, -3e6 };
 	for (int i = 0; i < 3; i++)
@@ -173,7 +176,7 @@ static void each_phase(const char *what, scene_maker make, int shadows,
 			blocks_settled = lit_settled = 0;
 			compare(name, s, 256, 192, 2, shadows ? 1 : -1, 0, &cert);
 			compare(name, s, 203, 157, 1, shadows, 64, &cert);
-			if (*settled < need)
+			if (*settled < (i < 2 ? need : need_far))
 				fail_msg("%s: only %llu settled by the proofs", name,
 				         (unsigned long long)*settled);
 			vc_scene_destroy(s);
@@ -184,7 +187,7 @@ static void block_adversaries(void **state)
 {
 	(void)state;
 	/* the wall and the plate are settled by blocks */
-	each_phase("adversary", adversary, 0, &blocks_settled, 2000);
+	each_phase("adversary", adversary, 0, &blocks_settled, 2000, 2000);
 }
 
 /* Scenes made against the shadow certificate, which proves a settled
@@ -230,7 +233,48 @@ static void shadow_adversaries(void **state)
 {
 	(void)state;
 	/* the lit wall's shadow rays are settled by shadow proofs */
-	each_phase("shadow-adversary", shadow_adversary, 1, &lit_settled, 20000);
+	each_phase("shadow-adversary", shadow_adversary, 1, &lit_settled, 20000,
+	           20000);
+}
+
+/* A tube along x with its front upper quarter cut away by a window
+ * (an intersection of two planes and a sphere) that holds the eye: the
+ * bore's far wall (a cylinder's second root) and the cut faces (the
+ * window's planes) are seen through solid that only the window carves
+ * away.  Inside the bore, behind the window, a pole, a wire and a speck
+ * no coarse point sees, at every phase k / 16 of the coarse stride; a
+ * wall behind as a second object; the whole moved by off. */
+static void carved_adversary(char *buf, size_t cap, int k, double off)
+{
+	double ph = k / 16.0 * 0.4;
+	snprintf(buf, cap,
+	         "camera { eye %g %g %g  target %g %g %g  up 0 0 1  fov 40 }\n"
+	         "light { position %g %g %g }\n"
+	         "object box { min -6 3 -4  max 6 3.5 4  translate %g %g %g }\n"
+	         "object difference {\n"
+	         "  union {\n"
+	         "    difference { cylinder { from -4 0.8 0  to 4 0.8 0  radius 2 }\n"
+	         "      cylinder { from -4.5 0.8 0  to 4.5 0.8 0  radius 1.7 } }\n"
+	         "    cylinder { from %g 1.2 -1.6  to %g 1.2 1.6  radius 0.01 }\n"
+	         "    cylinder { from -3 1 %g  to 3 1 %g  radius 0.008 }\n"
+	         "    sphere { center %g 1.5 0.5  radius 0.02 }\n"
+	         "  }\n"
+	         "  intersection { plane { normal 0 1 0  offset 0.8 }\n"
+	         "    plane { normal 0 0 -1  offset 0 }\n"
+	         "    sphere { center 0 -6 4  radius 30 } }\n"
+	         "  translate %g %g %g }\n",
+	         off, -12 + off, 5 + off, off, off, -1 + off, off + 8, off - 10,
+	         off + 10, off, off, off, ph - 1.3, ph - 1.3, ph - 0.5, ph - 0.5,
+	         ph - 1, off, off, off);
+}
+
+static void carved_adversaries(void **state)
+{
+	(void)state;
+	/* the bore's far wall is settled by blocks through the window: near
+	 * the origin about 38,000 points, 27,000 without the window's proof */
+	each_phase("carved-adversary", carved_adversary, 0, &blocks_settled,
+	           33000, 15000);
 }
 
 int main(void)
@@ -240,6 +284,7 @@ int main(void)
 		cmocka_unit_test(paper_objects),
 		cmocka_unit_test(block_adversaries),
 		cmocka_unit_test(shadow_adversaries),
+		cmocka_unit_test(carved_adversaries),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
