@@ -460,6 +460,27 @@ static int segment_span(const vc_scene *s, csg_scratch *w, const node *nodes,
 	                      &hit->t, &hit->surf, &hit->side);
 }
 
+bool csg_segment_bounds_in(const vc_scene *s, csg_scratch *w,
+                           const node *nodes, int32_t root, const double p[3],
+                           const double d[3], double tmax, int32_t from,
+                           uint64_t *tests, csg_bounds *b)
+{
+	if (!w->span.iv)
+		return false;
+	double tend = segment_tend(s, p, tmax), t[2];
+	int nr = quad_roots(&s->surf[from], p, d, t);
+	b->skip_t = nr > 0 ? t[own_root(nr, t)] : 0;
+	b->skip_surf = nr > 0 ? from : -1;
+	b->tmin = tend;
+	b->tmax = tmax - tend;
+	span_tally tally = { &w->count.envelope_tests, tests };
+	(*tests)++;
+	w->count.inclusion_tests++;
+	b->n = span_list(s, &w->span, &tally, nodes, root, p, d, b->tmin, b->tmax,
+	                 &b->iv);
+	return b->n >= 0;
+}
+
 bool csg_blocked(const vc_scene *s, csg_scratch *w, const double p[3],
                  const double d[3], double tmax, int32_t from)
 {

@@ -44,6 +44,26 @@ typedef struct csg_hit {
 	uint8_t side;        /* 1: the solid is on f <= 0; 2: on f >= 0 */
 } csg_hit;
 
+/* The solid's intervals along a segment from p on surface from, for its
+ * boundary points (csg_first_hit_from's rule): those that count lie
+ * strictly between tmin and tmax and are not p's own root (skip_t of
+ * skip_surf). */
+typedef struct csg_bounds {
+	const span *iv;
+	long n;
+	double tmin, tmax, skip_t;
+	int32_t skip_surf;
+} csg_bounds;
+
+/* The intervals of the segment from p along d to tmax on tree
+ * nodes[..root], in *b (w's scratch, good until its next ray); false when
+ * the spans cannot tell (the scene too large, or a root not a number).
+ * Its surface tests go to *tests. */
+bool csg_segment_bounds_in(const vc_scene *s, csg_scratch *w,
+                           const node *nodes, int32_t root, const double p[3],
+                           const double d[3], double tmax, int32_t from,
+                           uint64_t *tests, csg_bounds *b);
+
 vc_status csg_scratch_init(const vc_scene *s, csg_scratch *w);
 /* Makes primary queries walk nodes[0..root] (post-order, root last);
  * NULL: the scene's own tree. */

@@ -299,3 +299,16 @@ bool cull_blocked(const vc_scene *s, const cull *c, csg_scratch *w,
 	const node *t = cull_tree(s, c, p, d, tmax, from, &root);
 	return root >= 0 && csg_blocked_in(s, w, t, root, p, d, tmax, from);
 }
+
+bool cull_segment_bounds(const vc_scene *s, const cull *c, csg_scratch *w,
+                         const double p[3], const double d[3], double tmax,
+                         int32_t from, uint64_t *tests, csg_bounds *b)
+{
+	int32_t root = s->nnodes - 1;
+	const node *t = c ? cull_tree(s, c, p, d, tmax, from, &root) : s->nodes;
+	if (root < 0) {
+		b->n = 0;
+		return true;
+	}
+	return csg_segment_bounds_in(s, w, t, root, p, d, tmax, from, tests, b);
+}

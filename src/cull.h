@@ -56,4 +56,10 @@ bool cull_blocked(const vc_scene *s, const cull *c, csg_scratch *w,
                   const double p[3], const double d[3], double tmax,
                   int32_t from);
 
+/* csg_segment_bounds_in on the segment's pruned tree (c NULL: the
+ * scene's). */
+bool cull_segment_bounds(const vc_scene *s, const cull *c, csg_scratch *w,
+                         const double p[3], const double d[3], double tmax,
+                         int32_t from, uint64_t *tests, csg_bounds *b);
+
 #endif

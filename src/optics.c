@@ -80,46 +80,90 @@ static float largest(const float c[3])
 	return fmaxf(c[0], fmaxf(c[1], c[2]));
 }
 
+/* What crossing the boundary of the hit h at x on the way along L does
+ * to att, after a stretch of length len inside when it leaves: false
+ * for an opaque boundary.  A shadow ray goes straight, so it meets no
+ * critical angle: its Fresnel term is that of light entering at its
+ * angle, whichever way it crosses. */
+static bool cross(const vc_scene *s, csg_scratch *w, const csg_hit *h,
+                  const double x[3], const double L[3], double len,
+                  float att[3])
+{
+	double n[3];
+	csg_normal(s, h, x, n);
+	const material *m = opt_material(s, csg_owner(s, w, h, x));
+	if (!(m->optics & MAT_TRANSMIT))
+		return false;
+	double dn = v3_dot(L, n);
+	double F = m->fresnel ? opt_fresnel(fmin(fabs(dn), 1.0), 1, m->ior) : 0;
+	for (int i = 0; i < 3; i++) {
+		double a = m->transmit[i] * (1 - F);
+		if (dn > 0)  /* leaving: the stretch just gone was inside */
+			a *= exp(-(double)m->absorb[i] * len);
+		att[i] = (float)(att[i] * a);
+	}
+	return true;
+}
+
+/* Whether a shadow ray, att after a crossing, goes on. */
+static bool goes_on(const float att[3], float cutoff)
+{
+	return largest(att) >= cutoff && largest(att) > 0;
+}
+
 bool opt_transmittance(const vc_scene *s, csg_scratch *w, const cull *c,
                        const double p[3], const double L[3], double dist,
                        int32_t from, float cutoff, float att[3],
                        bool *crossed)
 {
-	double q[3];
-	v3_copy(q, p);
+	uint64_t *tests = &w->count.shadow_surface_tests;
+	csg_bounds b;
 	att[0] = att[1] = att[2] = 1;
 	*crossed = false;
-	/* a line crosses each quadric at most twice, and each step moves on
-	 * along it past a root: the loop ends */
+	if (cull_segment_bounds(s, c, w, p, L, dist, from, tests, &b)) {
+		/* every boundary point of the segment from one pass over the
+		 * tree, in order: the ends of its intervals that count */
+		double prev = 0;
+		for (long i = 0; i < b.n && b.iv[i].lo < b.tmax; i++)
+			for (int e = 0; e < 2; e++) {
+				const span *x = &b.iv[i];
+				csg_hit h = { e ? x->hi : x->lo, e ? x->shi : x->slo,
+				              e ? x->dhi : x->dlo };
+				if (!(h.t > b.tmin && h.t < b.tmax) || h.surf < 0 ||
+				    (h.surf == b.skip_surf && h.t == b.skip_t))
+					continue;
+				double q[3];
+				v3_madd(q, p, h.t, L);
+				if (!cross(s, w, &h, q, L, h.t - prev, att))
+					goto blocked;
+				*crossed = true;
+				if (!goes_on(att, cutoff))
+					goto blocked;
+				prev = h.t;
+			}
+		return true;
+	}
+	/* the spans cannot tell: crossing by crossing, each found by the
+	 * inclusion tests; a line crosses each quadric at most twice, and
+	 * each step moves on along it past a root, so the loop ends */
+	double q[3];
+	v3_copy(q, p);
 	for (;;) {
 		csg_hit h;
-		if (!cull_first_hit_from(s, c, w, q, L, dist, from,
-		                         &w->count.shadow_surface_tests, &h))
+		if (!cull_first_hit_from(s, c, w, q, L, dist, from, tests, &h))
 			return true;
-		double x[3], n[3];
+		double x[3];
 		v3_madd(x, q, h.t, L);
-		csg_normal(s, &h, x, n);
-		const material *m = opt_material(s, csg_owner(s, w, &h, x));
-		if (!(m->optics & MAT_TRANSMIT))
+		if (!cross(s, w, &h, x, L, h.t, att))
 			break;
-		/* a shadow ray goes straight, so it meets no critical angle:
-		 * its Fresnel term is that of light entering at its angle,
-		 * whichever way it crosses */
-		double dn = v3_dot(L, n);
-		double F = m->fresnel ? opt_fresnel(fmin(fabs(dn), 1.0), 1, m->ior) : 0;
-		for (int i = 0; i < 3; i++) {
-			double a = m->transmit[i] * (1 - F);
-			if (dn > 0)  /* leaving: the stretch just gone was inside */
-				a *= exp(-(double)m->absorb[i] * h.t);
-			att[i] = (float)(att[i] * a);
-		}
 		*crossed = true;
-		if (!(largest(att) >= cutoff) || largest(att) == 0)
+		if (!goes_on(att, cutoff))
 			break;
 		v3_copy(q, x);
 		from = h.surf;
 		dist -= h.t;
 	}
+blocked:
 	att[0] = att[1] = att[2] = 0;
 	return false;
 }

@@ -303,11 +303,10 @@ static bool covers(const span *a, size_t n, double tmin, double tmax)
 	return false;
 }
 
-int span_first_hit(const vc_scene *s, span_scratch *w, span_tally *tally,
-                   const node *nodes, int32_t root, const double o[3],
-                   const double d[3], double tmin, double tmax,
-                   int32_t skip_surf, double skip_t, double *t,
-                   int32_t *surf, uint8_t *side)
+long span_list(const vc_scene *s, span_scratch *w, span_tally *tally,
+               const node *nodes, int32_t root, const double o[3],
+               const double d[3], double tmin, double tmax,
+               const span **list)
 {
 	if (++w->ray == 0) {
 		memset(w->stamp, 0, sizeof(uint32_t) * (size_t)s->nsurf);
@@ -381,8 +380,22 @@ int span_first_hit(const vc_scene *s, span_scratch *w, span_tally *tally,
 		}
 	}
 done:
-	for (size_t i = rb; i < rb + rc; i++) {
-		const span *x = &w->iv[i];
+	*list = w->iv + rb;
+	return (long)rc;
+}
+
+int span_first_hit(const vc_scene *s, span_scratch *w, span_tally *tally,
+                   const node *nodes, int32_t root, const double o[3],
+                   const double d[3], double tmin, double tmax,
+                   int32_t skip_surf, double skip_t, double *t,
+                   int32_t *surf, uint8_t *side)
+{
+	const span *iv;
+	long rc = span_list(s, w, tally, nodes, root, o, d, tmin, tmax, &iv);
+	if (rc < 0)
+		return -1;
+	for (long i = 0; i < rc; i++) {
+		const span *x = &iv[i];
 		if (x->lo >= tmax)
 			break;
 		if (x->lo > tmin && x->slo >= 0 &&

@@ -75,6 +75,15 @@ static inline bool span_env_meets(const sphere_env *e, double tol,
 	return tc + h >= tmin && tc - h <= tmax;
 }
 
+/* The intervals of the tree nodes[0..root] along o + t d that may hold
+ * a boundary point in (tmin, tmax), sorted, into *list (w's scratch, good
+ * until its next ray): their count, -1 when some root met is not a
+ * number. */
+long span_list(const vc_scene *s, span_scratch *w, span_tally *tally,
+               const node *nodes, int32_t root, const double o[3],
+               const double d[3], double tmin, double tmax,
+               const span **list);
+
 /* The first boundary point in (tmin, tmax) of the tree nodes[0..root]
  * (post-order) along o + t d, but the root skip_t of surface skip_surf
  * (-1: none): 1 with *t, *surf and *side, 0 when there is none, -1 when
