@@ -7,35 +7,55 @@
 
 #include "radix.h"
 
+/* Below this many entries an insertion sort costs less than one pass
+ * over the counts. */
+#define RADIX_SMALL 64
+
+static void insertion_sort(radix_entry *e, size_t n)
+{
+	for (size_t i = 1; i < n; i++) {
+		radix_entry x = e[i];
+		size_t j = i;
+		for (; j > 0 && e[j - 1].h > x.h; j--)
+			e[j] = e[j - 1];
+		e[j] = x;
+	}
+}
+
 bool radix_sort(const vc_scene *s, radix_entry *e, size_t n)
 {
-	if (n == 0)
+	if (n <= RADIX_SMALL) {
+		insertion_sort(e, n);
 		return true;
+	}
+	/* digits of 8 bits while the counts would outweigh the entries */
+	int bits = n < 65536 ? 8 : 16, passes = 64 / bits;
+	size_t nd = (size_t)1 << bits, mask = nd - 1;
 	radix_entry *tmp = vc__alloc(s, sizeof(radix_entry) * n);
-	size_t *cnt = vc__alloc(s, sizeof(size_t) * 65536);
+	size_t *cnt = vc__alloc(s, sizeof(size_t) * nd);
 	if (!tmp || !cnt) {
 		vc__free(s, tmp, sizeof(radix_entry) * n);
-		vc__free(s, cnt, sizeof(size_t) * 65536);
+		vc__free(s, cnt, sizeof(size_t) * nd);
 		return false;
 	}
 	radix_entry *from = e, *to = tmp;
-	for (int pass = 0; pass < 4; pass++) {
-		int shift = 16 * pass;
-		memset(cnt, 0, sizeof(size_t) * 65536);
+	for (int pass = 0; pass < passes; pass++) {
+		int shift = bits * pass;
+		memset(cnt, 0, sizeof(size_t) * nd);
 		for (size_t i = 0; i < n; i++)
-			cnt[(from[i].h >> shift) & 0xffff]++;
+			cnt[(from[i].h >> shift) & mask]++;
 		/* a digit every key shares moves nothing: the low bits of
 		 * doubles with short mantissas (whole coordinates), mostly */
-		if (cnt[(from[0].h >> shift) & 0xffff] == n)
+		if (cnt[(from[0].h >> shift) & mask] == n)
 			continue;
 		size_t sum = 0;
-		for (size_t d = 0; d < 65536; d++) {
+		for (size_t d = 0; d < nd; d++) {
 			size_t c = cnt[d];
 			cnt[d] = sum;
 			sum += c;
 		}
 		for (size_t i = 0; i < n; i++)
-			to[cnt[(from[i].h >> shift) & 0xffff]++] = from[i];
+			to[cnt[(from[i].h >> shift) & mask]++] = from[i];
 		radix_entry *t = from;
 		from = to;
 		to = t;
@@ -44,7 +64,7 @@ bool radix_sort(const vc_scene *s, radix_entry *e, size_t n)
 	if (from != e)
 		memcpy(e, from, sizeof(radix_entry) * n);
 	vc__free(s, tmp, sizeof(radix_entry) * n);
-	vc__free(s, cnt, sizeof(size_t) * 65536);
+	vc__free(s, cnt, sizeof(size_t) * nd);
 	return true;
 }
 

@@ -10,8 +10,9 @@ typedef struct radix_entry {
 	int32_t item;
 } radix_entry;
 
-/* Sorts e[0..n) by key, keeping the order of equal ones: four passes of
- * 16 bits.  False when memory is short (e then unchanged). */
+/* Sorts e[0..n) by key, keeping the order of equal ones: by insertion
+ * when few, else passes of 8 bits (16 from 65536 entries on).  False
+ * when memory is short (e then unchanged). */
 bool radix_sort(const vc_scene *s, radix_entry *e, size_t n);
 
 /* A key whose order as an unsigned number is that of the finite double

@@ -28,8 +28,12 @@ static void test_sort_stable(void **state)
 	vc_scene *s = vc_scene_new();
 	assert_non_null(s);
 	uint64_t seed = 0x5eed;
-	for (int round = 0; round < 40; round++) {
-		size_t n = round < 4 ? (size_t)round : 1 + (size_t)(3000 * tu_rand(&seed));
+	/* by insertion (up to 64), by bytes, and by 16 bits from 65536 */
+	for (int round = 0; round < 48; round++) {
+		size_t n = round < 4 ? (size_t)round :
+		           round < 12 ? 60 + (size_t)round :
+		           round < 44 ? 1 + (size_t)(3000 * tu_rand(&seed)) :
+		           65536 + (size_t)(20000 * tu_rand(&seed));
 		radix_entry *e = malloc(sizeof *e * (n ? n : 1));
 		radix_entry *want = malloc(sizeof *want * (n ? n : 1));
 		assert_true(e && want);
