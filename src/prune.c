@@ -356,12 +356,16 @@ static void known_values(const node *in, int32_t n, const int32_t *leaf_out,
 		         leaf_out[i] ? TRI_OUT : TRI_UNKNOWN);
 }
 
-/* pc->eye_in for pr, from pc->feye. */
-static uint8_t holds_eye(const vc_scene *s, const prune_ctx *pc,
-                         const prim *pr)
+/* pc->carver for pr, from pc->feye: CARVER_MAY when it is outside the
+ * covering primitives and its half-spaces convex (planes, the insides of
+ * spheres and cylinders), and CARVER_EYE too when it holds the eye inside
+ * each by a margin. */
+static uint8_t carver_bits(const vc_scene *s, const prune_ctx *pc,
+                           const prim *pr)
 {
 	if (pr->positive)
 		return 0;
+	uint8_t bits = CARVER_MAY | CARVER_EYE;
 	for (int32_t j = 0; j < pr->count; j++) {
 		const surfref *r = &s->refs[pr->first + j];
 		int k = s->surf[r->surf].kind;
@@ -369,9 +373,9 @@ static uint8_t holds_eye(const vc_scene *s, const prune_ctx *pc,
 		    (r->sign < 0 || (k != SURF_SPHERE && k != SURF_CYLINDER)))
 			return 0;
 		if (!(r->sign * pc->feye[r->surf] < -CERT_TOL * s->tol * pc->gain[r->surf]))
-			return 0;
+			bits = CARVER_MAY;
 	}
-	return 1;
+	return bits;
 }
 
 vc_status prune_setup(const vc_scene *s, const cam_basis *cam, prune_ctx *pc)
@@ -383,7 +387,7 @@ vc_status prune_setup(const vc_scene *s, const cam_basis *cam, prune_ctx *pc)
 	pc->gain = vc__alloc(s, sizeof(double) * (size_t)s->nsurf);
 	pc->feye = vc__alloc(s, sizeof(double) * (size_t)s->nsurf);
 	pc->lip = vc__alloc(s, sizeof(double) * (size_t)s->nsurf);
-	pc->eye_in = vc__alloc(s, (size_t)s->nprims);
+	pc->carver = vc__alloc(s, (size_t)s->nprims);
 	pc->nprims = s->nprims;
 	pc->box = NULL;
 	pc->has_box = NULL;
@@ -393,7 +397,7 @@ vc_status prune_setup(const vc_scene *s, const cam_basis *cam, prune_ctx *pc)
 		if (pc->has_box)
 			memset(pc->has_box, 0, (size_t)s->nprims);
 	}
-	if (!pc->fp || !pc->gain || !pc->feye || !pc->lip || !pc->eye_in ||
+	if (!pc->fp || !pc->gain || !pc->feye || !pc->lip || !pc->carver ||
 	    (s->nprims <= PRUNE_BOX_CACHE && (!pc->box || !pc->has_box))) {
 		prune_free(s, pc);
 		return VC_ERR_NOMEM;
@@ -406,8 +410,8 @@ vc_status prune_setup(const vc_scene *s, const cam_basis *cam, prune_ctx *pc)
 	/* a primitive may carve a region's tree where it lies, through
 	 * intersections only, under a node that may carve there (a region's
 	 * tree is the scene's with some parts empty) */
-	pc->any_eye_in = false;
-	memset(pc->eye_in, 0, (size_t)s->nprims);
+	pc->carvers = 0;
+	memset(pc->carver, 0, (size_t)s->nprims);
 	int32_t *flag = vc__alloc(s, sizeof(int32_t) * (size_t)s->nnodes);
 	if (!flag) {
 		prune_free(s, pc);
@@ -419,10 +423,9 @@ vc_status prune_setup(const vc_scene *s, const cam_basis *cam, prune_ctx *pc)
 		if (nd->op == N_INTERSECTION && flag[i] & CARVE_IN_OUT) {
 			flag[nd->left] |= CARVE_IN_OUT;
 			flag[nd->right] |= CARVE_IN_OUT;
-		} else if (nd->op == N_LEAF && flag[i] & CARVE_IN_OUT &&
-		           holds_eye(s, pc, &s->prims[nd->left])) {
-			pc->eye_in[nd->left] = 1;
-			pc->any_eye_in = true;
+		} else if (nd->op == N_LEAF && flag[i] & CARVE_IN_OUT) {
+			pc->carver[nd->left] = carver_bits(s, pc, &s->prims[nd->left]);
+			pc->carvers |= pc->carver[nd->left];
 		}
 	}
 	vc__free(s, flag, sizeof(int32_t) * (size_t)s->nnodes);
@@ -463,7 +466,7 @@ void prune_free(const vc_scene *s, prune_ctx *pc)
 	vc__free(s, pc->gain, sizeof(double) * (size_t)pc->nsurf);
 	vc__free(s, pc->feye, sizeof(double) * (size_t)pc->nsurf);
 	vc__free(s, pc->lip, sizeof(double) * (size_t)pc->nsurf);
-	vc__free(s, pc->eye_in, (size_t)pc->nprims);
+	vc__free(s, pc->carver, (size_t)pc->nprims);
 	if (pc->has_box)
 		vc__free(s, pc->has_box, (size_t)pc->nprims);
 	if (pc->box)
@@ -474,7 +477,7 @@ void prune_free(const vc_scene *s, prune_ctx *pc)
 	pc->gain = NULL;
 	pc->feye = NULL;
 	pc->lip = NULL;
-	pc->eye_in = NULL;
+	pc->carver = NULL;
 }
 
 /* What node i simplifies to, PRUNE_EMPTY, a node below it, or i itself,
@@ -871,14 +874,14 @@ enum { CARVED_NONE, CARVED, CARVED_NOT };
 static int carved_hull(const vc_scene *s, const prune_ctx *pc,
                        const node *in, int32_t n, int32_t *flag,
                        const int8_t *val, int32_t surf, const double (*v)[3],
-                       int nv)
+                       int nv, uint8_t need)
 {
 	carving(in, n, false, val, flag);
 	bool held = false;
 	for (int32_t i = 0; i < n; i++) {
 		const node *nd = &in[i];
 		if (nd->op == N_LEAF) {
-			if (pc->eye_in[nd->left] &&
+			if ((pc->carver[nd->left] & need) == need &&
 			    holds_hull(s, pc, &s->prims[nd->left], surf, v, nv))
 				flag[i] |= CARVE_HOLDS;
 		} else if (nd->op == N_INTERSECTION && flag[nd->left] & CARVE_HOLDS &&
@@ -912,7 +915,7 @@ bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
 	 * missed on the way (where a sweep of the tree along the ray would be
 	 * needed, the exact trace costs less), or the way lies in a carving
 	 * part */
-	bool clear = true, carve = pc->any_eye_in && n <= CARVE_MAX, all = false;
+	bool clear = true, carve = pc->carvers & CARVER_EYE && n <= CARVE_MAX, all = false;
 again:
 	for (int32_t i = 0; i < n && (clear || all); i++) {
 		const node *nd = &in[i];
@@ -937,7 +940,7 @@ again:
 		if (!carve)
 			return false;
 		if (!all) {
-			int c = carved_hull(s, pc, in, n, mask, NULL, surf, cq, 1);
+			int c = carved_hull(s, pc, in, n, mask, NULL, surf, cq, 1, CARVER_EYE);
 			if (c == CARVED)
 				goto proved;
 			if (c == CARVED_NONE)
@@ -946,7 +949,7 @@ again:
 			goto again;
 		}
 		known_values(in, n, mask, val);
-		if (carved_hull(s, pc, in, n, mask, val, surf, cq, 1) != CARVED)
+		if (carved_hull(s, pc, in, n, mask, val, surf, cq, 1, CARVER_EYE) != CARVED)
 			return false;
 	}
 proved:
@@ -1482,6 +1485,53 @@ static bool cone_misses(const vc_scene *s, const prune_ctx *pc,
 	return quadric_keeps_off(s, pc, pr, o, (const double (*)[3])v, 4, need);
 }
 
+/* The part of the pyramid from the eye o along corners d[0..4) between
+ * two planes of pr, inflated by need: one the eye is outside of and each
+ * corner enters, one it is inside of and each corner leaves, each corner
+ * entering before it leaves; it holds all the pyramid has of pr, and it
+ * is the hull of the eight crossings, into v.  False when pr has no such
+ * pair. */
+static bool slab_of(const vc_scene *s, const prune_ctx *pc, const prim *pr,
+                    const double o[3], const double (*d)[3], double need,
+                    double v[8][3])
+{
+	double tin[4], tout[4], bin = -INFINITY, bout = INFINITY;
+	for (int32_t j = 0; j < pr->count; j++) {
+		const surfref *r = &s->refs[pr->first + j];
+		const surface *sf = &s->surf[r->surf];
+		if (sf->kind != SURF_PLANE)
+			continue;
+		double fe = r->sign * pc->feye[r->surf], t[4], lo = INFINITY, hi = 0;
+		bool entering = fe > need, ok = entering || fe < -need;
+		for (int k = 0; k < 4 && ok; k++) {
+			double slope = r->sign * v3_dot(sf->n, d[k]);
+			ok = entering ? slope <= -CERT_COS : slope >= CERT_COS;
+			t[k] = (need - fe) / slope;
+			lo = dmin(lo, t[k]);
+			hi = dmax(hi, t[k]);
+		}
+		if (!ok)
+			continue;
+		/* the latest entry, the earliest exit */
+		if (entering && lo > bin) {
+			bin = lo;
+			memcpy(tin, t, sizeof t);
+		} else if (!entering && hi < bout) {
+			bout = hi;
+			memcpy(tout, t, sizeof t);
+		}
+	}
+	if (!(bin > -INFINITY && bout < INFINITY))
+		return false;
+	for (int k = 0; k < 4; k++) {
+		if (!(tin[k] < tout[k]) || !isfinite(tout[k]))
+			return false;
+		v3_madd(v[k], o, tin[k], d[k]);
+		v3_madd(v[4 + k], o, tout[k], d[k]);
+	}
+	return true;
+}
+
 bool prune_certify_block_miss(const vc_scene *s, const prune_ctx *pc,
                               const cam_basis *cam, const node *in, int32_t n,
                               int32_t *mask, const prune_rect *r)
@@ -1504,7 +1554,27 @@ bool prune_certify_block_miss(const vc_scene *s, const prune_ctx *pc,
 			          cone_misses(s, pc, &s->prims[nd->left], &nd->env, o, cd,
 			                      &py, need);
 	}
-	return mask[n - 1];
+	if (mask[n - 1])
+		return true;
+	/* else each positive primitive the pyramid meets, as far as it does
+	 * (its slab), inside a carving part, the others out: background
+	 * through a hole */
+	int8_t val[CARVE_MAX];
+	if (!(pc->carvers & CARVER_MAY) || n > CARVE_MAX)
+		return false;
+	known_values(in, n, mask, val);
+	for (int32_t i = 0; i < n; i++) {
+		const node *nd = &in[i];
+		double v[8][3];
+		if (nd->op != N_LEAF || !s->prims[nd->left].positive ||
+		    val[i] == TRI_OUT)
+			continue;
+		if (!slab_of(s, pc, &s->prims[nd->left], o, cd, need, v) ||
+		    carved_hull(s, pc, in, n, mask, val, -1, (const double (*)[3])v,
+		                8, CARVER_MAY) != CARVED)
+			return false;
+	}
+	return true;
 }
 
 bool prune_certify_block(const vc_scene *s, const prune_ctx *pc,
@@ -1587,8 +1657,9 @@ bool prune_certify_block_hits(const vc_scene *s, const prune_ctx *pc,
 	py.far = fp;
 	/* missed: the pyramid inside a carving part; else a leaf the pyramid
 	 * keeps off, or entered at the hit */
-	int carve = pc->any_eye_in && n <= CARVE_MAX ?
-	            carved_hull(s, pc, in, n, mask, NULL, root ? -1 : surf, pv, pn) :
+	int carve = pc->carvers & CARVER_EYE && n <= CARVE_MAX ?
+	            carved_hull(s, pc, in, n, mask, NULL, root ? -1 : surf, pv, pn,
+	                          CARVER_EYE) :
 	            CARVED_NONE;
 	if (carve == CARVED)
 		goto proved;
@@ -1617,7 +1688,7 @@ bool prune_certify_block_hits(const vc_scene *s, const prune_ctx *pc,
 			return false;
 		known_values(in, n, mask, val);
 		if (carved_hull(s, pc, in, n, mask, val, root ? -1 : surf, pv,
-		                pn) != CARVED)
+		                pn, CARVER_EYE) != CARVED)
 			return false;
 	}
 proved:

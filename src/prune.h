@@ -16,14 +16,18 @@ typedef struct prune_rect {
 /* What one render knows about every node: the pixels whose rays may meet
  * it, and per surface the gain of its world -> local map (for margins of
  * quadric half-spaces). */
+enum { CARVER_MAY = 1, CARVER_EYE = 2 };
+
 typedef struct prune_ctx {
 	prune_rect *fp;      /* per node of the scene's tree */
 	double *gain;        /* per surface: Frobenius norm of the local map */
 	double *feye;        /* per surface: its f at the eye */
-	uint8_t *eye_in;     /* per primitive: 1 when it may carve (outside
-	                        the covering ones, its half-spaces convex)
-	                        and holds the eye inside each by a margin */
-	bool any_eye_in;     /* whether one does */
+	uint8_t *carver;     /* per primitive: CARVER_MAY when it may carve
+	                        (outside the covering ones, its half-spaces
+	                        convex, under a node that may carve), and
+	                        CARVER_EYE when it also holds the eye inside
+	                        each by a margin */
+	uint8_t carvers;     /* the bits of any */
 	double *lip;         /* per surface: a bound on its local map's norm
 	                        (the rows f reads; 1 for a plane) */
 	double (*box)[8][3]; /* per primitive: its box (prim_box), when

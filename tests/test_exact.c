@@ -277,6 +277,43 @@ static void carved_adversaries(void **state)
 	           33000, 15000);
 }
 
+/* A plate with four round holes and a slot over the background, seen at
+ * an angle: the background through the holes is proved by blocks (what
+ * the rays meet of the plate lies inside the holes' cylinders).  Through
+ * the holes, a wire across one, a pole in another, a speck just behind
+ * the plate and a bar below it, none of which a coarse point sees, at
+ * every phase k / 16 of the coarse stride; the whole moved by off. */
+static void hole_adversary(char *buf, size_t cap, int k, double off)
+{
+	double ph = k / 16.0 * 0.3;
+	snprintf(buf, cap,
+	         "camera { eye %g %g %g  target %g %g %g  up 0 0 1  fov 40 }\n"
+	         "light { position %g %g %g }\n"
+	         "object difference {\n"
+	         "  union { box { min -5 -2 0  max 5 2 0.2 }\n"
+	         "    cylinder { from -4 %g 0.1  to -2 %g 0.1  radius 0.01 }\n"
+	         "    cylinder { from %g 0.3 -1  to %g 0.3 1  radius 0.012 }\n"
+	         "    sphere { center %g 0 -0.2  radius 0.02 }\n"
+	         "    box { min -5 %g -1.2  max 5 %g -1.19 } }\n"
+	         "  cylinder { from -3 0 -2  to -3 0 2  radius 1.2 }\n"
+	         "  cylinder { from -0.2 0 -2  to -0.2 0 2  radius 1.1 }\n"
+	         "  cylinder { from 2.4 0 -2  to 2.4 0 2  radius 1 }\n"
+	         "  box { min 4 -1.5 -1  max 4.5 1.5 1 }\n"
+	         "  translate %g %g %g }\n",
+	         off, -8 + off, 7 + off, off, off, off, off + 6, off - 6, off + 9,
+	         ph - 0.2, ph - 0.2, ph - 0.5, ph - 0.5, 2.3 + ph, ph - 0.6,
+	         ph - 0.59, off, off, off);
+}
+
+static void hole_adversaries(void **state)
+{
+	(void)state;
+	/* the background through the holes is settled by blocks: near the
+	 * origin about 16,000 points, 11,800 without the holes' proof */
+	each_phase("hole-adversary", hole_adversary, 0, &blocks_settled, 14000,
+	           4500);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -285,6 +322,7 @@ int main(void)
 		cmocka_unit_test(block_adversaries),
 		cmocka_unit_test(shadow_adversaries),
 		cmocka_unit_test(carved_adversaries),
+		cmocka_unit_test(hole_adversaries),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
