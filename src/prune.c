@@ -1441,6 +1441,50 @@ static bool out_with(const node *in, int32_t n, int32_t leaf, int32_t *tri,
 	return tri[n - 1] == TRI_OUT;
 }
 
+/* Whether the rays from the eye o along corners d[0..4) keep off pr past
+ * one of its planes that holds the eye inside, by need, and that every
+ * corner leaves (a disc's cap, seen past its rim): inside that plane the
+ * pyramid is the hull of the eye and the corners' exits, which pr's box,
+ * a sphere or cylinder it bounds on its inside, or another of its planes
+ * keeps off. */
+static bool cap_keeps_off(const vc_scene *s, const prune_ctx *pc,
+                          const prim *pr, const double o[3],
+                          const double (*d)[3], const double (*box)[3],
+                          double need)
+{
+	static const int ring[5] = { 0, 1, 3, 2, 0 };
+	for (int32_t j = 0; j < pr->count; j++) {
+		const surfref *r = &s->refs[pr->first + j];
+		const surface *sf = &s->surf[r->surf];
+		double fe = r->sign * pc->feye[r->surf];
+		if (sf->kind != SURF_PLANE || !(fe < -need))
+			continue;
+		double v[4][3], e[8][3];
+		int k = 0;
+		for (; k < 4; k++) {
+			double slope = r->sign * v3_dot(sf->n, d[k]);
+			if (!(slope >= CERT_COS))
+				break;
+			v3_madd(v[k], o, (need - fe) / slope, d[k]);
+			v3_copy(e[k], d[k]);
+		}
+		if (k < 4)
+			continue;
+		for (k = 0; k < 4; k++)
+			v3_sub(e[4 + k], v[ring[k + 1]], v[ring[k]]);
+		const double (*cv)[3] = (const double (*)[3])v;
+		double h[5][3];
+		memcpy(h, v, sizeof v);
+		v3_copy(h[4], o);
+		if ((box && box_apart((const double (*)[3])h, 5,
+		                      (const double (*)[3])e, 8, box, need)) ||
+		    quadric_keeps_off(s, pc, pr, o, cv, 4, need) ||
+		    plane_keeps_off(s, pc, pr, o, cv, 4, NULL, 0, need))
+			return true;
+	}
+	return false;
+}
+
 /* Whether every ray of the infinite pyramid from the eye o through
  * corners d[0..4), whose side planes py holds, stays outside primitive pr
  * by need: by a plane half-space that holds at the eye and that no corner
@@ -1557,21 +1601,26 @@ bool prune_certify_block_miss(const vc_scene *s, const prune_ctx *pc,
 	if (mask[n - 1])
 		return true;
 	/* else each positive primitive the pyramid meets, as far as it does
-	 * (its slab), inside a carving part, the others out: background
-	 * through a hole */
+	 * (its slab), inside a carving part, the others out (background
+	 * through a hole), or kept off past one of its caps */
 	int8_t val[CARVE_MAX];
-	if (!(pc->carvers & CARVER_MAY) || n > CARVE_MAX)
+	if (n > CARVE_MAX)
 		return false;
 	known_values(in, n, mask, val);
+	bool carve = pc->carvers & CARVER_MAY;
 	for (int32_t i = 0; i < n; i++) {
 		const node *nd = &in[i];
-		double v[8][3];
-		if (nd->op != N_LEAF || !s->prims[nd->left].positive ||
-		    val[i] == TRI_OUT)
+		const prim *pr = &s->prims[nd->left];
+		double v[8][3], box[8][3];
+		if (nd->op != N_LEAF || !pr->positive || val[i] == TRI_OUT)
 			continue;
-		if (!slab_of(s, pc, &s->prims[nd->left], o, cd, need, v) ||
+		if (carve && slab_of(s, pc, pr, o, cd, need, v) &&
 		    carved_hull(s, pc, in, n, mask, val, -1, (const double (*)[3])v,
-		                8, CARVER_MAY) != CARVED)
+		                8, CARVER_MAY) == CARVED)
+			continue;
+		/* or kept off past a cap: beside a disc's rim */
+		if (!cap_keeps_off(s, pc, pr, o, cd,
+		                   prune_box(s, pc, pr, &nd->env, box), need))
 			return false;
 	}
 	return true;

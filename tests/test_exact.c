@@ -281,7 +281,8 @@ static void carved_adversaries(void **state)
  * an angle: the background through the holes is proved by blocks (what
  * the rays meet of the plate lies inside the holes' cylinders).  Through
  * the holes, a wire across one, a pole in another, a speck just behind
- * the plate and a bar below it, none of which a coarse point sees, at
+ * the plate and a bar below it; beside a disc's rim, where the background
+ * is proved past its cap, a wire; none of which a coarse point sees, at
  * every phase k / 16 of the coarse stride; the whole moved by off. */
 static void hole_adversary(char *buf, size_t cap, int k, double off)
 {
@@ -299,10 +300,14 @@ static void hole_adversary(char *buf, size_t cap, int k, double off)
 	         "  cylinder { from -0.2 0 -2  to -0.2 0 2  radius 1.1 }\n"
 	         "  cylinder { from 2.4 0 -2  to 2.4 0 2  radius 1 }\n"
 	         "  box { min 4 -1.5 -1  max 4.5 1.5 1 }\n"
+	         "  translate %g %g %g }\n"
+	         "object union { cylinder { from 3 -3.3 -0.6  to 3 -3.3 -0.4  radius 0.6 }\n"
+	         "  cylinder { from 2 %g -0.5  to 4 %g -0.5  radius 0.01 }\n"
 	         "  translate %g %g %g }\n",
 	         off, -8 + off, 7 + off, off, off, off, off + 6, off - 6, off + 9,
 	         ph - 0.2, ph - 0.2, ph - 0.5, ph - 0.5, 2.3 + ph, ph - 0.6,
-	         ph - 0.59, off, off, off);
+	         ph - 0.59, off, off, off, -3.92 - ph / 3, -3.92 - ph / 3, off, off,
+	         off);
 }
 
 static void hole_adversaries(void **state)
