@@ -1637,6 +1637,104 @@ bool prune_certify_block(const vc_scene *s, const prune_ctx *pc,
 	                                side_out, owner, &hits);
 }
 
+/* The most points clipped_part takes, and the most it gives. */
+#define CLIP_IN 9
+#define CLIP_OUT (CLIP_IN + CLIP_IN * (CLIP_IN - 1) / 2)
+
+/* Points whose hull is the part of the hull of p[0..np) where plane sf's
+ * half-space sign is not held by need (its outside, grown inward by
+ * need): the points there, and where each pair of them crosses that
+ * depth; their count, into q. */
+static int clipped_part(const surface *sf, int sign, double need,
+                        const double (*p)[3], int np, double (*q)[3])
+{
+	double f[CLIP_IN];
+	int nq = 0;
+	for (int k = 0; k < np; k++) {
+		f[k] = sign * quad_eval(sf, p[k]) + need;
+		if (f[k] >= 0)
+			v3_copy(q[nq++], p[k]);
+	}
+	for (int a = 0; a < np; a++)
+		for (int b = a + 1; b < np; b++)
+			if ((f[a] >= 0) != (f[b] >= 0)) {
+				double e[3];
+				v3_sub(e, p[b], p[a]);
+				v3_madd(q[nq++], p[a], f[a] / (f[a] - f[b]), e);
+			}
+	return nq;
+}
+
+/* Whether the hull of p[0..np) (the eye first, then the rays' points
+ * before their hits on surf) is out of the solid in[0..n): a carving part
+ * of planes (a primitive, or an intersection of them; carving, the leaves
+ * as val says) such that every positive leaf val leaves unknown is kept
+ * off, by its box or a plane of it, the hull's part outside each of the
+ * part's planes but surf (on whose inside the eye lies, the hits on it).
+ * Then whatever of those leaves the hull holds lies inside the part.
+ * flag holds n. */
+static bool carved_pyramid(const vc_scene *s, const prune_ctx *pc,
+                           const node *in, int32_t n, int32_t *flag,
+                           const int8_t *val, int32_t surf,
+                           const double (*p)[3], int np, double need)
+{
+	if (np > CLIP_IN || n > CARVE_MAX)
+		return false;
+	int32_t first[CARVE_MAX];
+	int8_t flat[CARVE_MAX];
+	carving(in, n, false, val, flag);
+	for (int32_t c = 0; c < n; c++) {
+		const node *nd = &in[c];
+		if (nd->op == N_LEAF) {
+			const prim *pr = &s->prims[nd->left];
+			first[c] = c;
+			flat[c] = (pc->carver[nd->left] & CARVER_MAY) != 0;
+			for (int32_t j = 0; j < pr->count && flat[c]; j++) {
+				const surfref *r = &s->refs[pr->first + j];
+				flat[c] = s->surf[r->surf].kind == SURF_PLANE &&
+				          (r->surf != surf ||
+				           r->sign * pc->feye[r->surf] < -need * pc->gain[r->surf]);
+			}
+		} else {
+			first[c] = first[nd->left];
+			flat[c] = nd->op == N_INTERSECTION && flat[nd->left] &&
+			          flat[nd->right];
+		}
+		if (!flat[c] || !(flag[c] & CARVE_IN_OUT))
+			continue;
+		bool ok = true;
+		for (int32_t i = 0; i < n && ok; i++) {
+			const node *li = &in[i];
+			if (li->op != N_LEAF || !s->prims[li->left].positive ||
+			    val[i] != TRI_UNKNOWN)
+				continue;
+			const prim *pi = &s->prims[li->left];
+			double bx[8][3];
+			const double (*box)[3] = prune_box(s, pc, pi, &li->env, bx);
+			for (int32_t l = first[c]; l <= c && ok; l++) {
+				if (in[l].op != N_LEAF)
+					continue;
+				const prim *pl = &s->prims[in[l].left];
+				for (int32_t j = 0; j < pl->count && ok; j++) {
+					const surfref *r = &s->refs[pl->first + j];
+					double q[CLIP_OUT][3];
+					if (r->surf == surf)
+						continue;
+					int nq = clipped_part(&s->surf[r->surf], r->sign, need, p,
+					                      np, q);
+					const double (*cq)[3] = (const double (*)[3])q;
+					ok = nq == 0 || (box && box_apart(cq, nq, NULL, 0, box, need)) ||
+					     plane_keeps_off(s, pc, pi, q[0], cq + 1, nq - 1, NULL,
+					                     0, need);
+				}
+			}
+		}
+		if (ok)
+			return true;
+	}
+	return false;
+}
+
 bool prune_certify_block_hits(const vc_scene *s, const prune_ctx *pc,
                               const cam_basis *cam, const node *in, int32_t n,
                               int32_t *mask, int32_t surf, int root,
@@ -1731,14 +1829,23 @@ bool prune_certify_block_hits(const vc_scene *s, const prune_ctx *pc,
 	}
 	if (!mask[n - 1]) {
 		/* else the pyramid inside a carving part, the leaves kept off it
-		 * out */
+		 * out; or what it holds of the others inside one */
 		int8_t val[CARVE_MAX];
-		if (carve != CARVED_NOT)
+		if (!(pc->carvers & CARVER_MAY) || n > CARVE_MAX)
 			return false;
 		known_values(in, n, mask, val);
-		if (carved_hull(s, pc, in, n, mask, val, root ? -1 : surf, pv,
-		                pn, CARVER_EYE) != CARVED)
-			return false;
+		if (carve != CARVED_NOT ||
+		    carved_hull(s, pc, in, n, mask, val, root ? -1 : surf, pv, pn,
+		                CARVER_EYE) != CARVED) {
+			double h[CLIP_IN][3];
+			if (pn + 1 > CLIP_IN)
+				return false;
+			v3_copy(h[0], o);
+			memcpy(h[1], pv, sizeof(double) * 3 * (size_t)pn);
+			if (!carved_pyramid(s, pc, in, n, mask, val, root ? -1 : surf,
+			                    (const double (*)[3])h, pn + 1, need))
+				return false;
+		}
 	}
 proved:
 	*side_out = (uint8_t)side;

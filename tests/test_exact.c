@@ -268,6 +268,32 @@ static void carved_adversary(char *buf, size_t cap, int k, double off)
 	         ph - 1, off, off, off);
 }
 
+/* A tube standing on a wall, its near quarter cut away by a box the eye
+ * is outside of: the inside of the tube's far half and the cut faces are
+ * seen through what the box carves away.  A rod across the opening just
+ * outside the box, a pole inside the tube, a speck in the cut, none of
+ * which a coarse point sees, at every phase k / 16 of the coarse stride;
+ * the whole moved by off. */
+static void cut_adversary(char *buf, size_t cap, int k, double off)
+{
+	double ph = k / 16.0 * 0.4;
+	snprintf(buf, cap,
+	         "camera { eye %g %g %g  target %g %g %g  up 0 0 1  fov 35 }\n"
+	         "light { position %g %g %g }\n"
+	         "object box { min -4 3 -3  max 4 3.5 4  translate %g %g %g }\n"
+	         "object difference {\n"
+	         "  union { difference { cylinder { from 0 0 -2  to 0 0 2.5  radius 1.6 }\n"
+	         "      cylinder { from 0 0 -1.7  to 0 0 3  radius 1.35 } }\n"
+	         "    cylinder { from %g -1.3 -1.5  to %g -1.3 1.5  radius 0.012 }\n"
+	         "    cylinder { from %g 0.5 -1.6  to %g 0.5 2  radius 0.01 }\n"
+	         "    sphere { center %g -0.7 0  radius 0.02 } }\n"
+	         "  box { min -2 -2 -1  max 2 0 3 }\n"
+	         "  translate %g %g %g }\n",
+	         6 + off, -9 + off, 5 + off, off, off, off, 4 + off, -8 + off,
+	         9 + off, off, off, off, ph - 0.8, ph - 0.8, ph - 0.6, ph - 0.6,
+	         ph - 0.3, off, off, off);
+}
+
 static void carved_adversaries(void **state)
 {
 	(void)state;
@@ -275,6 +301,10 @@ static void carved_adversaries(void **state)
 	 * the origin about 38,000 points, 27,000 without the window's proof */
 	each_phase("carved-adversary", carved_adversary, 0, &blocks_settled,
 	           33000, 15000);
+	/* ... and through a cut the eye is outside of: near the origin about
+	 * 41,500 points, 34,500 without that proof */
+	each_phase("cut-adversary", cut_adversary, 0, &blocks_settled, 38000,
+	           32000);
 }
 
 /* A plate with four round holes and a slot over the background, seen at
