@@ -361,19 +361,25 @@ static void known_values(const node *in, int32_t n, const int32_t *leaf_out,
  * spheres and cylinders), and CARVER_EYE too when it holds the eye inside
  * each by a margin. */
 static uint8_t carver_bits(const vc_scene *s, const prune_ctx *pc,
-                           const prim *pr)
+                           const prim *pr, int32_t flags)
 {
-	if (pr->positive)
-		return 0;
-	uint8_t bits = CARVER_MAY | CARVER_EYE;
+	/* a single plane the tree is out outside of, the eye outside it */
+	const surfref *r0 = &s->refs[pr->first];
+	uint8_t out = pr->count == 1 && flags & CARVE_OUT_OUT &&
+	              s->surf[r0->surf].kind == SURF_PLANE &&
+	              r0->sign * pc->feye[r0->surf] > CERT_TOL * s->tol ?
+	              CARVER_OUT : 0;
+	if (pr->positive || !(flags & CARVE_IN_OUT))
+		return out;
+	uint8_t bits = out | CARVER_MAY | CARVER_EYE;
 	for (int32_t j = 0; j < pr->count; j++) {
 		const surfref *r = &s->refs[pr->first + j];
 		int k = s->surf[r->surf].kind;
 		if (k != SURF_PLANE &&
 		    (r->sign < 0 || (k != SURF_SPHERE && k != SURF_CYLINDER)))
-			return 0;
+			return out;
 		if (!(r->sign * pc->feye[r->surf] < -CERT_TOL * s->tol * pc->gain[r->surf]))
-			bits = CARVER_MAY;
+			bits = out | CARVER_MAY;
 	}
 	return bits;
 }
@@ -423,8 +429,9 @@ vc_status prune_setup(const vc_scene *s, const cam_basis *cam, prune_ctx *pc)
 		if (nd->op == N_INTERSECTION && flag[i] & CARVE_IN_OUT) {
 			flag[nd->left] |= CARVE_IN_OUT;
 			flag[nd->right] |= CARVE_IN_OUT;
-		} else if (nd->op == N_LEAF && flag[i] & CARVE_IN_OUT) {
-			pc->carver[nd->left] = carver_bits(s, pc, &s->prims[nd->left]);
+		} else if (nd->op == N_LEAF) {
+			pc->carver[nd->left] |= carver_bits(s, pc, &s->prims[nd->left],
+			                                    flag[i]);
 			pc->carvers |= pc->carver[nd->left];
 		}
 	}
@@ -862,6 +869,19 @@ static bool holds_hull(const vc_scene *s, const prune_ctx *pc, const prim *pr,
 	return true;
 }
 
+/* Whether v[0..nv) lie outside pr's one plane by need, but on surf. */
+static bool outside_all(const vc_scene *s, const prune_ctx *pc,
+                        const prim *pr, int32_t surf, const double (*v)[3],
+                        int nv)
+{
+	const surfref *r = &s->refs[pr->first];
+	double lim = CERT_TOL * s->tol * pc->gain[r->surf];
+	for (int k = 0; k < nv && r->surf != surf; k++)
+		if (!(r->sign * quad_eval(&s->surf[r->surf], v[k]) > lim))
+			return false;
+	return true;
+}
+
 /* Whether the hull of the eye o and v[0..nv) (the rays' points before
  * their hits on surf) lies, but for the v on surf, inside a carving part
  * of the tree by need: a primitive of planes and quadrics' insides outside
@@ -881,9 +901,18 @@ static int carved_hull(const vc_scene *s, const prune_ctx *pc,
 	for (int32_t i = 0; i < n; i++) {
 		const node *nd = &in[i];
 		if (nd->op == N_LEAF) {
+			const prim *pr = &s->prims[nd->left];
 			if ((pc->carver[nd->left] & need) == need &&
-			    holds_hull(s, pc, &s->prims[nd->left], surf, v, nv))
+			    holds_hull(s, pc, pr, surf, v, nv))
 				flag[i] |= CARVE_HOLDS;
+			/* or outside a single plane, out of which the tree is out
+			 * (the cut-off part of a rib) */
+			if (need == CARVER_EYE && pc->carver[nd->left] & CARVER_OUT &&
+			    outside_all(s, pc, pr, surf, v, nv)) {
+				if (flag[i] & CARVE_OUT_OUT)
+					return CARVED;
+				held = true;
+			}
 		} else if (nd->op == N_INTERSECTION && flag[nd->left] & CARVE_HOLDS &&
 		           flag[nd->right] & CARVE_HOLDS) {
 			flag[i] |= CARVE_HOLDS;
@@ -915,7 +944,7 @@ bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
 	 * missed on the way (where a sweep of the tree along the ray would be
 	 * needed, the exact trace costs less), or the way lies in a carving
 	 * part */
-	bool clear = true, carve = pc->carvers & CARVER_EYE && n <= CARVE_MAX, all = false;
+	bool clear = true, carve = pc->carvers & (CARVER_EYE | CARVER_OUT) && n <= CARVE_MAX, all = false;
 again:
 	for (int32_t i = 0; i < n && (clear || all); i++) {
 		const node *nd = &in[i];
@@ -1804,7 +1833,7 @@ bool prune_certify_block_hits(const vc_scene *s, const prune_ctx *pc,
 	py.far = fp;
 	/* missed: the pyramid inside a carving part; else a leaf the pyramid
 	 * keeps off, or entered at the hit */
-	int carve = pc->carvers & CARVER_EYE && n <= CARVE_MAX ?
+	int carve = pc->carvers & (CARVER_EYE | CARVER_OUT) && n <= CARVE_MAX ?
 	            carved_hull(s, pc, in, n, mask, NULL, root ? -1 : surf, pv, pn,
 	                          CARVER_EYE) :
 	            CARVED_NONE;

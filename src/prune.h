@@ -16,7 +16,7 @@ typedef struct prune_rect {
 /* What one render knows about every node: the pixels whose rays may meet
  * it, and per surface the gain of its world -> local map (for margins of
  * quadric half-spaces). */
-enum { CARVER_MAY = 1, CARVER_EYE = 2 };
+enum { CARVER_MAY = 1, CARVER_EYE = 2, CARVER_OUT = 4 };
 
 typedef struct prune_ctx {
 	prune_rect *fp;      /* per node of the scene's tree */
@@ -26,7 +26,9 @@ typedef struct prune_ctx {
 	                        (outside the covering ones, its half-spaces
 	                        convex, under a node that may carve), and
 	                        CARVER_EYE when it also holds the eye inside
-	                        each by a margin */
+	                        each by a margin; CARVER_OUT when it is one
+	                        plane the eye is outside of, outside of which
+	                        the tree may be out */
 	uint8_t carvers;     /* the bits of any */
 	double *lip;         /* per surface: a bound on its local map's norm
 	                        (the rows f reads; 1 for a plane) */

@@ -41,7 +41,7 @@ static vc_scene *parse(const char *name, const char *text)
 	return s;
 }
 
-static uint64_t blocks_settled, lit_settled;
+static uint64_t blocks_settled, lit_settled, all_settled;
 
 /* Renders s with 000 and the default at w x h and compares. */
 static void compare(const char *name, vc_scene *s, int w, int h, int threads,
@@ -66,6 +66,7 @@ static void compare(const char *name, vc_scene *s, int w, int h, int threads,
 		         "differ from 000", name, w, h, threads, shadows, tile, bad);
 	*cert += certified(&sb);
 	blocks_settled += block_certified(&sb);
+	all_settled += certified(&sb);
 	lit_settled += sb.shadow_certified;
 	tu_fb_free(&a);
 	tu_fb_free(&b);
@@ -173,7 +174,7 @@ static void each_phase(const char *what, scene_maker make, int shadows,
 			snprintf(name, sizeof name, "%s-%d-%d", what, i, k);
 			vc_scene *s = parse(name, text);
 			uint64_t cert = 0;
-			blocks_settled = lit_settled = 0;
+			blocks_settled = lit_settled = all_settled = 0;
 			compare(name, s, 256, 192, 2, shadows ? 1 : -1, 0, &cert);
 			compare(name, s, 203, 157, 1, shadows, 64, &cert);
 			if (*settled < (i < 2 ? need : need_far))
@@ -294,6 +295,32 @@ static void cut_adversary(char *buf, size_t cap, int k, double off)
 	         ph - 0.3, off, off, off);
 }
 
+/* Ribs on a plate as ansi's: a box cut by one slanted plane, whose face
+ * is seen through the part of the box the plane cuts off; a pole through
+ * that part, a speck just before the face and a wire along it, none of
+ * which a coarse point sees, at every phase k / 16 of the coarse stride;
+ * the whole moved by off. */
+static void rib_adversary(char *buf, size_t cap, int k, double off)
+{
+	double ph = k / 16.0 * 0.4;
+	snprintf(buf, cap,
+	         "camera { eye %g %g %g  target %g %g %g  up 0 0 1  fov 35 }\n"
+	         "light { position %g %g %g }\n"
+	         "object union {\n"
+	         "  box { min -3 -2 -0.3  max 3 2 0 }\n"
+	         "  intersection { box { min -2.5 -0.2 0  max 2.5 0.2 2.5 }\n"
+	         "    plane { normal 0.6 0 1  offset 1.2 } }\n"
+	         "  intersection { box { min -0.2 -1.8 0  max 0.2 1.8 2 }\n"
+	         "    plane { normal 0 -0.8 1  offset 0.9 } }\n"
+	         "  cylinder { from %g -0.3 0  to %g 0.3 2.5  radius 0.012 }\n"
+	         "  sphere { center %g 0 %g  radius 0.02 }\n"
+	         "  cylinder { from -2 -0.25 %g  to 2 -0.25 %g  radius 0.008 }\n"
+	         "  translate %g %g %g }\n",
+	         5 + off, -7 + off, 5 + off, off, off, 0.8 + off, 6 + off,
+	         -5 + off, 9 + off, ph + 0.4, ph + 0.4, ph - 0.5, 1.55 - 0.3 * ph,
+	         0.8 + ph, 0.8 + ph, off, off, off);
+}
+
 static void carved_adversaries(void **state)
 {
 	(void)state;
@@ -305,6 +332,10 @@ static void carved_adversaries(void **state)
 	 * 41,500 points, 34,500 without that proof */
 	each_phase("cut-adversary", cut_adversary, 0, &blocks_settled, 38000,
 	           32000);
+	/* ... and outside one plane, out of which the tree is out: near the
+	 * origin about 38,000 points, 35,800 without that proof */
+	each_phase("rib-adversary", rib_adversary, 0, &all_settled, 37000,
+	           12700);
 }
 
 /* A plate with four round holes and a slot over the background, seen at
