@@ -907,7 +907,7 @@ static int carved_hull(const vc_scene *s, const prune_ctx *pc,
 				flag[i] |= CARVE_HOLDS;
 			/* or outside a single plane, out of which the tree is out
 			 * (the cut-off part of a rib) */
-			if (need == CARVER_EYE && pc->carver[nd->left] & CARVER_OUT &&
+			if (pc->carver[nd->left] & CARVER_OUT &&
 			    outside_all(s, pc, pr, surf, v, nv)) {
 				if (flag[i] & CARVE_OUT_OUT)
 					return CARVED;
@@ -1636,7 +1636,7 @@ bool prune_certify_block_miss(const vc_scene *s, const prune_ctx *pc,
 	if (n > CARVE_MAX)
 		return false;
 	known_values(in, n, mask, val);
-	bool carve = pc->carvers & CARVER_MAY;
+	bool carve = pc->carvers & (CARVER_MAY | CARVER_OUT);
 	for (int32_t i = 0; i < n; i++) {
 		const node *nd = &in[i];
 		const prim *pr = &s->prims[nd->left];
