@@ -1694,6 +1694,26 @@ static int clipped_part(const surface *sf, int sign, double need,
 	return nq;
 }
 
+/* Whether q[0..nq) lie, by need, inside a convex carving part (flag as
+ * carving() left it: CARVE_IN_OUT). */
+static bool held_by_carver(const vc_scene *s, const prune_ctx *pc,
+                           const node *in, int32_t n, const int32_t *flag,
+                           const double (*q)[3], int nq)
+{
+	int8_t holds[CARVE_MAX];
+	for (int32_t k = 0; k < n; k++) {
+		const node *nd = &in[k];
+		holds[k] = nd->op == N_LEAF ?
+		           (pc->carver[nd->left] & CARVER_MAY) &&
+		           holds_hull(s, pc, &s->prims[nd->left], -1, q, nq) :
+		           nd->op == N_INTERSECTION && holds[nd->left] &&
+		           holds[nd->right];
+		if (holds[k] && flag[k] & CARVE_IN_OUT)
+			return true;
+	}
+	return false;
+}
+
 /* Whether the hull of p[0..np) (the eye first, then the rays' points
  * before their hits on surf) is out of the solid in[0..n): a carving part
  * of planes (a primitive, or an intersection of them; carving, the leaves
@@ -1732,27 +1752,30 @@ static bool carved_pyramid(const vc_scene *s, const prune_ctx *pc,
 		if (!flat[c] || !(flag[c] & CARVE_IN_OUT))
 			continue;
 		bool ok = true;
-		for (int32_t i = 0; i < n && ok; i++) {
-			const node *li = &in[i];
-			if (li->op != N_LEAF || !s->prims[li->left].positive ||
-			    val[i] != TRI_UNKNOWN)
+		for (int32_t l = first[c]; l <= c && ok; l++) {
+			if (in[l].op != N_LEAF)
 				continue;
-			const prim *pi = &s->prims[li->left];
-			double bx[8][3];
-			const double (*box)[3] = prune_box(s, pc, pi, &li->env, bx);
-			for (int32_t l = first[c]; l <= c && ok; l++) {
-				if (in[l].op != N_LEAF)
+			const prim *pl = &s->prims[in[l].left];
+			for (int32_t j = 0; j < pl->count && ok; j++) {
+				const surfref *r = &s->refs[pl->first + j];
+				double q[CLIP_OUT][3];
+				if (r->surf == surf)
 					continue;
-				const prim *pl = &s->prims[in[l].left];
-				for (int32_t j = 0; j < pl->count && ok; j++) {
-					const surfref *r = &s->refs[pl->first + j];
-					double q[CLIP_OUT][3];
-					if (r->surf == surf)
+				int nq = clipped_part(&s->surf[r->surf], r->sign, need, p, np, q);
+				const double (*cq)[3] = (const double (*)[3])q;
+				/* that part inside another carving part (the bore the
+				 * rays go on into past the window), or kept off */
+				if (nq == 0 || held_by_carver(s, pc, in, n, flag, cq, nq))
+					continue;
+				for (int32_t i = 0; i < n && ok; i++) {
+					const node *li = &in[i];
+					if (li->op != N_LEAF || !s->prims[li->left].positive ||
+					    val[i] != TRI_UNKNOWN)
 						continue;
-					int nq = clipped_part(&s->surf[r->surf], r->sign, need, p,
-					                      np, q);
-					const double (*cq)[3] = (const double (*)[3])q;
-					ok = nq == 0 || (box && box_apart(cq, nq, NULL, 0, box, need)) ||
+					const prim *pi = &s->prims[li->left];
+					double bx[8][3];
+					const double (*box)[3] = prune_box(s, pc, pi, &li->env, bx);
+					ok = (box && box_apart(cq, nq, NULL, 0, box, need)) ||
 					     plane_keeps_off(s, pc, pi, q[0], cq + 1, nq - 1, NULL,
 					                     0, need);
 				}

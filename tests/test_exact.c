@@ -321,6 +321,35 @@ static void rib_adversary(char *buf, size_t cap, int k, double off)
 	         0.8 + ph, 0.8 + ph, off, off, off);
 }
 
+/* dif_cilin's shell: a capsule minus a thinner capsule, a window holding
+ * the eye cut into it, so the far walls of the inner capsule's round ends
+ * are reached through the window and then the bore; in the hollow, a
+ * pole by one end and a speck, none of which a coarse point sees, at
+ * every phase k / 16 of the coarse stride; the whole moved by off. */
+static void capsule_adversary(char *buf, size_t cap, int k, double off)
+{
+	double ph = k / 16.0 * 0.4;
+	snprintf(buf, cap,
+	         "camera { eye %g %g %g  target %g %g %g  up 0 0 1  fov 32 }\n"
+	         "light { position %g %g %g }\n"
+	         "object difference {\n"
+	         "  union { difference {\n"
+	         "      union { cylinder { from -2 0 0  to 2 0 0  radius 1 }\n"
+	         "        sphere { center -2 0 0  radius 1 }\n"
+	         "        sphere { center 2 0 0  radius 1 } }\n"
+	         "      union { cylinder { from -2 0 0  to 2 0 0  radius 0.8 }\n"
+	         "        sphere { center -2 0 0  radius 0.8 }\n"
+	         "        sphere { center 2 0 0  radius 0.8 } } }\n"
+	         "    cylinder { from %g 0.3 -0.7  to %g 0.3 0.7  radius 0.01 }\n"
+	         "    sphere { center %g 0.2 -0.3  radius 0.02 } }\n"
+	         "  intersection { plane { normal 1 0 0  offset 1 }\n"
+	         "    plane { normal 0 -1 0  offset 0 }\n"
+	         "    plane { normal 0 0 -1  offset 0 } }\n"
+	         "  rotate 0 0 165  translate %g %g %g }\n",
+	         5.5 + off, -8 + off, 5.5 + off, off, off, off, 9 + off, -2 + off,
+	         9 + off, 2.1 + ph, 2.1 + ph, ph - 1.7, off, off, off);
+}
+
 static void carved_adversaries(void **state)
 {
 	(void)state;
@@ -332,6 +361,10 @@ static void carved_adversaries(void **state)
 	 * 41,500 points, 34,500 without that proof */
 	each_phase("cut-adversary", cut_adversary, 0, &blocks_settled, 38000,
 	           32000);
+	/* ... and through a window and then a bore: at 1e5 from the origin
+	 * 29,004 points, 28,854 without that proof */
+	each_phase("capsule-adversary", capsule_adversary, 0, &blocks_settled,
+	           28950, 12720);
 	/* ... and outside one plane, out of which the tree is out: near the
 	 * origin about 38,000 points, 35,800 without that proof */
 	each_phase("rib-adversary", rib_adversary, 0, &all_settled, 37000,
