@@ -115,6 +115,21 @@ static void paper_objects(void **state)
 	each_scene("scenes/paper", true);
 }
 
+/* The camera (up z, eye and target) and one light of a maker's scene,
+ * all moved by off, into buf; the count written. */
+static size_t scene_head(char *buf, size_t cap, const double eye[3],
+                         const double at[3], double fov,
+                         const double light[3], double off)
+{
+	int n = snprintf(buf, cap,
+	                 "camera { eye %g %g %g  target %g %g %g  up 0 0 1  fov %g }\n"
+	                 "light { position %g %g %g }\n",
+	                 eye[0] + off, eye[1] + off, eye[2] + off, at[0] + off,
+	                 at[1] + off, at[2] + off, fov, light[0] + off,
+	                 light[1] + off, light[2] + off);
+	return n > 0 && (size_t)n < cap ? (size_t)n : cap - 1;
+}
+
 /* A wall, a plate with holes (far walls seen through their openings:
  * second roots), a rounded bar (tangent cylinders), two boxes of two
  * colours whose front faces merge into one surface, and, in front of the
@@ -125,9 +140,10 @@ static void paper_objects(void **state)
 static void adversary(char *buf, size_t cap, int k, double off)
 {
 	double ph = k / 16.0 * 0.4;
-	snprintf(buf, cap,
-	         "camera { eye %g %g %g  target %g %g %g  up 0 0 1  fov 40 }\n"
-	         "light { position %g %g %g }\n"
+	static const double eye[3] = { 0, -12, 5 }, at[3] = { 0, 0, -1 },
+	                    light[3] = { 8, -10, 10 };
+	size_t n = scene_head(buf, cap, eye, at, 40, light, off);
+	snprintf(buf + n, cap - n,
 	         "object box { min -6 3 -4  max 6 3.5 4  translate %g %g %g }\n"
 	         "object difference { box { min -3 -1 -3.2  max -0.5 1 -2.6 }\n"
 	         "  cylinder { from -2.3 0 -4  to -2.3 0 0  radius 0.31 }\n"
@@ -147,12 +163,9 @@ static void adversary(char *buf, size_t cap, int k, double off)
 	         "  translate %g %g %g } { color 0.9 0.2 0.1 }\n"
 	         "object box { min -3.5 -0.3 1.2  max -1.5 0.3 2.2"
 	         "  translate %g %g %g } { color 0.1 0.8 0.2 }\n",
-	         off, -12 + off, 5 + off, off, off, -1 + off, off + 8, off - 10,
-	         off + 10,
-	         off, off, off, off, off, off, off, off, off,
-	         -2.9 + ph, 0.1 + ph, 2.3 + ph, -4.1 + ph, -4.1 + ph, 3.3 + ph,
-	         3.3 + ph, 4.2 + ph, 4.22 + ph, off, off, off, off, off, off, off,
-	         off, off);
+	         off, off, off, off, off, off, off, off, off, -2.9 + ph, 0.1 + ph,
+	         2.3 + ph, -4.1 + ph, -4.1 + ph, 3.3 + ph, 3.3 + ph, 4.2 + ph,
+	         4.22 + ph, off, off, off, off, off, off, off, off, off);
 }
 
 /* Renders each of 16 phases of a scene maker at three offsets from the
@@ -248,9 +261,10 @@ static void shadow_adversaries(void **state)
 static void carved_adversary(char *buf, size_t cap, int k, double off)
 {
 	double ph = k / 16.0 * 0.4;
-	snprintf(buf, cap,
-	         "camera { eye %g %g %g  target %g %g %g  up 0 0 1  fov 40 }\n"
-	         "light { position %g %g %g }\n"
+	static const double eye[3] = { 0, -12, 5 }, at[3] = { 0, 0, -1 },
+	                    light[3] = { 8, -10, 10 };
+	size_t n = scene_head(buf, cap, eye, at, 40, light, off);
+	snprintf(buf + n, cap - n,
 	         "object box { min -6 3 -4  max 6 3.5 4  translate %g %g %g }\n"
 	         "object difference {\n"
 	         "  union {\n"
@@ -264,9 +278,8 @@ static void carved_adversary(char *buf, size_t cap, int k, double off)
 	         "    plane { normal 0 0 -1  offset 0 }\n"
 	         "    sphere { center 0 -6 4  radius 30 } }\n"
 	         "  translate %g %g %g }\n",
-	         off, -12 + off, 5 + off, off, off, -1 + off, off + 8, off - 10,
-	         off + 10, off, off, off, ph - 1.3, ph - 1.3, ph - 0.5, ph - 0.5,
-	         ph - 1, off, off, off);
+	         off, off, off, ph - 1.3, ph - 1.3, ph - 0.5, ph - 0.5, ph - 1, off,
+	         off, off);
 }
 
 /* A tube standing on a wall, its near quarter cut away by a box the eye
@@ -278,9 +291,10 @@ static void carved_adversary(char *buf, size_t cap, int k, double off)
 static void cut_adversary(char *buf, size_t cap, int k, double off)
 {
 	double ph = k / 16.0 * 0.4;
-	snprintf(buf, cap,
-	         "camera { eye %g %g %g  target %g %g %g  up 0 0 1  fov 35 }\n"
-	         "light { position %g %g %g }\n"
+	static const double eye[3] = { 6, -9, 5 }, at[3] = { 0, 0, 0 },
+	                    light[3] = { 4, -8, 9 };
+	size_t n = scene_head(buf, cap, eye, at, 35, light, off);
+	snprintf(buf + n, cap - n,
 	         "object box { min -4 3 -3  max 4 3.5 4  translate %g %g %g }\n"
 	         "object difference {\n"
 	         "  union { difference { cylinder { from 0 0 -2  to 0 0 2.5  radius 1.6 }\n"
@@ -290,9 +304,8 @@ static void cut_adversary(char *buf, size_t cap, int k, double off)
 	         "    sphere { center %g -0.7 0  radius 0.02 } }\n"
 	         "  box { min -2 -2 -1  max 2 0 3 }\n"
 	         "  translate %g %g %g }\n",
-	         6 + off, -9 + off, 5 + off, off, off, off, 4 + off, -8 + off,
-	         9 + off, off, off, off, ph - 0.8, ph - 0.8, ph - 0.6, ph - 0.6,
-	         ph - 0.3, off, off, off);
+	         off, off, off, ph - 0.8, ph - 0.8, ph - 0.6, ph - 0.6, ph - 0.3,
+	         off, off, off);
 }
 
 /* Ribs on a plate as ansi's: a box cut by one slanted plane, whose face
@@ -303,9 +316,10 @@ static void cut_adversary(char *buf, size_t cap, int k, double off)
 static void rib_adversary(char *buf, size_t cap, int k, double off)
 {
 	double ph = k / 16.0 * 0.4;
-	snprintf(buf, cap,
-	         "camera { eye %g %g %g  target %g %g %g  up 0 0 1  fov 35 }\n"
-	         "light { position %g %g %g }\n"
+	static const double eye[3] = { 5, -7, 5 }, at[3] = { 0, 0, 0.8 },
+	                    light[3] = { 6, -5, 9 };
+	size_t n = scene_head(buf, cap, eye, at, 35, light, off);
+	snprintf(buf + n, cap - n,
 	         "object union {\n"
 	         "  box { min -3 -2 -0.3  max 3 2 0 }\n"
 	         "  intersection { box { min -2.5 -0.2 0  max 2.5 0.2 2.5 }\n"
@@ -316,9 +330,8 @@ static void rib_adversary(char *buf, size_t cap, int k, double off)
 	         "  sphere { center %g 0 %g  radius 0.02 }\n"
 	         "  cylinder { from -2 -0.25 %g  to 2 -0.25 %g  radius 0.008 }\n"
 	         "  translate %g %g %g }\n",
-	         5 + off, -7 + off, 5 + off, off, off, 0.8 + off, 6 + off,
-	         -5 + off, 9 + off, ph + 0.4, ph + 0.4, ph - 0.5, 1.55 - 0.3 * ph,
-	         0.8 + ph, 0.8 + ph, off, off, off);
+	         ph + 0.4, ph + 0.4, ph - 0.5, 1.55 - 0.3 * ph, 0.8 + ph, 0.8 + ph,
+	         off, off, off);
 }
 
 /* dif_cilin's shell: a capsule minus a thinner capsule, a window holding
@@ -329,9 +342,10 @@ static void rib_adversary(char *buf, size_t cap, int k, double off)
 static void capsule_adversary(char *buf, size_t cap, int k, double off)
 {
 	double ph = k / 16.0 * 0.4;
-	snprintf(buf, cap,
-	         "camera { eye %g %g %g  target %g %g %g  up 0 0 1  fov 32 }\n"
-	         "light { position %g %g %g }\n"
+	static const double eye[3] = { 5.5, -8, 5.5 }, at[3] = { 0, 0, 0 },
+	                    light[3] = { 9, -2, 9 };
+	size_t n = scene_head(buf, cap, eye, at, 32, light, off);
+	snprintf(buf + n, cap - n,
 	         "object difference {\n"
 	         "  union { difference {\n"
 	         "      union { cylinder { from -2 0 0  to 2 0 0  radius 1 }\n"
@@ -346,8 +360,7 @@ static void capsule_adversary(char *buf, size_t cap, int k, double off)
 	         "    plane { normal 0 -1 0  offset 0 }\n"
 	         "    plane { normal 0 0 -1  offset 0 } }\n"
 	         "  rotate 0 0 165  translate %g %g %g }\n",
-	         5.5 + off, -8 + off, 5.5 + off, off, off, off, 9 + off, -2 + off,
-	         9 + off, 2.1 + ph, 2.1 + ph, ph - 1.7, off, off, off);
+	         2.1 + ph, 2.1 + ph, ph - 1.7, off, off, off);
 }
 
 static void carved_adversaries(void **state)
@@ -381,9 +394,10 @@ static void carved_adversaries(void **state)
 static void hole_adversary(char *buf, size_t cap, int k, double off)
 {
 	double ph = k / 16.0 * 0.3;
-	snprintf(buf, cap,
-	         "camera { eye %g %g %g  target %g %g %g  up 0 0 1  fov 40 }\n"
-	         "light { position %g %g %g }\n"
+	static const double eye[3] = { 0, -8, 7 }, at[3] = { 0, 0, 0 },
+	                    light[3] = { 6, -6, 9 };
+	size_t n = scene_head(buf, cap, eye, at, 40, light, off);
+	snprintf(buf + n, cap - n,
 	         "object difference {\n"
 	         "  union { box { min -5 -2 0  max 5 2 0.2 }\n"
 	         "    cylinder { from -4 %g 0.1  to -2 %g 0.1  radius 0.01 }\n"
@@ -398,7 +412,6 @@ static void hole_adversary(char *buf, size_t cap, int k, double off)
 	         "object union { cylinder { from 3 -3.3 -0.6  to 3 -3.3 -0.4  radius 0.6 }\n"
 	         "  cylinder { from 2 %g -0.5  to 4 %g -0.5  radius 0.01 }\n"
 	         "  translate %g %g %g }\n",
-	         off, -8 + off, 7 + off, off, off, off, off + 6, off - 6, off + 9,
 	         ph - 0.2, ph - 0.2, ph - 0.5, ph - 0.5, 2.3 + ph, ph - 0.6,
 	         ph - 0.59, off, off, off, -3.92 - ph / 3, -3.92 - ph / 3, off, off,
 	         off);
