@@ -437,10 +437,29 @@ static int own_root(int nr, const double t[2])
 	return nr == 2 && fabs(t[1]) < fabs(t[0]) ? 1 : 0;
 }
 
-/* A segment's first boundary point by spans, on the scene's whole tree,
- * strictly between tend and tmax - tend and not p's own root of from; -1
- * when the spans cannot tell (the caller asks the inclusion tests).  Its
- * surface tests go to *tests. */
+/* A segment's window for spans, strictly between tend and tmax - tend and
+ * but p's own root of from, into b; it counts one inclusion test and one
+ * surface test (into *tests, which tally then carries). */
+static void segment_window(const vc_scene *s, csg_scratch *w,
+                           const double p[3], const double d[3], double tend,
+                           double tmax, int32_t from, uint64_t *tests,
+                           csg_bounds *b, span_tally *tally)
+{
+	double t[2];
+	int nr = quad_roots(&s->surf[from], p, d, t);
+	b->skip_t = nr > 0 ? t[own_root(nr, t)] : 0;
+	b->skip_surf = nr > 0 ? from : -1;
+	b->tmin = tend;
+	b->tmax = tmax - tend;
+	tally->envelope_tests = &w->count.envelope_tests;
+	tally->surface_tests = tests;
+	(*tests)++;
+	w->count.inclusion_tests++;
+}
+
+/* A segment's first boundary point by spans on tree nodes[..root], in
+ * segment_window's window; -1 when the spans cannot tell (the caller asks
+ * the inclusion tests).  Its surface tests go to *tests. */
 static int segment_span(const vc_scene *s, csg_scratch *w, const node *nodes,
                         int32_t root, const double p[3], const double d[3],
                         double tend, double tmax, int32_t from,
@@ -448,16 +467,12 @@ static int segment_span(const vc_scene *s, csg_scratch *w, const node *nodes,
 {
 	if (!w->span.iv)
 		return -1;
-	double t[2], skip_t = 0;
-	int nr = quad_roots(&s->surf[from], p, d, t);
-	if (nr > 0)
-		skip_t = t[own_root(nr, t)];
-	span_tally tally = { &w->count.envelope_tests, tests };
-	(*tests)++;
-	w->count.inclusion_tests++;
-	return span_first_hit(s, &w->span, &tally, nodes, root, p, d,
-	                      tend, tmax - tend, nr > 0 ? from : -1, skip_t,
-	                      &hit->t, &hit->surf, &hit->side);
+	csg_bounds b;
+	span_tally tally;
+	segment_window(s, w, p, d, tend, tmax, from, tests, &b, &tally);
+	return span_first_hit(s, &w->span, &tally, nodes, root, p, d, b.tmin,
+	                      b.tmax, b.skip_surf, b.skip_t, &hit->t, &hit->surf,
+	                      &hit->side);
 }
 
 bool csg_segment_bounds_in(const vc_scene *s, csg_scratch *w,
@@ -467,15 +482,9 @@ bool csg_segment_bounds_in(const vc_scene *s, csg_scratch *w,
 {
 	if (!w->span.iv)
 		return false;
-	double tend = segment_tend(s, p, tmax), t[2];
-	int nr = quad_roots(&s->surf[from], p, d, t);
-	b->skip_t = nr > 0 ? t[own_root(nr, t)] : 0;
-	b->skip_surf = nr > 0 ? from : -1;
-	b->tmin = tend;
-	b->tmax = tmax - tend;
-	span_tally tally = { &w->count.envelope_tests, tests };
-	(*tests)++;
-	w->count.inclusion_tests++;
+	span_tally tally;
+	segment_window(s, w, p, d, segment_tend(s, p, tmax), tmax, from, tests, b,
+	               &tally);
 	b->n = span_list(s, &w->span, &tally, nodes, root, p, d, b->tmin, b->tmax,
 	                 &b->iv);
 	return b->n >= 0;

@@ -356,6 +356,15 @@ static void known_values(const node *in, int32_t n, const int32_t *leaf_out,
 		         leaf_out[i] ? TRI_OUT : TRI_UNKNOWN);
 }
 
+/* Whether half-space r is convex: a plane, or the inside of a sphere or
+ * cylinder (whose vertices then decide a hull). */
+static bool convex_ref(const vc_scene *s, const surfref *r)
+{
+	int k = s->surf[r->surf].kind;
+	return k == SURF_PLANE ||
+	       (r->sign > 0 && (k == SURF_SPHERE || k == SURF_CYLINDER));
+}
+
 /* pc->carver for pr, from pc->feye: CARVER_MAY when it is outside the
  * covering primitives and its half-spaces convex (planes, the insides of
  * spheres and cylinders), and CARVER_EYE too when it holds the eye inside
@@ -374,9 +383,7 @@ static uint8_t carver_bits(const vc_scene *s, const prune_ctx *pc,
 	uint8_t bits = out | CARVER_MAY | CARVER_EYE;
 	for (int32_t j = 0; j < pr->count; j++) {
 		const surfref *r = &s->refs[pr->first + j];
-		int k = s->surf[r->surf].kind;
-		if (k != SURF_PLANE &&
-		    (r->sign < 0 || (k != SURF_SPHERE && k != SURF_CYLINDER)))
+		if (!convex_ref(s, r))
 			return out;
 		if (!(r->sign * pc->feye[r->surf] < -CERT_TOL * s->tol * pc->gain[r->surf]))
 			bits = out | CARVER_MAY;
@@ -888,23 +895,23 @@ static bool outside_all(const vc_scene *s, const prune_ctx *pc,
  * the covering ones, or an intersection of such, whose inside the tree
  * leaves out (carving, the leaves as val says).  Convex: its vertices
  * decide it.  CARVED_NONE when no such part holds the hull, CARVED_NOT
- * when one does but does not carve.  flag holds n. */
+ * when one does but does not carve.  flag is carving()'s; n at most
+ * CARVE_MAX. */
 enum { CARVED_NONE, CARVED, CARVED_NOT };
 
 static int carved_hull(const vc_scene *s, const prune_ctx *pc,
-                       const node *in, int32_t n, int32_t *flag,
-                       const int8_t *val, int32_t surf, const double (*v)[3],
-                       int nv, uint8_t need)
+                       const node *in, int32_t n, const int32_t *flag,
+                       int32_t surf, const double (*v)[3], int nv, uint8_t bits)
 {
-	carving(in, n, false, val, flag);
+	int8_t holds[CARVE_MAX];
 	bool held = false;
 	for (int32_t i = 0; i < n; i++) {
 		const node *nd = &in[i];
+		holds[i] = 0;
 		if (nd->op == N_LEAF) {
 			const prim *pr = &s->prims[nd->left];
-			if ((pc->carver[nd->left] & need) == need &&
-			    holds_hull(s, pc, pr, surf, v, nv))
-				flag[i] |= CARVE_HOLDS;
+			holds[i] = (pc->carver[nd->left] & bits) == bits &&
+			           holds_hull(s, pc, pr, surf, v, nv);
 			/* or outside a single plane, out of which the tree is out
 			 * (the cut-off part of a rib) */
 			if (pc->carver[nd->left] & CARVER_OUT &&
@@ -913,13 +920,11 @@ static int carved_hull(const vc_scene *s, const prune_ctx *pc,
 					return CARVED;
 				held = true;
 			}
-		} else if (nd->op == N_INTERSECTION && flag[nd->left] & CARVE_HOLDS &&
-		           flag[nd->right] & CARVE_HOLDS) {
-			flag[i] |= CARVE_HOLDS;
+		} else if (nd->op == N_INTERSECTION) {
+			holds[i] = holds[nd->left] && holds[nd->right];
 		}
-		held |= (flag[i] & CARVE_HOLDS) != 0;
-		if ((flag[i] & (CARVE_IN_OUT | CARVE_HOLDS)) ==
-		    (CARVE_IN_OUT | CARVE_HOLDS))
+		held |= holds[i];
+		if (holds[i] && flag[i] & CARVE_IN_OUT)
 			return CARVED;
 	}
 	return held ? CARVED_NOT : CARVED_NONE;
@@ -944,9 +949,11 @@ bool prune_certify(const vc_scene *s, const prune_ctx *pc, csg_scratch *w,
 	 * missed on the way (where a sweep of the tree along the ray would be
 	 * needed, the exact trace costs less), or the way lies in a carving
 	 * part */
-	bool clear = true, carve = pc->carvers & (CARVER_EYE | CARVER_OUT) && n <= CARVE_MAX, all = false;
-again:
-	for (int32_t i = 0; i < n && (clear || all); i++) {
+	bool clear = true, carve = pc->carvers & (CARVER_EYE | CARVER_OUT) &&
+	                           n <= CARVE_MAX;
+	const double (*cq)[3] = (const double (*)[3])q;
+	int32_t flag[CARVE_MAX];
+	for (int32_t i = 0; i < n; i++) {
 		const node *nd = &in[i];
 		mask[i] = 0;
 		if (nd->op != N_LEAF || !s->prims[nd->left].positive)
@@ -959,26 +966,26 @@ again:
 		}
 		mask[i] = entered ||
 		          segment_misses(s, pc, pr, &nd->env, o, true, d, t, need);
-		clear = clear && mask[i];
-	}
-	if (!clear) {
-		/* the way in a carving part: first with every other leaf
-		 * unknown, then with those kept off it out */
-		const double (*cq)[3] = (const double (*)[3])q;
-		int8_t val[CARVE_MAX];
+		if (mask[i] || !clear)
+			continue;
+		/* else the way in a carving part: first with every other leaf
+		 * unknown; failing that, the other leaves go on to be asked */
+		clear = false;
 		if (!carve)
 			return false;
-		if (!all) {
-			int c = carved_hull(s, pc, in, n, mask, NULL, surf, cq, 1, CARVER_EYE);
-			if (c == CARVED)
-				goto proved;
-			if (c == CARVED_NONE)
-				return false;
-			all = true;
-			goto again;
-		}
+		carving(in, n, false, NULL, flag);
+		int c = carved_hull(s, pc, in, n, flag, surf, cq, 1, CARVER_EYE);
+		if (c == CARVED)
+			goto proved;
+		if (c == CARVED_NONE)
+			return false;
+	}
+	if (!clear) {
+		/* ... then with those kept off it out */
+		int8_t val[CARVE_MAX];
 		known_values(in, n, mask, val);
-		if (carved_hull(s, pc, in, n, mask, val, surf, cq, 1, CARVER_EYE) != CARVED)
+		carving(in, n, false, val, flag);
+		if (carved_hull(s, pc, in, n, flag, surf, cq, 1, CARVER_EYE) != CARVED)
 			return false;
 	}
 proved:
@@ -1433,7 +1440,7 @@ static int32_t block_owner(const vc_scene *s, const node *in, int32_t n,
 static int32_t inside_leaf(const vc_scene *s, const prune_ctx *pc,
                            const node *in, int32_t n, int32_t surf,
                            const double (*v0)[3], int n0,
-                           const double (*v1)[3], int n1, double need)
+                           const double (*v1)[3], int n1)
 {
 	int32_t leaf = -1;
 	for (int32_t i = 0; i < n; i++) {
@@ -1446,18 +1453,13 @@ static int32_t inside_leaf(const vc_scene *s, const prune_ctx *pc,
 	if (leaf < 0)
 		return -1;
 	const prim *pr = &s->prims[in[leaf].left];
-	for (int32_t j = 0; j < pr->count; j++) {
-		const surfref *r = &s->refs[pr->first + j];
-		const surface *sf = &s->surf[r->surf];
-		if (r->surf == surf)
-			continue;
-		if (sf->kind == SURF_CONE || (sf->kind != SURF_PLANE && r->sign < 0))
+	for (int32_t j = 0; j < pr->count; j++)
+		if (s->refs[pr->first + j].surf != surf &&
+		    !convex_ref(s, &s->refs[pr->first + j]))
 			return -1;
-		double lim = -need * pc->gain[r->surf];
-		for (int k = 0; k < n0 + n1; k++)
-			if (!(r->sign * quad_eval(sf, k < n0 ? v0[k] : v1[k - n0]) < lim))
-				return -1;
-	}
+	if (!holds_hull(s, pc, pr, surf, v0, n0) ||
+	    !holds_hull(s, pc, pr, surf, v1, n1))
+		return -1;
 	return leaf;
 }
 
@@ -1633,20 +1635,25 @@ bool prune_certify_block_miss(const vc_scene *s, const prune_ctx *pc,
 	 * (its slab), inside a carving part, the others out (background
 	 * through a hole), or kept off past one of its caps */
 	int8_t val[CARVE_MAX];
+	int32_t flag[CARVE_MAX];
 	if (n > CARVE_MAX)
 		return false;
 	known_values(in, n, mask, val);
-	bool carve = pc->carvers & (CARVER_MAY | CARVER_OUT);
+	bool carve = pc->carvers & (CARVER_MAY | CARVER_OUT), flagged = false;
 	for (int32_t i = 0; i < n; i++) {
 		const node *nd = &in[i];
 		const prim *pr = &s->prims[nd->left];
 		double v[8][3], box[8][3];
 		if (nd->op != N_LEAF || !pr->positive || val[i] == TRI_OUT)
 			continue;
-		if (carve && slab_of(s, pc, pr, o, cd, need, v) &&
-		    carved_hull(s, pc, in, n, mask, val, -1, (const double (*)[3])v,
-		                8, CARVER_MAY) == CARVED)
-			continue;
+		if (carve && slab_of(s, pc, pr, o, cd, need, v)) {
+			if (!flagged)
+				carving(in, n, false, val, flag);
+			flagged = true;
+			if (carved_hull(s, pc, in, n, flag, -1, (const double (*)[3])v, 8,
+			                CARVER_MAY) == CARVED)
+				continue;
+		}
 		/* or kept off past a cap: beside a disc's rim */
 		if (!cap_keeps_off(s, pc, pr, o, cd,
 		                   prune_box(s, pc, pr, &nd->env, box), need))
@@ -1721,9 +1728,9 @@ static bool held_by_carver(const vc_scene *s, const prune_ctx *pc,
  * off, by its box or a plane of it, the hull's part outside each of the
  * part's planes but surf (on whose inside the eye lies, the hits on it).
  * Then whatever of those leaves the hull holds lies inside the part.
- * flag holds n. */
+ * flag is carving()'s with val. */
 static bool carved_pyramid(const vc_scene *s, const prune_ctx *pc,
-                           const node *in, int32_t n, int32_t *flag,
+                           const node *in, int32_t n, const int32_t *flag,
                            const int8_t *val, int32_t surf,
                            const double (*p)[3], int np, double need)
 {
@@ -1731,7 +1738,6 @@ static bool carved_pyramid(const vc_scene *s, const prune_ctx *pc,
 		return false;
 	int32_t first[CARVE_MAX];
 	int8_t flat[CARVE_MAX];
-	carving(in, n, false, val, flag);
 	for (int32_t c = 0; c < n; c++) {
 		const node *nd = &in[c];
 		if (nd->op == N_LEAF) {
@@ -1827,7 +1833,7 @@ bool prune_certify_block_hits(const vc_scene *s, const prune_ctx *pc,
 		pv = (const double (*)[3])v0;
 		if (!n0)
 			return false;
-		int32_t leaf = inside_leaf(s, pc, in, n, surf, pv, n0, cv, nv, need);
+		int32_t leaf = inside_leaf(s, pc, in, n, surf, pv, n0, cv, nv);
 		if (leaf < 0)
 			return false;
 		if (!out_with(in, n, leaf, mask, NULL)) {
@@ -1856,12 +1862,15 @@ bool prune_certify_block_hits(const vc_scene *s, const prune_ctx *pc,
 	py.far = fp;
 	/* missed: the pyramid inside a carving part; else a leaf the pyramid
 	 * keeps off, or entered at the hit */
-	int carve = pc->carvers & (CARVER_EYE | CARVER_OUT) && n <= CARVE_MAX ?
-	            carved_hull(s, pc, in, n, mask, NULL, root ? -1 : surf, pv, pn,
-	                          CARVER_EYE) :
-	            CARVED_NONE;
-	if (carve == CARVED)
-		goto proved;
+	int32_t flag[CARVE_MAX];
+	int carve = CARVED_NONE;
+	if (pc->carvers & (CARVER_EYE | CARVER_OUT) && n <= CARVE_MAX) {
+		carving(in, n, false, NULL, flag);
+		carve = carved_hull(s, pc, in, n, flag, root ? -1 : surf, pv, pn,
+		                    CARVER_EYE);
+		if (carve == CARVED)
+			goto proved;
+	}
 	for (int32_t i = 0; i < n; i++) {
 		const node *nd = &in[i];
 		if (nd->op != N_LEAF)
@@ -1883,18 +1892,19 @@ bool prune_certify_block_hits(const vc_scene *s, const prune_ctx *pc,
 		/* else the pyramid inside a carving part, the leaves kept off it
 		 * out; or what it holds of the others inside one */
 		int8_t val[CARVE_MAX];
-		if (!(pc->carvers & CARVER_MAY) || n > CARVE_MAX)
+		if (!pc->carvers || n > CARVE_MAX)
 			return false;
 		known_values(in, n, mask, val);
+		carving(in, n, false, val, flag);
 		if (carve != CARVED_NOT ||
-		    carved_hull(s, pc, in, n, mask, val, root ? -1 : surf, pv, pn,
+		    carved_hull(s, pc, in, n, flag, root ? -1 : surf, pv, pn,
 		                CARVER_EYE) != CARVED) {
 			double h[CLIP_IN][3];
 			if (pn + 1 > CLIP_IN)
 				return false;
 			v3_copy(h[0], o);
 			memcpy(h[1], pv, sizeof(double) * 3 * (size_t)pn);
-			if (!carved_pyramid(s, pc, in, n, mask, val, root ? -1 : surf,
+			if (!carved_pyramid(s, pc, in, n, flag, val, root ? -1 : surf,
 			                    (const double (*)[3])h, pn + 1, need))
 				return false;
 		}
