@@ -95,8 +95,8 @@ vc_status vc_scene_parse_openscad(vc_scene *scene, const char *text,
 vc_status vc_scene_parse_openscad_file(vc_scene *scene, FILE *file,
                                        const char *name);
 
-/* How the OpenSCAD reader treats circles, cylinders and spheres: as
- * OpenSCAD's polygons when $fn, $fa and $fs give them at most
+/* How the OpenSCAD reader treats circles, cylinders, spheres and
+ * revolutions: as OpenSCAD's polygons when $fn, $fa and $fs give them at most
  * VC_FACETS_POLYGON sides (a hexagon means a hexagon) and as the true
  * quadric otherwise (AUTO); always as the true quadric (EXACT); always as
  * OpenSCAD's polygons (OPENSCAD). */

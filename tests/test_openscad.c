@@ -887,7 +887,8 @@ static void test_errors(void **state)
 		{ "linear_extrude(height = 1) cube(1);", VC_ERR_SYNTAX, 1, 28,
 		  "cube: a 3D object inside linear_extrude" },
 		{ "rotate_extrude() square(2, center = true);", VC_ERR_RANGE, 1, 18,
-		  "rotate_extrude: the profile must not cross the axis (every x >= 0)" },
+		  "rotate_extrude: the profile must not cross the axis (every x >= 0, "
+		  "or every x <= 0)" },
 		{ "linear_extrude(height = 0) square(1);", VC_ERR_RANGE, 1, 1,
 		  "linear_extrude: height must be > 0" },
 		{ "linear_extrude(height = 1) polygon(points = [[0, 0], [1]]);",
@@ -1330,6 +1331,135 @@ static vc_scene *osc_warned(const char *text, int skip, warnings *w)
 	if (st != VC_OK)
 		fail_msg("%s: %s", text, vc_scene_error(s)->message);
 	return s;
+}
+
+/* The prism over z0..z1 of the regular n-gon whose sides face azimuths
+ * a0 + 360 j / n at distance d from the axis. */
+static vc_solid ngon_prism(vc_scene *s, int n, double a0, double d, double z0,
+                           double z1)
+{
+	vc_solid k[16];
+	for (int j = 0; j < n; j++) {
+		const double a = (a0 + 360.0 * j / n) * PI / 180;
+		const double nn[3] = { cos(a), sin(a), 0 };
+		assert_int_equal(vc_halfspace(s, nn, d, &k[j]), VC_OK);
+	}
+	k[n] = box(s, -2 * d, -2 * d, z0, 2 * d, 2 * d, z1);
+	return meet(s, k, (size_t)n + 1);
+}
+
+/* The counts of quadrics of a model under a facets rule. */
+static int64_t quadrics(const char *text, vc_facets facets)
+{
+	load_facets = facets;
+	vc_scene *m = osc(text);
+	load_facets = VC_FACETS_EXACT;
+	vc_info in;
+	info_of(m, &in);
+	vc_scene_destroy(m);
+	return in.cylinders + in.cones + in.spheres;
+}
+
+/* revolve_facets.scad: OpenSCAD revolves in fragments, its vertices at
+ * 180 - 360 j / n for a whole turn (it begins on -x) and j angle / n
+ * for a part of one: the ring of 5 is the pentagonal prism minus the
+ * smaller one, sides facing 72 j at cos 36 of the radii 3 and 2; the
+ * quarter of a profile at x <= 0 is the octagonal ring (sides facing
+ * 22.5 + 45 j) where x <= 0 and y <= 0.  The facets rule counts the
+ * revolution's fragments as a circle's of the profile's largest |x|. */
+static void test_revolve_facets(void **state)
+{
+	(void)state;
+	vc_scene *m = load_auto("revolve_facets.csg"), *t = vc_scene_new();
+	assert_non_null(t);
+	const double c36 = cos(36 * PI / 180), c22 = cos(22.5 * PI / 180);
+	vc_solid ring5 = op2(t, VC_DIFFERENCE, ngon_prism(t, 5, 0, 3 * c36, 0, 2),
+	                     ngon_prism(t, 5, 0, 2 * c36, -1, 3));
+	assert_int_equal(vc_object(t, ring5, VC_NO_MATERIAL), VC_OK);
+	vc_solid q[3];
+	q[0] = op2(t, VC_DIFFERENCE, ngon_prism(t, 8, 22.5, 3 * c22, 0, 1),
+	           ngon_prism(t, 8, 22.5, 2 * c22, -1, 2));
+	const double px[3] = { 1, 0, 0 }, py[3] = { 0, 1, 0 };
+	assert_int_equal(vc_halfspace(t, px, 0, &q[1]), VC_OK);
+	assert_int_equal(vc_halfspace(t, py, 0, &q[2]), VC_OK);
+	assert_int_equal(vc_object(t, moved(t, meet(t, q, 3), 0, 10, 0),
+	                           VC_NO_MATERIAL), VC_OK);
+	vc_info in;
+	info_of(m, &in);
+	assert_int_equal(in.cylinders + in.cones, 0);
+	compare_built(m, t, 0, "revolve_facets");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
+
+	/* the rule, on the count of the whole profile, not of each piece;
+	 * a part of a turn counted as the whole circle */
+	static const struct { const char *text; vc_facets f; int64_t quadrics; } th[] = {
+		/* 2 pi 3 / $fs 2 -> 10 fragments: planes */
+		{ "rotate_extrude($fn = 0, $fa = 12, $fs = 2) "
+		  "multmatrix([[1, 0, 0, 2], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]) "
+		  "square(size = [1, 1]);", VC_FACETS_AUTO, 0 },
+		/* the same piece with another reaching x = 5: 16 fragments,
+		 * so both pieces round */
+		{ "rotate_extrude($fn = 0, $fa = 12, $fs = 2) { "
+		  "multmatrix([[1, 0, 0, 2], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]) "
+		  "square(size = [1, 1]); "
+		  "multmatrix([[1, 0, 0, 4], [0, 1, 0, 3], [0, 0, 1, 0], [0, 0, 0, 1]]) "
+		  "square(size = [1, 1]); }", VC_FACETS_AUTO, 4 },
+		{ "rotate_extrude($fn = 12) polygon(points = [[1, 0], [2, 0], [2, 1]]);",
+		  VC_FACETS_AUTO, 0 },
+		{ "rotate_extrude($fn = 13) polygon(points = [[1, 0], [2, 0], [2, 1]]);",
+		  VC_FACETS_AUTO, 2 },
+		{ "rotate_extrude($fn = 6) polygon(points = [[1, 0], [2, 0], [2, 1]]);",
+		  VC_FACETS_EXACT, 2 },
+		{ "rotate_extrude($fn = 100) polygon(points = [[1, 0], [2, 0], [2, 1]]);",
+		  VC_FACETS_OPENSCAD, 0 },
+		{ "rotate_extrude(angle = 30, $fn = 13) square(1);", VC_FACETS_AUTO, 1 },
+		{ "rotate_extrude(angle = 30, $fn = 12) square(1);", VC_FACETS_AUTO, 0 },
+	};
+	for (size_t i = 0; i < sizeof th / sizeof th[0]; i++) {
+		const int64_t got = quadrics(th[i].text, th[i].f);
+		if (got != th[i].quadrics)
+			fail_msg("%s: %lld quadrics", th[i].text, (long long)got);
+	}
+
+	/* the true revolution of a profile at x <= 0 is that of the mirrored
+	 * one, whole or from -x on */
+	static const char *const mirrored[][2] = {
+		{ "rotate_extrude() polygon(points = [[-4, 0], [-2, 0], [-2, 1], [-3, 3]]);",
+		  "rotate_extrude() polygon(points = [[4, 0], [3, 3], [2, 1], [2, 0]]);" },
+		{ "rotate_extrude(angle = 60) polygon(points = [[-4, 0], [-2, 0], [-2, 1]]);",
+		  "multmatrix([[-1, 0, 0, 0], [0, -1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]) "
+		  "rotate_extrude(angle = 60) polygon(points = [[4, 0], [2, 1], [2, 0]]);" },
+	};
+	for (size_t i = 0; i < sizeof mirrored / sizeof mirrored[0]; i++) {
+		m = osc(mirrored[i][0]);
+		t = osc(mirrored[i][1]);
+		compare_rays_ids(m, t, 1e-9, 0, 0, mirrored[i][0]);
+		vc_scene_destroy(m);
+		vc_scene_destroy(t);
+	}
+	osc_err("rotate_extrude() polygon(points = [[-1, 0], [2, 0], [2, 1]]);",
+	        VC_ERR_RANGE, 1, 18, "rotate_extrude: the profile must not cross "
+	        "the axis (every x >= 0, or every x <= 0)");
+
+	/* more fragments than vecino builds: refused by name */
+	warnings w;
+	vc_openscad_options oo;
+	vc_openscad_options_default(&oo);
+	oo.facets = VC_FACETS_OPENSCAD;
+	oo.skip_unsupported = 1;
+	oo.warn = collect;
+	oo.warn_ctx = &w;
+	memset(&w, 0, sizeof w);
+	static const char big[] = "rotate_extrude($fn = 5000) square(1); cube(1);";
+	m = vc_scene_new();
+	assert_non_null(m);
+	assert_int_equal(vc_scene_parse_openscad_v2(m, big, strlen(big), "w.csg", &oo),
+	                 VC_OK);
+	assert_string_equal(w.text, "w.csg:1:1: skipped unsupported OpenSCAD construct "
+	                    "'rotate_extrude' in more "
+	                    "than 1000 fragments\n");
+	vc_scene_destroy(m);
 }
 
 /* --skip-unsupported: every construct left out is named at its place and
@@ -2110,6 +2240,7 @@ int main(void)
 		cmocka_unit_test(test_multmatrix_conditioning),
 		cmocka_unit_test(test_errors),
 		cmocka_unit_test(test_facets),
+		cmocka_unit_test(test_revolve_facets),
 		cmocka_unit_test(test_extrude),
 		cmocka_unit_test(test_revolve),
 		cmocka_unit_test(test_skip),

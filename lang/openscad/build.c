@@ -405,6 +405,28 @@ static NOINLINE vc_status bind_none(osc_parser *P, const osc_node *nd)
 	return osc_bind(P, nd, &params_none, v);
 }
 
+static vc_status build_node(osc_parser *P, int32_t ni, int bg);
+
+/* rotate_extrude ni, begun: its children measured first, as '%' parts
+ * are (boxes only, no messages), since OpenSCAD's fragments of the
+ * revolution follow from the whole profile's extent. */
+static NOINLINE vc_status measure_profile(osc_parser *P, int32_t ni,
+                                          int *refused)
+{
+	osc_box b;
+	osc_box_empty(&b);
+	for (int32_t ci = P->node[ni].child; ci >= 0; ci = P->node[ci].next) {
+		if (P->node[ci].mods & (MOD_DISABLE | MOD_BACKGROUND))
+			continue;
+		vc_status st = build_node(P, ci, 1);
+		if (st != VC_OK)
+			return st;
+		if (P->nstate[ci] & NS_SOLID)
+			osc_box_union(&b, &P->nbox[ci]);
+	}
+	return osc_revolve_measured(P, ni, &b, refused);
+}
+
 /* Starts node ni: a primitive is built at once (*open 0); a node with
  * children gets its frame on P->bframe (*open 1), and what must happen
  * before its children does (its matrix, its paint).  Inside '%'
@@ -455,7 +477,10 @@ static NOINLINE vc_status enter(osc_parser *P, int32_t ni, int *open)
 	case K_LINEAR_EXTRUDE:
 	case K_ROTATE_EXTRUDE: {
 		int refused;
-		if ((st = osc_extrude_begin(P, ni, &refused)) != VC_OK || refused) {
+		if ((st = osc_extrude_begin(P, ni, &refused)) == VC_OK && !refused
+		    && kind == K_ROTATE_EXTRUDE && !P->ghost)
+			st = measure_profile(P, ni, &refused);
+		if (st != VC_OK || refused) {
 			set_nothing(P);
 			return st;
 		}

@@ -43,7 +43,7 @@ vc_status osc_extrude_begin(osc_parser *P, int32_t ni, int *refused)
 		                 NAMEF ": a 3D object inside %s", NAMEA(nd),
 		                 P->ext.kind == K_LINEAR_EXTRUDE ? "linear_extrude"
 		                                                 : "rotate_extrude");
-	osc_extrude e = { ni, kind, 0, 100, 1, 1, 360, 0, 1 };
+	osc_extrude e = { ni, kind, 0, 100, 1, 1, 360, 0, 1, 0, 0, 0 };
 	if (kind == K_LINEAR_EXTRUDE) {
 		double h = 100, twist = 0, slices = 1, scale[2] = { 1, 1 };
 		int center = 0;
@@ -130,32 +130,68 @@ static vc_status wedge(osc_parser *P, const osc_node *nd, double s,
 }
 
 /* The box of the revolution of the profile box b (x the radius, y the
- * height) over the extrusion's angle. */
+ * height) over the extrusion's angle: of the profile's places, in
+ * OpenSCAD's fragments (the solid lies in their hull) or all along the
+ * turn, where it also reaches the axes' directions inside the sweep. */
 static void revolved_box(const osc_parser *P, const osc_box *b, double lo[3],
                          double hi[3])
 {
+	const osc_extrude *e = &P->ext;
 	const double rmax = fmax(fabs(b->lo[0]), fabs(b->hi[0]));
-	const double rmin = fmax(b->lo[0], 0);
-	const double a = P->ext.angle, s = fmin(0, a), e = fmax(0, a);
+	const double rmin = fmax(e->mirror ? -b->hi[0] : b->lo[0], 0);
+	const double a = e->angle, s = e->start + fmin(0, a), t = e->start + fmax(0, a);
+	const int places = e->wedges > 0 ? e->wedges + 1 : 2;
 	lo[2] = b->lo[1], hi[2] = b->hi[1];
 	lo[0] = lo[1] = HUGE_VAL;
 	hi[0] = hi[1] = -HUGE_VAL;
-	for (int k = 0; k < 4 + 8; k++) {
-		/* the ends at both radii, and the outer circle on each axis
-		 * inside the sweep */
+	for (int k = 0; k < 2 * places + 11; k++) {
 		double ang, r;
-		if (k < 4) {
-			ang = k & 1 ? e : s, r = k & 2 ? rmax : rmin;
+		if (k < 2 * places) {
+			ang = s + (t - s) * (k / 2) / (places - 1), r = k & 1 ? rmax : rmin;
 		} else {
-			ang = 90.0 * (k - 8);
+			ang = 90.0 * (k - 2 * places - 4);  /* -360 .. 540 */
 			r = rmax;
-			if (!(ang >= s && ang <= e))
+			if (e->wedges > 0 || !(ang >= s && ang <= t))
 				continue;
 		}
 		const double x = r * osc_cos_deg(ang), y = r * osc_sin_deg(ang);
 		lo[0] = fmin(lo[0], x), hi[0] = fmax(hi[0], x);
 		lo[1] = fmin(lo[1], y), hi[1] = fmax(hi[1], y);
 	}
+}
+
+/* rotate_extrude's fragments as OpenSCAD counts them: a circle's of
+ * radius max(x, 0) - min(x, 0) over the profile (its box here, which a
+ * 2D difference can make larger than OpenSCAD's polygon), times the
+ * share of a turn swept, at least one; the places of the profile at
+ * azimuths 180 - 360 j / n for a whole turn of a profile at x >= 0
+ * (OpenSCAD begins on -x), j angle / n from +x for a part of one; a
+ * profile at x <= 0 is the mirrored one, half a turn on. */
+vc_status osc_revolve_measured(osc_parser *P, int32_t ni, const osc_box *b,
+                               int *refused)
+{
+	const osc_node *nd = &P->node[ni];
+	osc_extrude *e = &P->ext;
+	*refused = 0;
+	if (!(b->lo[0] <= b->hi[0]))
+		return VC_OK;  /* no profile */
+	const double xmin = fmin(b->lo[0], 0), xmax = fmax(b->hi[0], 0);
+	const int full = fabs(e->angle) >= 360;
+	int n;
+	e->mirror = xmax == 0 && xmin < 0;
+	e->start = full == e->mirror ? 0 : 180;
+	if (!osc_polygonal(P, nd, xmax - xmin, &n))
+		return VC_OK;
+	const double w = full ? n : fmax(floor(n * (fabs(e->angle) / 360)), 1);
+	if (!(w <= OSC_MAXSLICES)) {
+		*refused = 1;
+		P->nxf -= 2;
+		P->ext.ni = -1;
+		return osc_refuse(P, ni, "in more than " OSC_STR(OSC_MAXSLICES)
+		                  " fragments");
+	}
+	e->wedges = (int)w;
+	return VC_OK;
 }
 
 /* After the children: P->result is in the extrusion's frame already;
@@ -195,10 +231,12 @@ vc_status osc_extrude_end(osc_parser *P, int32_t ni)
 		revolved_box(P, &b, lo, hi);
 	}
 	osc_frame_box(P, lo, hi, &P->resbox);
-	if (P->ghost || e.kind != K_ROTATE_EXTRUDE || fabs(e.angle) >= 360)
+	if (P->ghost || e.kind != K_ROTATE_EXTRUDE || fabs(e.angle) >= 360
+	    || e.wedges > 0)  /* the fragments span the sweep alone */
 		return VC_OK;
 	vc_solid w, k[2];
-	if ((st = wedge(P, nd, fmin(0, e.angle), fabs(e.angle), &w)) != VC_OK)
+	if ((st = wedge(P, nd, e.start + fmin(0, e.angle), fabs(e.angle), &w))
+	    != VC_OK)
 		return st;
 	k[0] = P->result, k[1] = w;
 	if ((st = vc_csg_n(P->scene, VC_INTERSECTION, k, 2, &P->result)) != VC_OK)
@@ -283,10 +321,6 @@ static vc_status revolve(osc_parser *P, const osc_node *nd, const double *pts,
 {
 	double R = 0, zlo = HUGE_VAL, zhi = -HUGE_VAL;
 	for (int i = 0; i < n; i++) {
-		if (pts[2 * i] < -1e-9 * (1 + fabs(pts[2 * i + 1])))
-			return osc_error(P, VC_ERR_RANGE, nd->line, nd->col,
-			                 "rotate_extrude: the profile must not cross "
-			                 "the axis (every x >= 0)");
 		R = fmax(R, pts[2 * i]);
 		zlo = fmin(zlo, pts[2 * i + 1]);
 		zhi = fmax(zhi, pts[2 * i + 1]);
@@ -294,6 +328,12 @@ static vc_status revolve(osc_parser *P, const osc_node *nd, const double *pts,
 	*out = NOTHING;
 	if (!(R > 0 && zhi > zlo))
 		return VC_OK;
+	if (P->ext.wedges > 0) {
+		const osc_extrude *e = &P->ext;
+		const double d = fabs(e->angle) >= 360 ? 360.0 / e->wedges
+		                                       : e->angle / e->wedges;
+		return osc_poly_revolve(P, nd, pts, n, e->wedges, e->start, d, out);
+	}
 	vc_solid *keep = malloc(2 * ((size_t)n + 2) * sizeof *keep);
 	if (!keep)
 		return osc_no_memory(P);
@@ -348,8 +388,27 @@ static vc_status revolve(osc_parser *P, const osc_node *nd, const double *pts,
 vc_status osc_sweep_convex(osc_parser *P, const osc_node *nd,
                            const double *pts, int n, int sides, vc_solid *out)
 {
-	if (P->ext.kind == K_ROTATE_EXTRUDE)
-		return revolve(P, nd, pts, n, out);
+	if (P->ext.kind == K_ROTATE_EXTRUDE) {
+		/* x >= 0 (or the mirrored profile of one at x <= 0, counter-
+		 * clockwise still), as OpenSCAD wants the whole profile */
+		const double sg = P->ext.mirror ? -1 : 1;
+		for (int i = 0; i < n; i++)
+			if (sg * pts[2 * i] < -1e-9 * (1 + fabs(pts[2 * i + 1])))
+				return osc_error(P, VC_ERR_RANGE, nd->line, nd->col,
+				                 "rotate_extrude: the profile must not "
+				                 "cross the axis (every x >= 0, or every "
+				                 "x <= 0)");
+		if (!P->ext.mirror)
+			return revolve(P, nd, pts, n, out);
+		double *q = malloc(2 * (size_t)n * sizeof *q);
+		if (!q)
+			return osc_no_memory(P);
+		for (int i = 0; i < n; i++)
+			q[2 * i] = -pts[2 * (n - 1 - i)], q[2 * i + 1] = pts[2 * (n - 1 - i) + 1];
+		vc_status st = revolve(P, nd, q, n, out);
+		free(q);
+		return st;
+	}
 	if (P->ext.twist != 0)
 		return osc_twisted(P, nd, pts, n, sides, out);
 	return osc_prism(P, nd, pts, n, P->ext.z0, P->ext.z1, P->ext.f0,
@@ -417,7 +476,8 @@ vc_status osc_sweep_disc(osc_parser *P, const osc_node *nd, double r,
 vc_status osc_build_flat(osc_parser *P, int32_t ni)
 {
 	static const double id[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
-	const osc_extrude e = { ni, K_LINEAR_EXTRUDE, -0.5, 0.5, 1, 1, 360, 0, 1 };
+	const osc_extrude e = { ni, K_LINEAR_EXTRUDE, -0.5, 0.5, 1, 1, 360, 0, 1,
+	                        0, 0, 0 };
 	vc_status st = osc_push_xf(P, id, id);
 	if (st != VC_OK)
 		return st;

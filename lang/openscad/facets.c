@@ -1,8 +1,8 @@
 /*
  * facets.c - OpenSCAD's polygonal solids built exactly from planes: the
  * prism, frustum or pyramid whose sections are one convex polygon scaled
- * along z (a cylinder of few fragments, a linear extrusion), and the
- * convex polyhedron of OpenSCAD's sphere.
+ * along z (a cylinder of few fragments, a linear extrusion), the convex
+ * polyhedron of OpenSCAD's sphere, and its revolution in fragments.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -123,6 +123,84 @@ vc_status osc_poly_sphere(osc_parser *P, const osc_node *nd, double r, int n,
 		}
 	}
 	return meet(P, nd, kids, nk, st, out);
+}
+
+/* One fragment of a revolution: the profile at azimuths a0 and a1 (unit
+ * directions u0, u1), and between them the quads OpenSCAD makes of each
+ * side's two places, which are planar (both places of a side are
+ * parallel).  Every point of the fragment is (1 - t) A p + t B p for a
+ * profile point p = (x, z) and its two places A p, B p: x w + z e_z with
+ * w on the chord from u0 to u1, so the fragment is the wedge between u0
+ * and u1 (the shorter way) where (q . m / |w_mid|, z) lies in the
+ * profile, m the chord's mid-direction: each side n_r x + n_z z <= c
+ * becomes a plane.  Into *out, or NOTHING when the chord passes
+ * through the axis (the two places face each other: no volume). */
+static vc_status fragment(osc_parser *P, const osc_node *nd,
+                          const double *pts, int n, double a0, double a1,
+                          vc_solid *out)
+{
+	const double u0[2] = { osc_cos_deg(a0), osc_sin_deg(a0) };
+	const double u1[2] = { osc_cos_deg(a1), osc_sin_deg(a1) };
+	const double wx = (u0[0] + u1[0]) / 2, wy = (u0[1] + u1[1]) / 2;
+	const double ch = sqrt(wx * wx + wy * wy);
+	const double turn = u0[0] * u1[1] - u0[1] * u1[0];  /* sin(a1 - a0) */
+	*out = NOTHING;
+	if (!(ch > 1e-9) || fabs(turn) < 1e-12)
+		return VC_OK;
+	const double mx = wx / ch, my = wy / ch, sg = turn > 0 ? 1 : -1;
+	vc_solid *kids = malloc(((size_t)n + 3) * sizeof *kids);
+	if (!kids)
+		return osc_no_memory(P);
+	int nk = 0;
+	/* the wedge: u0 x q >= 0 and q x u1 >= 0, turned the shorter way */
+	vc_status st = plane(P, nd, sg * u0[1], -sg * u0[0], 0, 0, kids, &nk);
+	if (st == VC_OK)
+		st = plane(P, nd, -sg * u1[1], sg * u1[0], 0, 0, kids, &nk);
+	double xlo = HUGE_VAL, xhi = -HUGE_VAL, zlo = HUGE_VAL, zhi = -HUGE_VAL;
+	for (int i = 0; i < n && st == VC_OK; i++) {
+		const double *a = pts + 2 * i, *b = pts + 2 * ((i + 1) % n);
+		const double nr = b[1] - a[1], nz = a[0] - b[0];
+		const double c = nr * a[0] + nz * a[1];
+		st = plane(P, nd, nr * mx / ch, nr * my / ch, nz, c, kids, &nk);
+		xlo = fmin(xlo, a[0]), xhi = fmax(xhi, a[0]);
+		zlo = fmin(zlo, a[1]), zhi = fmax(zhi, a[1]);
+	}
+	/* within the box of the profile's two places (the fragment lies in
+	 * their hull) */
+	double lo[3] = { HUGE_VAL, HUGE_VAL, zlo }, hi[3] = { -HUGE_VAL, -HUGE_VAL, zhi };
+	for (int k = 0; k < 4; k++) {
+		const double *u = k & 1 ? u1 : u0, x = k & 2 ? xhi : xlo;
+		for (int c = 0; c < 2; c++)
+			lo[c] = fmin(lo[c], x * u[c]), hi[c] = fmax(hi[c], x * u[c]);
+	}
+	if (st == VC_OK)
+		st = osc_bound(P, nd, lo, hi, kids, &nk);
+	return meet(P, nd, kids, nk, st, out);
+}
+
+vc_status osc_poly_revolve(osc_parser *P, const osc_node *nd,
+                           const double *pts, int n, int w, double s,
+                           double d, vc_solid *out)
+{
+	vc_solid *frag = malloc((size_t)w * sizeof *frag);
+	if (!frag)
+		return osc_no_memory(P);
+	vc_status st = VC_OK;
+	size_t nf = 0;
+	for (int j = 0; j < w && st == VC_OK; j++) {
+		vc_solid f;
+		st = fragment(P, nd, pts, n, s + j * d, s + (j + 1) * d, &f);
+		if (st == VC_OK && f != NOTHING)
+			frag[nf++] = f;
+	}
+	*out = NOTHING;
+	if (st == VC_OK && nf == 1)
+		*out = frag[0];
+	else if (st == VC_OK && nf > 1
+	         && (st = vc_csg_n(P->scene, VC_UNION, frag, nf, out)) != VC_OK)
+		st = osc_relay(P, st, nd);
+	free(frag);
+	return st;
 }
 
 /* The vertices of OpenSCAD's sphere (the rings of osc_poly_sphere()),

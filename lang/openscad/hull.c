@@ -352,7 +352,7 @@ static vc_status make_hull(osc_parser *P, int32_t ni, leaves *L, int dim,
 		}
 		const osc_extrude saved = P->ext;
 		const osc_extrude e = { ni, K_LINEAR_EXTRUDE, L->cyl[2], L->cyl[3], 1, 1,
-		                        360, 0, 1 };
+		                        360, 0, 1, 0, 0, 0 };
 		P->ext = e;
 		vc_status st = osc_rounded_shape(P, nd, L->pt, (int32_t)L->npt,
 		                                 L->cyl[4], out);

@@ -154,6 +154,9 @@ typedef struct osc_extrude {
 	double angle;        /* rotate: degrees swept from +x */
 	double twist;        /* linear: degrees turned clockwise, bottom to top */
 	int slices;          /* linear with twist: how many hulls approximate it */
+	int wedges;          /* rotate: OpenSCAD's fragments swept (0: round) */
+	double start;        /* rotate: the azimuth of the profile's first place */
+	int mirror;          /* rotate: the profile lies at x <= 0 */
 } osc_extrude;
 
 /* A '%' part being measured: where to come back to if it fails. */
@@ -364,6 +367,13 @@ vc_status osc_bound(osc_parser *P, const osc_node *nd, const double lo[3],
  * of its rings, from planes. */
 vc_status osc_poly_sphere(osc_parser *P, const osc_node *nd, double r, int n,
                           vc_solid *out);
+/* OpenSCAD's revolution of the convex profile pts (n x, y pairs, x >= 0
+ * the radius, counter-clockwise) in w fragments, the first place of the
+ * profile at azimuth s degrees and each next d further: the union of
+ * the fragments, each of planes. */
+vc_status osc_poly_revolve(osc_parser *P, const osc_node *nd,
+                           const double *pts, int n, int w, double s,
+                           double d, vc_solid *out);
 /* The unit circle's n vertices, counter-clockwise from +x, into pts. */
 void osc_circle_points(int n, double *pts);
 /* The vertices of OpenSCAD's sphere: ((n + 1) / 2) n points, x, y, z. */
@@ -396,6 +406,12 @@ vc_status osc_build_flat(osc_parser *P, int32_t ni);
  * has none), and after them. */
 vc_status osc_extrude_begin(osc_parser *P, int32_t ni, int *refused);
 vc_status osc_extrude_end(osc_parser *P, int32_t ni);
+/* rotate_extrude ni, its children measured (their box b in the profile's
+ * plane): OpenSCAD's fragments, and whether vecino builds them (the
+ * facets rule) or the true revolution (*refused: too many; the node is
+ * then nothing and its frame gone). */
+vc_status osc_revolve_measured(osc_parser *P, int32_t ni, const osc_box *b,
+                               int *refused);
 /* The solid the extrusion makes of the convex polygon pts (n x, y
  * pairs in its frame, counter-clockwise).  sides says how OpenSCAD's
  * outline runs along the polygon's sides, which a twist needs to split
