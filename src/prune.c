@@ -1721,14 +1721,47 @@ static bool held_by_carver(const vc_scene *s, const prune_ctx *pc,
 	return false;
 }
 
+/* Whether the part of the hull of p[0..np) outside half-space sign * f
+ * <= 0 of sf (by need) is kept off, by its box or a plane of it, every
+ * positive leaf val leaves unknown, or lies inside another carving part.
+ * flag is carving()'s with val. */
+static bool part_kept_off(const vc_scene *s, const prune_ctx *pc,
+                          const node *in, int32_t n, const int32_t *flag,
+                          const int8_t *val, const surface *sf, int sign,
+                          const double (*p)[3], int np, double need)
+{
+	double q[CLIP_OUT][3];
+	int nq = clipped_part(sf, sign, need, p, np, q);
+	const double (*cq)[3] = (const double (*)[3])q;
+	/* that part inside another carving part (the bore the rays go on into
+	 * past the window), or kept off */
+	if (nq == 0 || held_by_carver(s, pc, in, n, flag, cq, nq))
+		return true;
+	for (int32_t i = 0; i < n; i++) {
+		const node *li = &in[i];
+		if (li->op != N_LEAF || !s->prims[li->left].positive ||
+		    val[i] != TRI_UNKNOWN)
+			continue;
+		const prim *pi = &s->prims[li->left];
+		double bx[8][3];
+		const double (*box)[3] = prune_box(s, pc, pi, &li->env, bx);
+		if (!(box && box_apart(cq, nq, NULL, 0, box, need)) &&
+		    !plane_keeps_off(s, pc, pi, q[0], cq + 1, nq - 1, NULL, 0, need))
+			return false;
+	}
+	return true;
+}
+
 /* Whether the hull of p[0..np) (the eye first, then the rays' points
  * before their hits on surf) is out of the solid in[0..n): a carving part
  * of planes (a primitive, or an intersection of them; carving, the leaves
  * as val says) such that every positive leaf val leaves unknown is kept
- * off, by its box or a plane of it, the hull's part outside each of the
- * part's planes but surf (on whose inside the eye lies, the hits on it).
- * Then whatever of those leaves the hull holds lies inside the part.
- * flag is carving()'s with val. */
+ * off the hull's part outside each of the part's planes but surf (on
+ * whose inside the eye lies, the hits on it), or the outside of a single
+ * plane holding the eye, out of which the tree is out, such that they are
+ * kept off the hull's part inside it (past a rib's cut-off part).  Then
+ * whatever of those leaves the hull holds lies inside the part.  flag is
+ * carving()'s with val. */
 static bool carved_pyramid(const vc_scene *s, const prune_ctx *pc,
                            const node *in, int32_t n, const int32_t *flag,
                            const int8_t *val, int32_t surf,
@@ -1742,6 +1775,12 @@ static bool carved_pyramid(const vc_scene *s, const prune_ctx *pc,
 		const node *nd = &in[c];
 		if (nd->op == N_LEAF) {
 			const prim *pr = &s->prims[nd->left];
+			const surfref *r0 = &s->refs[pr->first];
+			if (pc->carver[nd->left] & CARVER_OUT && flag[c] & CARVE_OUT_OUT &&
+			    r0->surf != surf &&
+			    part_kept_off(s, pc, in, n, flag, val, &s->surf[r0->surf],
+			                  -r0->sign, p, np, need))
+				return true;
 			first[c] = c;
 			flat[c] = (pc->carver[nd->left] & CARVER_MAY) != 0;
 			for (int32_t j = 0; j < pr->count && flat[c]; j++) {
@@ -1764,27 +1803,9 @@ static bool carved_pyramid(const vc_scene *s, const prune_ctx *pc,
 			const prim *pl = &s->prims[in[l].left];
 			for (int32_t j = 0; j < pl->count && ok; j++) {
 				const surfref *r = &s->refs[pl->first + j];
-				double q[CLIP_OUT][3];
-				if (r->surf == surf)
-					continue;
-				int nq = clipped_part(&s->surf[r->surf], r->sign, need, p, np, q);
-				const double (*cq)[3] = (const double (*)[3])q;
-				/* that part inside another carving part (the bore the
-				 * rays go on into past the window), or kept off */
-				if (nq == 0 || held_by_carver(s, pc, in, n, flag, cq, nq))
-					continue;
-				for (int32_t i = 0; i < n && ok; i++) {
-					const node *li = &in[i];
-					if (li->op != N_LEAF || !s->prims[li->left].positive ||
-					    val[i] != TRI_UNKNOWN)
-						continue;
-					const prim *pi = &s->prims[li->left];
-					double bx[8][3];
-					const double (*box)[3] = prune_box(s, pc, pi, &li->env, bx);
-					ok = (box && box_apart(cq, nq, NULL, 0, box, need)) ||
-					     plane_keeps_off(s, pc, pi, q[0], cq + 1, nq - 1, NULL,
-					                     0, need);
-				}
+				ok = r->surf == surf ||
+				     part_kept_off(s, pc, in, n, flag, val, &s->surf[r->surf],
+				                   r->sign, p, np, need);
 			}
 		}
 		if (ok)

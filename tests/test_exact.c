@@ -190,6 +190,9 @@ static void each_phase(const char *what, scene_maker make, int shadows,
 			blocks_settled = lit_settled = all_settled = 0;
 			compare(name, s, 256, 192, 2, shadows ? 1 : -1, 0, &cert);
 			compare(name, s, 203, 157, 1, shadows, 64, &cert);
+			/* the floors below come from these counts */
+			if (getenv("VC_SETTLED"))
+				print_message("%s %llu\n", name, (unsigned long long)*settled);
 			if (*settled < (i < 2 ? need : need_far))
 				fail_msg("%s: only %llu settled by the proofs", name,
 				         (unsigned long long)*settled);
@@ -334,6 +337,41 @@ static void rib_adversary(char *buf, size_t cap, int k, double off)
 	         off, off, off);
 }
 
+/* A plate with a hub and two ribs as ansi's, seen so that the plate top
+ * behind each rib is reached over the part of the rib's box its slanted
+ * plane cuts off; there, on the plate, a pole, a speck just above it and
+ * a wire along the rib; in the open, a speck of a rib (a tiny box cut by
+ * a plane the eye is outside of); none of which a coarse point sees, at
+ * every phase k / 16 of the coarse stride; the whole moved by off. */
+static void behind_rib_adversary(char *buf, size_t cap, int k, double off)
+{
+	double ph = k / 16.0 * 0.4;
+	static const double eye[3] = { 7.2, -9.5, 8.4 }, at[3] = { 0, 0, 0.85 },
+	                    light[3] = { 9, -6, 14 };
+	size_t n = scene_head(buf, cap, eye, at, 28, light, off);
+	snprintf(buf + n, cap - n,
+	         "object union {\n"
+	         "  box { min -3 -3 0  max 3 3 0.6 }\n"
+	         "  cylinder { from 0 0 0.3  to 0 0 2.6  radius 1.25 }\n"
+	         "  intersection { box { min 0.9 -0.16 0.3  max 2.35 0.16 2.2 }\n"
+	         "    plane { normal 1.6 0 1.1  offset 4.42 } }\n"
+	         "  intersection { box { min -0.16 -2.35 0.3  max 0.16 -0.9 2.2 }\n"
+	         "    plane { normal 0 -1.6 1.1  offset 4.42 } }\n"
+	         "  cylinder { from %g 0.45 0.6  to %g 0.45 0.9  radius 0.01 }\n"
+	         "  sphere { center %g 0.6 0.65  radius 0.02 }\n"
+	         "  cylinder { from 1.6 %g 0.61  to 2.6 %g 0.61  radius 0.008 }\n"
+	         "  cylinder { from -0.45 %g 0.6  to -0.45 %g 0.9  radius 0.01 }\n"
+	         "  sphere { center -0.6 %g 0.65  radius 0.02 }\n"
+	         "  cylinder { from %g -2.6 0.61  to %g -1.6 0.61  radius 0.008 }\n"
+	         "  intersection { box { min %g -2.5 0.6  max %g -2.49 0.66 }\n"
+	         "    plane { normal 0.4 0 1  offset %g } }\n"
+	         "  rotate 0 0 -12  translate %g %g %g }\n",
+	         2 + ph, 2 + ph, 2.1 + ph, 0.35 + ph / 4, 0.35 + ph / 4,
+	         -1.9 - ph, -1.9 - ph, -2.1 - ph, -0.35 - ph / 4, -0.35 - ph / 4,
+	         ph - 2.4, ph - 2.37, 0.63 + 0.4 * (ph - 2.385),
+	         off, off, off);
+}
+
 /* dif_cilin's shell: a capsule minus a thinner capsule, a window holding
  * the eye cut into it, so the far walls of the inner capsule's round ends
  * are reached through the window and then the bore; in the hollow, a
@@ -382,6 +420,11 @@ static void carved_adversaries(void **state)
 	 * origin about 38,000 points, 35,800 without that proof */
 	each_phase("rib-adversary", rib_adversary, 0, &all_settled, 37000,
 	           12700);
+	/* ... and behind it, over its cut-off part: near the origin about
+	 * 43,300 points, 42,000 without that proof (46,400 and 44,900 at 1e5,
+	 * 33,600 and 33,200 at -3e6) */
+	each_phase("behind-rib-adversary", behind_rib_adversary, 0,
+	           &blocks_settled, 43000, 33450);
 }
 
 /* A plate with four round holes and a slot over the background, seen at
