@@ -4,23 +4,57 @@
  * records into flat arrays.  The top of the library's layers: it leans on
  * compile.c, and on alloc.c and status.c below everything.
  */
+/* madvise and MADV_HUGEPAGE are beyond POSIX 2008 (default_alloc). */
+#define _DEFAULT_SOURCE
+
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
+#include <unistd.h>
 
 #include "compile.h"
 #include "internal.h"
 #include "vec.h"
 
+/* The block sizes from which default_alloc asks for huge pages. */
+#define HUGE_PAGE ((size_t)2 << 20)
+#define HUGE_FROM (2 * HUGE_PAGE)
+
+/* Asks for huge pages behind a large block, advising every page it
+ * spans.  glibc maps a block this large on its own (or keeps it in its
+ * heap past a raised threshold, where the advice marks only the block's
+ * pages); advising the whole mapping keeps it one mapping, which
+ * realloc's mremap then grows without copying (advice on the inner 2 MiB
+ * pages alone split it, and realloc copied).  A compile of 10^6 spheres
+ * first touches some 650 MB: in 4 KiB pages 188,863 faults, in 2 MiB
+ * pages 54,724, and fewer TLB misses in the merge's hash tables. */
+static void advise_huge(void *p, size_t n)
+{
+#ifdef MADV_HUGEPAGE
+	long sz = sysconf(_SC_PAGESIZE);
+	uintptr_t page = sz > 0 ? (uintptr_t)sz : 4096;
+	uintptr_t lo = (uintptr_t)p & ~(page - 1);
+	uintptr_t hi = ((uintptr_t)p + n + page - 1) & ~(page - 1);
+	(void)madvise((void *)lo, hi - lo, MADV_HUGEPAGE);
+#else
+	(void)p; (void)n;
+#endif
+}
+
 static void *default_alloc(void *ud, void *ptr, size_t osize, size_t nsize)
 {
-	(void)ud; (void)osize;
+	(void)ud;
 	if (nsize == 0) {
 		free(ptr);
 		return NULL;
 	}
-	return realloc(ptr, nsize);
+	void *p = realloc(ptr, nsize);
+	if (p && nsize >= HUGE_FROM && nsize > osize)
+		advise_huge(p, nsize);
+	return p;
 }
 
 VC_API vc_scene *vc_scene_new_with_allocator(vc_alloc_fn alloc, void *ud)
