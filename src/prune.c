@@ -1702,19 +1702,31 @@ static int clipped_part(const surface *sf, int sign, double need,
 }
 
 /* Whether q[0..nq) lie, by need, inside a convex carving part (flag as
- * carving() left it: CARVE_IN_OUT). */
+ * carving() left it: CARVE_IN_OUT); those on plane surf (-1: none) may
+ * lie on it where the part has it as a face with the eye inside (then
+ * the rays' points before their hits on it are inside it too). */
 static bool held_by_carver(const vc_scene *s, const prune_ctx *pc,
                            const node *in, int32_t n, const int32_t *flag,
-                           const double (*q)[3], int nq)
+                           int32_t surf, const double (*q)[3], int nq)
 {
 	int8_t holds[CARVE_MAX];
 	for (int32_t k = 0; k < n; k++) {
 		const node *nd = &in[k];
-		holds[k] = nd->op == N_LEAF ?
-		           (pc->carver[nd->left] & CARVER_MAY) &&
-		           holds_hull(s, pc, &s->prims[nd->left], -1, q, nq) :
-		           nd->op == N_INTERSECTION && holds[nd->left] &&
-		           holds[nd->right];
+		if (nd->op == N_LEAF) {
+			const prim *pr = &s->prims[nd->left];
+			int32_t face = -1;
+			for (int32_t j = 0; j < pr->count && surf >= 0; j++) {
+				const surfref *r = &s->refs[pr->first + j];
+				if (r->surf == surf && s->surf[surf].kind == SURF_PLANE &&
+				    r->sign * pc->feye[surf] < -CERT_TOL * s->tol)
+					face = surf;
+			}
+			holds[k] = (pc->carver[nd->left] & CARVER_MAY) &&
+			           holds_hull(s, pc, pr, face, q, nq);
+		} else {
+			holds[k] = nd->op == N_INTERSECTION && holds[nd->left] &&
+			           holds[nd->right];
+		}
 		if (holds[k] && flag[k] & CARVE_IN_OUT)
 			return true;
 	}
@@ -1727,15 +1739,15 @@ static bool held_by_carver(const vc_scene *s, const prune_ctx *pc,
  * flag is carving()'s with val. */
 static bool part_kept_off(const vc_scene *s, const prune_ctx *pc,
                           const node *in, int32_t n, const int32_t *flag,
-                          const int8_t *val, const surface *sf, int sign,
-                          const double (*p)[3], int np, double need)
+                          const int8_t *val, int32_t surf, const surface *sf,
+                          int sign, const double (*p)[3], int np, double need)
 {
 	double q[CLIP_OUT][3];
 	int nq = clipped_part(sf, sign, need, p, np, q);
 	const double (*cq)[3] = (const double (*)[3])q;
 	/* that part inside another carving part (the bore the rays go on into
 	 * past the window), or kept off */
-	if (nq == 0 || held_by_carver(s, pc, in, n, flag, cq, nq))
+	if (nq == 0 || held_by_carver(s, pc, in, n, flag, surf, cq, nq))
 		return true;
 	for (int32_t i = 0; i < n; i++) {
 		const node *li = &in[i];
@@ -1778,8 +1790,8 @@ static bool carved_pyramid(const vc_scene *s, const prune_ctx *pc,
 			const surfref *r0 = &s->refs[pr->first];
 			if (pc->carver[nd->left] & CARVER_OUT && flag[c] & CARVE_OUT_OUT &&
 			    r0->surf != surf &&
-			    part_kept_off(s, pc, in, n, flag, val, &s->surf[r0->surf],
-			                  -r0->sign, p, np, need))
+			    part_kept_off(s, pc, in, n, flag, val, surf,
+			                  &s->surf[r0->surf], -r0->sign, p, np, need))
 				return true;
 			first[c] = c;
 			flat[c] = (pc->carver[nd->left] & CARVER_MAY) != 0;
@@ -1804,8 +1816,8 @@ static bool carved_pyramid(const vc_scene *s, const prune_ctx *pc,
 			for (int32_t j = 0; j < pl->count && ok; j++) {
 				const surfref *r = &s->refs[pl->first + j];
 				ok = r->surf == surf ||
-				     part_kept_off(s, pc, in, n, flag, val, &s->surf[r->surf],
-				                   r->sign, p, np, need);
+				     part_kept_off(s, pc, in, n, flag, val, surf,
+				                   &s->surf[r->surf], r->sign, p, np, need);
 			}
 		}
 		if (ok)

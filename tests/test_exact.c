@@ -311,6 +311,30 @@ static void cut_adversary(char *buf, size_t cap, int k, double off)
 	         off, off, off);
 }
 
+/* A cup as botella's body: a tube with a floor, its near quarter cut
+ * away by a box the eye is outside of, so that the floor inside (the
+ * inner cylinder's cap, seen from above) is reached through the box and
+ * then the bore.  On the floor a pole, a speck just above it and a wire
+ * across it, none of which a coarse point sees, at every phase k / 16 of
+ * the coarse stride; the whole moved by off. */
+static void cup_adversary(char *buf, size_t cap, int k, double off)
+{
+	double ph = k / 16.0 * 0.4;
+	static const double eye[3] = { 5, -7, 8 }, at[3] = { 0, 0, 0.5 },
+	                    light[3] = { -5, -9, 10 };
+	size_t n = scene_head(buf, cap, eye, at, 30, light, off);
+	snprintf(buf + n, cap - n,
+	         "object difference {\n"
+	         "  union { difference { cylinder { from 0 0 0  to 0 0 3  radius 1.6 }\n"
+	         "      cylinder { from 0 0 0.45  to 0 0 3.5  radius 1.4 } }\n"
+	         "    cylinder { from %g -0.2 0.45  to %g -0.2 0.9  radius 0.01 }\n"
+	         "    sphere { center %g 0.3 0.5  radius 0.02 }\n"
+	         "    cylinder { from -1.2 %g 0.46  to 1.2 %g 0.46  radius 0.008 } }\n"
+	         "  box { min 0 -2 -0.5  max 2 0 4 }\n"
+	         "  rotate 0 0 -20  translate %g %g %g }\n",
+	         ph - 0.5, ph - 0.5, ph - 0.4, ph - 0.6, ph - 0.6, off, off, off);
+}
+
 /* Ribs on a plate as ansi's: a box cut by one slanted plane, whose face
  * is seen through the part of the box the plane cuts off; a pole through
  * that part, a speck just before the face and a wire along it, none of
@@ -412,6 +436,11 @@ static void carved_adversaries(void **state)
 	 * 41,500 points, 34,500 without that proof */
 	each_phase("cut-adversary", cut_adversary, 0, &blocks_settled, 38000,
 	           32000);
+	/* ... and through such a cut, then a bore, to its floor: at 1e5 from
+	 * the origin about 25,700 points, 23,700 without that proof (18,700
+	 * and 17,550 at -3e6) */
+	each_phase("cup-adversary", cup_adversary, 0, &blocks_settled, 25000,
+	           18000);
 	/* ... and through a window and then a bore: at 1e5 from the origin
 	 * 29,004 points, 28,854 without that proof */
 	each_phase("capsule-adversary", capsule_adversary, 0, &blocks_settled,
