@@ -399,7 +399,7 @@ typedef struct vc_render_options {
 	 * most aa x aa samples a pixel, aa a power of two up to VC_AA_MAX;
 	 * 0 or 1: one ray per pixel, the picture of a render without these
 	 * fields, bit for bit.  A pixel keeps its one ray where a certificate
-	 * proves its whole square one surface (or background) and its
+	 * proves the square of its samples one surface (or background) and its
 	 * neighbours on that surface agree with it on lights and on colour
 	 * within aa_threshold (in sRGB, 0 to 1; vc_render_options_default
 	 * sets VC_AA_THRESHOLD), and also, unless aa_strict is non-zero, on

@@ -6,10 +6,12 @@
  * coordinates of cam_ray(), where the pixel's own ray is at (x, y).
  *
  * Which pixels keep their one ray.  A pixel keeps it when a certificate
- * (prune.h) proves that every ray of its closed square [x - 1/2, x +
- * 1/2]^2 hits one surface from one side with nothing in front, or misses
- * everything (a pinhole camera's directions are affine in the image, so
- * the four corner rays decide the whole square), and its eight
+ * (prune.h) proves that every ray of the closed square of its samples,
+ * [x - h, x + h]^2 with h = 1/2 - 1/(2N), hits one surface from one side
+ * with nothing in front, or misses everything (a pinhole camera's
+ * directions are affine in the image, so the four corner rays decide the
+ * whole square; a wider square is not needed for nothing the N x N grid
+ * sees to be lost, and fails beside more edges), and its eight
  * neighbours on that surface agree with it on lit lights, on what
  * secondary rays saw, and on colour within the threshold.  The proofs
  * are tried on the tile's 16 x 16 squares, then 4 x 4, then per pixel,
@@ -243,6 +245,22 @@ static bool surely_near(const float a[3], const float b[3], float thr)
 	return true;
 }
 
+/* Proofs that keep failing (faces or background the certificate cannot
+ * follow) stop being paid for: a sub-tile tries a kind of proof
+ * BUDGET_TRIAL times, then only while at least one in BUDGET_RATIO of its
+ * tries proved.  A choice of work, never of result: what is not proved
+ * is traced. */
+#define BUDGET_TRIAL 16
+#define BUDGET_RATIO 4
+typedef struct budget {
+	int tried, ok;
+} budget;
+
+static bool worth(const budget *b)
+{
+	return b->tried < BUDGET_TRIAL || b->ok * BUDGET_RATIO >= b->tried;
+}
+
 /* The tile being worked on. */
 typedef struct pass {
 	const tile_job *job;
@@ -253,8 +271,11 @@ typedef struct pass {
 	const node *tn;        /* the tree the current pixel's rays walk */
 	const int32_t *to;
 	int32_t tnn;
-	int alone_tried[2], alone_ok[2]; /* the current sub-tile's pixel
-	                                    proofs: of misses, of surfaces */
+	budget alone[2];       /* the current sub-tile's pixel proofs: of
+	                          misses, of surfaces */
+	budget square[2];      /* and its sample squares' */
+	bool failed;           /* the current pixel's own proof was tried on
+	                          its surface and side, and failed */
 } pass;
 
 static onepx *region(const pass *ps, int x, int y)
@@ -336,12 +357,14 @@ static bool prove(pass *ps, const prune_rect *r, int32_t surf, uint8_t side,
 	return true;
 }
 
-/* The closed square of the rays of pixels [x0, x1] x [y0, y1] of the
- * tile. */
+/* The closed rectangle of the samples of pixels [x0, x1] x [y0, y1] of
+ * the tile (their centres' rays too): what a proof must settle, for
+ * nothing the N x N grid sees to be lost, is no wider. */
 static prune_rect footprint(const pass *ps, int x0, int y0, int x1, int y1)
 {
-	prune_rect r = { ps->x0 + x0 - 0.5, ps->y0 + y0 - 0.5,
-	                 ps->x0 + x1 + 0.5, ps->y0 + y1 + 0.5 };
+	double m = 0.5 - 0.5 / ps->a->p.n;
+	prune_rect r = { ps->x0 + x0 - m, ps->y0 + y0 - m, ps->x0 + x1 + m,
+	                 ps->y0 + y1 + m };
 	return r;
 }
 
@@ -491,8 +514,19 @@ static void solve(pixel_job *pj, int i0, int j0, int m, const proof *pf)
 			      (k[0]->id < 0 || k[q]->side == k[0]->side);
 		prune_rect r = { pj->x + pos(i0, n), pj->y + pos(j0, n),
 		                 pj->x + pos(i1, n), pj->y + pos(j1, n) };
-		if (one && prove(ps, &r, k[0]->id, k[0]->side, &own))
-			pf = &own;
+		budget *b = &ps->square[k[0]->id >= 0];
+		/* the whole pixel's square on the surface its own proof failed
+		 * on, on the same tree, fails again */
+		const onepx *p = region(ps, (int)pj->x - ps->x0, (int)pj->y - ps->y0);
+		one = one && !(m == n && ps->failed && k[0]->id == p->id &&
+		               (p->id < 0 || k[0]->side == p->side));
+		if (one && (ps->tnn == 0 || worth(b))) {
+			b->tried += ps->tnn > 0;
+			if (prove(ps, &r, k[0]->id, k[0]->side, &own)) {
+				pf = &own;
+				b->ok += ps->tnn > 0;
+			}
+		}
 	}
 	if (pf && same_shading(pj, k)) {
 		for (int j = j0; j <= j1; j++)
@@ -705,6 +739,69 @@ static bool keeps(pass *ps, int x, int y)
 	return true;
 }
 
+/* Whether every pixel of the tile's block [x0, x1] x [y0, y1] keeps its
+ * ray, decided for the block at once: each proved background, or each
+ * proved on one surface and side, and every pixel of the block and its ring on that surface and
+ * side with the same lights and secondary rays, and colours in a range
+ * within the threshold.  Then keeps() says yes for each pixel
+ * (it asks no more of the neighbours it compares, and skips the others);
+ * false leaves the pixels to keeps(). */
+static bool block_keeps(pass *ps, int x0, int y0, int x1, int y1)
+{
+	const onepx *f = region(ps, x0, y0);
+	if (ps->a->p.uniform || !f->proved)
+		return false;
+	if (f->id < 0) {
+		/* proved background keeps its ray whatever its neighbours */
+		for (int y = y0; y <= y1; y++)
+			for (int x = x0; x <= x1; x++)
+				if (!region(ps, x, y)->proved || region(ps, x, y)->id >= 0)
+					return false;
+		return true;
+	}
+	float lo[3], hi[3];
+	memcpy(lo, f->rgb, sizeof lo);
+	memcpy(hi, f->rgb, sizeof hi);
+	/* the block's own pixels and its ring's inside the tile first, then
+	 * the ring's outside it, traced only when the rest agree */
+	for (int outer = 0; outer < 2; outer++)
+		for (int y = y0 - 1; y <= y1 + 1; y++)
+			for (int x = x0 - 1; x <= x1 + 1; x++) {
+				bool ring = x < 0 || y < 0 || x >= ps->w || y >= ps->h;
+				if (ring != (outer == 1))
+					continue;
+				bool own = x >= x0 && x <= x1 && y >= y0 && y <= y1;
+				const onepx *q = region(ps, x, y);
+				if (!q->valid)
+					continue;
+				if (ring)
+					q = region_traced(ps, x, y);
+				if (own && (!q->proved || q->pf.surf != f->pf.surf))
+					return false;
+				if (q->id != f->id || q->side != f->side) {
+					if (own)
+						return false;
+					continue;
+				}
+				if (q->lit != f->lit || q->sec != f->sec)
+					return false;
+				for (int c = 0; c < 3; c++) {
+					lo[c] = q->rgb[c] < lo[c] ? q->rgb[c] : lo[c];
+					hi[c] = q->rgb[c] > hi[c] ? q->rgb[c] : hi[c];
+				}
+			}
+	float thr = ps->a->p.threshold;
+	if (surely_near(lo, hi, thr))
+		return true;
+	/* the encoding is monotonic: no two colours within [lo, hi] are
+	 * further apart in sRGB than its ends (with room for powf's
+	 * rounding) */
+	for (int c = 0; c < 3; c++)
+		if (!(srgb(hi[c]) - srgb(lo[c]) <= thr - 1e-5f))
+			return false;
+	return true;
+}
+
 /* Tries to prove the tile pixels [x0, x1] x [y0, y1] (clipped) one
  * surface, when their rays all saw it, on the current tree. */
 static bool prove_pixels(pass *ps, int x0, int y0, int x1, int y1)
@@ -733,22 +830,19 @@ static bool prove_pixels(pass *ps, int x0, int y0, int x1, int y1)
 
 /* A pixel's own proof, on its own ray's surface: where an edge crosses
  * the pixel it fails, beside one it is what spares the pixel its
- * samples.  Where the proofs keep failing (faces the certificate cannot
- * follow), a sub-tile stops paying for them after ALONE_TRIAL tries with
- * fewer than one in ALONE_RATIO proved: a choice of work, never of
- * result, since an unproved pixel takes all its samples. */
-#define ALONE_TRIAL 16
-#define ALONE_RATIO 4
+ * samples (within the sub-tile's budget: an unproved pixel takes all its
+ * samples). */
 static void prove_alone(pass *ps, int x, int y)
 {
 	if (region(ps, x, y)->proved || ps->a->p.uniform)
 		return;
 	int k = region(ps, x, y)->id >= 0;
-	if (ps->alone_tried[k] >= ALONE_TRIAL &&
-	    ps->alone_ok[k] * ALONE_RATIO < ps->alone_tried[k])
+	if (!worth(&ps->alone[k]))
 		return;
-	ps->alone_tried[k]++;
-	ps->alone_ok[k] += prove_pixels(ps, x, y, x, y);
+	ps->alone[k].tried++;
+	bool ok = prove_pixels(ps, x, y, x, y);
+	ps->alone[k].ok += ok;
+	ps->failed = !ok;
 }
 
 /* Decides and computes region pixel (x, y) on the current tree. */
@@ -758,6 +852,7 @@ static void do_pixel(pass *ps, int x, int y)
 	onepx *p = region(ps, x, y);
 	float one[4];
 	one_colour(ps, p, one);
+	ps->failed = false;
 	bool keep = keeps(ps, x, y);
 	if (!keep && !p->proved) {
 		/* a proof spares a pixel beside an edge its samples, and gives
@@ -897,8 +992,8 @@ static void tile_pixels(pass *ps)
 			const node *sn = ps->tn;
 			const int32_t *so = ps->to;
 			int32_t snn = ps->tnn;
-			memset(ps->alone_tried, 0, sizeof ps->alone_tried);
-			memset(ps->alone_ok, 0, sizeof ps->alone_ok);
+			memset(ps->alone, 0, sizeof ps->alone);
+			memset(ps->square, 0, sizeof ps->square);
 			if (!a->p.uniform)
 				prove_pixels(ps, sx, sy, ex, ey);
 			for (int by = sy; by <= ey; by += BLOCK)
@@ -910,9 +1005,17 @@ static void tile_pixels(pass *ps)
 					use_pruned(ps, sn, so, snn, base, bx, by, fx, fy);
 					if (!a->p.uniform && !region(ps, bx, by)->proved)
 						prove_pixels(ps, bx, by, fx, fy);
+					bool all = block_keeps(ps, bx, by, fx, fy);
 					for (int y = by; y <= fy; y++)
-						for (int x = bx; x <= fx; x++)
-							do_pixel(ps, x, y);
+						for (int x = bx; x <= fx; x++) {
+							if (!all) {
+								do_pixel(ps, x, y);
+								continue;
+							}
+							float one[4];
+							one_colour(ps, region(ps, x, y), one);
+							accumulate(ps, x, y, NULL, one);
+						}
 				}
 		}
 }
@@ -923,8 +1026,8 @@ static void ring_pixels(pass *ps)
 	ps->tn = ps->a->ttree.nodes;
 	ps->to = ps->a->ttree.orig;
 	ps->tnn = ps->a->ttree.n;
-	memset(ps->alone_tried, 0, sizeof ps->alone_tried);
-	memset(ps->alone_ok, 0, sizeof ps->alone_ok);
+	memset(ps->alone, 0, sizeof ps->alone);
+	memset(ps->square, 0, sizeof ps->square);
 	for (int y = -1; y <= ps->h; y++)
 		for (int x = -1; x <= ps->w; x++) {
 			bool inside = x >= 0 && y >= 0 && x < ps->w && y < ps->h;
@@ -951,8 +1054,8 @@ void aa_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
 	struct aa_scratch *a = wk->aa;
 	if (!a)
 		return;
-	pass ps = { job, wk, a, x0, y0, w, h, w + 2, NULL, NULL, 0, { 0, 0 },
-	            { 0, 0 } };
+	pass ps = { job, wk, a, x0, y0, w, h, w + 2, NULL, NULL, 0, { { 0, 0 } },
+	            { { 0, 0 } }, false };
 	/* the tree of every ray of the tile's pixels and of its ring */
 	prune_rect r = { x0 - 1.5, y0 - 1.5, x0 + w + 0.5, y0 + h + 0.5 };
 	prune_tree(job->prune, job->s->nodes, NULL, job->s->nnodes, &r,

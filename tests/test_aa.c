@@ -296,8 +296,9 @@ static void thin_pole_before_face(void **state)
 	/* the one ray misses every pole (0.4 of a black pixel lost) */
 	assert_true(max_diff(&fb[0], &fb[2]) > 0.3f);
 	assert_true(max_diff(&fb[1], &fb[2]) < 0.02f);
-	/* the poles' pixels subdivided, the wall's kept */
-	assert_true(st[1].aa_subdivided >= 4 * 2 * 16);
+	/* the poles' pixels subdivided (on each row at least the one whose
+	 * samples a pole crosses), the wall's kept */
+	assert_true(st[1].aa_subdivided >= 4 * 16);
 	assert_true(st[1].aa_subdivided < 48 * 16 / 2);
 	for (int k = 0; k < 3; k++)
 		tu_fb_free(&fb[k]);
