@@ -85,6 +85,10 @@ typedef struct exr_thread {
 	int zs_ready;
 	uint8_t *zip;              /* ZIP's predicted bytes of a chunk */
 	size_t nzip;               /* its size, a block's */
+	uint8_t *seen;             /* the thread's last chunk, predicted: */
+	size_t nseen;              /* its bytes (0: none yet), */
+	uint8_t *seen_out;         /* what they compressed to, */
+	size_t nseen_out, capseen; /* its bytes and room */
 } exr_thread;
 
 struct exr_impl {
@@ -491,6 +495,18 @@ static exr_result_t exr_zip(exr_encode_pipeline_t *enc)
 		/* no sample has an odd size: only an empty chunk */
 		memcpy(z, src, n);
 	}
+	/* a chunk the same as the thread's last one (the background's
+	 * lines) compresses to the same bytes: deflate is a function of
+	 * its input, so they are copied instead of made again */
+	if (n > 0 && n == th->nseen && memcmp(z, th->seen, n) == 0) {
+		if (exr_reserve(t, th->nseen_out) != 0)
+			return EXR_ERR_OUT_OF_MEMORY;
+		memcpy(t->out + t->nout, th->seen_out, th->nseen_out);
+		t->nout += th->nseen_out;
+		t->stored = 1;
+		enc->compressed_bytes = th->nseen_out;
+		return EXR_ERR_SUCCESS;
+	}
 	size_t bound = libdeflate_zlib_compress_bound(th->ld, n);
 	if (bound < deflateBound(&th->zs, (uLong)n))
 		bound = deflateBound(&th->zs, (uLong)n);
@@ -518,6 +534,23 @@ static exr_result_t exr_zip(exr_encode_pipeline_t *enc)
 	if (got == 0 || got >= n) {
 		memcpy(t->out + t->nout, src, n);
 		got = n;
+	}
+	/* kept for the next chunk: the predicted bytes by swapping buffers,
+	 * the compressed ones copied (when there is room for them) */
+	th->nseen = 0;
+	if (got > th->capseen) {
+		uint8_t *grown = realloc(th->seen_out, got);
+		if (grown != NULL) {
+			th->seen_out = grown;
+			th->capseen = got;
+		}
+	}
+	if (got <= th->capseen) {
+		memcpy(th->seen_out, t->out + t->nout, got);
+		th->nseen_out = got;
+		th->zip = th->seen;
+		th->seen = z;
+		th->nseen = n;
 	}
 	t->nout += got;
 	t->stored = 1;
@@ -787,6 +820,7 @@ static vc_status exr_alloc(struct exr_impl *e)
 		if (e->zip) {
 			e->th[i].ld = libdeflate_alloc_compressor(EXR_ZIP_LEVEL);
 			e->th[i].zip = malloc(e->block);
+			e->th[i].seen = malloc(e->block);
 			e->th[i].nzip = e->block;
 			e->th[i].zs_ready = deflateInit2(&e->th[i].zs, 1,
 			                                 Z_DEFLATED, 15, 8,
@@ -794,6 +828,7 @@ static vc_status exr_alloc(struct exr_impl *e)
 		}
 		if (e->th[i].block == NULL ||
 		    (e->zip && (e->th[i].ld == NULL || e->th[i].zip == NULL ||
+		                e->th[i].seen == NULL ||
 		                !e->th[i].zs_ready)))
 			return VC_ERR_NOMEM;
 	}
@@ -859,6 +894,8 @@ vc_status exr_end(exr_state *s, int commit)
 				(void)exr_encoding_destroy(e->ctxt, &e->th[i].enc);
 			free(e->th[i].block);
 			free(e->th[i].zip);
+			free(e->th[i].seen);
+			free(e->th[i].seen_out);
 			libdeflate_free_compressor(e->th[i].ld);
 			if (e->th[i].zs_ready)
 				deflateEnd(&e->th[i].zs);

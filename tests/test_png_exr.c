@@ -1255,25 +1255,32 @@ static void test_exr_compressions(void **state)
 	free_exr(&e);
 }
 
+/* A w x h picture of the background's one colour (caller frees). */
+static float *flat_picture(int w, int h)
+{
+	float *px = malloc(sizeof(float) * 4 * (size_t)w * (size_t)h);
+	assert_non_null(px);
+	for (int i = 0; i < w * h; i++) {
+		px[4 * i] = 0.1f;
+		px[4 * i + 1] = 0.1f;
+		px[4 * i + 2] = 0.12f;
+		px[4 * i + 3] = 1;
+	}
+	return px;
+}
+
 /* A picture of runs, as a render's background is: its ZIP chunks take
  * the run-length path, and read back to the very halves (the chunk with
  * the gradient row takes the other path). */
 static void test_exr_runs(void **state)
 {
 	enum { RW = 300, RH = 40 };
-	float *px = malloc(sizeof(float) * 4 * RW * RH);
+	float *px = flat_picture(RW, RH);
 	const char *path = path_in_tmp("runs.exr");
 	exr_image e;
 	static const char *names[4] = {"R", "G", "B", "A"};
 
 	(void)state;
-	assert_non_null(px);
-	for (int i = 0; i < RW * RH; i++) {
-		px[4 * i] = 0.1f;
-		px[4 * i + 1] = 0.1f;
-		px[4 * i + 2] = 0.12f;
-		px[4 * i + 3] = 1;
-	}
 	for (int x = 0; x < RW; x++)  /* row 37, in the third chunk */
 		px[4 * (37 * RW + x)] = (float)x / RW;
 	vc_framebuffer fb = {RW, RH, px, NULL, NULL, NULL};
@@ -1287,6 +1294,47 @@ static void test_exr_runs(void **state)
 				         half_to_float(h[i]), px[4 * i + c]);
 	}
 	free_exr(&e);
+	free(px);
+}
+
+/* Chunks like the one before them, as a render's background rows are,
+ * and chunks that differ from the one before by one sample at either end
+ * or by their length alone (the last, shorter chunk): ZIP and ZIPS, which
+ * copy a repeated chunk's compressed bytes, read back to the very halves
+ * of NONE. */
+static void test_exr_repeated_chunks(void **state)
+{
+	enum { RW = 200, RH = 16 * 7 + 5 };
+	float *px = flat_picture(RW, RH);
+	const char *path = path_in_tmp("repeat.exr");
+	static const int codes[] = {VC_EXR_ZIP, VC_EXR_ZIPS};
+	exr_image ref, e;
+
+	(void)state;
+	/* chunk 2: one sample off in its last line's last pixel; chunk 3 is
+	 * then chunk 1 again, chunk 4 chunk 3; chunk 5: its first pixel off;
+	 * lines 100 and 101 (ZIPS: two different lines after repeats) */
+	px[4 * (47 * RW + RW - 1) + 2] = 0.125f;
+	px[4 * (80 * RW) + 3] = 0.5f;
+	px[4 * (100 * RW + 7)] = 2.0f;
+	px[4 * (101 * RW + 7) + 1] = 2.0f;
+	vc_framebuffer fb = {RW, RH, px, NULL, NULL, NULL};
+	assert_int_equal(vc_write_exr(path, &fb, VC_EXR_COMPRESSION(VC_EXR_NONE)),
+	                 VC_OK);
+	read_exr(path, &ref);
+	for (size_t k = 0; k < sizeof codes / sizeof codes[0]; k++) {
+		assert_int_equal(vc_write_exr(path, &fb,
+		                              VC_EXR_COMPRESSION(codes[k])), VC_OK);
+		read_exr(path, &e);
+		assert_int_equal(e.nch, ref.nch);
+		for (int c = 0; c < e.nch; c++) {
+			assert_string_equal(e.name[c], ref.name[c]);
+			assert_memory_equal(e.data[c], ref.data[c],
+			                    sizeof(uint16_t) * RW * RH);
+		}
+		free_exr(&e);
+	}
+	free_exr(&ref);
 	free(px);
 }
 
@@ -1528,6 +1576,7 @@ int main(void)
 		cmocka_unit_test(test_exr_compressions),
 		cmocka_unit_test(test_exr_dwaa),
 		cmocka_unit_test(test_exr_runs),
+		cmocka_unit_test(test_exr_repeated_chunks),
 		cmocka_unit_test(test_writer_bands),
 		cmocka_unit_test(test_png_pieces),
 		cmocka_unit_test(test_writer_misuse),
