@@ -1991,6 +1991,51 @@ static void test_offset_frame(void **state)
 	}
 }
 
+/* offset(r) where the facets rule makes OpenSCAD's arcs polygons: the
+ * corners of OpenSCAD's offset (Clipper's round joins), against the
+ * polygons OpenSCAD 2021.01 exports for the same offsets (its DXF, 6
+ * digits): r 1.75 at its defaults is 6 fragments, one step a square
+ * corner (the count on its last bit: 1.5 steps); $fn 8 two; a triangle
+ * at r 2 (7 fragments) as many as its corners turn.  With --facets
+ * exact the corners are round: true discs (cylinders). */
+static void test_offset_facets(void **state)
+{
+	(void)state;
+	static const char *const pair[][2] = {
+		{ "linear_extrude(height = 1) offset(r = 1.75, $fn = 0, $fa = 12, $fs = 2) "
+		  "square(size = [4, 4]);",
+		  "linear_extrude(height = 1) polygon(points = [[5.75, 0], [5.75, 4], "
+		  "[4, 5.75], [0, 5.75], [-1.75, 4], [-1.75, 0], [0, -1.75], [4, -1.75]]);" },
+		{ "linear_extrude(height = 1) offset(r = 1, $fn = 8) square(size = [4, 4]);",
+		  "linear_extrude(height = 1) polygon(points = [[4.70711, -0.707108], [5, 0], "
+		  "[5, 4], [4.70711, 4.70711], [4, 5], [0, 5], [-0.707108, 4.70711], [-1, 4], "
+		  "[-1, 0], [-0.707108, -0.707108], [0, -1], [4, -1]]);" },
+		{ "linear_extrude(height = 1) offset(r = 2, $fn = 0, $fa = 12, $fs = 2) "
+		  "polygon(points = [[0, 0], [8, 0], [2, 5]]);",
+		  "linear_extrude(height = 1) polygon(points = [[9.56366, -1.24698], "
+		  "[9.94986, 0.445038], [9.28036, 1.53644], [3.28036, 6.53644], "
+		  "[1.59706, 6.95898], [0.143051, 5.74278], [-1.85695, 0.742783], "
+		  "[-1.73853, -0.988708], [0, -2], [8, -2]]);" },
+	};
+	for (size_t k = 0; k < sizeof pair / sizeof pair[0]; k++) {
+		load_facets = VC_FACETS_AUTO;
+		vc_scene *m = osc(pair[k][0]), *t = osc(pair[k][1]);
+		load_facets = VC_FACETS_EXACT;
+		vc_info in;
+		info_of(m, &in);
+		assert_int_equal(in.cylinders, 0);
+		/* the exported points' 6 digits: depths within 1e-5, a pixel on
+		 * an edge may go either way */
+		compare_rays_ids(m, t, 1e-5, 2, 0, pair[k][0]);
+		vc_scene_destroy(m);
+		vc_scene_destroy(t);
+		m = osc(pair[k][0]);
+		info_of(m, &in);
+		assert_true(in.cylinders > 0);
+		vc_scene_destroy(m);
+	}
+}
+
 /* projection() of meshes: the section (cut) and the shadow of
  * holed.stl, the cube less a notch along its z edge, both the square
  * less the notch; the shadow of the L polyhedron; a cube's section.
@@ -2241,6 +2286,7 @@ int main(void)
 		cmocka_unit_test(test_errors),
 		cmocka_unit_test(test_facets),
 		cmocka_unit_test(test_revolve_facets),
+		cmocka_unit_test(test_offset_facets),
 		cmocka_unit_test(test_extrude),
 		cmocka_unit_test(test_revolve),
 		cmocka_unit_test(test_skip),

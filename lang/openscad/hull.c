@@ -448,6 +448,69 @@ static int clip(const double *q, int n, double a, double b, double c,
 	return m;
 }
 
+/* offset(r = d > 0) of the convex polygon of the leaves L where the
+ * facets rule makes OpenSCAD's arcs polygons (n fragments for radius d):
+ * the corners as OpenSCAD's offset (Clipper's round joins) makes them,
+ * into one convex polygon.  Its arc tolerance d (1 - cos(180 / n)), at
+ * most d / 4, gives a turn of s = pi / acos(1 - tolerance / d) steps; a
+ * corner turning by a has max(round(s a / 2 pi), 1) of them, its points
+ * d from the corner along the normal of the side before it turned by 0,
+ * 2 pi / s, ..., and then along the normal of the side after it. */
+static vc_status clipper_rounded(osc_parser *P, const osc_node *nd,
+                                 const leaves *L, double d, int n,
+                                 vc_solid *out, double lo[3], double hi[3])
+{
+	const double pi = 3.14159265358979323846;
+	/* cos(180 / n degrees) as OpenSCAD's cos_degrees folds it (a corner
+	 * of 1.5 steps, $fn 6 at 90 degrees, turns on its last bit) */
+	const double x = 180.0 / n;
+	const double cx = x == 60 ? 0.5 : x > 45 ? sin((90.0 - x) * pi / 180.0)
+	                : x == 45 ? sqrt(0.5) : x == 30 ? 0.86602540378443859659
+	                : cos(x * pi / 180.0);
+	const double tol = fmin(d * (1 - cx), d * 0.25);
+	const double steps = pi / acos(1 - tol / d);
+	const double rot = 2 * pi / steps, per_rad = steps / (pi * 2);
+	int32_t np = osc_dedupe_points(L->pt, (int32_t)L->npt, 2);
+	int32_t *h = malloc(((size_t)np + 1) * sizeof *h);
+	const int32_t hn = h ? osc_hull2d(L->pt, np, h) : -1;
+	/* each corner turns by less than pi: fewer than steps / 2 + 2 points */
+	const size_t per = (size_t)(steps / 2) + 2;
+	double *q = hn >= 3 ? malloc(2 * per * (size_t)hn * sizeof *q) : NULL;
+	vc_status st = VC_OK;
+	*out = NOTHING;
+	if (hn < 0 || (hn >= 3 && !q)) {
+		free(h);
+		return osc_no_memory(P);
+	}
+	int m = 0;
+	for (int32_t i = 0; i < hn && hn >= 3; i++) {
+		const double *a = L->pt + 2 * h[(i + hn - 1) % hn], *c = L->pt + 2 * h[i];
+		const double *b = L->pt + 2 * h[(i + 1) % hn];
+		double kx = c[1] - a[1], ky = a[0] - c[0], jx = b[1] - c[1], jy = c[0] - b[0];
+		const double lk = sqrt(kx * kx + ky * ky), lj = sqrt(jx * jx + jy * jy);
+		kx /= lk, ky /= lk, jx /= lj, jy /= lj;
+		const double turn = atan2(kx * jy - ky * jx, kx * jx + ky * jy);
+		const int k = (int)fmax(round(per_rad * fabs(turn)), 1);
+		for (int t = 0; t < k && (size_t)t + 1 < per; t++) {
+			const double cr = cos(rot * t), sr = sin(rot * t);
+			q[2 * m] = c[0] + d * (kx * cr - ky * sr);
+			q[2 * m + 1] = c[1] + d * (kx * sr + ky * cr);
+			m++;
+		}
+		q[2 * m] = c[0] + d * jx, q[2 * m + 1] = c[1] + d * jy;
+		m++;
+	}
+	for (int i = 0; i < 2 && m >= 3; i++) {
+		lo[i] = HUGE_VAL, hi[i] = -HUGE_VAL;
+		for (int k = 0; k < m; k++)
+			lo[i] = fmin(lo[i], q[2 * k + i]), hi[i] = fmax(hi[i], q[2 * k + i]);
+	}
+	if (m >= 3)
+		st = osc_convex_shape(P, nd, q, m, out);
+	free(h), free(q);
+	return st;
+}
+
 /* offset(r | delta, chamfer) of one convex shape: a disc grows or
  * shrinks; a polygon grown by r is rounded, by delta mitred (chamfer: its
  * corners cut delta beyond them), and shrunk by either has its sides
@@ -480,6 +543,9 @@ static vc_status make_offset(osc_parser *P, int32_t ni, leaves *L,
 		                           L->ball[2] + d, out)
 		       : VC_OK;
 	}
+	int n;
+	if (round && d > 0 && osc_polygonal(P, nd, d, &n))
+		return clipper_rounded(P, nd, L, d, n, out, lo, hi);
 	if (round && d > 0)
 		return osc_rounded_shape(P, nd, L->pt, (int32_t)L->npt, d, out);
 	/* the hull, then its sides moved by d: a box cut by each */
