@@ -248,17 +248,19 @@ static bool surely_near(const float a[3], const float b[3], float thr)
 /* Proofs that keep failing (faces or background the certificate cannot
  * follow) stop being paid for: a sub-tile tries a kind of proof
  * BUDGET_TRIAL times, then only while at least one in BUDGET_RATIO of its
- * tries proved.  A choice of work, never of result: what is not proved
- * is traced. */
+ * tries proved (a pixel's miss proof, about twice a surface proof's
+ * price on the paper objects, one in BUDGET_MISS).  A choice of work,
+ * never of result: what is not proved is traced. */
 #define BUDGET_TRIAL 16
 #define BUDGET_RATIO 4
+#define BUDGET_MISS 2
 typedef struct budget {
 	int tried, ok;
 } budget;
 
-static bool worth(const budget *b)
+static bool worth(const budget *b, int ratio)
 {
-	return b->tried < BUDGET_TRIAL || b->ok * BUDGET_RATIO >= b->tried;
+	return b->tried < BUDGET_TRIAL || b->ok * ratio >= b->tried;
 }
 
 /* The tile being worked on. */
@@ -520,7 +522,7 @@ static void solve(pixel_job *pj, int i0, int j0, int m, const proof *pf)
 		const onepx *p = region(ps, (int)pj->x - ps->x0, (int)pj->y - ps->y0);
 		one = one && !(m == n && ps->failed && k[0]->id == p->id &&
 		               (p->id < 0 || k[0]->side == p->side));
-		if (one && (ps->tnn == 0 || worth(b))) {
+		if (one && (ps->tnn == 0 || worth(b, BUDGET_RATIO))) {
 			b->tried += ps->tnn > 0;
 			if (prove(ps, &r, k[0]->id, k[0]->side, &own)) {
 				pf = &own;
@@ -837,7 +839,7 @@ static void prove_alone(pass *ps, int x, int y)
 	if (region(ps, x, y)->proved || ps->a->p.uniform)
 		return;
 	int k = region(ps, x, y)->id >= 0;
-	if (!worth(&ps->alone[k]))
+	if (!worth(&ps->alone[k], k ? BUDGET_RATIO : BUDGET_MISS))
 		return;
 	ps->alone[k].tried++;
 	bool ok = prove_pixels(ps, x, y, x, y);
