@@ -15,7 +15,10 @@
 # outdir/compile.md and outdir/compile.csv.  An old run is skipped (and
 # said so) when the runs below it in n predict more than COMPILE_BUDGET
 # seconds (default 60) at their own growth (n^1.5 after the first);
-# every run is cut at COMPILE_TIMEOUT seconds (default 120).
+# every run is cut at COMPILE_TIMEOUT seconds (default 120).  Where GNU
+# time is installed (/usr/bin/time) each run's minor page faults and peak
+# resident set are given too: first-touch faults are much of a large
+# compile's system time on a virtual machine.
 set -eu
 
 old=
@@ -94,29 +97,43 @@ primitives() {
 	fi
 }
 
-# run VECINO SCENE: wall seconds of parse + compile, or "-" past the limit
+# run VECINO SCENE: wall seconds of parse + compile, or "-" past the limit;
+# the run's minor faults and peak KB in $tmp/mem ("" without GNU time)
+gtime=
+[ -x /usr/bin/time ] && /usr/bin/time -f %R true > /dev/null 2>&1 &&
+	gtime=/usr/bin/time
 run() {
+	: > "$tmp/mem"
 	t0=$(date +%s.%N)
-	if timeout "$limit" "$1" --info "$2" > "$tmp/info" 2>&1; then
+	if timeout "$limit" ${gtime:+$gtime -o "$tmp/mem" -f "%R %M"} \
+	       "$1" --info "$2" > "$tmp/info" 2>&1; then
 		t1=$(date +%s.%N)
 		echo "$t0 $t1" | awk '{ printf "%.3f", $2 - $1 }'
 	else
+		: > "$tmp/mem"
 		echo "-"
 	fi
 }
 
+# mem: "faults,peak_kb" of the last run, or "," without them
+mem() {
+	awk 'NF == 2 && $1 ~ /^[0-9]+$/ { f = $1; m = $2 }
+	     END { printf "%s,%s", f, m }' "$tmp/mem"
+}
+
 csv="$out/compile.csv"
 md="$out/compile.md"
-echo "family,n,old_s,new_s,old_us_per_prim,new_us_per_prim" > "$csv"
+echo "family,n,old_s,new_s,old_us_per_prim,new_us_per_prim,old_faults,old_peak_kb,new_faults,new_peak_kb" > "$csv"
 {
 	echo "# Compile growth: parse + compile wall time (vecino --info)"
 	echo
 	echo "$(date -u +%Y-%m-%d), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)."
 	echo "Old: ${old:-(none)}; new: $new.  µs/prim is the time per primitive;"
-	echo "'skip' is an old run predicted past ${budget} s, '-' one cut at ${limit} s."
+	echo "'skip' is an old run predicted past ${budget} s, '-' one cut at ${limit} s;"
+	echo "faults are minor page faults, peak the largest resident set (GNU time)."
 	echo
-	echo "| family | n | old s | new s | old µs/prim | new µs/prim | old/new |"
-	echo "|---|---:|---:|---:|---:|---:|---:|"
+	echo "| family | n | old s | new s | old µs/prim | new µs/prim | old/new | old faults | new faults | old peak MB | new peak MB |"
+	echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
 } > "$md"
 for f in $families; do
 	prev_old=
@@ -126,25 +143,33 @@ for f in $families; do
 		p=$(primitives "$f" "$n")
 		scene "$f" "$p" > "$tmp/s.scn"
 		to=skip
+		om=,
 		if [ -n "$old" ]; then
 			# the growth so far from the run below predicts this one
 			go=$(awk -v t="${prev_old:-0}" -v a="${prev_n:-1}" -v b="$p" \
 			         -v e="$grow" -v lim="$budget" \
 			     'BEGIN { print (t == "-" || t == "skip" || t * (b / a) ^ e > lim) ? 0 : 1 }')
-			[ "$go" = 1 ] && to=$(run "$old" "$tmp/s.scn")
+			if [ "$go" = 1 ]; then
+				to=$(run "$old" "$tmp/s.scn")
+				om=$(mem)
+			fi
 			# the exponent of that growth, between 1 and 2
 			grow=$(awk -v t0="${prev_old:-}" -v t1="$to" -v a="${prev_n:-1}" -v b="$p" \
 			     'BEGIN { e = 1.5; if (t0 + 0 > 0.05 && t1 + 0 > 0) e = log(t1 / t0) / log(b / a);
 			              print (e < 1 ? 1 : (e > 2 ? 2 : e)) }')
 		fi
 		tn=$(run "$new" "$tmp/s.scn")
-		echo "$f,$p,$to,$tn" | awk -F, -v OFS=, '{
+		nm=$(mem)
+		echo "$f,$p,$to,$tn,$om,$nm" | awk -F, -v OFS=, '{
 			po = ($3 + 0 > 0 || $3 == "0.000") ? sprintf("%.3f", 1e6 * $3 / $2) : ""
 			pn = ($4 + 0 > 0 || $4 == "0.000") ? sprintf("%.3f", 1e6 * $4 / $2) : ""
-			print $1, $2, $3, $4, po, pn }' >> "$csv"
+			print $1, $2, $3, $4, po, pn, $5, $6, $7, $8 }' >> "$csv"
 		tail -n 1 "$csv" | awk -F, '{
 			r = ($3 + 0 > 0 && $4 + 0 > 0) ? sprintf("%.1f", $3 / $4) : ""
-			printf "| %s | %d | %s | %s | %s | %s | %s |\n", $1, $2, $3, $4, $5, $6, r }' >> "$md"
+			om = $8 != "" ? sprintf("%.0f", $8 / 1024) : ""
+			nm = $10 != "" ? sprintf("%.0f", $10 / 1024) : ""
+			printf "| %s | %d | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n",
+			       $1, $2, $3, $4, $5, $6, r, $7, $9, om, nm }' >> "$md"
 		prev_old=$to
 		prev_n=$p
 	done
