@@ -896,9 +896,10 @@ static void test_errors(void **state)
 		{ "linear_extrude(height = 1) polygon(points = [[0, 0], [1, 0], "
 		  "[0, 1]], paths = [[0, 1, 3]]);", VC_ERR_RANGE, 1, 87,
 		  "polygon: a path index must be a point's near '3'" },
-		{ "union() { cube(1); minkowski() { cube(1); cylinder(1, $fn = 30); } }",
+		{ "union() { cube(1); minkowski() { sphere(1, $fn = 30); cylinder(1, $fn = 30); } }",
 		  VC_ERR_SYNTAX, 1, 20, "unsupported OpenSCAD construct 'minkowski' "
-		  "other than of a convex solid and a sphere or another convex solid" },
+		  "other than of a convex solid and a sphere, convex solid or upright "
+		  "cylinder" },
 
 		{ "linear_extrude(height = 1) offset(r = 1) polygon(points = [[0, 0], "
 		  "[2, 0], [2, 2], [1, 1], [0, 2]]);", VC_ERR_SYNTAX, 1, 28,
@@ -2036,6 +2037,52 @@ static void test_offset_facets(void **state)
 	}
 }
 
+/* minkowski() of a convex solid and an upright round cylinder: the
+ * solid swept along the axis, grown by the disc.  A box and a cylinder
+ * of radius 5 (16 fragments: round) is the rounded plate, two boxes and
+ * four cylinders at its corners; a pyramid's slanted edges sweep
+ * sheared cylinders: against the same sum with OpenSCAD's 60-sided
+ * cylinder (the hull of every sum of vertices), within its sides'
+ * 0.14% of the radius. */
+static void test_minkowski_cylinder(void **state)
+{
+	(void)state;
+	load_facets = VC_FACETS_AUTO;
+	vc_scene *m = osc("minkowski() { cube(size = [10, 6, 2]); "
+	                  "cylinder(h = 1, r1 = 5, r2 = 5, center = false, $fn = 0, "
+	                  "$fa = 12, $fs = 2); }");
+	load_facets = VC_FACETS_EXACT;
+	vc_scene *t = vc_scene_new();
+	assert_non_null(t);
+	vc_solid k[6] = { box(t, 0, -5, 0, 10, 11, 3), box(t, -5, 0, 0, 15, 6, 3),
+	                  moved(t, round_z(t, 0, 3, 5, 5), 0, 0, 0),
+	                  moved(t, round_z(t, 0, 3, 5, 5), 10, 0, 0),
+	                  moved(t, round_z(t, 0, 3, 5, 5), 0, 6, 0),
+	                  moved(t, round_z(t, 0, 3, 5, 5), 10, 6, 0) };
+	vc_solid plate;
+	assert_int_equal(vc_csg_n(t, VC_UNION, k, 6, &plate), VC_OK);
+	assert_int_equal(vc_object(t, plate, VC_NO_MATERIAL), VC_OK);
+	compare_built(m, t, 0, "rounded plate");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
+
+	static const char pyramid[] =
+		"minkowski() { polyhedron(points = [[0, 0, 0], [8, 0, 0], [0, 8, 0], "
+		"[2, 2, 6]], faces = [[0, 1, 2], [0, 3, 1], [0, 2, 3], [1, 3, 2]]); "
+		"cylinder(h = 1, r1 = 4, r2 = 4, center = false, $fn = 60); }";
+	load_facets = VC_FACETS_EXACT;
+	m = osc(pyramid);
+	load_facets = VC_FACETS_OPENSCAD;
+	t = osc(pyramid);
+	load_facets = VC_FACETS_EXACT;
+	vc_info in;
+	info_of(m, &in);
+	assert_true(in.cylinders >= 3);  /* the slanted edges, at least */
+	compare_rays_ids(m, t, 2e-3, 40, 0, "pyramid + cylinder");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
+}
+
 /* projection() of meshes: the section (cut) and the shadow of
  * holed.stl, the cube less a notch along its z edge, both the square
  * less the notch; the shadow of the L polyhedron; a cube's section.
@@ -2287,6 +2334,7 @@ int main(void)
 		cmocka_unit_test(test_facets),
 		cmocka_unit_test(test_revolve_facets),
 		cmocka_unit_test(test_offset_facets),
+		cmocka_unit_test(test_minkowski_cylinder),
 		cmocka_unit_test(test_extrude),
 		cmocka_unit_test(test_revolve),
 		cmocka_unit_test(test_skip),

@@ -383,11 +383,34 @@ static vc_status make_minkowski(osc_parser *P, int32_t ni, leaves *A,
 {
 	const osc_node *nd = &P->node[ni];
 	*out = NOTHING;
+	if (A->ncyl && !B->ncyl) {
+		leaves *t = A;
+		A = B, B = t;
+	}
+	if (dim == 3 && B->ncyl == 1 && B->nleaf == 1 && !B->npt && !B->nball
+	    && !A->ncyl && !A->nball && A->npt && A->convex && A->nleaf == 1) {
+		/* an upright cylinder: A swept along its axis (its two ends'
+		 * centres added to every point), grown by its disc */
+		const double *c = B->cyl;
+		double *q = malloc(2 * A->npt * 3 * sizeof *q);
+		if (!q)
+			return osc_no_memory(P);
+		for (size_t i = 0; i < A->npt; i++)
+			for (int e = 0; e < 2; e++) {
+				double *o = q + 3 * (2 * i + (size_t)e);
+				o[0] = A->pt[3 * i] + c[0], o[1] = A->pt[3 * i + 1] + c[1];
+				o[2] = A->pt[3 * i + 2] + c[2 + e];
+			}
+		vc_status st = osc_disc_grown_solid(P, nd, q, (int32_t)(2 * A->npt),
+		                                    c[4], out);
+		free(q);
+		return st;
+	}
 	if (A->ncyl || B->ncyl || (A->npt && A->nball) || (B->npt && B->nball)
 	    || A->nball > 1 || B->nball > 1 || !A->convex || !B->convex
 	    || A->nleaf > 1 || B->nleaf > 1)
-		return osc_refuse(P, ni, "other than of a convex solid and a sphere "
-		                  "or another convex solid");
+		return osc_refuse(P, ni, "other than of a convex solid and a sphere, "
+		                  "convex solid or upright cylinder");
 	if (A->nball && !B->nball) {
 		leaves *t = A;
 		A = B, B = t;

@@ -443,6 +443,10 @@ vc_status osc_convex_solid(osc_parser *P, const osc_node *nd, double *p,
                            int32_t np, vc_solid *out);
 vc_status osc_rounded_solid(osc_parser *P, const osc_node *nd, double *p,
                             int32_t np, double r, vc_solid *out);
+/* ... and by the horizontal disc of radius r (a minkowski sum with an
+ * upright cylinder, whose height the points already hold). */
+vc_status osc_disc_grown_solid(osc_parser *P, const osc_node *nd, double *p,
+                               int32_t np, double r, vc_solid *out);
 /* Two balls and the cone tangent to both. */
 vc_status osc_capsule(osc_parser *P, const osc_node *nd, const double c1[3],
                       double r1, const double c2[3], double r2, vc_solid *out);

@@ -457,29 +457,37 @@ vc_status osc_capsule(osc_parser *P, const osc_node *nd, const double c1[3],
 	return combine(P, nd, &k, VC_UNION, st, out);
 }
 
-/* The slab over face f: from half of r inside the hull to r outside,
- * bounded by the planes through its edges along its normal. */
-static vc_status slab(osc_parser *P, const osc_node *nd, const polytope *h,
-                      const face *f, double r, solids *k)
+/* The slab over face f swept along the unit direction u by r (its
+ * normal for a ball, its horizontal normal for a disc): from half of it
+ * inside the hull, bounded by the face's plane moved and by the planes
+ * through its edges along u. */
+static vc_status slab(osc_parser *P, const osc_node *nd,
+                           const polytope *h, const face *f, const double u[3],
+                           double r, solids *k)
 {
 	solids s = { NULL, 0, 0 };
 	const double in[3] = { -f->n[0], -f->n[1], -f->n[2] };
-	double lo[3], hi[3];
+	const double reach = r * dot3(f->n, u);
+	double lo[3], hi[3], c[3] = { 0, 0, 0 };
 	box_of(h->p, h->np, r, lo, hi);
+	for (int32_t i = 0; i < f->count; i++)
+		for (int j = 0; j < 3; j++)
+			c[j] += h->p[3 * h->loop[f->first + i] + j] / f->count;
 	vc_status st = bound(P, nd, lo, hi, &s);
 	if (st == VC_OK)
-		st = halfspace(P, nd, f->n, f->d + r, &s);
+		st = halfspace(P, nd, f->n, f->d + reach, &s);
 	if (st == VC_OK)
-		st = halfspace(P, nd, in, -(f->d - r / 2), &s);
+		st = halfspace(P, nd, in, -(f->d - reach / 2), &s);
 	for (int32_t i = 0; i < f->count && st == VC_OK; i++) {
 		const double *a = h->p + 3 * h->loop[f->first + i];
 		const double *b = h->p + 3 * h->loop[f->first + (i + 1) % f->count];
 		double e[3], n[3];
 		sub3(e, b, a);
-		cross3(n, e, f->n);
+		cross3(n, e, u);
 		const double len = sqrt(dot3(n, n));
-		for (int c = 0; c < 3; c++)
-			n[c] /= len;
+		const double sg = dot3(n, c) > dot3(n, a) ? -1 : 1;  /* outward */
+		for (int j = 0; j < 3; j++)
+			n[j] *= sg / len;
 		st = halfspace(P, nd, n, dot3(n, a), &s);
 	}
 	vc_solid one;
@@ -525,7 +533,7 @@ vc_status osc_rounded_solid(osc_parser *P, const osc_node *nd, double *p,
 			st = add(P, &k, s);
 	}
 	for (int32_t f = 0; f < h.nf && st == VC_OK; f++)
-		st = slab(P, nd, &h, &h.f[f], r, &k);
+		st = slab(P, nd, &h, &h.f[f], h.f[f].n, r, &k);
 	/* each edge once: where it runs from its lower vertex index */
 	for (int32_t f = 0; f < h.nf && st == VC_OK; f++) {
 		const face *fc = &h.f[f];
@@ -538,6 +546,60 @@ vc_status osc_rounded_solid(osc_parser *P, const osc_node *nd, double *p,
 	}
 	for (int32_t i = 0; i < np && st == VC_OK; i++)
 		st = ball(P, nd, p + 3 * i, r, &k);
+	hull3_free(&h);
+	return combine(P, nd, &k, VC_UNION, st, out);
+}
+
+/* The hull of the np points grown by the horizontal disc of radius r
+ * (a minkowski sum with an upright cylinder, its height already in the
+ * points): each section z = c is the hull's section grown by the disc,
+ * that is the section, a strip along each side (the slab of the face it
+ * lies on, swept along the face's horizontal normal) and a disc at each
+ * corner (where an edge crosses: the edge swept by the disc, a cylinder
+ * sheared along it); horizontal faces and edges add nothing. */
+vc_status osc_disc_grown_solid(osc_parser *P, const osc_node *nd, double *p,
+                               int32_t np, double r, vc_solid *out)
+{
+	np = osc_dedupe_points(p, np, 3);
+	*out = NOTHING;
+	if (np > OSC_MAXHULL)
+		return osc_refuse(P, (int32_t)(nd - P->node), "of more than "
+		                  OSC_STR(OSC_MAXHULL) " distinct vertices");
+	polytope h;
+	vc_status st = hull3(P, nd, p, np, &h);
+	solids k = { NULL, 0, 0 };
+	if (st == VC_OK && !h.flat && h.nf >= 4) {
+		vc_solid s;
+		if ((st = hull_solid(P, nd, &h, &s)) == VC_OK)
+			st = add(P, &k, s);
+	}
+	for (int32_t f = 0; f < h.nf && st == VC_OK; f++) {
+		const double *n = h.f[f].n, l = sqrt(n[0] * n[0] + n[1] * n[1]);
+		const double u[3] = { n[0] / l, n[1] / l, 0 };
+		if (l > 1e-12)
+			st = slab(P, nd, &h, &h.f[f], u, r, &k);
+	}
+	for (int32_t f = 0; f < h.nf && st == VC_OK; f++) {
+		const face *fc = &h.f[f];
+		for (int32_t i = 0; i < fc->count && st == VC_OK; i++) {
+			const int32_t ia = h.loop[fc->first + i];
+			const int32_t ib = h.loop[fc->first + (i + 1) % fc->count];
+			const double *a = p + 3 * ia, *b = p + 3 * ib;
+			const double dz = b[2] - a[2];
+			if (ia > ib || fabs(dz) <= 1e-12 * (fabs(a[2]) + fabs(b[2]) + r))
+				continue;  /* each edge once; a level one is flat */
+			const double o[3] = { 0, 0, a[2] }, t[3] = { 0, 0, b[2] };
+			const double kx = (b[0] - a[0]) / dz, ky = (b[1] - a[1]) / dz;
+			const double m[12] = { 1, 0, kx, a[0] - kx * a[2],
+			                       0, 1, ky, a[1] - ky * a[2], 0, 0, 1, 0 };
+			vc_solid c, sh;
+			if ((st = vc_cylinder(P->scene, o, t, r, &c)) != VC_OK
+			    || (st = vc_transform(P->scene, c, m, &sh)) != VC_OK)
+				st = osc_relay(P, st, nd);
+			else
+				st = add(P, &k, sh);
+		}
+	}
 	hull3_free(&h);
 	return combine(P, nd, &k, VC_UNION, st, out);
 }
