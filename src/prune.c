@@ -1430,39 +1430,8 @@ static int32_t block_owner(const vc_scene *s, const node *in, int32_t n,
 	return s->owners[a];
 }
 
-/* For a second root, the rays are out of the solid between the two
- * roots, the part of them inside K, which lies in the hull of v0[0..n0)
- * and v1[0..n1), when there the one primitive bounded by surf holds by
- * need in its other half-spaces (planes and the inside of spheres and
- * cylinders are convex, so their vertices decide): inside_leaf, its leaf
- * or -1; and when the tree, with that leaf in and the others as val says
- * (NULL: unknown), is out: out_with. */
-static int32_t inside_leaf(const vc_scene *s, const prune_ctx *pc,
-                           const node *in, int32_t n, int32_t surf,
-                           const double (*v0)[3], int n0,
-                           const double (*v1)[3], int n1)
-{
-	int32_t leaf = -1;
-	for (int32_t i = 0; i < n; i++) {
-		if (in[i].op != N_LEAF || !bounds_surface(s, &s->prims[in[i].left], surf))
-			continue;
-		if (leaf >= 0)
-			return -1;
-		leaf = i;
-	}
-	if (leaf < 0)
-		return -1;
-	const prim *pr = &s->prims[in[leaf].left];
-	for (int32_t j = 0; j < pr->count; j++)
-		if (s->refs[pr->first + j].surf != surf &&
-		    !convex_ref(s, &s->refs[pr->first + j]))
-			return -1;
-	if (!holds_hull(s, pc, pr, surf, v0, n0) ||
-	    !holds_hull(s, pc, pr, surf, v1, n1))
-		return -1;
-	return leaf;
-}
-
+/* Whether the tree, with leaf in and the others as val says (NULL:
+ * unknown), is out. */
 static bool out_with(const node *in, int32_t n, int32_t leaf, int32_t *tri,
                      const int8_t *val)
 {
@@ -1674,7 +1643,7 @@ bool prune_certify_block(const vc_scene *s, const prune_ctx *pc,
 }
 
 /* The most points clipped_part takes, and the most it gives. */
-#define CLIP_IN 9
+#define CLIP_IN (2 * HULL_MAX + 1)
 #define CLIP_OUT (CLIP_IN + CLIP_IN * (CLIP_IN - 1) / 2)
 
 /* Points whose hull is the part of the hull of p[0..np) where plane sf's
@@ -1824,6 +1793,67 @@ static bool carved_pyramid(const vc_scene *s, const prune_ctx *pc,
 			return true;
 	}
 	return false;
+}
+
+/* For a second root, the rays are out of the solid between the two
+ * roots, the part of them inside K, which lies in the hull of v0[0..n0)
+ * and v1[0..n1): where the one primitive bounded by surf holds it by need
+ * in its other half-spaces (planes and the insides of spheres and
+ * cylinders are convex, so their vertices decide), and the tree is out
+ * with that leaf in (out_with); the part outside one of its planes may
+ * lie inside another carving part instead (a bore going on into a round
+ * end).  Returns that leaf, or -1. */
+#define CHORD_IN (2 * HULL_MAX)
+
+static int32_t inside_leaf(const vc_scene *s, const prune_ctx *pc,
+                           const node *in, int32_t n, int32_t surf,
+                           const double (*v0)[3], int n0,
+                           const double (*v1)[3], int n1)
+{
+	int32_t leaf = -1;
+	for (int32_t i = 0; i < n; i++) {
+		if (in[i].op != N_LEAF || !bounds_surface(s, &s->prims[in[i].left], surf))
+			continue;
+		if (leaf >= 0)
+			return -1;
+		leaf = i;
+	}
+	if (leaf < 0 || n0 + n1 > CHORD_IN)
+		return -1;
+	double u[CHORD_IN][3];
+	memcpy(u, v0, sizeof(double) * 3 * (size_t)n0);
+	memcpy(u + n0, v1, sizeof(double) * 3 * (size_t)n1);
+	int nu = n0 + n1;
+	const prim *pr = &s->prims[in[leaf].left];
+	int32_t flag[CARVE_MAX];
+	bool flagged = false;
+	for (int32_t j = 0; j < pr->count; j++) {
+		const surfref *r = &s->refs[pr->first + j];
+		const surface *sf = &s->surf[r->surf];
+		if (r->surf == surf)
+			continue;
+		if (!convex_ref(s, r))
+			return -1;
+		double lim = -CERT_TOL * s->tol * pc->gain[r->surf];
+		int k = 0;
+		while (k < nu && r->sign * quad_eval(sf, u[k]) < lim)
+			k++;
+		if (k == nu)
+			continue;
+		if (sf->kind != SURF_PLANE || n > CARVE_MAX)
+			return -1;
+		if (!flagged) {
+			carving(in, n, false, NULL, flag);
+			flagged = true;
+		}
+		double q[CLIP_OUT][3];
+		int nq = clipped_part(sf, r->sign, CERT_TOL * s->tol, (const double (*)[3])u,
+		                      nu, q);
+		if (nq && !held_by_carver(s, pc, in, n, flag, -1,
+		                          (const double (*)[3])q, nq))
+			return -1;
+	}
+	return leaf;
 }
 
 bool prune_certify_block_hits(const vc_scene *s, const prune_ctx *pc,

@@ -425,6 +425,37 @@ static void capsule_adversary(char *buf, size_t cap, int k, double off)
 	         2.1 + ph, 2.1 + ph, ph - 1.7, off, off, off);
 }
 
+/* The same shell with one round end cut open by a plane the eye is
+ * outside of, as dif_cilin's: the bore's far wall is seen along the axis
+ * through the opening and the inner round end, and past the rim of the
+ * opening the rays go through the shell; in the bore a pole across it and
+ * a speck by the far wall, none of which a coarse point sees, at every
+ * phase k / 16 of the coarse stride; the whole moved by off. */
+static void open_capsule_adversary(char *buf, size_t cap, int k, double off)
+{
+	double ph = k / 16.0 * 0.4;
+	static const double eye[3] = { 5.5, -8, 5.5 }, at[3] = { 0, 0, 0 },
+	                    light[3] = { 9, -2, 9 };
+	size_t n = scene_head(buf, cap, eye, at, 32, light, off);
+	snprintf(buf + n, cap - n,
+	         "object difference {\n"
+	         "  union { intersection { difference {\n"
+	         "      union { cylinder { from -2 0 0  to 2 0 0  radius 1 }\n"
+	         "        sphere { center -2 0 0  radius 1 }\n"
+	         "        sphere { center 2 0 0  radius 1 } }\n"
+	         "      union { cylinder { from -2 0 0  to 2 0 0  radius 0.8 }\n"
+	         "        sphere { center -2 0 0  radius 0.8 }\n"
+	         "        sphere { center 2 0 0  radius 0.8 } } }\n"
+	         "      plane { normal -1 0 0  offset 2.45 } }\n"
+	         "    cylinder { from %g -0.7 0  to %g 0.7 0  radius 0.01 }\n"
+	         "    sphere { center %g 0.3 -0.5  radius 0.02 } }\n"
+	         "  intersection { plane { normal 1 0 0  offset 1 }\n"
+	         "    plane { normal 0 -1 0  offset 0 }\n"
+	         "    plane { normal 0 0 -1  offset 0 } }\n"
+	         "  rotate 0 0 165  translate %g %g %g }\n",
+	         ph - 1.6, ph - 1.6, ph + 0.5, off, off, off);
+}
+
 static void carved_adversaries(void **state)
 {
 	(void)state;
@@ -442,9 +473,16 @@ static void carved_adversaries(void **state)
 	each_phase("cup-adversary", cup_adversary, 0, &blocks_settled, 25000,
 	           18000);
 	/* ... and through a window and then a bore: at 1e5 from the origin
-	 * 29,004 points, 28,854 without that proof */
+	 * about 29,400 points, 29,004 without the chord's part past the bore's
+	 * end held by its round end (12,900 and 12,748 at -3e6), 28,854 without
+	 * the window's proof */
 	each_phase("capsule-adversary", capsule_adversary, 0, &blocks_settled,
-	           28950, 12720);
+	           29200, 12850);
+	/* ... and along its bore, through an open end: at 1e5 from the origin
+	 * about 28,800 points, 28,645 at most without that hold (12,600 and
+	 * 12,569 at -3e6) */
+	each_phase("open-capsule-adversary", open_capsule_adversary, 0,
+	           &blocks_settled, 28750, 12580);
 	/* ... and outside one plane, out of which the tree is out: near the
 	 * origin about 38,000 points, 35,800 without that proof */
 	each_phase("rib-adversary", rib_adversary, 0, &all_settled, 37000,
