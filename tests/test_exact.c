@@ -396,37 +396,51 @@ static void behind_rib_adversary(char *buf, size_t cap, int k, double off)
 	         off, off, off);
 }
 
-/* dif_cilin's shell: a capsule minus a thinner capsule, a window holding
- * the eye cut into it, so the far walls of the inner capsule's round ends
- * are reached through the window and then the bore; in the hollow, a
- * pole by one end and a speck, none of which a coarse point sees, at
- * every phase k / 16 of the coarse stride; the whole moved by off. */
-static void capsule_adversary(char *buf, size_t cap, int k, double off)
+/* dif_cilin's shell, a capsule minus a thinner capsule, with one round
+ * end cut open (open) or not, the things inside it, and a window holding
+ * the eye cut into it; the whole moved by off. */
+static void capsule_scene(char *buf, size_t cap, double off, bool open,
+                          const char *inside)
 {
-	double ph = k / 16.0 * 0.4;
 	static const double eye[3] = { 5.5, -8, 5.5 }, at[3] = { 0, 0, 0 },
 	                    light[3] = { 9, -2, 9 };
 	size_t n = scene_head(buf, cap, eye, at, 32, light, off);
 	snprintf(buf + n, cap - n,
 	         "object difference {\n"
-	         "  union { difference {\n"
+	         "  union { %sdifference {\n"
 	         "      union { cylinder { from -2 0 0  to 2 0 0  radius 1 }\n"
 	         "        sphere { center -2 0 0  radius 1 }\n"
 	         "        sphere { center 2 0 0  radius 1 } }\n"
 	         "      union { cylinder { from -2 0 0  to 2 0 0  radius 0.8 }\n"
 	         "        sphere { center -2 0 0  radius 0.8 }\n"
 	         "        sphere { center 2 0 0  radius 0.8 } } }\n"
-	         "    cylinder { from %g 0.3 -0.7  to %g 0.3 0.7  radius 0.01 }\n"
-	         "    sphere { center %g 0.2 -0.3  radius 0.02 } }\n"
+	         "%s%s }\n"
 	         "  intersection { plane { normal 1 0 0  offset 1 }\n"
 	         "    plane { normal 0 -1 0  offset 0 }\n"
 	         "    plane { normal 0 0 -1  offset 0 } }\n"
 	         "  rotate 0 0 165  translate %g %g %g }\n",
-	         2.1 + ph, 2.1 + ph, ph - 1.7, off, off, off);
+	         open ? "intersection { " : "",
+	         open ? "      plane { normal -1 0 0  offset 2.45 } }\n" : "",
+	         inside, off, off, off);
 }
 
-/* The same shell with one round end cut open by a plane the eye is
- * outside of, as dif_cilin's: the bore's far wall is seen along the axis
+/* That shell closed, so the far walls of the inner capsule's round ends
+ * are reached through the window and then the bore; in the hollow, a
+ * pole by one end and a speck, none of which a coarse point sees, at
+ * every phase k / 16 of the coarse stride; the whole moved by off. */
+static void capsule_adversary(char *buf, size_t cap, int k, double off)
+{
+	double ph = k / 16.0 * 0.4;
+	char inside[256];
+	snprintf(inside, sizeof inside,
+	         "    cylinder { from %g 0.3 -0.7  to %g 0.3 0.7  radius 0.01 }\n"
+	         "    sphere { center %g 0.2 -0.3  radius 0.02 }",
+	         2.1 + ph, 2.1 + ph, ph - 1.7);
+	capsule_scene(buf, cap, off, false, inside);
+}
+
+/* The shell with one round end cut open by a plane the eye is outside
+ * of, as dif_cilin's: the bore's far wall is seen along the axis
  * through the opening and the inner round end, and past the rim of the
  * opening the rays go through the shell; in the bore a pole across it and
  * a speck by the far wall, none of which a coarse point sees, at every
@@ -434,26 +448,12 @@ static void capsule_adversary(char *buf, size_t cap, int k, double off)
 static void open_capsule_adversary(char *buf, size_t cap, int k, double off)
 {
 	double ph = k / 16.0 * 0.4;
-	static const double eye[3] = { 5.5, -8, 5.5 }, at[3] = { 0, 0, 0 },
-	                    light[3] = { 9, -2, 9 };
-	size_t n = scene_head(buf, cap, eye, at, 32, light, off);
-	snprintf(buf + n, cap - n,
-	         "object difference {\n"
-	         "  union { intersection { difference {\n"
-	         "      union { cylinder { from -2 0 0  to 2 0 0  radius 1 }\n"
-	         "        sphere { center -2 0 0  radius 1 }\n"
-	         "        sphere { center 2 0 0  radius 1 } }\n"
-	         "      union { cylinder { from -2 0 0  to 2 0 0  radius 0.8 }\n"
-	         "        sphere { center -2 0 0  radius 0.8 }\n"
-	         "        sphere { center 2 0 0  radius 0.8 } } }\n"
-	         "      plane { normal -1 0 0  offset 2.45 } }\n"
+	char inside[256];
+	snprintf(inside, sizeof inside,
 	         "    cylinder { from %g -0.7 0  to %g 0.7 0  radius 0.01 }\n"
-	         "    sphere { center %g 0.3 -0.5  radius 0.02 } }\n"
-	         "  intersection { plane { normal 1 0 0  offset 1 }\n"
-	         "    plane { normal 0 -1 0  offset 0 }\n"
-	         "    plane { normal 0 0 -1  offset 0 } }\n"
-	         "  rotate 0 0 165  translate %g %g %g }\n",
-	         ph - 1.6, ph - 1.6, ph + 0.5, off, off, off);
+	         "    sphere { center %g 0.3 -0.5  radius 0.02 }",
+	         ph - 1.6, ph - 1.6, ph + 0.5);
+	capsule_scene(buf, cap, off, true, inside);
 }
 
 static void carved_adversaries(void **state)
