@@ -7,9 +7,10 @@
  * of a scene, and every ray leaving the floor starts inside it.  Testing
  * every leaf's box per ray, through a hierarchy, cost as much as it saved
  * on these small trees (span.c's sphere tests are cheap): only the leaves
- * whose boxes are far tighter than their spheres are worth a test, and
- * with few of them the pruned trees are made once, one per set of those
- * missed, so that a ray pays for a few box tests and nothing else.
+ * whose boxes are far tighter than their spheres are worth a test (with
+ * reflected and refracted rays, every bounded leaf), and with few of them
+ * the pruned trees are made once, one per set of those missed, so that
+ * a ray pays for a few box tests and nothing else.
  */
 #include <math.h>
 #include <string.h>
@@ -17,6 +18,9 @@
 #include "cull.h"
 #include "quadric.h"
 #include "vec.h"
+
+/* The leaves tested in a scene without reflection or transmission. */
+#define CULL_FEW 6
 
 /* The most nodes the trees of one render may take. */
 #define CULL_NODES ((int64_t)1 << 18)
@@ -57,11 +61,13 @@ static bool prim_aabb(const vc_scene *s, const prune_ctx *pc, int32_t pr,
 
 /* What testing leaf nd's box saves: the mean area a random ray sees of its
  * sphere but not of its box (a convex body's mean projection is a quarter
- * of its surface); 0 when not worth a test.  Unbounded leaves have no
+ * of its surface); 0 when not worth a test.  With optics (reflected and
+ * refracted rays) every bounded leaf is worth one, those whose box saves
+ * nothing (a ball's) the least positive double.  Unbounded leaves have no
  * box (a half-space would be culled only for rays leaving it at their
  * start, too seldom to pay for the test). */
 static double worth(const vc_scene *s, const prune_ctx *pc, const node *nd,
-                    double b[2][3])
+                    bool optics, double b[2][3])
 {
 	if (!(nd->env.r >= 0 && nd->env.r < INFINITY) ||
 	    !prim_aabb(s, pc, nd->left, b))
@@ -71,7 +77,14 @@ static double worth(const vc_scene *s, const prune_ctx *pc, const node *nd,
 		e[i] = b[1][i] - b[0][i];
 	double sphere = 3.14159265358979323846 * nd->env.r * nd->env.r;
 	double box = (e[0] * e[1] + e[1] * e[2] + e[2] * e[0]) / 2;
-	/* a cube's box saves a third of its sphere: not enough */
+	/* Secondary rays, a few per pixel, repay 2^12 trees: each leaf tested,
+	 * even a ball, which a ray leaving its surface outwards drops
+	 * (leaves_left), the paper objects' walk a sixth to a quarter fewer
+	 * instructions than with the loosest few.  Shadow rays alone, most
+	 * of them saved by proofs, do not (empaque: 5 % more in all); for
+	 * them a cube's box, saving a third of its sphere, is not enough. */
+	if (optics)
+		return sphere - box > 0 ? sphere - box : DBL_MIN;
 	return sphere - box > 0.4 * sphere ? sphere - box : 0;
 }
 
@@ -134,15 +147,21 @@ vc_status cull_build(const vc_scene *s, const prune_ctx *pc, cull *c)
 	memset(c->bit, -1, sizeof(int8_t) * (size_t)s->nprims);
 	/* the leaves most worth a test, by insertion: as many as CULL_MAX, and
 	 * as the trees' nodes allow */
+	bool optics = false;
+	for (int32_t i = 0; i < s->nprims; i++) {
+		int32_t mi = s->prims[i].material;
+		optics |= mi >= 0 && (s->mat[mi].optics & (MAT_REFLECT | MAT_TRANSMIT));
+	}
+	int most = optics ? CULL_MAX : CULL_FEW;
 	int kmax = 0;
-	while (kmax < CULL_MAX && ((int64_t)s->nnodes << (kmax + 1)) <= CULL_NODES)
+	while (kmax < most && ((int64_t)s->nnodes << (kmax + 1)) <= CULL_NODES)
 		kmax++;
 	int32_t leaf[CULL_MAX];
 	double gain[CULL_MAX];
 	for (int32_t i = 0; i < s->nnodes; i++) {
 		const node *nd = &s->nodes[i];
 		double b[2][3];
-		double g = nd->op == N_LEAF ? worth(s, pc, nd, b) : 0;
+		double g = nd->op == N_LEAF ? worth(s, pc, nd, optics, b) : 0;
 		if (!(g > 0) || kmax == 0 || (c->n == kmax && !(g > gain[kmax - 1])))
 			continue;
 		int k = c->n < kmax ? c->n++ : kmax - 1;
@@ -181,6 +200,13 @@ vc_status cull_build(const vc_scene *s, const prune_ctx *pc, cull *c)
 		                       &used);
 		at += used;
 	}
+	/* most trees are far smaller than the scene's: keep what they use */
+	node *fit = at > 0 ? vc__realloc(s, c->nodes, sizeof(node) * (size_t)c->cap,
+	                                 sizeof(node) * (size_t)at) : NULL;
+	if (fit) {
+		c->nodes = fit;
+		c->cap = at;
+	}
 	vc__free(s, map, sizeof(int32_t) * (size_t)s->nnodes);
 	return VC_OK;
 nomem:
@@ -190,10 +216,11 @@ nomem:
 }
 
 /* The tested leaves whose boxes the segment p + t d, 0 <= t <= tmax,
- * misses, as bits: slab by slab, every box at once (the boxes past c->n
- * are zeros, whose bits are dropped).  Where d has a zero component its
- * reciprocal is infinite, and a bound through p gives a NaN, which the
- * comparisons pass over: the box counts as met. */
+ * misses, as bits: slab by slab, every box at once, as many as CULL_MAX
+ * so that the loops vectorise (the boxes past c->n are zeros, whose bits
+ * are dropped).  Where d has a zero component its reciprocal is
+ * infinite, and a bound through p gives a NaN, which the comparisons pass
+ * over: the box counts as met. */
 static unsigned boxes_missed(const cull *c, const double p[3],
                              const double d[3], double tmax)
 {

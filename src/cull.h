@@ -1,16 +1,19 @@
 /* cull.h - the scene's tree pruned for one shadow, reflected or refracted
  * ray, which no region's pruned tree serves: the few leaves whose boxes
- * are much tighter than their bounding spheres are tested against the
- * segment, with the leaf it leaves for good at its start, and the tree
- * without those it misses is one of 2^n made once per render. */
+ * are much tighter than their bounding spheres (in a scene with
+ * reflection or transmission, every bounded leaf, as many as CULL_MAX)
+ * are tested against the segment, with the leaf it leaves for good at
+ * its start, and the tree without those it misses is one of 2^n made
+ * once per render. */
 #ifndef VC_CULL_H
 #define VC_CULL_H
 
 #include "csg.h"
 #include "prune.h"
 
-/* Leaves tested per segment, at most: 2^CULL_MAX trees. */
-#define CULL_MAX 6
+/* Leaves tested per segment, at most: 2^CULL_MAX trees (fewer where
+ * cull.c's CULL_NODES would be passed). */
+#define CULL_MAX 12
 
 /* Made once per render, read by every thread. */
 typedef struct cull {

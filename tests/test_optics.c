@@ -387,9 +387,12 @@ static bool reference_transmittance(const vc_scene *s, csg_scratch *w,
 }
 
 /* Shadow rays from random points of a hollow glass bottle, a glass ball,
- * an opaque pole and block and a floor towards random lights: what opt_transmittance finds, on the
- * scene's tree and on the pruned ones (cull.h), is the light the
- * crossings let through one by one, and it is blocked where they are. */
+ * an opaque pole and block and a floor towards random lights: what
+ * opt_transmittance finds, on the scene's tree and on the pruned ones
+ * (cull.h, which in a scene with glass tests every bounded leaf, the
+ * ball too), is the light the crossings let through one by one, and it
+ * is blocked where they are; a secondary ray from the same point finds
+ * the same first hit on both trees. */
 static void transmittance_by_crossings(void **state)
 {
 	(void)state;
@@ -415,8 +418,14 @@ static void transmittance_by_crossings(void **state)
 	cam_setup(s, 64, 48, &cam);
 	assert_int_equal(prune_setup(s, &cam, &pc), VC_OK);
 	assert_int_equal(cull_build(s, &pc, &cl), VC_OK);
+	int leaves = 0;
+	for (int32_t i = 0; i < s->nnodes; i++)
+		leaves += s->nodes[i].op == N_LEAF;
+	assert_int_equal(cl.n, leaves);
+	for (int32_t i = 0; i < s->nprims; i++)
+		assert_true(cl.bit[i] >= 0);
 	uint64_t seed = 0x7a55ULL;
-	int through = 0, blocked = 0, clear = 0;
+	int through = 0, blocked = 0, clear = 0, pruned = 0, hits = 0;
 	for (int k = 0; k < 6000; k++) {
 		double o[3] = { tu_uniform(&seed, -8, 8), tu_uniform(&seed, -8, 8),
 		                tu_uniform(&seed, 0.5, 8) };
@@ -437,6 +446,19 @@ static void transmittance_by_crossings(void **state)
 		double want[3];
 		bool lit = reference_transmittance(s, &w, p, L, dist, h.surf, 1e-4f,
 		                                   want);
+		/* the first hit of a ray along L, bit for bit, with fewer tests */
+		uint64_t tests[2] = { 0, 0 };
+		csg_hit on[2] = { { 0, 0, 0 }, { 0, 0, 0 } };
+		bool met = csg_first_hit_from(s, &w, p, L, INFINITY, h.surf, &tests[0],
+		                              &on[0]);
+		assert_true(met == cull_first_hit_from(s, &cl, &w, p, L, INFINITY,
+		                                       h.surf, &tests[1], &on[1]));
+		assert_true(!met || (on[0].surf == on[1].surf &&
+		                     on[0].side == on[1].side &&
+		                     memcmp(&on[0].t, &on[1].t, sizeof on[0].t) == 0));
+		assert_true(tests[1] <= tests[0]);
+		pruned += tests[1] < tests[0];
+		hits += met;
 		for (int tree = 0; tree < 2; tree++) {
 			float att[3];
 			bool crossed;
@@ -453,6 +475,7 @@ static void transmittance_by_crossings(void **state)
 		}
 	}
 	assert_true(through > 500 && blocked > 300 && clear > 500);
+	assert_true(hits > 500 && pruned > 1000);
 	cull_free(s, &cl);
 	prune_free(s, &pc);
 	csg_scratch_free(s, &w);

@@ -12,7 +12,9 @@
 # max_depth 5.  Times are each program's own (vecino's "render seconds",
 # POV-Ray's "Trace Time"), the second of two runs; OPTICS_THREADS sets both
 # programs' threads (default 2), OPTICS_SIZE the pictures' (640x480) and
-# OPTICS_OBJECTS which objects are rendered (all five).
+# OPTICS_OBJECTS which objects are rendered (all five).  With
+# OPTICS_WRITE=dir the variants are only written, as
+# dir/<object>_<variant>.scn and .pov, for counting work on them.
 #
 # usage: VECINO=build/vecino sh tests/bench/optics_peer.sh [outdir]
 # Writes outdir/optics_peer.md's table to standard output and
@@ -28,9 +30,12 @@ threads=${OPTICS_THREADS:-2}
 objects=${OPTICS_OBJECTS:-"ansi botella decaucho dif_cilin empaque"}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT HUP INT TERM
+write=${OPTICS_WRITE:-}
+if [ -n "$write" ]; then mkdir -p "$write"; else
 mkdir -p "$out/side_optics"
 command -v povray >/dev/null || { echo "optics_peer.sh: povray not found" >&2; exit 1; }
 command -v compare >/dev/null || { echo "optics_peer.sh: ImageMagick not found" >&2; exit 1; }
+fi
 
 # the materials, in both languages
 scn_glass='material optic { color 0 0 0  ambient 0  diffuse 0  specular 1 1 1
@@ -74,8 +79,8 @@ povray_time() {
 	sed -n 's/^ *Trace Time:.*(\([0-9.]*\) seconds).*/\1/p' "$1" | tail -n 1
 }
 
-echo "| object | variant | PSNR (dB) | pixels that differ | of | POV-Ray s | vecino s | POV-Ray / vecino |"
-echo "|---|---|---|---|---|---|---|---|"
+[ -n "$write" ] || echo "| object | variant | PSNR (dB) | pixels that differ | of | POV-Ray s | vecino s | POV-Ray / vecino |"
+[ -n "$write" ] || echo "|---|---|---|---|---|---|---|---|"
 for o in $objects; do
 	scn=scenes/paper/$o.scn
 	pov=tests/bench/povray/$o.pov
@@ -113,6 +118,11 @@ for o in $objects; do
 		} > "$tmp/v.pov"
 		grep -q 'material optic' "$tmp/v.scn" && grep -q 'material { Optic }' "$tmp/v.pov" || {
 			echo "optics_peer.sh: $o: the object's paint was not found" >&2; exit 1; }
+		if [ -n "$write" ]; then
+			cp "$tmp/v.scn" "$write/${o}_$v.scn"
+			cp "$tmp/v.pov" "$write/${o}_$v.pov"
+			continue
+		fi
 		for i in 1 2; do
 			povray +I"$tmp/v.pov" +O"$tmp/p.png" +W"$w" +H"$h" -D -A +WT$threads \
 				Declare=SHADOWS=$sh > "$tmp/p.log" 2>&1 || {
