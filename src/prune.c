@@ -1802,7 +1802,8 @@ static bool carved_pyramid(const vc_scene *s, const prune_ctx *pc,
  * cylinders are convex, so their vertices decide), and the tree is out
  * with that leaf in (out_with); the part outside one of its planes may
  * lie inside another carving part instead (a bore going on into a round
- * end).  Returns that leaf, or -1. */
+ * end), or off every covering primitive (above a plate its bores cross).
+ * Returns that leaf, or -1. */
 #define CHORD_IN (2 * HULL_MAX)
 
 static int32_t inside_leaf(const vc_scene *s, const prune_ctx *pc,
@@ -1826,6 +1827,7 @@ static int32_t inside_leaf(const vc_scene *s, const prune_ctx *pc,
 	int nu = n0 + n1;
 	const prim *pr = &s->prims[in[leaf].left];
 	int32_t flag[CARVE_MAX];
+	int8_t val[CARVE_MAX];
 	bool flagged = false;
 	for (int32_t j = 0; j < pr->count; j++) {
 		const surfref *r = &s->refs[pr->first + j];
@@ -1844,13 +1846,11 @@ static int32_t inside_leaf(const vc_scene *s, const prune_ctx *pc,
 			return -1;
 		if (!flagged) {
 			carving(in, n, false, NULL, flag);
+			memset(val, TRI_UNKNOWN, (size_t)n);
 			flagged = true;
 		}
-		double q[CLIP_OUT][3];
-		int nq = clipped_part(sf, r->sign, CERT_TOL * s->tol, (const double (*)[3])u,
-		                      nu, q);
-		if (nq && !held_by_carver(s, pc, in, n, flag, -1,
-		                          (const double (*)[3])q, nq))
+		if (!part_kept_off(s, pc, in, n, flag, val, -1, sf, r->sign,
+		                   (const double (*)[3])u, nu, CERT_TOL * s->tol))
 			return -1;
 	}
 	return leaf;

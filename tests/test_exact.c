@@ -527,6 +527,35 @@ static void hole_adversary(char *buf, size_t cap, int k, double off)
 	         off);
 }
 
+/* A plate with round bores as empaque's, the bores' cylinders reaching
+ * above it, seen so that the bores' far walls show: the rays' chords
+ * through a bore's cylinder start above the plate.  There, inside the
+ * cylinders but above their ends, a speck, a wire across a bore and a
+ * pole; in one bore, as another object, a wire across it; none of which a
+ * coarse point sees, at every phase k / 16 of the coarse stride; the
+ * whole moved by off. */
+static void bore_adversary(char *buf, size_t cap, int k, double off)
+{
+	double ph = k / 16.0 * 0.3;
+	static const double eye[3] = { 6.5, -9, 9 }, at[3] = { 0, 0, 0 },
+	                    light[3] = { 6, -8, 12 };
+	size_t n = scene_head(buf, cap, eye, at, 12, light, off);
+	snprintf(buf + n, cap - n,
+	         "object difference {\n"
+	         "  union { box { min -4.5 -1.8 0  max 4.5 1.8 0.15 }\n"
+	         "    sphere { center %g 0.2 0.9  radius 0.02 }\n"
+	         "    cylinder { from -0.5 %g 0.85  to 0.5 %g 0.85  radius 0.008 }\n"
+	         "    cylinder { from %g 0.3 0.75  to %g 0.3 1.2  radius 0.01 } }\n"
+	         "  cylinder { from -3 0 -0.5  to -3 0 0.7  radius 0.9 }\n"
+	         "  cylinder { from 0 0 -0.5  to 0 0 0.7  radius 0.9 }\n"
+	         "  cylinder { from 3 0 -0.5  to 3 0 0.7  radius 0.9 }\n"
+	         "  rotate 0 0 18  translate %g %g %g }\n"
+	         "object cylinder { from 2.2 %g 0.07  to 3.8 %g 0.07  radius 0.008"
+	         "  rotate 0 0 18  translate %g %g %g }\n",
+	         ph - 3.1, ph - 0.2, ph - 0.2, 3.2 - ph, 3.2 - ph, off, off, off,
+	         ph + 0.1, ph + 0.1, off, off, off);
+}
+
 static void hole_adversaries(void **state)
 {
 	(void)state;
@@ -534,6 +563,11 @@ static void hole_adversaries(void **state)
 	 * origin about 16,000 points, 11,800 without the holes' proof */
 	each_phase("hole-adversary", hole_adversary, 0, &blocks_settled, 14000,
 	           4500);
+	/* ... and a bore's far wall, the chords starting above the plate:
+	 * about 68,500 points near the origin (some 200 fewer without that
+	 * proof); taking those chords without their test loses 12 pixels */
+	each_phase("bore-adversary", bore_adversary, 0, &blocks_settled, 68000,
+	           65500);
 }
 
 int main(void)
