@@ -28,19 +28,37 @@ static const char *const reserved[] = {
 /* The C library's ctype functions depend on the locale; the languages
  * are defined over ASCII bytes. */
 /* The classes, inline for this file's loops (calls per character were
- * a tenth of reading a large scene); the exported functions wrap them. */
+ * a tenth of reading a large scene); the exported functions wrap them.
+ * Each byte's classes, one load for a test of a name's or a blank's byte
+ * instead of a chain of comparisons: 1 a digit
+ * '0'..'9', 2 a letter 'a'..'z', 'A'..'Z' or '_', 4 a blank (space, \t,
+ * \n, \v, \f, \r).  test_parse checks every byte against these. */
+static const unsigned char byte_class[256] = {
+	0, 0, 0, 0, 0, 0, 0, 0, 0, 4, 4, 4, 4, 4, 0, 0,
+	0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+	4, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+	1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0,
+	0, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2,
+	2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 0, 0, 0, 0, 2,
+	0, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2,
+	2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 0, 0, 0, 0, 0,
+	0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+	0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+	0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+	0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+	0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+	0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+	0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+	0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+};
 static inline int is_digit(int c) { return c >= '0' && c <= '9'; }
-static inline int is_alpha(int c)
+static inline int is_class(int c, int k)
 {
-	/* c | 0x20 folds 'A'..'Z' onto 'a'..'z' and nothing else there */
-	return (unsigned)((c | 0x20) - 'a') < 26 || c == '_';
+	return (unsigned)c < 256 && (byte_class[c] & k);
 }
-static inline int is_alnum(int c) { return is_alpha(c) || is_digit(c); }
-static inline int is_space(int c)
-{
-	return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v'
-	    || c == '\f';
-}
+static inline int is_alpha(int c) { return is_class(c, 2); }
+static inline int is_alnum(int c) { return is_class(c, 3); }
+static inline int is_space(int c) { return is_class(c, 4); }
 int lex_is_digit(int c) { return is_digit(c); }
 int lex_is_alpha(int c) { return is_alpha(c); }
 int lex_is_alnum(int c) { return is_alnum(c); }

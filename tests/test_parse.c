@@ -87,6 +87,25 @@ static const char bottle[] =
 
 /* ---- the lexer ------------------------------------------------------------ */
 
+/* The byte classes (lex.c's table) against their definitions over ASCII,
+ * for every byte and for values beyond one. */
+static void test_lex_classes(void **state)
+{
+	(void)state;
+	for (int c = -300; c < 600; c++) {
+		int digit = c >= '0' && c <= '9';
+		int alpha = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+		            c == '_';
+		int space = c == ' ' || c == '\t' || c == '\n' || c == '\r' ||
+		            c == '\v' || c == '\f';
+		if (!lex_is_digit(c) != !digit || !lex_is_alpha(c) != !alpha ||
+		    !lex_is_alnum(c) != !(alpha || digit) ||
+		    !lex_is_space(c) != !space)
+			fail_msg("byte %d classed %d%d%d%d", c, lex_is_digit(c),
+			         lex_is_alpha(c), lex_is_alnum(c), lex_is_space(c));
+	}
+}
+
 static void test_lex_tokens(void **state)
 {
 	(void)state;
@@ -1008,6 +1027,7 @@ static void test_out_of_memory(void **state)
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_lex_classes),
 		cmocka_unit_test(test_lex_tokens),
 		cmocka_unit_test(test_lex_numbers),
 		cmocka_unit_test(test_lex_numbers_as_strtod),
