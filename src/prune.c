@@ -1485,6 +1485,51 @@ static bool cap_keeps_off(const vc_scene *s, const prune_ctx *pc,
 	return false;
 }
 
+/* Whether the rays from the eye o along corners d[0..4) keep off pr past
+ * one of its planes that the eye is outside of, by need, and that every
+ * corner enters (a disc's cap, seen past its rim from above): inside that
+ * plane, up to distance T along the mean direction axis (the envelope's
+ * reach, R from oc), the pyramid is the hull of the corners' entries and
+ * their points at T / cos, which a sphere or cylinder pr is bounded by on
+ * its inside, or another of its planes, keeps off (its box would cost
+ * more than it settles). */
+static bool entry_keeps_off(const vc_scene *s, const prune_ctx *pc,
+                            const prim *pr, const double o[3],
+                            const double (*d)[3], const double axis[3],
+                            const double oc[3], double R, double need)
+{
+	double cmin = 1;
+	for (int k = 0; k < 4; k++)
+		cmin = dmin(cmin, v3_dot(d[k], axis));
+	if (!(cmin > 0.5))
+		return false;
+	double T = (v3_len(oc) + R) / cmin;
+	for (int32_t j = 0; j < pr->count; j++) {
+		const surfref *r = &s->refs[pr->first + j];
+		const surface *sf = &s->surf[r->surf];
+		double fe = r->sign * pc->feye[r->surf];
+		if (sf->kind != SURF_PLANE || !(fe > need))
+			continue;
+		double v[8][3];
+		int k = 0;
+		for (; k < 4; k++) {
+			double slope = r->sign * v3_dot(sf->n, d[k]);
+			double t = (need - fe) / slope;
+			if (!(slope <= -CERT_COS) || !(t < T))
+				break;
+			v3_madd(v[k], o, t, d[k]);
+			v3_madd(v[4 + k], o, T, d[k]);
+		}
+		if (k < 4)
+			continue;
+		const double (*cv)[3] = (const double (*)[3])v;
+		if (quadric_keeps_off(s, pc, pr, v[0], cv + 1, 7, need) ||
+		    plane_keeps_off(s, pc, pr, v[0], cv + 1, 7, NULL, 0, need))
+			return true;
+	}
+	return false;
+}
+
 /* Whether every ray of the infinite pyramid from the eye o through
  * corners d[0..4), whose side planes py holds, stays outside primitive pr
  * by need: by a plane half-space that holds at the eye and that no corner
@@ -1623,9 +1668,14 @@ bool prune_certify_block_miss(const vc_scene *s, const prune_ctx *pc,
 			                CARVER_MAY) == CARVED)
 				continue;
 		}
-		/* or kept off past a cap: beside a disc's rim */
-		if (!cap_keeps_off(s, pc, pr, o, cd,
-		                   prune_box(s, pc, pr, &nd->env, box), need))
+		/* or kept off past a cap: beside a disc's rim, seen from inside
+		 * its plane or from outside */
+		if (cap_keeps_off(s, pc, pr, o, cd,
+		                  prune_box(s, pc, pr, &nd->env, box), need))
+			continue;
+		double oc[3], R = env_reach(s, &nd->env, o, need, oc);
+		if (!(nd->env.r < INFINITY) ||
+		    !entry_keeps_off(s, pc, pr, o, cd, py.axis, oc, R, need))
 			return false;
 	}
 	return true;

@@ -556,6 +556,30 @@ static void bore_adversary(char *buf, size_t cap, int k, double off)
 	         ph + 0.1, ph + 0.1, off, off, off);
 }
 
+/* A hub as ansi's, standing on a plate, seen from above: the background
+ * beyond the far rims of its top and of the plate is reached past their
+ * top planes, which the eye is outside of.  Just beyond the hub's rim and
+ * below its top a wire, a speck and a pole, beyond the plate's rim a wire;
+ * none of which a coarse point sees, at every phase k / 16 of the coarse
+ * stride; the whole moved by off. */
+static void rim_adversary(char *buf, size_t cap, int k, double off)
+{
+	double ph = k / 16.0 * 0.3;
+	static const double eye[3] = { 7.2, -9.5, 8.4 }, at[3] = { 0, 0, 1.2 },
+	                    light[3] = { 9, -6, 14 };
+	size_t n = scene_head(buf, cap, eye, at, 24, light, off);
+	snprintf(buf + n, cap - n,
+	         "object union { cylinder { from 0 0 0  to 0 0 0.6  radius 3 }\n"
+	         "  cylinder { from 0 0 0.3  to 0 0 2.6  radius 1.25 }\n"
+	         "  cylinder { from -1.5 %g 2.5  to 0 %g 2.5  radius 0.008 }\n"
+	         "  sphere { center %g 1.3 2.45  radius 0.02 }\n"
+	         "  cylinder { from %g 1.35 2.2  to %g 1.35 2.55  radius 0.01 }\n"
+	         "  cylinder { from -2 %g 0.5  to 1 %g 0.5  radius 0.008 }\n"
+	         "  translate %g %g %g }\n",
+	         1.3 + ph, 1.3 + ph, ph - 0.6, ph - 0.2, ph - 0.2, 3.05 + ph,
+	         3.05 + ph, off, off, off);
+}
+
 static void hole_adversaries(void **state)
 {
 	(void)state;
@@ -563,6 +587,11 @@ static void hole_adversaries(void **state)
 	 * origin about 16,000 points, 11,800 without the holes' proof */
 	each_phase("hole-adversary", hole_adversary, 0, &blocks_settled, 14000,
 	           4500);
+	/* ... and beyond a rim seen from above: at 1e5 from the origin about
+	 * 51,300 points, 51,063 at most without that proof (near the origin
+	 * and at -3e6 the two overlap) */
+	each_phase("rim-adversary", rim_adversary, 0, &blocks_settled, 51150,
+	           54700);
 	/* ... and a bore's far wall, the chords starting above the plate:
 	 * about 68,500 points near the origin (some 200 fewer without that
 	 * proof); taking those chords without their test loses 12 pixels */
