@@ -215,17 +215,17 @@ nomem:
 	return VC_ERR_NOMEM;
 }
 
-/* The tested leaves whose boxes the segment p + t d, 0 <= t <= tmax,
- * misses, as bits: slab by slab, every box at once, as many as CULL_MAX
- * so that the loops vectorise (the boxes past c->n are zeros, whose bits
- * are dropped).  Where d has a zero component its reciprocal is
- * infinite, and a bound through p gives a NaN, which the comparisons pass
- * over: the box counts as met. */
-static unsigned boxes_missed(const cull *c, const double p[3],
-                             const double d[3], double tmax)
+/* The first w of the boxes (w a constant where it is inlined, so that
+ * the loops vectorise) that the segment p + t d, 0 <= t <= tmax, misses,
+ * as bits: slab by slab, every box at once (the boxes past c->n are
+ * zeros, whose bits are dropped).  Where d has a zero component its
+ * reciprocal is infinite, and a bound through p gives a NaN, which the
+ * comparisons pass over: the box counts as met. */
+static inline unsigned missed_of(const cull *c, const double p[3],
+                                 const double d[3], double tmax, int w)
 {
 	double t0[CULL_MAX], t1[CULL_MAX];
-	for (int k = 0; k < CULL_MAX; k++) {
+	for (int k = 0; k < w; k++) {
 		t0[k] = 0;
 		t1[k] = tmax;
 	}
@@ -233,7 +233,7 @@ static unsigned boxes_missed(const cull *c, const double p[3],
 		double inv = 1 / d[i];
 		const double *a = inv < 0 ? c->hi[i] : c->lo[i];
 		const double *z = inv < 0 ? c->lo[i] : c->hi[i];
-		for (int k = 0; k < CULL_MAX; k++) {
+		for (int k = 0; k < w; k++) {
 			double ta = (a[k] - p[i]) * inv, tz = (z[k] - p[i]) * inv;
 			t0[k] = ta > t0[k] ? ta : t0[k];
 			t1[k] = tz < t1[k] ? tz : t1[k];
@@ -243,6 +243,17 @@ static unsigned boxes_missed(const cull *c, const double p[3],
 	for (int k = 0; k < c->n; k++)
 		miss |= (unsigned)!(t0[k] <= t1[k]) << k;
 	return miss;
+}
+
+/* The tested leaves whose boxes the segment misses; six or fewer (a
+ * scene without optics) in a loop as wide as they need, so that such a
+ * scene pays no more than when CULL_MAX was six. */
+static unsigned boxes_missed(const cull *c, const double p[3],
+                             const double d[3], double tmax)
+{
+	if (c->n <= CULL_FEW)
+		return missed_of(c, p, d, tmax, CULL_FEW);
+	return missed_of(c, p, d, tmax, CULL_MAX);
 }
 
 /* Whether the half-space of sign (surfref's) of a surface whose f <= 0
