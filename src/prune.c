@@ -657,13 +657,20 @@ static unsigned hull_mask(const vc_scene *s, const prune_ctx *pc,
 			continue;
 		}
 		const surface *sf = &s->surf[r->surf];
+		double g = pc->gain[r->surf], l = pc->lip[r->surf];
 		if (sf->kind == SURF_CONE) {
-			unsure = true;
+			/* by the ball only: f = |L x|^2 - 2 z^2 in the cone's frame */
+			double lq[3], f = quad_eval(sf, q);
+			quad_local(sf, q, lq);
+			double vary = l * rho * (2 * sqrt(v3_dot(lq, lq)) + l * rho);
+			if (!(fabs(f) >= need * g + vary))
+				unsure = true;
+			else if (r->sign * f > 0)
+				return 0;
 			continue;
 		}
 		/* the ball first: one value decides most half-spaces */
 		bool plane = sf->kind == SURF_PLANE;
-		double g = pc->gain[r->surf], l = pc->lip[r->surf];
 		double f = quad_eval(sf, q);
 		double vary = plane ? v3_len(sf->n) * rho :
 		              l * rho * (2 * sqrt(f > -1 ? f + 1 : 0) + l * rho);
@@ -1060,20 +1067,27 @@ static int block_hits(const vc_scene *s, const prune_ctx *pc, int32_t surf,
 		fp->slack = 1e-12 * (v3_len(v[0]) + v3_dist(o, v[0])) + s->tol;
 		return 4;
 	}
-	if (hs->kind != SURF_SPHERE && hs->kind != SURF_CYLINDER)
+	/* a cone's nappe is convex as a sphere's inside is: with the eye
+	 * outside the cone, a ray into the nappe has no root before it (it
+	 * would enter the other nappe and need a third to leave it) */
+	bool cone = hs->kind == SURF_CONE;
+	if ((!cone && hs->kind != SURF_SPHERE && hs->kind != SURF_CYLINDER) ||
+	    (cone && root))
 		return 0;
 	bool cyl = hs->kind == SURF_CYLINDER;
 	double ol[3], dl[4][3];
 	quad_local(hs, o, ol);
 	if (cyl)
 		ol[2] = 0;
-	double C = v3_dot(ol, ol) - 1;
+	double C = cone ? ol[0] * ol[0] + ol[1] * ol[1] - ol[2] * ol[2] :
+	           v3_dot(ol, ol) - 1;
 	if (!(C > 0) || !isfinite(C))
 		return 0;
 	/* facing the quadric (-B > 0) and a chord of CERT_CHORD or more: each
 	 * holds on a convex cone of directions (a half-space; a circular
-	 * cone for a sphere, a wedge for a cylinder), so the corners decide */
-	for (int k = 0; k < 4; k++) {
+	 * cone for a sphere, a wedge for a cylinder), so the corners decide;
+	 * a cone's corners enter at a clear angle instead (below) */
+	for (int k = 0; k < 4 && !cone; k++) {
 		m34_vector(dl[k], hs->m, d[k]);
 		if (cyl)
 			dl[k][2] = 0;
@@ -1098,12 +1112,22 @@ static int block_hits(const vc_scene *s, const prune_ctx *pc, int32_t surf,
 	quad_gradient(hs, q, nu);
 	if (!(v3_normalize(nu) > 0))
 		return 0;
+	double nappe[3] = { 0, 0, 0 };
+	if (cone)
+		quad_local(hs, q, nappe);
 	double eye = v3_dot(nu, o) - v3_dot(nu, q), deep = 0;
 	for (int k = 0; k < 4; k++) {
-		double qk[3];
+		double qk[3], lk[3], gk[3];
 		if (quad_roots(hs, o, d[k], t) != 2 || !(t[0] > s->tol))
 			return 0;
 		v3_madd(qk, o, t[root], d[k]);
+		if (cone) {
+			quad_local(hs, qk, lk);
+			quad_gradient(hs, qk, gk);
+			if (!(lk[2] * nappe[2] > 0) ||
+			    !(v3_dot(gk, d[k]) <= -CERT_COS * v3_len(gk)))
+				return 0;
+		}
 		deep = dmax(deep, v3_dot(nu, q) - v3_dot(nu, qk));
 	}
 	/* room for rounding */

@@ -311,6 +311,32 @@ static void cut_adversary(char *buf, size_t cap, int k, double off)
 	         off, off, off);
 }
 
+/* botella's shoulder: a cylinder, a cone narrowing from it and a neck,
+ * hollowed by a narrower cone, seen from above the cone's apex, so that
+ * the rays to the shoulder pass the plane of its apex first.  Before the
+ * shoulder a pole, a speck just off it and a wire around it, none of
+ * which a coarse point sees, at every phase k / 16 of the coarse stride;
+ * the whole moved by off. */
+static void shoulder_adversary(char *buf, size_t cap, int k, double off)
+{
+	double ph = k / 16.0 * 0.3;
+	static const double eye[3] = { 8, -10.5, 9 }, at[3] = { 0, 0, 3.2 },
+	                    light[3] = { -5, -9, 10 };
+	size_t n = scene_head(buf, cap, eye, at, 14, light, off);
+	snprintf(buf + n, cap - n,
+	         "object difference {\n"
+	         "  union { cylinder { from 0 0 2  to 0 0 3  radius 1 }\n"
+	         "    cone { from 0 0 3  to 0 0 4  radius 1 0.36 }\n"
+	         "    cylinder { from 0 0 3.9  to 0 0 5  radius 0.36 }\n"
+	         "    cylinder { from %g -1.2 2.6  to %g -1.2 4.2  radius 0.01 }\n"
+	         "    sphere { center %g -0.75 3.45  radius 0.02 }\n"
+	         "    cylinder { from -1.2 %g 3.3  to 1.2 %g 3.3  radius 0.008 } }\n"
+	         "  cone { from 0 0 2.9  to 0 0 3.95  radius 0.9 0.25 }\n"
+	         "  translate %g %g %g }\n",
+	         ph - 0.3, ph - 0.3, ph - 0.2, -0.85 - ph / 3, -0.85 - ph / 3,
+	         off, off, off);
+}
+
 /* A cup as botella's body: a tube with a floor, its near quarter cut
  * away by a box the eye is outside of, so that the floor inside (the
  * inner cylinder's cap, seen from above) is reached through the box and
@@ -467,6 +493,11 @@ static void carved_adversaries(void **state)
 	 * 41,500 points, 34,500 without that proof */
 	each_phase("cut-adversary", cut_adversary, 0, &blocks_settled, 38000,
 	           32000);
+	/* a cone's nappe seen from above its apex: near the origin and at
+	 * 1e5 at least 34,190 points, at most 30,404 without cones in the
+	 * block proof (at -3e6, 14,262 either way: the roots lose the digits) */
+	each_phase("shoulder-adversary", shoulder_adversary, 0, &blocks_settled,
+	           33000, 14000);
 	/* ... and through such a cut, then a bore, to its floor: at 1e5 from
 	 * the origin about 25,700 points, 23,700 without that proof (18,700
 	 * and 17,550 at -3e6) */
