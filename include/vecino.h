@@ -17,6 +17,7 @@
 #ifndef VECINO_H
 #define VECINO_H
 
+#include <signal.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -35,7 +36,7 @@ typedef enum vc_status {
 	VC_ERR_RANGE,   /* a value is out of its domain (radius <= 0, NaN...) */
 	VC_ERR_MISUSE,  /* the call does not fit the handle's state */
 	VC_ERR_LIMIT,   /* a size or depth limit of vecino was exceeded */
-	VC_ERR_CANCELLED /* the caller's progress callback asked to stop */
+	VC_ERR_CANCELLED /* stopped by the progress callback or the stop flag */
 } vc_status;
 
 /* A static English phrase for a status; never NULL. */
@@ -420,6 +421,12 @@ typedef struct vc_render_options {
 	 * colour, alpha 1; 1: transparent: alpha is the covered fraction of
 	 * the pixel and rgba is premultiplied by it (a miss is 0 0 0 0). */
 	int transparent;
+	/* A flag the render reads once a row of every tile (from any of its
+	 * threads) and between tiles: once non-zero, the render stops part
+	 * way through the tile with VC_ERR_CANCELLED, the framebuffer partly
+	 * written, without waiting for the tile (one of a big model's can
+	 * take seconds).  For a flag a signal handler sets.  NULL: none. */
+	const volatile sig_atomic_t *stop;
 } vc_render_options;
 
 /* The anti-aliasing limits and defaults, and its filters: the box, the

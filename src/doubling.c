@@ -343,6 +343,13 @@ typedef struct pyramid {
 	int lit_try, lit_ok;  /* one-pixel shadow proofs tried, and proved */
 } pyramid;
 
+/* Whether the caller's stop flag is raised: read once a row, so that a
+ * stop need not wait for the tile. */
+static bool stopped(const pyramid *py)
+{
+	return py->job->stop && *py->job->stop;
+}
+
 /* The pruned tree of the block holding tile point (x, y). */
 static const sub_tree *region_of(const pyramid *py, int x, int y)
 {
@@ -643,9 +650,12 @@ static void double_level(pyramid *py, int h)
 		dy[i] = diag_y[i] * h;
 	}
 	/* step 1: centres of the 2x2 blocks */
-	for (int y = h; y < hh - 1; y += 2 * h)
+	for (int y = h; y < hh - 1; y += 2 * h) {
+		if (stopped(py))
+			return;
 		for (int x = h; x < w - 1; x += 2 * h)
 			compute(py, x, y, dx, dy);
+	}
 	py->step++;
 	for (int i = 0; i < 4; i++) {
 		dx[i] = cross_x[i] * h;
@@ -657,6 +667,8 @@ static void double_level(pyramid *py, int h)
 		bool row_old = on_lattice(y, hh, 2 * h);
 		if (!row_new && !row_old)
 			continue;
+		if (stopped(py))
+			return;
 		if (row_old) {
 			/* new columns on an old row */
 			for (int x = h; x < w - 1; x += 2 * h)
@@ -686,6 +698,8 @@ static void coarse_level(pyramid *py, int stride, vc_tile_view *view)
 	for (int y = 0; y < py->h; y++) {
 		if (!on_lattice(y, py->h, stride))
 			continue;
+		if (stopped(py))
+			return;  /* view unset: dbl_tile() stops too */
 		for (int x = 0; x < py->w; x++) {
 			if (!on_lattice(x, py->w, stride))
 				continue;
@@ -1033,7 +1047,7 @@ static void sweep(pyramid *py)
 	worker *wk = py->wk;
 	for (int pass = 0; pass < job->sweeps; pass++) {
 		uint64_t found = 0;
-		for (int y = 0; y < py->h; y++)
+		for (int y = 0; y < py->h && !stopped(py); y++)
 			for (int x = 0; x < py->w; x++) {
 				where at = locate(py, x, y);
 				if (wk->exact[at.li] || !stands_out(py, x, y))
@@ -1047,7 +1061,7 @@ static void sweep(pyramid *py)
 	}
 }
 
-void dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
+bool dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
 {
 	if (!prune_tile(job, wk, x0, y0, w, h)) {
 		for (int y = 0; y < h; y++)
@@ -1057,7 +1071,7 @@ void dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
 			}
 		wk->level[0].points[VC_ALG_EXACT] += (uint64_t)w * (uint64_t)h;
 		wk->level[0].empty_tiles++;
-		return;
+		return true;
 	}
 	vc_schedule sc = job->schedule;
 	int k = vc_schedule_levels(&sc);
@@ -1067,6 +1081,8 @@ void dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
 	snapshot(wk, &t0);
 	vc_tile_view view;
 	coarse_level(&py, 1 << k, &view);
+	if (stopped(&py))
+		return false;
 	bool certify = job->certify && sc.certified == k && !job->policy;
 	if (certify)
 		certify_blocks(&py);
@@ -1094,5 +1110,8 @@ void dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
 		if (l == k && job->sweeps)
 			sweep(&py);
 		add_since(wk, &t0, py.ls);
+		if (stopped(&py))
+			return false;
 	}
+	return true;
 }

@@ -371,6 +371,7 @@ static vc_status tiles_setup(const vc_scene *s, const vc_render_options *opt,
 	job->schedule = *sc;
 	job->policy = opt->policy;
 	job->policy_ctx = opt->policy_ctx;
+	job->stop = opt->stop;
 	job->tile = tile;
 	job->eye_inside = csg_classify(s, &wk[0].w, job->cam.eye, -1) == 3;
 	memset(&wk[0].w.count, 0, sizeof wk[0].w.count);
@@ -458,13 +459,21 @@ static vc_status run_tiles(vc_tiles *t, const vc_framebuffer *fb, int fx,
 			int stop;
 #pragma omp atomic read
 			stop = cancel;
-			if (stop)
+			if (stop || (job->stop && *job->stop)) {
+				stop = 1;
+#pragma omp atomic write
+				cancel = 1;
 				continue;  /* an OpenMP loop cannot break */
+			}
 			int x0 = (tx + (int)(i % cols)) * tile;
 			int y0 = (ty + (int)(i / cols)) * tile;
 			int w = x0 + tile < s->width ? tile : s->width - x0;
 			int h = y0 + tile < s->height ? tile : s->height - y0;
-			dbl_tile(job, me, x0, y0, w, h);
+			if (!dbl_tile(job, me, x0, y0, w, h)) {
+#pragma omp atomic write
+				cancel = 1;
+				continue;  /* stopped part way: no band, no progress */
+			}
 			aa_tile(job, me, x0, y0, w, h);
 			if (out) {
 				int row = ty + (int)(i / cols), left;

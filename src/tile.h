@@ -71,6 +71,7 @@ typedef struct tile_job {
 	int sweeps;           /* correction sweeps after the levels */
 	bool quadratic;       /* second-degree colour interpolation */
 	aa_params aa;         /* the pass after the pyramid (aa.h) */
+	const volatile sig_atomic_t *stop;  /* vc_render_options.stop */
 } tile_job;
 
 /* Where image pixel (x, y) is in job->fb. */
@@ -81,7 +82,8 @@ static inline size_t tile_pixel(const tile_job *job, int x, int y)
 }
 
 /* Renders the tile at (x0, y0) of size w x h with its own doubling
- * pyramid. */
-void dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h);
+ * pyramid; false when job->stop was raised part way (the tile partly
+ * written, its pyramid not fit for aa_tile()). */
+bool dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h);
 
 #endif

@@ -456,6 +456,63 @@ static void policies(void **state)
 	vc_scene_destroy(s);
 }
 
+/* Raises the stop flag in ctx once the coarse lattice of the tile is
+ * traced (the policy is asked then), keeping the schedule. */
+static vc_schedule stopping_policy(void *ctx, const vc_tile_view *t)
+{
+	volatile sig_atomic_t *stop = ctx;
+	*stop = 1;
+	vc_schedule sc = { 0, t->levels, 0, 0, 0 };
+	return sc;
+}
+
+/* vc_render_options.stop is read row by row, not only between tiles: a
+ * flag raised inside the one tile of the picture stops the render before
+ * the finer levels write the rest of it; one raised before the render
+ * lets nothing be written; a flag left at 0 changes nothing. */
+static void stop_within_a_tile(void **state)
+{
+	(void)state;
+	vc_scene *s = scene(sphere_scene);
+	image a, b;
+	assert_int_equal(vc_set_image(s, 128, 128), VC_OK);
+	alloc_image(&a, 128, 128);
+	vc_render_options o;
+	vc_render_options_default(&o);
+	memset(&o.schedule, 0, sizeof o.schedule);
+	o.schedule.inclusion = 4;
+	o.tile = 128;
+	o.threads = 1;
+	volatile sig_atomic_t stop = 0;
+	o.stop = &stop;
+	o.policy = stopping_policy;
+	o.policy_ctx = (void *)&stop;
+	assert_int_equal(vc_render(s, &o, &a.fb, NULL), VC_ERR_CANCELLED);
+	size_t unwritten = 0;
+	for (size_t i = 0; i < npix(&a); i++)
+		unwritten += a.fb.id[i] == -7;
+	/* the coarse lattice (every 16th row and column) is all it wrote */
+	assert_true(unwritten >= npix(&a) - 9 * 9 * 4);
+	free_image(&a);
+
+	alloc_image(&a, 128, 128);
+	o.policy = NULL;
+	o.tile = 32;
+	o.threads = 2;
+	assert_int_equal(vc_render(s, &o, &a.fb, NULL), VC_ERR_CANCELLED);
+	for (size_t i = 0; i < npix(&a); i++)
+		assert_int_equal(a.fb.id[i], -7);
+	stop = 0;
+	assert_int_equal(vc_render(s, &o, &a.fb, NULL), VC_OK);
+	o.stop = NULL;
+	alloc_image(&b, 128, 128);
+	assert_int_equal(vc_render(s, &o, &b.fb, NULL), VC_OK);
+	assert_true(same_bytes(&a, &b));
+	free_image(&a);
+	free_image(&b);
+	vc_scene_destroy(s);
+}
+
 /* The built-in rule of --schedule auto. */
 static void auto_policy_rule(void **state)
 {
@@ -656,6 +713,7 @@ int main(void)
 		cmocka_unit_test(level_counts),
 		cmocka_unit_test(schedule_codes),
 		cmocka_unit_test(policies),
+		cmocka_unit_test(stop_within_a_tile),
 		cmocka_unit_test(auto_policy_rule),
 		cmocka_unit_test(interpolation_casts_no_rays),
 		cmocka_unit_test(shadows_only_where_traced),

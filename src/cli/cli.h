@@ -10,7 +10,7 @@
  *   load.c       the scene text -> a compiled scene with the overrides
  *   frame.c      the pixel buffers and the render, with its progress bar
  *   frames.c     a sequence: the orbiting camera and lights, the names
- *   interrupt.c  the termination signals: stop between tiles, hold the write
+ *   interrupt.c  the termination signals: stop the render, hold the write
  *   report.c     --info and --stats
  *   material.c   --material
  *
@@ -176,7 +176,7 @@ void cli_bar_clear(cli_bar *b);
 /* The render options o asks for. */
 void cli_render_options(const options *o, vc_render_options *ro);
 
-/* Renders s into fb with o's settings; a signal stops it between tiles.
+/* Renders s into fb with o's settings; a signal stops it within a row.
  * With rows, streamed (vc_render_rows(), fb only a shape) into rows.
  * Returns 0, or the exit status with its message printed. */
 int cli_render(const vc_scene *s, const options *o, const vc_framebuffer *fb,
@@ -216,8 +216,10 @@ int cli_frames_set(vc_scene *s, const options *o, const cli_rig *rig,
 void cli_catch_signals(void);
 void cli_defer_signals(void);
 
-/* The signal that interrupted the run, or 0. */
+/* The signal that interrupted the run, or 0; and the flag it is in, for
+ * the render to read as it goes (vc_render_options.stop). */
 int cli_interrupted(void);
+const volatile sig_atomic_t *cli_interrupt_flag(void);
 
 /* Holds (hold != 0) or releases the caught signals in this thread. */
 void cli_hold_signals(int hold);

@@ -199,7 +199,8 @@ int cli_render(const vc_scene *s, const options *o, const vc_framebuffer *fb,
 	cli_bar pr;
 	cli_bar_start(&pr, o);
 	ro.progress = check_interrupt;
-	cli_defer_signals();  /* from here a signal stops the render between tiles */
+	ro.stop = cli_interrupt_flag();  /* and within a tile, row by row */
+	cli_defer_signals();  /* from here a signal stops the render, row by row */
 	ro.progress_ctx = &pr;
 	vc_status st = rows ? vc_render_rows(s, &ro, fb, rows, rows_ctx, stats)
 	                    : vc_render(s, &ro, fb, stats);

@@ -3,9 +3,9 @@
  * SIGUSR1, SIGUSR2, SIGALRM, SIGVTALRM, SIGXCPU: those whose default
  * action ends a process and that a user or a scheduler sends).  Before the
  * render one ends the run at once (nothing is open for writing yet); from
- * the render on it stops the render between tiles, and during the write
- * it is held, so that the write ends whole or never begins and no
- * temporary file is left.  Exit status 128 + the signal's number.
+ * the render on it stops the render within a row of a tile, and during
+ * the write it is held, so that the write ends whole or never begins and
+ * no temporary file is left.  Exit status 128 + the signal's number.
  */
 #include <signal.h>
 #include <stddef.h>
@@ -31,7 +31,7 @@ static volatile sig_atomic_t interrupted;
 /* Set when the render begins.  Before, vecino only reads, parses and
  * compiles, which cannot stop half way, and has nothing open for writing:
  * a signal ends it at once.  From then on a signal only sets interrupted,
- * which the render polls between tiles and the write waits for. */
+ * which the render polls row by row and the write waits for. */
 static volatile sig_atomic_t deferred;
 
 static const char *signal_name(int sig)
@@ -61,7 +61,7 @@ static void on_signal(int sig)
 	_exit(128 + sig);
 }
 
-/* Catches the signals of the list, so that a render stops between tiles
+/* Catches the signals of the list, so that a render stops within a row
  * and nothing is written; a signal stays ignored when it was ignored at
  * start (a background job of a script, nohup). */
 void cli_catch_signals(void)
@@ -110,4 +110,9 @@ void cli_defer_signals(void)
 int cli_interrupted(void)
 {
 	return interrupted;
+}
+
+const volatile sig_atomic_t *cli_interrupt_flag(void)
+{
+	return &interrupted;
 }

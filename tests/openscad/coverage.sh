@@ -13,9 +13,9 @@
 # Writes OUTDIR/coverage.txt (one line an example: name, ok and IoU, or
 # refused and the message) and OUTDIR/montage.png (OpenSCAD | vecino).
 # A render still going 10 s after the minute's SIGTERM is killed: vecino
-# answers the signal at once while it reads and compiles, but during the
-# render only between tiles, and one 64 x 64 tile of a model of 10^4
-# primitives can take longer.
+# answers the signal at once while it reads and compiles, and during the
+# render within a row of a tile, which on a model of 10^4 primitives can
+# still take a while.
 
 set -u
 out=${1:?usage: coverage.sh OUTDIR [vecino options]}
