@@ -636,6 +636,10 @@ static inline double dmax(double a, double b)
 	return b > a ? b : a;
 }
 
+static bool hull_outside(const vc_scene *s, const prune_ctx *pc, int32_t surf,
+                         const double o[3], const double (*v)[3], int nv,
+                         double need);
+
 /* Primitive pr's inclusion mask (on surf, taken both ways) at every point
  * of the hull of v[0..nv), which lies within rho of q, when every other
  * half-space decides them by a margin, or one puts them out by a margin;
@@ -685,11 +689,17 @@ static unsigned hull_mask(const vc_scene *s, const prune_ctx *pc,
 			}
 			decided = decided && fabs(f) >= need;
 		} else if (!decided) {
-			/* f is convex: inside at the vertices is inside the hull */
+			/* f is convex: inside at the vertices is inside the hull;
+			 * outside, a tangent plane between them decides it */
 			f = -INFINITY;
 			for (int k = 0; k < nv; k++)
 				f = dmax(f, quad_eval(sf, v[k]));
 			decided = f <= -need * g;
+			if (!decided && nv > 1 &&
+			    hull_outside(s, pc, r->surf, v[0], v + 1, nv - 1, need)) {
+				f = 1;
+				decided = true;
+			}
 		}
 		if (!decided)
 			unsure = true;

@@ -504,16 +504,18 @@ static void carved_adversaries(void **state)
 	each_phase("cup-adversary", cup_adversary, 0, &blocks_settled, 25000,
 	           18000);
 	/* ... and through a window and then a bore: at 1e5 from the origin
-	 * about 29,400 points, 29,004 without the chord's part past the bore's
-	 * end held by its round end (12,900 and 12,748 at -3e6), 28,854 without
-	 * the window's proof */
+	 * about 29,960 points, at most 29,420 without a hull outside a sphere
+	 * decided by a tangent plane (13,160 and 12,943 at -3e6), 29,004
+	 * without the chord's part past the bore's end held by its round end,
+	 * 28,854 without the window's proof */
 	each_phase("capsule-adversary", capsule_adversary, 0, &blocks_settled,
-	           29200, 12850);
+	           29700, 13050);
 	/* ... and along its bore, through an open end: at 1e5 from the origin
-	 * about 28,800 points, 28,645 at most without that hold (12,600 and
-	 * 12,569 at -3e6) */
+	 * about 29,420 points, 28,926 at most without a hull outside a sphere
+	 * decided by a tangent plane, 28,645 without that hold (12,830, 12,689
+	 * and 12,569 at -3e6) */
 	each_phase("open-capsule-adversary", open_capsule_adversary, 0,
-	           &blocks_settled, 28750, 12580);
+	           &blocks_settled, 29200, 12750);
 	/* ... and outside one plane, out of which the tree is out: near the
 	 * origin about 38,000 points, 35,800 without that proof */
 	each_phase("rib-adversary", rib_adversary, 0, &all_settled, 37000,
