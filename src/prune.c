@@ -664,8 +664,9 @@ static unsigned hull_mask(const vc_scene *s, const prune_ctx *pc,
 		double g = pc->gain[r->surf], l = pc->lip[r->surf];
 		if (sf->kind == SURF_CONE) {
 			/* by the ball only: f = |L x|^2 - 2 z^2 in the cone's frame */
-			double lq[3], f = quad_eval(sf, q);
+			double lq[3];
 			quad_local(sf, q, lq);
+			double f = lq[0] * lq[0] + lq[1] * lq[1] - lq[2] * lq[2];
 			double vary = l * rho * (2 * sqrt(v3_dot(lq, lq)) + l * rho);
 			if (!(fabs(f) >= need * g + vary))
 				unsure = true;
@@ -1132,8 +1133,10 @@ static int block_hits(const vc_scene *s, const prune_ctx *pc, int32_t surf,
 			return 0;
 		v3_madd(qk, o, t[root], d[k]);
 		if (cone) {
+			/* quad_gradient's, from the local point once */
 			quad_local(hs, qk, lk);
-			quad_gradient(hs, qk, gk);
+			double lg[3] = { 2 * lk[0], 2 * lk[1], -2 * lk[2] };
+			m34_tvector(gk, hs->m, lg);
 			if (!(lk[2] * nappe[2] > 0) ||
 			    !(v3_dot(gk, d[k]) <= -CERT_COS * v3_len(gk)))
 				return 0;
@@ -1379,6 +1382,19 @@ static double env_reach(const vc_scene *s, const sphere_env *env,
 	return env->r + 2 * s->tol + need + 1e-9 * v3_len(oc);
 }
 
+/* The distance past which the rays along corners d[0..4) are beyond
+ * the envelope of centre o + oc and radius R (its reach along the mean
+ * direction axis, over the cosine of the widest corner), or -1 for
+ * corners too wide of the axis. */
+static double reach_along(const double (*d)[3], const double axis[3],
+                          const double oc[3], double R)
+{
+	double cmin = 1;
+	for (int k = 0; k < 4; k++)
+		cmin = dmin(cmin, v3_dot(d[k], axis));
+	return cmin > 0.5 ? (v3_len(oc) + R) / cmin : -1;
+}
+
 /* Whether the ball of centre o + oc and radius R lies outside one side
  * plane of py. */
 static bool env_outside_side(const pyramid *py, const double oc[3], double R)
@@ -1476,89 +1492,62 @@ static bool out_with(const node *in, int32_t n, int32_t leaf, int32_t *tri,
 }
 
 /* Whether the rays from the eye o along corners d[0..4) keep off pr past
- * one of its planes that holds the eye inside, by need, and that every
- * corner leaves (a disc's cap, seen past its rim): inside that plane the
- * pyramid is the hull of the eye and the corners' exits, which pr's box,
- * a sphere or cylinder it bounds on its inside, or another of its planes
- * keeps off. */
+ * one of its planes, by need, that the corners cross at a clear angle (a
+ * disc's cap, seen past its rim):
+ *  - one that holds the eye and that every corner leaves: inside it the
+ *    pyramid is the hull of the eye and the corners' exits;
+ *  - one that the eye is outside of and that every corner enters, before
+ *    distance T / cos along the mean direction (T > 0, the envelope's
+ *    reach): inside it, up to there, the pyramid is the hull of the
+ *    corners' entries and their points at T / cos;
+ * which pr's box (the first only: for the second it costs more than it
+ * settles), a sphere or cylinder it bounds on its inside, or another of
+ * its planes keeps off. */
 static bool cap_keeps_off(const vc_scene *s, const prune_ctx *pc,
                           const prim *pr, const double o[3],
                           const double (*d)[3], const double (*box)[3],
-                          double need)
+                          double T, double need)
 {
 	static const int ring[5] = { 0, 1, 3, 2, 0 };
 	for (int32_t j = 0; j < pr->count; j++) {
 		const surfref *r = &s->refs[pr->first + j];
 		const surface *sf = &s->surf[r->surf];
 		double fe = r->sign * pc->feye[r->surf];
-		if (sf->kind != SURF_PLANE || !(fe < -need))
+		bool enter = fe > need;
+		if (sf->kind != SURF_PLANE || !(enter ? T > 0 : fe < -need))
 			continue;
-		double v[4][3], e[8][3];
-		int k = 0;
-		for (; k < 4; k++) {
-			double slope = r->sign * v3_dot(sf->n, d[k]);
-			if (!(slope >= CERT_COS))
-				break;
-			v3_madd(v[k], o, (need - fe) / slope, d[k]);
-			v3_copy(e[k], d[k]);
-		}
-		if (k < 4)
-			continue;
-		for (k = 0; k < 4; k++)
-			v3_sub(e[4 + k], v[ring[k + 1]], v[ring[k]]);
-		const double (*cv)[3] = (const double (*)[3])v;
-		double h[5][3];
-		memcpy(h, v, sizeof v);
-		v3_copy(h[4], o);
-		if ((box && box_apart((const double (*)[3])h, 5,
-		                      (const double (*)[3])e, 8, box, need)) ||
-		    quadric_keeps_off(s, pc, pr, o, cv, 4, need) ||
-		    plane_keeps_off(s, pc, pr, o, cv, 4, NULL, 0, need))
-			return true;
-	}
-	return false;
-}
-
-/* Whether the rays from the eye o along corners d[0..4) keep off pr past
- * one of its planes that the eye is outside of, by need, and that every
- * corner enters (a disc's cap, seen past its rim from above): inside that
- * plane, up to distance T along the mean direction axis (the envelope's
- * reach, R from oc), the pyramid is the hull of the corners' entries and
- * their points at T / cos, which a sphere or cylinder pr is bounded by on
- * its inside, or another of its planes, keeps off (its box would cost
- * more than it settles). */
-static bool entry_keeps_off(const vc_scene *s, const prune_ctx *pc,
-                            const prim *pr, const double o[3],
-                            const double (*d)[3], const double axis[3],
-                            const double oc[3], double R, double need)
-{
-	double cmin = 1;
-	for (int k = 0; k < 4; k++)
-		cmin = dmin(cmin, v3_dot(d[k], axis));
-	if (!(cmin > 0.5))
-		return false;
-	double T = (v3_len(oc) + R) / cmin;
-	for (int32_t j = 0; j < pr->count; j++) {
-		const surfref *r = &s->refs[pr->first + j];
-		const surface *sf = &s->surf[r->surf];
-		double fe = r->sign * pc->feye[r->surf];
-		if (sf->kind != SURF_PLANE || !(fe > need))
-			continue;
+		/* the crossings, and past the entries the far points */
 		double v[8][3];
 		int k = 0;
 		for (; k < 4; k++) {
 			double slope = r->sign * v3_dot(sf->n, d[k]);
 			double t = (need - fe) / slope;
-			if (!(slope <= -CERT_COS) || !(t < T))
+			if (enter ? !(slope <= -CERT_COS) || !(t < T) :
+			            !(slope >= CERT_COS))
 				break;
 			v3_madd(v[k], o, t, d[k]);
-			v3_madd(v[4 + k], o, T, d[k]);
+			if (enter)
+				v3_madd(v[4 + k], o, T, d[k]);
 		}
 		if (k < 4)
 			continue;
 		const double (*cv)[3] = (const double (*)[3])v;
-		if (quadric_keeps_off(s, pc, pr, v[0], cv + 1, 7, need) ||
-		    plane_keeps_off(s, pc, pr, v[0], cv + 1, 7, NULL, 0, need))
+		if (!enter && box) {
+			v3_copy(v[4], o);
+			double e[8][3];
+			for (k = 0; k < 4; k++) {
+				v3_copy(e[k], d[k]);
+				v3_sub(e[4 + k], v[ring[k + 1]], v[ring[k]]);
+			}
+			if (box_apart(cv, 5, (const double (*)[3])e, 8, box, need))
+				return true;
+		}
+		/* the apex: the eye, or the first entry */
+		const double *apex = enter ? v[0] : o;
+		const double (*pts)[3] = enter ? cv + 1 : cv;
+		int np = enter ? 7 : 4;
+		if (quadric_keeps_off(s, pc, pr, apex, pts, np, need) ||
+		    plane_keeps_off(s, pc, pr, apex, pts, np, NULL, 0, need))
 			return true;
 	}
 	return false;
@@ -1585,15 +1574,11 @@ static bool cone_misses(const vc_scene *s, const prune_ctx *pc,
 	const double (*box)[3] = prune_box(s, pc, pr, env, scratch_box);
 	if (box && box_outside_side(py, o, box, need))
 		return true;
-	/* past distance T the rays are beyond the envelope; up to it they lie
-	 * in the hull of the eye and the corners at T / cos, the widest
-	 * angle to the axis: what keeps that hull off keeps the rays off */
-	double cmin = 1;
-	for (int k = 0; k < 4; k++)
-		cmin = dmin(cmin, v3_dot(d[k], py->axis));
-	if (!(cmin > 0.5))
+	/* up to T the rays lie in the hull of the eye and the corners at T:
+	 * what keeps that hull off keeps the rays off */
+	double T = reach_along(d, py->axis, oc, R), v[5][3], e[8][3];
+	if (!(T > 0))
 		return false;
-	double T = (v3_len(oc) + R) / cmin, v[5][3], e[8][3];
 	for (int k = 0; k < 4; k++) {
 		v3_madd(v[k], o, T, d[k]);
 		v3_copy(e[k], d[k]);
@@ -1704,12 +1689,10 @@ bool prune_certify_block_miss(const vc_scene *s, const prune_ctx *pc,
 		}
 		/* or kept off past a cap: beside a disc's rim, seen from inside
 		 * its plane or from outside */
-		if (cap_keeps_off(s, pc, pr, o, cd,
-		                  prune_box(s, pc, pr, &nd->env, box), need))
-			continue;
 		double oc[3], R = env_reach(s, &nd->env, o, need, oc);
-		if (!(nd->env.r < INFINITY) ||
-		    !entry_keeps_off(s, pc, pr, o, cd, py.axis, oc, R, need))
+		double T = nd->env.r < INFINITY ? reach_along(cd, py.axis, oc, R) : -1;
+		if (!cap_keeps_off(s, pc, pr, o, cd,
+		                   prune_box(s, pc, pr, &nd->env, box), T, need))
 			return false;
 	}
 	return true;

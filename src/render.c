@@ -460,7 +460,6 @@ static vc_status run_tiles(vc_tiles *t, const vc_framebuffer *fb, int fx,
 #pragma omp atomic read
 			stop = cancel;
 			if (stop || (job->stop && *job->stop)) {
-				stop = 1;
 #pragma omp atomic write
 				cancel = 1;
 				continue;  /* an OpenMP loop cannot break */
