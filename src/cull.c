@@ -215,45 +215,59 @@ nomem:
 	return VC_ERR_NOMEM;
 }
 
-/* The first w of the boxes (w a constant where it is inlined, so that
- * the loops vectorise) that the segment p + t d, 0 <= t <= tmax, misses,
- * as bits: slab by slab, every box at once (the boxes past c->n are
- * zeros, whose bits are dropped).  Where d has a zero component its
- * reciprocal is infinite, and a bound through p gives a NaN, which the
- * comparisons pass over: the box counts as met. */
-static inline unsigned missed_of(const cull *c, const double p[3],
-                                 const double d[3], double tmax, int w)
+/* lane[] below is written out for twelve */
+typedef char cull_lanes_are_twelve[CULL_MAX == 12 ? 1 : -1];
+
+/* The n boxes of lo, hi (by axis) that the segment p + t d, 0 <= t <=
+ * tmax, misses, as bits, inv holding d's reciprocals, in a loop w wide
+ * (w a constant where it is inlined; lanes past n are zeros, computed and
+ * dropped).  Box by box, its three slabs written out, so that the loop
+ * over the boxes vectorises with each box's entry and exit in registers,
+ * and the bits gathered in 64-bit lanes for the same reason (botella in
+ * glass: 276 instructions a segment, about 420 slab by slab over every
+ * box with the entries and exits in memory).  Where d has a zero
+ * component its reciprocal is infinite, and a bound through p gives a
+ * NaN, which the comparisons pass over: the box counts as met. */
+static inline unsigned missed_of(const double (*lo)[CULL_MAX],
+                                 const double (*hi)[CULL_MAX], int n, int w,
+                                 const double p[3], const double inv[3],
+                                 double tmax)
 {
-	double t0[CULL_MAX], t1[CULL_MAX];
-	for (int k = 0; k < w; k++) {
-		t0[k] = 0;
-		t1[k] = tmax;
-	}
+	static const uint64_t lane[CULL_MAX] = {  /* 1 << k */
+		1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048
+	};
+	/* each slab's bound met first along d, and last */
+	const double *a[3], *z[3];
 	for (int i = 0; i < 3; i++) {
-		double inv = 1 / d[i];
-		const double *a = inv < 0 ? c->hi[i] : c->lo[i];
-		const double *z = inv < 0 ? c->lo[i] : c->hi[i];
-		for (int k = 0; k < w; k++) {
-			double ta = (a[k] - p[i]) * inv, tz = (z[k] - p[i]) * inv;
-			t0[k] = ta > t0[k] ? ta : t0[k];
-			t1[k] = tz < t1[k] ? tz : t1[k];
-		}
+		a[i] = inv[i] < 0 ? hi[i] : lo[i];
+		z[i] = inv[i] < 0 ? lo[i] : hi[i];
 	}
-	unsigned miss = 0;
-	for (int k = 0; k < c->n; k++)
-		miss |= (unsigned)!(t0[k] <= t1[k]) << k;
-	return miss;
+	uint64_t miss = 0;
+	for (int k = 0; k < w; k++) {
+		double t0 = (a[0][k] - p[0]) * inv[0], t1 = (z[0][k] - p[0]) * inv[0];
+		t0 = t0 > 0 ? t0 : 0;
+		t1 = t1 < tmax ? t1 : tmax;
+		double ta = (a[1][k] - p[1]) * inv[1], tz = (z[1][k] - p[1]) * inv[1];
+		t0 = ta > t0 ? ta : t0;
+		t1 = tz < t1 ? tz : t1;
+		ta = (a[2][k] - p[2]) * inv[2];
+		tz = (z[2][k] - p[2]) * inv[2];
+		t0 = ta > t0 ? ta : t0;
+		t1 = tz < t1 ? tz : t1;
+		miss |= t0 <= t1 ? 0 : lane[k];
+	}
+	return (unsigned)miss & ((1u << n) - 1);
 }
 
-/* The tested leaves whose boxes the segment misses; six or fewer (a
- * scene without optics) in a loop as wide as they need, so that such a
- * scene pays no more than when CULL_MAX was six. */
-static unsigned boxes_missed(const cull *c, const double p[3],
-                             const double d[3], double tmax)
+/* Every box at once; six or fewer (a scene without optics) in a loop as
+ * wide as they need. */
+unsigned cull_boxes_missed(const cull *c, const double p[3], const double d[3],
+                           double tmax)
 {
-	if (c->n <= CULL_FEW)
-		return missed_of(c, p, d, tmax, CULL_FEW);
-	return missed_of(c, p, d, tmax, CULL_MAX);
+	const double inv[3] = { 1 / d[0], 1 / d[1], 1 / d[2] };
+	return c->n <= CULL_FEW
+	       ? missed_of(c->lo, c->hi, c->n, CULL_FEW, p, inv, tmax)
+	       : missed_of(c->lo, c->hi, c->n, CULL_MAX, p, inv, tmax);
 }
 
 /* Whether the half-space of sign (surfref's) of a surface whose f <= 0
@@ -307,7 +321,7 @@ const node *cull_tree(const vc_scene *s, const cull *c, const double p[3],
 {
 	unsigned miss = 0;
 	if (c->n > 0) {
-		miss = boxes_missed(c, p, d, tmax);
+		miss = cull_boxes_missed(c, p, d, tmax);
 		if (from >= 0)
 			miss = leaves_left(s, c, p, d, from, miss);
 	}

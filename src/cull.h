@@ -50,6 +50,11 @@ const node *cull_tree(const vc_scene *s, const cull *c, const double p[3],
                       const double d[3], double tmax, int32_t from,
                       int32_t *root);
 
+/* The tested leaves (bit k: the k-th) whose boxes the segment from p
+ * along unit d to tmax misses. */
+unsigned cull_boxes_missed(const cull *c, const double p[3], const double d[3],
+                           double tmax);
+
 /* csg_first_hit_from and csg_blocked on the segment's pruned tree; c
  * NULL: on the scene's. */
 bool cull_first_hit_from(const vc_scene *s, const cull *c, csg_scratch *w,

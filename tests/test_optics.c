@@ -386,6 +386,23 @@ static bool reference_transmittance(const vc_scene *s, csg_scratch *w,
 	return false;
 }
 
+/* A floor, a hollow glass bottle, a glass ball, an opaque pole and
+ * block. */
+static const char glass_scene[] =
+	"camera { eye 6.5 -9.5 7.5  target 0 0.6 2.3  fov 36 }\n"
+	"material glass { color 0 0 0 ambient 0 diffuse 0 "
+	"transmission 0.9 0.8 0.7 absorption 0.1 0.2 0.3 ior 1.5 fresnel }\n"
+	"object box { min -6 -5 -0.3  max 6 7 0 }\n"
+	"object difference {\n"
+	"  union { cylinder { from 0 0 0  to 0 0 3  radius 1 }\n"
+	"          cone { from 0 0 3  to 0 0 3.8  radius 1 0.38 } }\n"
+	"  union { cylinder { from 0 0 0.15  to 0 0 3  radius 0.9 }\n"
+	"          cone { from 0 0 3  to 0 0 3.72  radius 0.9 0.28 } }\n"
+	"} { material glass }\n"
+	"object sphere { center -2 1.5 1  radius 0.8 } { material glass }\n"
+	"object cylinder { from 1.6 1.2 0  to 1.6 1.2 4.2  radius 0.09 }\n"
+	"object box { min 1.5 -2.5 0  max 2.5 -1.5 2.5 }\n";
+
 /* Shadow rays from random points of a hollow glass bottle, a glass ball,
  * an opaque pole and block and a floor towards random lights: what
  * opt_transmittance finds, on the scene's tree and on the pruned ones
@@ -396,20 +413,7 @@ static bool reference_transmittance(const vc_scene *s, csg_scratch *w,
 static void transmittance_by_crossings(void **state)
 {
 	(void)state;
-	vc_scene *s = parse(
-		"camera { eye 6.5 -9.5 7.5  target 0 0.6 2.3  fov 36 }\n"
-		"material glass { color 0 0 0 ambient 0 diffuse 0 "
-		"transmission 0.9 0.8 0.7 absorption 0.1 0.2 0.3 ior 1.5 fresnel }\n"
-		"object box { min -6 -5 -0.3  max 6 7 0 }\n"
-		"object difference {\n"
-		"  union { cylinder { from 0 0 0  to 0 0 3  radius 1 }\n"
-		"          cone { from 0 0 3  to 0 0 3.8  radius 1 0.38 } }\n"
-		"  union { cylinder { from 0 0 0.15  to 0 0 3  radius 0.9 }\n"
-		"          cone { from 0 0 3  to 0 0 3.72  radius 0.9 0.28 } }\n"
-		"} { material glass }\n"
-		"object sphere { center -2 1.5 1  radius 0.8 } { material glass }\n"
-		"object cylinder { from 1.6 1.2 0  to 1.6 1.2 4.2  radius 0.09 }\n"
-		"object box { min 1.5 -2.5 0  max 2.5 -1.5 2.5 }\n");
+	vc_scene *s = parse(glass_scene);
 	csg_scratch w;
 	cam_basis cam;
 	prune_ctx pc;
@@ -480,6 +484,89 @@ static void transmittance_by_crossings(void **state)
 	prune_free(s, &pc);
 	csg_scratch_free(s, &w);
 	vc_scene_destroy(s);
+}
+
+/* A box's slab test, one slab after another as written in the book:
+ * entry and exit clipped to [0, tmax], the box missed when the entry
+ * comes after the exit.  A bound through p along a zero component of d
+ * gives a NaN, which neither comparison takes. */
+static bool slab_missed(const double lo[3], const double hi[3],
+                        const double p[3], const double d[3], double tmax)
+{
+	double t0 = 0, t1 = tmax;
+	for (int i = 0; i < 3; i++) {
+		double inv = 1 / d[i];
+		double near = inv < 0 ? hi[i] : lo[i], far = inv < 0 ? lo[i] : hi[i];
+		double ta = (near - p[i]) * inv, tz = (far - p[i]) * inv;
+		if (ta > t0)
+			t0 = ta;
+		if (tz < t1)
+			t1 = tz;
+	}
+	return !(t0 <= t1);
+}
+
+/* cull_boxes_missed, every box in one vectorised loop, against each box's
+ * slab test on its own, on segments from random points, points on the
+ * boxes' faces and edges, along random and axis-parallel directions (zero
+ * and negative zero components), to random ends and to infinity: the
+ * same bits, each box both met and missed; in the glass scene (eight
+ * boxes, the loop twelve wide) and in a plain one (the loop six wide). */
+static void boxes_missed_box_by_box(void **state)
+{
+	(void)state;
+	const char *scenes[2] = {
+		glass_scene,
+		"object box { min -6 -5 -0.3  max 6 7 0 }\n"
+		"object cylinder { from 1.6 1.2 0  to 1.6 1.2 4.2  radius 0.09 }\n"
+		"object cylinder { from -1 1 0  to -1 1.2 3  radius 0.05 }\n"
+	};
+	for (int sc = 0; sc < 2; sc++) {
+		vc_scene *s = parse(scenes[sc]);
+		cam_basis cam;
+		prune_ctx pc;
+		cull cl;
+		cam_setup(s, 64, 48, &cam);
+		assert_int_equal(prune_setup(s, &cam, &pc), VC_OK);
+		assert_int_equal(cull_build(s, &pc, &cl), VC_OK);
+		assert_true(sc == 0 ? cl.n > 6 : cl.n >= 2 && cl.n <= 6);
+		int met[CULL_MAX] = { 0 }, missed[CULL_MAX] = { 0 };
+		uint64_t seed = 0xb0c5ULL + (uint64_t)sc;
+		for (int r = 0; r < 40000; r++) {
+			double p[3], d[3];
+			int k = (int)tu_uniform(&seed, 0, cl.n - 1e-9);
+			for (int i = 0; i < 3; i++) {
+				p[i] = tu_uniform(&seed, -8, 8);
+				d[i] = tu_uniform(&seed, -1, 1);
+			}
+			/* on a face, an edge or a corner of box k */
+			for (int i = 0; i < 3 && r % 3 == 1; i++)
+				if (tu_uniform(&seed, 0, 1) < 0.5)
+					p[i] = cl.box[k][tu_uniform(&seed, 0, 1) < 0.5][i];
+			/* parallel to an axis or a face */
+			for (int i = 0; i < 3 && r % 4 == 2; i++)
+				if (tu_uniform(&seed, 0, 1) < 0.4)
+					d[i] = tu_uniform(&seed, 0, 1) < 0.5 ? 0.0 : -0.0;
+			if (d[0] == 0 && d[1] == 0 && d[2] == 0)
+				d[2] = 1;
+			v3_normalize(d);
+			double tmax = r % 5 == 0 ? INFINITY : tu_uniform(&seed, 0, 12);
+			unsigned want = 0;
+			for (int b = 0; b < cl.n; b++)
+				want |= (unsigned)slab_missed(cl.box[b][0], cl.box[b][1], p, d,
+			                                        tmax) << b;
+			assert_int_equal(cull_boxes_missed(&cl, p, d, tmax), want);
+			for (int b = 0; b < cl.n; b++) {
+				missed[b] += want >> b & 1;
+				met[b] += !(want >> b & 1);
+			}
+		}
+		for (int b = 0; b < cl.n; b++)
+			assert_true(met[b] > 100 && missed[b] > 100);
+		cull_free(s, &cl);
+		prune_free(s, &pc);
+		vc_scene_destroy(s);
+	}
 }
 
 /* ---- a mirror chain ------------------------------------------------------ */
@@ -760,6 +847,7 @@ int main(void)
 		cmocka_unit_test(mirror_chain_decay),
 		cmocka_unit_test(shadow_through_glass),
 		cmocka_unit_test(transmittance_by_crossings),
+		cmocka_unit_test(boxes_missed_box_by_box),
 		cmocka_unit_test(through_a_difference),
 		cmocka_unit_test(mirror_reflects_pole),
 		cmocka_unit_test(exact_default_with_glass),
