@@ -164,10 +164,13 @@ static void png_convert(const png_state *p, uint8_t *dst, const float *src,
 		}
 }
 
-/* A piece of the zlib stream: rows [y0, y0 + rows) of the picture. */
+/* A piece of the zlib stream: rows [y0, y0 + rows) of the picture, from
+ * the caller's floats or already filtered (the open piece of a band). */
 typedef struct png_piece {
-	const float *rgba;     /* its first row */
-	const float *above;    /* the row above it, NULL at the top */
+	const float *rgba;     /* its first row; NULL: raw holds it filtered */
+	const float *above;    /* the row above it, NULL at the top ... */
+	const uint8_t *above8; /* ... or that row as in the file */
+	const uint8_t *raw;
 	int rows, last;        /* last: the stream ends with it */
 	uint8_t *z;            /* its deflated bytes, cap of them at most */
 	size_t nz, cap;
@@ -201,6 +204,24 @@ static void png_up(uint8_t *d, const uint8_t *c, const uint8_t *u, size_t n)
 		d[i] = (uint8_t)(c[i] - u[i]);
 }
 
+/* rows rows from rgba into out, each its filter byte (Up) and its bytes
+ * filtered against the row above, which *prev holds and, after, the last
+ * of these rows (*cur is scratch). */
+static void png_filter(const png_state *p, uint8_t *out, const float *rgba,
+                       int rows, uint8_t **prev, uint8_t **cur)
+{
+	size_t rb = p->rowbytes;
+	for (int r = 0; r < rows; r++, out += rb + 1) {
+		uint8_t *t = *cur;
+		png_convert(p, t, rgba + (size_t)r * 4 * (size_t)p->width,
+		            (size_t)p->width);
+		out[0] = 2;  /* Up */
+		png_up(out + 1, t, *prev, rb);
+		*cur = *prev;
+		*prev = t;
+	}
+}
+
 /* Filters (Up) and deflates one piece, with compressor ld; thread-safe.
  * Its memory is allocated before, on the calling thread, so that nothing
  * here can fail for want of it. */
@@ -208,25 +229,22 @@ static void png_piece_run(const png_state *p, png_piece *pc, png_scratch *sc,
                           struct libdeflate_compressor *ld)
 {
 	size_t rb = p->rowbytes, line = rb + 1;
-	uint8_t *prev = sc->prev, *cur = sc->cur;
+	const uint8_t *raw = pc->raw;
 
 	pc->nraw = line * (size_t)pc->rows;
-	if (pc->above != NULL)
-		png_convert(p, prev, pc->above, (size_t)p->width);
-	else
-		memset(prev, 0, rb);  /* the filter's row above the first */
-	for (int r = 0; r < pc->rows; r++) {
-		uint8_t *out = sc->buf + line * (size_t)r, *t;
-		png_convert(p, cur, pc->rgba + (size_t)r * 4 * (size_t)p->width,
-		            (size_t)p->width);
-		out[0] = 2;  /* Up */
-		png_up(out + 1, cur, prev, rb);
-		t = prev;
-		prev = cur;
-		cur = t;
+	if (pc->rgba != NULL) {
+		uint8_t *prev = sc->prev, *cur = sc->cur;
+		if (pc->above != NULL)
+			png_convert(p, prev, pc->above, (size_t)p->width);
+		else if (pc->above8 != NULL)
+			memcpy(prev, pc->above8, rb);
+		else
+			memset(prev, 0, rb);  /* the filter's row above the first */
+		png_filter(p, sc->buf, pc->rgba, pc->rows, &prev, &cur);
+		raw = sc->buf;
 	}
-	pc->adler = libdeflate_adler32(1, sc->buf, pc->nraw);
-	pc->nz = libdeflate_deflate_compress(ld, sc->buf, pc->nraw, pc->z,
+	pc->adler = libdeflate_adler32(1, raw, pc->nraw);
+	pc->nz = libdeflate_deflate_compress(ld, raw, pc->nraw, pc->z,
 	                                     pc->cap - DFJOIN_EXTRA);
 	if (pc->nz > 0 && !pc->last)
 		pc->nz = dfjoin_reopen(pc->z, pc->nz);
@@ -304,6 +322,21 @@ static vc_status png_emit(png_state *p, const png_piece *pc)
 	return st;
 }
 
+/* Rows a piece: at least PNG_PIECE_BYTES, enough pieces for every thread
+ * (four each), none so large that a few of them fill the memory.  From
+ * the picture's size and the threads alone, so that a picture given band
+ * by band is cut where it is cut when given whole, into the same bytes. */
+static int png_per(const png_state *p)
+{
+	size_t wide = p->rowbytes + 1;
+	int quarter = 4 * p->threads;
+	int per = (int)((PNG_PIECE_BYTES + wide - 1) / wide);
+	int most = (int)(PNG_PIECE_MAX / wide) > 1 ? (int)(PNG_PIECE_MAX / wide) : 1;
+	if (per < (p->height + quarter - 1) / quarter)
+		per = (p->height + quarter - 1) / quarter;
+	return per < most ? per : most;
+}
+
 VC_API vc_status vc_write_png_check(const vc_framebuffer *fb, unsigned flags)
 {
 	if (fb == NULL || fb->rgba == NULL || fb->width <= 0 ||
@@ -343,8 +376,11 @@ vc_status png_begin(png_state *p, vc_write_fn write, void *ctx,
 	p->rowbytes = (size_t)p->width * (p->bits16 ? 8 : 4);
 	p->adler = adler32(0L, Z_NULL, 0);
 	p->threads = thr_writer();
+	p->per = png_per(p);
 	p->ld = calloc((size_t)p->threads, sizeof *p->ld);
-	if (p->ld == NULL)
+	p->last = calloc(p->rowbytes, 1);  /* zeros: the row above the top */
+	p->cur = malloc(p->rowbytes);
+	if (p->ld == NULL || p->last == NULL || p->cur == NULL)
 		return VC_ERR_NOMEM;
 	for (int i = 0; i < p->threads; i++)
 		if ((p->ld[i] = libdeflate_alloc_compressor(PNG_LEVEL)) == NULL)
@@ -385,81 +421,141 @@ static size_t png_bound(const png_state *p, size_t n)
 	return libdeflate_deflate_compress_bound(p->ld[0], n) + DFJOIN_EXTRA;
 }
 
-vc_status png_rows(png_state *p, const float *rgba, int rows)
+/* Rows [y, ...) of the piece that holds picture row y, as many as are
+ * left in it. */
+static int png_left_in_piece(const png_state *p, int y)
 {
-	size_t wide = p->rowbytes + 1, w4 = 4 * (size_t)p->width;
-	int per = (int)((PNG_PIECE_BYTES + wide - 1) / wide);
-	int most = (int)(PNG_PIECE_MAX / wide) > 1 ? (int)(PNG_PIECE_MAX / wide) : 1;
-	int threads = p->threads;
+	int end = (y / p->per + 1) * p->per;
+	return (end < p->height ? end : p->height) - y;
+}
+
+/* Deflates pieces pc[0 .. npc) a wave at a time on the writer's threads
+ * and writes them in order. */
+static vc_status png_pieces(png_state *p, png_piece *pc, int npc)
+{
+	int wave = npc < p->threads * 2 ? npc : p->threads * 2;
+	int threads = p->threads < wave ? p->threads : wave;
+	size_t wide = p->rowbytes + 1, most = 0, most_rgba = 0;
 	vc_status st = VC_OK;
 
-	if (rows <= 0 || rows > p->height - p->y)
-		return VC_ERR_MISUSE;
-	/* enough pieces for every thread, none too small to deflate well nor
-	 * so large that a few of them fill the memory */
-	if (per < (rows + 4 * threads - 1) / (4 * threads))
-		per = (rows + 4 * threads - 1) / (4 * threads);
-	if (per > most)
-		per = most;
-	int npc = (rows + per - 1) / per;
-	/* a wave of pieces at a time: the memory of a few, written in order */
-	int wave = npc < threads * 2 ? npc : threads * 2;
-	if (threads > wave)
-		threads = wave;
-	png_piece *pc = calloc((size_t)wave, sizeof *pc);
-	png_scratch *sc = calloc((size_t)threads, sizeof *sc);
-	if (pc == NULL || sc == NULL)
-		st = VC_ERR_NOMEM;
-	size_t most_bytes = wide * (size_t)(rows < per ? rows : per);
-	for (int i = 0; st == VC_OK && i < wave; i++) {
-		pc[i].cap = png_bound(p, most_bytes);
-		if ((pc[i].z = malloc(pc[i].cap)) == NULL)
-			st = VC_ERR_NOMEM;
+	for (int i = 0; i < npc; i++) {
+		size_t n = wide * (size_t)pc[i].rows;
+		most = n > most ? n : most;
+		if (pc[i].rgba != NULL && n > most_rgba)
+			most_rgba = n;  /* filtered in the scratch */
 	}
-	for (int i = 0; st == VC_OK && i < threads; i++) {
-		sc[i].buf = malloc(most_bytes);
+	uint8_t **z = calloc((size_t)wave, sizeof *z);
+	png_scratch *sc = calloc((size_t)threads, sizeof *sc);
+	if (z == NULL || sc == NULL)
+		st = VC_ERR_NOMEM;
+	size_t cap = png_bound(p, most);
+	for (int i = 0; st == VC_OK && i < wave; i++)
+		if ((z[i] = malloc(cap)) == NULL)
+			st = VC_ERR_NOMEM;
+	for (int i = 0; st == VC_OK && most_rgba > 0 && i < threads; i++) {
+		sc[i].buf = malloc(most_rgba);
 		sc[i].prev = malloc(p->rowbytes);
 		sc[i].cur = malloc(p->rowbytes);
 		if (!sc[i].buf || !sc[i].prev || !sc[i].cur)
 			st = VC_ERR_NOMEM;
 	}
-	if (st == VC_OK && p->above == NULL && p->y + rows < p->height &&
-	    (p->above = malloc(sizeof(float) * w4)) == NULL)
-		st = VC_ERR_NOMEM;
 	for (int first = 0; first < npc && st == VC_OK; first += wave) {
 		int n = npc - first < wave ? npc - first : wave;
 		for (int i = 0; i < n; i++) {
-			int r0 = (first + i) * per;
-			png_piece *q = &pc[i];
-			q->rgba = rgba + (size_t)r0 * w4;
-			q->above = r0 > 0 ? q->rgba - w4
-			                  : p->y > 0 ? p->above : NULL;
-			q->rows = rows - r0 < per ? rows - r0 : per;
-			q->last = p->y + r0 + q->rows == p->height;
+			pc[first + i].z = z[i];
+			pc[first + i].cap = cap;
 		}
-		png_wave wv = {p, pc, sc};
+		png_wave wv = {p, pc + first, sc};
 		thr_run(threads, n, png_piece_task, &wv);
 		for (int i = 0; i < n && st == VC_OK; i++) {
-			st = (vc_status)pc[i].err;
+			st = (vc_status)pc[first + i].err;
 			if (st == VC_OK)
-				st = png_emit(p, &pc[i]);
+				st = png_emit(p, &pc[first + i]);
 		}
 	}
-	for (int i = 0; pc != NULL && i < wave; i++)
-		free(pc[i].z);
+	for (int i = 0; z != NULL && i < wave; i++)
+		free(z[i]);
 	for (int i = 0; sc != NULL && i < threads; i++) {
 		free(sc[i].buf);
 		free(sc[i].prev);
 		free(sc[i].cur);
 	}
-	free(pc);
+	free(z);
 	free(sc);
+	return st;
+}
+
+/* rows rows from rgba, the first picture row p->y + p->npend, into the
+ * open piece, filtered against p->last, which ends as the last of them. */
+static vc_status png_pend(png_state *p, const float *rgba, int rows)
+{
+	size_t wide = p->rowbytes + 1;
+	int most = p->per < p->height ? p->per : p->height;
+	if (p->pend == NULL &&
+	    (p->pend = malloc(wide * (size_t)most)) == NULL)
+		return VC_ERR_NOMEM;
+	png_filter(p, p->pend + wide * (size_t)p->npend, rgba, rows, &p->last,
+	           &p->cur);
+	p->npend += rows;
+	return VC_OK;
+}
+
+vc_status png_rows(png_state *p, const float *rgba, int rows)
+{
+	size_t w4 = 4 * (size_t)p->width;
+	vc_status st = VC_OK;
+	int r = 0;
+
+	/* p->y counts the rows deflated; those of the open piece follow */
+	if (rows <= 0 || rows > p->height - p->y - p->npend)
+		return VC_ERR_MISUSE;
+	int y = p->y + p->npend;
+	/* the open piece, or a piece this call does not finish: filtered
+	 * into the state */
+	if (p->npend > 0 || rows < png_left_in_piece(p, y)) {
+		int left = png_left_in_piece(p, y);
+		r = rows < left ? rows : left;
+		st = png_pend(p, rgba, r);
+		if (st != VC_OK || r < left)
+			return st;
+	}
+	/* the pieces that end in this call: the finished open one, then
+	 * those wholly here */
+	int npc = r > 0;
+	for (int k = r; k < rows && png_left_in_piece(p, y + k) <= rows - k;
+	     k += png_left_in_piece(p, y + k))
+		npc++;
+	png_piece *pc = calloc((size_t)npc, sizeof *pc);
+	if (pc == NULL)
+		return VC_ERR_NOMEM;
+	int i = 0;
+	if (r > 0) {
+		pc[i].raw = p->pend;
+		pc[i].rows = p->npend;
+		pc[i].last = y + r == p->height;
+		i++;
+	}
+	for (; i < npc; i++) {
+		pc[i].rgba = rgba + (size_t)r * w4;
+		pc[i].above = r > 0 ? pc[i].rgba - w4 : NULL;
+		pc[i].above8 = r == 0 && y > 0 ? p->last : NULL;
+		pc[i].rows = png_left_in_piece(p, y + r);
+		pc[i].last = y + r + pc[i].rows == p->height;
+		r += pc[i].rows;
+	}
+	st = png_pieces(p, pc, npc);
+	free(pc);
 	if (st != VC_OK)
 		return st;
-	p->y += rows;
-	/* the caller may free its rows: the next call's filter needs one */
+	p->y = y + r;
+	p->npend = 0;
+	/* the row above the next one, which the rest of this call or the
+	 * next call begins with (r > 0: a piece ended here) */
 	if (p->y < p->height)
-		memcpy(p->above, rgba + (size_t)(rows - 1) * w4, sizeof(float) * w4);
+		png_convert(p, p->last, rgba + (size_t)(r - 1) * w4,
+		            (size_t)p->width);
+	if (r < rows)
+		return png_pend(p, rgba + (size_t)r * w4, rows - r);
 	return VC_OK;
 }
 
@@ -470,7 +566,9 @@ void png_end(png_state *p)
 	free(p->ld);
 	p->ld = NULL;
 	free(p->srgb);
-	free(p->above);
+	free(p->last);
+	free(p->cur);
+	free(p->pend);
 	p->srgb = NULL;
-	p->above = NULL;
+	p->last = p->cur = p->pend = NULL;
 }

@@ -1,5 +1,6 @@
 /* vpic.h - a streamed render's picture: buffers reserved whole in the
- * address space, given back page by page as their rows are done. */
+ * address space, given back page by page (huge pages for large ones) as
+ * their rows are done. */
 #ifndef VC_VPIC_H
 #define VC_VPIC_H
 
@@ -13,6 +14,7 @@ typedef struct vpic {
 	void *base[VPIC_BUFFERS];       /* NULL: a buffer not asked for */
 	size_t bytes[VPIC_BUFFERS];
 	size_t released[VPIC_BUFFERS];  /* bytes from the start given back */
+	size_t grain[VPIC_BUFFERS];     /* ... a page or a huge page at a time */
 	size_t page;
 } vpic;
 

@@ -24,7 +24,13 @@ typedef struct png_state {
 	int started;            /* the zlib header is out */
 	size_t rowbytes;        /* of a row in the file, without its filter byte */
 	unsigned long adler;    /* of the filtered bytes so far */
-	float *above;           /* the last row written, for the filter */
+	int per;                /* rows a piece, from the top: the same pieces
+	                           however the rows come, so the same bytes */
+	uint8_t *last, *cur;    /* the last row received, as in the file (zeros
+	                           above the top), and a row of scratch */
+	uint8_t *pend;          /* the open piece's filtered rows, when a band
+	                           ends inside a piece */
+	int npend;              /* rows in it */
 	struct png_srgb *srgb;  /* the 8-bit sRGB tables; NULL for 16-bit */
 	struct libdeflate_compressor **ld;  /* one a thread */
 } png_state;
@@ -36,7 +42,8 @@ vc_status png_begin(png_state *p, vc_write_fn write, void *ctx,
                     const vc_framebuffer *shape, unsigned flags);
 
 /* The next rows rows of the picture, from rgba (4 floats a pixel, the
- * picture's width a row); the last call ends the file. */
+ * picture's width a row); the last call ends the file.  Rows that end
+ * inside a piece wait in the state, filtered, for the rest of it. */
 vc_status png_rows(png_state *p, const float *rgba, int rows);
 
 /* Frees what p holds (writes nothing). */

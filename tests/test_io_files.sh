@@ -166,44 +166,72 @@ fi
 
 printf 'object sphere {}\n' >"$T/sphere.scn"
 
-# during_write SIG NUMBER: renders a large picture, and sends SIG as soon
-# as the temporary file of the write exists.  The write must end whole:
-# the PNG in place, no temporary file, exit 128 + NUMBER with a message.
-during_write() {
-	rm -f "$T/out/w.png"
-	"$VECINO" "$T/sphere.scn" -W 3000 -H 2250 -o "$T/out/w.png" \
+# start_until_temp OUT ARGS...: renders the sphere with ARGS to OUT in the
+# background (bgpid), until the temporary file of the write exists in
+# $T/out; 1 (the run waited for) when it never does.
+start_until_temp() {
+	sut_out=$1
+	shift
+	rm -f "$sut_out"
+	"$VECINO" "$T/sphere.scn" "$@" -o "$sut_out" \
 		</dev/null >"$T/stdout" 2>"$T/stderr" &
 	bgpid=$!
-	dw_n=0
+	sut_n=0
 	while no_temps "$T/out" && kill -0 "$bgpid" 2>/dev/null &&
-	      [ $dw_n -lt 6000 ]; do
+	      [ $sut_n -lt 6000 ]; do
 		sleep 0.01
-		dw_n=$((dw_n + 1))
+		sut_n=$((sut_n + 1))
 	done
 	if no_temps "$T/out"; then
 		wait "$bgpid"
 		bgpid=
-		bad "SIG$1 during the write: never saw the write begin"
+		return 1
+	fi
+	return 0
+}
+
+# interrupt_write SIG NUMBER FILE SIZE: renders a picture of SIZE pixels a
+# side to FILE in $T/out, and sends SIG as soon as the temporary file of
+# the write exists; then no temporary file may stay, and the exit is
+# 128 + NUMBER with a message.  An OpenEXR file this size is written whole
+# after its render, with the signals held: it must end whole and in place.
+# A PNG is written as it renders (streamed), its temporary file open from
+# the start, and SIG stops the render: nothing stays.
+interrupt_write() {
+	iw_file=$T/out/$3
+	case $3 in
+	*.exr) iw_want="vecino: interrupted by SIG$1 after '$iw_file' was written"
+	       iw_what="the OpenEXR whole" ;;
+	*) iw_want="vecino: interrupted by SIG$1; nothing written"
+	   iw_what="a streamed PNG: nothing written" ;;
+	esac
+	if ! start_until_temp "$iw_file" -W "$4" -H "$4"; then
+		bad "SIG$1 during the write of $3: never saw the write begin"
 		return
 	fi
 	kill -s "$1" "$bgpid"
 	wait "$bgpid"
 	rc=$?
 	bgpid=
-	dw_want="vecino: interrupted by SIG$1 after '$T/out/w.png' was written"
-	if [ "$rc" -eq $((128 + $2)) ] && [ "$(cat "$T/stderr")" = "$dw_want" ] &&
-	   no_temps "$T/out" && is_png "$T/out/w.png"; then
-		ok "SIG$1 during the write: the PNG whole, no temporary file, exit $rc"
+	case $3 in
+	*.exr) [ "$(hexbytes "$iw_file" 0 4)" = 762f3101 ] ;;
+	*) ! [ -e "$iw_file" ] ;;
+	esac
+	iw_file_ok=$?
+	if [ "$rc" -eq $((128 + $2)) ] && [ "$(cat "$T/stderr")" = "$iw_want" ] &&
+	   no_temps "$T/out" && [ $iw_file_ok -eq 0 ]; then
+		ok "SIG$1 during the write: $iw_what, no temporary file, exit $rc"
 	else
-		bad "SIG$1 during the write: exit $rc, want $((128 + $2)) and '$dw_want'," \
-		    "a PNG and no temporary file: $(ls -A "$T/out")"
+		bad "SIG$1 during the write of $3: exit $rc, want $((128 + $2))" \
+		    "and '$iw_want': $(ls -A "$T/out")"
 	fi
-	rm -f "$T/out/w.png"
+	rm -f "$iw_file"
 }
-during_write HUP 1
-during_write USR1 10
-during_write USR2 12
-during_write ALRM 14
+interrupt_write HUP 1 w.exr 2500
+interrupt_write USR1 10 w.exr 2500
+interrupt_write ALRM 14 w.exr 2500
+interrupt_write USR2 12 s.png 8000
+interrupt_write TERM 15 s.png 8000
 
 # The same signals before the write: nothing written, at once.
 "$VECINO" "$T/sphere.scn" -W 3000 -H 2250 --threads 1 -o "$T/out/r.png" \

@@ -1387,6 +1387,14 @@ static float *make_wide(int w, int h)
 
 /* Writes fb through a vc_writer into m in bands of the heights in band
  * (cycled). */
+static void *band_copy(const void *src, size_t bytes)
+{
+	void *p = malloc(bytes);
+	assert_non_null(p);
+	memcpy(p, src, bytes);
+	return p;
+}
+
 static vc_status write_bands(membuf *m, int format, const vc_framebuffer *fb,
                              unsigned flags, const int *band, int nband)
 {
@@ -1398,14 +1406,25 @@ static vc_status write_bands(membuf *m, int format, const vc_framebuffer *fb,
 		int n = band[k % nband];
 		if (n > fb->height - y)
 			n = fb->height - y;
+		/* each band a copy of its own, freed after the call, so that
+		 * a writer reading beyond the rows it was given is caught
+		 * (by a sanitizer) rather than served the picture's rows */
 		vc_framebuffer rows = *fb;
 		size_t at = (size_t)y * (size_t)fb->width;
+		size_t px = (size_t)n * (size_t)fb->width;
 		rows.height = n;
-		rows.rgba = fb->rgba + 4 * at;
-		rows.depth = fb->depth ? fb->depth + at : NULL;
-		rows.normal = fb->normal ? fb->normal + 3 * at : NULL;
-		rows.id = fb->id ? fb->id + at : NULL;
+		rows.rgba = band_copy(fb->rgba + 4 * at, 4 * px * sizeof(float));
+		rows.depth = fb->depth ? band_copy(fb->depth + at,
+		                                   px * sizeof(float)) : NULL;
+		rows.normal = fb->normal ? band_copy(fb->normal + 3 * at,
+		                                     3 * px * sizeof(float)) : NULL;
+		rows.id = fb->id ? band_copy(fb->id + at, px * sizeof(int32_t))
+		                 : NULL;
 		st = vc_writer_rows(w, &rows);
+		free(rows.rgba);
+		free(rows.depth);
+		free(rows.normal);
+		free(rows.id);
 		y += n;
 	}
 	if (st != VC_OK) {
@@ -1428,9 +1447,10 @@ static unsigned char *decode_png(const membuf *m, png_uint_32 format)
 	return px;
 }
 
-/* Band by band, in heights that cut EXR chunks and PNG pieces anywhere,
- * the same picture as whole: EXR byte for byte (chunks do not depend on
- * how the rows came), PNG pixel for pixel, 8 and 16 bits. */
+/* Band by band, in heights that cut EXR chunks and PNG pieces anywhere
+ * (bands within a piece, across a joint, several pieces and a part of
+ * one), the same file as whole, byte for byte: EXR chunks and PNG pieces
+ * do not depend on how the rows came; PNG 8 and 16 bits. */
 static void test_writer_bands(void **state)
 {
 	static const int bands[][4] = {{1, 1, 1, 1}, {5, 16, 3, 40},
@@ -1456,6 +1476,8 @@ static void test_writer_bands(void **state)
 			membuf m = {NULL, 0, SIZE_MAX, 0};
 			assert_int_equal(write_bands(&m, VC_FORMAT_PNG, &fb, flags,
 			                             bands[b], 4), VC_OK);
+			assert_int_equal(m.len, whole.len);
+			assert_memory_equal(m.data, whole.data, m.len);
 			unsigned char *got = decode_png(&m, fmt);
 			assert_memory_equal(got, want, size);
 			free(got);

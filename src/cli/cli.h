@@ -102,7 +102,8 @@ int cli_check_output(const options *o, int w, int h);
 int cli_write(const options *o, const vc_framebuffer *fb, double *seconds);
 
 /* Whether o's w x h picture is rendered streamed, band by band into the
- * writer: with --stream, or when its buffers would pass CLI_STREAM_BYTES. */
+ * writer: a PNG always (the same bytes as whole), otherwise with --stream
+ * or when its buffers would pass CLI_STREAM_BYTES. */
 #define CLI_STREAM_BYTES ((double)(512 << 20))
 int cli_streamed(const options *o, int w, int h);
 

@@ -150,7 +150,9 @@ int cli_streamed(const options *o, int w, int h)
 	double px = (double)w * (double)h;
 	double bytes = px * (16 + (o->aov_z ? 4 : 0) + (o->aov_normal ? 12 : 0) +
 	                     (o->aov_id ? 4 : 0));
-	return o->stream || bytes > CLI_STREAM_BYTES;
+	/* a PNG is always streamed: its writer keeps a piece of rows, so the
+	 * float picture, which no PNG needs whole, stays a band of tiles */
+	return o->stream || o->format == FMT_PNG || bytes > CLI_STREAM_BYTES;
 }
 
 int cli_stream_rows(void *ctx, const vc_framebuffer *rows, int y)
@@ -224,8 +226,12 @@ int cli_render_stream(const vc_scene *s, const options *o, int w, int h,
 {
 	const vc_framebuffer shape = cli_shape(o, w, h);
 	cli_stream c;
+	/* from the temporary file on, a signal must not end the run at once,
+	 * which would leave the file: it stops the render, then the abort
+	 * removes the file */
+	cli_defer_signals();
 	if (cli_stream_open(o, w, h, &c) != 0)
-		return 1;
+		return cli_interrupted() ? cli_report_interrupt(NULL) : 1;
 	int rc = cli_render(s, o, &shape, cli_stream_rows, &c, stats);
 	if (rc) {
 		vc_writer_abort(c.w);
