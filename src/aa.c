@@ -54,6 +54,7 @@
 #include <string.h>
 
 #include "aa.h"
+#include "aa_miss.h"
 #include "secondary.h"
 #include "tile.h"
 #include "vec.h"
@@ -104,6 +105,7 @@ struct aa_scratch {
 	ptree ttree, pool;     /* the ring-wide tile tree; a sub-tile's and a
 	                          block's trees */
 	ptree pxtree;          /* one pixel's tree, for the guard */
+	struct aa_miss *miss;  /* the miss proof's scratch */
 	uint64_t subdivided, samples, traced, interpolated, proofs, proved;
 	uint64_t apron;
 };
@@ -150,6 +152,7 @@ void aa_scratch_free(const vc_scene *s, struct aa_scratch *a)
 	ptree_free(s, &a->ttree);
 	ptree_free(s, &a->pool);
 	ptree_free(s, &a->pxtree);
+	aa_miss_free(s, a->miss);
 	vc__free(s, a, sizeof *a);
 }
 
@@ -176,7 +179,8 @@ struct aa_scratch *aa_scratch_new(const vc_scene *s, const aa_params *p,
 	bool ok = ptree_alloc(s, &a->ttree, s->nnodes) &&
 	          ptree_alloc(s, &a->pool, pool > 0 ? pool : 1) &&
 	          ptree_alloc(s, &a->pxtree, px > 0 ? px : 1);
-	if (!ok || !a->px || !a->out || !a->grid) {
+	a->miss = aa_miss_new(s);
+	if (!ok || !a->px || !a->out || !a->grid || !a->miss) {
 		aa_scratch_free(s, a);
 		return NULL;
 	}
@@ -343,7 +347,9 @@ static bool prove(pass *ps, const prune_rect *r, int32_t surf, uint8_t side,
 	if (surf < 0) {
 		pf->surf = -1;
 		return prune_certify_block_miss(s, job->prune, &job->cam, ps->tn,
-		                                ps->tnn, ps->wk->pscratch, r);
+		                                ps->tnn, ps->wk->pscratch, r) ||
+		       aa_miss_proved(ps->a->miss, s, job->prune, &job->cam, ps->tn,
+		                      ps->tnn, r);
 	}
 	/* a sphere or cylinder seen with the solid outside it: its far wall */
 	int root = s->surf[surf].kind != SURF_PLANE && side == 2;
@@ -830,6 +836,22 @@ static bool prove_pixels(pass *ps, int x0, int y0, int x1, int y1)
 	return true;
 }
 
+/* Whether a ray of a neighbour of region pixel (x, y) traced so far hit
+ * something. */
+static bool beside_hit(const pass *ps, int x, int y)
+{
+	for (int dy = -1; dy <= 1; dy++)
+		for (int dx = -1; dx <= 1; dx++) {
+			int nx = x + dx, ny = y + dy;
+			if (nx < -1 || ny < -1 || nx > ps->w || ny > ps->h)
+				continue;
+			const onepx *q = region(ps, nx, ny);
+			if (q->valid && q->traced && q->id >= 0)
+				return true;
+		}
+	return false;
+}
+
 /* A pixel's own proof, on its own ray's surface: where an edge crosses
  * the pixel it fails, beside one it is what spares the pixel its
  * samples (within the sub-tile's budget: an unproved pixel takes all its
@@ -839,6 +861,11 @@ static void prove_alone(pass *ps, int x, int y)
 	if (region(ps, x, y)->proved || ps->a->p.uniform)
 		return;
 	int k = region(ps, x, y)->id >= 0;
+	/* background beside a hit: its square mostly holds that edge, and
+	 * the miss proofs pay for most of their work before they fail; the
+	 * square's proof waits for its corner samples to miss (solve) */
+	if (!k && beside_hit(ps, x, y))
+		return;
 	if (!worth(&ps->alone[k], k ? BUDGET_RATIO : BUDGET_MISS))
 		return;
 	ps->alone[k].tried++;
