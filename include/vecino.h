@@ -503,6 +503,9 @@ typedef struct vc_stats {
 	                              light reaches the pixels' hits */
 	uint64_t lit_tests;        /* those proofs tried, per block or pixel
 	                              and light */
+	uint64_t shadow_dark;      /* shadow rays not cast: a proof showed the
+	                              ray meets the solid (exact doubling) */
+	uint64_t dark_tests;       /* those proofs tried, per pixel and light */
 	uint64_t inclusion_tests;  /* classifications against the tree: of
 	                              a ray's intervals, or of a point */
 	uint64_t retraces;         /* exact re-traces inside doubling levels */

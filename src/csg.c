@@ -422,7 +422,7 @@ bool csg_in_positive(const vc_scene *s, const double p[3])
 /* The tolerance of a segment from p to distance tmax (csg_blocked's):
  * the coincidence tolerance plus the rounding of the world coordinates
  * its ends are given in. */
-static double segment_tend(const vc_scene *s, const double p[3], double tmax)
+double csg_segment_tend(const vc_scene *s, const double p[3], double tmax)
 {
 	double ext = fmax(fabs(p[0]), fmax(fabs(p[1]), fabs(p[2])));
 	if (tmax < INFINITY)
@@ -483,7 +483,7 @@ bool csg_segment_bounds_in(const vc_scene *s, csg_scratch *w,
 	if (!w->span.iv)
 		return false;
 	span_tally tally;
-	segment_window(s, w, p, d, segment_tend(s, p, tmax), tmax, from, tests, b,
+	segment_window(s, w, p, d, csg_segment_tend(s, p, tmax), tmax, from, tests, b,
 	               &tally);
 	b->n = span_list(s, &w->span, &tally, nodes, root, p, d, b->tmin, b->tmax,
 	                 &b->iv);
@@ -505,10 +505,12 @@ bool csg_blocked_in(const vc_scene *s, csg_scratch *w, const node *nodes,
 	 * surface touches it there, and its root rounds to either side of
 	 * tmax): neither counts.  tend is the tolerance plus the rounding of
 	 * the world coordinates the segment's ends are given in. */
-	double tend = segment_tend(s, p, tmax);
+	double tend = csg_segment_tend(s, p, tmax);
 	csg_hit hit;
 	int k = segment_span(s, w, nodes, root, p, d, tend, tmax, from,
 	                     &w->count.shadow_surface_tests, &hit);
+	if (k > 0)
+		w->blocker = hit.surf;
 	if (k >= 0)
 		return k;
 	int32_t sp = 0;
@@ -541,8 +543,10 @@ bool csg_blocked_in(const vc_scene *s, csg_scratch *w, const node *nodes,
 				double q[3];
 				v3_madd(q, p, t[i], d);
 				unsigned m = classify(s, w, s->nodes, s->nnodes - 1, q, sf, -1);
-				if (m == 1 || m == 2)
+				if (m == 1 || m == 2) {
+					w->blocker = sf;
 					return true;
+				}
 			}
 		}
 	}
@@ -562,7 +566,7 @@ bool csg_first_hit_from_in(const vc_scene *s, csg_scratch *w,
                            const double d[3], double tmax, int32_t from,
                            uint64_t *tests_into, csg_hit *hit)
 {
-	double tend = segment_tend(s, p, tmax);
+	double tend = csg_segment_tend(s, p, tmax);
 	int k = segment_span(s, w, nodes, root, p, d, tend, tmax, from,
 	                     tests_into, hit);
 	if (k >= 0)

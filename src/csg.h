@@ -36,6 +36,8 @@ typedef struct csg_scratch {
 	 * scene's. */
 	const node *nodes;
 	int32_t root;
+	int32_t blocker;     /* the surface of the boundary point by which
+	                        csg_blocked last answered true */
 } csg_scratch;
 
 typedef struct csg_hit {
@@ -131,6 +133,10 @@ bool csg_cone_meets(const vc_scene *s, csg_scratch *w, const double apex[3],
 
 /* Whether p is inside one of the positive primitives. */
 bool csg_in_positive(const vc_scene *s, const double p[3]);
+
+/* The tolerance of a segment from p to distance tmax: a root of its
+ * within this of either end is that end's own (csg_blocked's window). */
+double csg_segment_tend(const vc_scene *s, const double p[3], double tmax);
 
 /* Whether the segment from a point on surface from (p, towards d of unit
  * length) to distance tmax crosses the solid's boundary: the shadow test.

@@ -431,6 +431,16 @@ static uint32_t lit_hull(pyramid *py, int32_t surf, const prune_hits *hits)
 	return lit;
 }
 
+/* shade.h's dark proof, for worker ctx. */
+static bool dark_proof(void *ctx, int32_t k, int32_t occ, int32_t from,
+                       const double p[3], const double L[3], double dist)
+{
+	worker *wk = ctx;
+	wk->dark_tests++;
+	return prune_certify_dark(wk->job->s, wk->job->prune, occ, from, p, L,
+	                          dist, &wk->dark_ball[k]);
+}
+
 /* The one-pixel shadow proofs a tile tries before it keeps to those that
  * succeed at least one time in LIT_RATIO (a choice of work only). */
 #define LIT_TRIAL 32
@@ -1075,6 +1085,18 @@ bool dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
 	}
 	vc_schedule sc = job->schedule;
 	int k = vc_schedule_levels(&sc);
+	bool certify = job->certify && sc.certified == k && !job->policy;
+	/* the exact doubling's hits prove their shadows too (a choice of
+	 * work: 000, the reference, casts every shadow ray) */
+	wk->job = job;
+	wk->shade.dark = certify ? dark_proof : NULL;
+	wk->shade.dark_ctx = wk;
+	/* guesses start afresh in each tile: its work is the same whichever
+	 * thread renders it, after whichever tile */
+	for (int i = 0; i < SHADE_GUESSES; i++) {
+		wk->shade.occluder[i] = -1;
+		wk->dark_ball[i].surf = -1;
+	}
 	memset(wk->gen, GEN_NONE, (size_t)w * (size_t)h);
 	pyramid py = { job, wk, x0, y0, w, h, VC_ALG_EXACT, 0, 1, &wk->level[0], 0, 0 };
 	vc_level_stats t0;
@@ -1083,7 +1105,6 @@ bool dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
 	coarse_level(&py, 1 << k, &view);
 	if (stopped(&py))
 		return false;
-	bool certify = job->certify && sc.certified == k && !job->policy;
 	if (certify)
 		certify_blocks(&py);
 	add_since(wk, &t0, &wk->level[0]);

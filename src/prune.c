@@ -2147,8 +2147,11 @@ bool prune_certify_lit(const vc_scene *s, const prune_ctx *pc, int32_t *mask,
 			mask[i] = tree_missed(nd, mask);
 			continue;
 		}
+		/* a half-space the pyramid misses misses its intersection too,
+		 * covering or not (a rib's slanted cut); other leaves that do
+		 * not cover the solid cannot keep it off */
 		const prim *pr = &s->prims[nd->left];
-		if (!pr->positive) {
+		if (!pr->positive && nd->env.r < INFINITY) {
 			mask[i] = 0;
 			continue;
 		}
@@ -2165,4 +2168,138 @@ bool prune_certify_lit(const vc_scene *s, const prune_ctx *pc, int32_t *mask,
 		                                       &py, need));
 	}
 	return mask[n - 1];
+}
+
+/* ---- the dark certificate -----------------------------------------------
+ *
+ * A shadow ray is blocked when the solid has a boundary point strictly
+ * inside csg_blocked's window.  A root q of a guess surface, met at a
+ * clear angle, well inside the window and not the start's own root, is
+ * one when every other half-space of the tree decides q by a margin and
+ * the solid lies on one side of the surface only: the spans have an end
+ * there too (quad_span's roots are quad_roots', bit for bit), and nothing
+ * else changes within the margin around it. */
+/* How far from q the sign of f stays that of f(q), by the bounds of
+ * hull_mask over a ball (|n| r for a plane, l r (2 |L q| + l r) for a
+ * quadric); negative when f(q) is too close to call. */
+static double decided_within(const vc_scene *s, const prune_ctx *pc,
+                             int32_t sf, const double q[3], double need,
+                             double *f)
+{
+	const surface *hs = &s->surf[sf];
+	double slack, len;
+	if (hs->kind == SURF_CONE) {
+		double lq[3];
+		quad_local(hs, q, lq);
+		*f = lq[0] * lq[0] + lq[1] * lq[1] - lq[2] * lq[2];
+		len = v3_len(lq);
+	} else {
+		*f = quad_eval(hs, q);
+		len = sqrt(*f > -1 ? *f + 1 : 0);
+	}
+	slack = fabs(*f) - need * pc->gain[sf];
+	if (!(slack >= 0))
+		return -1;
+	if (hs->kind == SURF_PLANE)
+		return slack / v3_len(hs->n);
+	double l = pc->lip[sf];
+	return (sqrt(len * len + slack) - len) / l;
+}
+
+/* Primitive pr's mask at q (hull_mask's, on surf taken both ways) and in
+ * *rad how far from q it holds; 4 when a half-space is too close to
+ * call. */
+static unsigned prim_mask_within(const vc_scene *s, const prune_ctx *pc,
+                                 const prim *pr, int32_t surf,
+                                 const double q[3], double need, double *rad)
+{
+	unsigned mask = 3;
+	bool unsure = false;
+	double r = INFINITY;
+	for (int32_t j = 0; j < pr->count; j++) {
+		const surfref *rf = &s->refs[pr->first + j];
+		if (rf->surf == surf) {
+			mask &= rf->sign > 0 ? 1u : 2u;
+			continue;
+		}
+		double f, within = decided_within(s, pc, rf->surf, q, need, &f);
+		if (within < 0) {
+			unsure = true;
+		} else if (rf->sign * f > 0) {
+			*rad = within;
+			return 0;
+		} else {
+			r = dmin(r, within);
+		}
+	}
+	*rad = r;
+	return unsure ? 4 : mask;
+}
+
+/* tree_side's mask of node i at the point q alone, and in *rad how far
+ * from q it holds (on surf); each operand is asked only when the other
+ * leaves the result open (an operand nobody asks may be too close to
+ * call); 4 when one asked is.  The recursion is as deep as the tree,
+ * which PRUNE_LIT_MAX_NODES bounds. */
+static unsigned point_side(const vc_scene *s, const prune_ctx *pc,
+                           const node *in, int32_t i, int32_t surf,
+                           const double q[3], double need, double *rad)
+{
+	const node *nd = &in[i];
+	if (nd->op == N_LEAF) {
+		const prim *pr = &s->prims[nd->left];
+		double room = nd->env.r < INFINITY ?
+		              v3_dist(q, nd->env.c) - nd->env.r - 2 * need : -1;
+		if (room > 0 && !bounds_surface(s, pr, surf)) {
+			*rad = room;
+			return 0;
+		}
+		return prim_mask_within(s, pc, pr, surf, q, need, rad);
+	}
+	double ra, rb;
+	unsigned a = point_side(s, pc, in, nd->left, surf, q, need, &ra);
+	*rad = ra;
+	if (a == 4 || (nd->op == N_UNION ? a == 3 : a == 0))
+		return a;
+	unsigned b = point_side(s, pc, in, nd->right, surf, q, need, &rb);
+	*rad = dmin(ra, rb);
+	if (b == 4)
+		return 4;
+	return nd->op == N_UNION ? a | b : nd->op == N_INTERSECTION ? a & b :
+	       a & ~b & 3u;
+}
+
+bool prune_certify_dark(const vc_scene *s, const prune_ctx *pc, int32_t occ,
+                        int32_t from, const double p[3], const double L[3],
+                        double dist, prune_ball *ball)
+{
+	const surface *hs = &s->surf[occ];
+	int32_t n = s->nnodes;
+	double t[2];
+	int nr = n > 0 && n <= PRUNE_LIT_MAX_NODES ? quad_roots(hs, p, L, t) : 0;
+	double need = CERT_TOL * s->tol;
+	double edge = csg_segment_tend(s, p, dist) + need;
+	int own = occ == from ? (nr == 2 && fabs(t[1]) < fabs(t[0]) ? 1 : 0) : -1;
+	for (int i = 0; i < nr; i++) {
+		if (i == own || !(t[i] > edge && t[i] < dist - edge))
+			continue;
+		/* crossed at a clear angle: a simple root, the solid's side
+		 * changing there */
+		double q[3], g[3], rad;
+		v3_madd(q, p, t[i], L);
+		quad_gradient(hs, q, g);
+		if (!(fabs(v3_dot(g, L)) >= CERT_COS * v3_len(g)))
+			continue;
+		/* within a ball the tree was decided over before */
+		if (ball->surf == occ && v3_dist(q, ball->c) <= ball->r)
+			return true;
+		unsigned side = point_side(s, pc, s->nodes, n - 1, occ, q, need, &rad);
+		if (side == 1 || side == 2) {
+			ball->surf = occ;
+			v3_copy(ball->c, q);
+			ball->r = rad;
+			return true;
+		}
+	}
+	return false;
 }

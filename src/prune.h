@@ -120,6 +120,20 @@ bool prune_certify_block_hits(const vc_scene *s, const prune_ctx *pc,
 bool prune_certify_lit(const vc_scene *s, const prune_ctx *pc, int32_t *mask,
                        int32_t surf, const prune_hits *hits, const double lp[3]);
 
+/* A ball around points of surface surf over which the tree is decided
+ * as at its centre: the solid on one side of surf only (surf -1: none). */
+typedef struct prune_ball {
+	int32_t surf;
+	double c[3], r;
+} prune_ball;
+/* Whether the shadow ray from p, a point on surface from, along L (unit)
+ * to a light dist away meets the solid's boundary on surface occ, proved
+ * by one root and the tree's half-spaces at it, or by that root in *ball,
+ * which a proof at a new point replaces: then csg_blocked from p is
+ * true. */
+bool prune_certify_dark(const vc_scene *s, const prune_ctx *pc, int32_t occ,
+                        int32_t from, const double p[3], const double L[3],
+                        double dist, prune_ball *ball);
 /* Whether every pixel ray of rectangle r misses the solid, whose pruned
  * tree for r is in[0..n): the tree is missed by the cone of those rays
  * (tree_missed), leaf by leaf by a half-space, the envelope or the box.

@@ -176,6 +176,8 @@ static void sum_stats(const worker *wk, int n, int levels, vc_stats *st)
 		st->shadow_rays += wk[i].shade.shadow_rays;
 		st->shadow_certified += wk[i].shade.shadow_certified;
 		st->lit_tests += wk[i].lit_tests;
+		st->shadow_dark += wk[i].shade.shadow_dark;
+		st->dark_tests += wk[i].dark_tests;
 		st->envelope_tests += wk[i].w.count.envelope_tests;
 		st->surface_tests += wk[i].w.count.surface_tests;
 		st->shadow_surface_tests += wk[i].w.count.shadow_surface_tests;
@@ -403,6 +405,8 @@ static void reset_counts(vc_tiles *t)
 		w->shade.shadow_certified = 0;
 		w->shade.shadow_transmissions = 0;
 		w->lit_tests = 0;
+		w->shade.shadow_dark = 0;
+		w->dark_tests = 0;
 		memset(w->shade.secondary, 0, sizeof w->shade.secondary);
 		w->optics_traced = 0;
 		memset(&w->w.count, 0, sizeof w->w.count);
@@ -644,6 +648,8 @@ VC_API void vc_stats_add(vc_stats *sum, const vc_stats *part)
 	sum->shadow_rays += part->shadow_rays;
 	sum->shadow_certified += part->shadow_certified;
 	sum->lit_tests += part->lit_tests;
+	sum->shadow_dark += part->shadow_dark;
+	sum->dark_tests += part->dark_tests;
 	sum->envelope_tests += part->envelope_tests;
 	sum->surface_tests += part->surface_tests;
 	sum->shadow_surface_tests += part->shadow_surface_tests;

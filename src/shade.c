@@ -32,6 +32,11 @@ void shade_setup(const vc_scene *s, bool shadows, shade_ctx *c)
 	c->shadows = shadows;
 	c->shadow_rays = 0;
 	c->shadow_certified = 0;
+	c->shadow_dark = 0;
+	c->dark = NULL;
+	c->dark_ctx = NULL;
+	for (int k = 0; k < SHADE_GUESSES; k++)
+		c->occluder[k] = -1;
 	c->shadow_transmissions = 0;
 	memset(c->secondary, 0, sizeof c->secondary);
 	c->max_depth = s->max_depth;
@@ -129,11 +134,22 @@ static ALWAYS_INLINE uint32_t shade_body(const vc_scene *s, csg_scratch *w,
 		if (c->shadows && !through && k < 32 && (known >> k & 1)) {
 			c->shadow_certified++;
 		} else if (c->shadows) {
-			c->shadow_rays++;
-			if (through ? !light_through(s, w, c, hit, p, L, dist, att)
-			            : cull_blocked(s, c->culling, w, p, L, dist,
-			                           hit->surf))
+			bool guess = !through && k < SHADE_GUESSES && c->dark &&
+			             c->occluder[k] >= 0;
+			if (guess && c->dark(c->dark_ctx, k, c->occluder[k], hit->surf,
+			                     p, L, dist)) {
+				c->shadow_dark++;
 				continue;
+			}
+			c->shadow_rays++;
+			if (through) {
+				if (!light_through(s, w, c, hit, p, L, dist, att))
+					continue;
+			} else if (cull_blocked(s, c->culling, w, p, L, dist, hit->surf)) {
+				if (k < SHADE_GUESSES)
+					c->occluder[k] = w->blocker;
+				continue;
+			}
 		}
 		if (through)
 			for (int i = 0; i < 3; i++)

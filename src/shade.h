@@ -7,6 +7,9 @@
 /* Kinds of secondary rays (secondary.h). */
 enum { SEC_REFLECT, SEC_REFRACT, SEC_INTERNAL, SEC_KINDS };
 
+/* The lights whose shadow rays keep a guess for the dark proof. */
+#define SHADE_GUESSES 32
+
 typedef struct shade_ctx {
 	/* the render's pruning of shadow and secondary rays' trees; NULL:
 	 * they walk the scene's */
@@ -21,9 +24,18 @@ typedef struct shade_ctx {
 	                        transmits: hits cast secondary rays */
 	int max_depth;       /* the scene's */
 	float cutoff;
+	/* A proof that light k's shadow ray from p (on surface from) along L
+	 * to the light dist away is blocked, by a guess occ of the surface it meets
+	 * the solid's boundary on (NULL: none, the ray is cast).  Light k's
+	 * guess is the surface that blocked its last ray. */
+	bool (*dark)(void *ctx, int32_t k, int32_t occ, int32_t from,
+	             const double p[3], const double L[3], double dist);
+	void *dark_ctx;
+	int32_t occluder[SHADE_GUESSES];
 	uint64_t shadow_rays;
 	uint64_t shadow_certified;  /* shadow rays a proof saved (shade_owned's
 	                               known) */
+	uint64_t shadow_dark;       /* shadow rays the dark proof saved */
 	uint64_t shadow_transmissions;
 	uint64_t secondary[SEC_KINDS];  /* rays cast, by kind */
 } shade_ctx;

@@ -38,6 +38,9 @@ typedef struct worker {
 	uint64_t optics_traced; /* interpolation points traced instead, for
 	                           what their neighbours' secondary rays saw */
 	uint64_t lit_tests;     /* shadow certificates tried */
+	uint64_t dark_tests;    /* dark certificates tried (shade.h's dark) */
+	const struct tile_job *job;  /* the render's, for shade's dark proof */
+	prune_ball dark_ball[SHADE_GUESSES];  /* per light, its last proof's */
 	size_t cap;
 	/* pruning: the tile's tree, its sub-tiles' trees in a pool, and the
 	 * scratch of prune_tree */

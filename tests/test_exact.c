@@ -41,7 +41,7 @@ static vc_scene *parse(const char *name, const char *text)
 	return s;
 }
 
-static uint64_t blocks_settled, lit_settled, all_settled;
+static uint64_t blocks_settled, lit_settled, dark_settled, all_settled;
 
 /* Renders s with 000 and the default at w x h and compares. */
 static void compare(const char *name, vc_scene *s, int w, int h, int threads,
@@ -68,6 +68,7 @@ static void compare(const char *name, vc_scene *s, int w, int h, int threads,
 	blocks_settled += block_certified(&sb);
 	all_settled += certified(&sb);
 	lit_settled += sb.shadow_certified;
+	dark_settled += sb.shadow_dark;
 	tu_fb_free(&a);
 	tu_fb_free(&b);
 }
@@ -187,7 +188,7 @@ static void each_phase(const char *what, scene_maker make, int shadows,
 			snprintf(name, sizeof name, "%s-%d-%d", what, i, k);
 			vc_scene *s = parse(name, text);
 			uint64_t cert = 0;
-			blocks_settled = lit_settled = all_settled = 0;
+			blocks_settled = lit_settled = dark_settled = all_settled = 0;
 			compare(name, s, 256, 192, 2, shadows ? 1 : -1, 0, &cert);
 			compare(name, s, 203, 157, 1, shadows, 64, &cert);
 			/* the floors below come from these counts */
@@ -252,6 +253,58 @@ static void shadow_adversaries(void **state)
 	/* the lit wall's shadow rays are settled by shadow proofs */
 	each_phase("shadow-adversary", shadow_adversary, 1, &lit_settled, 20000,
 	           20000);
+}
+
+/* Scenes made against the dark proof, which takes a shadow ray as
+ * blocked by one root of the surface that blocked the light's last ray:
+ * a floor under an awning pierced by holes and a slit of a pixel or two
+ * (the light through them lands between rays that prove dark, at every
+ * phase); a pole thinner than a pixel; an open tube whose inner wall
+ * shadows itself (the root is of the ray's own surface); a light level
+ * with the awning's top, its rays grazing the face; a light inside the
+ * awning, just under the top, whose rays from above cross the top within
+ * the window's end of it; a light inside the floor half a tolerance
+ * under its top, whose steep rays (from a ball above it, low in the
+ * picture, rendered after the rest) cross the top within the window's
+ * end, and grazing ones (from the pole and the tube) farther; the whole
+ * moved by off. */
+static void dark_adversary(char *buf, size_t cap, int k, double off)
+{
+	double ph = k / 16.0 * 0.3;
+	snprintf(buf, cap,
+	         "camera { eye %g %g %g  target %g %g %g  up 0 0 1  fov 45 }\n"
+	         "light { position %g %g %g }\n"
+	         "light { position %g %g %g  color 0.3 0.3 0.3 }\n"
+	         "light { position %g %g %g  color 0.2 0.2 0.2 }\n"
+	         "light { position %g %g %.17g  color 0.2 0.2 0.2 }\n"
+	         "object union { box { min -8 -8 -0.5  max 8 8 0 }\n"
+	         "sphere { center 0 -7 3  radius 0.5 }\n"
+	         "difference { box { min -5 -1 3  max 4 4 3.1 }\n"
+	         "  cylinder { from %g 1 2.9  to %g 1 3.2  radius 0.02 }\n"
+	         "  cylinder { from %g 2 2.9  to %g 2 3.2  radius 0.05 }\n"
+	         "  box { min %g -0.5 2.9  max %g 3.5 3.2 } }\n"
+	         "cylinder { from %g -3 0  to %g -3 5  radius 0.01 }\n"
+	         "box { min 1 -4 3.1  max 1.6 -3.4 3.4 }\n"
+	         "difference { cylinder { from -4 -3 0.8  to 0 -3 0.8  radius 0.8 }\n"
+	         "  cylinder { from -4.5 -3 0.8  to 0.5 -3 0.8  radius 0.7 }\n"
+	         "  plane { normal 0 0 -1  offset -1.2 } }\n"
+	         "translate %g %g %g }\n",
+	         off, -11 + off, 9 + off, off, off, off,
+	         3 + off, -2 + off, 12 + off,
+	         -9 + off, 1.5 + off, 3.1 + off,
+	         0.5 + off, 1 + off, 3.1 - 1e-9 + off,
+	         off, -7 + off, -5e-9 + off,
+	         -2 + ph, -2 + ph, ph, ph, 1.5 + ph, 1.53 + ph,
+	         2.5 + ph, 2.5 + ph,
+	         off, off, off);
+}
+
+static void dark_adversaries(void **state)
+{
+	(void)state;
+	/* the shadowed floor's rays are settled by dark proofs */
+	each_phase("dark-adversary", dark_adversary, 1, &dark_settled, 30000,
+	           10000);
 }
 
 /* A tube along x with its front upper quarter cut away by a window
@@ -639,6 +692,7 @@ int main(void)
 		cmocka_unit_test(paper_objects),
 		cmocka_unit_test(block_adversaries),
 		cmocka_unit_test(shadow_adversaries),
+		cmocka_unit_test(dark_adversaries),
 		cmocka_unit_test(carved_adversaries),
 		cmocka_unit_test(hole_adversaries),
 	};

@@ -49,9 +49,12 @@ static void print_stats(const vc_stats *st, int w, int h, double write_s)
 	fprintf(stderr, "  pixels            %llu\n", (unsigned long long)st->pixels);
 	fprintf(stderr, "  primary rays      %llu\n", (unsigned long long)st->rays);
 	fprintf(stderr, "  shadow rays       %llu (%llu more proved lit by %llu "
-	        "proofs)\n", (unsigned long long)st->shadow_rays,
+	        "proofs, %llu proved dark by %llu)\n",
+	        (unsigned long long)st->shadow_rays,
 	        (unsigned long long)st->shadow_certified,
-	        (unsigned long long)st->lit_tests);
+	        (unsigned long long)st->lit_tests,
+	        (unsigned long long)st->shadow_dark,
+	        (unsigned long long)st->dark_tests);
 	fprintf(stderr, "  secondary rays    %llu (%llu reflected, %llu refracted, "
 	        "%llu internally reflected)\n",
 	        (unsigned long long)st->secondary_rays,
@@ -133,6 +136,8 @@ static const counter stats_counter[] = {
 	COUNTER(vc_stats, shadow_rays),
 	COUNTER(vc_stats, shadow_certified),
 	COUNTER(vc_stats, lit_tests),
+	COUNTER(vc_stats, shadow_dark),
+	COUNTER(vc_stats, dark_tests),
 	COUNTER(vc_stats, secondary_rays),
 	COUNTER(vc_stats, reflection_rays),
 	COUNTER(vc_stats, refraction_rays),
