@@ -876,9 +876,9 @@ static void test_errors(void **state)
 		{ "linear_extrude(height = 1, twist = 10, slices = 1001) square(1);",
 		  VC_ERR_SYNTAX, 1, 1, "unsupported OpenSCAD construct "
 		  "'linear_extrude' twisted in more than 1000 slices" },
-		{ "linear_extrude(height = 3, scale = [1, 2]) circle(1, $fn = 30);",
+		{ "linear_extrude(height = 30, scale = [1, 2], $fs = 0.01) square(1);",
 		  VC_ERR_SYNTAX, 1, 1, "unsupported OpenSCAD construct "
-		  "'linear_extrude' with different x and y scales (curved sides)" },
+		  "'linear_extrude' scaled unevenly in more than 1000 slices" },
 
 		{ "text(\"a\", direction = \"ttb\"); cube(1);\nresize(newsize = 1); "
 		  "text(\"b\", direction = \"btt\");",
@@ -901,10 +901,10 @@ static void test_errors(void **state)
 		  "other than of a convex solid and a sphere, convex solid or upright "
 		  "cylinder" },
 
-		{ "linear_extrude(height = 1) offset(r = 1) polygon(points = [[0, 0], "
-		  "[2, 0], [2, 2], [1, 1], [0, 2]]);", VC_ERR_SYNTAX, 1, 28,
-		  "unsupported OpenSCAD construct 'offset' of a shape that is not one "
-		  "convex polygon or circle" },
+		{ "linear_extrude(height = 1) offset(r = 1) { square(2); cube(1); }",
+		  VC_ERR_SYNTAX, 1, 28, "unsupported OpenSCAD construct 'offset' of a "
+		  "construct other than 2D shapes, their booleans, moves, hulls and "
+		  "offsets" },
 		{ "difference() { cube(2); %sphere(1); polyhedron(points = [[0, 0, 0], "
 		  "[1, 0, 0], [1, 1, 0], [0, 1, 0], [0.5, 0.5, 1], [0.5, 0.5, 0.5]], "
 		  "faces = [[0, 1, 4], [1, 2, 5], [2, 3, 4], [3, 0, 4], [0, 3, 2, 1]]); }",
@@ -1497,6 +1497,18 @@ static void test_skip(void **state)
 	assert_int_equal(vc_scene_error(s)->status, VC_OK);
 	assert_string_equal(vc_scene_error(s)->message, "");
 	vc_scene_destroy(s);
+	/* OpenSCAD's preview still frames the flattened part (the box of
+	 * x 10..14, y 0, z 0..4 with the cube's 0..2): its box carried flat,
+	 * through the colour and the union above it too */
+	s = osc_warned("union() { multmatrix([[1, 0, 0, 10], [0, 0, 0, 0], "
+	               "[0, 0, 1, 0], [0, 0, 0, 1]]) color([1, 0, 0]) cube(4); }\n"
+	               "cube(2);", 0, &w);
+	info_of(s, &in);
+	assert_int_equal(in.primitives, 1);
+	assert_near(in.target[0], 7, 1e-12);
+	assert_near(in.target[1], 1, 1e-12);
+	assert_near(in.target[2], 2, 1e-12);
+	vc_scene_destroy(s);
 
 	/* 2D outside an extrusion: 1 thick about z = 0, as OpenSCAD's
 	 * preview shows it; framed as that slab */
@@ -2037,6 +2049,166 @@ static void test_offset_facets(void **state)
 	}
 }
 
+/* offset() of shapes that are not one convex polygon or circle: the
+ * outline of the union of the children, offset as OpenSCAD's Clipper
+ * does it (round joins in its steps, mitres, square cuts; shrinking
+ * takes the strips away).  Each against the polygon OpenSCAD 2021.01
+ * exports as DXF for the same 2D shape (its LINE entities chained into
+ * paths, filled even-odd); the facets rule does not change them. */
+static void test_offset_outline(void **state)
+{
+	(void)state;
+	static const char *const pair[][2] = {
+		/* offset(r = 1) polygon([[0,0],[10,0],[10,3],[3,3],[3,8],[0,8]]); */
+		{ "linear_extrude(height = 1, center = false, convexity = 1, scale = [1, "
+		  "1], $fn = 0, $fa = 12, $fs = 2) { offset(r = 1, $fn = 0, $fa = 12, $fs"
+		  " = 2) { polygon(points = [[0, 0], [10, 0], [10, 3], [3, 3], [3, 8], "
+		  "[0, 8]], paths = undef, convexity = 1); } }",
+		  "linear_extrude(height = 1) polygon(points = [[11, 0], [11, 3], [10, "
+		  "4], [4, 4], [4, 8], [3, 9], [0, 9], [-1, 8], [-1, 0], [0, -1], [10, "
+		  "-1]], paths = [[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10]]);" },
+		/* offset(r = 1, $fn = 16) polygon([[0,0],[10,0],[10,3],[3,3],[3,8],[0,8]]); */
+		{ "linear_extrude(height = 1, center = false, convexity = 1, scale = [1, "
+		  "1], $fn = 0, $fa = 12, $fs = 2) { offset(r = 1, $fn = 16, $fa = 12, "
+		  "$fs = 2) { polygon(points = [[0, 0], [10, 0], [10, 3], [3, 3], [3, 8],"
+		  " [0, 8]], paths = undef, convexity = 1); } }",
+		  "linear_extrude(height = 1) polygon(points = [[10.3827, -0.923874], "
+		  "[10.7071, -0.707108], [10.9239, -0.38269], [11, 0], [11, 3], [10.9239,"
+		  " 3.38269], [10.7071, 3.70711], [10.3827, 3.92387], [10, 4], [4, 4], "
+		  "[4, 8], [3.92387, 8.38269], [3.70711, 8.70711], [3.38269, 8.92387], "
+		  "[3, 9], [0, 9], [-0.38269, 8.92387], [-0.707108, 8.70711], [-0.923874,"
+		  " 8.38269], [-1, 8], [-1, 0], [-0.923874, -0.38269], [-0.707108, "
+		  "-0.707108], [-0.38269, -0.923874], [0, -1], [10, -1]], paths = [[0, 1,"
+		  " 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, "
+		  "21, 22, 23, 24, 25]]);" },
+		/* offset(delta = 1) polygon([[0,0],[10,0],[10,3],[3,3],[3,8],[0,8]]); */
+		{ "linear_extrude(height = 1, center = false, convexity = 1, scale = [1, "
+		  "1], $fn = 0, $fa = 12, $fs = 2) { offset(delta = 1, chamfer = false, "
+		  "$fn = 0, $fa = 12, $fs = 2) { polygon(points = [[0, 0], [10, 0], [10, "
+		  "3], [3, 3], [3, 8], [0, 8]], paths = undef, convexity = 1); } }",
+		  "linear_extrude(height = 1) polygon(points = [[11, 4], [4, 4], [4, 9], "
+		  "[-1, 9], [-1, -1], [11, -1]], paths = [[0, 1, 2, 3, 4, 5]]);" },
+		/* offset(delta = 1, chamfer = true) polygon([[0,0],[10,0],[10,3],[3,3],[3,8],[0,8]]); */
+		{ "linear_extrude(height = 1, center = false, convexity = 1, scale = [1, "
+		  "1], $fn = 0, $fa = 12, $fs = 2) { offset(delta = 1, chamfer = true, "
+		  "$fn = 0, $fa = 12, $fs = 2) { polygon(points = [[0, 0], [10, 0], [10, "
+		  "3], [3, 3], [3, 8], [0, 8]], paths = undef, convexity = 1); } }",
+		  "linear_extrude(height = 1) polygon(points = [[11, -0.414215], [11, "
+		  "3.41422], [10.4142, 4], [4, 4], [4, 8.41422], [3.41422, 9], "
+		  "[-0.414215, 9], [-1, 8.41422], [-1, -0.414215], [-0.414215, -1], "
+		  "[10.4142, -1]], paths = [[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10]]);" },
+		/* offset(r = -1, $fn = 12) polygon([[0,0],[10,0],[10,3],[3,3],[3,8],[0,8]]); */
+		{ "linear_extrude(height = 1, center = false, convexity = 1, scale = [1, "
+		  "1], $fn = 0, $fa = 12, $fs = 2) { offset(r = -1, $fn = 12, $fa = 12, "
+		  "$fs = 2) { polygon(points = [[0, 0], [10, 0], [10, 3], [3, 3], [3, 8],"
+		  " [0, 8]], paths = undef, convexity = 1); } }",
+		  "linear_extrude(height = 1) polygon(points = [[9, 2], [3, 2], [2.5, "
+		  "2.13397], [2.13397, 2.5], [2, 3], [2, 7], [1, 7], [1, 1], [9, 1]], "
+		  "paths = [[0, 1, 2, 3, 4, 5, 6, 7, 8]]);" },
+		/* offset(delta = -0.5) difference() { square(10); translate([3,3]) square(4); } */
+		{ "linear_extrude(height = 1, center = false, convexity = 1, scale = [1, "
+		  "1], $fn = 0, $fa = 12, $fs = 2) { offset(delta = -0.5, chamfer = "
+		  "false, $fn = 0, $fa = 12, $fs = 2) { difference() { square(size = [10,"
+		  " 10], center = false); multmatrix([[1, 0, 0, 3], [0, 1, 0, 3], [0, 0, "
+		  "1, 0], [0, 0, 0, 1]]) { square(size = [4, 4], center = false); } } } }",
+		  "linear_extrude(height = 1) polygon(points = [[9.5, 9.5], [0.5, 9.5], "
+		  "[0.5, 0.5], [9.5, 0.5], [2.5, 2.5], [2.5, 7.5], [7.5, 7.5], [7.5, "
+		  "2.5]], paths = [[0, 1, 2, 3], [4, 5, 6, 7]]);" },
+		/* offset(r = 1.5, $fn = 16) difference() { square(10); translate([3,3]) square(4); } */
+		{ "linear_extrude(height = 1, center = false, convexity = 1, scale = [1, "
+		  "1], $fn = 0, $fa = 12, $fs = 2) { offset(r = 1.5, $fn = 16, $fa = 12, "
+		  "$fs = 2) { difference() { square(size = [10, 10], center = false); "
+		  "multmatrix([[1, 0, 0, 3], [0, 1, 0, 3], [0, 0, 1, 0], [0, 0, 0, 1]]) {"
+		  " square(size = [4, 4], center = false); } } } }",
+		  "linear_extrude(height = 1) polygon(points = [[10.574, -1.38582], "
+		  "[11.0607, -1.06065], [11.3858, -0.57402], [11.5, 0], [11.5, 10], "
+		  "[11.3858, 10.574], [11.0607, 11.0607], [10.574, 11.3858], [10, 11.5], "
+		  "[0, 11.5], [-0.57402, 11.3858], [-1.06065, 11.0607], [-1.38582, "
+		  "10.574], [-1.5, 10], [-1.5, 0], [-1.38582, -0.57402], [-1.06065, "
+		  "-1.06065], [-0.57402, -1.38582], [0, -1.5], [10, -1.5], [4.5, 4.5], "
+		  "[4.5, 5.5], [5.5, 5.5], [5.5, 4.5]], paths = [[0, 1, 2, 3, 4, 5, 6, 7,"
+		  " 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19], [20, 21, 22, 23]]);" },
+		/* offset(r = 1.2) { square([4,10]); translate([6,0]) square([4,10]); } */
+		{ "linear_extrude(height = 1, center = false, convexity = 1, scale = [1, "
+		  "1], $fn = 0, $fa = 12, $fs = 2) { offset(r = 1.2, $fn = 0, $fa = 12, "
+		  "$fs = 2) { square(size = [4, 10], center = false); multmatrix([[1, 0, "
+		  "0, 6], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]) { square(size = [4, "
+		  "10], center = false); } } }",
+		  "linear_extrude(height = 1) polygon(points = [[5, -0.199997], [6, "
+		  "-1.2], [10, -1.2], [11.2, 0], [11.2, 10], [10, 11.2], [6, 11.2], [5, "
+		  "10.2], [4, 11.2], [0, 11.2], [-1.2, 10], [-1.2, 0], [0, -1.2], [4, "
+		  "-1.2]], paths = [[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13]]);" },
+		/* offset(r = -1.2, $fn = 20) union() { square([4,10]); translate([3.9,4]) square([4,2]); translate([7.8,0]) square([4,10]); } */
+		{ "linear_extrude(height = 1, center = false, convexity = 1, scale = [1, "
+		  "1], $fn = 0, $fa = 12, $fs = 2) { offset(r = -1.2, $fn = 20, $fa = 12,"
+		  " $fs = 2) { union() { square(size = [4, 10], center = false); "
+		  "multmatrix([[1, 0, 0, 3.9], [0, 1, 0, 4], [0, 0, 1, 0], [0, 0, 0, 1]])"
+		  " { square(size = [4, 2], center = false); } multmatrix([[1, 0, 0, "
+		  "7.8], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]) { square(size = [4, "
+		  "10], center = false); } } } }",
+		  "linear_extrude(height = 1) polygon(points = [[10.6, 8.8], [8.99998, "
+		  "8.8], [8.99998, 6], [8.94125, 5.62918], [8.77081, 5.29466], [8.50533, "
+		  "5.02917], [8.44806, 5], [8.50533, 4.97083], [8.77081, 4.70534], "
+		  "[8.94125, 4.37082], [8.99998, 4], [8.99998, 1.2], [10.6, 1.2], [2.8, "
+		  "4], [2.85873, 4.37082], [3.02917, 4.70534], [3.29466, 4.97083], "
+		  "[3.35193, 5], [3.29466, 5.02917], [3.02917, 5.29466], [2.85873, "
+		  "5.62918], [2.8, 6], [2.8, 8.8], [1.2, 8.8], [1.2, 1.2], [2.8, 1.2]], "
+		  "paths = [[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12], [13, 14, 15, 16, "
+		  "17, 18, 19, 20, 21, 22, 23, 24, 25]]);" },
+		/* offset(r = -1) offset(delta = 1) polygon([[0,0],[10,0],[10,3],[3,3],[3,8],[0,8]]); */
+		{ "linear_extrude(height = 1, center = false, convexity = 1, scale = [1, "
+		  "1], $fn = 0, $fa = 12, $fs = 2) { offset(r = -1, $fn = 0, $fa = 12, "
+		  "$fs = 2) { offset(delta = 1, chamfer = false, $fn = 0, $fa = 12, $fs ="
+		  " 2) { polygon(points = [[0, 0], [10, 0], [10, 3], [3, 3], [3, 8], [0, "
+		  "8]], paths = undef, convexity = 1); } } }",
+		  "linear_extrude(height = 1) polygon(points = [[10, 3], [4, 3], [3, 4], "
+		  "[3, 8], [0, 8], [0, 0], [10, 0]], paths = [[0, 1, 2, 3, 4, 5, 6]]);" },
+		/* offset(r = 0.7, $fn = 8) polygon([for (i=[0:9]) (i%2 ? 2 : 5) * [cos(36*i), sin(36*i)]]); */
+		{ "linear_extrude(height = 1, center = false, convexity = 1, scale = [1, "
+		  "1], $fn = 0, $fa = 12, $fs = 2) { offset(r = 0.7, $fn = 8, $fa = 12, "
+		  "$fs = 2) { polygon(points = [[5, 0], [1.61803, 1.17557], [1.54508, "
+		  "4.75528], [-0.618034, 1.90211], [-4.04508, 2.93893], [-2, 0], "
+		  "[-4.04508, -2.93893], [-0.618034, -1.90211], [1.54508, -4.75528], "
+		  "[1.61803, -1.17557]], paths = undef, convexity = 1); } }",
+		  "linear_extrude(height = 1) polygon(points = [[1.96797, -5.3131], "
+		  "[2.24493, -4.76955], [2.30797, -1.67683], [5.22983, -0.661194], "
+		  "[5.63005, -0.305023], [5.66119, 0.229828], [5.22983, 0.661194], "
+		  "[2.30797, 1.67683], [2.24493, 4.76955], [2.02986, 5.26024], [1.53081, "
+		  "5.45514], [0.987259, 5.17818], [-0.881561, 2.71317], [-3.84238, "
+		  "3.60893], [-4.3755, 3.55602], [-4.71509, 3.14162], [-4.61966, "
+		  "2.53909], [-2.85281, 0], [-4.61966, -2.53909], [-4.73409, -3.06248], "
+		  "[-4.4449, -3.5135], [-3.84238, -3.60893], [-0.881561, -2.71317], "
+		  "[0.987259, -5.17818], [1.44968, -5.44875]], paths = [[0, 1, 2, 3, 4, "
+		  "5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23,"
+		  " 24]]);" },
+		/* offset(delta = 2, chamfer = true) intersection() { circle(6, $fn = 7); rotate(10) square(8, center = true); } */
+		{ "linear_extrude(height = 1, center = false, convexity = 1, scale = [1, "
+		  "1], $fn = 0, $fa = 12, $fs = 2) { offset(delta = 2, chamfer = true, "
+		  "$fn = 0, $fa = 12, $fs = 2) { intersection() { circle($fn = 7, $fa = "
+		  "12, $fs = 2, r = 6); multmatrix([[0.984808, -0.173648, 0, 0], "
+		  "[0.173648, 0.984808, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]) { square(size"
+		  " = [8, 8], center = true); } } } }",
+		  "linear_extrude(height = 1) polygon(points = [[5.24202, -5.16824], "
+		  "[6.01175, -4.58519], [6.51947, -3.53079], [6.60536, -2.90829], "
+		  "[5.07039, 5.79695], [3.71317, 6.74728], [-5.18661, 5.17801], "
+		  "[-5.64355, 4.97182], [-6.30632, 4.44324], [-6.69484, 3.41573], "
+		  "[-5.21378, -4.98381], [-4.84038, -5.61232], [-3.83983, -6.4102], "
+		  "[-3.00581, -6.62256]], paths = [[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11,"
+		  " 12, 13]]);" },
+	};
+	for (size_t k = 0; k < sizeof pair / sizeof pair[0]; k++)
+		for (int f = 0; f < 2; f++) {
+			load_facets = f ? VC_FACETS_EXACT : VC_FACETS_AUTO;
+			vc_scene *m = osc(pair[k][0]);
+			load_facets = VC_FACETS_EXACT;
+			vc_scene *t = osc(pair[k][1]);
+			/* the exported points' 6 digits */
+			compare_rays_ids(m, t, 1e-5, 2, 0, pair[k][0]);
+			vc_scene_destroy(m);
+			vc_scene_destroy(t);
+		}
+}
+
 /* minkowski() of a convex solid and an upright round cylinder: the
  * solid swept along the axis, grown by the disc.  A box and a cylinder
  * of radius 5 (16 fragments: round) is the rounded plate, two boxes and
@@ -2232,6 +2404,26 @@ static void test_dxf(void **state)
 	vc_scene_destroy(t);
 }
 
+/* Each pair of arguments (put into fmt's %s) makes as many primitives and
+ * CSG nodes: the same slices. */
+static void same_counts(const char *fmt, const char *const (*same)[2], size_t n)
+{
+	for (size_t i = 0; i < n; i++) {
+		vc_info in[2];
+		for (int k = 0; k < 2; k++) {
+			char text[256];
+			snprintf(text, sizeof text, fmt, same[i][k]);
+			vc_scene *m = osc(text);
+			info_of(m, &in[k]);
+			vc_scene_destroy(m);
+		}
+		if (in[0].primitives != in[1].primitives || in[0].csg_nodes != in[1].csg_nodes)
+			fail_msg("%s: %lld primitives, %s: %lld", same[i][0],
+			         (long long)in[0].primitives, same[i][1],
+			         (long long)in[1].primitives);
+	}
+}
+
 /* twist, by slices: a square turned 90 degrees clockwise in 4 slices is
  * 4 hulls, each its box and the 8 planes through a side of one end and
  * the other end's farthest corner; the vertical ray through a corner of
@@ -2268,25 +2460,13 @@ static void test_twist(void **state)
 	/* OpenSCAD's count of slices: |twist| / 360 $fn, $fn not rounded
 	 * (4.5: 5 slices, not 4); one per 120 degrees at least; |twist| /
 	 * $fa without $fn */
-	static const struct { const char *a, *b; } same[] = {
+	static const char *const same[][2] = {
 		{ "twist = 360, $fn = 4.5", "twist = 360, slices = 5" },
 		{ "twist = 360, $fn = 1", "twist = 360, slices = 3" },
 		{ "twist = 90, $fn = 0, $fa = 12, $fs = 2", "twist = 90, slices = 8" },
 	};
-	for (size_t i = 0; i < sizeof same / sizeof same[0]; i++) {
-		vc_info ia, ib;
-		for (int k = 0; k < 2; k++) {
-			char text[256];
-			snprintf(text, sizeof text, "linear_extrude(height = 8, %s) "
-			         "square(10, center = true);", k ? same[i].b : same[i].a);
-			m = osc(text);
-			info_of(m, k ? &ib : &ia);
-			vc_scene_destroy(m);
-		}
-		if (ia.primitives != ib.primitives || ia.csg_nodes != ib.csg_nodes)
-			fail_msg("%s: %lld primitives, %s: %lld", same[i].a,
-			         (long long)ia.primitives, same[i].b, (long long)ib.primitives);
-	}
+	same_counts("linear_extrude(height = 8, %s) square(10, center = true);",
+	            same, sizeof same / sizeof same[0]);
 	m = osc("linear_extrude(height = 8, twist = 360, slices = 4) square(10, center = true);");
 	info_of(m, &in);
 	assert_int_equal(in.primitives, 4 * (1 + 8));
@@ -2309,6 +2489,63 @@ static void test_twist(void **state)
 	compare_rays_ids(m, t, 1e-5, 2, 0, "twist folds");
 	vc_scene_destroy(m);
 	vc_scene_destroy(t);
+}
+
+/* linear_extrude scaled unevenly in x and y: built in slices as OpenSCAD
+ * meshes it, each slice the hull of its ends less the folds of its
+ * sides.  scale.scad against OpenSCAD's own mesh of it (scale.stl); a
+ * box scaled [2, 0.5] against its four planes by hand; OpenSCAD's slice
+ * count ($fn, else the diagonal of the farthest move over $fs); a round
+ * circle is OpenSCAD's polygon there; text is refused by name. */
+static void test_scale(void **state)
+{
+	(void)state;
+	vc_scene *m = load_beside("scale.csg", NULL, VC_OK, NULL);
+	vc_scene *t = load_beside("t.csg", "import(file = \"scale.stl\");", VC_OK,
+	                          NULL);
+	compare_rays_ids(m, t, 1e-5, 2, 0, "scaled unevenly");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
+	/* the frustum of a 4 x 6 box, 10 high, its top 8 x 3 */
+	m = osc("linear_extrude(height = 10, scale = [2, 0.5]) square([4, 6], "
+	        "center = true);");
+	t = vc_scene_new();
+	assert_non_null(t);
+	const double pl[6][4] = { { 1, 0, -0.2, 2 }, { -1, 0, -0.2, 2 },
+	                          { 0, 1, 0.15, 3 }, { 0, -1, 0.15, 3 },
+	                          { 0, 0, 1, 10 }, { 0, 0, -1, 0 } };
+	vc_solid k[6], f;
+	for (int i = 0; i < 6; i++) {
+		const double l = sqrt(pl[i][0] * pl[i][0] + pl[i][1] * pl[i][1]
+		                      + pl[i][2] * pl[i][2]);
+		const double n[3] = { pl[i][0] / l, pl[i][1] / l, pl[i][2] / l };
+		assert_int_equal(vc_halfspace(t, n, pl[i][3] / l, &k[i]), VC_OK);
+	}
+	assert_int_equal(vc_csg_n(t, VC_INTERSECTION, k, 6, &f), VC_OK);
+	assert_int_equal(vc_object(t, f, VC_NO_MATERIAL), VC_OK);
+	compare_built(m, t, 0, "box scaled [2, 0.5]");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
+	/* the counts: ceil(sqrt(4^2 + 0.5^2 + 10^2) / 2) = 6 for the triangle,
+	 * $fn, one for no move at all (the 2^-20 of OpenSCAD's grid) */
+	static const char *const same[][2] = {
+		{ "scale = [2, 0.5]", "scale = [2, 0.5], slices = 6" },
+		{ "scale = [2, 0.5], $fn = 7", "scale = [2, 0.5], slices = 7" },
+		{ "scale = [2, 0.5], $fs = 1", "scale = [2, 0.5], slices = 11" },
+	};
+	same_counts("linear_extrude(height = 10, %s) polygon([[0, 0], [4, 1], "
+	            "[1, 3]]);", same, sizeof same / sizeof same[0]);
+	vc_info in;
+	load_facets = VC_FACETS_AUTO;
+	m = osc("linear_extrude(height = 10, scale = [2, 1]) circle(5);");
+	load_facets = VC_FACETS_EXACT;
+	info_of(m, &in);
+	assert_int_equal(in.cylinders + in.cones, 0);
+	vc_scene_destroy(m);
+	osc_err("linear_extrude(height = 3, scale = [1, 2]) text(\"a\");",
+	        VC_ERR_SYNTAX, 1, 1, "unsupported OpenSCAD construct "
+	        "'linear_extrude' scaled unevenly, of text, an import or a "
+	        "projection");
 }
 
 int main(void)
@@ -2334,6 +2571,7 @@ int main(void)
 		cmocka_unit_test(test_facets),
 		cmocka_unit_test(test_revolve_facets),
 		cmocka_unit_test(test_offset_facets),
+		cmocka_unit_test(test_offset_outline),
 		cmocka_unit_test(test_minkowski_cylinder),
 		cmocka_unit_test(test_extrude),
 		cmocka_unit_test(test_revolve),
@@ -2348,6 +2586,7 @@ int main(void)
 		cmocka_unit_test(test_projection),
 		cmocka_unit_test(test_surface),
 		cmocka_unit_test(test_twist),
+		cmocka_unit_test(test_scale),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

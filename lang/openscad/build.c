@@ -344,6 +344,8 @@ static NOINLINE vc_status multmatrix_end(osc_parser *P, const osc_node *nd)
 	         "multmatrix: the matrix is singular: its solid is flattened "
 	         "to nothing and left out");
 	vc_scene_fail(P->scene, VC_OK, NULL, 0, 0, NULL);
+	P->flat = 1;
+	P->flatbox = P->resbox;  /* the box carried flat, as OpenSCAD frames it */
 	set_nothing(P);
 	return VC_OK;
 }
@@ -512,6 +514,31 @@ static NOINLINE vc_status enter(osc_parser *P, int32_t ni, int *open)
 	return VC_OK;
 }
 
+/* Node ni, built to nothing: NS_FLAT when it was flattened by its own
+ * matrix, or when children of it were, with the union of their boxes
+ * (what OpenSCAD's preview frames of them). */
+static void flat_state(osc_parser *P, int32_t ni)
+{
+	if (P->flat) {
+		P->flat = 0;
+		P->nstate[ni] = NS_FLAT;
+		P->nbox[ni] = P->flatbox;
+		return;
+	}
+	osc_box b;
+	osc_box_empty(&b);
+	int any = 0;
+	for (int32_t ci = P->node[ni].child; ci >= 0; ci = P->node[ci].next)
+		if ((P->nstate[ci] & NS_FLAT) && !(P->node[ci].mods & (MOD_DISABLE | MOD_BACKGROUND))) {
+			osc_box_union(&b, &P->nbox[ci]);
+			any = 1;
+		}
+	if (any) {
+		P->nstate[ni] = NS_FLAT;
+		P->nbox[ni] = b;
+	}
+}
+
 /* Ends the node of the innermost frame, whose children are built: they
  * are combined into P->result, then what must happen after them does
  * (the move, the paint).  Pops the frame. */
@@ -614,6 +641,8 @@ static vc_status build_node(osc_parser *P, int32_t ni, int bg)
 			if (st == VC_OK) {
 				P->nstate[cur] = P->has ? NS_SOLID : 0;
 				P->nbox[cur] = P->resbox;
+				if (!P->has)
+					flat_state(P, cur);
 			}
 			if (P->nbmark > 0
 			    && (st != VC_OK || (P->bmark[P->nbmark - 1].ni == cur

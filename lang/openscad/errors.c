@@ -73,8 +73,10 @@ NOINLINE void osc_warn(osc_parser *P, int line, int col, const char *fmt, ...)
  * and built as nothing meanwhile. */
 NOINLINE vc_status osc_refuse(osc_parser *P, int32_t ni, const char *why)
 {
-	if (P->ghost)
+	if (P->ghost) {
+		P->quiet_refusals++;  /* for a measure that needs the whole */
 		return VC_OK;
+	}
 	if (!lex_grow((void **)&P->refused, &P->refusedsize, P->nrefused + 1,
 	              sizeof *P->refused))
 		return osc_no_memory(P);

@@ -11,9 +11,11 @@
  * a cone, a cylinder or a plane: the profile is the intersection of its
  * sides' half-planes, and its revolution the intersection of their
  * revolutions, each made finite inside the cylinder that bounds the
- * profile.  A scale that differs between x and y makes curved sides: it
- * is refused.  A twist makes ruled surfaces, approximated as OpenSCAD
- * approximates them, by slices (twist.c).
+ * profile.  A twist makes ruled surfaces, approximated as OpenSCAD
+ * approximates them, by slices (twist.c).  So does a scale that differs
+ * between x and y: a side not along x or y then sweeps a quad that is
+ * not flat, which OpenSCAD splits into triangles slice by slice; those
+ * slices are built as a twist's are, exactly.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -43,7 +45,7 @@ vc_status osc_extrude_begin(osc_parser *P, int32_t ni, int *refused)
 		                 NAMEF ": a 3D object inside %s", NAMEA(nd),
 		                 P->ext.kind == K_LINEAR_EXTRUDE ? "linear_extrude"
 		                                                 : "rotate_extrude");
-	osc_extrude e = { ni, kind, 0, 100, 1, 1, 360, 0, 1, 0, 0, 0 };
+	osc_extrude e = { ni, kind, 0, 100, 1, 1, 1, 360, 0, 1, 0, 0, 0 };
 	if (kind == K_LINEAR_EXTRUDE) {
 		double h = 100, twist = 0, slices = 1, scale[2] = { 1, 1 };
 		int center = 0;
@@ -61,15 +63,10 @@ vc_status osc_extrude_begin(osc_parser *P, int32_t ni, int *refused)
 		if (!(scale[0] >= 0 && scale[1] >= 0))
 			return osc_error(P, VC_ERR_RANGE, nd->line, nd->col,
 			                 "linear_extrude: scale must be >= 0");
-		/* without twist the sides are planes whatever the slices */
-		if (scale[0] != scale[1]) {
-			*refused = 1;
-			return osc_refuse(P, ni, "with different x and y scales (curved "
-			                  "sides)");
-		}
 		e.z0 = center ? -h / 2 : 0;
 		e.z1 = e.z0 + h;
 		e.f1 = scale[0];
+		e.g1 = scale[1];
 		e.twist = twist;
 		/* twist: the slices given, else OpenSCAD's count: at least one
 		 * per 120 degrees; |twist| / 360 $fn; or the fewer of |twist| /
@@ -83,15 +80,32 @@ vc_status osc_extrude_begin(osc_parser *P, int32_t ni, int *refused)
 		osc_specials(P, nd, &fn, &fa, &fs);
 		if (v[4] >= 0 && slices >= 1)
 			ns = floor(slices);  /* as given, even one for a whole turn */
-		else if (isfinite(fn) && fn > 0)
+		else if (twist == 0 && scale[0] != scale[1]) {
+			/* scaled unevenly, each side's quads split as OpenSCAD splits
+			 * them: $fn slices, or the diagonal of the farthest move of a
+			 * vertex over $fs; one for a move under 2^-20 */
+			double d2;
+			int known;
+			if ((st = osc_outline_reach(P, ni, scale, &d2, &known)) != VC_OK)
+				return st;
+			if (!known) {
+				*refused = 1;
+				return osc_refuse(P, ni, "scaled unevenly, of text, an "
+				                  "import or a projection");
+			}
+			ns = sqrt(d2) < 0x1p-20 ? 1 : isfinite(fn) && fn > 0 ? floor(fmin(fn, 1e9))
+			   : ceil(sqrt(d2 + h * h) / fs);
+		} else if (isfinite(fn) && fn > 0)
 			ns = fmax(ceil(turn / 360 * fn), ceil(turn / 120));
 		else
 			ns = fmax(isfinite(fn) ? ceil(turn / fa) : 1, ceil(turn / 120));
 		/* more would be OpenSCAD's shape, but too many solids to render */
-		if (twist != 0 && !(ns <= OSC_MAXSLICES)) {
+		if ((twist != 0 || scale[0] != scale[1]) && !(ns <= OSC_MAXSLICES)) {
 			*refused = 1;
-			return osc_refuse(P, ni, "twisted in more than "
-			                  OSC_STR(OSC_MAXSLICES) " slices");
+			return osc_refuse(P, ni, twist != 0 ? "twisted in more than "
+			                  OSC_STR(OSC_MAXSLICES) " slices" : "scaled "
+			                  "unevenly in more than " OSC_STR(OSC_MAXSLICES)
+			                  " slices");
 		}
 		e.slices = ns < 1 ? 1 : (int)ns;
 	} else {
@@ -210,10 +224,11 @@ vc_status osc_extrude_end(osc_parser *P, int32_t ni)
 	double lo[3], hi[3];
 	if (e.kind == K_LINEAR_EXTRUDE) {
 		for (int i = 0; i < 2; i++) {
-			lo[i] = fmin(fmin(b.lo[i] * e.f0, b.lo[i] * e.f1),
-			             fmin(b.hi[i] * e.f0, b.hi[i] * e.f1));
-			hi[i] = fmax(fmax(b.lo[i] * e.f0, b.lo[i] * e.f1),
-			             fmax(b.hi[i] * e.f0, b.hi[i] * e.f1));
+			const double f1 = i ? e.g1 : e.f1;
+			lo[i] = fmin(fmin(b.lo[i] * e.f0, b.lo[i] * f1),
+			             fmin(b.hi[i] * e.f0, b.hi[i] * f1));
+			hi[i] = fmax(fmax(b.lo[i] * e.f0, b.lo[i] * f1),
+			             fmax(b.hi[i] * e.f0, b.hi[i] * f1));
 		}
 		lo[2] = e.z0, hi[2] = e.z1;
 		if (e.twist != 0 && P->tbox.lo[0] <= P->tbox.hi[0]) {
@@ -409,7 +424,7 @@ vc_status osc_sweep_convex(osc_parser *P, const osc_node *nd,
 		free(q);
 		return st;
 	}
-	if (P->ext.twist != 0)
+	if (P->ext.twist != 0 || P->ext.f1 != P->ext.g1)
 		return osc_twisted(P, nd, pts, n, sides, out);
 	return osc_prism(P, nd, pts, n, P->ext.z0, P->ext.z1, P->ext.f0,
 	                 P->ext.f1, out);
@@ -429,8 +444,8 @@ vc_status osc_sweep_disc(osc_parser *P, const osc_node *nd, double r,
 	*out = NOTHING;
 	if (e->f0 == 0 && e->f1 == 0)
 		return VC_OK;
-	if (e->twist != 0) {
-		/* twisted: as OpenSCAD's polygon of the disc */
+	if (e->twist != 0 || e->f1 != e->g1) {
+		/* twisted or scaled unevenly: as OpenSCAD's polygon of the disc */
 		const int n = osc_fragments(P, nd, r);
 		double *q = malloc(2 * (size_t)n * sizeof *q);
 		if (!q)
@@ -476,8 +491,8 @@ vc_status osc_sweep_disc(osc_parser *P, const osc_node *nd, double r,
 vc_status osc_build_flat(osc_parser *P, int32_t ni)
 {
 	static const double id[12] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 };
-	const osc_extrude e = { ni, K_LINEAR_EXTRUDE, -0.5, 0.5, 1, 1, 360, 0, 1,
-	                        0, 0, 0 };
+	const osc_extrude e = { ni, K_LINEAR_EXTRUDE, -0.5, 0.5, 1, 1, 1, 360, 0,
+	                        1, 0, 0, 0 };
 	vc_status st = osc_push_xf(P, id, id);
 	if (st != VC_OK)
 		return st;

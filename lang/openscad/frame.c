@@ -96,7 +96,7 @@ void osc_frame_box(const osc_parser *P, const double lo[3],
 static int32_t model_kid(const osc_parser *P, int32_t ci)
 {
 	while (ci >= 0 && ((P->node[ci].mods & (MOD_DISABLE | MOD_BACKGROUND))
-	                   || !(P->nstate[ci] & NS_SOLID)))
+	                   || !(P->nstate[ci] & (NS_SOLID | NS_FLAT))))
 		ci = P->node[ci].next;
 	return ci;
 }
@@ -155,7 +155,7 @@ static int visit(osc_parser *P, int32_t ni, const osc_box *ctx, int odd)
 	}
 	if (!ok)
 		return 0;
-	switch (kind) {
+	switch (P->nstate[ni] & NS_SOLID ? kind : K_SPHERE) {  /* flat: a leaf */
 	case K_SPHERE:
 	case K_CUBE:
 	case K_CYLINDER:
@@ -222,7 +222,7 @@ vc_status osc_frame_model(osc_parser *P)
 	for (int32_t ni = P->root >= 0 ? P->root : P->node[0].child; ni >= 0;
 	     ni = P->root >= 0 ? -1 : P->node[ni].next) {
 		if ((P->root < 0 && (P->node[ni].mods & MOD_DISABLE))
-		    || !(P->nstate[ni] & NS_SOLID))
+		    || !(P->nstate[ni] & (NS_SOLID | NS_FLAT)))
 			continue;
 		if (!visit_later(P, ni, &box_all, 0))
 			return osc_no_memory(P);

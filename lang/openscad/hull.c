@@ -5,7 +5,8 @@
  * and upright cylinders, and made into the exact solid when there is one
  * (polytope.c): a convex polyhedron or polygon of planes, a capsule, a
  * hull or sum grown by a ball or a disc (rounded boxes), a convex shape
- * offset.  What has no exact solid here is refused.
+ * offset (any other shape is offset from its outline, offset.c).  What
+ * has no exact solid here is refused.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -27,8 +28,6 @@ typedef struct lframe {
 	int32_t ni;
 	double m[12];
 } lframe;
-
-static const osc_params params_offset = { { "r", "delta", "chamfer" }, 1 };
 
 static void leaves_free(leaves *L)
 {
@@ -352,7 +351,7 @@ static vc_status make_hull(osc_parser *P, int32_t ni, leaves *L, int dim,
 		}
 		const osc_extrude saved = P->ext;
 		const osc_extrude e = { ni, K_LINEAR_EXTRUDE, L->cyl[2], L->cyl[3], 1, 1,
-		                        360, 0, 1, 0, 0, 0 };
+		                        1, 360, 0, 1, 0, 0, 0 };
 		P->ext = e;
 		vc_status st = osc_rounded_shape(P, nd, L->pt, (int32_t)L->npt,
 		                                 L->cyl[4], out);
@@ -484,14 +483,7 @@ static vc_status clipper_rounded(osc_parser *P, const osc_node *nd,
                                  vc_solid *out, double lo[3], double hi[3])
 {
 	const double pi = 3.14159265358979323846;
-	/* cos(180 / n degrees) as OpenSCAD's cos_degrees folds it (a corner
-	 * of 1.5 steps, $fn 6 at 90 degrees, turns on its last bit) */
-	const double x = 180.0 / n;
-	const double cx = x == 60 ? 0.5 : x > 45 ? sin((90.0 - x) * pi / 180.0)
-	                : x == 45 ? sqrt(0.5) : x == 30 ? 0.86602540378443859659
-	                : cos(x * pi / 180.0);
-	const double tol = fmin(d * (1 - cx), d * 0.25);
-	const double steps = pi / acos(1 - tol / d);
+	const double steps = osc_round_steps(n, d);
 	const double rot = 2 * pi / steps, per_rad = steps / (pi * 2);
 	int32_t np = osc_dedupe_points(L->pt, (int32_t)L->npt, 2);
 	int32_t *h = malloc(((size_t)np + 1) * sizeof *h);
@@ -543,21 +535,13 @@ static vc_status make_offset(osc_parser *P, int32_t ni, leaves *L,
                              vc_solid *out, double lo[3], double hi[3])
 {
 	const osc_node *nd = &P->node[ni];
-	int32_t v[OSC_MAXPARAM];
-	double r = 1, delta = 0;
-	int chamfer = 0;
+	double d;
+	int join, nf;
 	vc_status st;
 	*out = NOTHING;
-	if ((st = osc_bind(P, nd, &params_offset, v)) != VC_OK
-	    || (st = osc_get_number(P, nd, "r", v[0], &r)) != VC_OK
-	    || (st = osc_get_number(P, nd, "delta", v[1], &delta)) != VC_OK
-	    || (st = osc_get_bool(P, nd, "chamfer", v[2], &chamfer)) != VC_OK)
+	if ((st = osc_offset_args(P, nd, &d, &join, &nf)) != VC_OK)
 		return st;
-	const int round = v[0] >= 0 || v[1] < 0;
-	const double d = round ? r : delta;
-	if (L->nleaf != 1 || L->ncyl || !L->convex)
-		return osc_refuse(P, ni, "of a shape that is not one convex polygon "
-		                  "or circle");
+	const int round = join == OSC_J_ROUND, chamfer = join == OSC_J_SQUARE;
 	if (L->nball) {
 		for (int i = 0; i < 2; i++)
 			lo[i] = L->ball[i] - (L->ball[2] + d), hi[i] = L->ball[i] + (L->ball[2] + d);
@@ -693,6 +677,11 @@ vc_status osc_build_hull(osc_parser *P, int32_t ni)
 	}
 	if ((st = ast) != VC_OK)
 		goto done;
+	if (kind == K_OFFSET && (L[0].bad || L[0].nleaf > 1 || L[0].ncyl || !L[0].convex)) {
+		/* not one convex polygon or circle: from its outline */
+		leaves_free(&L[0]);
+		return osc_build_offset(P, ni);
+	}
 	if (L[0].bad || (nsets == 2 && L[1].bad)) {
 		st = osc_refuse(P, ni, L[0].bad ? L[0].bad : L[1].bad);
 		goto done;
@@ -708,13 +697,11 @@ vc_status osc_build_hull(osc_parser *P, int32_t ni)
 	}
 	if (kind == K_OFFSET) {
 		/* grown by at most its r or delta */
-		int32_t v[OSC_MAXPARAM];
-		double r = 1, delta = 0;
-		if ((st = osc_bind(P, nd, &params_offset, v)) != VC_OK
-		    || (st = osc_get_number(P, nd, "r", v[0], &r)) != VC_OK
-		    || (st = osc_get_number(P, nd, "delta", v[1], &delta)) != VC_OK)
+		double d;
+		int join, nf;
+		if ((st = osc_offset_args(P, nd, &d, &join, &nf)) != VC_OK)
 			goto done;
-		const double g = fmax(0, v[0] >= 0 || v[1] < 0 ? r : delta);
+		const double g = fmax(0, d);
 		for (int i = 0; i < 2; i++)
 			lo[i] -= g, hi[i] += g;
 	}

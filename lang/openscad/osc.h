@@ -31,6 +31,9 @@
  *               flat and convex
  *   cells.c     a closed mesh as a union of convex cells (a binary space
  *               partition by its face planes)
+ *   region.c    2D regions as polygon loops, and their booleans
+ *   offset.c    offset of any 2D shape as OpenSCAD's Clipper makes it,
+ *               from its outline
  *   dxf.c       import of DXF outlines as 2D shapes
  *   surface.c   surface(): a height map (.dat, PNG) as OpenSCAD's mesh
  *   project.c   projection() of meshes: sections and shadows as 2D
@@ -151,6 +154,7 @@ typedef struct osc_extrude {
 	int kind;            /* K_LINEAR_EXTRUDE or K_ROTATE_EXTRUDE */
 	double z0, z1;       /* linear: the bottom and the top */
 	double f0, f1;       /* linear: the scale at the bottom and the top */
+	double g1;           /* linear: the top's y scale (f1 its x scale) */
 	double angle;        /* rotate: degrees swept from +x */
 	double twist;        /* linear: degrees turned clockwise, bottom to top */
 	int slices;          /* linear with twist: how many hulls approximate it */
@@ -180,8 +184,11 @@ typedef struct osc_visit {
 } osc_visit;
 
 /* The state of a node after building: built to a solid (inside '%', to
- * the box of one), and walked by frame_node() as a root of its own. */
-enum { NS_SOLID = 1, NS_ROOTED = 2 };
+ * the box of one), walked by frame_node() as a root of its own, and
+ * flattened to nothing by a singular matrix (or holding only such
+ * parts), which OpenSCAD's preview still frames: nbox is then the
+ * flattened box. */
+enum { NS_SOLID = 1, NS_ROOTED = 2, NS_FLAT = 4 };
 
 /* What a built node is: a solid, or nothing at all (what an empty group
  * is: the empty set). */
@@ -219,11 +226,14 @@ typedef struct osc_parser {
 	osc_bframe *bframe; size_t nbframe, bframesize;  /* nodes being built */
 	osc_bmark *bmark; size_t nbmark, bmarksize;      /* '%' parts being built */
 	int ghost;                    /* > 0 inside '%': boxes only, no errors */
+	int64_t quiet_refusals;       /* what osc_refuse() passed over inside '%' */
 	int32_t painter;              /* the color() node that paints, or -1 */
 	vc_material paint;            /* with this */
 	int has;                      /* whether the last built node is a solid */
 	vc_solid result;              /* which one (NOTHING inside '%') */
 	osc_box resbox;               /* and its box, as OpenSCAD bounds it */
+	int flat;                     /* the last built node was flattened */
+	osc_box flatbox;              /* to this box */
 	osc_box *nbox;                /* each built node's resbox */
 	uint8_t *nstate;              /* each node: NS_* */
 	osc_visit *fwalk; size_t nfwalk, fwalksize;  /* framing visits to come */
@@ -389,6 +399,10 @@ vc_status osc_build_shape(osc_parser *P, int32_t ni);
 vc_status osc_loops_shape(osc_parser *P, const osc_node *nd, const double *xy,
                           const int32_t *count, const int32_t *group,
                           int32_t nloops, const double lo[2], const double hi[2]);
+/* The point index at value *ie of a path of polygon nd (of npts
+ * points) into *j, *ie moved to the next; an error when it is none. */
+vc_status osc_path_index(osc_parser *P, const osc_node *nd, int32_t *ie,
+                         int32_t npts, int32_t *j);
 /* square's corners lo..hi. */
 vc_status osc_square_args(osc_parser *P, const osc_node *nd, double lo[2],
                           double hi[2]);
@@ -498,6 +512,49 @@ void osc_newell(const double *p, const int32_t *idx, int32_t k, double n[3]);
 vc_status osc_mesh_cells(osc_parser *P, const osc_node *nd, const double *p,
                          size_t np, const int32_t *f, size_t nf, vc_solid *out,
                          int *big);
+
+/* ---- region.c ------------------------------------------------------- */
+
+/* A 2D region: loops of points (x, y pairs, one loop after another).
+ * What osc_region_bool() makes has the region on the left of each loop
+ * and no loop crossing another. */
+typedef struct osc_region {
+	double *xy; size_t npt, xysize;
+	int32_t *count; size_t countsize;
+	int32_t nloops;
+} osc_region;
+
+enum { OSC_R_UNION, OSC_R_INTER, OSC_R_DIFF };
+
+void osc_region_free(osc_region *r);
+/* Appends a loop of n points; 0 when memory is short. */
+int osc_region_add_loop(osc_region *r, const double *xy, int32_t n);
+/* The union, intersection, or difference (the first less the others) of
+ * nops regions, each filled even-odd, as the loops bounding it into *out
+ * (zeroed first; the caller frees it).  1, or 0 when memory is short, -1
+ * when the pieces of the outline do not close into loops. */
+int osc_region_bool(const osc_region *ops, int32_t nops, int op, osc_region *out);
+
+/* ---- offset.c ------------------------------------------------------- */
+
+/* offset node ni of any 2D shape: the outline of the union of its
+ * children (its own frame), offset as OpenSCAD's Clipper does it, as
+ * the node's shape. */
+vc_status osc_build_offset(osc_parser *P, int32_t ni);
+/* offset's arguments: the signed distance, the join, and OpenSCAD's
+ * fragments of a circle of that radius (for round joins). */
+enum { OSC_J_ROUND, OSC_J_MITER, OSC_J_SQUARE };
+vc_status osc_offset_args(osc_parser *P, const osc_node *nd, double *d,
+                          int *join, int *n);
+/* The largest squared distance a vertex of the outline of node ni's
+ * children (its own frame) moves when scaled by s[0], s[1] about the
+ * origin, quietly; *known false when the outline is not measured (text,
+ * imports, projections). */
+vc_status osc_outline_reach(osc_parser *P, int32_t ni, const double s[2],
+                            double *d2, int *known);
+/* How many of Clipper's steps make a whole turn of a round join of
+ * radius d > 0 whose circle OpenSCAD gives n fragments. */
+double osc_round_steps(int n, double d);
 
 /* ---- dxf.c ------------------------------------------------------------ */
 

@@ -554,6 +554,19 @@ static int point_at(const osc_parser *P, int32_t e, double xy[2])
 	return osc_get_numbers(P, e, 2, xy);
 }
 
+vc_status osc_path_index(osc_parser *P, const osc_node *nd, int32_t *ie,
+                         int32_t npts, int32_t *j)
+{
+	const osc_value *x = &P->val[*ie];
+	if (x->kind != V_NUMBER || !(x->num >= 0 && x->num < npts)
+	    || x->num != floor(x->num))
+		return osc_bad_value(P, VC_ERR_RANGE, *ie, nd,
+		                     "a path index must be a point's");
+	*j = (int32_t)x->num;
+	*ie = x->next;
+	return VC_OK;
+}
+
 /* polygon(points, paths = undef, convexity): one path through every
  * point, or each path of indices; filled even-odd. */
 static vc_status build_polygon(osc_parser *P, const osc_node *nd)
@@ -615,17 +628,8 @@ static vc_status build_polygon(osc_parser *P, const osc_node *nd)
 		int32_t ie = iv ? iv->first : -1;
 		for (int32_t i = 0; i < n; i++) {
 			int32_t j = i;
-			if (iv) {
-				const osc_value *x = &P->val[ie];
-				if (x->kind != V_NUMBER || !(x->num >= 0 && x->num < pv->n)
-				    || x->num != floor(x->num)) {
-					st = osc_bad_value(P, VC_ERR_RANGE, ie, nd,
-					                   "a path index must be a point's");
-					break;
-				}
-				j = (int32_t)x->num;
-				ie = x->next;
-			}
+			if (iv && (st = osc_path_index(P, nd, &ie, pv->n, &j)) != VC_OK)
+				break;
 			put(P, xy[2 * j], xy[2 * j + 1]);
 		}
 		if (st == VC_OK)

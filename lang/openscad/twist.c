@@ -256,11 +256,12 @@ vc_status osc_twisted(osc_parser *P, const osc_node *nd, const double *pts,
 		for (int end = 0; end < 2; end++) {
 			const double t = (double)(k + end) / ns;
 			const double a = -e->twist * t, f = e->f0 + (e->f1 - e->f0) * t;
+			const double g = e->f0 + (e->g1 - e->f0) * t;
 			const double c = osc_cos_deg(a), s = osc_sin_deg(a);
 			for (int i = 0; i < n; i++) {
 				double *r = q + 3 * ((size_t)end * (size_t)n + (size_t)i);
 				r[0] = f * (c * pts[2 * i] - s * pts[2 * i + 1]);
-				r[1] = f * (s * pts[2 * i] + c * pts[2 * i + 1]);
+				r[1] = g * (s * pts[2 * i] + c * pts[2 * i + 1]);
 				r[2] = e->z0 + (e->z1 - e->z0) * t;
 			}
 		}
