@@ -133,7 +133,47 @@ void cull_free(const vc_scene *s, cull *c)
 	vc__free(s, c->nodes, sizeof(node) * (size_t)c->cap);
 	vc__free(s, c->first, sizeof(int32_t) << c->n);
 	vc__free(s, c->root, sizeof(int32_t) << c->n);
+	vc__free(s, c->leave_first, sizeof(int32_t) * ((size_t)c->nsurf + 1));
+	vc__free(s, c->leave_bit, sizeof(int8_t) * (size_t)c->nleave);
+	vc__free(s, c->leave_sign, sizeof(int8_t) * (size_t)c->nleave);
 	memset(c, 0, sizeof *c);
+}
+
+/* For leaves_left: each surface's tested leaves, from their primitives'
+ * references, without looking through the owners and references per
+ * segment. */
+static vc_status leave_table(const vc_scene *s, cull *c)
+{
+	c->nsurf = s->nsurf;
+	c->leave_first = vc__alloc(s, sizeof(int32_t) * ((size_t)s->nsurf + 1));
+	if (!c->leave_first)
+		return VC_ERR_NOMEM;
+	memset(c->leave_first, 0, sizeof(int32_t) * ((size_t)s->nsurf + 1));
+	for (int32_t i = 0; i < s->nprims; i++)
+		for (int32_t k = 0; c->bit[i] >= 0 && k < s->prims[i].count; k++)
+			c->leave_first[s->refs[s->prims[i].first + k].surf + 1]++;
+	for (int32_t i = 0; i < s->nsurf; i++)
+		c->leave_first[i + 1] += c->leave_first[i];
+	c->nleave = c->leave_first[s->nsurf];
+	if (c->nleave == 0)
+		return VC_OK;
+	c->leave_bit = vc__alloc(s, sizeof(int8_t) * (size_t)c->nleave);
+	c->leave_sign = vc__alloc(s, sizeof(int8_t) * (size_t)c->nleave);
+	if (!c->leave_bit || !c->leave_sign)
+		return VC_ERR_NOMEM;
+	/* filled forwards, leave_first[i] moving to where surface i ends,
+	 * which is where surface i + 1 starts; then back one place */
+	for (int32_t i = 0; i < s->nprims; i++)
+		for (int32_t k = 0; c->bit[i] >= 0 && k < s->prims[i].count; k++) {
+			const surfref *r = &s->refs[s->prims[i].first + k];
+			int32_t at = c->leave_first[r->surf]++;
+			c->leave_bit[at] = c->bit[i];
+			c->leave_sign[at] = (int8_t)(r->sign > 0 ? 1 : -1);
+		}
+	for (int32_t i = s->nsurf; i > 0; i--)
+		c->leave_first[i] = c->leave_first[i - 1];
+	c->leave_first[0] = 0;
+	return VC_OK;
 }
 
 vc_status cull_build(const vc_scene *s, const prune_ctx *pc, cull *c)
@@ -181,6 +221,8 @@ vc_status cull_build(const vc_scene *s, const prune_ctx *pc, cull *c)
 			c->hi[i][k] = c->box[k][1][i];
 		}
 	}
+	if (c->n > 0 && leave_table(s, c))
+		goto nomem;
 	if (c->n == 0) {  /* nothing to test: no trees */
 		vc__free(s, map, sizeof(int32_t) * (size_t)s->nnodes);
 		return VC_OK;
@@ -294,23 +336,16 @@ static unsigned leaves_left(const vc_scene *s, const cull *c,
 	bool rooted = false;
 	double t[2];
 	int shape = QS_UNDEFINED;
-	for (int32_t i = s->owner_first[from]; i < s->owner_first[from + 1]; i++) {
-		int32_t pi = s->owners[i];
-		int b = c->bit[pi];
-		if (b < 0 || (miss >> b & 1))
+	for (int32_t i = c->leave_first[from]; i < c->leave_first[from + 1]; i++) {
+		int b = c->leave_bit[i];
+		if (miss >> b & 1)
 			continue;
 		if (!rooted) {
 			quad_span(&s->surf[from], p, d, t, &shape);
 			rooted = true;
 		}
-		const prim *pr = &s->prims[pi];
-		for (int32_t k = 0; k < pr->count; k++) {
-			const surfref *r = &s->refs[pr->first + k];
-			if (r->surf == from && ends_by(shape, t, r->sign, s->tol)) {
-				miss |= 1u << b;
-				break;
-			}
-		}
+		if (ends_by(shape, t, c->leave_sign[i], s->tol))
+			miss |= 1u << b;
 	}
 	return miss;
 }

@@ -27,7 +27,12 @@ typedef struct cull {
 	int32_t *first, *root;        /* per set of leaves missed (bit k:
 	                                 leaf k): where its tree starts in
 	                                 nodes, its root there (-1: empty) */
-	int32_t cap, nprims;
+	/* per surface, the tested leaves it bounds and on which side, for
+	 * the segments that leave from it: (leave_bit, leave_sign)
+	 * [leave_first[i] .. leave_first[i + 1]) for surface i */
+	int32_t *leave_first;
+	int8_t *leave_bit, *leave_sign;
+	int32_t cap, nprims, nsurf, nleave;
 } cull;
 
 /* Chooses the leaves and makes the trees, from the boxes of pc (NULL:

@@ -11,6 +11,7 @@
 #include "camera.h"
 #include "csg.h"
 #include "optics.h"
+#include "quadric.h"
 #include "secondary.h"
 #include "vec.h"
 
@@ -403,6 +404,33 @@ static const char glass_scene[] =
 	"object cylinder { from 1.6 1.2 0  to 1.6 1.2 4.2  radius 0.09 }\n"
 	"object box { min 1.5 -2.5 0  max 2.5 -1.5 2.5 }\n";
 
+/* The glass scene with a thread's scratch, its pruning and the culling
+ * of its shadow and secondary segments. */
+typedef struct glass_fix {
+	vc_scene *s;
+	csg_scratch w;
+	cam_basis cam;
+	prune_ctx pc;
+	cull cl;
+} glass_fix;
+
+static void glass_open(glass_fix *f)
+{
+	f->s = parse(glass_scene);
+	assert_int_equal(csg_scratch_init(f->s, &f->w), VC_OK);
+	cam_setup(f->s, 64, 48, &f->cam);
+	assert_int_equal(prune_setup(f->s, &f->cam, &f->pc), VC_OK);
+	assert_int_equal(cull_build(f->s, &f->pc, &f->cl), VC_OK);
+}
+
+static void glass_close(glass_fix *f)
+{
+	cull_free(f->s, &f->cl);
+	prune_free(f->s, &f->pc);
+	csg_scratch_free(f->s, &f->w);
+	vc_scene_destroy(f->s);
+}
+
 /* Shadow rays from random points of a hollow glass bottle, a glass ball,
  * an opaque pole and block and a floor towards random lights: what
  * opt_transmittance finds, on the scene's tree and on the pruned ones
@@ -413,21 +441,17 @@ static const char glass_scene[] =
 static void transmittance_by_crossings(void **state)
 {
 	(void)state;
-	vc_scene *s = parse(glass_scene);
-	csg_scratch w;
-	cam_basis cam;
-	prune_ctx pc;
-	cull cl;
-	assert_int_equal(csg_scratch_init(s, &w), VC_OK);
-	cam_setup(s, 64, 48, &cam);
-	assert_int_equal(prune_setup(s, &cam, &pc), VC_OK);
-	assert_int_equal(cull_build(s, &pc, &cl), VC_OK);
+	glass_fix f;
+	glass_open(&f);
+	vc_scene *s = f.s;
+	csg_scratch *w = &f.w;
+	cull *cl = &f.cl;
 	int leaves = 0;
 	for (int32_t i = 0; i < s->nnodes; i++)
 		leaves += s->nodes[i].op == N_LEAF;
-	assert_int_equal(cl.n, leaves);
+	assert_int_equal(cl->n, leaves);
 	for (int32_t i = 0; i < s->nprims; i++)
-		assert_true(cl.bit[i] >= 0);
+		assert_true(cl->bit[i] >= 0);
 	uint64_t seed = 0x7a55ULL;
 	int through = 0, blocked = 0, clear = 0, pruned = 0, hits = 0;
 	for (int k = 0; k < 6000; k++) {
@@ -439,7 +463,7 @@ static void transmittance_by_crossings(void **state)
 		v3_sub(d, aim, o);
 		v3_normalize(d);
 		csg_hit h;
-		if (!csg_first_hit(s, &w, o, d, 0, INFINITY, &h))
+		if (!csg_first_hit(s, w, o, d, 0, INFINITY, &h))
 			continue;
 		v3_madd(p, o, h.t, d);
 		/* a light above, anywhere around the objects */
@@ -448,14 +472,14 @@ static void transmittance_by_crossings(void **state)
 		v3_sub(L, lp, p);
 		double dist = v3_normalize(L);
 		double want[3];
-		bool lit = reference_transmittance(s, &w, p, L, dist, h.surf, 1e-4f,
+		bool lit = reference_transmittance(s, w, p, L, dist, h.surf, 1e-4f,
 		                                   want);
 		/* the first hit of a ray along L, bit for bit, with fewer tests */
 		uint64_t tests[2] = { 0, 0 };
 		csg_hit on[2] = { { 0, 0, 0 }, { 0, 0, 0 } };
-		bool met = csg_first_hit_from(s, &w, p, L, INFINITY, h.surf, &tests[0],
+		bool met = csg_first_hit_from(s, w, p, L, INFINITY, h.surf, &tests[0],
 		                              &on[0]);
-		assert_true(met == cull_first_hit_from(s, &cl, &w, p, L, INFINITY,
+		assert_true(met == cull_first_hit_from(s, cl, w, p, L, INFINITY,
 		                                       h.surf, &tests[1], &on[1]));
 		assert_true(!met || (on[0].surf == on[1].surf &&
 		                     on[0].side == on[1].side &&
@@ -466,7 +490,7 @@ static void transmittance_by_crossings(void **state)
 		for (int tree = 0; tree < 2; tree++) {
 			float att[3];
 			bool crossed;
-			bool got = opt_transmittance(s, &w, tree ? &cl : NULL, p, L, dist,
+			bool got = opt_transmittance(s, w, tree ? cl : NULL, p, L, dist,
 			                             h.surf, 1e-4f, att, &crossed);
 			assert_int_equal(got, lit);
 			for (int i = 0; i < 3; i++)
@@ -480,10 +504,7 @@ static void transmittance_by_crossings(void **state)
 	}
 	assert_true(through > 500 && blocked > 300 && clear > 500);
 	assert_true(hits > 500 && pruned > 1000);
-	cull_free(s, &cl);
-	prune_free(s, &pc);
-	csg_scratch_free(s, &w);
-	vc_scene_destroy(s);
+	glass_close(&f);
 }
 
 /* A box's slab test, one slab after another as written in the book:
@@ -567,6 +588,81 @@ static void boxes_missed_box_by_box(void **state)
 		prune_free(s, &pc);
 		vc_scene_destroy(s);
 	}
+}
+
+/* The tested leaves that a segment from p on surface from leaves for
+ * good at p, found as cull.c first did, through the surface's owners and
+ * each owner's references: a half-space of from that ends, by quad_span's
+ * roots, within the tolerance. */
+static unsigned left_by_owners(const vc_scene *s, const cull *c,
+                               const double p[3], const double d[3],
+                               int32_t from, unsigned miss)
+{
+	double t[2];
+	int shape;
+	quad_span(&s->surf[from], p, d, t, &shape);
+	for (int32_t i = s->owner_first[from]; i < s->owner_first[from + 1]; i++) {
+		int32_t pi = s->owners[i];
+		const prim *pr = &s->prims[pi];
+		for (int32_t k = 0; c->bit[pi] >= 0 && k < pr->count; k++) {
+			const surfref *r = &s->refs[pr->first + k];
+			if (r->surf != from)
+				continue;
+			bool ends = r->sign > 0
+			            ? shape == QS_NONE ||
+			              (shape == QS_BELOW && t[0] <= s->tol) ||
+			              (shape == QS_BETWEEN && t[1] <= s->tol)
+			            : shape == QS_ALL ||
+			              (shape == QS_ABOVE && t[0] <= s->tol) ||
+			              (shape == QS_OUTSIDE && t[1] <= s->tol);
+			if (ends)
+				miss |= 1u << c->bit[pi];
+		}
+	}
+	return miss;
+}
+
+/* Segments from random surface points of the glass scene, into and out
+ * of their surfaces: cull_tree's tree is the one of the leaves whose
+ * boxes they miss and of those they leave for good at their start, as
+ * found through the owners; many leave one. */
+static void leaves_left_by_owners(void **state)
+{
+	(void)state;
+	glass_fix f;
+	glass_open(&f);
+	vc_scene *s = f.s;
+	csg_scratch *w = &f.w;
+	cull *cl = &f.cl;
+	uint64_t seed = 0x1ea7ULL;
+	int left = 0, kept = 0;
+	for (int r = 0; r < 20000; r++) {
+		double o[3], d[3], p[3], e[3];
+		for (int i = 0; i < 3; i++) {
+			o[i] = tu_uniform(&seed, -8, 8);
+			e[i] = tu_uniform(&seed, -1, 1);
+		}
+		o[2] = fabs(o[2]) + 0.5;
+		v3_set(d, tu_uniform(&seed, -2, 2) - o[0], tu_uniform(&seed, -2, 2) - o[1],
+		       tu_uniform(&seed, -0.5, 4) - o[2]);
+		v3_normalize(d);
+		csg_hit h;
+		if (!csg_first_hit(s, w, o, d, 0, INFINITY, &h))
+			continue;
+		v3_madd(p, o, h.t, d);
+		v3_normalize(e);
+		double tmax = r % 2 ? INFINITY : tu_uniform(&seed, 0, 10);
+		unsigned boxes = cull_boxes_missed(cl, p, e, tmax);
+		unsigned want = left_by_owners(s, cl, p, e, h.surf, boxes);
+		int32_t root;
+		const node *t = cull_tree(s, cl, p, e, tmax, h.surf, &root);
+		assert_ptr_equal(t, cl->nodes + cl->first[want]);
+		assert_int_equal(root, cl->root[want]);
+		left += want != boxes;
+		kept += want == boxes;
+	}
+	assert_true(left > 1000 && kept > 1000);
+	glass_close(&f);
 }
 
 /* ---- a mirror chain ------------------------------------------------------ */
@@ -848,6 +944,7 @@ int main(void)
 		cmocka_unit_test(shadow_through_glass),
 		cmocka_unit_test(transmittance_by_crossings),
 		cmocka_unit_test(boxes_missed_box_by_box),
+		cmocka_unit_test(leaves_left_by_owners),
 		cmocka_unit_test(through_a_difference),
 		cmocka_unit_test(mirror_reflects_pole),
 		cmocka_unit_test(exact_default_with_glass),
