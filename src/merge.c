@@ -698,6 +698,7 @@ static vc_status search_all(merger *m, int32_t nraw, bool exhaustive)
 		if (m->cls[p] == ENV_BOUNDED)
 			extent = fmax(extent, v3_len(m->penv[p].c) + m->penv[p].r);
 	bool *wild = vc__alloc(s, sizeof(bool) * (size_t)nraw);
+	uint8_t *kinds = NULL;  /* per surface: its kind, or UINT8_MAX for a copy */
 	/* the keys, computed once (twice was a fifth of the compile) */
 	kept_key *keys = vc__alloc(s, sizeof(kept_key) * (size_t)nraw);
 	entry *ent = NULL;
@@ -774,23 +775,36 @@ static vc_status search_all(merger *m, int32_t nraw, bool exhaustive)
 			st = search_group(m, &g, NULL);
 		a = b;
 	}
-	/* the wild ones, kind by kind, against every representative */
+	/* the wild ones, kind by kind, against every representative; the
+	 * representatives' kinds read in one pass, into a byte each (a pass
+	 * over the large surface records per kind was a seventh of the
+	 * merge's time on 10^6 spheres) */
+	if (st)
+		goto out;
+	kinds = vc__alloc(s, (size_t)nraw);
+	if (!kinds)
+		goto nomem;
+	bool any[4] = { false, false, false, false };
+	for (int32_t i = 0; i < nraw; i++) {
+		kinds[i] = m->rep[i] == i ? (uint8_t)m->raw[i].kind : UINT8_MAX;
+		if (kinds[i] < 4)
+			any[kinds[i]] |= wild[i];
+	}
 	for (int kd = 0; kd < 4 && !st; kd++) {
-		bool any = false;
+		if (!any[kd])
+			continue;
 		g.n = 0;
 		for (int32_t i = 0; i < nraw; i++)
-			if (m->rep[i] == i && m->raw[i].kind == kd) {
+			if (kinds[i] == kd)
 				g.ids[g.n++] = i;
-				any |= wild[i];
-			}
-		if (any)
-			st = search_group(m, &g, wild);
+		st = search_group(m, &g, wild);
 	}
 	goto out;
 nomem:
 	st = vc_scene_fail(s, VC_ERR_NOMEM, NULL, 0, 0, "out of memory");
 out:
 	vc__free(s, wild, sizeof(bool) * (size_t)nraw);
+	vc__free(s, kinds, (size_t)nraw);
 	vc__free(s, keys, sizeof(kept_key) * (size_t)nraw);
 	vc__free(s, ent, sizeof(entry) * capent);
 	vc__free(s, g.ids, sizeof(int32_t) * gsz);

@@ -321,12 +321,48 @@ static void test_merge_hand(void **state)
 	}
 }
 
+/* Cones, which have no key (searched as wild, each kind apart), among
+ * spheres and boxes: two cones 1e-12 apart, within the tolerance, are one
+ * cone surface with their caps shared, a third 1e-3 aside is another; the
+ * same as the exhaustive merge. */
+static void test_merge_wild(void **state)
+{
+	(void)state;
+	vc_scene *sc[2];
+	for (int k = 0; k < 2; k++) {
+		vc_scene *s = sc[k] = vc_scene_new();
+		s->merge_exhaustive = k == 1;
+		for (int i = 0; i < 3; i++) {
+			double dx = i == 1 ? 1e-12 : i == 2 ? 1e-3 : 0;
+			double f[3] = { dx, 0, 0 }, t[3] = { dx, 0, 1 };
+			double c[3] = { 3 + i, 0, 0 }, lo[3] = { 0, 2 + i, 0 };
+			double hi[3] = { 1, 2.5 + i, 1 };
+			vc_solid a;
+			assert_int_equal(vc_cone(s, f, t, 0.5, 0.25, &a), VC_OK);
+			assert_int_equal(vc_object(s, a, VC_NO_MATERIAL), VC_OK);
+			assert_int_equal(vc_sphere(s, c, 0.25, &a), VC_OK);
+			assert_int_equal(vc_object(s, a, VC_NO_MATERIAL), VC_OK);
+			assert_int_equal(vc_box(s, lo, hi, &a), VC_OK);
+			assert_int_equal(vc_object(s, a, VC_NO_MATERIAL), VC_OK);
+		}
+		assert_int_equal(vc_scene_compile(s), VC_OK);
+	}
+	int cones = 0;
+	for (int32_t i = 0; i < sc[0]->nsurf; i++)
+		cones += sc[0]->surf[i].kind == SURF_CONE;
+	assert_int_equal(cones, 2);
+	assert_same_merge(sc[0], sc[1]);
+	vc_scene_destroy(sc[0]);
+	vc_scene_destroy(sc[1]);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_spatial_random),
 		cmocka_unit_test(test_merge_random),
 		cmocka_unit_test(test_merge_hand),
+		cmocka_unit_test(test_merge_wild),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
