@@ -424,8 +424,8 @@ static uint32_t lit_hull(pyramid *py, int32_t surf, const prune_hits *hits)
 	uint32_t lit = 0;
 	for (int32_t k = 0; k < c->nlights && k < 32; k++) {
 		wk->lit_tests++;
-		if (prune_certify_lit(py->job->s, py->job->prune, wk->pscratch, surf,
-		                      hits, c->lights[k].pos))
+		if (prune_certify_lit(py->job->s, py->job->prune, surf, hits,
+		                      c->lights[k].pos))
 			lit |= 1u << k;
 	}
 	return lit;

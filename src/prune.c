@@ -2123,51 +2123,68 @@ static void light_pyramid(const vc_scene *s, int32_t surf, const prune_hits *h,
 	py->far.slack = 1e-12 * (v3_len(h->v[0]) + v3_dist(lp, h->v[0])) + s->tol;
 }
 
-bool prune_certify_lit(const vc_scene *s, const prune_ctx *pc, int32_t *mask,
-                       int32_t surf, const prune_hits *h, const double lp[3])
+/* What a shadow certificate asks of each leaf. */
+typedef struct lit_query {
+	const vc_scene *s;
+	const prune_ctx *pc;
+	int32_t surf;
+	const prune_hits *h;
+	const double *lp;
+	const pyramid *py;   /* several hits: the pyramid to lp */
+	double L[3], len;    /* one hit: the segment to lp */
+	double need;
+} lit_query;
+
+/* Whether node i of the scene's tree has no point on the shadow rays
+ * (tree_missed's rule), each operand asked only when the other leaves the
+ * answer open: a difference's right never.  The recursion is as deep as
+ * the tree, which PRUNE_LIT_MAX_NODES bounds. */
+static bool lit_missed(const lit_query *lq, int32_t i)
 {
-	const node *in = s->nodes;
+	const vc_scene *s = lq->s;
+	const node *nd = &s->nodes[i];
+	if (nd->op == N_UNION)
+		return lit_missed(lq, nd->left) && lit_missed(lq, nd->right);
+	if (nd->op == N_INTERSECTION)
+		return lit_missed(lq, nd->left) || lit_missed(lq, nd->right);
+	if (nd->op != N_LEAF)
+		return lit_missed(lq, nd->left);
+	/* a half-space the pyramid misses misses its intersection too,
+	 * covering or not (a rib's slanted cut); other leaves that do not
+	 * cover the solid cannot keep it off */
+	const prim *pr = &s->prims[nd->left];
+	if (!pr->positive && nd->env.r < INFINITY)
+		return false;
+	const prune_hits *h = lq->h;
+	for (int32_t j = 0; j < pr->count; j++) {
+		const surfref *rf = &s->refs[pr->first + j];
+		if (rf->surf == lq->surf && rf->sign == h->sign)
+			return true;  /* inside K, which the rays leave at once */
+	}
+	const double (*v)[3] = (const double (*)[3])h->v;
+	return h->nv == 1 ? segment_misses(s, lq->pc, pr, &nd->env, v[0], false,
+	                                   lq->L, lq->len, lq->need)
+	                  : pyramid_misses(s, lq->pc, pr, &nd->env, lq->lp, v,
+	                                   h->nv, lq->py, lq->need);
+}
+
+bool prune_certify_lit(const vc_scene *s, const prune_ctx *pc, int32_t surf,
+                       const prune_hits *h, const double lp[3])
+{
 	int32_t n = s->nnodes;
 	double need = CERT_TOL * s->tol;
 	if (n == 0 || n > PRUNE_LIT_MAX_NODES || h->nv == 0 ||
 	    !light_leaves(s, surf, h, lp, need))
 		return false;
-	/* one hit: the segment to the light itself */
 	pyramid py;
-	double L[3], len = 0;
+	lit_query lq = { s, pc, surf, h, lp, &py, { 0, 0, 0 }, 0, need };
 	if (h->nv == 1) {
-		v3_sub(L, lp, h->v[0]);
-		len = v3_normalize(L);
+		v3_sub(lq.L, lp, h->v[0]);
+		lq.len = v3_normalize(lq.L);
 	} else {
 		light_pyramid(s, surf, h, lp, &py);
 	}
-	for (int32_t i = 0; i < n; i++) {
-		const node *nd = &in[i];
-		if (nd->op != N_LEAF) {
-			mask[i] = tree_missed(nd, mask);
-			continue;
-		}
-		/* a half-space the pyramid misses misses its intersection too,
-		 * covering or not (a rib's slanted cut); other leaves that do
-		 * not cover the solid cannot keep it off */
-		const prim *pr = &s->prims[nd->left];
-		if (!pr->positive && nd->env.r < INFINITY) {
-			mask[i] = 0;
-			continue;
-		}
-		bool inside_k = false;
-		for (int32_t j = 0; j < pr->count && !inside_k; j++) {
-			const surfref *rf = &s->refs[pr->first + j];
-			inside_k = rf->surf == surf && rf->sign == h->sign;
-		}
-		const double (*v)[3] = (const double (*)[3])h->v;
-		mask[i] = inside_k ||
-		          (h->nv == 1 ? segment_misses(s, pc, pr, &nd->env, v[0], false,
-		                                       L, len, need)
-		                      : pyramid_misses(s, pc, pr, &nd->env, lp, v, h->nv,
-		                                       &py, need));
-	}
-	return mask[n - 1];
+	return lit_missed(&lq, n - 1);
 }
 
 /* ---- the dark certificate -----------------------------------------------

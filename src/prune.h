@@ -116,9 +116,9 @@ bool prune_certify_block_hits(const vc_scene *s, const prune_ctx *pc,
  * in the hull *hits (a block's, from prune_certify_block_hits, or one
  * pixel's hit alone) reaches it, i.e. csg_blocked from each of them
  * (starting surface surf) is false, proved on the scene's whole tree at
- * once.  mask holds the scene's node count. */
-bool prune_certify_lit(const vc_scene *s, const prune_ctx *pc, int32_t *mask,
-                       int32_t surf, const prune_hits *hits, const double lp[3]);
+ * once. */
+bool prune_certify_lit(const vc_scene *s, const prune_ctx *pc, int32_t surf,
+                       const prune_hits *hits, const double lp[3]);
 
 /* A ball around points of surface surf over which the tree is decided
  * as at its centre: the solid on one side of surf only (surf -1: none). */
