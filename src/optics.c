@@ -98,7 +98,9 @@ static bool cross(const vc_scene *s, csg_scratch *w, const csg_hit *h,
 	double F = m->fresnel ? opt_fresnel(fmin(fabs(dn), 1.0), 1, m->ior) : 0;
 	for (int i = 0; i < 3; i++) {
 		double a = m->transmit[i] * (1 - F);
-		if (dn > 0)  /* leaving: the stretch just gone was inside */
+		/* leaving: the stretch just gone was inside (clear glass's
+		 * exp(-0 len) is 1, exactly, for the finite len here) */
+		if (dn > 0 && m->absorb[i] != 0)
 			a *= exp(-(double)m->absorb[i] * len);
 		att[i] = (float)(att[i] * a);
 	}

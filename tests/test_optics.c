@@ -312,8 +312,9 @@ static void through_a_difference(void **state)
 
 /* A light straight above a white floor, a glass slab 1 thick between: the
  * shadow ray crosses the slab at normal incidence twice, so the floor
- * gets kt^2 (1 - F0)^2 exp(-sigma) of the light, F0 = 0.04 for ior 1.5;
- * beside the slab, all of it. */
+ * gets kt^2 (1 - F0)^2 exp(-sigma) of the light, F0 = 0.04 for ior 1.5
+ * (in green, which the glass does not absorb, kt^2 (1 - F0)^2); beside
+ * the slab, all of it. */
 static void shadow_through_glass(void **state)
 {
 	(void)state;
@@ -322,10 +323,10 @@ static void shadow_through_glass(void **state)
 	                "light { position 0 0 10 }\n"
 	                "material white { color 1 1 1 ambient 0 diffuse 1 }\n"
 	                "material glass { color 0 0 0 ambient 0 diffuse 0 "
-	                "transmission 0.9 0.8 0.7 absorption 0.1 0.2 0.3 ior 1.5 fresnel }\n"
+	                "transmission 0.9 0.8 0.7 absorption 0.1 0 0.3 ior 1.5 fresnel }\n"
 	                "object plane { normal 0 0 1 offset 0 } { material white }\n"
 	                "object box { min -5 -5 1 max 5 5 2 } { material glass }\n");
-	static const double kt[3] = { 0.9, 0.8, 0.7 }, sigma[3] = { 0.1, 0.2, 0.3 };
+	static const double kt[3] = { 0.9, 0.8, 0.7 }, sigma[3] = { 0.1, 0, 0.3 };
 	float rgb[3];
 	/* from under the slab to the floor at the origin */
 	trace(&t, (const double[3]){ -3, 0, 0.5 }, (const double[3]){ 3, 0, -0.5 }, rgb);
@@ -347,7 +348,7 @@ static void shadow_through_glass(void **state)
  * vecino(5) puts it: each first hit from the last crossing takes
  * kt (1 - F), and each stretch inside exp(-sigma len). */
 static const double glass_kt[3] = { 0.9, 0.8, 0.7 };
-static const double glass_sigma[3] = { 0.1, 0.2, 0.3 };
+static const double glass_sigma[3] = { 0.1, 0, 0.3 };
 
 static bool reference_transmittance(const vc_scene *s, csg_scratch *w,
                                     const double p[3], const double L[3],
@@ -392,7 +393,7 @@ static bool reference_transmittance(const vc_scene *s, csg_scratch *w,
 static const char glass_scene[] =
 	"camera { eye 6.5 -9.5 7.5  target 0 0.6 2.3  fov 36 }\n"
 	"material glass { color 0 0 0 ambient 0 diffuse 0 "
-	"transmission 0.9 0.8 0.7 absorption 0.1 0.2 0.3 ior 1.5 fresnel }\n"
+	"transmission 0.9 0.8 0.7 absorption 0.1 0 0.3 ior 1.5 fresnel }\n"
 	"object box { min -6 -5 -0.3  max 6 7 0 }\n"
 	"object difference {\n"
 	"  union { cylinder { from 0 0 0  to 0 0 3  radius 1 }\n"
