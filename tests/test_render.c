@@ -609,6 +609,31 @@ static void test_shadow(void **state)
 	assert_true(st.shadow_rays > 0);
 	assert_true(st.shadow_rays <= 31 * 31);
 	image_free(&im);
+
+	/* the exact default proves most of the blocker's shadow dark without
+	 * a ray, to 000's picture; 000 and a render without shadows try no
+	 * such proof */
+	image a, b;
+	assert_int_equal(vc_set_image(s, 64, 64), VC_OK);
+	image_new(&a, 64, 64);
+	image_new(&b, 64, 64);
+	vc_render_options o;
+	vc_render_options_default(&o);
+	vc_stats sa, sb;
+	assert_int_equal(vc_render(s, &o, &a.fb, &sa), VC_OK);
+	memset(&o.schedule, 0, sizeof o.schedule);
+	assert_int_equal(vc_render(s, &o, &b.fb, &sb), VC_OK);
+	assert_true(image_same(&a, &b));
+	assert_true(sa.shadow_dark > 0 && sa.shadow_dark <= sa.dark_tests);
+	assert_true(sb.shadow_rays > 0);
+	assert_int_equal(sb.shadow_dark, 0);
+	assert_int_equal(sb.dark_tests, 0);
+	vc_render_options_default(&o);
+	o.shadows = 0;
+	assert_int_equal(vc_render(s, &o, &a.fb, &sa), VC_OK);
+	assert_int_equal(sa.shadow_rays + sa.shadow_dark + sa.dark_tests, 0);
+	image_free(&a);
+	image_free(&b);
 	vc_scene_destroy(s);
 }
 

@@ -54,8 +54,10 @@ for o in $objects; do
 				for code in $codes; do
 					for i in 1 2; do
 						t0=$(now)
+						# EXR: a PNG is written row by row during the render,
+						# which render seconds would then count
 						"$vecino" -q "$flag" --threads "$t" --schedule "$code" -W "$w" -H "$h" \
-							--stats "$scn" -o "$tmp/v.png" 2> "$tmp/v.log"
+							--stats "$scn" -o "$tmp/v.exr" 2> "$tmp/v.log"
 						t1=$(now)
 					done
 					vt=$(sed -n 's/^ *render seconds *\([0-9.]*\)/\1/p' "$tmp/v.log")
@@ -63,6 +65,8 @@ for o in $objects; do
 					ratio=$(echo "scale=2; $pt / $vt" | bc)
 					echo "$o,$w,$h,$t,$sh,$code,$vt,$vw,$pt,$pw,$ratio" >> "$csv"
 					if [ "$w" = 1920 ] && [ "$t" = 2 ] && [ "$sh" = 0 ] && [ "$code" = auto ]; then
+						"$vecino" -q "$flag" --threads "$t" --schedule "$code" -W "$w" -H "$h" \
+							"$scn" -o "$tmp/v.png"
 						convert "$tmp/p.png" "$tmp/v.png" +append -resize 50% "$out/side/$o.png"
 					fi
 				done
@@ -79,7 +83,10 @@ done
 	echo "\`-A\` (one ray a pixel), the same camera, lights and one-level diffuse"
 	echo "shading (tests/bench/povray/README.md). Times are each program's own render"
 	echo "time (vecino: \`render seconds\` of \`--stats\`; POV-Ray: \`Trace Time\`), the"
-	echo "second of two runs; wall-clock times of the whole commands are in peer.csv."
+	echo "second of two runs, vecino writing OpenEXR (its PNG is written row by row"
+	echo "while the picture renders, which render seconds would count; POV-Ray's"
+	echo "Trace Time leaves its file out); wall-clock times of the whole commands are"
+	echo "in peer.csv."
 	echo "Ratio = POV-Ray's time / vecino's: above 1, vecino is faster."
 	echo
 	echo "| object | size | threads | shadows | schedule | vecino s | POV-Ray s | ratio |"
