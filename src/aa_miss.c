@@ -58,7 +58,8 @@ typedef struct mref {
 	int8_t sign;
 	double margin;
 	double e[3];          /* plane: sign f(o); quadric: q(o) */
-	double g[4][3];       /* plane: sign n . D_k; quadric: L D_k */
+	double g[MISS_DEPTH + 1][4][3];  /* at the part's corners: plane
+	                                    sign n . D; quadric L D */
 	double lo[MISS_DEPTH + 1][3], hi[MISS_DEPTH + 1][3];
 } mref;
 
@@ -97,26 +98,46 @@ static int tri(int op, int a, int b)
 	       a == T_IN && b == T_IN ? T_IN : T_UNKNOWN;
 }
 
-static double bilerp(const double (*g)[3], int c, double u, double v)
+static double dmin(double a, double b)
 {
-	return (1 - v) * ((1 - u) * g[0][c] + u * g[1][c]) +
-	       v * ((1 - u) * g[2][c] + u * g[3][c]);
+	return a < b ? a : b;
 }
 
-/* The slopes' ranges over [u0, u1] x [v0, v1] at depth dl. */
-static void set_part(struct aa_miss *m, int dl, double u0, double u1,
-                     double v0, double v1, int32_t nref)
+static double dmax(double a, double b)
+{
+	return a > b ? a : b;
+}
+
+/* Component c of the slopes, bilinear over the part, at (iu, iv) / 2 of
+ * it: a corner, the middle of a side (the mean of its ends) or the
+ * centre (the mean of all four). */
+static double grid_at(const double (*g)[3], int c, int iu, int iv)
+{
+	double r0 = iu == 0 ? g[0][c] : iu == 2 ? g[1][c] : 0.5 * (g[0][c] + g[1][c]);
+	double r1 = iu == 0 ? g[2][c] : iu == 2 ? g[3][c] : 0.5 * (g[2][c] + g[3][c]);
+	return iv == 0 ? r0 : iv == 2 ? r1 : 0.5 * (r0 + r1);
+}
+
+/* The slopes at depth dl, over quarter q of the part at dl - 1 (q < 0:
+ * the whole of r, at depth 0), and their ranges. */
+static void set_part(struct aa_miss *m, int dl, int q, int32_t nref)
 {
 	for (int32_t i = 0; i < nref; i++) {
 		mref *f = &m->ref[i];
 		int nc = f->kind == SURF_PLANE ? 1 : 3;
 		for (int c = 0; c < nc; c++) {
-			double x[4] = { bilerp((const double (*)[3])f->g, c, u0, v0),
-			                bilerp((const double (*)[3])f->g, c, u1, v0),
-			                bilerp((const double (*)[3])f->g, c, u0, v1),
-			                bilerp((const double (*)[3])f->g, c, u1, v1) };
-			f->lo[dl][c] = fmin(fmin(x[0], x[1]), fmin(x[2], x[3]));
-			f->hi[dl][c] = fmax(fmax(x[0], x[1]), fmax(x[2], x[3]));
+			double lo = INFINITY, hi = -INFINITY;
+			for (int k = 0; k < 4; k++) {
+				double x = f->g[0][k][c];
+				if (q >= 0)
+					x = f->g[dl][k][c] =
+					        grid_at((const double (*)[3])f->g[dl - 1], c,
+					                (q & 1) + (k & 1), (q >> 1) + (k >> 1));
+				lo = dmin(lo, x);
+				hi = dmax(hi, x);
+			}
+			f->lo[dl][c] = lo;
+			f->hi[dl][c] = hi;
 		}
 	}
 }
@@ -136,7 +157,7 @@ static int ref_value(const mref *f, int dl, double a, double b)
 	if (f->kind == SURF_PLANE) {
 		affine(f->e[0], f->lo[dl][0], f->hi[dl][0], a, b, &lo, &hi);
 		slack = f->margin + 1e-12 * (fabs(f->e[0]) +
-		                             b * fmax(fabs(f->lo[dl][0]),
+		                             b * dmax(fabs(f->lo[dl][0]),
 		                                      fabs(f->hi[dl][0])));
 	} else {
 		double sl[3], sh[3];
@@ -144,7 +165,7 @@ static int ref_value(const mref *f, int dl, double a, double b)
 			double ql, qh;
 			affine(f->e[c], f->lo[dl][c], f->hi[dl][c], a, b, &ql, &qh);
 			sl[c] = ql > 0 ? ql * ql : qh < 0 ? qh * qh : 0;
-			sh[c] = fmax(ql * ql, qh * qh);
+			sh[c] = dmax(ql * ql, qh * qh);
 		}
 		if (f->kind == SURF_SPHERE) {
 			lo = sl[0] + sl[1] + sl[2] - 1;
@@ -229,7 +250,7 @@ static bool prove_part(struct aa_miss *m, int32_t nref, int dl, double u0,
 			for (int q = 0; q < 4; q++) {
 				double qu0 = q & 1 ? um : u0, qu1 = q & 1 ? u1 : um;
 				double qv0 = q & 2 ? vm : v0, qv1 = q & 2 ? v1 : vm;
-				set_part(m, dl + 1, qu0, qu1, qv0, qv1, nref);
+				set_part(m, dl + 1, q, nref);
 				if (!prove_part(m, nref, dl + 1, qu0, qu1, qv0, qv1, a, b))
 					return false;
 			}
@@ -266,15 +287,22 @@ static bool add_refs(struct aa_miss *m, const vc_scene *s,
 		f->sign = (int8_t)(r->sign > 0 ? 1 : -1);
 		if (sf->kind == SURF_PLANE) {
 			f->margin = need;
-			f->e[0] = f->sign * pc->feye[r->surf];
+			v3_set(f->e, f->sign * pc->feye[r->surf], 0, 0);
 			for (int k = 0; k < 4; k++)
-				f->g[k][0] = f->sign * v3_dot(sf->n, D[k]);
+				v3_set(f->g[0][k], f->sign * v3_dot(sf->n, D[k]), 0, 0);
 		} else {
 			f->margin = need * pc->gain[r->surf];
 			quad_local(sf, o, f->e);
 			for (int k = 0; k < 4; k++)
-				m34_vector(f->g[k], sf->m, D[k]);
+				m34_vector(f->g[0][k], sf->m, D[k]);
 		}
+		/* the ranges' minima and maxima would pass a NaN over */
+		bool finite = isfinite(f->e[0]) && isfinite(f->e[1]) &&
+		              isfinite(f->e[2]) && isfinite(f->margin);
+		for (int k = 0; k < 4; k++)
+			finite = finite && v3_finite(f->g[0][k]);
+		if (!finite)
+			return false;
 	}
 	return true;
 }
@@ -381,6 +409,6 @@ bool aa_miss_proved(struct aa_miss *m, const vc_scene *s,
 		return true;
 	if (!(s1 < INFINITY))
 		return false;
-	set_part(m, 0, 0, 1, 0, 1, nref);
+	set_part(m, 0, -1, nref);
 	return prove_part(m, nref, 0, 0, 1, 0, 1, s0, s1);
 }
