@@ -901,9 +901,14 @@ static void test_errors(void **state)
 		  "other than of a convex solid and a sphere, convex solid or upright "
 		  "cylinder" },
 
+		/* corners of a square taken out of order: not the square */
+		{ "linear_extrude(height = 1) offset(r = 1) polygon(points = [[0, 0], "
+		  "[2, 2], [2, 0], [0, 2]]);", VC_ERR_SYNTAX, 1, 42, "unsupported "
+		  "OpenSCAD construct 'polygon' whose paths cross (one another or "
+		  "themselves)" },
 		{ "linear_extrude(height = 1) offset(r = 1) { square(2); cube(1); }",
 		  VC_ERR_SYNTAX, 1, 28, "unsupported OpenSCAD construct 'offset' of a "
-		  "construct other than 2D shapes, their booleans, moves, hulls and "
+		  "construct other than 2D shapes, text, booleans, moves, hulls, "
 		  "offsets" },
 		{ "difference() { cube(2); %sphere(1); polyhedron(points = [[0, 0, 0], "
 		  "[1, 0, 0], [1, 1, 0], [0, 1, 0], [0.5, 0.5, 1], [0.5, 0.5, 0.5]], "
@@ -2053,8 +2058,9 @@ static void test_offset_facets(void **state)
  * outline of the union of the children, offset as OpenSCAD's Clipper
  * does it (round joins in its steps, mitres, square cuts; shrinking
  * takes the strips away).  Each against the polygon OpenSCAD 2021.01
- * exports as DXF for the same 2D shape (its LINE entities chained into
- * paths, filled even-odd); the facets rule does not change them. */
+ * exports as DXF for the same 2D shape, text among them (its LINE
+ * entities chained into paths, filled even-odd); the facets rule does
+ * not change them. */
 static void test_offset_outline(void **state)
 {
 	(void)state;
@@ -2195,6 +2201,47 @@ static void test_offset_outline(void **state)
 		  "[-5.21378, -4.98381], [-4.84038, -5.61232], [-3.83983, -6.4102], "
 		  "[-3.00581, -6.62256]], paths = [[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11,"
 		  " 12, 13]]);" },
+		/* offset(r = 0.3, $fn = 8) text("Ao", size = 5, font = "DejaVu Sans"); */
+		{ "linear_extrude(height = 1, center = false, convexity = 1, scale = [1, "
+		  "1], $fn = 0, $fa = 12, $fs = 2) { offset(r = 0.3, $fn = 8, $fa = 12, "
+		  "$fs = 2) { text(text = \"Ao\", size = 5, spacing = 1, font = \"DejaVu "
+		  "Sans\", direction = \"ltr\", language = \"en\", script = \"Latn\", halign = "
+		  "\"left\", valign = \"baseline\", $fn = 8, $fa = 12, $fs = 2); } }",
+		  "linear_extrude(height = 1) polygon(points = [[0.988571, -0.212128], "
+		  "[1.05916, -0.100357], [1.44945, 0.999191], [3.30759, 0.999191], "
+		  "[3.69788, -0.100357], [3.85164, -0.270874], [3.98059, -0.300003], "
+		  "[4.69264, -0.300003], [4.90477, -0.212128], [4.97298, 0.106842], "
+		  "[3.04367, 5.16924], [2.88602, 5.33617], [2.76334, 5.3624], [1.98689, "
+		  "5.3624], [1.77477, 5.27452], [1.70662, 5.16939], [-0.226028, "
+		  "0.106995], [-0.219589, -0.122528], [0.054245, -0.300003], [0.776443, "
+		  "-0.300003], [1.8748, 2.16879], [2.37395, 3.52217], [2.87491, 2.16879],"
+		  " [6.6998, -0.394318], [7.42624, -0.261673], [7.54782, -0.209885], "
+		  "[8.09964, 0.188065], [8.1868, 0.286392], [8.5352, 0.917435], [8.56969,"
+		  " 1.02097], [8.68584, 1.85292], [8.68585, 1.93578], [8.5697, 2.76981], "
+		  "[8.53516, 2.8735], [8.18675, 3.50412], [8.09929, 3.60263], [7.54747, "
+		  "3.99934], [7.42607, 4.0509], [6.69963, 4.18314], [6.59233, 4.18317], "
+		  "[5.8638, 4.05093], [5.74217, 3.99928], [5.19077, 3.60257], [5.10315, "
+		  "3.50371], [4.75604, 2.87309], [4.72171, 2.76964], [4.60602, 1.93561], "
+		  "[4.60603, 1.85307], [4.72173, 1.02112], [4.756, 0.917847], [5.1031, "
+		  "0.286804], [5.1904, 0.188126], [5.74181, -0.209824], [5.86363, "
+		  "-0.261703], [6.59216, -0.394348], [6.33203, 0.803894], [6.09503, "
+		  "1.00653], [5.92558, 1.36845], [5.86304, 1.89426], [5.92592, 2.41992], "
+		  "[6.09641, 2.78192], [6.3342, 2.98497], [6.64543, 3.05284], [6.9539, "
+		  "2.98462], [7.19164, 2.77934], [7.36259, 2.41571], [7.42538, 1.89433], "
+		  "[7.36258, 1.371], [7.19179, 1.00804], [6.95436, 0.803909], [6.64543, "
+		  "0.735886]], paths = [[0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, "
+		  "14, 15, 16, 17, 18, 19], [20, 21, 22], [23, 24, 25, 26, 27, 28, 29, "
+		  "30, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40, 41, 42, 43, 44, 45, 46, "
+		  "47, 48, 49, 50, 51, 52, 53, 54], [55, 56, 57, 58, 59, 60, 61, 62, 63, "
+		  "64, 65, 66, 67, 68, 69, 70]]);" },
+		/* a convex sliver's mitre, 50 times delta past its tip (its clip
+		 * box once cut it short) */
+		{ "linear_extrude(height = 1, center = false, convexity = 1, scale = [1, "
+		  "1], $fn = 0, $fa = 12, $fs = 2) { offset(delta = 1, chamfer = false, "
+		  "$fn = 0, $fa = 12, $fs = 2) { polygon(points = [[0, 0], [10, 0.2], [0,"
+		  " 0.4]], paths = undef, convexity = 1); } }",
+		  "linear_extrude(height = 1) polygon(points = [[60.0108, 0.199997], [-1,"
+		  " 1.4202], [-1, -1.0202]], paths = [[0, 1, 2]]);" },
 	};
 	for (size_t k = 0; k < sizeof pair / sizeof pair[0]; k++)
 		for (int f = 0; f < 2; f++) {
@@ -2496,7 +2543,7 @@ static void test_twist(void **state)
  * sides.  scale.scad against OpenSCAD's own mesh of it (scale.stl); a
  * box scaled [2, 0.5] against its four planes by hand; OpenSCAD's slice
  * count ($fn, else the diagonal of the farthest move over $fs); a round
- * circle is OpenSCAD's polygon there; text is refused by name. */
+ * circle is OpenSCAD's polygon there; a projection is refused by name. */
 static void test_scale(void **state)
 {
 	(void)state;
@@ -2542,10 +2589,9 @@ static void test_scale(void **state)
 	info_of(m, &in);
 	assert_int_equal(in.cylinders + in.cones, 0);
 	vc_scene_destroy(m);
-	osc_err("linear_extrude(height = 3, scale = [1, 2]) text(\"a\");",
+	osc_err("linear_extrude(height = 3, scale = [1, 2]) projection() cube(1);",
 	        VC_ERR_SYNTAX, 1, 1, "unsupported OpenSCAD construct "
-	        "'linear_extrude' scaled unevenly, of text, an import or a "
-	        "projection");
+	        "'linear_extrude' scaled unevenly, of an import or a projection");
 }
 
 int main(void)

@@ -90,8 +90,8 @@ vc_status osc_extrude_begin(osc_parser *P, int32_t ni, int *refused)
 				return st;
 			if (!known) {
 				*refused = 1;
-				return osc_refuse(P, ni, "scaled unevenly, of text, an "
-				                  "import or a projection");
+				return osc_refuse(P, ni, "scaled unevenly, of an import or "
+				                  "a projection");
 			}
 			ns = sqrt(d2) < 0x1p-20 ? 1 : isfinite(fn) && fn > 0 ? floor(fmin(fn, 1e9))
 			   : ceil(sqrt(d2 + h * h) / fs);

@@ -213,10 +213,20 @@ static int leaf(osc_parser *P, const osc_node *nd, const double m[12],
 		if (!h)
 			return 0;
 		const int32_t hn = osc_hull2d(q, cnt, h);
+		/* and in the hull's order, one way or the other (points in
+		 * convex position taken out of order cross themselves) */
+		int along = hn == cnt && hn > 0, back = along;
+		for (int32_t k = 0, at = 0; (along || back) && k < hn; k++) {
+			if (k == 0)
+				while (h[at] != 0)
+					at++;
+			along &= h[(at + k) % hn] == k;
+			back &= h[(at - k + hn) % hn] == k;
+		}
 		free(h);
 		if (hn < 0)
 			return 0;
-		L->convex &= hn == cnt && v[1] < 0;
+		L->convex &= (along || back) && v[1] < 0;
 		L->npt = base + (size_t)cnt;
 		return 1;
 	}
@@ -568,7 +578,17 @@ static vc_status make_offset(osc_parser *P, int32_t ni, leaves *L,
 	double big = 1;
 	for (int32_t i = 0; i < np; i++)
 		big = fmax(big, fmax(fabs(L->pt[2 * i]), fabs(L->pt[2 * i + 1])));
-	big = 4 * (big + fabs(d));
+	/* and past the longest mitre: d sqrt(2 / (1 + cos)) from its corner,
+	 * for the angle between the sides' normals */
+	double reach = fabs(d);
+	for (int32_t i = 0; i < hn && d > 0; i++) {
+		const double *a = L->pt + 2 * h[(i + hn - 1) % hn], *c = L->pt + 2 * h[i];
+		const double *b = L->pt + 2 * h[(i + 1) % hn];
+		const double ux = c[1] - a[1], uy = a[0] - c[0], wx = b[1] - c[1], wy = c[0] - b[0];
+		const double r = 1 + (ux * wx + uy * wy) / (hypot(ux, uy) * hypot(wx, wy));
+		reach = fmax(reach, d * sqrt(2 / fmax(r, 2e-12)));
+	}
+	big = 4 * (big + reach);
 	double box[8] = { -big, -big, big, -big, big, big, -big, big };
 	memcpy(q, box, sizeof box);
 	int m = 4;

@@ -150,10 +150,55 @@ static vc_status polygon_loops(osc_parser *P, const osc_node *nd,
 			pe = P->val[pe].next;
 	}
 	free(xy), free(loop);
+	/* crossing paths are refused, as polygon() refuses them: OpenSCAD
+	 * offsets their raw path, which is not their even-odd fill */
+	const int cross = st == VC_OK ? osc_region_crosses(r) : 0;
+	if (cross < 0)
+		return osc_no_memory(P);
+	if (cross)
+		return osc_refuse(P, (int32_t)(nd - P->node), "whose paths cross "
+		                  "(one another or themselves)");
 	return st == VC_OK ? normalise(P, nd, r) : st;
 }
 
-/* A leaf (square, circle, polygon) as its outline, carried by m. */
+/* text(): each glyph's loops filled even-odd, the glyphs united. */
+static vc_status text_loops(osc_parser *P, const osc_node *nd, const double m[6],
+                            osc_region *r)
+{
+	double *xy;
+	int32_t *count, *group;
+	size_t nloop;
+	vc_status st = osc_text_loops(P, (int32_t)(nd - P->node), &xy, &count, &group,
+	                              &nloop);
+	osc_region *g = st == VC_OK ? calloc(nloop + 1, sizeof *g) : NULL;
+	if (st == VC_OK && !g)
+		st = osc_no_memory(P);
+	int32_t ng = 0;
+	double *p = xy;
+	for (size_t k = 0; k < nloop && st == VC_OK; p += 2 * count[k++]) {
+		if (k > 0 && group[k] != group[k - 1] && (st = normalise(P, nd, &g[ng - 1])) != VC_OK)
+			break;
+		ng += k == 0 || group[k] != group[k - 1];
+		if (!put_loop(&g[ng - 1], m, p, count[k]))
+			st = osc_no_memory(P);
+	}
+	if (st == VC_OK && ng > 0)
+		st = normalise(P, nd, &g[ng - 1]);
+	int ok = 1;
+	if (st == VC_OK && ng > 0)
+		ok = osc_region_bool(g, ng, OSC_R_UNION, r);
+	for (int32_t k = 0; g && k < ng; k++)
+		osc_region_free(&g[k]);
+	free(g), free(xy), free(count), free(group);
+	if (st == VC_OK && ok == 0)
+		return osc_no_memory(P);
+	if (st == VC_OK && ok < 0)
+		return osc_refuse(P, (int32_t)(nd - P->node), "of a shape whose "
+		                  "outline vecino cannot trace");
+	return st;
+}
+
+/* A leaf (square, circle, polygon, text) as its outline, carried by m. */
 static vc_status leaf_loops(osc_parser *P, const osc_node *nd, const double m[6],
                             osc_region *r)
 {
@@ -183,6 +228,8 @@ static vc_status leaf_loops(osc_parser *P, const osc_node *nd, const double m[6]
 		free(c);
 		return ok ? normalise(P, nd, r) : osc_no_memory(P);
 	}
+	case K_TEXT:
+		return text_loops(P, nd, m, r);
 	default:
 		return polygon_loops(P, nd, m, r);
 	}
@@ -399,7 +446,7 @@ static vc_status walk(osc_parser *P, int32_t ni, osc_region *out)
 		double cm[6];
 		memcpy(cm, w.m, sizeof cm);
 		switch (w.ni == ni ? K_UNION : kind) {  /* the root: its children */
-		case K_SQUARE: case K_CIRCLE: case K_POLYGON:
+		case K_SQUARE: case K_CIRCLE: case K_POLYGON: case K_TEXT:
 			break;
 		case K_MULTMATRIX: {
 			double mm[12];
@@ -423,7 +470,7 @@ static vc_status walk(osc_parser *P, int32_t ni, osc_region *out)
 			break;
 		default:
 			st = osc_refuse(P, ni, "of a construct other than 2D shapes, "
-			                "their booleans, moves, hulls and offsets");
+			                "text, booleans, moves, hulls, offsets");
 			refused = 1;
 			break;
 		}

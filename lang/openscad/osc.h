@@ -529,6 +529,9 @@ enum { OSC_R_UNION, OSC_R_INTER, OSC_R_DIFF };
 void osc_region_free(osc_region *r);
 /* Appends a loop of n points; 0 when memory is short. */
 int osc_region_add_loop(osc_region *r, const double *xy, int32_t n);
+/* Whether two sides of r cross at a point inside both (touching and
+ * running along are not crossing); -1 when memory is short. */
+int osc_region_crosses(const osc_region *r);
 /* The union, intersection, or difference (the first less the others) of
  * nops regions, each filled even-odd, as the loops bounding it into *out
  * (zeroed first; the caller frees it).  1, or 0 when memory is short, -1
@@ -584,7 +587,10 @@ vc_status osc_build_projection(osc_parser *P, int32_t ni);
 
 /* ---- text.c ----------------------------------------------------------- */
 
-/* text(): its glyphs' loops as the node's shape. */
+/* text(): its glyphs' loops (caller frees; count[k] points each, group[k]
+ * the glyph, filled even-odd within it), and those as the node's shape. */
+vc_status osc_text_loops(osc_parser *P, int32_t ni, double **xy,
+                         int32_t **count, int32_t **group, size_t *nloop);
 vc_status osc_build_text(osc_parser *P, int32_t ni);
 /* The fonts the parse loaded, closed. */
 void osc_text_free(osc_parser *P);

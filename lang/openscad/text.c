@@ -347,14 +347,13 @@ static vc_status lay_out(osc_parser *P, const osc_node *nd, FT_Face face,
 	return o->nomem ? osc_no_memory(P) : VC_OK;
 }
 
-vc_status osc_build_text(osc_parser *P, int32_t ni)
+vc_status osc_text_loops(osc_parser *P, int32_t ni, double **xy,
+                         int32_t **count, int32_t **group, size_t *nloop)
 {
 	const osc_node *nd = &P->node[ni];
 	int32_t v[OSC_MAXPARAM];
 	vc_status st;
-	P->has = 0;
-	P->result = NOTHING;
-	osc_box_empty(&P->resbox);
+	*xy = NULL, *count = NULL, *group = NULL, *nloop = 0;
 	if ((st = osc_bind(P, nd, &params_text, v)) != VC_OK)
 		return st;
 	double size = 10, spacing = 1;
@@ -406,18 +405,39 @@ vc_status osc_build_text(osc_parser *P, int32_t ni)
 	if (st == VC_OK && face)
 		st = lay_out(P, nd, face, s[0], len[0], size, spacing, prop, s[3],
 		             s[4], &o);
-	if (st == VC_OK && o.nloop > 0) {
-		double lo[2] = { HUGE_VAL, HUGE_VAL }, hi[2] = { -HUGE_VAL, -HUGE_VAL };
-		for (size_t i = 0; i < o.n; i++)
-			for (int c = 0; c < 2; c++)
-				lo[c] = fmin(lo[c], o.xy[2 * i + c]), hi[c] = fmax(hi[c], o.xy[2 * i + c]);
-		st = osc_loops_shape(P, nd, o.xy, o.count, o.group, (int32_t)o.nloop, lo, hi);
+	if (st == VC_OK) {
+		*xy = o.xy, *count = o.count, *group = o.group, *nloop = o.nloop;
+	} else {
+		free(o.xy);
+		free(o.count);
+		free(o.group);
 	}
-	free(o.xy);
-	free(o.count);
-	free(o.group);
 done:
 	for (int i = 0; i < 7; i++)
 		free(s[i]);
+	return st;
+}
+
+vc_status osc_build_text(osc_parser *P, int32_t ni)
+{
+	double *xy;
+	int32_t *count, *group;
+	size_t nloop, npt = 0;
+	P->has = 0;
+	P->result = NOTHING;
+	osc_box_empty(&P->resbox);
+	vc_status st = osc_text_loops(P, ni, &xy, &count, &group, &nloop);
+	if (st == VC_OK && nloop > 0) {
+		double lo[2] = { HUGE_VAL, HUGE_VAL }, hi[2] = { -HUGE_VAL, -HUGE_VAL };
+		for (size_t k = 0; k < nloop; k++)
+			npt += (size_t)count[k];
+		for (size_t i = 0; i < npt; i++)
+			for (int c = 0; c < 2; c++)
+				lo[c] = fmin(lo[c], xy[2 * i + c]), hi[c] = fmax(hi[c], xy[2 * i + c]);
+		st = osc_loops_shape(P, &P->node[ni], xy, count, group, (int32_t)nloop, lo, hi);
+	}
+	free(xy);
+	free(count);
+	free(group);
 	return st;
 }
