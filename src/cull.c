@@ -301,15 +301,20 @@ static inline unsigned missed_of(const double (*lo)[CULL_MAX],
 	return (unsigned)miss & ((1u << n) - 1);
 }
 
-/* Every box at once; six or fewer (a scene without optics) in a loop as
- * wide as they need. */
+/* Every box at once, in a loop of a constant width as near the number
+ * of boxes as the vector lanes allow (six or fewer: a scene without
+ * optics). */
 unsigned cull_boxes_missed(const cull *c, const double p[3], const double d[3],
                            double tmax)
 {
 	const double inv[3] = { 1 / d[0], 1 / d[1], 1 / d[2] };
-	return c->n <= CULL_FEW
-	       ? missed_of(c->lo, c->hi, c->n, CULL_FEW, p, inv, tmax)
-	       : missed_of(c->lo, c->hi, c->n, CULL_MAX, p, inv, tmax);
+	if (c->n > 10)
+		return missed_of(c->lo, c->hi, c->n, CULL_MAX, p, inv, tmax);
+	if (c->n > 8)
+		return missed_of(c->lo, c->hi, c->n, 10, p, inv, tmax);
+	if (c->n > CULL_FEW)
+		return missed_of(c->lo, c->hi, c->n, 8, p, inv, tmax);
+	return missed_of(c->lo, c->hi, c->n, CULL_FEW, p, inv, tmax);
 }
 
 /* Whether the half-space of sign (surfref's) of a surface whose f <= 0

@@ -532,18 +532,31 @@ static bool slab_missed(const double lo[3], const double hi[3],
  * slab test on its own, on segments from random points, points on the
  * boxes' faces and edges, along random and axis-parallel directions (zero
  * and negative zero components), to random ends and to infinity: the
- * same bits, each box both met and missed; in the glass scene (eight
- * boxes, the loop twelve wide) and in a plain one (the loop six wide). */
+ * same bits, each box both met and missed; in a plain scene (three
+ * boxes, the loop six wide), the glass scene (eight) and the glass scene
+ * with two balls more (ten) and four (twelve). */
 static void boxes_missed_box_by_box(void **state)
 {
 	(void)state;
-	const char *scenes[2] = {
-		glass_scene,
+	static const char two[] =
+		"object sphere { center 4 4 1  radius 0.5 }\n"
+		"object sphere { center -4 4 1  radius 0.5 }\n";
+	static const char other[] =
+		"object sphere { center 4 -3 2  radius 0.4 }\n"
+		"object sphere { center -4 -3 2  radius 0.4 }\n";
+	/* the glass scene and two balls more, or four */
+	char more[2][sizeof glass_scene + sizeof two + sizeof other];
+	snprintf(more[0], sizeof more[0], "%s%s", glass_scene, two);
+	snprintf(more[1], sizeof more[1], "%s%s%s", glass_scene, two, other);
+	const char *scenes[4] = {
 		"object box { min -6 -5 -0.3  max 6 7 0 }\n"
 		"object cylinder { from 1.6 1.2 0  to 1.6 1.2 4.2  radius 0.09 }\n"
-		"object cylinder { from -1 1 0  to -1 1.2 3  radius 0.05 }\n"
+		"object cylinder { from -1 1 0  to -1 1.2 3  radius 0.05 }\n",
+		glass_scene, more[0], more[1]
 	};
-	for (int sc = 0; sc < 2; sc++) {
+	/* the loop's widths: 6, 8, 10, 12 */
+	static const int boxes[4] = { 3, 8, 10, 12 };
+	for (int sc = 0; sc < 4; sc++) {
 		vc_scene *s = parse(scenes[sc]);
 		cam_basis cam;
 		prune_ctx pc;
@@ -551,7 +564,7 @@ static void boxes_missed_box_by_box(void **state)
 		cam_setup(s, 64, 48, &cam);
 		assert_int_equal(prune_setup(s, &cam, &pc), VC_OK);
 		assert_int_equal(cull_build(s, &pc, &cl), VC_OK);
-		assert_true(sc == 0 ? cl.n > 6 : cl.n >= 2 && cl.n <= 6);
+		assert_int_equal(cl.n, boxes[sc]);
 		int met[CULL_MAX] = { 0 }, missed[CULL_MAX] = { 0 };
 		uint64_t seed = 0xb0c5ULL + (uint64_t)sc;
 		for (int r = 0; r < 40000; r++) {
