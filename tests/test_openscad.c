@@ -2242,6 +2242,17 @@ static void test_offset_outline(void **state)
 		  " 0.4]], paths = undef, convexity = 1); } }",
 		  "linear_extrude(height = 1) polygon(points = [[60.0108, 0.199997], [-1,"
 		  " 1.4202], [-1, -1.0202]], paths = [[0, 1, 2]]);" },
+		/* a square offset under an uneven scale: its corners round in its
+		 * own frame, elliptical after the scale */
+		{ "linear_extrude(height = 1, center = false, convexity = 1, scale = [1, "
+		  "1], $fn = 0, $fa = 12, $fs = 2) { multmatrix([[3, 0, 0, 0], [0, 1, 0, "
+		  "0], [0, 0, 1, 0], [0, 0, 0, 1]]) { offset(r = 1, $fn = 12, $fa = 12, "
+		  "$fs = 2) { square(size = [4, 4], center = false); } } }",
+		  "linear_extrude(height = 1) polygon(points = [[13.5, -0.866028], "
+		  "[14.5981, -0.5], [15, 0], [15, 4], [14.5981, 4.5], [13.5, 4.86603], "
+		  "[12, 5], [0, 5], [-1.5, 4.86603], [-2.59808, 4.5], [-3, 4], [-3, 0], "
+		  "[-2.59808, -0.5], [-1.5, -0.866028], [0, -1], [12, -1]], paths = [[0, "
+		  "1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15]]);" },
 	};
 	for (size_t k = 0; k < sizeof pair / sizeof pair[0]; k++)
 		for (int f = 0; f < 2; f++) {

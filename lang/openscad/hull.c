@@ -697,8 +697,11 @@ vc_status osc_build_hull(osc_parser *P, int32_t ni)
 	}
 	if ((st = ast) != VC_OK)
 		goto done;
-	if (kind == K_OFFSET && (L[0].bad || L[0].nleaf > 1 || L[0].ncyl || !L[0].convex)) {
-		/* not one convex polygon or circle: from its outline */
+	if (kind == K_OFFSET && (L[0].bad || L[0].nleaf > 1 || L[0].ncyl || !L[0].convex
+	                         || !(similarity(m0, 2) > 0))) {
+		/* not one convex polygon or circle, or one the frame above
+		 * scales unevenly (OpenSCAD offsets in the node's own frame):
+		 * from its outline */
 		leaves_free(&L[0]);
 		return osc_build_offset(P, ni);
 	}
