@@ -2133,7 +2133,117 @@ typedef struct lit_query {
 	const pyramid *py;   /* several hits: the pyramid to lp */
 	double L[3], len;    /* one hit: the segment to lp */
 	double need;
+	/* NULL, or the hull of the rays' points outside a carving part's
+	 * plane, which leaves are then asked about instead of the rays */
+	const double (*part)[3];
+	int npart;
 } lit_query;
+
+/* The rays' hull: the light, then the hits' hull; the count, into p. */
+static int lit_points(const lit_query *lq, double (*p)[3])
+{
+	v3_copy(p[0], lq->lp);
+	for (int k = 0; k < lq->h->nv; k++)
+		v3_copy(p[k + 1], lq->h->v[k]);
+	return lq->h->nv + 1;
+}
+
+/* Whether primitive pr keeps off the hull of q[0..nq), by its box or a
+ * plane of it. */
+static bool keeps_off_hull(const lit_query *lq, const prim *pr,
+                           const sphere_env *env, const double (*q)[3],
+                           int nq)
+{
+	double bx[8][3];
+	const double (*box)[3] = prune_box(lq->s, lq->pc, pr, env, bx);
+	return nq == 0 || (box && box_apart(q, nq, NULL, 0, box, lq->need)) ||
+	       plane_keeps_off(lq->s, lq->pc, pr, q[0], q + 1, nq - 1, NULL, 0,
+	                       lq->need);
+}
+
+/* Whether the shadow rays miss intersection nd of a half-space leaf and a
+ * bounded one: the part of their hull inside the plane (grown by need)
+ * kept off the other by its box or a plane of it (a rib's box where its
+ * slanted plane cuts it away, above the plate beside it). */
+static bool cut_missed(const lit_query *lq, const node *nd)
+{
+	const vc_scene *s = lq->s;
+	const node *a = &s->nodes[nd->left], *b = &s->nodes[nd->right];
+	if (a->op != N_LEAF || b->op != N_LEAF)
+		return false;
+	if (a->env.r < INFINITY) {
+		const node *t = a;
+		a = b;
+		b = t;
+	}
+	const prim *half = &s->prims[a->left], *other = &s->prims[b->left];
+	const surfref *r = &s->refs[half->first];
+	if (lq->part || a->env.r < INFINITY || !(b->env.r < INFINITY) ||
+	    half->count != 1 || s->surf[r->surf].kind != SURF_PLANE)
+		return false;
+	double p[HULL_MAX + 1][3], q[CLIP_OUT][3];
+	int np = lit_points(lq, p);
+	int nq = clipped_part(&s->surf[r->surf], -r->sign, lq->need,
+	                      (const double (*)[3])p, np, q);
+	return keeps_off_hull(lq, other, &b->env, (const double (*)[3])q, nq);
+}
+
+/* The planes of node i when it is a convex part of planes (primitives of
+ * planes, intersected), appended to pl[*n..CARVE_PLANES); false if not. */
+#define CARVE_PLANES 8
+static bool carver_planes(const vc_scene *s, int32_t i, surfref *pl, int *n)
+{
+	const node *nd = &s->nodes[i];
+	if (nd->op == N_INTERSECTION)
+		return carver_planes(s, nd->left, pl, n) &&
+		       carver_planes(s, nd->right, pl, n);
+	if (nd->op != N_LEAF)
+		return false;
+	const prim *pr = &s->prims[nd->left];
+	for (int32_t j = 0; j < pr->count; j++) {
+		const surfref *r = &s->refs[pr->first + j];
+		if (*n == CARVE_PLANES || s->surf[r->surf].kind != SURF_PLANE)
+			return false;
+		pl[(*n)++] = *r;
+	}
+	return true;
+}
+
+static bool lit_missed(const lit_query *lq, int32_t i);
+
+/* Whether the shadow rays (or the part of their hull lq holds) miss
+ * difference nd whose right is a convex part of planes: the part of their
+ * hull outside each of its planes kept off the left (a cut face lit
+ * through the window that cut it; the hits' own plane is left out when
+ * the rays leave it into the part), which may be carved in turn. */
+static bool carve_missed(const lit_query *lq, const node *nd)
+{
+	const vc_scene *s = lq->s;
+	surfref pl[CARVE_PLANES];
+	int npl = 0;
+	if ((lq->part && lq->npart > CLIP_IN) ||
+	    !carver_planes(s, nd->right, pl, &npl))
+		return false;
+	/* the rays' hull, or the part of it a carver further up left */
+	double rays[HULL_MAX + 1][3], q[CLIP_OUT][3];
+	const double (*p)[3] = lq->part;
+	int np = lq->npart;
+	if (!p) {
+		np = lit_points(lq, rays);
+		p = (const double (*)[3])rays;
+	}
+	for (int j = 0; j < npl; j++) {
+		if (pl[j].surf == lq->surf && pl[j].sign == -lq->h->sign)
+			continue;
+		lit_query part = *lq;
+		part.npart = clipped_part(&s->surf[pl[j].surf], pl[j].sign, lq->need,
+		                          p, np, q);
+		part.part = (const double (*)[3])q;
+		if (part.npart > 0 && !lit_missed(&part, nd->left))
+			return false;
+	}
+	return true;
+}
 
 /* Whether node i of the scene's tree has no point on the shadow rays
  * (tree_missed's rule), each operand asked only when the other leaves the
@@ -2146,9 +2256,10 @@ static bool lit_missed(const lit_query *lq, int32_t i)
 	if (nd->op == N_UNION)
 		return lit_missed(lq, nd->left) && lit_missed(lq, nd->right);
 	if (nd->op == N_INTERSECTION)
-		return lit_missed(lq, nd->left) || lit_missed(lq, nd->right);
+		return lit_missed(lq, nd->left) || lit_missed(lq, nd->right) ||
+		       cut_missed(lq, nd);
 	if (nd->op != N_LEAF)
-		return lit_missed(lq, nd->left);
+		return lit_missed(lq, nd->left) || carve_missed(lq, nd);
 	/* a half-space the pyramid misses misses its intersection too,
 	 * covering or not (a rib's slanted cut); other leaves that do not
 	 * cover the solid cannot keep it off */
@@ -2161,6 +2272,8 @@ static bool lit_missed(const lit_query *lq, int32_t i)
 		if (rf->surf == lq->surf && rf->sign == h->sign)
 			return true;  /* inside K, which the rays leave at once */
 	}
+	if (lq->part)
+		return keeps_off_hull(lq, pr, &nd->env, lq->part, lq->npart);
 	const double (*v)[3] = (const double (*)[3])h->v;
 	return h->nv == 1 ? segment_misses(s, lq->pc, pr, &nd->env, v[0], false,
 	                                   lq->L, lq->len, lq->need)
@@ -2177,7 +2290,7 @@ bool prune_certify_lit(const vc_scene *s, const prune_ctx *pc, int32_t surf,
 	    !light_leaves(s, surf, h, lp, need))
 		return false;
 	pyramid py;
-	lit_query lq = { s, pc, surf, h, lp, &py, { 0, 0, 0 }, 0, need };
+	lit_query lq = { s, pc, surf, h, lp, &py, { 0, 0, 0 }, 0, need, NULL, 0 };
 	if (h->nv == 1) {
 		v3_sub(lq.L, lp, h->v[0]);
 		lq.len = v3_normalize(lq.L);

@@ -307,6 +307,43 @@ static void dark_adversaries(void **state)
 	           10000);
 }
 
+/* Scenes made against the shadow certificate's cut proof, which lets a
+ * half-space keep the light's rays off the part of a box it cuts away:
+ * ribs (boxes cut by slanted planes) on a floor, lit over their cut-off
+ * corners, so that the rays to the floor beside them cross the box but
+ * not the rib, the slanted edges' shadows at every phase; a wedge thinner
+ * than a pixel at its toe; the whole moved by off. */
+static void rib_shadow_adversary(char *buf, size_t cap, int k, double off)
+{
+	double ph = k / 16.0 * 0.3;
+	snprintf(buf, cap,
+	         "camera { eye %g %g %g  target %g %g %g  up 0 0 1  fov 40 }\n"
+	         "light { position %g %g %g }\n"
+	         "light { position %g %g %g  color 0.3 0.3 0.3 }\n"
+	         "object union { box { min -6 -6 -0.5  max 6 6 0 }\n"
+	         "  intersection { box { min -3 -0.15 0  max 0 0.15 2 }\n"
+	         "    plane { normal 1 0 0.7  offset %g } }\n"
+	         "  intersection { box { min 1 -2 0  max 1.3 2 1.8 }\n"
+	         "    plane { normal 0 1 0.9  offset %g } }\n"
+	         "  intersection { box { min -2 2 0  max 2 2.2 1.5 }\n"
+	         "    plane { normal 0 -1 1  offset %g } }\n"
+	         "  translate %g %g %g }\n",
+	         off, -9 + off, 7 + off, off, off, off,
+	         6 + off, -1 + off, 8 + off,
+	         -5 + off, 3 + off, 4 + off,
+	         -0.5 + ph, 1 + ph, -0.8 + ph,
+	         off, off, off);
+}
+
+static void rib_shadow_adversaries(void **state)
+{
+	(void)state;
+	/* the floor beside the ribs is settled by shadow proofs (without the
+	 * cut proof 84,192 at phase 0, 49,515 far out) */
+	each_phase("rib-shadow", rib_shadow_adversary, 1, &lit_settled, 85000,
+	           49900);
+}
+
 /* A tube along x with its front upper quarter cut away by a window
  * (an intersection of two planes and a sphere) that holds the eye: the
  * bore's far wall (a cylinder's second root) and the cut faces (the
@@ -580,6 +617,44 @@ static void carved_adversaries(void **state)
 	           &blocks_settled, 43000, 33450);
 }
 
+/* Scenes made against the shadow proof's carving part: a wall on a
+ * floor with a window cut through it (a box of planes, moved by the phase)
+ * and a slot thinner than a pixel beside it, lit through them from the
+ * front: the window's sill and sides and the floor behind the wall are lit
+ * through the window, which the rays' part outside each of its planes,
+ * kept off the wall, proves; a pole across the window casts its shadow
+ * there; the whole moved by off. */
+static void window_shadow_adversary(char *buf, size_t cap, int k, double off)
+{
+	double ph = k / 16.0 * 0.3;
+	snprintf(buf, cap,
+	         "camera { eye %g %g %g  target %g %g %g  up 0 0 1  fov 40 }\n"
+	         "light { position %g %g %g }\n"
+	         "object union { box { min -6 -6 -0.5  max 6 6 0 }\n"
+	         "  difference { box { min -3 0 0  max 3 0.6 3 }\n"
+	         "    box { min %g -1 1  max %g 2 2 }\n"
+	         "    box { min %g -1 0.5  max %g 2 2.5 } }\n"
+	         "  cylinder { from %g -0.5 1  to %g -0.5 2  radius 0.01 }\n"
+	         "  translate %g %g %g }\n",
+	         1.5 + off, -8 + off, 3 + off, off, 1 + off, 1 + off,
+	         -1 + off, -5 + off, 4.5 + off,
+	         -1 + ph, 1 + ph, 1.8 + ph, 1.82 + ph, 0.3 + ph, 0.3 + ph,
+	         off, off, off);
+}
+
+/* With shadows on: the window's scene (near the origin about 52,500
+ * points settled by shadow proofs; far out, none: the margins grow), and
+ * the capsule's, whose cut faces are lit through its window (2,426 near
+ * the origin, 2,278 without the carving part). */
+static void carved_shadows(void **state)
+{
+	(void)state;
+	each_phase("window-shadow", window_shadow_adversary, 1, &lit_settled,
+	           50000, 0);
+	each_phase("capsule-shadow", capsule_adversary, 1, &lit_settled, 2400,
+	           1800);
+}
+
 /* A plate with four round holes and a slot over the background, seen at
  * an angle: the background through the holes is proved by blocks (what
  * the rays meet of the plate lies inside the holes' cylinders).  Through
@@ -693,6 +768,8 @@ int main(void)
 		cmocka_unit_test(block_adversaries),
 		cmocka_unit_test(shadow_adversaries),
 		cmocka_unit_test(dark_adversaries),
+		cmocka_unit_test(rib_shadow_adversaries),
+		cmocka_unit_test(carved_shadows),
 		cmocka_unit_test(carved_adversaries),
 		cmocka_unit_test(hole_adversaries),
 	};
