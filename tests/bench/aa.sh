@@ -44,14 +44,18 @@ errors() {
 }
 
 # vecino_run NAME ARGS...: renders $runs times (2), keeps the last;
-# sets vt (render seconds) and vr (primary rays a pixel)
+# sets vt (render seconds) and vr (primary rays a pixel).  The timed runs
+# write OpenEXR: a PNG is written row by row during the render, which
+# render seconds would count (POV-Ray's Trace Time leaves its file out);
+# the PNG the errors are measured on comes from a run of its own.
 vecino_run() {
 	name=$1
 	shift
 	for i in $(seq "$runs"); do
 		"$vecino" -q --threads "$threads" -W "$w" -H "$h" --stats=json "$@" \
-			-o "$tmp/$name.png" 2> "$tmp/$name.json"
+			-o "$tmp/$name.exr" 2> "$tmp/$name.json"
 	done
+	"$vecino" -q --threads "$threads" -W "$w" -H "$h" "$@" -o "$tmp/$name.png"
 	vt=$(sed -n 's/.*"seconds":\([0-9.]*\),.*/\1/p' "$tmp/$name.json")
 	rays=$(sed -n 's/.*"rays":\([0-9]*\),.*/\1/p' "$tmp/$name.json")
 	vr=$(awk -v r="$rays" -v n="$((w * h))" 'BEGIN { printf "%.3f", r / n }')
@@ -125,7 +129,8 @@ done
 	echo "(\`--aa 16 --aa-uniform\`); errors are in 8-bit sRGB codes, colour"
 	echo "channels. Rays a pixel: vecino's primary rays over the pixels"
 	echo "(\`--stats\`), POV-Ray's pixels plus samples over the pixels. Seconds:"
-	echo "vecino's render seconds, POV-Ray's Trace Time, the second of two runs."
+	echo "vecino's render seconds (writing OpenEXR; the PNGs compared come from"
+	echo "a run of their own), POV-Ray's Trace Time, the second of two runs."
 	echo
 	echo "| object | renderer | setting | rays/pixel | seconds | RMSE | max |"
 	echo "|---|---|---|---:|---:|---:|---:|"

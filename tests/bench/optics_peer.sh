@@ -127,9 +127,13 @@ for o in $objects; do
 			povray +I"$tmp/v.pov" +O"$tmp/p.png" +W"$w" +H"$h" -D -A +WT$threads \
 				Declare=SHADOWS=$sh > "$tmp/p.log" 2>&1 || {
 				echo "optics_peer.sh: povray failed on $o $v" >&2; cat "$tmp/p.log" >&2; exit 1; }
+			# EXR: a PNG is written row by row during the render, which
+			# render seconds would count
 			"$vecino" -q $sflag --threads "$threads" -W "$w" -H "$h" --stats \
-				"$tmp/v.scn" -o "$tmp/v.png" 2> "$tmp/v.log"
+				"$tmp/v.scn" -o "$tmp/v.exr" 2> "$tmp/v.log"
 		done
+		"$vecino" -q $sflag --threads "$threads" -W "$w" -H "$h" "$tmp/v.scn" \
+			-o "$tmp/v.png"
 		pt=$(povray_time "$tmp/p.log")
 		vt=$(sed -n 's/^ *render seconds *\([0-9.]*\)/\1/p' "$tmp/v.log")
 		ratio=$(awk -v p="$pt" -v v="$vt" 'BEGIN { if (v > 0) printf "%.2f", p / v }')
