@@ -644,10 +644,38 @@ static bool hull_outside(const vc_scene *s, const prune_ctx *pc, int32_t surf,
  * of the hull of v[0..nv), which lies within rho of q, when every other
  * half-space decides them by a margin, or one puts them out by a margin;
  * 4 when that is too close to call.  The ball decides it when f at q is
- * farther from 0 than f can change over it (|n| rho for a plane, and for
- * |L x|^2 - 1 at most l rho (2 |L q| + l rho), l the norm of L); else a
+ * farther from 0 than f can change over it (ball_change); else a
  * plane decides the hull when it decides its vertices, a sphere or
  * cylinder when its vertices are inside. */
+/* f of half-space sf at q (a cone's |L x|^2 - 2 z^2 in its frame), and
+ * the bound a r + b r^2 on how much it changes within r of q: |n| r for a
+ * plane, for |L x|^2 - 1 or the cone's l r (2 |L q| + l r), l the norm of
+ * L. */
+static double ball_change(const vc_scene *s, const prune_ctx *pc, int32_t sf,
+                          const double q[3], double *a, double *b)
+{
+	const surface *hs = &s->surf[sf];
+	double f, len;
+	if (hs->kind == SURF_PLANE) {
+		*a = v3_len(hs->n);
+		*b = 0;
+		return quad_eval(hs, q);
+	}
+	if (hs->kind == SURF_CONE) {
+		double lq[3];
+		quad_local(hs, q, lq);
+		f = lq[0] * lq[0] + lq[1] * lq[1] - lq[2] * lq[2];
+		len = v3_len(lq);
+	} else {
+		f = quad_eval(hs, q);
+		len = sqrt(f > -1 ? f + 1 : 0);
+	}
+	double l = pc->lip[sf];
+	*a = 2 * l * len;
+	*b = l * l;
+	return f;
+}
+
 static unsigned hull_mask(const vc_scene *s, const prune_ctx *pc,
                           const prim *pr, int32_t surf, const double (*v)[3],
                           int nv, const double q[3], double rho, double need)
@@ -661,25 +689,12 @@ static unsigned hull_mask(const vc_scene *s, const prune_ctx *pc,
 			continue;
 		}
 		const surface *sf = &s->surf[r->surf];
-		double g = pc->gain[r->surf], l = pc->lip[r->surf];
-		if (sf->kind == SURF_CONE) {
-			/* by the ball only: f = |L x|^2 - 2 z^2 in the cone's frame */
-			double lq[3];
-			quad_local(sf, q, lq);
-			double f = lq[0] * lq[0] + lq[1] * lq[1] - lq[2] * lq[2];
-			double vary = l * rho * (2 * sqrt(v3_dot(lq, lq)) + l * rho);
-			if (!(fabs(f) >= need * g + vary))
-				unsure = true;
-			else if (r->sign * f > 0)
-				return 0;
-			continue;
-		}
-		/* the ball first: one value decides most half-spaces */
+		double g = pc->gain[r->surf], a, b;
+		/* the ball first: one value decides most half-spaces (a cone's
+		 * nothing else) */
+		double f = ball_change(s, pc, r->surf, q, &a, &b);
+		bool decided = fabs(f) >= need * g + rho * (a + b * rho);
 		bool plane = sf->kind == SURF_PLANE;
-		double f = quad_eval(sf, q);
-		double vary = plane ? v3_len(sf->n) * rho :
-		              l * rho * (2 * sqrt(f > -1 ? f + 1 : 0) + l * rho);
-		bool decided = fabs(f) >= need * g + vary;
 		if (!decided && plane) {
 			f = quad_eval(sf, v[0]);
 			decided = true;
@@ -689,7 +704,7 @@ static unsigned hull_mask(const vc_scene *s, const prune_ctx *pc,
 				f = fabs(fk) < fabs(f) ? fk : f;
 			}
 			decided = decided && fabs(f) >= need;
-		} else if (!decided) {
+		} else if (!decided && sf->kind != SURF_CONE) {
 			/* f is convex: inside at the vertices is inside the hull;
 			 * outside, a tangent plane between them decides it */
 			f = -INFINITY;
@@ -2309,31 +2324,19 @@ bool prune_certify_lit(const vc_scene *s, const prune_ctx *pc, int32_t surf,
  * the solid lies on one side of the surface only: the spans have an end
  * there too (quad_span's roots are quad_roots', bit for bit), and nothing
  * else changes within the margin around it. */
-/* How far from q the sign of f stays that of f(q), by the bounds of
- * hull_mask over a ball (|n| r for a plane, l r (2 |L q| + l r) for a
- * quadric); negative when f(q) is too close to call. */
+/* How far from q the sign of f stays that of f(q), by ball_change's
+ * bound (the r at which a r + b r^2 uses up f's margin); negative when
+ * f(q) is too close to call. */
 static double decided_within(const vc_scene *s, const prune_ctx *pc,
                              int32_t sf, const double q[3], double need,
                              double *f)
 {
-	const surface *hs = &s->surf[sf];
-	double slack, len;
-	if (hs->kind == SURF_CONE) {
-		double lq[3];
-		quad_local(hs, q, lq);
-		*f = lq[0] * lq[0] + lq[1] * lq[1] - lq[2] * lq[2];
-		len = v3_len(lq);
-	} else {
-		*f = quad_eval(hs, q);
-		len = sqrt(*f > -1 ? *f + 1 : 0);
-	}
-	slack = fabs(*f) - need * pc->gain[sf];
+	double a, b;
+	*f = ball_change(s, pc, sf, q, &a, &b);
+	double slack = fabs(*f) - need * pc->gain[sf];
 	if (!(slack >= 0))
 		return -1;
-	if (hs->kind == SURF_PLANE)
-		return slack / v3_len(hs->n);
-	double l = pc->lip[sf];
-	return (sqrt(len * len + slack) - len) / l;
+	return b == 0 ? slack / a : (sqrt(a * a + 4 * b * slack) - a) / (2 * b);
 }
 
 /* Primitive pr's mask at q (hull_mask's, on surf taken both ways) and in

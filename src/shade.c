@@ -146,7 +146,7 @@ static ALWAYS_INLINE uint32_t shade_body(const vc_scene *s, csg_scratch *w,
 				if (!light_through(s, w, c, hit, p, L, dist, att))
 					continue;
 			} else if (cull_blocked(s, c->culling, w, p, L, dist, hit->surf)) {
-				if (k < SHADE_GUESSES)
+				if (c->dark && k < SHADE_GUESSES)
 					c->occluder[k] = w->blocker;
 				continue;
 			}

@@ -275,7 +275,7 @@ static void dark_adversary(char *buf, size_t cap, int k, double off)
 	         "camera { eye %g %g %g  target %g %g %g  up 0 0 1  fov 45 }\n"
 	         "light { position %g %g %g }\n"
 	         "light { position %g %g %g  color 0.3 0.3 0.3 }\n"
-	         "light { position %g %g %g  color 0.2 0.2 0.2 }\n"
+	         "light { position %g %g %.17g  color 0.2 0.2 0.2 }\n"
 	         "light { position %g %g %.17g  color 0.2 0.2 0.2 }\n"
 	         "object union { box { min -8 -8 -0.5  max 8 8 0 }\n"
 	         "sphere { center 0 -7 3  radius 0.5 }\n"
@@ -617,13 +617,13 @@ static void carved_adversaries(void **state)
 	           &blocks_settled, 43000, 33450);
 }
 
-/* Scenes made against the shadow proof's carving part: a wall on a
- * floor with a window cut through it (a box of planes, moved by the phase)
- * and a slot thinner than a pixel beside it, lit through them from the
- * front: the window's sill and sides and the floor behind the wall are lit
- * through the window, which the rays' part outside each of its planes,
- * kept off the wall, proves; a pole across the window casts its shadow
- * there; the whole moved by off. */
+/* A scene made against the shadow proofs through a cut: a wall on a floor
+ * with a window cut through it (a box of planes, moved by the phase) and
+ * a slot thinner than a pixel beside it, lit through them from the front;
+ * a pole across the window casts its shadow on the sill; the whole moved
+ * by off.  Its proved pixels are mostly the wall's and the floor's, which
+ * need no carving part (the same count without it): against 000 it tests
+ * that nothing is proved lit through the window wrongly. */
 static void window_shadow_adversary(char *buf, size_t cap, int k, double off)
 {
 	double ph = k / 16.0 * 0.3;
@@ -643,9 +643,10 @@ static void window_shadow_adversary(char *buf, size_t cap, int k, double off)
 }
 
 /* With shadows on: the window's scene (near the origin about 52,500
- * points settled by shadow proofs; far out, none: the margins grow), and
- * the capsule's, whose cut faces are lit through its window (2,426 near
- * the origin, 2,278 without the carving part). */
+ * points settled by shadow proofs, with or without the carving part; at
+ * -3e6 none: the margins grow), and the capsule's, whose cut faces are
+ * lit through its window (2,426 near the origin, 2,278 without the
+ * carving part). */
 static void carved_shadows(void **state)
 {
 	(void)state;
