@@ -2551,7 +2551,8 @@ static void test_twist(void **state)
 
 /* linear_extrude scaled unevenly in x and y: built in slices as OpenSCAD
  * meshes it, each slice the hull of its ends less the folds of its
- * sides.  scale.scad against OpenSCAD's own mesh of it (scale.stl); a
+ * sides.  scale.scad, scale_fan.scad and scale_bool.scad against
+ * OpenSCAD's own meshes of them (their .stl); a
  * box scaled [2, 0.5] against its four planes by hand; OpenSCAD's slice
  * count ($fn, else the diagonal of the farthest move over $fs); a round
  * circle is OpenSCAD's polygon there; a projection is refused by name. */
@@ -2600,6 +2601,19 @@ static void test_scale(void **state)
 	info_of(m, &in);
 	assert_int_equal(in.cylinders + in.cones, 0);
 	vc_scene_destroy(m);
+	/* against OpenSCAD's meshes: a slice whose quads do not bound its
+	 * hull (a fan of wedges), a 2D difference (its outline's crossings) */
+	static const char *const mesh[][2] = {
+		{ "scale_fan.csg", "import(file = \"scale_fan.stl\");" },
+		{ "scale_bool.csg", "import(file = \"scale_bool.stl\");" },
+	};
+	for (size_t i = 0; i < sizeof mesh / sizeof mesh[0]; i++) {
+		m = load_beside(mesh[i][0], NULL, VC_OK, NULL);
+		t = load_beside("t.csg", mesh[i][1], VC_OK, NULL);
+		compare_rays_ids(m, t, 1e-5, 2, 0, mesh[i][0]);
+		vc_scene_destroy(m);
+		vc_scene_destroy(t);
+	}
 	osc_err("linear_extrude(height = 3, scale = [1, 2]) projection() cube(1);",
 	        VC_ERR_SYNTAX, 1, 1, "unsupported OpenSCAD construct "
 	        "'linear_extrude' scaled unevenly, of an import or a projection");

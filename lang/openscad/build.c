@@ -461,6 +461,21 @@ static NOINLINE vc_status enter(osc_parser *P, int32_t ni, int *open)
 		                                                 : "rotate_extrude");
 	if ((shape || kind == K_OFFSET || kind == K_PROJECTION) && P->ext.ni < 0)
 		return osc_build_flat(P, ni);
+	if ((kind == K_UNION || kind == K_DIFFERENCE || kind == K_INTERSECTION)
+	    && P->ext.ni >= 0 && P->ext.kind == K_LINEAR_EXTRUDE && !P->ghost
+	    && (P->ext.twist != 0 || P->ext.f1 != P->ext.g1)) {
+		/* OpenSCAD meshes the boolean's outline, with a vertex where
+		 * two sides cross, and a twist or an uneven scale bends each
+		 * side's quads: from the outline where vecino traces it */
+		const double one[2] = { 1, 1 };
+		double d2;
+		int known;
+		if ((st = bind_none(P, nd)) != VC_OK
+		    || (st = osc_outline_reach(P, ni, one, &d2, &known)) != VC_OK)
+			return st;
+		if (known)
+			return osc_build_offset(P, ni);
+	}
 	switch (kind) {
 	case K_SPHERE:     return build_sphere(P, nd);
 	case K_CUBE:       return build_cube(P, nd);

@@ -178,9 +178,10 @@ static double side_of(const double *a, const double *b, const double *c,
  * tetrahedron between the two splits is taken away.  Only when every
  * fold still faces away from the slice's centre: a twist so steep that
  * a fold passes the centre makes a mesh that crosses itself, and its
- * preview draws the hull's outline; the hull is kept then. */
+ * preview draws the hull's outline; the hull is kept then.  only >= 0:
+ * side only is OpenSCAD's, the others inner cuts (no fold). */
 static vc_status fold_sides(osc_parser *P, const osc_node *nd, const double *q,
-                            int n, int sides, vc_solid *sl)
+                            int n, int sides, int only, vc_solid *sl)
 {
 	const double *bot = q, *top = q + 3 * (size_t)n;
 	double c[3] = { 0, 0, 0 };
@@ -196,6 +197,8 @@ static vc_status fold_sides(osc_parser *P, const osc_node *nd, const double *q,
 	}
 	int nt = 0, star = 1;
 	for (int i = 0; i < n && star; i++) {
+		if (only >= 0 && i != only)
+			continue;
 		int a = i, b = (i + 1) % n;
 		if (sides & OSC_SIDES_TAKEN)  /* the outline runs the other way */
 			a = b, b = i;
@@ -239,6 +242,62 @@ static vc_status fold_sides(osc_parser *P, const osc_node *nd, const double *q,
 	return st;
 }
 
+/* A slice without twist whose ends' hull the quads do not bound (an
+ * uneven scale turns the sides' normals past their neighbours', as on a
+ * glyph's finely stepped curve): OpenSCAD's mesh is not convex there,
+ * and is built as a fan of wedges, each the triangle of the ends' centre
+ * and one side, swept as the slice sweeps it: the hull of its two ends
+ * less the fold of that side.  Neighbouring hulls overlap on the quad
+ * between them, the tetrahedron of which lies in both, so their union
+ * is the mesh.  *done 0 (and nothing built) when a wedge's own quads do
+ * not bound its hull either. */
+/* Wedge i of the fan: the centres c[0], c[1] of the ends in q and side
+ * i at either end, into w (the triangles c p_i p_i+1 at both ends). */
+static void wedge(const double *q, int n, const double c[2][3], int i,
+                  double w[18])
+{
+	for (int end = 0; end < 2; end++) {
+		const double *e = q + 3 * (size_t)end * (size_t)n;
+		memcpy(w + 9 * end, c[end], 3 * sizeof *w);
+		memcpy(w + 9 * end + 3, e + 3 * i, 3 * sizeof *w);
+		memcpy(w + 9 * end + 6, e + 3 * ((i + 1) % n), 3 * sizeof *w);
+	}
+}
+
+static vc_status fan(osc_parser *P, const osc_node *nd, const double *q,
+                     int n, int sides, int *done, vc_solid *out)
+{
+	double w[18], c[2][3] = { { 0, 0, 0 }, { 0, 0, 0 } };
+	*done = 0;
+	for (int end = 0; end < 2; end++)
+		for (int i = 0; i < n; i++)
+			for (int k = 0; k < 3; k++)
+				c[end][k] += q[3 * ((size_t)end * (size_t)n + (size_t)i) + k] / n;
+	for (int i = 0; i < n; i++) {
+		wedge(q, n, (const double (*)[3])c, i, w);
+		if (!quads_bound_hull(w, 3))
+			return VC_OK;
+	}
+	vc_solid *kids = malloc((size_t)n * sizeof *kids);
+	if (!kids)
+		return osc_no_memory(P);
+	vc_status st = VC_OK;
+	int nk = 0;
+	for (int i = 0; i < n && st == VC_OK; i++) {
+		vc_solid s;
+		wedge(q, n, (const double (*)[3])c, i, w);
+		if ((st = hull_between(P, nd, w, 3, &s)) == VC_OK
+		    && (st = fold_sides(P, nd, w, 3, sides, 1, &s)) == VC_OK)
+			kids[nk++] = s;
+	}
+	if (st == VC_OK && (st = vc_csg_n(P->scene, VC_UNION, kids, (size_t)nk,
+	                                  out)) != VC_OK)
+		st = osc_relay(P, st, nd);
+	free(kids);
+	*done = st == VC_OK;
+	return st;
+}
+
 /* A twisted extrusion, approximated as OpenSCAD approximates it, by
  * slices: each the convex hull of its bottom and top sections (the
  * polygon turned and scaled as at those heights) with OpenSCAD's inward
@@ -266,9 +325,16 @@ vc_status osc_twisted(osc_parser *P, const osc_node *nd, const double *pts,
 			}
 		}
 		vc_solid sl;
-		if ((st = hull_between(P, nd, q, n, &sl)) == VC_OK
-		    && quads_bound_hull(q, n))
-			st = fold_sides(P, nd, q, n, sides, &sl);
+		int done = 0;
+		if (quads_bound_hull(q, n)) {
+			if ((st = hull_between(P, nd, q, n, &sl)) == VC_OK)
+				st = fold_sides(P, nd, q, n, sides, -1, &sl);
+		} else {
+			if (e->twist == 0)
+				st = fan(P, nd, q, n, sides, &done, &sl);
+			if (st == VC_OK && !done)
+				st = hull_between(P, nd, q, n, &sl);
+		}
 		if (st == VC_OK)
 			kids[nk++] = sl;
 	}
