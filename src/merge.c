@@ -280,14 +280,24 @@ static uint64_t mix(uint64_t h, const double *v, size_t n)
 	return h;
 }
 
+/* Of the fields that copies() compares, the few that tell surfaces apart
+ * in practice: a plane's normal and offset, another surface's map's
+ * diagonal and translation, and the envelope.  Surfaces equal in these
+ * but not in the rest share a hash, and copies() still tells them apart;
+ * the other 13 to 15 of its 23 words were over half the hash's work. */
 static uint64_t copy_hash(const merger *m, int32_t i)
 {
 	const surface *f = &m->raw[i];
 	const sphere_env *e = &m->penv[m->owner[i]];
-	uint64_t h = mix(f->kind, f->n, 3);
-	h = mix(h, &f->d, 1);
-	h = mix(h, f->m, 12);
-	h = mix(h, f->rel, 3);
+	uint64_t h;
+	if (f->kind == SURF_PLANE) {
+		h = mix(f->kind, f->n, 3);
+		h = mix(h, f->rel, 1);
+	} else {
+		const double diag[3] = { f->m[0], f->m[5], f->m[10] };
+		h = mix(f->kind, diag, 3);
+		h = mix(h, f->rel, 3);
+	}
 	h = mix(h, e->c, 3);
 	h = mix(h, &e->r, 1);
 	h ^= h >> 29;
@@ -318,9 +328,12 @@ static vc_status find_copies(merger *m, int32_t nraw, bool none)
 	uint32_t slots = 2;
 	while (slots < 2 * (uint32_t)nraw)
 		slots *= 2;
-	/* slots of (hash, surface): the hash spares most comparisons */
+	/* slots of (the hash's low half, surface), 8 bytes: the high half
+	 * picks the slot, the low one spares most comparisons (16-byte slots
+	 * of the whole hash made a table of 32 MB, probed at random, for
+	 * 10^6 spheres) */
 	typedef struct slot {
-		uint64_t h;
+		uint32_t h;
 		int32_t i;
 	} slot;
 	slot *tab = vc__alloc(m->s, sizeof(slot) * slots);
@@ -333,11 +346,11 @@ static vc_status find_copies(merger *m, int32_t nraw, bool none)
 		if (m->cls[p] == ENV_EMPTY)
 			continue;
 		uint64_t h = copy_hash(m, i);
-		uint32_t k = (uint32_t)(h >> 32) & (slots - 1);
-		while (tab[k].i >= 0 && (tab[k].h != h || !copies(m, tab[k].i, i)))
+		uint32_t k = (uint32_t)(h >> 32) & (slots - 1), lo = (uint32_t)h;
+		while (tab[k].i >= 0 && (tab[k].h != lo || !copies(m, tab[k].i, i)))
 			k = (k + 1) & (slots - 1);
 		if (tab[k].i < 0) {
-			tab[k].h = h;
+			tab[k].h = lo;
 			tab[k].i = i;
 			continue;
 		}
