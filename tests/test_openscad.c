@@ -1177,6 +1177,9 @@ static void test_facets(void **state)
 		{ "sphere(r = 1, $fn = 12, $fa = 12, $fs = 2);", 0 },
 		{ "sphere(r = 1, $fn = 13, $fa = 12, $fs = 2);", 1 },
 		{ "cylinder(h = 1, r = 1, $fn = 12.9, $fa = 12, $fs = 2);", 0 },
+		/* Old_example004's sphere: the 30 sides of $fa's cap, set by no
+		 * count of the model's, the true sphere */
+		{ "sphere(r = 20, $fn = 0, $fa = 12, $fs = 2);", 1 },
 	};
 	for (size_t i = 0; i < sizeof th / sizeof th[0]; i++) {
 		m = osc(th[i].text);
@@ -1551,6 +1554,37 @@ static void test_skip(void **state)
 	assert_near(bl.fb.rgba[2], pow((0xe5 / 255.0 + 0.055) / 1.055, 2.4), 1e-6);
 	buffers_free(&bl);
 	vc_scene_destroy(s);
+	/* seen from above, the bowl a sphere cuts in a cube's top shows the
+	 * green (more green than red: 9dcb51), the rest the yellow (f9d72c);
+	 * the disc cut from an extruded square shows none */
+	static const struct { const char *text; int green; } bowl[] = {
+		{ "multmatrix([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, -1], [0, 0, 0, 1]]) "
+		  "difference() { cube(2, center = true); "
+		  "multmatrix([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 1], [0, 0, 0, 1]]) "
+		  "sphere(0.8); }", 1 },
+		{ "linear_extrude(height = 1) difference() { square(2, center = true); "
+		  "circle(0.8); }", 0 },
+	};
+	for (size_t i = 0; i < sizeof bowl / sizeof bowl[0]; i++) {
+		s = vc_scene_new();
+		assert_non_null(s);
+		assert_int_equal(vc_scene_parse_openscad_v2(s, bowl[i].text,
+		                                            strlen(bowl[i].text),
+		                                            "b.csg", &oo), VC_OK);
+		const double eye[3] = { 0, 0, 10 }, at[3] = { 0, 0, 0 }, up[3] = { 0, 1, 0 };
+		assert_int_equal(vc_set_camera(s, eye, at, up, 30), VC_OK);
+		render(s, &bl, 64, 48);
+		int green = 0, yellow = 0;
+		for (int p = 0; p < 64 * 48; p++)
+			if (bl.fb.id[p] >= 0) {
+				green += bl.fb.rgba[4 * p + 1] > bl.fb.rgba[4 * p];
+				yellow += bl.fb.rgba[4 * p] > bl.fb.rgba[4 * p + 1];
+			}
+		if (!(yellow > 100) || (green > 50) != bowl[i].green)
+			fail_msg("cut colour %zu: %d green, %d yellow", i, green, yellow);
+		buffers_free(&bl);
+		vc_scene_destroy(s);
+	}
 
 	s = osc_warned("render(convexity = 2) difference() { cube(2); sphere(1); }",
 	               0, &w);
