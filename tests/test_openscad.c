@@ -1278,6 +1278,24 @@ static void test_extrude(void **state)
 	compare_built(m, t, 0, "paths");
 	vc_scene_destroy(m);
 	vc_scene_destroy(t);
+
+	/* 2D booleans: the intersection of two squares is the box of their
+	 * overlap; a square less a square and united with a third is the
+	 * boxes' */
+	m = osc("linear_extrude(height = 2) intersection() { square(4); "
+	        MOVE(2, 1, 0) "square(4); }\n"
+	        MOVE(10, 0, 0) "linear_extrude(height = 1) union() { "
+	        "difference() { square(4); square(2); } " MOVE(4, 0, 0)
+	        "square([1, 4]); }");
+	t = vc_scene_new();
+	assert_non_null(t);
+	assert_int_equal(vc_object(t, box(t, 2, 1, 0, 4, 4, 2), VC_NO_MATERIAL), VC_OK);
+	vc_solid u = op2(t, VC_DIFFERENCE, box(t, 10, 0, 0, 15, 4, 1),
+	                 box(t, 9, -1, -1, 12, 2, 2));
+	assert_int_equal(vc_object(t, u, VC_NO_MATERIAL), VC_OK);
+	compare_built(m, t, 0, "2D booleans");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
 }
 
 /* revolve.scad: the bottle (cylinder, cone, cylinder, cylinder), the
@@ -1305,6 +1323,19 @@ static void test_revolve(void **state)
 	assert_int_equal(vc_object(t, moved(t, meet(t, q, 3), 30, 0, 0),
 	                           VC_NO_MATERIAL), VC_OK);
 	compare_built(m, t, 0, "revolve");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
+	/* a torus: a circle's profile is OpenSCAD's polygon of it, here the
+	 * diamond |x - 5| + |z| <= 1 ($fn = 4), its 48 fragments the true
+	 * revolution: the two cones outside less the two inside */
+	m = osc("rotate_extrude($fn = 48) " MOVE(5, 0, 0) "circle(1, $fn = 4);");
+	t = vc_scene_new();
+	assert_non_null(t);
+	vc_solid o = op2(t, VC_UNION, round_z(t, 0, 1, 6, 5), round_z(t, -1, 0, 5, 6));
+	vc_solid in = op2(t, VC_UNION, round_z(t, 0, 1, 4, 5), round_z(t, -1, 0, 5, 4));
+	assert_int_equal(vc_object(t, op2(t, VC_DIFFERENCE, o, in), VC_NO_MATERIAL),
+	                 VC_OK);
+	compare_built(m, t, 2, "diamond torus");
 	vc_scene_destroy(m);
 	vc_scene_destroy(t);
 }
