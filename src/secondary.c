@@ -74,43 +74,6 @@ static void saturate(float rgb[3])
 			rgb[i] = VC_COLOR_MAX;
 }
 
-/* Whether the colour of a hit depends on nothing its lights' shadow rays
- * could tell, and that colour in rgb.  Shading is monotone in what each
- * light brings when no coefficient is negative (each rounding of a sum or
- * product of non-negative terms is), so it lies between the colour with
- * every light blocked and the colour with every light clear; when those
- * two are the same floats, so is the colour any shadow rays would give.
- * Glass, black and lit by its highlight alone, is such a hit wherever the
- * highlight rounds to nothing, which is almost everywhere.  Only for hits
- * whose lights no one asks for (secondary rays'). */
-static bool shadows_moot(const vc_scene *s, csg_scratch *w, shade_ctx *c,
-                         const csg_hit *h, int32_t owner, const double q[3],
-                         const double n[3], const double d[3], float rgb[3])
-{
-	const material *m = opt_material(s, owner);
-	bool unlit = m->diffuse == 0 ||
-	             (m->color[0] == 0 && m->color[1] == 0 && m->color[2] == 0);
-	/* a diffuse colour shows any light: not worth the two shadings */
-	if (!c->shadows || !unlit || m->diffuse < 0)
-		return false;
-	for (int i = 0; i < 3; i++)
-		if (m->color[i] < 0 || m->specular[i] < 0)
-			return false;
-	for (int32_t k = 0; k < c->nlights; k++)
-		for (int i = 0; i < 3; i++)
-			if (!(c->lights[k].color[i] >= 0))
-				return false;
-	float dark[3];
-	int32_t nl = c->nlights;
-	c->shadows = false;
-	shade_owned(s, w, c, h, owner, 0, q, n, d, rgb);
-	c->nlights = 0;
-	shade_owned(s, w, c, h, owner, 0, q, n, d, dark);
-	c->nlights = nl;
-	c->shadows = true;
-	return memcmp(rgb, dark, sizeof dark) == 0;
-}
-
 void sec_radiance(const vc_scene *s, csg_scratch *w, shade_ctx *c,
                   const double p[3], const double d[3], int32_t from,
                   int depth, const float wt[3], const float *sigma,
@@ -125,8 +88,7 @@ void sec_radiance(const vc_scene *s, csg_scratch *w, shade_ctx *c,
 		v3_madd(q, p, h.t, d);
 		csg_normal(s, &h, q, n);
 		int32_t owner = csg_owner(s, w, &h, q);
-		if (!shadows_moot(s, w, c, &h, owner, q, n, d, out))
-			shade_owned(s, w, c, &h, owner, 0, q, n, d, out);
+		shade_unasked(s, w, c, &h, owner, q, n, d, out);
 		int32_t seen[2];
 		bounce(s, w, c, &h, opt_material(s, owner), q, n, d, depth, wt, sigma,
 		       out, seen);

@@ -19,6 +19,33 @@
 #define ALWAYS_INLINE inline
 #endif
 
+static bool nonneg(const float v[3])
+{
+	return v[0] >= 0 && v[1] >= 0 && v[2] >= 0;
+}
+
+/* Whether every hit's colour is monotone in what each light brings, that
+ * in [0, 1]: no coefficient or light negative, no transmission above 1
+ * (then a shadow ray carries at most 1 in each channel). */
+static bool monotone(const vc_scene *s)
+{
+	if (!(s->ambient >= 0))
+		return false;
+	for (int32_t k = 0; k < s->nlights; k++)
+		if (!nonneg(s->lights[k].color))
+			return false;
+	for (int32_t i = 0; i < s->nprims; i++) {
+		const material *m = opt_material(s, i);
+		if (!(m->ambient >= 0 && m->diffuse >= 0) || !nonneg(m->color) ||
+		    !nonneg(m->specular) || !nonneg(m->transmit))
+			return false;
+		for (int j = 0; j < 3; j++)
+			if (m->transmit[j] > 1)
+				return false;
+	}
+	return true;
+}
+
 void shade_setup(const vc_scene *s, bool shadows, shade_ctx *c)
 {
 	c->lights = s->lights;
@@ -47,6 +74,7 @@ void shade_setup(const vc_scene *s, bool shadows, shade_ctx *c)
 	for (int32_t i = 0; i < s->nprims; i++)
 		used |= opt_material(s, i)->optics;
 	c->transparent = (used & MAT_TRANSMIT) != 0;
+	c->bounded = monotone(s);
 	c->optics = (used & (MAT_REFLECT | MAT_TRANSMIT)) != 0 && s->max_depth > 0;
 	c->culling = NULL;
 }
@@ -72,13 +100,38 @@ static bool light_through(const vc_scene *s, csg_scratch *w, shade_ctx *c,
 	return lit;
 }
 
+/* Whether light k along L (unit, dist away) reaches p, when nothing
+ * known says so: through transparent solids (through), att what of it
+ * does; else unless the dark proof from k's guess or a shadow ray finds
+ * it blocked, the ray's blocker then k's guess. */
+static ALWAYS_INLINE bool reaches(const vc_scene *s, csg_scratch *w,
+                                  shade_ctx *c, const csg_hit *hit, int32_t k,
+                                  const double p[3], const double L[3],
+                                  double dist, bool through, float att[3])
+{
+	bool guess = !through && k < SHADE_GUESSES && c->dark &&
+	             c->occluder[k] >= 0;
+	if (guess && c->dark(c->dark_ctx, k, c->occluder[k], hit->surf, p, L,
+	                     dist)) {
+		c->shadow_dark++;
+		return false;
+	}
+	c->shadow_rays++;
+	if (through)
+		return light_through(s, w, c, hit, p, L, dist, att);
+	if (cull_blocked(s, c->culling, w, p, L, dist, hit->surf)) {
+		if (c->dark && k < SHADE_GUESSES)
+			c->occluder[k] = w->blocker;
+		return false;
+	}
+	return true;
+}
+
 /* The Blinn-Phong highlight of light l along L (unit) at a point of
  * viewer-facing normal ns seen along dir, added to hl; kept out of the
  * loop of shade_owned so that plain materials pay nothing for it. */
-static NOINLINE void highlight(const material *m, const light *l,
-                               const double L[3], const double ns[3],
-                               const double dir[3], const float att[3],
-                               double hl[3])
+static double highlight_of(const material *m, const double L[3],
+                           const double ns[3], const double dir[3])
 {
 	double H[3];
 	v3_sub(H, L, dir);
@@ -86,7 +139,15 @@ static NOINLINE void highlight(const material *m, const light *l,
 	 * only for a light straight behind the point, which gives none */
 	double len = v3_len(H);
 	double nh = len > 0 ? v3_dot(ns, H) / len : 0;
-	double g = nh > 0 ? pow(nh, m->shininess) : 0;
+	return nh > 0 ? pow(nh, m->shininess) : 0;
+}
+
+static NOINLINE void highlight(const material *m, const light *l,
+                               const double L[3], const double ns[3],
+                               const double dir[3], const float att[3],
+                               double hl[3])
+{
+	double g = highlight_of(m, L, ns, dir);
 	for (int i = 0; i < 3; i++)
 		hl[i] += g * m->specular[i] * l->color[i] * att[i];
 }
@@ -100,6 +161,26 @@ static ALWAYS_INLINE double to_unit(double a[3])
 		return v3_normalize(a);
 	v3_scale(a, a, 1.0 / l);
 	return l;
+}
+
+/* The normal n turned to the viewer's side, into ns. */
+static ALWAYS_INLINE void viewer_side(double ns[3], const double n[3],
+                                      const double dir[3])
+{
+	v3_copy(ns, n);
+	if (v3_dot(ns, dir) > 0)
+		v3_scale(ns, ns, -1);
+}
+
+/* The unit direction L from p to light l, its distance in *dist, and the
+ * cosine to ns (the light faces the point when it is > 0). */
+static ALWAYS_INLINE double towards(const light *l, const double p[3],
+                                    const double ns[3], double L[3],
+                                    double *dist)
+{
+	v3_sub(L, l->pos, p);
+	*dist = to_unit(L);
+	return v3_dot(ns, L);
 }
 
 /* The shading of shade_owned, for material m; with optics false (a
@@ -116,40 +197,22 @@ static ALWAYS_INLINE uint32_t shade_body(const vc_scene *s, csg_scratch *w,
 	bool specular = optics && (m->optics & MAT_SPECULAR);
 	bool through = optics && c->transparent;
 	double ns[3];
-	v3_copy(ns, n);
-	if (v3_dot(ns, dir) > 0)
-		v3_scale(ns, ns, -1);
+	viewer_side(ns, n, dir);
 	double acc[3], hl[3] = { 0, 0, 0 };
 	for (int i = 0; i < 3; i++)
 		acc[i] = (double)s->ambient * m->ambient;
 	for (int32_t k = 0; k < c->nlights; k++) {
 		const light *l = &c->lights[k];
-		double L[3];
-		v3_sub(L, l->pos, p);
-		double dist = to_unit(L);
-		double ndl = v3_dot(ns, L);
+		double L[3], dist;
+		double ndl = towards(l, p, ns, L, &dist);
 		if (!(ndl > 0))
 			continue;
 		float att[3] = { 1, 1, 1 };
 		if (c->shadows && !through && k < 32 && (known >> k & 1)) {
 			c->shadow_certified++;
-		} else if (c->shadows) {
-			bool guess = !through && k < SHADE_GUESSES && c->dark &&
-			             c->occluder[k] >= 0;
-			if (guess && c->dark(c->dark_ctx, k, c->occluder[k], hit->surf,
-			                     p, L, dist)) {
-				c->shadow_dark++;
-				continue;
-			}
-			c->shadow_rays++;
-			if (through) {
-				if (!light_through(s, w, c, hit, p, L, dist, att))
-					continue;
-			} else if (cull_blocked(s, c->culling, w, p, L, dist, hit->surf)) {
-				if (c->dark && k < SHADE_GUESSES)
-					c->occluder[k] = w->blocker;
-				continue;
-			}
+		} else if (c->shadows &&
+		           !reaches(s, w, c, hit, k, p, L, dist, through, att)) {
+			continue;
 		}
 		if (through)
 			for (int i = 0; i < 3; i++)
@@ -180,13 +243,144 @@ static NOINLINE uint32_t shade_optics(const vc_scene *s, csg_scratch *w,
 	return shade_body(s, w, c, hit, m, p, n, dir, rgb, known, true);
 }
 
+static ALWAYS_INLINE uint32_t shade_by(const vc_scene *s, csg_scratch *w,
+                                       shade_ctx *c, const csg_hit *hit,
+                                       const material *m, uint32_t known,
+                                       const double p[3], const double n[3],
+                                       const double dir[3], float rgb[3])
+{
+	if ((m->optics & MAT_SPECULAR) || c->transparent)
+		return shade_optics(s, w, c, hit, m, p, n, dir, rgb, known);
+	return shade_body(s, w, c, hit, m, p, n, dir, rgb, known, false);
+}
+
 uint32_t shade_owned(const vc_scene *s, csg_scratch *w, shade_ctx *c,
                      const csg_hit *hit, int32_t owner, uint32_t known,
                      const double p[3], const double n[3],
                      const double dir[3], float rgb[3])
 {
+	return shade_by(s, w, c, hit, opt_material(s, owner), known, p, n, dir,
+	                rgb);
+}
+
+/* ---- hits whose lights no one asks for ---------------------------------- */
+
+/* Lights shade_unasked follows; a hit that more face: shade_owned. */
+#define UNASKED_LIGHTS 8
+
+enum { LIGHT_OPEN, LIGHT_BLOCKED, LIGHT_PASSED };
+
+/* A light facing the hit: its terms with nothing in the way, in
+ * shade_body's order of operations, so that each times att is the
+ * term shade_body adds. */
+typedef struct facing {
+	int32_t k;
+	int state;
+	double L[3], dist;
+	double d[3], h[3];  /* diffuse, highlight */
+	float att[3];
+} facing;
+
+/* shade_body's sums over the lights f, those still open taken as blocked
+ * (clear false) or as clear. */
+static void sum_facing(const material *m, double amb, const facing *f,
+                       int nf, bool clear, float rgb[3])
+{
+	static const float one[3] = { 1, 1, 1 };
+	double acc[3] = { amb, amb, amb }, hl[3] = { 0, 0, 0 };
+	for (int j = 0; j < nf; j++) {
+		if (f[j].state == LIGHT_BLOCKED || (f[j].state == LIGHT_OPEN && !clear))
+			continue;
+		const float *a = f[j].state == LIGHT_OPEN ? one : f[j].att;
+		for (int i = 0; i < 3; i++) {
+			acc[i] += f[j].d[i] * a[i];
+			hl[i] += f[j].h[i] * a[i];
+		}
+	}
+	bool specular = (m->optics & MAT_SPECULAR) != 0;
+	for (int i = 0; i < 3; i++) {
+		double v = acc[i] * m->color[i];
+		if (specular)
+			v += hl[i];
+		rgb[i] = v < VC_COLOR_MAX ? (float)v : (float)VC_COLOR_MAX;
+	}
+}
+
+/* shade_body's shadow ray for the light f (known 0): blocked or passed,
+ * with what passed in f->att. */
+static void cast_for(const vc_scene *s, csg_scratch *w, shade_ctx *c,
+                     const csg_hit *hit, const double p[3], facing *f)
+{
+	f->att[0] = f->att[1] = f->att[2] = 1;
+	f->state = reaches(s, w, c, hit, f->k, p, f->L, f->dist, c->transparent,
+	                   f->att) ? LIGHT_PASSED : LIGHT_BLOCKED;
+}
+
+void shade_unasked(const vc_scene *s, csg_scratch *w, shade_ctx *c,
+                   const csg_hit *hit, int32_t owner, const double p[3],
+                   const double n[3], const double dir[3], float rgb[3])
+{
 	const material *m = opt_material(s, owner);
-	if ((m->optics & MAT_SPECULAR) || c->transparent)
-		return shade_optics(s, w, c, hit, m, p, n, dir, rgb, known);
-	return shade_body(s, w, c, hit, m, p, n, dir, rgb, known, false);
+	double amb = (double)s->ambient * m->ambient;
+	/* a diffuse colour shows every light: nothing to save.  A zero amb
+	 * must be +0 so that equal sums are equal floats. */
+	if (!c->shadows || !c->bounded || !(m->diffuse == 0 ||
+	    (m->color[0] == 0 && m->color[1] == 0 && m->color[2] == 0)) ||
+	    signbit(amb)) {
+		shade_by(s, w, c, hit, m, 0, p, n, dir, rgb);
+		return;
+	}
+	double ns[3];
+	viewer_side(ns, n, dir);
+	bool specular = (m->optics & MAT_SPECULAR) != 0;
+	facing f[UNASKED_LIGHTS];
+	int nf = 0;
+	for (int32_t k = 0; k < c->nlights; k++) {
+		const light *l = &c->lights[k];
+		double L[3], dist;
+		double ndl = towards(l, p, ns, L, &dist);
+		if (!(ndl > 0))
+			continue;
+		if (nf == UNASKED_LIGHTS) {
+			shade_by(s, w, c, hit, m, 0, p, n, dir, rgb);
+			return;
+		}
+		facing *e = &f[nf++];
+		e->k = k;
+		e->state = LIGHT_OPEN;
+		v3_copy(e->L, L);
+		e->dist = dist;
+		double g = specular ? highlight_of(m, L, ns, dir) : 0;
+		for (int i = 0; i < 3; i++) {
+			e->d[i] = m->diffuse * ndl * l->color[i];
+			e->h[i] = g * m->specular[i] * l->color[i];
+		}
+	}
+	/* Every term is >= 0 and each rounding monotone, so the colour lies
+	 * between the sums with the open lights blocked and clear: once those
+	 * are the same floats, no shadow ray can change it.  The light that
+	 * can change most is asked first. */
+	for (;;) {
+		float dark[3];
+		sum_facing(m, amb, f, nf, false, dark);
+		sum_facing(m, amb, f, nf, true, rgb);
+		if (memcmp(rgb, dark, sizeof dark) == 0)
+			return;
+		int best = -1;
+		double most = -1;
+		for (int j = 0; j < nf; j++) {
+			if (f[j].state != LIGHT_OPEN)
+				continue;
+			double v = 0;
+			for (int i = 0; i < 3; i++)
+				v = fmax(v, f[j].d[i] * m->color[i] + f[j].h[i]);
+			if (v > most) {
+				most = v;
+				best = j;
+			}
+		}
+		if (best < 0)  /* every light known: the two sums are one */
+			return;
+		cast_for(s, w, c, hit, p, &f[best]);
+	}
 }

@@ -22,6 +22,9 @@ typedef struct shade_ctx {
 	                        rays pass through it (optics.h) */
 	bool optics;         /* some primitive's material reflects or
 	                        transmits: hits cast secondary rays */
+	bool bounded;        /* no coefficient or light negative, no
+	                        transmission above 1: a colour is monotone in
+	                        what each light brings (shade_unasked) */
 	int max_depth;       /* the scene's */
 	float cutoff;
 	/* A proof that light k's shadow ray from p (on surface from) along L
@@ -58,5 +61,14 @@ uint32_t shade_owned(const vc_scene *s, csg_scratch *w, shade_ctx *c,
                      const csg_hit *hit, int32_t owner, uint32_t known,
                      const double p[3], const double n[3],
                      const double dir[3], float rgb[3]);
+
+/* shade_owned's colour with known 0, the same floats, for a hit whose
+ * lights no one asks for (secondary rays'): a shadow ray is cast only
+ * while the colour with the lights not yet known blocked differs from
+ * the colour with them clear (glass, lit by its highlight alone, mostly
+ * needs none). */
+void shade_unasked(const vc_scene *s, csg_scratch *w, shade_ctx *c,
+                   const csg_hit *hit, int32_t owner, const double p[3],
+                   const double n[3], const double dir[3], float rgb[3]);
 
 #endif

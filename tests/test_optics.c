@@ -415,13 +415,18 @@ typedef struct glass_fix {
 	cull cl;
 } glass_fix;
 
-static void glass_open(glass_fix *f)
+static void fixture_open(glass_fix *f, const char *text)
 {
-	f->s = parse(glass_scene);
+	f->s = parse(text);
 	assert_int_equal(csg_scratch_init(f->s, &f->w), VC_OK);
 	cam_setup(f->s, 64, 48, &f->cam);
 	assert_int_equal(prune_setup(f->s, &f->cam, &f->pc), VC_OK);
 	assert_int_equal(cull_build(f->s, &f->pc, &f->cl), VC_OK);
+}
+
+static void glass_open(glass_fix *f)
+{
+	fixture_open(f, glass_scene);
 }
 
 static void glass_close(glass_fix *f)
@@ -430,6 +435,23 @@ static void glass_close(glass_fix *f)
 	prune_free(f->s, &f->pc);
 	csg_scratch_free(f->s, &f->w);
 	vc_scene_destroy(f->s);
+}
+
+/* The first hit h at p of a ray along d (unit) from a random point
+ * around the objects towards them; false for a miss. */
+static bool random_hit(glass_fix *f, uint64_t *seed, double d[3], csg_hit *h,
+                       double p[3])
+{
+	double o[3] = { tu_uniform(seed, -8, 8), tu_uniform(seed, -8, 8),
+	                tu_uniform(seed, 0.5, 8) };
+	double aim[3] = { tu_uniform(seed, -2.5, 2.5), tu_uniform(seed, -2, 2.5),
+	                  tu_uniform(seed, -0.2, 4) };
+	v3_sub(d, aim, o);
+	v3_normalize(d);
+	if (!csg_first_hit(f->s, &f->w, o, d, 0, INFINITY, h))
+		return false;
+	v3_madd(p, o, h->t, d);
+	return true;
 }
 
 /* Shadow rays from random points of a hollow glass bottle, a glass ball,
@@ -456,17 +478,10 @@ static void transmittance_by_crossings(void **state)
 	uint64_t seed = 0x7a55ULL;
 	int through = 0, blocked = 0, clear = 0, pruned = 0, hits = 0;
 	for (int k = 0; k < 6000; k++) {
-		double o[3] = { tu_uniform(&seed, -8, 8), tu_uniform(&seed, -8, 8),
-		                tu_uniform(&seed, 0.5, 8) };
-		double aim[3] = { tu_uniform(&seed, -2.5, 2.5),
-		                  tu_uniform(&seed, -2, 2.5), tu_uniform(&seed, -0.2, 4) };
 		double d[3], p[3], lp[3], L[3];
-		v3_sub(d, aim, o);
-		v3_normalize(d);
 		csg_hit h;
-		if (!csg_first_hit(s, w, o, d, 0, INFINITY, &h))
+		if (!random_hit(&f, &seed, d, &h, p))
 			continue;
-		v3_madd(p, o, h.t, d);
 		/* a light above, anywhere around the objects */
 		v3_set(lp, tu_uniform(&seed, -9, 9), tu_uniform(&seed, -9, 9),
 		       tu_uniform(&seed, 0.5, 12));
@@ -506,6 +521,85 @@ static void transmittance_by_crossings(void **state)
 	assert_true(through > 500 && blocked > 300 && clear > 500);
 	assert_true(hits > 500 && pruned > 1000);
 	glass_close(&f);
+}
+
+/* The objects of glass_scene under three lights (one coloured, one
+ * low) with a highlight on the glass, then on an opaque black mirror,
+ * then under nine lights, and with a transmission above 1. */
+#define SHINY_OBJECTS \
+	"object box { min -6 -5 -0.3  max 6 7 0 }\n" \
+	"object difference {\n" \
+	"  union { cylinder { from 0 0 0  to 0 0 3  radius 1 }\n" \
+	"          cone { from 0 0 3  to 0 0 3.8  radius 1 0.38 } }\n" \
+	"  union { cylinder { from 0 0 0.15  to 0 0 3  radius 0.9 }\n" \
+	"          cone { from 0 0 3  to 0 0 3.72  radius 0.9 0.28 } }\n" \
+	"} { material shiny }\n" \
+	"object sphere { center -2 1.5 1  radius 0.8 } { material shiny }\n" \
+	"object cylinder { from 1.6 1.2 0  to 1.6 1.2 4.2  radius 0.09 }\n" \
+	"object box { min 1.5 -2.5 0  max 2.5 -1.5 2.5 } { material tinted }\n"
+#define SHINY_LIGHTS \
+	"light { position -5 -9 10 }\n" \
+	"light { position 9 -6 4  color 0.3 0.35 0.4 }\n" \
+	"light { position 2 8 1.5  color 0.5 0.5 0.5 }\n"
+#define TINTED "material tinted { color 0.5 0.2 0.1 diffuse 0 ambient 0.3 " \
+	"specular 0.5 0.5 0.5 shininess 8 }\n"
+static const char *const shiny_scenes[] = {
+	"shadows\n" SHINY_LIGHTS TINTED
+	"material shiny { color 0 0 0 ambient 0 diffuse 0 specular 1 0.9 0.8 "
+	"shininess 30 transmission 0.9 0.8 0.7 absorption 0.1 0 0.3 ior 1.5 "
+	"fresnel }\n" SHINY_OBJECTS,
+	"shadows\n" SHINY_LIGHTS TINTED
+	"material shiny { color 0.2 0.2 0.2 ambient 0.1 diffuse 0 "
+	"specular 1 1 1 shininess 30 reflection 0.8 0.8 0.8 }\n" SHINY_OBJECTS,
+	"shadows\n" SHINY_LIGHTS SHINY_LIGHTS SHINY_LIGHTS TINTED
+	"material shiny { color 0 0 0 ambient 0 diffuse 0 specular 1 1 1 "
+	"shininess 30 transmission 0.9 0.9 0.9 ior 1.5 }\n" SHINY_OBJECTS,
+	"shadows\n" SHINY_LIGHTS TINTED
+	"material shiny { color 0 0 0 ambient 0 diffuse 0 specular 1 1 1 "
+	"shininess 30 transmission 1.5 1 1 ior 1.5 }\n" SHINY_OBJECTS,
+};
+
+/* shade_unasked against shade_owned with nothing known: the same floats
+ * at every hit of random rays, with no more shadow rays, fewer on glass
+ * whose highlight only some lights reach.  Above a transmission of 1 a
+ * light may bring more than it does unblocked, and every ray is cast. */
+static void unasked_as_owned(void **state)
+{
+	(void)state;
+	for (size_t sc = 0; sc < sizeof shiny_scenes / sizeof *shiny_scenes; sc++) {
+		glass_fix f;
+		fixture_open(&f, shiny_scenes[sc]);
+		shade_ctx c;
+		shade_setup(f.s, true, &c);
+		c.culling = &f.cl;
+		assert_true(c.bounded == (sc != 3));
+		uint64_t seed = 0x5a17ULL + sc;
+		int saved = 0, cast = 0, colours = 0;
+		for (int k = 0; k < 4000; k++) {
+			double d[3], p[3], n[3];
+			csg_hit h;
+			if (!random_hit(&f, &seed, d, &h, p))
+				continue;
+			csg_normal(f.s, &h, p, n);
+			int32_t owner = csg_owner(f.s, &f.w, &h, p);
+			float want[3], got[3];
+			uint64_t r0 = c.shadow_rays;
+			shade_owned(f.s, &f.w, &c, &h, owner, 0, p, n, d, want);
+			uint64_t r1 = c.shadow_rays;
+			shade_unasked(f.s, &f.w, &c, &h, owner, p, n, d, got);
+			uint64_t r2 = c.shadow_rays;
+			assert_memory_equal(want, got, sizeof got);
+			assert_true(r2 - r1 <= r1 - r0);
+			if (sc == 3)
+				assert_true(r2 - r1 == r1 - r0);
+			saved += r2 - r1 < r1 - r0;
+			cast += r2 > r1 && opt_material(f.s, owner)->diffuse == 0;
+			colours += want[0] > 0;
+		}
+		if (sc != 3)
+			assert_true(saved > 100 && cast > 100 && colours > 1000);
+		glass_close(&f);
+	}
 }
 
 /* A box's slab test, one slab after another as written in the book:
@@ -957,6 +1051,7 @@ int main(void)
 		cmocka_unit_test(mirror_chain_decay),
 		cmocka_unit_test(shadow_through_glass),
 		cmocka_unit_test(transmittance_by_crossings),
+		cmocka_unit_test(unasked_as_owned),
 		cmocka_unit_test(boxes_missed_box_by_box),
 		cmocka_unit_test(leaves_left_by_owners),
 		cmocka_unit_test(through_a_difference),
