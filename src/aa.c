@@ -19,7 +19,8 @@
  * samples miss (its square mostly holds that edge).  The proofs
  * are tried on the tile's 16 x 16 squares, then 4 x 4, then per pixel,
  * each on its own pruned tree, so a face costs one proof, not one per
- * pixel.  Where the certificate cannot follow a face, the issue's rule
+ * pixel; a background pixel's proof first tries the lone background
+ * after it in its 4 x 4 square with it, at about one pixel's price.  Where the certificate cannot follow a face, the issue's rule
  * decides instead: a surface pixel whose eight neighbours all hit its
  * surface from its side, with its lights, secondary rays and colour,
  * keeps its ray, unless a primitive of an object (a material) none of
@@ -256,8 +257,9 @@ static bool surely_near(const float a[3], const float b[3], float thr)
  * follow) stop being paid for: a sub-tile tries a kind of proof
  * BUDGET_TRIAL times, then only while at least one in BUDGET_RATIO of its
  * tries proved (a pixel's miss proof, about twice a surface proof's
- * price on the paper objects, one in BUDGET_MISS).  A choice of work,
- * never of result: what is not proved is traced. */
+ * price on the paper objects, one in BUDGET_MISS; a run of pixels proved
+ * at once counts each).  A choice of work, never of result: what is not
+ * proved is traced. */
 #define BUDGET_TRIAL 16
 #define BUDGET_RATIO 4
 #define BUDGET_MISS 2
@@ -285,6 +287,7 @@ typedef struct pass {
 	budget square[2];      /* and its sample squares' */
 	bool failed;           /* the current pixel's own proof was tried on
 	                          its surface and side, and failed */
+	int bx1, by1;          /* the current block's last pixel */
 } pass;
 
 static onepx *region(const pass *ps, int x, int y)
@@ -855,10 +858,33 @@ static bool beside_hit(const pass *ps, int x, int y)
 	return false;
 }
 
+/* Whether region pixel (x, y) is background that a run of pixels'
+ * miss proof may take: unproved, and no ray beside it hit. */
+static bool lone_miss(const pass *ps, int x, int y)
+{
+	const onepx *q = region(ps, x, y);
+	return q->valid && !q->proved && q->id < 0 && !beside_hit(ps, x, y);
+}
+
+/* The pixels from (x, y) to the right and down, within the block, that a
+ * pixel's miss proof can take with it: the widest such run of its row,
+ * and the rows below it while they hold that run too.  One proof over
+ * them costs about what one pixel's does. */
+static void lone_misses(const pass *ps, int x, int y, int *x1, int *y1)
+{
+	*x1 = x;
+	while (*x1 < ps->bx1 && lone_miss(ps, *x1 + 1, y))
+		++*x1;
+	for (*y1 = y; *y1 < ps->by1; ++*y1)
+		for (int i = x; i <= *x1; i++)
+			if (!lone_miss(ps, i, *y1 + 1))
+				return;
+}
+
 /* A pixel's own proof, on its own ray's surface: where an edge crosses
  * the pixel it fails, beside one it is what spares the pixel its
  * samples (within the sub-tile's budget: an unproved pixel takes all its
- * samples). */
+ * samples).  Background takes the lone background after it along. */
 static void prove_alone(pass *ps, int x, int y)
 {
 	if (region(ps, x, y)->proved || ps->a->p.uniform)
@@ -871,9 +897,21 @@ static void prove_alone(pass *ps, int x, int y)
 		return;
 	if (!worth(&ps->alone[k], k ? BUDGET_RATIO : BUDGET_MISS))
 		return;
-	ps->alone[k].tried++;
-	bool ok = prove_pixels(ps, x, y, x, y);
-	ps->alone[k].ok += ok;
+	budget *b = &ps->alone[k];
+	int x1 = x, y1 = y;
+	if (!k)
+		lone_misses(ps, x, y, &x1, &y1);
+	bool ok = false;
+	if (x1 > x || y1 > y) {
+		b->tried++;
+		ok = prove_pixels(ps, x, y, x1, y1);
+		b->ok += ok ? (x1 - x + 1) * (y1 - y + 1) : 0;
+	}
+	if (!ok) {
+		b->tried++;
+		ok = prove_pixels(ps, x, y, x, y);
+		b->ok += ok;
+	}
 	ps->failed = !ok;
 }
 
@@ -1034,6 +1072,8 @@ static void tile_pixels(pass *ps)
 					int fy = by + BLOCK - 1 < ey ? by + BLOCK - 1 : ey;
 					/* after the sub-tile's tree when it is in the pool */
 					int32_t base = sn == a->pool.nodes ? snn : 0;
+					ps->bx1 = fx;
+					ps->by1 = fy;
 					use_pruned(ps, sn, so, snn, base, bx, by, fx, fy);
 					if (!a->p.uniform && !region(ps, bx, by)->proved)
 						prove_pixels(ps, bx, by, fx, fy);
@@ -1065,6 +1105,8 @@ static void ring_pixels(pass *ps)
 			bool inside = x >= 0 && y >= 0 && x < ps->w && y < ps->h;
 			if (inside || !region_traced(ps, x, y)->valid)
 				continue;
+			ps->bx1 = x;
+			ps->by1 = y;
 			do_pixel(ps, x, y);
 		}
 }
@@ -1087,7 +1129,7 @@ void aa_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
 	if (!a)
 		return;
 	pass ps = { job, wk, a, x0, y0, w, h, w + 2, NULL, NULL, 0, { { 0, 0 } },
-	            { { 0, 0 } }, false };
+	            { { 0, 0 } }, false, 0, 0 };
 	/* the tree of every ray of the tile's pixels and of its ring */
 	prune_rect r = { x0 - 1.5, y0 - 1.5, x0 + w + 0.5, y0 + h + 0.5 };
 	prune_tree(job->prune, job->s->nodes, NULL, job->s->nnodes, &r,
