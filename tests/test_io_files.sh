@@ -190,22 +190,29 @@ start_until_temp() {
 	return 0
 }
 
-# interrupt_write SIG NUMBER FILE SIZE: renders a picture of SIZE pixels a
-# side to FILE in $T/out, and sends SIG as soon as the temporary file of
-# the write exists; then no temporary file may stay, and the exit is
-# 128 + NUMBER with a message.  An OpenEXR file this size is written whole
-# after its render, with the signals held: it must end whole and in place.
-# A PNG is written as it renders (streamed), its temporary file open from
-# the start, and SIG stops the render: nothing stays.
+# interrupt_write SIG NUMBER FILE SIZE [--no-stream]: renders a picture of
+# SIZE pixels a side to FILE in $T/out, and sends SIG as soon as the
+# temporary file of the write exists; then no temporary file may stay, and
+# the exit is 128 + NUMBER with a message.  With --no-stream the picture
+# is written whole after its render, with the signals held: it must end
+# whole and in place.  Otherwise it is written as it renders (streamed),
+# its temporary file open from the start, and SIG stops the render:
+# nothing stays.
 interrupt_write() {
 	iw_file=$T/out/$3
 	case $3 in
-	*.exr) iw_want="vecino: interrupted by SIG$1 after '$iw_file' was written"
-	       iw_what="the OpenEXR whole" ;;
-	*) iw_want="vecino: interrupted by SIG$1; nothing written"
-	   iw_what="a streamed PNG: nothing written" ;;
+	*.exr) iw_kind=OpenEXR iw_magic=762f3101 ;;
+	*) iw_kind=PNG iw_magic=89504e47 ;;
 	esac
-	if ! start_until_temp "$iw_file" -W "$4" -H "$4"; then
+	if [ "${5-}" = --no-stream ]; then
+		iw_want="vecino: interrupted by SIG$1 after '$iw_file' was written"
+		iw_what="the $iw_kind whole"
+	else
+		iw_want="vecino: interrupted by SIG$1; nothing written"
+		iw_what="a streamed $iw_kind: nothing written"
+	fi
+	# shellcheck disable=SC2086  # ${5-} is no word or one
+	if ! start_until_temp "$iw_file" -W "$4" -H "$4" ${5-}; then
 		bad "SIG$1 during the write of $3: never saw the write begin"
 		return
 	fi
@@ -213,10 +220,11 @@ interrupt_write() {
 	wait "$bgpid"
 	rc=$?
 	bgpid=
-	case $3 in
-	*.exr) [ "$(hexbytes "$iw_file" 0 4)" = 762f3101 ] ;;
-	*) ! [ -e "$iw_file" ] ;;
-	esac
+	if [ "${5-}" = --no-stream ]; then
+		[ "$(hexbytes "$iw_file" 0 4)" = $iw_magic ]
+	else
+		! [ -e "$iw_file" ]
+	fi
 	iw_file_ok=$?
 	if [ "$rc" -eq $((128 + $2)) ] && [ "$(cat "$T/stderr")" = "$iw_want" ] &&
 	   no_temps "$T/out" && [ $iw_file_ok -eq 0 ]; then
@@ -227,11 +235,12 @@ interrupt_write() {
 	fi
 	rm -f "$iw_file"
 }
-interrupt_write HUP 1 w.exr 2500
-interrupt_write USR1 10 w.exr 2500
-interrupt_write ALRM 14 w.exr 2500
+interrupt_write HUP 1 w.exr 2500 --no-stream
+interrupt_write USR1 10 w.exr 2500 --no-stream
+interrupt_write ALRM 14 w.exr 2500 --no-stream
 interrupt_write USR2 12 s.png 8000
 interrupt_write TERM 15 s.png 8000
+interrupt_write TERM 15 s.exr 5000
 
 # The same signals before the write: nothing written, at once.
 "$VECINO" "$T/sphere.scn" -W 3000 -H 2250 --threads 1 -o "$T/out/r.png" \

@@ -1,10 +1,11 @@
 #!/bin/sh
 # test_writers.sh - the writers' options of the command (issue 11, items
 # 1 and 3): each --exr-compression is the file's compression,
-# --exr-float makes the colour 32-bit float, --stream writes the file
-# band by band as it renders (the same EXR, byte for byte, as the
-# picture written whole; a PNG), a failing streamed write leaves nothing
-# behind, and the misuses are refused before any file is made.
+# --exr-float makes the colour 32-bit float, a file is written band by
+# band as it renders (the same EXR or PNG, byte for byte, as the picture
+# --no-stream renders whole, then writes), a failing streamed write
+# leaves nothing behind, and the misuses are refused before any file is
+# made.
 tl_name=test_writers
 need_vecino=1
 . "$(dirname "$0")/testlib.sh"
@@ -66,12 +67,25 @@ fi
 
 mkdir "$T/s"
 for c in zip piz; do
-	run "$s" -W 90 -H 77 --tile 40 --aov z,normal,id --exr-compression $c -o "$T/s/whole.exr"
-	run "$s" -W 90 -H 77 --tile 40 --aov z,normal,id --exr-compression $c --stream -o "$T/s/band.exr"
-	if [ "$rc" -eq 0 ] && cmp -s "$T/s/whole.exr" "$T/s/band.exr" && no_temps "$T/s"; then
-		ok "--stream ($c): the EXR of the picture written whole, byte for byte"
+	run "$s" -W 90 -H 77 --tile 40 --aov z,normal,id --exr-compression $c --no-stream -o "$T/s/whole.exr"
+	wrc=$rc
+	run "$s" -W 90 -H 77 --tile 40 --aov z,normal,id --exr-compression $c -o "$T/s/band.exr"
+	if [ "$wrc" -eq 0 ] && [ "$rc" -eq 0 ] && cmp -s "$T/s/whole.exr" "$T/s/band.exr" && no_temps "$T/s"; then
+		ok "a streamed EXR ($c) is the --no-stream one, byte for byte"
 	else
-		bad "--stream ($c) EXR differs from the whole one (exit $rc)"
+		bad "the streamed EXR ($c) differs from the --no-stream one (exit $wrc, $rc)"
+	fi
+done
+for a in "" --png16; do
+	# shellcheck disable=SC2086  # $a is no word or one
+	run "$s" -W 90 -H 77 --tile 40 $a --no-stream -o "$T/s/whole.png"
+	wrc=$rc
+	# shellcheck disable=SC2086
+	run "$s" -W 90 -H 77 --tile 40 $a -o "$T/s/band.png"
+	if [ "$wrc" -eq 0 ] && [ "$rc" -eq 0 ] && cmp -s "$T/s/whole.png" "$T/s/band.png" && no_temps "$T/s"; then
+		ok "a streamed PNG${a:+ ($a)} is the --no-stream one, byte for byte"
+	else
+		bad "the streamed PNG${a:+ ($a)} differs from the --no-stream one (exit $wrc, $rc)"
 	fi
 done
 run "$s" -W 90 -H 77 --stream -o "$T/s/band.png"

@@ -20,7 +20,7 @@ enum {
 	OPT_INPUT_FORMAT, OPT_SWEEPS, OPT_INTERPOLATION, OPT_AA, OPT_AA_THRESHOLD,
 	OPT_AA_FILTER, OPT_AA_UNIFORM, OPT_AA_STRICT, OPT_TRANSPARENT, OPT_SKIP_UNSUPPORTED,
 	OPT_FACETS, OPT_EXR_COMPRESSION, OPT_EXR_FLOAT, OPT_FRAMES, OPT_ORBIT,
-	OPT_HEADLIGHT, OPT_STREAM, OPT_LOOK, OPT_BACKGROUND, OPT_LIGHT,
+	OPT_HEADLIGHT, OPT_STREAM, OPT_NO_STREAM, OPT_LOOK, OPT_BACKGROUND, OPT_LIGHT,
 	OPT_MATERIAL
 };
 
@@ -67,7 +67,8 @@ static const char usage_text[] =
 "                       each pixel (straight in PNG, premultiplied in EXR)\n"
 "      --light X,Y,Z[,R,G,B]  a light (up to 8), added to the scene's\n"
 "      --stream         write the picture band by band as it renders\n"
-"                       (the default above 512 MiB of pixel buffers)\n"
+"                       (the default)\n"
+"      --no-stream      render the picture whole, then write it\n"
 "      --schedule S     successive doubling: 'auto' (the default) is exact\n"
 "                       doubling, the same picture as 000 (every pixel\n"
 "                       traced) faster; XYZ[W] is the paper's X levels of\n"
@@ -289,6 +290,7 @@ int cli_parse_args(int argc, char **argv, options *o)
 		{ "orbit", required_argument, NULL, OPT_ORBIT },
 		{ "headlight", no_argument, NULL, OPT_HEADLIGHT },
 		{ "stream", no_argument, NULL, OPT_STREAM },
+		{ "no-stream", no_argument, NULL, OPT_NO_STREAM },
 		{ "shadows", no_argument, NULL, OPT_SHADOWS },
 		{ "no-shadows", no_argument, NULL, OPT_NO_SHADOWS },
 		{ "eye", required_argument, NULL, OPT_EYE },
@@ -413,6 +415,7 @@ int cli_parse_args(int argc, char **argv, options *o)
 			o->nlights++;
 			break;
 		case OPT_STREAM: o->stream = 1; break;
+		case OPT_NO_STREAM: o->stream = -1; break;
 		case OPT_SHADOWS: o->shadows = 1; break;
 		case OPT_NO_SHADOWS: o->shadows = 0; break;
 		case OPT_EYE:

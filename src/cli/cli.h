@@ -47,7 +47,7 @@ typedef struct options {
 	int frames;             /* --frames N; 0: one picture, out as it is */
 	double orbit;           /* --orbit: degrees turned over the frames */
 	int headlight;          /* the lights turn with the camera */
-	int stream;             /* --stream: always render band by band */
+	int stream;             /* --no-stream: -1, the picture whole */
 	int quiet;              /* no progress bar */
 	int threads, tile;
 	int sweeps, quadratic;   /* the paper's future work, for lossy codes */
@@ -102,9 +102,7 @@ int cli_check_output(const options *o, int w, int h);
 int cli_write(const options *o, const vc_framebuffer *fb, double *seconds);
 
 /* Whether o's w x h picture is rendered streamed, band by band into the
- * writer: a PNG always (the same bytes as whole), otherwise with --stream
- * or when its buffers would pass CLI_STREAM_BYTES. */
-#define CLI_STREAM_BYTES ((double)(512 << 20))
+ * writer (the same bytes as whole, at any size): unless --no-stream. */
 int cli_streamed(const options *o, int w, int h);
 
 /* Placeholder buffers of a w x h picture with o's AOVs, for the checks

@@ -147,12 +147,12 @@ int cli_write(const options *o, const vc_framebuffer *fb, double *seconds)
 
 int cli_streamed(const options *o, int w, int h)
 {
-	double px = (double)w * (double)h;
-	double bytes = px * (16 + (o->aov_z ? 4 : 0) + (o->aov_normal ? 12 : 0) +
-	                     (o->aov_id ? 4 : 0));
-	/* a PNG is always streamed: its writer keeps a piece of rows, so the
-	 * float picture, which no PNG needs whole, stays a band of tiles */
-	return o->stream || o->format == FMT_PNG || bytes > CLI_STREAM_BYTES;
+	(void)w;
+	(void)h;
+	/* both writers keep only what a file's next bytes need (a PNG's
+	 * piece of rows, an OpenEXR chunk), and give the same bytes band by
+	 * band as whole: the float picture stays a band of tiles */
+	return o->stream >= 0;
 }
 
 int cli_stream_rows(void *ctx, const vc_framebuffer *rows, int y)
