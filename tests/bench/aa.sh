@@ -45,15 +45,16 @@ errors() {
 
 # vecino_run NAME ARGS...: renders $runs times (2), keeps the last;
 # sets vt (render seconds) and vr (primary rays a pixel).  The timed runs
-# write OpenEXR: a PNG is written row by row during the render, which
-# render seconds would count (POV-Ray's Trace Time leaves its file out);
-# the PNG the errors are measured on comes from a run of its own.
+# render the picture whole, then write it (--no-stream): a streamed file,
+# PNG or OpenEXR, is written band by band during the render, which render
+# seconds would count (POV-Ray's Trace Time leaves its file out); the PNG
+# the errors are measured on comes from a run of its own.
 vecino_run() {
 	name=$1
 	shift
 	for i in $(seq "$runs"); do
 		"$vecino" -q --threads "$threads" -W "$w" -H "$h" --stats=json "$@" \
-			-o "$tmp/$name.exr" 2> "$tmp/$name.json"
+			--no-stream -o "$tmp/$name.exr" 2> "$tmp/$name.json"
 	done
 	"$vecino" -q --threads "$threads" -W "$w" -H "$h" "$@" -o "$tmp/$name.png"
 	vt=$(sed -n 's/.*"seconds":\([0-9.]*\),.*/\1/p' "$tmp/$name.json")
