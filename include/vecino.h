@@ -517,7 +517,9 @@ typedef struct vc_stats {
 	vc_prune_stats prune_tile; /* the tiles' trees (64 x 64 by default) */
 	vc_prune_stats prune_sub;  /* their 16 x 16 sub-tiles' trees */
 	vc_prune_stats prune_block; /* the 4 x 4 blocks' trees, which the
-	                               primary rays walk */
+	                               primary rays walk: only those of
+	                               blocks a sub-tile's proof did not
+	                               settle whole are pruned */
 	/* Secondary rays, cast only from reflective or transparent
 	 * materials, by kind; their surface tests are counted apart. */
 	uint64_t secondary_rays;   /* reflection + refraction + internal */

@@ -48,6 +48,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "aa_miss.h"
 #include "secondary.h"
 #include "tile.h"
 #include "vec.h"
@@ -350,11 +351,31 @@ static bool stopped(const pyramid *py)
 	return py->job->stop && *py->job->stop;
 }
 
-/* The pruned tree of the block holding tile point (x, y). */
+static void count_tree(worker *wk, int k, int32_t n);
+static void prune_into(const tile_job *job, worker *wk, const node *pn,
+                       const int32_t *po, int32_t pnn, const prune_rect *r,
+                       int32_t *used, sub_tree *out);
+
+/* The pruned tree of the block holding tile point (x, y), pruned from its
+ * sub-tile's when a point first asks for it: the blocks of a sub-tile
+ * its proof settles whole never do. */
 static const sub_tree *region_of(const pyramid *py, int x, int y)
 {
-	int k = (py->w + BLOCK - 1) / BLOCK;
-	return &py->wk->blk[(y / BLOCK) * k + x / BLOCK];
+	worker *wk = py->wk;
+	int bx = x / BLOCK * BLOCK, by = y / BLOCK * BLOCK;
+	sub_tree *b = &wk->blk[by / BLOCK * ((py->w + BLOCK - 1) / BLOCK) +
+	                       bx / BLOCK];
+	if (b->n < 0) {
+		const sub_tree *p = &wk->sub[by / SUB_TILE *
+		                             ((py->w + SUB_TILE - 1) / SUB_TILE) +
+		                             bx / SUB_TILE];
+		int x0 = py->x0 + bx, y0 = py->y0 + by;
+		prune_rect q = { x0, y0, fmin(x0 + BLOCK - 1, py->x0 + py->w - 1),
+		                 fmin(y0 + BLOCK - 1, py->y0 + py->h - 1) };
+		prune_into(py->job, wk, p->nodes, p->orig, p->n, &q, &wk->pool_used, b);
+		count_tree(wk, 2, b->n);
+	}
+	return b;
 }
 
 /* Points the primary queries at t; false when t is empty (every ray of
@@ -473,6 +494,41 @@ static void store_proved(pyramid *py, const where *at, const double o[3],
 	store_hit(py->job, py->wk, at, o, d, hit, -1, lit_point(py, hit, p));
 }
 
+/* The certificate for one point of an exact-doubling level on its
+ * block's tree rt, whose ray o + t d is cast: one of its neighbours'
+ * surfaces with one root and a few half-space tests.  True when it holds
+ * and the point is stored.  Only the proofs tried count in sub-tile si's
+ * tries, which decide whether it goes on paying for them: a point beside
+ * the background, or beside far walls, has none to try. */
+static bool certify_point(pyramid *py, const hood *hd, const where *at,
+                          const sub_tree *rt, int si, const double o[3],
+                          const double d[3])
+{
+	worker *wk = py->wk;
+	const tile_job *job = py->job;
+	const vc_scene *s = job->s;
+	int32_t surf[4];
+	uint8_t side[4];
+	int ns = neighbour_surfaces(wk, hd->nb, hd->nn, surf, side);
+	for (int i = 0; i < ns; i++) {
+		/* a sphere, cylinder or cone with the solid outside it is seen
+		 * at its far wall, which a point's proof costs more than its
+		 * trace (the blocks' proofs take it) */
+		if (s->surf[surf[i]].kind != SURF_PLANE && side[i] == 2)
+			continue;
+		csg_hit hit;
+		wk->cert_try[si]++;
+		py->ls->certify_tests++;
+		if (prune_certify(s, job->prune, &wk->w, rt->nodes, rt->n,
+		                  wk->pscratch, surf[i], o, d, &hit)) {
+			wk->cert_ok[si]++;
+			store_proved(py, at, o, d, &hit);
+			return true;
+		}
+	}
+	return false;
+}
+
 /* A point of an exact-doubling level, on its block's tree: background
  * without a ray where that is empty; else the certificate (prune.h)
  * confirms one of its neighbours' surfaces with one root and a few
@@ -497,28 +553,11 @@ static void compute_exact(pyramid *py, const hood *hd, const where *at)
 	int si = sy * ((py->w + SUB_TILE - 1) / SUB_TILE) + sx;
 	bool worth = wk->cert_try[si] < CERTIFY_TRIAL ||
 	             wk->cert_ok[si] * 3 >= wk->cert_try[si];
-	if (job->certify && worth && rt->n <= CERTIFY_MAX_NODES) {
-		wk->cert_try[si]++;
-		int32_t surf[4];
-		uint8_t side[4];
-		int ns = neighbour_surfaces(wk, hd->nb, hd->nn, surf, side);
-		for (int i = 0; i < ns; i++) {
-			csg_hit hit;
-			/* a sphere or cylinder with the solid outside it is seen at
-			 * its far wall, which a pixel's proof costs more than its
-			 * trace (the blocks' proofs take it) */
-			if (s->surf[surf[i]].kind != SURF_PLANE && side[i] == 2)
-				continue;
-			py->ls->certify_tests++;
-			if (prune_certify(s, job->prune, &wk->w, rt->nodes, rt->n,
-			                  wk->pscratch, surf[i], o, d, &hit)) {
-				wk->cert_ok[si]++;
-				py->ls->certified++;
-				store_proved(py, at, o, d, &hit);
-				wk->exact[at->li] = 1;
-				return;
-			}
-		}
+	if (job->certify && worth && rt->n <= CERTIFY_MAX_NODES &&
+	    certify_point(py, hd, at, rt, si, o, d)) {
+		py->ls->certified++;
+		wk->exact[at->li] = 1;
+		return;
 	}
 	use_region(py, rt);
 	csg_hit hit;
@@ -576,20 +615,31 @@ static void quadratic_colour(const pyramid *py, int x, int y, const int dx[4],
 	}
 }
 
-static void compute(pyramid *py, int x, int y, const int dx[4],
-                    const int dy[4])
+static NOINLINE void compute_new(pyramid *py, int x, int y, const int dx[4],
+                                  const int dy[4]);
+
+/* A point of the level: most were settled by their block's certificate
+ * before the levels, which only counts them, in the loop. */
+static ALWAYS_INLINE void compute(pyramid *py, int x, int y, const int dx[4],
+                                  const int dy[4])
 {
-	worker *wk = py->wk;
-	const tile_job *job = py->job;
+	const worker *wk = py->wk;
 	py->ls->points[py->alg]++;
 	int li = y * py->w + x;
 	if (wk->gen[li] != GEN_NONE) {
-		/* settled by its block's certificate before the levels */
 		py->ls->certified++;
 		py->ls->block_certified++;
 		py->ls->block_background += wk->id[li] < 0;
 		return;
 	}
+	compute_new(py, x, y, dx, dy);
+}
+
+static NOINLINE void compute_new(pyramid *py, int x, int y, const int dx[4],
+                                  const int dy[4])
+{
+	worker *wk = py->wk;
+	const tile_job *job = py->job;
 	hood hd;
 	hd.nn = 0;
 	for (int i = 0; i < 4; i++) {
@@ -641,10 +691,11 @@ static void compute(pyramid *py, int x, int y, const int dx[4],
 	                 py->ls);
 }
 
-/* Whether coordinate c of an axis of length n is in C(s). */
+/* Whether coordinate c of an axis of length n is in C(s), s a power of
+ * two (every stride is). */
 static bool on_lattice(int c, int n, int s)
 {
-	return c % s == 0 || c == n - 1;
+	return (c & (s - 1)) == 0 || c == n - 1;
 }
 
 /* One halving, from stride 2h to h. */
@@ -673,7 +724,7 @@ static void double_level(pyramid *py, int h)
 	}
 	/* step 2: the rest of the new points, row by row */
 	for (int y = 0; y < hh; y++) {
-		bool row_new = y % (2 * h) == h && y != hh - 1;
+		bool row_new = (y & (2 * h - 1)) == h && y != hh - 1;
 		bool row_old = on_lattice(y, hh, 2 * h);
 		if (!row_new && !row_old)
 			continue;
@@ -685,9 +736,9 @@ static void double_level(pyramid *py, int h)
 				compute(py, x, y, dx, dy);
 		} else {
 			/* old columns on a new row */
-			for (int x = 0; x < w; x++)
-				if (on_lattice(x, w, 2 * h))
-					compute(py, x, y, dx, dy);
+			for (int x = 0; x < w - 1; x += 2 * h)
+				compute(py, x, y, dx, dy);
+			compute(py, w - 1, y, dx, dy);
 		}
 	}
 	py->step++;
@@ -800,34 +851,49 @@ static void fill_block(pyramid *py, int x0, int y0, int x1, int y1,
 		csg_hit h = { 0, surf, side };
 		csg_normal(s, &h, job->cam.eye, nrm);
 	}
+	/* a row's rays, then their roots, then their stores: no point's
+	 * divisions and roots wait for the one before it */
+	double o[3], d[SUB_TILE][3], t[SUB_TILE];
+	int xs[SUB_TILE];
 	for (int y = y0; y <= y1; y++)
-		for (int x = x0; x <= x1; x++) {
-			where at = locate(py, x, y);
-			if (wk->gen[at.li] != GEN_NONE)
-				continue;
-			double o[3], d[3];
-			cam_ray(&job->cam, at.x, at.y, o, d);
-			wk->rays++;
-			csg_hit hit = { 0, surf, side };
-			if (plane) {
-				wk->w.count.surface_tests++;
-				double den = v3_dot(sf->n, d);
-				hit.t = den != 0 ? num / den : NAN;
-				if (!(hit.t > s->tol && hit.t < INFINITY))
+		for (int x = x0; x <= x1;) {
+			int m = 0;
+			for (; x <= x1 && m < SUB_TILE; x++) {
+				if (wk->gen[y * py->w + x] != GEN_NONE)
 					continue;
-				double p[3];
-				v3_madd(p, o, hit.t, d);
-				store_hit_at(job, wk, &at, p, nrm, d, &hit, owner, lit);
-			} else {
-				cand *c = wk->w.cand;
-				if (csg_surface_cands(s, &wk->w, surf, o, d, s->tol, INFINITY, c,
-				                      0) != 2)
-					continue;
-				hit.t = c[root].t;
-				store_hit(job, wk, &at, o, d, &hit, owner, lit);
+				cam_ray(&job->cam, py->x0 + x, py->y0 + y, o, d[m]);
+				xs[m++] = x;
 			}
-			wk->exact[at.li] = 1;
-			wk->gen[at.li] = 0;
+			wk->rays += (uint64_t)m;
+			for (int i = 0; i < m; i++) {
+				if (plane) {
+					double den = v3_dot(sf->n, d[i]);
+					t[i] = den != 0 ? num / den : NAN;
+					continue;
+				}
+				cand *c = wk->w.cand;
+				t[i] = csg_surface_cands(s, &wk->w, surf, o, d[i], s->tol,
+				                         INFINITY, c, 0) == 2 ? c[root].t : NAN;
+			}
+			if (plane)
+				wk->w.count.surface_tests += (uint64_t)m;
+			for (int i = 0; i < m; i++) {
+				where at = locate(py, xs[i], y);
+				csg_hit hit = { t[i], surf, side };
+				if (plane) {
+					if (!(hit.t > s->tol && hit.t < INFINITY))
+						continue;
+					double p[3];
+					v3_madd(p, o, hit.t, d[i]);
+					store_hit_at(job, wk, &at, p, nrm, d[i], &hit, owner, lit);
+				} else {
+					if (isnan(hit.t))
+						continue;
+					store_hit(job, wk, &at, o, d[i], &hit, owner, lit);
+				}
+				wk->exact[at.li] = 1;
+				wk->gen[at.li] = 0;
+			}
 		}
 }
 
@@ -858,7 +924,9 @@ static bool certify_rect(pyramid *py, const sub_tree *t, int x0, int y0,
 }
 
 /* The same for a rectangle whose rays all miss: background without a
- * ray (an empty tree is left to the levels, which pay nothing for it). */
+ * ray (an empty tree is left to the levels, which pay nothing for it).
+ * Beside a quadric's silhouette, where no plane, envelope or box keeps
+ * the rays off, the proof by pieces of the rays' pyramid follows it. */
 static bool certify_miss_rect(pyramid *py, const sub_tree *t, int x0, int y0,
                               int x1, int y1)
 {
@@ -869,7 +937,9 @@ static bool certify_miss_rect(pyramid *py, const sub_tree *t, int x0, int y0,
 	prune_rect r = { py->x0 + x0, py->y0 + y0, py->x0 + x1, py->y0 + y1 };
 	py->ls->block_tests++;
 	if (!prune_certify_block_miss(job->s, job->prune, &job->cam, t->nodes, t->n,
-	                              wk->pscratch, &r))
+	                              wk->pscratch, &r) &&
+	    !aa_miss_proved(wk->miss, job->s, job->prune, &job->cam, t->nodes, t->n,
+	                    &r))
 		return false;
 	for (int y = y0; y <= y1; y++)
 		for (int x = x0; x <= x1; x++) {
@@ -977,9 +1047,10 @@ static void prune_into(const tile_job *job, worker *wk, const node *pn,
 	out->n = t.n;
 }
 
-/* Prunes the scene's tree for the tile, the tile's for each 16 x 16
- * sub-tile, and the sub-tiles' for each 4 x 4 block, whose trees the
- * tile's primary rays walk.  False when the tile's tree is empty. */
+/* Prunes the scene's tree for the tile and the tile's for each 16 x 16
+ * sub-tile; the sub-tiles' for each 4 x 4 block, whose trees the tile's
+ * primary rays walk, follow in region_of.  False when the tile's tree is
+ * empty. */
 static bool prune_tile(const tile_job *job, worker *wk, int x0, int y0, int w,
                        int h)
 {
@@ -993,23 +1064,19 @@ static bool prune_tile(const tile_job *job, worker *wk, int x0, int y0, int w,
 		return false;
 	memset(wk->cert_try, 0, sizeof(uint32_t) * (size_t)wk->nsub_cap);
 	memset(wk->cert_ok, 0, sizeof(uint32_t) * (size_t)wk->nsub_cap);
-	int32_t used = 0;
+	wk->pool_used = 0;
 	int ks = (w + SUB_TILE - 1) / SUB_TILE, kb = (w + BLOCK - 1) / BLOCK;
 	for (int j = 0; j < ks * ((h + SUB_TILE - 1) / SUB_TILE); j++) {
 		int sx = x0 + j % ks * SUB_TILE, sy = y0 + j / ks * SUB_TILE;
 		prune_rect q = { sx, sy, fmin(sx + SUB_TILE - 1, x0 + w - 1),
 		                 fmin(sy + SUB_TILE - 1, y0 + h - 1) };
-		prune_into(job, wk, t->nodes, t->orig, t->n, &q, &used, &wk->sub[j]);
+		prune_into(job, wk, t->nodes, t->orig, t->n, &q, &wk->pool_used,
+		           &wk->sub[j]);
 		count_tree(wk, 1, wk->sub[j].n);
 	}
-	for (int j = 0; j < kb * ((h + BLOCK - 1) / BLOCK); j++) {
-		int bx = j % kb * BLOCK, by = j / kb * BLOCK;
-		const sub_tree *p = &wk->sub[by / SUB_TILE * ks + bx / SUB_TILE];
-		prune_rect q = { x0 + bx, y0 + by, fmin(x0 + bx + BLOCK - 1, x0 + w - 1),
-		                 fmin(y0 + by + BLOCK - 1, y0 + h - 1) };
-		prune_into(job, wk, p->nodes, p->orig, p->n, &q, &used, &wk->blk[j]);
-		count_tree(wk, 2, wk->blk[j].n);
-	}
+	/* the blocks' when first asked for (region_of) */
+	for (int j = 0; j < kb * ((h + BLOCK - 1) / BLOCK); j++)
+		wk->blk[j].n = -1;
 	return true;
 }
 
@@ -1074,11 +1141,12 @@ static void sweep(pyramid *py)
 bool dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
 {
 	if (!prune_tile(job, wk, x0, y0, w, h)) {
-		for (int y = 0; y < h; y++)
-			for (int x = 0; x < w; x++) {
-				size_t gi = tile_pixel(job, x0 + x, y0 + y);
-				put_pixel(job->fb, gi, job->s->background, INFINITY, zero3, -1);
-			}
+		for (int y = 0; y < h; y++) {
+			size_t gi = tile_pixel(job, x0, y0 + y);
+			for (int x = 0; x < w; x++)
+				put_pixel(job->fb, gi + (size_t)x, job->s->background, INFINITY,
+				          zero3, -1);
+		}
 		wk->level[0].points[VC_ALG_EXACT] += (uint64_t)w * (uint64_t)h;
 		wk->level[0].empty_tiles++;
 		return true;

@@ -191,4 +191,13 @@ bool vc__grow(const vc_scene *s, void **arr, int32_t *cap, int32_t need,
 /* Frees the error text kept on the handle (status.c). */
 void vc__error_free(vc_scene *s);
 
+/* Inlining where it decides the speed of a hot loop. */
+#if defined(__GNUC__)
+#define NOINLINE __attribute__((noinline))
+#define ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define NOINLINE
+#define ALWAYS_INLINE inline
+#endif
+
 #endif

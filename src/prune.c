@@ -1095,10 +1095,10 @@ static int block_hits(const vc_scene *s, const prune_ctx *pc, int32_t surf,
 	}
 	/* a cone's nappe is convex as a sphere's inside is: with the eye
 	 * outside the cone, a ray into the nappe has no root before it (it
-	 * would enter the other nappe and need a third to leave it) */
+	 * would enter the other nappe and need a third to leave it), and
+	 * leaves it at its second */
 	bool cone = hs->kind == SURF_CONE;
-	if ((!cone && hs->kind != SURF_SPHERE && hs->kind != SURF_CYLINDER) ||
-	    (cone && root))
+	if (!cone && hs->kind != SURF_SPHERE && hs->kind != SURF_CYLINDER)
 		return 0;
 	bool cyl = hs->kind == SURF_CYLINDER;
 	double ol[3], dl[4][3];
@@ -1152,8 +1152,9 @@ static int block_hits(const vc_scene *s, const prune_ctx *pc, int32_t surf,
 			quad_local(hs, qk, lk);
 			double lg[3] = { 2 * lk[0], 2 * lk[1], -2 * lk[2] };
 			m34_tvector(gk, hs->m, lg);
+			double across = root ? v3_dot(gk, d[k]) : -v3_dot(gk, d[k]);
 			if (!(lk[2] * nappe[2] > 0) ||
-			    !(v3_dot(gk, d[k]) <= -CERT_COS * v3_len(gk)))
+			    !(across >= CERT_COS * v3_len(gk)))
 				return 0;
 		}
 		deep = dmax(deep, v3_dot(nu, q) - v3_dot(nu, qk));

@@ -13,6 +13,7 @@
 
 #include <omp.h>
 
+#include "aa_miss.h"
 #include "threads.h"
 #include "tile.h"
 #include "vec.h"
@@ -55,6 +56,7 @@ static void free_worker(const vc_scene *s, worker *wk)
 	vc__free(s, wk->cert_try, sizeof(uint32_t) * (size_t)wk->nsub_cap);
 	vc__free(s, wk->cert_ok, sizeof(uint32_t) * (size_t)wk->nsub_cap);
 	vc__free(s, wk->pscratch, sizeof(int32_t) * 3 * (size_t)s->nnodes);
+	aa_miss_free(s, wk->miss);
 	csg_scratch_free(s, &wk->w);
 	vc__free(s, wk->id, sizeof(int32_t) * wk->cap);
 	vc__free(s, wk->scratch, sizeof(int32_t) * wk->cap);
@@ -105,12 +107,13 @@ static vc_status init_worker(const vc_scene *s, worker *wk, int tile,
 
 	wk->sub = vc__alloc(s, sizeof(sub_tree) * (size_t)wk->nsub_cap);
 	wk->pscratch = vc__alloc(s, sizeof(int32_t) * 3 * (size_t)s->nnodes);
+	wk->miss = aa_miss_new(s);
 	bool trees = ptree_alloc(s, &wk->ttree, s->nnodes) &&
 	             ptree_alloc(s, &wk->pool, pool_cap(s));
 	if (!wk->id || !wk->scratch || !wk->lit || !wk->side || !wk->gen ||
 	    !wk->exact ||
 	    !wk->sub || !wk->blk || !wk->cert_try || !wk->cert_ok ||
-	    !wk->pscratch || !trees) {
+	    !wk->pscratch || !wk->miss || !trees) {
 		free_worker(s, wk);
 		return VC_ERR_NOMEM;
 	}

@@ -45,11 +45,13 @@ typedef struct worker {
 	/* pruning: the tile's tree, its sub-tiles' trees in a pool, and the
 	 * scratch of prune_tree */
 	ptree ttree, pool;
+	int32_t pool_used;   /* the pool's nodes taken in this tile */
 	sub_tree *sub, *blk;
 	int32_t nsub_cap, nblk_cap;
 	/* per sub-tile: pixels the certificate was tried on, and confirmed */
 	uint32_t *cert_try, *cert_ok;
 	int32_t *pscratch;
+	struct aa_miss *miss;   /* the miss proof by pieces' (aa_miss.h) */
 	uint64_t prune_nodes[3], prune_regions[3], prune_single[3];
 	uint64_t prune_empty[3];
 	uint64_t prune_max[3];

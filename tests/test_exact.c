@@ -742,6 +742,52 @@ static void rim_adversary(char *buf, size_t cap, int k, double off)
 	         3.05 + ph, off, off, off);
 }
 
+/* Round solids alone against the background, seen from above their
+ * middles: a post, a ball and a cone, each within its box, whose corners
+ * reach past its silhouette, where no plane, envelope or box keeps the
+ * rays off.  Just outside the silhouettes a pole, a speck and a wire,
+ * none of which a coarse point sees, at every phase k / 16 of the coarse
+ * stride; the whole moved by off. */
+static void silhouette_adversary(char *buf, size_t cap, int k, double off)
+{
+	double ph = k / 16.0 * 0.3;
+	static const double eye[3] = { 5, -9, 6 }, at[3] = { 0, 0, 1 },
+	                    light[3] = { 8, -6, 12 };
+	size_t n = scene_head(buf, cap, eye, at, 30, light, off);
+	snprintf(buf + n, cap - n,
+	         "object union { cylinder { from -2.5 0 0  to -2.5 0 3  radius 1 }\n"
+	         "  sphere { center 0.3 0.5 1.5  radius 1 }\n"
+	         "  cone { from 2.6 0 0  to 2.6 0 3  radius 1 0.2 }\n"
+	         "  cylinder { from %g -0.4 0  to %g -0.4 3  radius 0.01 }\n"
+	         "  sphere { center %g 0.5 2.55  radius 0.02 }\n"
+	         "  cylinder { from 3.3 %g 0.5  to 3.3 %g 2.5  radius 0.008 }\n"
+	         "  translate %g %g %g }\n",
+	         -1.55 + ph, -1.55 + ph, 0.3 + ph, ph - 0.15, ph - 0.15, off, off,
+	         off);
+}
+
+/* A funnel, one cone hollowed by another whose open top reaches above
+ * it, seen from above: the inner cone's far wall, its second root, is
+ * reached through the opening.  In the hollow a pole, a speck by the far
+ * wall and a wire across it, none of which a coarse point sees, at every
+ * phase k / 16 of the coarse stride; the whole moved by off. */
+static void funnel_adversary(char *buf, size_t cap, int k, double off)
+{
+	double ph = k / 16.0 * 0.3;
+	static const double eye[3] = { 4, -7, 8 }, at[3] = { 0, 0, 1 },
+	                    light[3] = { -4, -6, 12 };
+	size_t n = scene_head(buf, cap, eye, at, 30, light, off);
+	snprintf(buf + n, cap - n,
+	         "object difference {\n"
+	         "  union { cone { from 0 0 0  to 0 0 2  radius 0.4 1.6 }\n"
+	         "    cylinder { from %g 0.3 0.6  to %g 0.3 1.9  radius 0.01 }\n"
+	         "    sphere { center %g 0.9 1.6  radius 0.02 }\n"
+	         "    cylinder { from -1 %g 1.2  to 1 %g 1.2  radius 0.008 } }\n"
+	         "  cone { from 0 0 0.1  to 0 0 2.1  radius 0.3 1.55 }\n"
+	         "  translate %g %g %g }\n",
+	         ph - 0.3, ph - 0.3, ph - 0.2, ph + 0.3, ph + 0.3, off, off, off);
+}
+
 static void hole_adversaries(void **state)
 {
 	(void)state;
@@ -759,6 +805,23 @@ static void hole_adversaries(void **state)
 	 * proof); taking those chords without their test loses 12 pixels */
 	each_phase("bore-adversary", bore_adversary, 0, &blocks_settled, 68000,
 	           65500);
+
+}
+
+static void round_adversaries(void **state)
+{
+	(void)state;
+	/* the background beside round silhouettes, settled by blocks: near
+	 * the origin about 36,000 points, at most 28,900 without the proof by
+	 * pieces (24,000 and 19,500 at -3e6) */
+	each_phase("silhouette-adversary", silhouette_adversary, 0,
+	           &blocks_settled, 35000, 23000);
+	/* a cone's far wall through its open end: near the origin about
+	 * 37,050 points, 33,020 without cones' second roots in the block
+	 * proof, 29,700 without the proof by pieces (12,690, 11,600 and 8,370
+	 * at -3e6) */
+	each_phase("funnel-adversary", funnel_adversary, 0, &blocks_settled,
+	           36000, 12500);
 }
 
 int main(void)
@@ -773,6 +836,7 @@ int main(void)
 		cmocka_unit_test(carved_shadows),
 		cmocka_unit_test(carved_adversaries),
 		cmocka_unit_test(hole_adversaries),
+		cmocka_unit_test(round_adversaries),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
