@@ -55,13 +55,21 @@ bool opt_refract(double t[3], const double d[3], const double n[3], double n1,
 	return true;
 }
 
+/* |dn| at most 1, as fmin(fabs(dn), 1) (1 for a NaN), without libm's
+ * call. */
+static double unit_cos(double dn)
+{
+	double c = fabs(dn);
+	return c < 1 ? c : 1;
+}
+
 void opt_weights(const material *m, const double d[3], const double n[3],
                  opt_split *out)
 {
 	double dn = v3_dot(d, n);
 	out->entering = dn < 0;
 	v3_scale(out->nf, n, out->entering ? 1 : -1);
-	double cos_i = fmin(fabs(dn), 1.0);
+	double cos_i = unit_cos(dn);
 	out->n1 = out->entering ? 1 : m->ior;
 	out->n2 = out->entering ? m->ior : 1;
 	double F = m->fresnel ? opt_fresnel(cos_i, out->n1, out->n2) : 0;
@@ -73,11 +81,6 @@ void opt_weights(const material *m, const double d[3], const double n[3],
 		out->refl[i] = out->tir ? r + t : r;
 		out->refr[i] = out->tir ? 0 : t;
 	}
-}
-
-static float largest(const float c[3])
-{
-	return fmaxf(c[0], fmaxf(c[1], c[2]));
 }
 
 /* What crossing the boundary of the hit h at x on the way along L does
@@ -95,7 +98,7 @@ static bool cross(const vc_scene *s, csg_scratch *w, const csg_hit *h,
 	if (!(m->optics & MAT_TRANSMIT))
 		return false;
 	double dn = v3_dot(L, n);
-	double F = m->fresnel ? opt_fresnel(fmin(fabs(dn), 1.0), 1, m->ior) : 0;
+	double F = m->fresnel ? opt_fresnel(unit_cos(dn), 1, m->ior) : 0;
 	for (int i = 0; i < 3; i++) {
 		double a = m->transmit[i] * (1 - F);
 		/* leaving: the stretch just gone was inside (clear glass's
@@ -110,7 +113,8 @@ static bool cross(const vc_scene *s, csg_scratch *w, const csg_hit *h,
 /* Whether a shadow ray, att after a crossing, goes on. */
 static bool goes_on(const float att[3], float cutoff)
 {
-	return largest(att) >= cutoff && largest(att) > 0;
+	float l = opt_largest(att);
+	return l >= cutoff && l > 0;
 }
 
 bool opt_transmittance(const vc_scene *s, csg_scratch *w, const cull *c,

@@ -49,6 +49,14 @@ bool opt_transmittance(const vc_scene *s, csg_scratch *w, const cull *c,
                        int32_t from, float cutoff, float att[3],
                        bool *crossed);
 
+/* The largest of c's channels, NaNs passed over as fmaxf passes them
+ * (inline: libm's fmaxf is a call). */
+static inline float opt_largest(const float c[3])
+{
+	float m = c[1] > c[2] || c[2] != c[2] ? c[1] : c[2];
+	return m > c[0] || c[0] != c[0] ? m : c[0];
+}
+
 /* The material of primitive owner's face (the default grey for none). */
 extern const material opt_default_material;
 static inline const material *opt_material(const vc_scene *s, int32_t owner)

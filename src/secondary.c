@@ -14,14 +14,9 @@
 #include "secondary.h"
 #include "vec.h"
 
-static float largest(const float c[3])
-{
-	return fmaxf(c[0], fmaxf(c[1], c[2]));
-}
-
 static bool worth(const shade_ctx *c, const float wt[3])
 {
-	float l = largest(wt);
+	float l = opt_largest(wt);
 	return l > 0 && l >= c->cutoff;
 }
 
