@@ -22,6 +22,9 @@
 
 #include <libdeflate.h>
 #include <zlib.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 /* openexr.h declares anonymous unions, which -Wpedantic rejects in C99;
  * the library's ABI is C11-compatible, so only the warning is silenced. */
@@ -41,6 +44,14 @@
 #define EXR_RLE_PERCENT 99 /* sampled bytes in runs for Z_RLE instead */
 #define EXR_TASK_LINES 16  /* lines a task encodes at least */
 #define EXR_TASK_CHUNKS 16 /* ... in at most this many chunks */
+/* A wave of tasks (run in parallel, then written in order) has up to
+ * EXR_WAVE_TASKS a thread while their room stays within EXR_WAVE_BYTES,
+ * and at least two a thread: a thread's share of several tasks evens out
+ * chunks that cost little (runs, repeats) against those that cost much,
+ * and fewer waves start fewer threads (a 1080-line ZIP picture: 5 waves
+ * instead of 17). */
+#define EXR_WAVE_TASKS 8
+#define EXR_WAVE_BYTES ((size_t)16 << 20)
 
 /* Our channels, in the order we add them.  The encoder lists the channels
  * sorted by name instead, so they are matched by name. */
@@ -311,6 +322,18 @@ static int exr_chunk_lines(const struct exr_impl *e, int y0)
 	return e->height - y0 < e->lpc ? e->height - y0 : e->lpc;
 }
 
+/* The chunks of a task at most (EXR_TASK_LINES). */
+static int exr_task_chunks(const struct exr_impl *e)
+{
+	return EXR_TASK_LINES / e->lpc > 1 ? EXR_TASK_LINES / e->lpc : 1;
+}
+
+/* The room a task reserves for each of its chunks (exr_wave). */
+static size_t exr_chunk_room(const struct exr_impl *e)
+{
+	return e->block + e->block / 10 + 65536;
+}
+
 /* n samples of channel ch from pixel first of src, in the channel's file
  * type, at dst. */
 static void exr_samples(const struct exr_impl *e, int ch, uint8_t *dst,
@@ -415,6 +438,7 @@ static exr_result_t exr_capture(exr_encode_pipeline_t *enc)
 	return EXR_ERR_SUCCESS;
 }
 
+#ifndef __SSE2__
 /* z[0, h) = the even bytes of src[0, 2h), z[h, 2h) the odd ones; eight
  * of each at a time from two 64-bit words on a little-endian host (the
  * bytes of a word being its values' from the least significant). */
@@ -469,6 +493,50 @@ static void exr_delta(uint8_t *z, size_t n)
 		z[i - 1] = (uint8_t)(z[i - 1] - z[i - 2] + 128);
 }
 
+#endif
+
+/* exr_split then exr_delta of src[0, 2h) into z[0, 2h), in one pass: each
+ * even byte less the even one before it (the first less 128, so kept),
+ * each odd byte less the odd one before it (the first less the last even
+ * byte, which comes before it in z), plus 128.  With SSE2 sixteen of each
+ * at a time (a quarter of the two passes' instructions); the passes
+ * otherwise. */
+static void exr_predict(uint8_t *z, const uint8_t *src, size_t h)
+{
+#ifdef __SSE2__
+	const __m128i low = _mm_set1_epi16(0xff), bias = _mm_set1_epi8(-128);
+	/* the byte before each half's first, in lane 15 */
+	__m128i pe = _mm_slli_si128(bias, 15);
+	__m128i po = _mm_slli_si128(_mm_cvtsi32_si128(src[2 * h - 2]), 15);
+	size_t i = 0;
+	for (; i + 16 <= h; i += 16) {
+		__m128i a = _mm_loadu_si128((const __m128i *)(const void *)(src + 2 * i));
+		__m128i b = _mm_loadu_si128((const __m128i *)(const void *)(src + 2 * i + 16));
+		__m128i e = _mm_packus_epi16(_mm_and_si128(a, low), _mm_and_si128(b, low));
+		__m128i o = _mm_packus_epi16(_mm_srli_epi16(a, 8), _mm_srli_epi16(b, 8));
+		__m128i eb = _mm_or_si128(_mm_slli_si128(e, 1), _mm_srli_si128(pe, 15));
+		__m128i ob = _mm_or_si128(_mm_slli_si128(o, 1), _mm_srli_si128(po, 15));
+		_mm_storeu_si128((__m128i *)(void *)(z + i),
+		                 _mm_add_epi8(_mm_sub_epi8(e, eb), bias));
+		_mm_storeu_si128((__m128i *)(void *)(z + h + i),
+		                 _mm_add_epi8(_mm_sub_epi8(o, ob), bias));
+		pe = e;
+		po = o;
+	}
+	uint8_t le = i ? src[2 * i - 2] : 128;
+	uint8_t lo = i ? src[2 * i - 1] : src[2 * h - 2];
+	for (; i < h; i++) {
+		z[i] = (uint8_t)(src[2 * i] - le + 128);
+		z[h + i] = (uint8_t)(src[2 * i + 1] - lo + 128);
+		le = src[2 * i];
+		lo = src[2 * i + 1];
+	}
+#else
+	exr_split(z, src, h);
+	exr_delta(z, 2 * h);
+#endif
+}
+
 /* ZIP and ZIPS as the format defines them (a chunk's bytes split into
  * the even-numbered then the odd-numbered ones, each byte replaced by its
  * difference from the one before plus 128, then a zlib stream; stored
@@ -489,8 +557,7 @@ static exr_result_t exr_zip(exr_encode_pipeline_t *enc)
 		/* samples are 2 or 4 bytes: the even bytes are the low ones
 		 * of little-endian 16-bit words, the odd the high ones; each
 		 * byte then less the one before it, across the two halves */
-		exr_split(z, src, h);
-		exr_delta(z, n);
+		exr_predict(z, src, h);
 	} else {
 		/* no sample has an odd size: only an empty chunk */
 		memcpy(z, src, n);
@@ -508,8 +575,8 @@ static exr_result_t exr_zip(exr_encode_pipeline_t *enc)
 		return EXR_ERR_SUCCESS;
 	}
 	size_t bound = libdeflate_zlib_compress_bound(th->ld, n);
-	if (bound < deflateBound(&th->zs, (uLong)n))
-		bound = deflateBound(&th->zs, (uLong)n);
+	if (bound < deflateBound(&th->zs, (uLong)n) + 6)
+		bound = deflateBound(&th->zs, (uLong)n) + 6;
 	if (exr_reserve(t, bound) != 0)
 		return EXR_ERR_OUT_OF_MEMORY;
 	/* 0: it did not fit the bound, which cannot happen */
@@ -521,12 +588,26 @@ static exr_result_t exr_zip(exr_encode_pipeline_t *enc)
 		flat += z[i] == 128;
 	if (flat * 16 * 100 >= n * EXR_RLE_PERCENT &&
 	    deflateReset(&th->zs) == Z_OK) {
+		/* zlib's raw deflate inside the zlib stream's header and
+		 * Adler-32 as zlib writes them (window 2^15, level flags 0 for
+		 * Z_RLE): the sum is libdeflate's, for 1.6 to 2.4 M fewer
+		 * instructions a 1080p picture, and the stream is the same
+		 * bytes */
+		uint8_t *o = t->out + t->nout;
 		th->zs.next_in = z;
 		th->zs.avail_in = (uInt)n;
-		th->zs.next_out = t->out + t->nout;
-		th->zs.avail_out = (uInt)bound;
-		got = deflate(&th->zs, Z_FINISH) == Z_STREAM_END
-		      ? bound - th->zs.avail_out : 0;
+		th->zs.next_out = o + 2;
+		th->zs.avail_out = (uInt)(bound - 6);
+		got = 0;
+		if (deflate(&th->zs, Z_FINISH) == Z_STREAM_END) {
+			uint32_t sum = libdeflate_adler32(1, z, n);
+			got = bound - 6 - th->zs.avail_out;
+			o[0] = 0x78;
+			o[1] = 0x01;
+			for (int k = 0; k < 4; k++)
+				o[2 + got + (size_t)k] = (uint8_t)(sum >> (24 - 8 * k));
+			got += 6;
+		}
 	} else {
 		got = libdeflate_zlib_compress(th->ld, z, n, t->out + t->nout,
 		                               bound);
@@ -693,7 +774,7 @@ static exr_result_t exr_wave(struct exr_impl *e, int n)
 	 * compressed chunk, so that the threads allocate nothing */
 	for (int i = 0; i < n; i++)
 		if (exr_reserve(&e->task[i], (size_t)e->task[i].chunks *
-		                (e->block + e->block / 10 + 65536)) != 0)
+		                exr_chunk_room(e)) != 0)
 			return EXR_ERR_OUT_OF_MEMORY;
 	thr_run(e->threads, n, exr_task_on, e);
 	for (int i = 0; i < n; i++) {
@@ -711,7 +792,7 @@ vc_status exr_rows(exr_state *s, const vc_framebuffer *rows)
 	struct exr_impl *e = s->im;
 	exr_result_t rv = EXR_ERR_SUCCESS;
 	int n = rows->height, r = 0;
-	int per = EXR_TASK_LINES / e->lpc > 1 ? EXR_TASK_LINES / e->lpc : 1;
+	int per = exr_task_chunks(e);
 
 	if (n <= 0 || n > e->height - e->y || rows->width != e->width)
 		return VC_ERR_MISUSE;
@@ -805,7 +886,11 @@ static vc_status exr_alloc(struct exr_impl *e)
 		}
 	}
 	e->threads = thr_writer();
-	e->ntask = 2 * e->threads;
+	size_t room = (size_t)exr_task_chunks(e) * exr_chunk_room(e);
+	e->ntask = EXR_WAVE_TASKS * e->threads;
+	while (e->ntask > 2 * e->threads &&
+	       (size_t)e->ntask * room > EXR_WAVE_BYTES)
+		e->ntask--;
 	e->th = calloc((size_t)e->threads, sizeof *e->th);
 	e->task = calloc((size_t)e->ntask, sizeof *e->task);
 	e->carry = malloc(e->block);
@@ -823,7 +908,7 @@ static vc_status exr_alloc(struct exr_impl *e)
 			e->th[i].seen = malloc(e->block);
 			e->th[i].nzip = e->block;
 			e->th[i].zs_ready = deflateInit2(&e->th[i].zs, 1,
-			                                 Z_DEFLATED, 15, 8,
+			                                 Z_DEFLATED, -15, 8,
 			                                 Z_RLE) == Z_OK;
 		}
 		if (e->th[i].block == NULL ||

@@ -1297,6 +1297,54 @@ static void test_exr_runs(void **state)
 	free(px);
 }
 
+/* ZIP's and ZIPS' prediction (bytes split into even and odd, each less
+ * the one before) at every width from 1 to 40 and a few wider, so that
+ * the halves of a chunk end at every place in exr.c's sixteen-at-a-time
+ * loop and its tail: a smooth picture, which deflate shrinks (so the
+ * predicted bytes are what is stored), and a flat one, whose chunks of a
+ * few bytes shrink too, read back to their very halves. */
+static void test_exr_zip_widths(void **state)
+{
+	enum { RH = 19 };
+	static const int codes[] = {VC_EXR_ZIP, VC_EXR_ZIPS};
+	static const char *names[4] = {"R", "G", "B", "A"};
+	const char *path = path_in_tmp("widths.exr");
+
+	(void)state;
+	for (int run = 0; run < 2 * 48; run++) {
+		int w = run % 48 < 40 ? run % 48 + 1 : 40 + 9 * (run % 48 - 39);
+		float *px = flat_picture(w, RH);
+		for (int i = 0; run < 48 && i < w * RH; i++)
+			for (int c = 0; c < 4; c++)
+				px[4 * i + c] = 0.25f * (float)c + 0.001f * (float)(i % w) +
+				                0.0003f * (float)(i / w);
+		vc_framebuffer fb = {w, RH, px, NULL, NULL, NULL};
+		for (int k = 0; k < 2; k++) {
+			struct stat st;
+			exr_image e;
+			assert_int_equal(vc_write_exr(path, &fb,
+			                 VC_EXR_COMPRESSION(codes[k])), VC_OK);
+			read_exr(path, &e);
+			assert_int_equal(e.compression, codes[k] == VC_EXR_ZIP
+			                 ? EXR_COMPRESSION_ZIP : EXR_COMPRESSION_ZIPS);
+			for (int c = 0; c < 4; c++) {
+				const uint16_t *h = e.data[find_channel(&e, names[c])];
+				for (int i = 0; i < w * RH; i++)
+					if (!half_close(h[i], px[4 * i + c]))
+						fail_msg("width %d, %s[%d] = %.9g, want %.9g", w,
+						         names[c], i, half_to_float(h[i]),
+						         px[4 * i + c]);
+			}
+			free_exr(&e);
+			/* compressed, not stored: under the halves' bytes */
+			assert_int_equal(stat(path, &st), 0);
+			if (w >= 24 && codes[k] == VC_EXR_ZIP && run < 48)
+				assert_true(st.st_size < 8 * w * RH);
+		}
+		free(px);
+	}
+}
+
 /* Chunks like the one before them, as a render's background rows are,
  * and chunks that differ from the one before by one sample at either end
  * or by their length alone (the last, shorter chunk): ZIP and ZIPS, which
@@ -1598,6 +1646,7 @@ int main(void)
 		cmocka_unit_test(test_exr_compressions),
 		cmocka_unit_test(test_exr_dwaa),
 		cmocka_unit_test(test_exr_runs),
+		cmocka_unit_test(test_exr_zip_widths),
 		cmocka_unit_test(test_exr_repeated_chunks),
 		cmocka_unit_test(test_writer_bands),
 		cmocka_unit_test(test_png_pieces),
