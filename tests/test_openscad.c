@@ -2612,6 +2612,14 @@ static void test_twist(void **state)
 	compare_rays_ids(m, t, 1e-5, 2, 0, "twist folds");
 	vc_scene_destroy(m);
 	vc_scene_destroy(t);
+	/* a 2D union twisted: from its outline, as OpenSCAD meshes it
+	 * (twist_bool.stl) */
+	m = load_beside("twist_bool.csg", NULL, VC_OK, NULL);
+	t = load_beside("t.csg", "import(file = \"twist_bool.stl\");", VC_OK,
+	                NULL);
+	compare_rays_ids(m, t, 1e-5, 2, 0, "twisted union");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
 }
 
 /* linear_extrude scaled unevenly in x and y: built in slices as OpenSCAD
