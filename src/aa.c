@@ -93,6 +93,8 @@ typedef struct onepx {
 	uint8_t side, valid, proved;
 	uint8_t traced;      /* a ring pixel's ray is traced when needed */
 	uint8_t encoded;     /* srgb holds rgb encoded (when needed) */
+	uint8_t kept;        /* a box-filtered pixel keeps its one ray: emit
+	                        takes its colour (nothing accumulated) */
 	uint32_t lit;
 	uint64_t sec;
 	proof pf;
@@ -573,7 +575,7 @@ static void solve(pixel_job *pj, int i0, int j0, int m, const proof *pf)
 }
 
 /* The filter's sums for the region pixel at tile point (x, y), from its
- * samples (grid NULL: its one colour for all of them). */
+ * samples (grid NULL: its one colour one for all of them). */
 static void accumulate(pass *ps, int x, int y, const sample *grid,
                        const float one[4])
 {
@@ -633,6 +635,20 @@ static void one_colour(const pass *ps, const onepx *p, float one[4])
 	for (int c = 0; c < 3; c++)
 		one[c] = clear ? 0 : p->rgb[c];
 	one[3] = clear ? 0 : 1;
+}
+
+/* Region pixel (x, y) keeps its one ray: under the box filter emit
+ * reads it as it is, under the tent its neighbours' sums get it. */
+static void keep_ray(pass *ps, int x, int y)
+{
+	onepx *p = region(ps, x, y);
+	if (ps->a->p.filter != VC_FILTER_TENT) {
+		p->kept = 1;
+		return;
+	}
+	float one[4];
+	one_colour(ps, p, one);
+	accumulate(ps, x, y, NULL, one);
 }
 
 static onepx *region_traced(pass *ps, int x, int y);
@@ -920,8 +936,6 @@ static void do_pixel(pass *ps, int x, int y)
 {
 	struct aa_scratch *a = ps->a;
 	onepx *p = region(ps, x, y);
-	float one[4];
-	one_colour(ps, p, one);
 	ps->failed = false;
 	bool keep = keeps(ps, x, y);
 	if (!keep && !p->proved) {
@@ -931,7 +945,7 @@ static void do_pixel(pass *ps, int x, int y)
 		keep = p->proved && keeps(ps, x, y);
 	}
 	if (keep) {
-		accumulate(ps, x, y, NULL, one);
+		keep_ray(ps, x, y);
 		return;
 	}
 	a->subdivided++;
@@ -942,7 +956,7 @@ static void do_pixel(pass *ps, int x, int y)
 	                 a->p.transparent ? none : ps->job->s->background,
 	                 a->p.transparent ? 0.0f : 1.0f };
 	solve(&pj, 0, 0, n, p->proved ? &p->pf : NULL);
-	accumulate(ps, x, y, a->grid, one);
+	accumulate(ps, x, y, a->grid, NULL);
 }
 
 /* A ring pixel's ray, traced the first time it is asked for (on the
@@ -1020,9 +1034,13 @@ static void emit(const pass *ps, int x, int y)
 	const struct aa_scratch *a = ps->a;
 	float v[4] = { 0, 0, 0, 0 };
 	if (a->p.filter != VC_FILTER_TENT) {
-		memcpy(v, &a->out[4 * ((size_t)(y + 1) * (size_t)ps->rw +
-		                       (size_t)(x + 1))],
-		       sizeof v);
+		const onepx *p = region(ps, x, y);
+		if (p->kept)
+			one_colour(ps, p, v);
+		else
+			memcpy(v, &a->out[4 * ((size_t)(y + 1) * (size_t)ps->rw +
+			                       (size_t)(x + 1))],
+			       sizeof v);
 	} else {
 		double acc[4] = { 0, 0, 0, 0 }, wsum = 0;
 		for (int oy = 0; oy < 3; oy++)
@@ -1080,13 +1098,10 @@ static void tile_pixels(pass *ps)
 					bool all = block_keeps(ps, bx, by, fx, fy);
 					for (int y = by; y <= fy; y++)
 						for (int x = bx; x <= fx; x++) {
-							if (!all) {
+							if (all)
+								keep_ray(ps, x, y);
+							else
 								do_pixel(ps, x, y);
-								continue;
-							}
-							float one[4];
-							one_colour(ps, region(ps, x, y), one);
-							accumulate(ps, x, y, NULL, one);
 						}
 				}
 		}
