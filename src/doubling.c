@@ -78,6 +78,26 @@ static void put_pixel(const vc_framebuffer *fb, size_t i, const float rgb[3],
 		fb->id[i] = id;
 }
 
+/* put_pixel's background, for the n pixels from i on. */
+static void put_background(const vc_framebuffer *fb, size_t i, int n,
+                           const float rgb[3])
+{
+	float *px = &fb->rgba[4 * i], *depth = fb->depth, *normal = fb->normal;
+	int32_t *id = fb->id;
+	for (int k = 0; k < n; k++) {
+		px[4 * k] = rgb[0];
+		px[4 * k + 1] = rgb[1];
+		px[4 * k + 2] = rgb[2];
+		px[4 * k + 3] = 1.0f;
+	}
+	for (int k = 0; k < n && depth; k++)
+		depth[i + (size_t)k] = INFINITY;
+	if (normal)
+		memset(&normal[3 * i], 0, sizeof(float) * 3 * (size_t)n);
+	for (int k = 0; k < n && id; k++)
+		id[i + (size_t)k] = -1;
+}
+
 /* Where a point of the tile lives: in the tile's arrays and in fb. */
 typedef struct where {
 	int li;        /* index in the tile */
@@ -941,14 +961,28 @@ static bool certify_miss_rect(pyramid *py, const sub_tree *t, int x0, int y0,
 	    !aa_miss_proved(wk->miss, job->s, job->prune, &job->cam, t->nodes, t->n,
 	                    &r))
 		return false;
+	/* store_miss over each run of a row not computed yet */
 	for (int y = y0; y <= y1; y++)
-		for (int x = x0; x <= x1; x++) {
-			where at = locate(py, x, y);
-			if (wk->gen[at.li] != GEN_NONE)
+		for (int x = x0; x <= x1;) {
+			int li = y * py->w + x, n = 0;
+			while (x + n <= x1 && wk->gen[li + n] == GEN_NONE)
+				n++;
+			if (n == 0) {
+				x++;
 				continue;
-			store_miss(job, wk, &at);
-			wk->exact[at.li] = 1;
-			wk->gen[at.li] = 0;
+			}
+			put_background(job->fb, tile_pixel(job, py->x0 + x, py->y0 + y), n,
+			               job->s->background);
+			for (int k = li; k < li + n; k++) {
+				wk->id[k] = -1;
+				wk->lit[k] = 0;
+				if (wk->sec)
+					wk->sec[k] = 0;
+			}
+			memset(wk->side + li, 0, (size_t)n);
+			memset(wk->exact + li, 1, (size_t)n);
+			memset(wk->gen + li, 0, (size_t)n);
+			x += n;
 		}
 	return true;
 }
@@ -1141,12 +1175,9 @@ static void sweep(pyramid *py)
 bool dbl_tile(const tile_job *job, worker *wk, int x0, int y0, int w, int h)
 {
 	if (!prune_tile(job, wk, x0, y0, w, h)) {
-		for (int y = 0; y < h; y++) {
-			size_t gi = tile_pixel(job, x0, y0 + y);
-			for (int x = 0; x < w; x++)
-				put_pixel(job->fb, gi + (size_t)x, job->s->background, INFINITY,
-				          zero3, -1);
-		}
+		for (int y = 0; y < h; y++)
+			put_background(job->fb, tile_pixel(job, x0, y0 + y), w,
+			               job->s->background);
 		wk->level[0].points[VC_ALG_EXACT] += (uint64_t)w * (uint64_t)h;
 		wk->level[0].empty_tiles++;
 		return true;

@@ -676,6 +676,17 @@ static double ball_change(const vc_scene *s, const prune_ctx *pc, int32_t sf,
 	return f;
 }
 
+/* ball_change's f alone, for a ball of radius 0. */
+static double point_f(const vc_scene *s, int32_t sf, const double q[3])
+{
+	const surface *hs = &s->surf[sf];
+	if (hs->kind != SURF_CONE)
+		return quad_eval(hs, q);
+	double lq[3];
+	quad_local(hs, q, lq);
+	return lq[0] * lq[0] + lq[1] * lq[1] - lq[2] * lq[2];
+}
+
 static unsigned hull_mask(const vc_scene *s, const prune_ctx *pc,
                           const prim *pr, int32_t surf, const double (*v)[3],
                           int nv, const double q[3], double rho, double need)
@@ -689,10 +700,11 @@ static unsigned hull_mask(const vc_scene *s, const prune_ctx *pc,
 			continue;
 		}
 		const surface *sf = &s->surf[r->surf];
-		double g = pc->gain[r->surf], a, b;
+		double g = pc->gain[r->surf], a = 0, b = 0;
 		/* the ball first: one value decides most half-spaces (a cone's
 		 * nothing else) */
-		double f = ball_change(s, pc, r->surf, q, &a, &b);
+		double f = rho > 0 ? ball_change(s, pc, r->surf, q, &a, &b) :
+		           point_f(s, r->surf, q);
 		bool decided = fabs(f) >= need * g + rho * (a + b * rho);
 		bool plane = sf->kind == SURF_PLANE;
 		if (!decided && plane) {
@@ -746,8 +758,10 @@ static int tree_side(const vc_scene *s, const prune_ctx *pc, const node *in,
 		const node *nd = &in[i];
 		if (nd->op == N_LEAF) {
 			const prim *pr = &s->prims[nd->left];
-			double dc = v3_dist(q, nd->env.c);
-			if (nd->env.r < INFINITY && dc > nd->env.r + 2 * need + rho &&
+			double dq[3], far = nd->env.r + 2 * need + rho;
+			v3_sub(dq, q, nd->env.c);
+			if (nd->env.r < INFINITY &&
+			    (far < 0 || v3_dot(dq, dq) > far * far) &&
 			    !bounds_surface(s, pr, surf)) {
 				mask[i] = 0;
 				continue;
