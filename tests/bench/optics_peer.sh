@@ -127,10 +127,10 @@ for o in $objects; do
 			povray +I"$tmp/v.pov" +O"$tmp/p.png" +W"$w" +H"$h" -D -A +WT$threads \
 				Declare=SHADOWS=$sh > "$tmp/p.log" 2>&1 || {
 				echo "optics_peer.sh: povray failed on $o $v" >&2; cat "$tmp/p.log" >&2; exit 1; }
-			# EXR: a PNG is written row by row during the render, which
-			# render seconds would count
+			# --no-stream: a streamed file is written band by band during
+			# the render, which render seconds would count
 			"$vecino" -q $sflag --threads "$threads" -W "$w" -H "$h" --stats \
-				"$tmp/v.scn" -o "$tmp/v.exr" 2> "$tmp/v.log"
+				--no-stream "$tmp/v.scn" -o "$tmp/v.exr" 2> "$tmp/v.log"
 		done
 		"$vecino" -q $sflag --threads "$threads" -W "$w" -H "$h" "$tmp/v.scn" \
 			-o "$tmp/v.png"

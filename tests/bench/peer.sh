@@ -54,10 +54,10 @@ for o in $objects; do
 				for code in $codes; do
 					for i in 1 2; do
 						t0=$(now)
-						# EXR: a PNG is written row by row during the render,
-						# which render seconds would then count
+						# --no-stream: a streamed file is written band by band
+						# during the render, which render seconds would count
 						"$vecino" -q "$flag" --threads "$t" --schedule "$code" -W "$w" -H "$h" \
-							--stats "$scn" -o "$tmp/v.exr" 2> "$tmp/v.log"
+							--stats --no-stream "$scn" -o "$tmp/v.exr" 2> "$tmp/v.log"
 						t1=$(now)
 					done
 					vt=$(sed -n 's/^ *render seconds *\([0-9.]*\)/\1/p' "$tmp/v.log")
