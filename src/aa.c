@@ -338,9 +338,12 @@ static bool trace(const pass *ps, double x, double y, float rgb[3],
 }
 
 /* Proves the rectangle r one surface (guess surf, side) or all miss
- * (surf < 0) on the current tree; fills *pf on success. */
+ * (surf < 0) on the current tree; fills *pf on success.  A miss the
+ * certificate cannot prove is tried by pieces only where pieces (a part
+ * of a pixel's square costs that proof about what the traces it spares
+ * cost). */
 static bool prove(pass *ps, const prune_rect *r, int32_t surf, uint8_t side,
-                  proof *pf)
+                  bool pieces, proof *pf)
 {
 	const tile_job *job = ps->job;
 	const vc_scene *s = job->s;
@@ -356,8 +359,9 @@ static bool prove(pass *ps, const prune_rect *r, int32_t surf, uint8_t side,
 		pf->surf = -1;
 		return prune_certify_block_miss(s, job->prune, &job->cam, ps->tn,
 		                                ps->tnn, ps->wk->pscratch, r) ||
-		       aa_miss_proved(ps->a->miss, s, job->prune, &job->cam, ps->tn,
-		                      ps->tnn, r);
+		       (pieces &&
+		        aa_miss_proved(ps->a->miss, s, job->prune, &job->cam, ps->tn,
+		                       ps->tnn, r));
 	}
 	/* a sphere or cylinder seen with the solid outside it: its far wall */
 	int root = s->surf[surf].kind != SURF_PLANE && side == 2;
@@ -538,7 +542,7 @@ static void solve(pixel_job *pj, int i0, int j0, int m, const proof *pf)
 		               (p->id < 0 || k[0]->side == p->side));
 		if (one && (ps->tnn == 0 || worth(b, BUDGET_RATIO))) {
 			b->tried += ps->tnn > 0;
-			if (prove(ps, &r, k[0]->id, k[0]->side, &own)) {
+			if (prove(ps, &r, k[0]->id, k[0]->side, m == n, &own)) {
 				pf = &own;
 				b->ok += ps->tnn > 0;
 			}
@@ -846,7 +850,7 @@ static bool prove_pixels(pass *ps, int x0, int y0, int x1, int y1)
 		}
 	prune_rect r = footprint(ps, x0, y0, x1, y1);
 	proof pf;
-	if (!prove(ps, &r, f->id, f->side, &pf))
+	if (!prove(ps, &r, f->id, f->side, true, &pf))
 		return false;
 	for (int y = y0; y <= y1; y++)
 		for (int x = x0; x <= x1; x++) {
