@@ -14,8 +14,9 @@
  * sees to be lost, and fails beside more edges), and its eight
  * neighbours on that surface agree with it on lit lights, on what
  * secondary rays saw, and on colour within the threshold.  A miss the
- * certificate cannot prove is tried by branch and bound (aa_miss.h);
- * background beside a hit tries neither before its square's corner
+ * certificate cannot prove is tried by branch and bound (aa_miss.h),
+ * on a pixel's square or more (on part of one, the traces it would spare
+ * cost about as much); background beside a hit tries neither before its square's corner
  * samples miss (its square mostly holds that edge).  The proofs
  * are tried on the tile's 16 x 16 squares, then 4 x 4, then per pixel,
  * each on its own pruned tree, so a face costs one proof, not one per
