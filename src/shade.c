@@ -183,6 +183,21 @@ static ALWAYS_INLINE double towards(const light *l, const double p[3],
 	return v3_dot(ns, L);
 }
 
+/* The colour rgb from the sums of the ambient and diffuse light acc and
+ * (with specular) of the highlights hl, saturated: bright materials and
+ * lights may overflow a float. */
+static ALWAYS_INLINE void finish(const material *m, const double acc[3],
+                                 const double hl[3], bool specular,
+                                 float rgb[3])
+{
+	for (int i = 0; i < 3; i++) {
+		double v = acc[i] * m->color[i];
+		if (specular)
+			v += hl[i];
+		rgb[i] = v < VC_COLOR_MAX ? (float)v : (float)VC_COLOR_MAX;
+	}
+}
+
 /* The shading of shade_owned, for material m; with optics false (a
  * constant where it is inlined) the highlight and the transparent
  * shadows compile away, so that plain scenes run the paper's loop. */
@@ -224,13 +239,7 @@ static ALWAYS_INLINE uint32_t shade_body(const vc_scene *s, csg_scratch *w,
 			highlight(m, l, L, ns, dir, att, hl);
 		lit |= 1u << (k % 32);
 	}
-	/* Saturate: bright materials and lights may overflow a float. */
-	for (int i = 0; i < 3; i++) {
-		double v = acc[i] * m->color[i];
-		if (specular)
-			v += hl[i];
-		rgb[i] = v < VC_COLOR_MAX ? (float)v : (float)VC_COLOR_MAX;
-	}
+	finish(m, acc, hl, specular, rgb);
 	return lit;
 }
 
@@ -281,29 +290,33 @@ typedef struct facing {
 	float att[3];
 } facing;
 
-/* shade_body's sums over the lights f, those still open taken as blocked
- * (clear false) or as clear. */
+/* shade_body's sums over the lights f in one pass, those still open
+ * taken as blocked (into dark) and as clear (into clear: a term times 1
+ * is the term). */
 static void sum_facing(const material *m, double amb, const facing *f,
-                       int nf, bool clear, float rgb[3])
+                       int nf, float dark[3], float clear[3])
 {
-	static const float one[3] = { 1, 1, 1 };
-	double acc[3] = { amb, amb, amb }, hl[3] = { 0, 0, 0 };
+	double acc[2][3] = { { amb, amb, amb }, { amb, amb, amb } };
+	double hl[2][3] = { { 0, 0, 0 }, { 0, 0, 0 } };
 	for (int j = 0; j < nf; j++) {
-		if (f[j].state == LIGHT_BLOCKED || (f[j].state == LIGHT_OPEN && !clear))
+		if (f[j].state == LIGHT_BLOCKED)
 			continue;
-		const float *a = f[j].state == LIGHT_OPEN ? one : f[j].att;
 		for (int i = 0; i < 3; i++) {
-			acc[i] += f[j].d[i] * a[i];
-			hl[i] += f[j].h[i] * a[i];
+			if (f[j].state == LIGHT_OPEN) {
+				acc[1][i] += f[j].d[i];
+				hl[1][i] += f[j].h[i];
+				continue;
+			}
+			double x = f[j].d[i] * f[j].att[i], y = f[j].h[i] * f[j].att[i];
+			acc[0][i] += x;
+			acc[1][i] += x;
+			hl[0][i] += y;
+			hl[1][i] += y;
 		}
 	}
 	bool specular = (m->optics & MAT_SPECULAR) != 0;
-	for (int i = 0; i < 3; i++) {
-		double v = acc[i] * m->color[i];
-		if (specular)
-			v += hl[i];
-		rgb[i] = v < VC_COLOR_MAX ? (float)v : (float)VC_COLOR_MAX;
-	}
+	finish(m, acc[0], hl[0], specular, dark);
+	finish(m, acc[1], hl[1], specular, clear);
 }
 
 /* shade_body's shadow ray for the light f (known 0): blocked or passed,
@@ -362,8 +375,7 @@ void shade_unasked(const vc_scene *s, csg_scratch *w, shade_ctx *c,
 	 * can change most is asked first. */
 	for (;;) {
 		float dark[3];
-		sum_facing(m, amb, f, nf, false, dark);
-		sum_facing(m, amb, f, nf, true, rgb);
+		sum_facing(m, amb, f, nf, dark, rgb);
 		if (memcmp(rgb, dark, sizeof dark) == 0)
 			return;
 		int best = -1;
