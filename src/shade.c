@@ -11,14 +11,6 @@
 #include "shade.h"
 #include "vec.h"
 
-#if defined(__GNUC__)
-#define NOINLINE __attribute__((noinline))
-#define ALWAYS_INLINE inline __attribute__((always_inline))
-#else
-#define NOINLINE
-#define ALWAYS_INLINE inline
-#endif
-
 static bool nonneg(const float v[3])
 {
 	return v[0] >= 0 && v[1] >= 0 && v[2] >= 0;

@@ -24,6 +24,11 @@ command -v povray >/dev/null || { echo "peer.sh: povray not found" >&2; exit 1; 
 
 now() { date +%s.%N; }
 
+# median FILE: the middle of the numbers in FILE, one a line
+median() {
+	sort -n "$1" | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }'
+}
+
 # povray_time FILE: POV-Ray's own trace time in seconds, from its report
 povray_time() {
 	sed -n 's/^ *Trace Time:.*(\([0-9.]*\) seconds).*/\1/p' "$1" | tail -n 1
@@ -39,29 +44,38 @@ for o in $objects; do
 		h=${size#*x}
 		for t in $threads; do
 			for sh in 0 1; do
-				# POV-Ray: run twice, keep the second (caches warm)
-				for i in 1 2; do
+				# POV-Ray: three runs, the median of each time (one run
+				# of either program alone swings by a third)
+				: > "$tmp/pt"
+				: > "$tmp/pw"
+				for i in 1 2 3; do
 					t0=$(now)
 					povray +I"$pov" +O"$tmp/p.png" +W"$w" +H"$h" -D -A +WT"$t" \
 						Declare=SHADOWS=$sh > "$tmp/p.log" 2>&1 || {
 						echo "peer.sh: povray failed on $o" >&2; cat "$tmp/p.log" >&2; exit 1; }
 					t1=$(now)
+					povray_time "$tmp/p.log" >> "$tmp/pt"
+					echo "$t1 - $t0" | bc >> "$tmp/pw"
 				done
-				pt=$(povray_time "$tmp/p.log")
-				pw=$(echo "$t1 - $t0" | bc)
+				pt=$(median "$tmp/pt")
+				pw=$(median "$tmp/pw")
 				flag=--no-shadows
 				[ "$sh" = 1 ] && flag=--shadows
 				for code in $codes; do
-					for i in 1 2; do
+					: > "$tmp/vt"
+					: > "$tmp/vw"
+					for i in 1 2 3; do
 						t0=$(now)
 						# --no-stream: a streamed file is written band by band
 						# during the render, which render seconds would count
 						"$vecino" -q "$flag" --threads "$t" --schedule "$code" -W "$w" -H "$h" \
 							--stats --no-stream "$scn" -o "$tmp/v.exr" 2> "$tmp/v.log"
 						t1=$(now)
+						sed -n 's/^ *render seconds *\([0-9.]*\)/\1/p' "$tmp/v.log" >> "$tmp/vt"
+						echo "$t1 - $t0" | bc >> "$tmp/vw"
 					done
-					vt=$(sed -n 's/^ *render seconds *\([0-9.]*\)/\1/p' "$tmp/v.log")
-					vw=$(echo "$t1 - $t0" | bc)
+					vt=$(median "$tmp/vt")
+					vw=$(median "$tmp/vw")
 					ratio=$(echo "scale=2; $pt / $vt" | bc)
 					echo "$o,$w,$h,$t,$sh,$code,$vt,$vw,$pt,$pw,$ratio" >> "$csv"
 					if [ "$w" = 1920 ] && [ "$t" = 2 ] && [ "$sh" = 0 ] && [ "$code" = auto ]; then
@@ -83,10 +97,10 @@ done
 	echo "\`-A\` (one ray a pixel), the same camera, lights and one-level diffuse"
 	echo "shading (tests/bench/povray/README.md). Times are each program's own render"
 	echo "time (vecino: \`render seconds\` of \`--stats\`; POV-Ray: \`Trace Time\`), the"
-	echo "second of two runs, vecino writing OpenEXR (its PNG is written row by row"
-	echo "while the picture renders, which render seconds would count; POV-Ray's"
-	echo "Trace Time leaves its file out); wall-clock times of the whole commands are"
-	echo "in peer.csv."
+	echo "median of three runs, vecino with \`--no-stream\` (a streamed file is written"
+	echo "band by band while the picture renders, which render seconds would count;"
+	echo "POV-Ray's Trace Time leaves its file out); the medians of the wall-clock"
+	echo "times of the whole commands are in peer.csv."
 	echo "Ratio = POV-Ray's time / vecino's: above 1, vecino is faster."
 	echo
 	echo "| object | size | threads | shadows | schedule | vecino s | POV-Ray s | ratio |"
