@@ -112,7 +112,6 @@ struct aa_scratch {
 	ptree ttree, pool;     /* the ring-wide tile tree; a sub-tile's and a
 	                          block's trees */
 	ptree pxtree;          /* one pixel's tree, for the guard */
-	struct aa_miss *miss;  /* the miss proof's scratch */
 	uint64_t subdivided, samples, traced, interpolated, proofs, proved;
 	uint64_t apron;
 };
@@ -159,7 +158,6 @@ void aa_scratch_free(const vc_scene *s, struct aa_scratch *a)
 	ptree_free(s, &a->ttree);
 	ptree_free(s, &a->pool);
 	ptree_free(s, &a->pxtree);
-	aa_miss_free(s, a->miss);
 	vc__free(s, a, sizeof *a);
 }
 
@@ -186,8 +184,7 @@ struct aa_scratch *aa_scratch_new(const vc_scene *s, const aa_params *p,
 	bool ok = ptree_alloc(s, &a->ttree, s->nnodes) &&
 	          ptree_alloc(s, &a->pool, pool > 0 ? pool : 1) &&
 	          ptree_alloc(s, &a->pxtree, px > 0 ? px : 1);
-	a->miss = aa_miss_new(s);
-	if (!ok || !a->px || !a->out || !a->grid || !a->miss) {
+	if (!ok || !a->px || !a->out || !a->grid) {
 		aa_scratch_free(s, a);
 		return NULL;
 	}
@@ -361,7 +358,7 @@ static bool prove(pass *ps, const prune_rect *r, int32_t surf, uint8_t side,
 		return prune_certify_block_miss(s, job->prune, &job->cam, ps->tn,
 		                                ps->tnn, ps->wk->pscratch, r) ||
 		       (pieces &&
-		        aa_miss_proved(ps->a->miss, s, job->prune, &job->cam, ps->tn,
+		        aa_miss_proved(ps->wk->miss, s, job->prune, &job->cam, ps->tn,
 		                       ps->tnn, r));
 	}
 	/* a sphere or cylinder seen with the solid outside it: its far wall */

@@ -30,19 +30,11 @@ void cam_ray(const cam_basis *c, double x, double y, double origin[3],
 	double sx = (2 * (x + 0.5) / c->width - 1) * c->sx;
 	double sy = (1 - 2 * (y + 0.5) / c->height) * c->sy;
 	v3_copy(origin, c->eye);
-	/* v3_normalize's arithmetic, in registers: through memory, its
+	/* normalised in a local, which stays in registers: through dir, the
 	 * loads would wait on these stores */
 	double d[3];
 	for (int k = 0; k < 3; k++)
 		d[k] = (c->w[k] + sx * c->u[k]) + sy * c->v[k];
-	double l = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-	if (l > 1e-150 && l < 1e150) {
-		double k = 1.0 / l;
-		dir[0] = d[0] * k;
-		dir[1] = d[1] * k;
-		dir[2] = d[2] * k;
-		return;
-	}
 	v3_normalize(d);
 	v3_copy(dir, d);
 }

@@ -55,8 +55,6 @@
 
 #define GEN_NONE 0xFF
 
-static const double zero3[3] = { 0, 0, 0 };
-
 static void put_pixel(const vc_framebuffer *fb, size_t i, const float rgb[3],
                       double depth, const double n[3], int32_t id)
 {
@@ -105,14 +103,24 @@ typedef struct where {
 	int x, y;      /* image coordinates */
 } where;
 
+/* Background for the n points of a row from tile index li and image
+ * index gi on. */
+static void store_misses(const tile_job *job, worker *wk, int li, size_t gi,
+                         int n)
+{
+	put_background(job->fb, gi, n, job->s->background);
+	for (int k = li; k < li + n; k++) {
+		wk->id[k] = -1;
+		wk->lit[k] = 0;
+		if (wk->sec)
+			wk->sec[k] = 0;
+	}
+	memset(wk->side + li, 0, (size_t)n);
+}
+
 static void store_miss(const tile_job *job, worker *wk, const where *at)
 {
-	put_pixel(job->fb, at->gi, job->s->background, INFINITY, zero3, -1);
-	wk->id[at->li] = -1;
-	wk->side[at->li] = 0;
-	wk->lit[at->li] = 0;
-	if (wk->sec)
-		wk->sec[at->li] = 0;
+	store_misses(job, wk, at->li, at->gi, 1);
 }
 
 /* Stores a hit whose point p and outward normal n are known, on a face of
@@ -371,10 +379,36 @@ static bool stopped(const pyramid *py)
 	return py->job->stop && *py->job->stop;
 }
 
-static void count_tree(worker *wk, int k, int32_t n);
+static void count_tree(worker *wk, int k, int32_t n)
+{
+	wk->prune_regions[k]++;
+	wk->prune_nodes[k] += (uint64_t)n;
+	if ((uint64_t)n > wk->prune_max[k])
+		wk->prune_max[k] = (uint64_t)n;
+	wk->prune_single[k] += n == 1;
+	wk->prune_empty[k] += n == 0;
+}
+
+/* Prunes parent's tree for region r into the pool at *used, or, when the
+ * pool is full, lets the region walk parent's. */
 static void prune_into(const tile_job *job, worker *wk, const node *pn,
                        const int32_t *po, int32_t pnn, const prune_rect *r,
-                       int32_t *used, sub_tree *out);
+                       int32_t *used, sub_tree *out)
+{
+	if (wk->pool.cap - *used < pnn) {
+		out->nodes = pn;
+		out->orig = po;
+		out->n = pnn;
+		return;
+	}
+	ptree t = { wk->pool.nodes + *used, wk->pool.orig + *used, 0,
+	            wk->pool.cap - *used };
+	prune_tree(job->prune, pn, po, pnn, r, wk->pscratch, &t);
+	*used += t.n;
+	out->nodes = t.nodes;
+	out->orig = t.orig;
+	out->n = t.n;
+}
 
 /* The pruned tree of the block holding tile point (x, y), pruned from its
  * sub-tile's when a point first asks for it: the blocks of a sub-tile
@@ -636,26 +670,6 @@ static void quadratic_colour(const pyramid *py, int x, int y, const int dx[4],
 }
 
 static NOINLINE void compute_new(pyramid *py, int x, int y, const int dx[4],
-                                  const int dy[4]);
-
-/* A point of the level: most were settled by their block's certificate
- * before the levels, which only counts them, in the loop. */
-static ALWAYS_INLINE void compute(pyramid *py, int x, int y, const int dx[4],
-                                  const int dy[4])
-{
-	const worker *wk = py->wk;
-	py->ls->points[py->alg]++;
-	int li = y * py->w + x;
-	if (wk->gen[li] != GEN_NONE) {
-		py->ls->certified++;
-		py->ls->block_certified++;
-		py->ls->block_background += wk->id[li] < 0;
-		return;
-	}
-	compute_new(py, x, y, dx, dy);
-}
-
-static NOINLINE void compute_new(pyramid *py, int x, int y, const int dx[4],
                                   const int dy[4])
 {
 	worker *wk = py->wk;
@@ -709,6 +723,23 @@ static NOINLINE void compute_new(pyramid *py, int x, int y, const int dx[4],
 		py->ls->adaptive_traced++;
 	trace_neighbours(job, wk, &at, nb, nn, py->alg != VC_ALG_NEIGHBOUR,
 	                 py->ls);
+}
+
+/* A point of the level: most were settled by their block's certificate
+ * before the levels, which only counts them, in the loop. */
+static ALWAYS_INLINE void compute(pyramid *py, int x, int y, const int dx[4],
+                                  const int dy[4])
+{
+	const worker *wk = py->wk;
+	py->ls->points[py->alg]++;
+	int li = y * py->w + x;
+	if (wk->gen[li] != GEN_NONE) {
+		py->ls->certified++;
+		py->ls->block_certified++;
+		py->ls->block_background += wk->id[li] < 0;
+		return;
+	}
+	compute_new(py, x, y, dx, dy);
 }
 
 /* Whether coordinate c of an axis of length n is in C(s), s a power of
@@ -971,15 +1002,7 @@ static bool certify_miss_rect(pyramid *py, const sub_tree *t, int x0, int y0,
 				x++;
 				continue;
 			}
-			put_background(job->fb, tile_pixel(job, py->x0 + x, py->y0 + y), n,
-			               job->s->background);
-			for (int k = li; k < li + n; k++) {
-				wk->id[k] = -1;
-				wk->lit[k] = 0;
-				if (wk->sec)
-					wk->sec[k] = 0;
-			}
-			memset(wk->side + li, 0, (size_t)n);
+			store_misses(job, wk, li, tile_pixel(job, py->x0 + x, py->y0 + y), n);
 			memset(wk->exact + li, 1, (size_t)n);
 			memset(wk->gen + li, 0, (size_t)n);
 			x += n;
@@ -1048,37 +1071,6 @@ static void certify_corner_blocks(pyramid *py)
 			ok += settle(py, region_of(py, bx, by), bx, by, ex, ey, &id, &side,
 			             id >= 0);
 		}
-}
-
-static void count_tree(worker *wk, int k, int32_t n)
-{
-	wk->prune_regions[k]++;
-	wk->prune_nodes[k] += (uint64_t)n;
-	if ((uint64_t)n > wk->prune_max[k])
-		wk->prune_max[k] = (uint64_t)n;
-	wk->prune_single[k] += n == 1;
-	wk->prune_empty[k] += n == 0;
-}
-
-/* Prunes parent's tree for region r into the pool at *used, or, when the
- * pool is full, lets the region walk parent's. */
-static void prune_into(const tile_job *job, worker *wk, const node *pn,
-                       const int32_t *po, int32_t pnn, const prune_rect *r,
-                       int32_t *used, sub_tree *out)
-{
-	if (wk->pool.cap - *used < pnn) {
-		out->nodes = pn;
-		out->orig = po;
-		out->n = pnn;
-		return;
-	}
-	ptree t = { wk->pool.nodes + *used, wk->pool.orig + *used, 0,
-	            wk->pool.cap - *used };
-	prune_tree(job->prune, pn, po, pnn, r, wk->pscratch, &t);
-	*used += t.n;
-	out->nodes = t.nodes;
-	out->orig = t.orig;
-	out->n = t.n;
 }
 
 /* Prunes the scene's tree for the tile and the tile's for each 16 x 16

@@ -651,6 +651,13 @@ static bool hull_outside(const vc_scene *s, const prune_ctx *pc, int32_t surf,
  * the bound a r + b r^2 on how much it changes within r of q: |n| r for a
  * plane, for |L x|^2 - 1 or the cone's l r (2 |L q| + l r), l the norm of
  * L. */
+/* A cone's f at q, and q in its frame. */
+static double cone_f(const surface *hs, const double q[3], double lq[3])
+{
+	quad_local(hs, q, lq);
+	return lq[0] * lq[0] + lq[1] * lq[1] - lq[2] * lq[2];
+}
+
 static double ball_change(const vc_scene *s, const prune_ctx *pc, int32_t sf,
                           const double q[3], double *a, double *b)
 {
@@ -663,8 +670,7 @@ static double ball_change(const vc_scene *s, const prune_ctx *pc, int32_t sf,
 	}
 	if (hs->kind == SURF_CONE) {
 		double lq[3];
-		quad_local(hs, q, lq);
-		f = lq[0] * lq[0] + lq[1] * lq[1] - lq[2] * lq[2];
+		f = cone_f(hs, q, lq);
 		len = v3_len(lq);
 	} else {
 		f = quad_eval(hs, q);
@@ -680,11 +686,8 @@ static double ball_change(const vc_scene *s, const prune_ctx *pc, int32_t sf,
 static double point_f(const vc_scene *s, int32_t sf, const double q[3])
 {
 	const surface *hs = &s->surf[sf];
-	if (hs->kind != SURF_CONE)
-		return quad_eval(hs, q);
 	double lq[3];
-	quad_local(hs, q, lq);
-	return lq[0] * lq[0] + lq[1] * lq[1] - lq[2] * lq[2];
+	return hs->kind == SURF_CONE ? cone_f(hs, q, lq) : quad_eval(hs, q);
 }
 
 static unsigned hull_mask(const vc_scene *s, const prune_ctx *pc,

@@ -144,17 +144,6 @@ static NOINLINE void highlight(const material *m, const light *l,
 		hl[i] += g * m->specular[i] * l->color[i] * att[i];
 }
 
-/* v3_normalize, bit for bit, with its common case inline in both copies
- * of shade_body (GCC otherwise calls it out of line there). */
-static ALWAYS_INLINE double to_unit(double a[3])
-{
-	double l = v3_len(a);
-	if (!(l > 1e-150 && l < 1e150))
-		return v3_normalize(a);
-	v3_scale(a, a, 1.0 / l);
-	return l;
-}
-
 /* The normal n turned to the viewer's side, into ns. */
 static ALWAYS_INLINE void viewer_side(double ns[3], const double n[3],
                                       const double dir[3])
@@ -171,7 +160,7 @@ static ALWAYS_INLINE double towards(const light *l, const double p[3],
                                     double *dist)
 {
 	v3_sub(L, l->pos, p);
-	*dist = to_unit(L);
+	*dist = v3_normalize(L);
 	return v3_dot(ns, L);
 }
 

@@ -16,6 +16,20 @@ static int exponent_of(double x)
 }
 
 
+/* v3_normalize where the square of the length over- or underflows, or
+ * is 0 or not a number. */
+double v3_normalize_far(double a[3])
+{
+	double m = fmax(fabs(a[0]), fmax(fabs(a[1]), fabs(a[2])));
+	if (!(m > 0) || !isfinite(m))
+		return m > 0 || m != m ? m : 0;
+	int e = ilogb(m);
+	double b[3] = { scalbn(a[0], -e), scalbn(a[1], -e), scalbn(a[2], -e) };
+	double lb = v3_len(b);
+	v3_scale(a, b, 1.0 / lb);
+	return scalbn(lb, e);
+}
+
 void m34_identity(double m[12])
 {
 	static const double id[12] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};

@@ -70,19 +70,14 @@ static inline double v3_dist(const double a[3], const double b[3])
  * and so does a non-finite component, returning a non-finite length).
  * Lengths whose squares would overflow or underflow (1e-300, 1e300) are
  * taken after an exact scaling by a power of two. */
+double v3_normalize_far(double a[3]);
+/* the common case inline, the rest (vec.c) out of line: whole, GCC calls
+ * it out of line, and its loads of a wait on the caller's stores */
 static inline double v3_normalize(double a[3])
 {
 	double l = v3_len(a);
-	if (!(l > 1e-150 && l < 1e150)) {
-		double m = fmax(fabs(a[0]), fmax(fabs(a[1]), fabs(a[2])));
-		if (!(m > 0) || !isfinite(m))
-			return m > 0 || m != m ? m : 0;
-		int e = ilogb(m);
-		double b[3] = { scalbn(a[0], -e), scalbn(a[1], -e), scalbn(a[2], -e) };
-		double lb = v3_len(b);
-		v3_scale(a, b, 1.0 / lb);
-		return scalbn(lb, e);
-	}
+	if (!(l > 1e-150 && l < 1e150))
+		return v3_normalize_far(a);
 	v3_scale(a, a, 1.0 / l);
 	return l;
 }
