@@ -4,10 +4,15 @@
  * picture once, and hold vc_render's pixels bit for bit in every buffer,
  * at one and two threads and odd tile sizes; a non-zero return stops the
  * render; misuse is refused; and a streamed render into a vc_writer makes
- * the same file as the whole-picture writer.
+ * the same file as the whole-picture writer, in PNG too, where the
+ * pieces of a band-by-band PNG are deflated on a thread of their own
+ * (png.c), also when the sink fails part way.
  */
+#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include <omp.h>
 
 #include "testutil.h"
 #include "vecino.h"
@@ -174,12 +179,91 @@ static void test_stream_to_writer(void **state)
 	vc_scene_destroy(s);
 }
 
+/* A sink that fails, as a full disk does, once it holds limit bytes. */
+typedef struct capped {
+	membuf m;
+	size_t limit;
+	int calls_after;  /* calls after the failure */
+	int failed;
+} capped;
+
+static int to_capped(void *ctx, const void *data, size_t len)
+{
+	capped *c = ctx;
+	if (c->failed) {
+		c->calls_after++;
+		return 1;
+	}
+	if (c->m.len + len > c->limit) {
+		c->failed = 1;
+		errno = ENOSPC;
+		return 1;
+	}
+	return to_mem(&c->m, data, len);
+}
+
+/* A tall picture streamed into a PNG writer on two threads, whose pieces
+ * (379 rows at this width) end inside the bands of 40 rows: the same
+ * bytes as the whole-picture writer's, 8 and 16 bits; and a sink that
+ * fails in the second piece or at the end of the last stops the render,
+ * fails the close with VC_ERR_IO, and is not called again. */
+static void test_stream_png(void **state)
+{
+	(void)state;
+	enum { TH = 1200 };
+	vc_scene *s = vc_scene_new();
+	assert_non_null(s);
+	assert_int_equal(vc_scene_parse(s, scene_text, sizeof scene_text - 1,
+	                                "stream"), VC_OK);
+	assert_int_equal(vc_set_image(s, W, TH), VC_OK);
+	float *rgba = malloc(sizeof(float) * 4 * W * TH);
+	assert_non_null(rgba);
+	vc_framebuffer fb = {W, TH, rgba, NULL, NULL, NULL};
+	omp_set_num_threads(2);
+	vc_render_options ro;
+	vc_render_options_default(&ro);
+	ro.tile = 40;
+	ro.threads = 2;
+	assert_int_equal(vc_render(s, &ro, &fb, NULL), VC_OK);
+	for (unsigned flags = 0; flags <= VC_PNG_16BIT; flags += VC_PNG_16BIT) {
+		membuf a = {NULL, 0}, b = {NULL, 0};
+		assert_int_equal(vc_write_png_to(to_mem, &a, &fb, flags), VC_OK);
+		vc_writer *w;
+		assert_int_equal(vc_writer_open_to(&w, to_mem, &b, VC_FORMAT_PNG,
+		                                   &fb, flags), VC_OK);
+		assert_int_equal(vc_render_rows(s, &ro, &fb, into_writer, w, NULL),
+		                 VC_OK);
+		assert_int_equal(vc_writer_close(w), VC_OK);
+		assert_int_equal(a.len, b.len);
+		assert_memory_equal(a.data, b.data, a.len);
+
+		/* inside the second piece, and in the last one's end */
+		for (int k = 0; k < 2; k++) {
+			capped c = {{NULL, 0}, k ? a.len - 5 : a.len / 2, 0, 0};
+			assert_int_equal(vc_writer_open_to(&w, to_capped, &c,
+			                                   VC_FORMAT_PNG, &fb, flags),
+			                 VC_OK);
+			assert_int_equal(vc_render_rows(s, &ro, &fb, into_writer, w,
+			                                NULL), VC_ERR_CANCELLED);
+			assert_int_equal(vc_writer_close(w), VC_ERR_IO);
+			assert_true(c.failed);
+			assert_int_equal(c.calls_after, 0);
+			free(c.m.data);
+		}
+		free(a.data);
+		free(b.data);
+	}
+	free(rgba);
+	vc_scene_destroy(s);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_same_pixels),
 		cmocka_unit_test(test_band_order),
 		cmocka_unit_test(test_stream_to_writer),
+		cmocka_unit_test(test_stream_png),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -19,6 +19,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
+#include <sys/time.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -99,10 +101,20 @@ static double time_write(writer_fn fn, const vc_framebuffer *fb,
 }
 
 /* Wall seconds of one run of argv as a process. */
-static double time_process(char **argv)
+static double seconds_of(struct timeval t)
+{
+	return (double)t.tv_sec + 1e-6 * (double)t.tv_usec;
+}
+
+/* The process's wall seconds; *cpu gets its user and system seconds and
+ * *faults its minor page faults (the growth of RUSAGE_CHILDREN), which a
+ * loaded machine changes far less than the wall time. */
+static double time_process(char **argv, double *cpu, long *faults)
 {
 	pid_t pid;
 	int status;
+	struct rusage r0, r1;
+	getrusage(RUSAGE_CHILDREN, &r0);
 	double t0 = now();
 	if (posix_spawn(&pid, argv[0], NULL, NULL, argv, environ) != 0 ||
 	    waitpid(pid, &status, 0) != pid || !WIFEXITED(status) ||
@@ -110,7 +122,12 @@ static double time_process(char **argv)
 		fprintf(stderr, "write: '%s' failed\n", argv[0]);
 		exit(1);
 	}
-	return now() - t0;
+	double t = now() - t0;
+	getrusage(RUSAGE_CHILDREN, &r1);
+	*cpu = seconds_of(r1.ru_utime) - seconds_of(r0.ru_utime) +
+	       seconds_of(r1.ru_stime) - seconds_of(r0.ru_stime);
+	*faults = r1.ru_minflt - r0.ru_minflt;
+	return t;
 }
 
 static const struct {
@@ -229,9 +246,11 @@ int main(int argc, char **argv)
 	}
 
 	printf("\nEnd to end at %dx%d: `vecino -q scene -o %s/e2e.png` as a "
-	       "process (median of %d) against the render alone.\n\n", w, h,
-	       dir, runs);
-	printf("| scene | render s | end-to-end s | ratio |\n|---|---|---|---|\n");
+	       "process (median of %d) against the render alone; the "
+	       "process's user + system seconds and minor page faults.\n\n",
+	       w, h, dir, runs);
+	printf("| scene | render s | end-to-end s | ratio | end-to-end CPU s "
+	       "| minor faults |\n|---|---|---|---|---|---|\n");
 	for (int i = 0; i < nscenes; i++) {
 		char name[64], sw[16], sh[16], out[512];
 		snprintf(sw, sizeof sw, "%d", w);
@@ -239,13 +258,17 @@ int main(int argc, char **argv)
 		snprintf(out, sizeof out, "%s/e2e.png", dir);
 		char *args[] = {(char *)vecino, "-q", "-W", sw, "-H", sh,
 		                argv[optind + i], "-o", out, NULL};
-		double t[MAX_RUNS];
-		for (int r = 0; r < runs; r++)
-			t[r] = time_process(args);
+		double t[MAX_RUNS], cpu[MAX_RUNS], fl[MAX_RUNS];
+		for (int r = 0; r < runs; r++) {
+			long f;
+			t[r] = time_process(args, &cpu[r], &f);
+			fl[r] = (double)f;
+		}
 		e2e_s[i] = median(t, runs);
-		printf("| %s | %.4f | %.4f | %.2f |\n",
+		printf("| %s | %.4f | %.4f | %.2f | %.4f | %.0f |\n",
 		       base_name(argv[optind + i], name, sizeof name),
-		       render_s[i], e2e_s[i], e2e_s[i] / render_s[i]);
+		       render_s[i], e2e_s[i], e2e_s[i] / render_s[i],
+		       median(cpu, runs), median(fl, runs));
 	}
 	free(fb.rgba);
 	return 0;
