@@ -193,6 +193,16 @@ static void test_counts(void **state)
 
 /* ---- against the .scn twins ---------------------------------------------- */
 
+/* Both scenes' facts and ray scratch, for tracing the same rays. */
+static void scratch_pair(vc_scene *a, vc_scene *b, vc_info in[2], csg_scratch w[2])
+{
+	info_of(a, &in[0]);
+	info_of(b, &in[1]);
+	memset(w, 0, 2 * sizeof *w);
+	assert_int_equal(csg_scratch_init(a, &w[0]), VC_OK);
+	assert_int_equal(csg_scratch_init(b, &w[1]), VC_OK);
+}
+
 /* Traces the same rays in both scenes: for every pixel of a 64 x 48 grid,
  * IDs equal and depths within rel relative, except on at most maxdiff
  * pixels where the IDs may differ (silhouettes, when the two models are
@@ -200,24 +210,19 @@ static void test_counts(void **state)
 static void compare_rays_ids(vc_scene *a, vc_scene *b, double rel,
                              int maxdiff, int ids, const char *what)
 {
-	vc_info ia, ib;
-	info_of(a, &ia);
-	info_of(b, &ib);
-	csg_scratch wa, wb;
-	memset(&wa, 0, sizeof wa);
-	memset(&wb, 0, sizeof wb);
-	assert_int_equal(csg_scratch_init(a, &wa), VC_OK);
-	assert_int_equal(csg_scratch_init(b, &wb), VC_OK);
+	vc_info in[2];
+	csg_scratch w[2];
+	scratch_pair(a, b, in, w);
 	int hits = 0, diff = 0;
 	for (int y = 0; y < 48; y++) {
 		for (int x = 0; x < 64; x++) {
 			double o[3], d[3];
-			assert_int_equal(vc_pixel_ray(a, (x + 0.5) * ia.width / 64.0 - 0.5,
-			                              (y + 0.5) * ia.height / 48.0 - 0.5,
+			assert_int_equal(vc_pixel_ray(a, (x + 0.5) * in[0].width / 64.0 - 0.5,
+			                              (y + 0.5) * in[0].height / 48.0 - 0.5,
 			                              o, d), VC_OK);
 			csg_hit ha, hb;
-			bool fa = csg_first_hit(a, &wa, o, d, ia.tolerance, INFINITY, &ha);
-			bool fb = csg_first_hit(b, &wb, o, d, ib.tolerance, INFINITY, &hb);
+			bool fa = csg_first_hit(a, &w[0], o, d, in[0].tolerance, INFINITY, &ha);
+			bool fb = csg_first_hit(b, &w[1], o, d, in[1].tolerance, INFINITY, &hb);
 			if (fa != fb || (fa && ids && ha.surf != hb.surf)) {
 				if (++diff > maxdiff)
 					fail_msg("%s: pixel %d %d: hit %d surface %d vs %d %d",
@@ -235,8 +240,8 @@ static void compare_rays_ids(vc_scene *a, vc_scene *b, double rel,
 	}
 	if (hits < 50)
 		fail_msg("%s: only %d of the rays hit", what, hits);
-	csg_scratch_free(a, &wa);
-	csg_scratch_free(b, &wb);
+	csg_scratch_free(a, &w[0]);
+	csg_scratch_free(b, &w[1]);
 }
 
 static void compare_rays(vc_scene *a, vc_scene *b, double rel, int maxdiff,
@@ -863,13 +868,6 @@ static void test_errors(void **state)
 		{ "hull() { difference() { cube(1); sphere(1); } }", VC_ERR_SYNTAX,
 		  1, 1, "unsupported OpenSCAD construct 'hull' of a construct other "
 		  "than primitives, unions and moves" },
-		{ "linear_extrude(height = 1) polygon(points = [[0, 0], [2, 2], [2, 0], "
-		  "[0, 2]]);", VC_ERR_SYNTAX, 1, 28, "unsupported OpenSCAD construct "
-		  "'polygon' whose paths cross (one another or themselves)" },
-		{ "linear_extrude(height = 1) polygon(points = [[0, 0], [3, 0], [3, 3], "
-		  "[0, 3], [1, 1], [5, 1], [5, 2], [1, 2]], paths = [[0, 1, 2, 3], "
-		  "[4, 5, 6, 7]]);", VC_ERR_SYNTAX, 1, 28, "unsupported OpenSCAD "
-		  "construct 'polygon' whose paths cross (one another or themselves)" },
 		{ "linear_extrude(height = 1, twist = 1e6) square(1);", VC_ERR_SYNTAX,
 		  1, 1, "unsupported OpenSCAD construct 'linear_extrude' twisted in "
 		  "more than 1000 slices" },
@@ -901,11 +899,6 @@ static void test_errors(void **state)
 		  "other than of a convex solid and a sphere, convex solid or upright "
 		  "cylinder" },
 
-		/* corners of a square taken out of order: not the square */
-		{ "linear_extrude(height = 1) offset(r = 1) polygon(points = [[0, 0], "
-		  "[2, 2], [2, 0], [0, 2]]);", VC_ERR_SYNTAX, 1, 42, "unsupported "
-		  "OpenSCAD construct 'polygon' whose paths cross (one another or "
-		  "themselves)" },
 		{ "linear_extrude(height = 1) offset(r = 1) { square(2); cube(1); }",
 		  VC_ERR_SYNTAX, 1, 28, "unsupported OpenSCAD construct 'offset' of a "
 		  "construct other than 2D shapes, text, booleans, moves, hulls, "
@@ -2692,6 +2685,103 @@ static void test_scale(void **state)
 	        "'linear_extrude' scaled unevenly, of an import or a projection");
 }
 
+/* Rays straight down on a grid of step h over x0..x1, y0..y1 from z =
+ * 100, offset from round numbers so that few graze a side: both scenes
+ * hit or miss alike (but on at most maxdiff rays, where a mesh's rounded
+ * corners move a side), at depths within 1e-6; extrusions seen from above
+ * are their 2D regions. */
+static void compare_down(vc_scene *a, vc_scene *b, const double box[4], double h,
+                         int maxdiff, const char *what)
+{
+	vc_info in[2];
+	csg_scratch w[2];
+	scratch_pair(a, b, in, w);
+	int hits = 0, misses = 0, diff = 0;
+	const double d[3] = { 0, 0, -1 };
+	for (double y = box[1] + 0.0123; y < box[3]; y += h)
+		for (double x = box[0] + 0.0071; x < box[2]; x += h) {
+			const double o[3] = { x, y, 100 };
+			csg_hit ha, hb;
+			bool fa = csg_first_hit(a, &w[0], o, d, in[0].tolerance, INFINITY, &ha);
+			bool fb = csg_first_hit(b, &w[1], o, d, in[1].tolerance, INFINITY, &hb);
+			if (fa != fb) {
+				if (++diff > maxdiff)
+					fail_msg("%s: at %g %g: hit %d vs %d", what, x, y, fa, fb);
+				continue;
+			}
+			hits += fa, misses += !fa;
+			if (fa && !(fabs(ha.t - hb.t) <= 1e-6))
+				fail_msg("%s: at %g %g: depth %.17g vs %.17g", what, x, y, ha.t, hb.t);
+		}
+	if (hits < 100 || misses < 100)
+		fail_msg("%s: %d hits and %d misses", what, hits, misses);
+	csg_scratch_free(a, &w[0]);
+	csg_scratch_free(b, &w[1]);
+}
+
+/* polygon() paths that cross: filled even-odd, as OpenSCAD fills them
+ * before anything else sees them, offset() too.  cross.scad (a
+ * pentagram offset both ways, two crossing paths offset, a zigzag
+ * closed across itself offset three times) against OpenSCAD's own mesh
+ * of it (cross.stl), from above and through the default view; the fills
+ * alone (which touch themselves where the paths cross, so OpenSCAD has
+ * no mesh of them) against their pieces: a bowtie's two triangles, a
+ * pentagram's star less its middle, two crossing paths' difference. */
+static void test_cross(void **state)
+{
+	(void)state;
+	vc_scene *m = load_beside("cross.csg", NULL, VC_OK, NULL);
+	vc_scene *t = load_beside("t.csg", "import(file = \"cross.stl\");", VC_OK,
+	                          NULL);
+	const double box[4] = { -4, -5, 30, 16 };
+	compare_down(m, t, box, 0.1, 8, "crossing paths offset");
+	compare_rays_ids(m, t, 1e-5, 2, 0, "crossing paths offset");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
+	/* the pentagram's points and the corners of its middle */
+	char star[600], pieces[1600], text[2400];
+	const double pi = 3.14159265358979323846, ri = 3 * cos(0.4 * pi) / cos(0.2 * pi);
+	int at = snprintf(star, sizeof star, "polygon([");
+	int bt = snprintf(pieces, sizeof pieces, "difference() { polygon([");
+	for (int i = 0; i < 5; i++) {
+		const double a = (90 + 144 * i) * pi / 180, b = (90 + 72 * i) * pi / 180;
+		const double c = (126 + 72 * i) * pi / 180;
+		at += snprintf(star + at, sizeof star - (size_t)at, "%s[%.17g, %.17g]",
+		               i ? ", " : "", 3 * cos(a), 3 * sin(a));
+		bt += snprintf(pieces + bt, sizeof pieces - (size_t)bt,
+		               "%s[%.17g, %.17g], [%.17g, %.17g]", i ? ", " : "",
+		               3 * cos(b), 3 * sin(b), ri * cos(c), ri * sin(c));
+	}
+	snprintf(star + at, sizeof star - (size_t)at, "]);");
+	bt += snprintf(pieces + bt, sizeof pieces - (size_t)bt, "]); polygon([");
+	for (int i = 0; i < 5; i++) {
+		const double c = (126 + 72 * i) * pi / 180;
+		bt += snprintf(pieces + bt, sizeof pieces - (size_t)bt, "%s[%.17g, %.17g]",
+		               i ? ", " : "", ri * cos(c), ri * sin(c));
+	}
+	snprintf(pieces + bt, sizeof pieces - (size_t)bt, "]); }");
+	const char *const fills[][2] = {
+		{ "polygon([[0, 0], [4, 4], [4, 0], [0, 4]]);",
+		  "polygon([[0, 0], [2, 2], [0, 4]]); polygon([[4, 4], [2, 2], [4, 0]]);" },
+		{ "polygon(points = [[0, 0], [3, 0], [3, 3], [0, 3], [1, 1], [5, 1], "
+		  "[5, 2], [1, 2]], paths = [[0, 1, 2, 3], [4, 5, 6, 7]]);",
+		  "difference() { square(3); " MOVE(1, 1, 0) "square([2, 1]); } "
+		  MOVE(3, 1, 0) "square([2, 1]);" },
+		{ star, pieces },
+	};
+	static const double boxes[][4] = { { -1, -1, 5, 5 }, { -1, -1, 6, 4 },
+	                                   { -4, -4, 4, 4 } };
+	for (size_t i = 0; i < sizeof fills / sizeof fills[0]; i++) {
+		snprintf(text, sizeof text, "linear_extrude(height = 2) { %s }", fills[i][0]);
+		m = osc(text);
+		snprintf(text, sizeof text, "linear_extrude(height = 2) { %s }", fills[i][1]);
+		t = osc(text);
+		compare_down(m, t, boxes[i], 0.05, 2, fills[i][0]);
+		vc_scene_destroy(m);
+		vc_scene_destroy(t);
+	}
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -2731,6 +2821,7 @@ int main(void)
 		cmocka_unit_test(test_surface),
 		cmocka_unit_test(test_twist),
 		cmocka_unit_test(test_scale),
+		cmocka_unit_test(test_cross),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

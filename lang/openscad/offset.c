@@ -150,14 +150,8 @@ static vc_status polygon_loops(osc_parser *P, const osc_node *nd,
 			pe = P->val[pe].next;
 	}
 	free(xy), free(loop);
-	/* crossing paths are refused, as polygon() refuses them: OpenSCAD
-	 * offsets their raw path, which is not their even-odd fill */
-	const int cross = st == VC_OK ? osc_region_crosses(r) : 0;
-	if (cross < 0)
-		return osc_no_memory(P);
-	if (cross)
-		return osc_refuse(P, (int32_t)(nd - P->node), "whose paths cross "
-		                  "(one another or themselves)");
+	/* filled even-odd even where the paths cross, as OpenSCAD fills a
+	 * polygon() before offsetting it */
 	return st == VC_OK ? normalise(P, nd, r) : st;
 }
 

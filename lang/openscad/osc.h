@@ -529,9 +529,6 @@ enum { OSC_R_UNION, OSC_R_INTER, OSC_R_DIFF };
 void osc_region_free(osc_region *r);
 /* Appends a loop of n points; 0 when memory is short. */
 int osc_region_add_loop(osc_region *r, const double *xy, int32_t n);
-/* Whether two sides of r cross at a point inside both (touching and
- * running along are not crossing); -1 when memory is short. */
-int osc_region_crosses(const osc_region *r);
 /* The union, intersection, or difference (the first less the others) of
  * nops regions, each filled even-odd, as the loops bounding it into *out
  * (zeroed first; the caller frees it).  1, or 0 when memory is short, -1

@@ -255,42 +255,6 @@ static int chain(rpiece *pc, size_t npc, const double *pts, double tol,
 	return ok;
 }
 
-int osc_region_crosses(const osc_region *r)
-{
-	double ext = 0;
-	for (size_t i = 0; i < 2 * r->npt; i++)
-		ext = fmax(ext, fabs(r->xy[i]));
-	const double tol = 1e-9 * fmax(ext, 1e-300);
-	rseg *sg = malloc((r->npt + 1) * sizeof *sg);
-	rseg **order = malloc((r->npt + 1) * sizeof *order);
-	int found = sg && order ? 0 : -1;
-	size_t ns = 0;
-	const double *xy = r->xy;
-	for (int32_t l = 0; l < r->nloops && found == 0; xy += 2 * r->count[l++])
-		for (int32_t i = 0; i < r->count[l]; i++) {
-			const double *a = xy + 2 * i, *b = xy + 2 * ((i + 1) % r->count[l]);
-			rseg *s = &sg[ns];
-			memcpy(s->a, a, sizeof s->a), memcpy(s->b, b, sizeof s->b);
-			s->xlo = fmin(a[0], b[0]), s->xhi = fmax(a[0], b[0]);
-			order[ns] = s;
-			ns += hypot(b[0] - a[0], b[1] - a[1]) > tol;
-		}
-	if (found == 0)
-		qsort(order, ns, sizeof *order, by_xlo);
-	for (size_t i = 0; i < ns && found == 0; i++)
-		for (size_t j = i + 1; j < ns && order[j]->xlo <= order[i]->xhi && found == 0; j++) {
-			const rseg *s = order[i], *q = order[j];
-			const double l1 = hypot(s->b[0] - s->a[0], s->b[1] - s->a[1]);
-			const double l2 = hypot(q->b[0] - q->a[0], q->b[1] - q->a[1]);
-			const double oc = cross3(s->a, s->b, q->a) / l1, od = cross3(s->a, s->b, q->b) / l1;
-			const double oa = cross3(q->a, q->b, s->a) / l2, ob = cross3(q->a, q->b, s->b) / l2;
-			found = ((oc > tol && od < -tol) || (oc < -tol && od > tol))
-			     && ((oa > tol && ob < -tol) || (oa < -tol && ob > tol));
-		}
-	free(sg), free(order);
-	return found;
-}
-
 int osc_region_bool(const osc_region *ops, int32_t nops, int op, osc_region *out)
 {
 	memset(out, 0, sizeof *out);

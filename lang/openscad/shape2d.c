@@ -295,7 +295,19 @@ typedef struct path {
 	int depth;
 	vc_solid solid;
 	int32_t group;
+	int mid;  /* probed at its first side's middle, not its first point */
 } path;
+
+/* The point of path pa that the others' insides are tested at: its
+ * first point, or where its loops may touch others' at their corners
+ * (the loops of an outline), the middle of its first side, which no
+ * other loop's side passes through. */
+static void probe(const osc_parser *P, const path *pa, double q[2])
+{
+	const double *p = P->pt + 2 * pa->off;
+	q[0] = pa->mid ? (p[0] + p[2]) / 2 : p[0];
+	q[1] = pa->mid ? (p[1] + p[3]) / 2 : p[1];
+}
 
 /* Where the run of paths of path i's group, which starts at i, ends. */
 static int32_t group_end(const path *pa, int32_t npath, int32_t i)
@@ -316,12 +328,14 @@ static vc_status region_solid(osc_parser *P, const osc_node *nd, path *pa,
 	/* a group's paths come one after another: each path is compared
 	 * with its own group's, from g0 to g1 */
 	int32_t g0 = 0, g1 = 0;
+	double q[2];
 	for (int32_t i = 0; i < npath; i++) {
 		if (i >= g1)
 			g0 = i, g1 = group_end(pa, npath, i);
 		pa[i].depth = 0;
+		probe(P, &pa[i], q);
 		for (int32_t j = g0; j < g1; j++)
-			if (j != i && inside(P->pt + 2 * pa[j].off, pa[j].n, P->pt + 2 * pa[i].off))
+			if (j != i && inside(P->pt + 2 * pa[j].off, pa[j].n, q))
 				pa[i].depth++;
 	}
 	for (int32_t i = 0; i < npath && st == VC_OK; i++)
@@ -339,10 +353,12 @@ static vc_status region_solid(osc_parser *P, const osc_node *nd, path *pa,
 			continue;
 		size_t nk = 0;
 		kids[nk++] = pa[i].solid;
-		for (int32_t j = g0; j < g1; j++)
+		for (int32_t j = g0; j < g1; j++) {
+			probe(P, &pa[j], q);
 			if (pa[j].depth == pa[i].depth + 1 && pa[j].solid != NOTHING
-			    && inside(P->pt + 2 * pa[i].off, pa[i].n, P->pt + 2 * pa[j].off))
+			    && inside(P->pt + 2 * pa[i].off, pa[i].n, q))
 				kids[nk++] = pa[j].solid;
+		}
 		vc_solid s = kids[0];
 		if (nk > 1 && (st = vc_csg_n(P->scene, VC_DIFFERENCE, kids, nk, &s)) != VC_OK)
 			st = osc_relay(P, st, nd);
@@ -446,6 +462,46 @@ static int paths_cross(const osc_parser *P, const path *pa, int32_t npath)
 	return found;
 }
 
+/* The *got paths pa (appended at base) replaced by the loops bounding
+ * their even-odd fill, as OpenSCAD fills a polygon() whatever comes
+ * next (Clipper's union, even-odd, at the leaf): loops that do not
+ * cross, though they may touch at corners. */
+static vc_status outline_paths(osc_parser *P, const osc_node *nd, size_t base,
+                               path **pa, int32_t *got)
+{
+	osc_region r, out;
+	memset(&r, 0, sizeof r);
+	memset(&out, 0, sizeof out);
+	int ok = 1;
+	for (int32_t k = 0; k < *got && ok; k++)
+		ok = osc_region_add_loop(&r, P->pt + 2 * (*pa)[k].off, (*pa)[k].n);
+	if (ok)
+		ok = osc_region_bool(&r, 1, OSC_R_UNION, &out);  /* out freed if not 1 */
+	osc_region_free(&r);
+	if (ok < 0)
+		return osc_refuse(P, (int32_t)(nd - P->node), "whose paths cross "
+		                  "into an outline vecino cannot trace");
+	path *np = ok ? malloc(((size_t)out.nloops + 1) * sizeof *np) : NULL;
+	if (!np || !room(P, out.npt)) {
+		free(np);
+		osc_region_free(&out);
+		return osc_no_memory(P);
+	}
+	/* the loops in the paths' place, already in the extrusion's frame */
+	P->npt = base;
+	const double *xy = out.xy;
+	for (int32_t l = 0; l < out.nloops; xy += 2 * out.count[l++]) {
+		np[l] = (path){ P->npt, out.count[l], 0, NOTHING, 0, 1 };
+		memcpy(P->pt + 2 * P->npt, xy, 2 * (size_t)out.count[l] * sizeof *xy);
+		P->npt += (size_t)out.count[l];
+	}
+	free(*pa);
+	*pa = np;
+	*got = out.nloops;
+	osc_region_free(&out);
+	return VC_OK;
+}
+
 /* The shape's result: solid s (NOTHING: none) with the box lo..hi of its
  * own frame. */
 static void shape_result(osc_parser *P, vc_solid s, const double lo[2],
@@ -463,7 +519,7 @@ static void shape_result(osc_parser *P, vc_solid s, const double lo[2],
 static vc_status convex_result(osc_parser *P, const osc_node *nd, size_t off,
                                const double lo[2], const double hi[2])
 {
-	path pa = { off, 0, 0, NOTHING, 0 };
+	path pa = { off, 0, 0, NOTHING, 0, 0 };
 	vc_solid s = NOTHING;
 	vc_status st = VC_OK;
 	if (!P->ghost && close_path(P, &pa))
@@ -625,6 +681,7 @@ static vc_status build_polygon(osc_parser *P, const osc_node *nd)
 		}
 		pa[got].off = P->npt;
 		pa[got].group = 0;
+		pa[got].mid = 0;
 		int32_t ie = iv ? iv->first : -1;
 		for (int32_t i = 0; i < n; i++) {
 			int32_t j = i;
@@ -637,15 +694,13 @@ static vc_status build_polygon(osc_parser *P, const osc_node *nd)
 		if (hv)
 			pe = P->val[pe].next;
 	}
-	/* paths that cross are refused; the rest, those with area, filled */
+	/* paths that cross: the outline of their even-odd fill instead;
+	 * then those with area, filled */
 	const int crossed = st == VC_OK ? paths_cross(P, pa, got) : 0;
 	if (crossed < 0)
 		st = osc_no_memory(P);
-	else if (crossed) {
-		st = osc_refuse(P, (int32_t)(nd - P->node), "whose paths cross "
-		                "(one another or themselves)");
-		got = 0;
-	}
+	else if (crossed)
+		st = outline_paths(P, nd, base, &pa, &got);
 	int32_t kept = 0;
 	for (int32_t k = 0; k < got; k++)
 		if (orient_path(P, &pa[k]))
@@ -687,6 +742,7 @@ vc_status osc_loops_shape(osc_parser *P, const osc_node *nd, const double *xy,
 		}
 		pa[got].off = P->npt;
 		pa[got].group = group ? group[k] : 0;
+		pa[got].mid = 0;
 		for (int32_t i = 0; i < count[k]; i++, xy += 2)
 			put(P, xy[0], xy[1]);
 		got += close_path(P, &pa[got]);
