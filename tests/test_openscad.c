@@ -2782,6 +2782,72 @@ static void test_cross(void **state)
 	}
 }
 
+/* What --light and --background do to an OpenSCAD model (vecino(1);
+ * the command line calls vc_add_light() and vc_set_background() on the
+ * parsed model, src/cli/load.c): a model has no lights and is lit from
+ * the eye, so a sphere seen from above is as bright on its left as on
+ * its right; a light added far to the +x side replaces the eye's, so
+ * the right is lit and the left gets the ambient light only, darker
+ * than the eye's light left it; a red light lights the right red; the
+ * background is the colour given, over the look's too. */
+static void test_light(void **state)
+{
+	(void)state;
+	const double eye[3] = { 0, 0, 10 }, at[3] = { 0, 0, 0 }, up[3] = { 0, 1, 0 };
+	const double lpos[3] = { 100, 0, 10 }, white[3] = { 1, 1, 1 }, red[3] = { 1, 0, 0 };
+	const double bg[3] = { 0.2, 0.4, 0.6 };
+	float rgb[3][2][3];  /* by lighting (eye, white, red): left, right */
+	for (int k = 0; k < 3; k++) {
+		vc_scene *s = osc("sphere(1);");
+		assert_int_equal(vc_set_camera(s, eye, at, up, 30), VC_OK);
+		if (k > 0)
+			assert_int_equal(vc_add_light(s, lpos, k == 1 ? white : red), VC_OK);
+		buffers b;
+		render(s, &b, 64, 48);
+		for (int side = 0; side < 2; side++) {
+			const int p = 24 * 64 + (side ? 37 : 26);
+			assert_true(b.fb.id[p] >= 0);
+			for (int c = 0; c < 3; c++)
+				rgb[k][side][c] = b.fb.rgba[4 * p + c];
+		}
+		buffers_free(&b);
+		vc_scene_destroy(s);
+	}
+	/* the eye's light: both sides alike, and lit */
+	for (int c = 0; c < 3; c++)
+		assert_near(rgb[0][0][c], rgb[0][1][c], 1e-5);
+	/* the light at +x: the right lit, the left darker than under the eye */
+	if (!(rgb[1][1][1] > 2 * rgb[1][0][1]) || !(rgb[1][0][1] < 0.8 * rgb[0][0][1])
+	    || !(rgb[1][0][1] > 0))
+		fail_msg("--light: left %g right %g, under the eye's %g", rgb[1][0][1],
+		         rgb[1][1][1], rgb[0][0][1]);
+	/* a red one: the right red, the left as under the white one */
+	if (!(rgb[2][1][0] > rgb[2][1][1] + 0.1) || fabs(rgb[2][1][0] - rgb[1][1][0]) > 1e-5)
+		fail_msg("--light red: right %g %g %g", rgb[2][1][0], rgb[2][1][1], rgb[2][1][2]);
+	for (int c = 0; c < 3; c++)
+		assert_near(rgb[2][0][c], rgb[1][0][c], 1e-5);
+	/* --background, with the default look and over OpenSCAD's */
+	for (int look = 0; look < 2; look++) {
+		vc_openscad_options oo;
+		vc_openscad_options_default(&oo);
+		oo.look = look ? VC_LOOK_OPENSCAD : VC_LOOK_VECINO;
+		vc_scene *s = vc_scene_new();
+		assert_non_null(s);
+		assert_int_equal(vc_scene_parse_openscad_v2(s, "sphere(1);", 10, "b.csg", &oo),
+		                 VC_OK);
+		assert_int_equal(vc_set_background(s, bg), VC_OK);
+		buffers b;
+		render(s, &b, 64, 48);
+		assert_true(b.fb.id[0] < 0 && b.fb.id[24 * 64 + 32] >= 0);
+		for (int c = 0; c < 3; c++)
+			assert_near(b.fb.rgba[c], bg[c], 1e-6);
+		assert_false(fabs(b.fb.rgba[4 * (24 * 64 + 32)] - bg[0]) < 1e-3
+		             && fabs(b.fb.rgba[4 * (24 * 64 + 32) + 2] - bg[2]) < 1e-3);
+		buffers_free(&b);
+		vc_scene_destroy(s);
+	}
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -2822,6 +2888,7 @@ int main(void)
 		cmocka_unit_test(test_twist),
 		cmocka_unit_test(test_scale),
 		cmocka_unit_test(test_cross),
+		cmocka_unit_test(test_light),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
