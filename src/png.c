@@ -582,7 +582,8 @@ static int png_queue(png_state *p, int rows)
 }
 
 /* png_rows() through the queue: the rows filtered into the open piece,
- * each piece queued once full, the last call waiting for the last. */
+ * each piece queued once full but the last, which the last call deflates
+ * and writes itself. */
 static vc_status png_queued_rows(png_state *p, const float *rgba, int rows)
 {
 	size_t w4 = 4 * (size_t)p->width;
@@ -602,17 +603,25 @@ static vc_status png_queued_rows(png_state *p, const float *rgba, int rows)
 		j->pc.last = y + k == p->height;
 		j->pc.z = j->z;
 		j->pc.cap = j->cap;
-		j->n = thr_queue_push(p->q, png_job_run, j);
 		p->y = y + k;
 		p->npend = 0;
+		if (j->pc.last) {
+			/* the render is over, a core free: the last piece is
+			 * deflated here, beside the queue's piece before it
+			 * if that one is still at it, and written after it */
+			png_piece_run(p, &j->pc, NULL, p->ld[1]);
+			if ((st = png_job_wait(p, &p->job[p->fill ^ 1])) != VC_OK)
+				return st;
+			return j->pc.err != VC_OK ? (vc_status)j->pc.err
+			                          : png_emit(p, &j->pc);
+		}
+		j->n = thr_queue_push(p->q, png_job_run, j);
 		/* the other piece's rows are filled next, once it is out */
 		p->fill ^= 1;
 		if ((st = png_job_wait(p, &p->job[p->fill])) != VC_OK)
 			return st;
 		p->pend = p->job[p->fill].raw;
 	}
-	if (p->y == p->height)
-		st = png_job_wait(p, &p->job[p->fill ^ 1]);
 	return st;
 }
 
