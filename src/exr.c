@@ -25,6 +25,13 @@
 #ifdef __SSE2__
 #include <emmintrin.h>
 #endif
+/* x86's F16C converts four floats to halves in one instruction, rounding
+ * as exr_half() does (checked on all 2^32 floats); GCC and Clang compile
+ * it for one function and tell at run time whether the processor has it. */
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#include <immintrin.h>
+#define EXR_F16C 1
+#endif
 
 /* openexr.h declares anonymous unions, which -Wpedantic rejects in C99;
  * the library's ABI is C11-compatible, so only the warning is silenced. */
@@ -122,6 +129,7 @@ struct exr_impl {
 	vc_write_fn write;
 	void *ctx;
 	int zip;                   /* ZIP or ZIPS compression */
+	int f16c;                  /* R G B A half, by exr_halves4() */
 	int nomem, io;             /* a write failed for want of memory, or
 	                              of the file */
 };
@@ -160,6 +168,37 @@ static uint16_t exr_half(float f)
 		return (uint16_t)(sign | q);
 	}
 }
+
+#ifdef EXR_F16C
+/* n pixels of rgba as four planes of halves, little-endian, at r, g, b
+ * and a: four pixels at a time, transposed to a channel's four samples,
+ * each four converted at once; the same halves as exr_half() gives. */
+__attribute__((target("f16c")))
+static void exr_halves4(const float *rgba, size_t n, uint8_t *r, uint8_t *g,
+                        uint8_t *b, uint8_t *a)
+{
+	uint8_t *plane[4] = {r, g, b, a};
+	size_t i = 0;
+	for (; i + 4 <= n; i += 4, rgba += 16) {
+		__m128 p0 = _mm_loadu_ps(rgba), p1 = _mm_loadu_ps(rgba + 4);
+		__m128 p2 = _mm_loadu_ps(rgba + 8), p3 = _mm_loadu_ps(rgba + 12);
+		_MM_TRANSPOSE4_PS(p0, p1, p2, p3);
+		_mm_storel_epi64((__m128i *)(void *)(r + 2 * i),
+		                 _mm_cvtps_ph(p0, _MM_FROUND_TO_NEAREST_INT));
+		_mm_storel_epi64((__m128i *)(void *)(g + 2 * i),
+		                 _mm_cvtps_ph(p1, _MM_FROUND_TO_NEAREST_INT));
+		_mm_storel_epi64((__m128i *)(void *)(b + 2 * i),
+		                 _mm_cvtps_ph(p2, _MM_FROUND_TO_NEAREST_INT));
+		_mm_storel_epi64((__m128i *)(void *)(a + 2 * i),
+		                 _mm_cvtps_ph(p3, _MM_FROUND_TO_NEAREST_INT));
+	}
+	for (; i < n; i++, rgba += 4)
+		for (int c = 0; c < 4; c++) {
+			uint16_t h = exr_half(rgba[c]);
+			memcpy(plane[c] + 2 * i, &h, sizeof h);
+		}
+}
+#endif
 
 /* exr_write_func_ptr_t: into the file at offset, or into memory. */
 static int64_t exr_io(exr_const_context_t ctxt, void *ud, const void *data,
@@ -654,10 +693,21 @@ static exr_result_t exr_pack(exr_encode_pipeline_t *enc)
 
 	for (int l = 0; l < enc->chunk.height; l++) {
 		size_t first = (size_t)(enc->chunk.start_y + l - t->base) * w;
+		uint8_t *at[CH_COUNT];
 		for (int i = 0; i < enc->channel_count; i++) {
 			int ch = th->map[i];
-			exr_samples(e, ch, out, t->src, first, w);
+			at[ch] = out;
 			out += w * exr_sample_size(e->type[ch]);
+		}
+#ifdef EXR_F16C
+		if (e->f16c)
+			exr_halves4(t->src->rgba + 4 * first, w, at[CH_R], at[CH_G],
+			            at[CH_B], at[CH_A]);
+#endif
+		for (int i = 0; i < enc->channel_count; i++) {
+			int ch = th->map[i];
+			if (!e->f16c || ch > CH_A)
+				exr_samples(e, ch, at[ch], t->src, first, w);
 		}
 	}
 	enc->packed_bytes = (uint64_t)(out - (uint8_t *)enc->packed_buffer);
@@ -885,6 +935,9 @@ static vc_status exr_alloc(struct exr_impl *e)
 			e->block = (e->block + 3) / 4 * 4;
 		}
 	}
+#ifdef EXR_F16C
+	e->f16c = e->type[CH_R] == EXR_PIXEL_HALF && __builtin_cpu_supports("f16c");
+#endif
 	e->threads = thr_writer();
 	size_t room = (size_t)exr_task_chunks(e) * exr_chunk_room(e);
 	e->ntask = EXR_WAVE_TASKS * e->threads;
