@@ -255,26 +255,13 @@ uint32_t shade_owned(const vc_scene *s, csg_scratch *w, shade_ctx *c,
 
 /* ---- hits whose lights no one asks for ---------------------------------- */
 
-/* Lights shade_unasked follows; a hit that more face: shade_owned. */
-#define UNASKED_LIGHTS 8
-
 enum { LIGHT_OPEN, LIGHT_BLOCKED, LIGHT_PASSED };
-
-/* A light facing the hit: its terms with nothing in the way, in
- * shade_body's order of operations, so that each times att is the
- * term shade_body adds. */
-typedef struct facing {
-	int32_t k;
-	int state;
-	double L[3], dist;
-	double d[3], h[3];  /* diffuse, highlight */
-	float att[3];
-} facing;
 
 /* shade_body's sums over the lights f in one pass, those still open
  * taken as blocked (into dark) and as clear (into clear: a term times 1
- * is the term). */
-static void sum_facing(const material *m, double amb, const facing *f,
+ * is the term); f's terms are in shade_body's order of operations, so
+ * that each times att is the term shade_body adds. */
+static void sum_facing(const material *m, double amb, const shade_facing *f,
                        int nf, float dark[3], float clear[3])
 {
 	double acc[2][3] = { { amb, amb, amb }, { amb, amb, amb } };
@@ -303,16 +290,17 @@ static void sum_facing(const material *m, double amb, const facing *f,
 /* shade_body's shadow ray for the light f (known 0): blocked or passed,
  * with what passed in f->att. */
 static void cast_for(const vc_scene *s, csg_scratch *w, shade_ctx *c,
-                     const csg_hit *hit, const double p[3], facing *f)
+                     const csg_hit *hit, const double p[3], shade_facing *f)
 {
 	f->att[0] = f->att[1] = f->att[2] = 1;
 	f->state = reaches(s, w, c, hit, f->k, p, f->L, f->dist, c->transparent,
 	                   f->att) ? LIGHT_PASSED : LIGHT_BLOCKED;
 }
 
-void shade_unasked(const vc_scene *s, csg_scratch *w, shade_ctx *c,
-                   const csg_hit *hit, int32_t owner, const double p[3],
-                   const double n[3], const double dir[3], float rgb[3])
+void shade_defer(const vc_scene *s, csg_scratch *w, shade_ctx *c,
+                 const csg_hit *hit, int32_t owner, const double p[3],
+                 const double n[3], const double dir[3], shade_pending *pd,
+                 float lo[3], float hi[3])
 {
 	const material *m = opt_material(s, owner);
 	double amb = (double)s->ambient * m->ambient;
@@ -320,26 +308,25 @@ void shade_unasked(const vc_scene *s, csg_scratch *w, shade_ctx *c,
 	 * must be +0 so that equal sums are equal floats. */
 	if (!c->shadows || !c->bounded || !(m->diffuse == 0 ||
 	    (m->color[0] == 0 && m->color[1] == 0 && m->color[2] == 0)) ||
-	    signbit(amb)) {
-		shade_by(s, w, c, hit, m, 0, p, n, dir, rgb);
-		return;
-	}
+	    signbit(amb))
+		goto settle;
 	double ns[3];
 	viewer_side(ns, n, dir);
 	bool specular = (m->optics & MAT_SPECULAR) != 0;
-	facing f[UNASKED_LIGHTS];
-	int nf = 0;
+	pd->hit = hit;
+	pd->p = p;
+	pd->m = m;
+	pd->amb = amb;
+	pd->nf = 0;
 	for (int32_t k = 0; k < c->nlights; k++) {
 		const light *l = &c->lights[k];
 		double L[3], dist;
 		double ndl = towards(l, p, ns, L, &dist);
 		if (!(ndl > 0))
 			continue;
-		if (nf == UNASKED_LIGHTS) {
-			shade_by(s, w, c, hit, m, 0, p, n, dir, rgb);
-			return;
-		}
-		facing *e = &f[nf++];
+		if (pd->nf == SHADE_PENDING_LIGHTS)
+			goto settle;
+		shade_facing *e = &pd->f[pd->nf++];
 		e->k = k;
 		e->state = LIGHT_OPEN;
 		v3_copy(e->L, L);
@@ -351,29 +338,49 @@ void shade_unasked(const vc_scene *s, csg_scratch *w, shade_ctx *c,
 		}
 	}
 	/* Every term is >= 0 and each rounding monotone, so the colour lies
-	 * between the sums with the open lights blocked and clear: once those
-	 * are the same floats, no shadow ray can change it.  The light that
-	 * can change most is asked first. */
-	for (;;) {
-		float dark[3];
-		sum_facing(m, amb, f, nf, dark, rgb);
-		if (memcmp(rgb, dark, sizeof dark) == 0)
-			return;
-		int best = -1;
-		double most = -1;
-		for (int j = 0; j < nf; j++) {
-			if (f[j].state != LIGHT_OPEN)
-				continue;
-			double v = 0;
-			for (int i = 0; i < 3; i++)
-				v = fmax(v, f[j].d[i] * m->color[i] + f[j].h[i]);
-			if (v > most) {
-				most = v;
-				best = j;
-			}
+	 * between the sums with the open lights blocked and clear */
+	sum_facing(m, pd->amb, pd->f, pd->nf, lo, hi);
+	return;
+settle:  /* at once: shade_owned's colour in both bounds */
+	shade_by(s, w, c, hit, m, 0, p, n, dir, hi);
+	memcpy(lo, hi, 3 * sizeof *lo);
+	pd->nf = -1;
+}
+
+bool shade_ask(const vc_scene *s, csg_scratch *w, shade_ctx *c,
+               shade_pending *pd, float lo[3], float hi[3])
+{
+	/* the light that can change the colour most first */
+	int best = -1;
+	double most = -1;
+	for (int j = 0; j < pd->nf; j++) {
+		if (pd->f[j].state != LIGHT_OPEN)
+			continue;
+		double v = 0;
+		for (int i = 0; i < 3; i++)
+			v = fmax(v, pd->f[j].d[i] * pd->m->color[i] + pd->f[j].h[i]);
+		if (v > most) {
+			most = v;
+			best = j;
 		}
-		if (best < 0)  /* every light known: the two sums are one */
-			return;
-		cast_for(s, w, c, hit, p, &f[best]);
 	}
+	if (best < 0)  /* every light known: the two sums are one */
+		return false;
+	cast_for(s, w, c, pd->hit, pd->p, &pd->f[best]);
+	sum_facing(pd->m, pd->amb, pd->f, pd->nf, lo, hi);
+	return true;
+}
+
+void shade_unasked(const vc_scene *s, csg_scratch *w, shade_ctx *c,
+                   const csg_hit *hit, int32_t owner, const double p[3],
+                   const double n[3], const double dir[3], float rgb[3])
+{
+	/* once the two sums are the same floats, no shadow ray can change
+	 * the colour */
+	shade_pending pd;
+	float dark[3];
+	shade_defer(s, w, c, hit, owner, p, n, dir, &pd, dark, rgb);
+	while (memcmp(rgb, dark, sizeof dark) != 0 &&
+	       shade_ask(s, w, c, &pd, dark, rgb))
+		;
 }

@@ -71,4 +71,43 @@ void shade_unasked(const vc_scene *s, csg_scratch *w, shade_ctx *c,
                    const csg_hit *hit, int32_t owner, const double p[3],
                    const double n[3], const double dir[3], float rgb[3]);
 
+/* Lights a pending hit follows; a hit that more face is settled at once. */
+#define SHADE_PENDING_LIGHTS 8
+
+/* A light facing a pending hit: its terms with nothing in the way, and
+ * whether its shadow ray was cast (shade.c's states). */
+typedef struct shade_facing {
+	int32_t k;
+	int state;
+	double L[3], dist;
+	double d[3], h[3];  /* diffuse, highlight */
+	float att[3];
+} shade_facing;
+
+/* shade_unasked's work on one hit, its shadow rays cast on demand: the
+ * hit and the point are the caller's, and must outlive it. */
+typedef struct shade_pending {
+	const csg_hit *hit;
+	const double *p;
+	const material *m;
+	double amb;
+	int nf;              /* lights facing; -1: settled */
+	shade_facing f[SHADE_PENDING_LIGHTS];
+} shade_pending;
+
+/* shade_unasked's colour as bounds: lo with the lights not yet known
+ * blocked, hi with them clear; shade_owned's floats (known 0) lie
+ * between, channel by channel, and are both when they are equal.  A hit
+ * that saves nothing is settled at once (lo = hi, its rays cast). */
+void shade_defer(const vc_scene *s, csg_scratch *w, shade_ctx *c,
+                 const csg_hit *hit, int32_t owner, const double p[3],
+                 const double n[3], const double dir[3], shade_pending *pd,
+                 float lo[3], float hi[3]);
+
+/* Casts a pending hit's next shadow ray, for the light that can change
+ * the colour most, and narrows lo and hi; false when every light is
+ * known (then lo = hi). */
+bool shade_ask(const vc_scene *s, csg_scratch *w, shade_ctx *c,
+               shade_pending *pd, float lo[3], float hi[3]);
+
 #endif

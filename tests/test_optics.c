@@ -559,6 +559,16 @@ static const char *const shiny_scenes[] = {
 	"shininess 30 transmission 1.5 1 1 ior 1.5 }\n" SHINY_OBJECTS,
 };
 
+/* Shiny scene sc with shadows on, its segments culled; bounded but the
+ * last, whose transmission is above 1. */
+static void shiny_open(glass_fix *f, shade_ctx *c, size_t sc)
+{
+	fixture_open(f, shiny_scenes[sc]);
+	shade_setup(f->s, true, c);
+	c->culling = &f->cl;
+	assert_true(c->bounded == (sc != 3));
+}
+
 /* shade_unasked against shade_owned with nothing known: the same floats
  * at every hit of random rays, with no more shadow rays, fewer on glass
  * whose highlight only some lights reach.  Above a transmission of 1 a
@@ -568,11 +578,8 @@ static void unasked_as_owned(void **state)
 	(void)state;
 	for (size_t sc = 0; sc < sizeof shiny_scenes / sizeof *shiny_scenes; sc++) {
 		glass_fix f;
-		fixture_open(&f, shiny_scenes[sc]);
 		shade_ctx c;
-		shade_setup(f.s, true, &c);
-		c.culling = &f.cl;
-		assert_true(c.bounded == (sc != 3));
+		shiny_open(&f, &c, sc);
 		uint64_t seed = 0x5a17ULL + sc;
 		int saved = 0, cast = 0, colours = 0;
 		for (int k = 0; k < 4000; k++) {
@@ -598,6 +605,61 @@ static void unasked_as_owned(void **state)
 		}
 		if (sc != 3)
 			assert_true(saved > 100 && cast > 100 && colours > 1000);
+		glass_close(&f);
+	}
+}
+
+/* A hit's shadow rays cast only where they can change what comes out
+ * with its secondary rays' light (sec_radiance's, at every depth, and
+ * sec_shade's at the first hit): at every hit of random rays the same
+ * floats and the same key as with every shadow ray cast (the scene taken
+ * as not bounded, which settles every hit at once), with no more shadow
+ * rays, fewer at many hits. */
+static void deferred_as_cast(void **state)
+{
+	(void)state;
+	for (size_t sc = 0; sc < sizeof shiny_scenes / sizeof *shiny_scenes; sc++) {
+		glass_fix f;
+		shade_ctx c;
+		shiny_open(&f, &c, sc);
+		bool bounded = c.bounded;
+		assert_true(c.optics && c.max_depth > 1);
+		uint64_t seed = 0xdefe7ULL + sc;
+		int saved = 0, secondary = 0;
+		for (int k = 0; k < 3000; k++) {
+			double d[3], p[3], n[3];
+			csg_hit h;
+			if (!random_hit(&f, &seed, d, &h, p))
+				continue;
+			csg_normal(f.s, &h, p, n);
+			int32_t owner = csg_owner(f.s, &f.w, &h, p);
+			float want[3], got[3], nested[3];
+			c.bounded = false;
+			uint64_t r0 = c.shadow_rays, s0 = c.secondary[SEC_REFLECT] +
+			              c.secondary[SEC_REFRACT];
+			shade_owned(f.s, &f.w, &c, &h, owner, 0, p, n, d, want);
+			uint64_t key = sec_add(f.s, &f.w, &c, &h, owner, p, n, d, want);
+			uint64_t r1 = c.shadow_rays;
+			secondary += c.secondary[SEC_REFLECT] + c.secondary[SEC_REFRACT] >
+			             s0;
+			c.bounded = bounded;
+			assert_int_equal(sec_shade(f.s, &f.w, &c, &h, owner, p, n, d, got),
+			                 key);
+			uint64_t r2 = c.shadow_rays;
+			shade_owned(f.s, &f.w, &c, &h, owner, 0, p, n, d, nested);
+			assert_int_equal(sec_add(f.s, &f.w, &c, &h, owner, p, n, d, nested),
+			                 key);
+			uint64_t r3 = c.shadow_rays;
+			assert_memory_equal(want, got, sizeof got);
+			assert_memory_equal(want, nested, sizeof nested);
+			assert_true(r2 - r1 <= r1 - r0 && r3 - r2 <= r1 - r0);
+			if (!bounded)
+				assert_true(r2 - r1 == r1 - r0 && r3 - r2 == r1 - r0);
+			saved += r2 - r1 < r1 - r0;
+		}
+		assert_true(secondary > 500);
+		if (bounded)
+			assert_true(saved > 100);
 		glass_close(&f);
 	}
 }
@@ -1052,6 +1114,7 @@ int main(void)
 		cmocka_unit_test(shadow_through_glass),
 		cmocka_unit_test(transmittance_by_crossings),
 		cmocka_unit_test(unasked_as_owned),
+		cmocka_unit_test(deferred_as_cast),
 		cmocka_unit_test(boxes_missed_box_by_box),
 		cmocka_unit_test(leaves_left_by_owners),
 		cmocka_unit_test(through_a_difference),
