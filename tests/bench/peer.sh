@@ -15,6 +15,8 @@ out=${1:-tests/bench}
 sizes=${PEER_SIZES:-"321x321 1920x1080"}
 threads=${PEER_THREADS:-"1 2"}
 codes=${PEER_CODES:-"000 auto"}
+# runs of each program a case: one alone swings by a third
+runs=${PEER_RUNS:-5}
 objects="ansi botella decaucho dif_cilin empaque"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT HUP INT TERM
@@ -44,11 +46,10 @@ for o in $objects; do
 		h=${size#*x}
 		for t in $threads; do
 			for sh in 0 1; do
-				# POV-Ray: three runs, the median of each time (one run
-				# of either program alone swings by a third)
+				# POV-Ray: the median of each time over the runs
 				: > "$tmp/pt"
 				: > "$tmp/pw"
-				for i in 1 2 3; do
+				for i in $(seq "$runs"); do
 					t0=$(now)
 					povray +I"$pov" +O"$tmp/p.png" +W"$w" +H"$h" -D -A +WT"$t" \
 						Declare=SHADOWS=$sh > "$tmp/p.log" 2>&1 || {
@@ -64,7 +65,7 @@ for o in $objects; do
 				for code in $codes; do
 					: > "$tmp/vt"
 					: > "$tmp/vw"
-					for i in 1 2 3; do
+					for i in $(seq "$runs"); do
 						t0=$(now)
 						# --no-stream: a streamed file is written band by band
 						# during the render, which render seconds would count
@@ -97,7 +98,7 @@ done
 	echo "\`-A\` (one ray a pixel), the same camera, lights and one-level diffuse"
 	echo "shading (tests/bench/povray/README.md). Times are each program's own render"
 	echo "time (vecino: \`render seconds\` of \`--stats\`; POV-Ray: \`Trace Time\`), the"
-	echo "median of three runs, vecino with \`--no-stream\` (a streamed file is written"
+	echo "median of $runs runs, vecino with \`--no-stream\` (a streamed file is written"
 	echo "band by band while the picture renders, which render seconds would count;"
 	echo "POV-Ray's Trace Time leaves its file out); the medians of the wall-clock"
 	echo "times of the whole commands are in peer.csv."
