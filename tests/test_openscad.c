@@ -1916,8 +1916,9 @@ static void test_mesh(void **state)
 	vc_scene_destroy(t);
 	/* holed.stl, not convex: the cube 0..10 less OpenSCAD's octagonal
 	 * cylinder of radius 2 about its z edge (corners (2, 0), (1.41421,
-	 * 1.41421), (0, 2), as the STL writes them) */
-	m = load_beside("h.csg", "import(file = \"holed.stl\");", VC_OK, NULL);
+	 * 1.41421), (0, 2), as the STL writes them), imported by OpenSCAD's
+	 * own export of a model importing it (holed.scad, holed.csg) */
+	m = load_beside("holed.csg", NULL, VC_OK, NULL);
 	t = vc_scene_new();
 	assert_non_null(t);
 	assert_int_equal(vc_object(t, holed_twin(t, 10), VC_NO_MATERIAL), VC_OK);
