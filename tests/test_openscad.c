@@ -2326,8 +2326,8 @@ static void test_offset_outline(void **state)
 		}
 }
 
-/* minkowski() of a convex solid and an upright round cylinder: the
- * solid swept along the axis, grown by the disc.  A box and a cylinder
+/* minkowski() of two boxes (a box), and of a convex solid and an
+ * upright round cylinder: the solid swept along the axis, grown by the disc.  A box and a cylinder
  * of radius 5 (16 fragments: round) is the rounded plate, two boxes and
  * four cylinders at its corners; a pyramid's slanted edges sweep
  * sheared cylinders: against the same sum with OpenSCAD's 60-sided
@@ -2336,6 +2336,16 @@ static void test_offset_outline(void **state)
 static void test_minkowski_cylinder(void **state)
 {
 	(void)state;
+	/* two boxes: the box of the sums of their corners */
+	vc_scene *bm = osc("minkowski() { cube(size = [2, 3, 4]); "
+	                   MOVE(1, 0, 0) "cube(size = [1, 0.5, 2], center = true); }");
+	vc_scene *bt = vc_scene_new();
+	assert_non_null(bt);
+	assert_int_equal(vc_object(bt, box(bt, 0.5, -0.25, -1, 3.5, 3.25, 5),
+	                           VC_NO_MATERIAL), VC_OK);
+	compare_built(bm, bt, 0, "minkowski of two boxes");
+	vc_scene_destroy(bm);
+	vc_scene_destroy(bt);
 	load_facets = VC_FACETS_AUTO;
 	vc_scene *m = osc("minkowski() { cube(size = [10, 6, 2]); "
 	                  "cylinder(h = 1, r1 = 5, r2 = 5, center = false, $fn = 0, "
