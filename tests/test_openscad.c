@@ -1708,6 +1708,30 @@ static void test_hull(void **state)
 	assert_int_equal(in.primitives, 12 + 1);  /* and the bounding box */
 	assert_int_equal(in.planes, 12 + 6);
 	vc_scene_destroy(m);
+	/* the hull of two circles, extruded: two discs and the band between
+	 * their outer tangents, which touch the circles where the normal is
+	 * (-sin a, +-cos a), sin a = (r2 - r1) / d = 0.2 */
+	m = osc("linear_extrude(height = 2) hull() { circle(1, $fn = 48); "
+	        MOVE(5, 0, 0) "circle(2, $fn = 48); }");
+	t = vc_scene_new();
+	assert_non_null(t);
+	const double tc = sqrt(0.96);
+	const double nt[3] = { -0.2, tc, 0 }, nb[3] = { -0.2, -tc, 0 };
+	const double nl[3] = { -1, 0, 0 }, nr[3] = { 1, 0, 0 };
+	vc_solid band[5], pieces[3], stadium;
+	assert_int_equal(vc_halfspace(t, nt, 1, &band[0]), VC_OK);
+	assert_int_equal(vc_halfspace(t, nb, 1, &band[1]), VC_OK);
+	assert_int_equal(vc_halfspace(t, nl, 0.2, &band[2]), VC_OK);
+	assert_int_equal(vc_halfspace(t, nr, 4.6, &band[3]), VC_OK);
+	band[4] = box(t, -1, -3, 0, 6, 3, 2);
+	pieces[0] = meet(t, band, 5);
+	pieces[1] = round_z(t, 0, 2, 1, 1);
+	pieces[2] = moved(t, round_z(t, 0, 2, 2, 2), 5, 0, 0);
+	assert_int_equal(vc_csg_n(t, VC_UNION, pieces, 3, &stadium), VC_OK);
+	assert_int_equal(vc_object(t, stadium, VC_NO_MATERIAL), VC_OK);
+	compare_built(m, t, 0, "hull of two circles");
+	vc_scene_destroy(m);
+	vc_scene_destroy(t);
 }
 
 /* The hull of n points (3 doubles each) the slow way: every plane
