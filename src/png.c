@@ -25,6 +25,9 @@
 #include <libdeflate.h>
 #include <png.h>
 #include <zlib.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "dfjoin.h"
 #include "internal.h"
@@ -186,14 +189,22 @@ typedef struct png_scratch {
 	uint8_t *buf, *prev, *cur;
 } png_scratch;
 
-/* The Up filter, d[i] = c[i] - u[i] for i < n: eight bytes at a time in
- * a 64-bit word, whose bytes' differences cannot borrow from each other
- * (each minuend's top bit set, each subtrahend's cleared, the true top
- * bits put back after), so the word's byte order does not matter. */
+/* The Up filter, d[i] = c[i] - u[i] for i < n: sixteen bytes at a time
+ * with SSE2, else (and after) eight at a time in a 64-bit word, whose
+ * bytes' differences cannot borrow from each other (each minuend's top
+ * bit set, each subtrahend's cleared, the true top bits put back after),
+ * so the word's byte order does not matter. */
 static void png_up(uint8_t *d, const uint8_t *c, const uint8_t *u, size_t n)
 {
 	const uint64_t top = 0x8080808080808080u;
 	size_t i = 0;
+#ifdef __SSE2__
+	for (; i + 16 <= n; i += 16) {
+		__m128i a = _mm_loadu_si128((const __m128i *)(const void *)(c + i));
+		__m128i b = _mm_loadu_si128((const __m128i *)(const void *)(u + i));
+		_mm_storeu_si128((__m128i *)(void *)(d + i), _mm_sub_epi8(a, b));
+	}
+#endif
 	for (; i + 8 <= n; i += 8) {
 		uint64_t a, b, r;
 		memcpy(&a, c + i, sizeof a);
