@@ -3,10 +3,11 @@
  * coverage of an edge against the analytic area and against the uniform
  * N x N grid, worked out here from vc_pixel_ray(); a pole narrower than
  * a pixel found wherever the uniform grid finds it, over the background
- * and (by the guard of the neighbourhood rule) in front of a face; with
- * aa_strict, every pixel's coverage the grid's; the same bytes at 1,
- * 2 and 3 threads; --aa 1 the one-ray picture bit for bit; AOVs of the
- * centre ray; samples growing with the edges, not the area.
+ * (also in the gaps between proved blocks' pixel rays) and (by the
+ * guard of the neighbourhood rule) in front of a face; with aa_strict,
+ * every pixel's coverage the grid's; the same bytes at 1, 2 and 3
+ * threads; --aa 1 the one-ray picture bit for bit; AOVs of the centre
+ * ray; samples growing with the edges, not the area.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -199,6 +200,27 @@ static void tent_keeps_coverage(void **state)
 	vc_scene_destroy(s);
 }
 
+/* The scene head plus n vertical poles of radius r pixels through image
+ * columns u[] (on the plane y = 0, measured on row v), each with tail
+ * after its primitive. */
+static vc_scene *poles(const char *head, const double *u, int n, double r,
+                       double v, const char *tail)
+{
+	vc_scene *probe = parse(head);
+	double px = world_x(probe, 1, v, 0, NULL) - world_x(probe, 0, v, 0, NULL);
+	char text[8192];
+	int len = snprintf(text, sizeof text, "%s", head);
+	for (int k = 0; k < n; k++) {
+		double x = world_x(probe, u[k], v, 0, NULL);
+		len += snprintf(text + len, sizeof text - (size_t)len,
+		                "object cylinder { from %.17g 0 -40  to %.17g 0 40  "
+		                "radius %.17g }%s\n", x, x, r * px, tail);
+		assert_true(len < (int)sizeof text);
+	}
+	vc_scene_destroy(probe);
+	return parse(text);
+}
+
 /* Poles 0.2 pixel wide at six sub-pixel offsets: the adaptive render's
  * coverage is the uniform grid's in every pixel, bit for bit. */
 static void thin_pole(void **state)
@@ -206,18 +228,10 @@ static void thin_pole(void **state)
 	(void)state;
 	const char *head = "image 48 16\n" CAMERA "background none\n"
 	                   "object sphere { center 0 -100 0  radius 1 }\n";
-	vc_scene *probe = parse(head);
-	double px = world_x(probe, 1, 8, 0, NULL) - world_x(probe, 0, 8, 0, NULL);
-	char text[4096];
-	int len = snprintf(text, sizeof text, "%s", head);
-	for (int k = 0; k < 6; k++) {
-		double x = world_x(probe, 4 + 7 * k + k / 6.0, 8, 0, NULL);
-		len += snprintf(text + len, sizeof text - (size_t)len,
-		                "object cylinder { from %.17g 0 -40  to %.17g 0 40  "
-		                "radius %.17g }\n", x, x, 0.1 * px);
-	}
-	vc_scene_destroy(probe);
-	vc_scene *s = parse(text);
+	double u[6];
+	for (int k = 0; k < 6; k++)
+		u[k] = 4 + 7 * k + k / 6.0;
+	vc_scene *s = poles(head, u, 6, 0.1, 8, "");
 	vc_framebuffer one;
 	render(s, 1, 0, VC_FILTER_BOX, 2, &one, NULL);
 	for (int n = 2; n <= 8; n *= 2) {
@@ -247,6 +261,50 @@ static void thin_pole(void **state)
 	vc_scene_destroy(s);
 }
 
+/* Poles 0.06 pixel wide in the gap between each two 4 x 4 blocks (and
+ * 16 x 16 sub-tiles), at every sixteenth of a pixel across it: no pixel
+ * ray hits one, but a proof of a block or sub-tile over its pixels' rays
+ * alone would take one that its samples see for background.  The
+ * adaptive render's coverage is the uniform grid's in every pixel, and
+ * that grid sees the poles on its sample lines (N = 8: every other one;
+ * 4: one in four; 2: one in eight). */
+static void poles_between_blocks(void **state)
+{
+	(void)state;
+	/* a narrow view, so that a pole's width in the image is nearly the
+	 * same everywhere */
+	const char *head = "image 64 8\n"
+	                   "camera { eye 0 -10 0  target 0 0 0  up 0 0 1  fov 5 }\n"
+	                   "background none\n"
+	                   "object sphere { center 0 -100 0  radius 1 }\n";
+	double u[15];
+	for (int b = 0; b < 15; b++)
+		u[b] = 4 * b + 3 + (b + 1) / 16.0;
+	vc_scene *s = poles(head, u, 15, 0.03, 4, "");
+	vc_framebuffer one;
+	render(s, 1, 0, VC_FILTER_BOX, 2, &one, NULL);
+	for (size_t i = 0; i < (size_t)one.width * one.height; i++)
+		assert_true(one.rgba[4 * i + 3] == 0);
+	for (int n = 2; n <= 8; n *= 2) {
+		vc_framebuffer a, u;
+		render(s, n, 0, VC_FILTER_BOX, 2, &a, NULL);
+		render(s, n, 1, VC_FILTER_BOX, 2, &u, NULL);
+		int found = 0;
+		for (size_t i = 0; i < (size_t)a.width * a.height; i++) {
+			float aa = a.rgba[4 * i + 3], ua = u.rgba[4 * i + 3];
+			if (aa != ua)
+				fail_msg("N %d: pixel %zu %zu coverage %.9g, uniform grid %.9g",
+				         n, i % (size_t)a.width, i / (size_t)a.width, aa, ua);
+			found += ua > 0;
+		}
+		assert_true(found >= n * a.height);
+		tu_fb_free(&a);
+		tu_fb_free(&u);
+	}
+	tu_fb_free(&one);
+	vc_scene_destroy(s);
+}
+
 /* The largest difference of a colour channel between two renders. */
 static float max_diff(const vc_framebuffer *a, const vc_framebuffer *b)
 {
@@ -269,18 +327,10 @@ static void thin_pole_before_face(void **state)
 	const char *head = "image 48 16\n" CAMERA
 	                   "light { position 0 -10 0 }\n"
 	                   "object plane { normal 0 -1 0  offset -2 } { color 1 1 1 }\n";
-	vc_scene *probe = parse(head);
-	double px = world_x(probe, 1, 8, 0, NULL) - world_x(probe, 0, 8, 0, NULL);
-	char text[4096];
-	int len = snprintf(text, sizeof text, "%s", head);
-	for (int k = 0; k < 4; k++) {
-		double x = world_x(probe, 6.25 + 10 * k, 8, 0, NULL);
-		len += snprintf(text + len, sizeof text - (size_t)len,
-		                "object cylinder { from %.17g 0 -40  to %.17g 0 40  "
-		                "radius %.17g } { color 0 0 0 }\n", x, x, 0.2 * px);
-	}
-	vc_scene_destroy(probe);
-	vc_scene *s = parse(text);
+	double u[4];
+	for (int k = 0; k < 4; k++)
+		u[k] = 6.25 + 10 * k;
+	vc_scene *s = poles(head, u, 4, 0.2, 8, " { color 0 0 0 }");
 	vc_schedule none;
 	assert_int_equal(vc_schedule_parse("000", &none), VC_OK);
 	vc_framebuffer fb[3];
@@ -539,6 +589,7 @@ int main(void)
 		cmocka_unit_test(half_plane_coverage),
 		cmocka_unit_test(tent_keeps_coverage),
 		cmocka_unit_test(thin_pole),
+		cmocka_unit_test(poles_between_blocks),
 		cmocka_unit_test(thin_pole_before_face),
 		cmocka_unit_test(strict_coverage),
 		cmocka_unit_test(threads_same_bytes),
