@@ -15,8 +15,9 @@
  * neighbours on that surface agree with it on lit lights, on what
  * secondary rays saw, and on colour within the threshold.  A miss the
  * certificate cannot prove is tried by branch and bound (aa_miss.h),
- * on a pixel's square or more (on part of one, the traces it would spare
- * cost about as much); background beside a hit tries neither before its square's corner
+ * on a rectangle of pixels, or a pixel's square of more than 4 x 4
+ * samples (on fewer, the traces it would spare cost about as much);
+ * background beside a hit tries neither before its square's corner
  * samples miss (its square mostly holds that edge).  The proofs
  * are tried on the tile's 16 x 16 squares, then 4 x 4, then per pixel,
  * each on its own pruned tree, so a face costs one proof, not one per
@@ -509,6 +510,12 @@ static bool same_shading(const pixel_job *pj, const sample *k[4])
 	return true;
 }
 
+/* A pixel's square of samples is tried by pieces only past this side:
+ * at --aa 4 the branch and bound (about 40,000 instructions on ansi)
+ * costs what the 12 traces it would spare cost, and fails one time in
+ * six; at --aa 8 it spares 60. */
+#define PIECES_MIN_SIDE 4
+
 /* The square of m x m samples from (i0, j0); pf: a proof that holds for
  * it (NULL: none yet). */
 static void solve(pixel_job *pj, int i0, int j0, int m, const proof *pf)
@@ -540,7 +547,8 @@ static void solve(pixel_job *pj, int i0, int j0, int m, const proof *pf)
 		               (p->id < 0 || k[0]->side == p->side));
 		if (one && (ps->tnn == 0 || worth(b, BUDGET_RATIO))) {
 			b->tried += ps->tnn > 0;
-			if (prove(ps, &r, k[0]->id, k[0]->side, m == n, &own)) {
+			if (prove(ps, &r, k[0]->id, k[0]->side,
+			          m == n && m > PIECES_MIN_SIDE, &own)) {
 				pf = &own;
 				b->ok += ps->tnn > 0;
 			}
