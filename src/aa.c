@@ -143,6 +143,11 @@ bool aa_wanted(const aa_params *p)
 	return p->n > 1 || p->transparent;
 }
 
+double aa_margin(const aa_params *p)
+{
+	return p->n > 1 ? 0.5 - 0.5 / p->n : 0;
+}
+
 static size_t out_floats(const aa_params *p)
 {
 	return p->filter == VC_FILTER_TENT ? 36 : 4;
@@ -381,7 +386,7 @@ static bool prove(pass *ps, const prune_rect *r, int32_t surf, uint8_t side,
  * nothing the N x N grid sees to be lost, is no wider. */
 static prune_rect footprint(const pass *ps, int x0, int y0, int x1, int y1)
 {
-	double m = 0.5 - 0.5 / ps->a->p.n;
+	double m = aa_margin(&ps->a->p);
 	prune_rect r = { ps->x0 + x0 - m, ps->y0 + y0 - m, ps->x0 + x1 + m,
 	                 ps->y0 + y1 + m };
 	return r;

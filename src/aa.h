@@ -32,6 +32,11 @@ vc_status aa_setup(const vc_scene *s, const vc_render_options *opt,
 /* Whether the pass has anything to do for p. */
 bool aa_wanted(const aa_params *p);
 
+/* How far a pixel's samples lie from its ray, at most, along x and y (0
+ * without samples): what a tree or a proof for the pass must cover past
+ * the pixels' rays. */
+double aa_margin(const aa_params *p);
+
 /* A thread's scratch for tiles of side tile, or NULL when memory is
  * short; the caller frees it with aa_scratch_free() (NULL: a no-op). */
 struct aa_scratch *aa_scratch_new(const vc_scene *s, const aa_params *p,
