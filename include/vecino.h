@@ -130,6 +130,10 @@ typedef struct vc_openscad_options {
 	void (*warn)(void *ctx, const char *file, int line, int col,
 	             const char *message);
 	void *warn_ctx;
+	/* non-zero: a floor, the half-space z <= floor[0] of the colour
+	 * floor[1..3] (linear RGB); unbounded, it leaves the framing alone */
+	int has_floor;
+	double floor[4];
 } vc_openscad_options;
 void vc_openscad_options_default(vc_openscad_options *opt);
 

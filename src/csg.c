@@ -109,7 +109,11 @@ static unsigned prim_classify(const vc_scene *s, const prim *pr,
 	return mask;
 }
 
-/* With only >= 0, the primitives of other materials count as empty. */
+/* Every material, for classify's only: VC_NO_MATERIAL (-1) is one too,
+ * the default grey's. */
+#define ANY_MATERIAL INT32_MIN
+
+/* With only a material, the primitives of the others count as empty. */
 static unsigned classify(const vc_scene *s, csg_scratch *w, const node *nodes,
                          int32_t root, const double p[3], int32_t on,
                          int32_t only)
@@ -124,7 +128,7 @@ static unsigned classify(const vc_scene *s, csg_scratch *w, const node *nodes,
 			val = 0;
 		} else if (nd->op == N_LEAF) {
 			const prim *pr = &s->prims[nd->left];
-			val = only < 0 || pr->material == only ?
+			val = only == ANY_MATERIAL || pr->material == only ?
 			      prim_classify(s, pr, p, on) : 0;
 		} else {
 			st[sp].node = n;
@@ -166,7 +170,7 @@ static unsigned classify(const vc_scene *s, csg_scratch *w, const node *nodes,
 unsigned csg_classify(const vc_scene *s, csg_scratch *w, const double p[3],
                       int32_t on)
 {
-	return classify(s, w, w->nodes, w->root, p, on, -1);
+	return classify(s, w, w->nodes, w->root, p, on, ANY_MATERIAL);
 }
 
 int32_t csg_surface_cands(const vc_scene *s, csg_scratch *w, int32_t surf,
@@ -542,7 +546,8 @@ bool csg_blocked_in(const vc_scene *s, csg_scratch *w, const node *nodes,
 					continue;
 				double q[3];
 				v3_madd(q, p, t[i], d);
-				unsigned m = classify(s, w, s->nodes, s->nnodes - 1, q, sf, -1);
+				unsigned m = classify(s, w, s->nodes, s->nnodes - 1, q, sf,
+				                      ANY_MATERIAL);
 				if (m == 1 || m == 2) {
 					w->blocker = sf;
 					return true;

@@ -474,6 +474,22 @@ run --look povray "$T/hex.csg"
 expect_rc 2 "--look povray is a usage error"
 run --light 1,2 "$T/hex.csg"
 expect_rc 2 "--light with two numbers is a usage error"
+run -W 32 -H 24 -o "$T/nofloor.png" "$T/hex.csg"
+run --floor -1,0.2,0.3,0.9 -W 32 -H 24 -o "$T/floor.png" "$T/hex.csg"
+if [ "$rc" -eq 0 ] && is_png "$T/floor.png" && ! cmp -s "$T/floor.png" "$T/nofloor.png"; then
+	ok "--floor puts a floor under a model"
+else
+	bad "--floor puts a floor under a model (exit $rc)"
+fi
+run --floor 0,1 "$T/hex.csg"
+expect_rc 2 "--floor with two numbers is a usage error"
+rm -f "$T/floor_scn.png"
+run --floor 0 -o "$T/floor_scn.png" "$T/small.scn"
+if [ "$rc" -eq 2 ] && grep -q 'for OpenSCAD models' "$T/stderr" && ! [ -e "$T/floor_scn.png" ]; then
+	ok "--floor with a scene file is a usage error, and writes nothing"
+else
+	bad "--floor with a scene file is a usage error, and writes nothing (exit $rc)"
+fi
 run --input-format png "$csg"
 expect_rc 2 "--input-format png is a usage error"
 run --info --eye 10,-10,10 --fov 30 "$csg"

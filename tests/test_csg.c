@@ -493,7 +493,8 @@ typedef struct image {
 	int32_t id[RW * RH];
 } image;
 
-static void render(vc_scene *s, image *im)
+/* s's picture under schedule code (NULL: the default). */
+static void render_code(vc_scene *s, image *im, const char *code)
 {
 	memset(im, 0, sizeof *im);
 	im->fb.width = RW;
@@ -503,7 +504,14 @@ static void render(vc_scene *s, image *im)
 	im->fb.id = im->id;
 	vc_render_options opt;
 	vc_render_options_default(&opt);
+	if (code)
+		assert_int_equal(vc_schedule_parse(code, &opt.schedule), VC_OK);
 	assert_int_equal(vc_render(s, &opt, &im->fb, NULL), VC_OK);
+}
+
+static void render(vc_scene *s, image *im)
+{
+	render_code(s, im, NULL);
 }
 
 /* A rigid map with no exact numbers in it, applied to whole solids and to
@@ -834,17 +842,7 @@ static void test_coincident_colours(void **state)
 		assert_int_equal(vc_set_image(s, RW, RH), VC_OK);
 		im[k] = malloc(sizeof *im[k]);
 		assert_non_null(im[k]);
-		memset(im[k], 0, sizeof *im[k]);
-		im[k]->fb.width = RW;
-		im[k]->fb.height = RH;
-		im[k]->fb.rgba = im[k]->rgba;
-		im[k]->fb.depth = im[k]->depth;
-		im[k]->fb.id = im[k]->id;
-		vc_render_options opt;
-		vc_render_options_default(&opt);
-		if (k == 0)
-			assert_int_equal(vc_schedule_parse("000", &opt.schedule), VC_OK);
-		assert_int_equal(vc_render(s, &opt, &im[k]->fb, NULL), VC_OK);
+		render_code(s, im[k], k == 0 ? "000" : NULL);
 	}
 	assert_memory_equal(im[0]->rgba, im[1]->rgba, sizeof im[0]->rgba);
 	/* every lit pixel: above the gap blue, below it red, by world z
@@ -871,6 +869,57 @@ static void test_coincident_colours(void **state)
 	for (int k = 0; k < 2; k++) {
 		vc_scene_destroy(scene[k]);
 		free(im[k]);
+	}
+}
+
+/* A face merged from a solid of no material (the default grey) and one
+ * painted: a hemisphere cut by the plane z = 0, through the half-space
+ * z <= 0 alone (one plane, so that it holds all along the face), coming
+ * first, on a red floor z <= 0.  Every floor pixel away from the
+ * hemisphere is red, under 000 and the default alike: the grey's
+ * material (VC_NO_MATERIAL, -1) is a material of its own to csg_owner,
+ * not "every material". */
+static void test_coincident_unpainted(void **state)
+{
+	(void)state;
+	static const char text[] =
+	    "background 0 0 0\n"
+	    "camera { eye 0 -6 4  target 0 0 0  up 0 0 1  fov 40 }\n"
+	    "light { position 5 -5 10 }\n"
+	    "object difference { sphere { center 0 0 0  radius 1 }\n"
+	    "                    plane { normal 0 0 1  offset 0 } }\n"
+	    "object plane { normal 0 0 1  offset 0 } { color 1 0 0 }\n";
+	for (int k = 0; k < 2; k++) {
+		vc_scene *s = vc_scene_new();
+		assert_int_equal(vc_scene_parse(s, text, sizeof text - 1, "floor"),
+		                 VC_OK);
+		assert_int_equal(vc_set_image(s, RW, RH), VC_OK);
+		image *im = malloc(sizeof *im);
+		assert_non_null(im);
+		render_code(s, im, k == 0 ? "000" : NULL);
+		long floor = 0;
+		for (int y = 0; y < RH; y++)
+			for (int x = 0; x < RW; x++) {
+				int i = y * RW + x;
+				if (im->id[i] < 0)
+					continue;
+				double o[3], d[3];
+				assert_int_equal(vc_pixel_ray(s, x, y, o, d), VC_OK);
+				double p[3] = { o[0] + im->depth[i] * d[0],
+				                o[1] + im->depth[i] * d[1],
+				                o[2] + im->depth[i] * d[2] };
+				if (fabs(p[2]) > 1e-6 || p[0] * p[0] + p[1] * p[1] < 1.5)
+					continue;
+				const float *c = &im->rgba[4 * i];
+				if (!(c[0] > 0.05f && c[1] == 0 && c[2] == 0))
+					fail_msg("schedule %s: floor pixel (%d, %d) at (%g, %g) "
+					         "is %g %g %g, not red", k ? "default" : "000",
+					         x, y, p[0], p[1], c[0], c[1], c[2]);
+				floor++;
+			}
+		assert_true(floor > 500);
+		free(im);
+		vc_scene_destroy(s);
 	}
 }
 
@@ -1142,6 +1191,7 @@ int main(void)
 		cmocka_unit_test(test_coincident_union),
 		cmocka_unit_test(test_coincident_cylinders),
 		cmocka_unit_test(test_coincident_colours),
+		cmocka_unit_test(test_coincident_unpainted),
 		cmocka_unit_test(test_first_hit_hollow),
 		cmocka_unit_test(test_first_hit_holes),
 		cmocka_unit_test(test_first_hit_inside),

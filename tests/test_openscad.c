@@ -2883,10 +2883,70 @@ static void test_light(void **state)
 	}
 }
 
+/* --floor (vc_openscad_options' floor): the half-space below z, of its
+ * own colour, under a rounded box whose bottom face it shares (the box's
+ * grey has no material, the floor's is blue) and under one it does not
+ * touch; the camera frames the model alone, as without a floor. */
+static void test_floor(void **state)
+{
+	(void)state;
+	static const char model[] =
+	    "minkowski() {\n cube(size = [2, 2, 1], center = false);\n"
+	    " sphere(r = 1, $fn = 48);\n}\n";
+	const double z[2] = { -1, -1.5 };
+	double o0[3], d0[3];
+	for (int k = 0; k < 3; k++) {
+		vc_openscad_options oo;
+		vc_openscad_options_default(&oo);
+		oo.has_floor = k > 0;
+		oo.floor[0] = k > 0 ? z[k - 1] : 0;
+		oo.floor[1] = 0.2;
+		oo.floor[2] = 0.3;
+		oo.floor[3] = 0.9;
+		vc_scene *s = vc_scene_new();
+		assert_non_null(s);
+		assert_int_equal(vc_scene_parse_openscad_v2(s, model, sizeof model - 1,
+		                                            "floor.csg", &oo), VC_OK);
+		buffers b;
+		render(s, &b, 64, 48);
+		double o[3], d[3];
+		assert_int_equal(vc_pixel_ray(s, 32, 24, o, d), VC_OK);
+		if (k == 0) {
+			memcpy(o0, o, sizeof o);
+			memcpy(d0, d, sizeof d);
+		}
+		assert_memory_equal(o, o0, sizeof o);
+		assert_memory_equal(d, d0, sizeof d);
+		/* the model in the middle grey, the corners floor or background */
+		const float *mid = &b.fb.rgba[4 * (24 * 64 + 32)];
+		assert_true(b.fb.id[24 * 64 + 32] >= 0);
+		assert_near(mid[0], mid[2], 1e-6);
+		long blue = 0;
+		for (int y = 40; y < 48; y++)
+			for (int x = 0; x < 64; x += 63) {
+				int i = y * 64 + x;
+				const float *c = &b.fb.rgba[4 * i];
+				if (k == 0) {
+					assert_true(b.fb.id[i] < 0);
+					continue;
+				}
+				if (!(b.fb.id[i] >= 0 && c[2] > 2 * c[0] && c[2] > c[1]))
+					fail_msg("floor at %g: pixel (%d, %d) id %d is %g %g %g, "
+					         "not the floor's blue", z[k - 1], x, y,
+					         (int)b.fb.id[i], c[0], c[1], c[2]);
+				blue++;
+			}
+		assert_true(k == 0 || blue == 16);
+		buffers_free(&b);
+		vc_scene_destroy(s);
+	}
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_counts),
+		cmocka_unit_test(test_floor),
 		cmocka_unit_test(test_twin_primitives),
 		cmocka_unit_test(test_twin_csg),
 		cmocka_unit_test(test_twin_modifiers),

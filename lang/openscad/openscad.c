@@ -35,6 +35,21 @@ VC_API void vc_openscad_options_default(vc_openscad_options *opt)
 		memset(opt, 0, sizeof *opt);
 }
 
+/* The floor the options ask for: everything below z = floor[0], an
+ * object of its own colour. */
+static vc_status add_floor(osc_parser *P)
+{
+	const double up[3] = { 0, 0, 1 };
+	vc_material m;
+	vc_solid k;
+	vc_status st = vc_material_new(P->scene, P->opt.floor + 1, 1, 1, &m);
+	if (st == VC_OK)
+		st = vc_halfspace(P->scene, up, P->opt.floor[0], &k);
+	if (st == VC_OK)
+		st = vc_object(P->scene, k, m);
+	return st;
+}
+
 VC_API vc_status vc_scene_parse_openscad(vc_scene *scene, const char *text,
                                          size_t len, const char *name)
 {
@@ -77,6 +92,8 @@ VC_API vc_status vc_scene_parse_openscad_v2(vc_scene *scene, const char *text,
 		if ((st = osc_next(&P)) == VC_OK && (st = osc_file_rule(&P)) == VC_OK)
 			st = osc_build_model(&P);
 	}
+	if (st == VC_OK && P.opt.has_floor && (st = add_floor(&P)) != VC_OK)
+		osc_relay(&P, st, NULL);
 	if (st == VC_OK && (st = vc_scene_compile(scene)) != VC_OK)
 		osc_relay(&P, st, NULL);
 	if (st == VC_OK && (st = osc_camera(&P)) != VC_OK)

@@ -20,7 +20,7 @@ enum {
 	OPT_INPUT_FORMAT, OPT_SWEEPS, OPT_INTERPOLATION, OPT_AA, OPT_AA_THRESHOLD,
 	OPT_AA_FILTER, OPT_AA_UNIFORM, OPT_AA_STRICT, OPT_TRANSPARENT, OPT_SKIP_UNSUPPORTED,
 	OPT_FACETS, OPT_EXR_COMPRESSION, OPT_EXR_FLOAT, OPT_FRAMES, OPT_ORBIT,
-	OPT_HEADLIGHT, OPT_STREAM, OPT_NO_STREAM, OPT_LOOK, OPT_BACKGROUND, OPT_LIGHT,
+	OPT_HEADLIGHT, OPT_STREAM, OPT_NO_STREAM, OPT_LOOK, OPT_BACKGROUND, OPT_LIGHT, OPT_FLOOR,
 	OPT_MATERIAL
 };
 
@@ -66,6 +66,8 @@ static const char usage_text[] =
 "      --transparent    no background: alpha is the covered fraction of\n"
 "                       each pixel (straight in PNG, premultiplied in EXR)\n"
 "      --light X,Y,Z[,R,G,B]  a light (up to 8), added to the scene's\n"
+"      --floor Z[,R,G,B]  OpenSCAD: a floor, everything below z = Z, of\n"
+"                       that colour (linear; grey 0.8 without one)\n"
 "      --stream         write the picture band by band as it renders\n"
 "                       (the default)\n"
 "      --no-stream      render the picture whole, then write it\n"
@@ -208,6 +210,20 @@ static int parse_vec3(const char *s, double v[3])
 	return 1;
 }
 
+/* Z[,R,G,B]: the floor's height and colour (grey 0.8 without one). */
+static int parse_floor(const char *s, double v[4])
+{
+	char buf[256], *field[4];
+	int n = split_fields(s, buf, sizeof buf, field, 4);
+	if (n != 1 && n != 4)
+		return 0;
+	v[1] = v[2] = v[3] = 0.8;
+	for (int i = 0; i < n; i++)
+		if (!parse_double(field[i], &v[i]))
+			return 0;
+	return 1;
+}
+
 /* X,Y,Z[,R,G,B]: a light's position and colour (white without one). */
 static int parse_light(const char *s, double v[6])
 {
@@ -283,6 +299,7 @@ int cli_parse_args(int argc, char **argv, options *o)
 		{ "background", required_argument, NULL, OPT_BACKGROUND },
 		{ "material", required_argument, NULL, OPT_MATERIAL },
 		{ "light", required_argument, NULL, OPT_LIGHT },
+		{ "floor", required_argument, NULL, OPT_FLOOR },
 		{ "aov", required_argument, NULL, OPT_AOV },
 		{ "exr-compression", required_argument, NULL, OPT_EXR_COMPRESSION },
 		{ "exr-float", no_argument, NULL, OPT_EXR_FLOAT },
@@ -413,6 +430,11 @@ int cli_parse_args(int argc, char **argv, options *o)
 			if (o->nlights == 8 || !parse_light(optarg, o->light[o->nlights]))
 				return cli_usage_error("--light needs X,Y,Z or X,Y,Z,R,G,B (at most 8), not '%s'", optarg);
 			o->nlights++;
+			break;
+		case OPT_FLOOR:
+			if (!parse_floor(optarg, o->floor))
+				return cli_usage_error("--floor needs Z or Z,R,G,B, not '%s'", optarg);
+			o->have_floor = 1;
 			break;
 		case OPT_STREAM: o->stream = 1; break;
 		case OPT_NO_STREAM: o->stream = -1; break;

@@ -68,6 +68,8 @@ typedef struct options {
 	int have_background;
 	double light[8][6];     /* --light: position, colour */
 	int nlights;
+	double floor[4];        /* --floor: its height z, its colour */
+	int have_floor;
 } options;
 
 /* ---- args.c ------------------------------------------------------------ */

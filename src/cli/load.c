@@ -99,9 +99,24 @@ static int scene_input(const options *o, int quiet, vc_openscad_options *oo)
 	oo->skip_unsupported = o->skip_unsupported;
 	oo->facets = o->facets;
 	oo->look = o->look;
+	oo->has_floor = o->have_floor;
+	memcpy(oo->floor, o->floor, sizeof oo->floor);
 	oo->optics = o->have_optics ? &o->optics : NULL;
 	oo->warn = quiet ? NULL : print_warning;
 	return input;
+}
+
+/* --floor is for an OpenSCAD model, which the reader compiles with it:
+ * a scene file states its own floor, as an object. */
+static int floor_refused(const options *o, int input, int quiet)
+{
+	if (!o->have_floor || input == IN_OPENSCAD)
+		return 0;
+	if (!quiet)
+		fprintf(stderr, "vecino: --floor is for OpenSCAD models; a scene "
+		        "file states its floor as an object, such as 'object plane "
+		        "{ normal 0 0 1  offset Z }'\n");
+	return 1;
 }
 
 /* After the parse (status st): the overrides, and the error, if any,
@@ -140,6 +155,12 @@ int cli_load_scene(const options *o, vc_scene **out)
 	}
 	vc_openscad_options oo;
 	int input = scene_input(o, 0, &oo);
+	if (floor_refused(o, input, 0)) {
+		if (in != stdin)
+			fclose(in);
+		vc_scene_destroy(s);
+		return 2;
+	}
 	errno = 0;
 	vc_status st = input == IN_OPENSCAD ? vc_scene_parse_openscad_file_v2(s, in, name, &oo)
 	                                    : vc_scene_parse_file(s, in, name);
@@ -166,6 +187,10 @@ int cli_scene_from_text(const options *o, const char *text, size_t len,
 	}
 	vc_openscad_options oo;
 	int input = scene_input(o, quiet, &oo);
+	if (floor_refused(o, input, quiet)) {
+		vc_scene_destroy(s);
+		return quiet ? 1 : 2;
+	}
 	vc_status st = input == IN_OPENSCAD
 	               ? vc_scene_parse_openscad_v2(s, text, len, name, &oo)
 	               : vc_scene_parse(s, text, len, name);
