@@ -21,8 +21,11 @@
  * samples miss (its square mostly holds that edge).  The proofs
  * are tried on the tile's 16 x 16 squares, then 4 x 4, then per pixel,
  * each on its own pruned tree, so a face costs one proof, not one per
- * pixel; a background pixel's proof first tries the lone background
- * after it in its 4 x 4 square with it, at about one pixel's price.  Where the certificate cannot follow a face, the issue's rule
+ * pixel (a square's tree and proof are the pyramid's where it pruned and
+ * proved that square over its samples' footprint, tile_margin()); a
+ * background pixel's proof first tries the lone background after it in
+ * its 4 x 4 square with it, at about one pixel's price.  Where the
+ * certificate cannot follow a face, the issue's rule
  * decides instead: a surface pixel whose eight neighbours all hit its
  * surface from its side, with its lights, secondary rays and colour,
  * keeps its ray, unless a primitive of an object (a material) none of
@@ -848,8 +851,11 @@ static bool block_keeps(pass *ps, int x0, int y0, int x1, int y1)
 }
 
 /* Tries to prove the tile pixels [x0, x1] x [y0, y1] (clipped) one
- * surface, when their rays all saw it, on the current tree. */
-static bool prove_pixels(pass *ps, int x0, int y0, int x1, int y1)
+ * surface, when their rays all saw it, on the current tree; known: the
+ * pyramid's proof of that square over the same footprint on the same
+ * tree, when it found one (the same certificate: the same answer). */
+static bool prove_pixels(pass *ps, int x0, int y0, int x1, int y1,
+                         const sub_tree *known)
 {
 	const onepx *f = region(ps, x0, y0);
 	for (int y = y0; y <= y1; y++)
@@ -861,8 +867,14 @@ static bool prove_pixels(pass *ps, int x0, int y0, int x1, int y1)
 		}
 	prune_rect r = footprint(ps, x0, y0, x1, y1);
 	proof pf;
-	if (!prove(ps, &r, f->id, f->side, true, &pf))
+	if (known && known->proved) {
+		pf.surf = known->surf;
+		pf.side = known->side;
+		pf.root = known->root;
+		pf.owner = known->owner;
+	} else if (!prove(ps, &r, f->id, f->side, true, &pf)) {
 		return false;
+	}
 	for (int y = y0; y <= y1; y++)
 		for (int x = x0; x <= x1; x++) {
 			onepx *q = region(ps, x, y);
@@ -935,12 +947,12 @@ static void prove_alone(pass *ps, int x, int y)
 	bool ok = false;
 	if (x1 > x || y1 > y) {
 		b->tried++;
-		ok = prove_pixels(ps, x, y, x1, y1);
+		ok = prove_pixels(ps, x, y, x1, y1, NULL);
 		b->ok += ok ? (x1 - x + 1) * (y1 - y + 1) : 0;
 	}
 	if (!ok) {
 		b->tried++;
-		ok = prove_pixels(ps, x, y, x, y);
+		ok = prove_pixels(ps, x, y, x, y, NULL);
 		b->ok += ok;
 	}
 	ps->failed = !ok;
@@ -1081,6 +1093,36 @@ static void emit(const pass *ps, int x, int y)
 	px[3] = v[3] > 0 ? (v[3] < 1 ? v[3] : 1) : 0;
 }
 
+/* The pyramid's tree and proof of its square of side k at tile point
+ * (x, y) (its sub-tiles' or its blocks', t), pruned and proved over the
+ * footprint of the square's samples: NULL where the pyramid's reach
+ * falls short of them, or it pruned no tree for the tile (an empty
+ * tree), or none for that block (n < 0). */
+static const sub_tree *pyramid_square(const pass *ps, const sub_tree *t, int k,
+                                      int x, int y)
+{
+	double m = tile_margin(ps->job);
+	if (ps->wk->ttree.n == 0 || m == 0 || m != aa_margin(&ps->a->p))
+		return NULL;
+	const sub_tree *q = &t[y / k * ((ps->w + k - 1) / k) + x / k];
+	return q->n >= 0 ? q : NULL;
+}
+
+/* Makes the pyramid's tree of a square current when it has one (the
+ * tree pruned as aa's would be), else prunes one (use_pruned). */
+static void use_square(pass *ps, const sub_tree *q, const node *pn,
+                       const int32_t *po, int32_t pnn, int32_t base, int x0,
+                       int y0, int x1, int y1)
+{
+	if (!q) {
+		use_pruned(ps, pn, po, pnn, base, x0, y0, x1, y1);
+		return;
+	}
+	ps->tn = q->nodes;
+	ps->to = q->orig;
+	ps->tnn = q->n;
+}
+
 /* Each 16 x 16 sub-tile, then each 4 x 4 block of it, then each pixel:
  * the proofs, then the pixels' samples, on the block's tree. */
 static void tile_pixels(pass *ps)
@@ -1090,15 +1132,17 @@ static void tile_pixels(pass *ps)
 		for (int sx = 0; sx < ps->w; sx += SUB_TILE) {
 			int ex = sx + SUB_TILE < ps->w ? sx + SUB_TILE - 1 : ps->w - 1;
 			int ey = sy + SUB_TILE < ps->h ? sy + SUB_TILE - 1 : ps->h - 1;
-			use_pruned(ps, a->ttree.nodes, a->ttree.orig, a->ttree.n, 0, sx,
-			           sy, ex, ey);
+			const sub_tree *sq = pyramid_square(ps, ps->wk->sub, SUB_TILE, sx,
+			                                    sy);
+			use_square(ps, sq, a->ttree.nodes, a->ttree.orig, a->ttree.n, 0,
+			           sx, sy, ex, ey);
 			const node *sn = ps->tn;
 			const int32_t *so = ps->to;
 			int32_t snn = ps->tnn;
 			memset(ps->alone, 0, sizeof ps->alone);
 			memset(ps->square, 0, sizeof ps->square);
 			if (!a->p.uniform)
-				prove_pixels(ps, sx, sy, ex, ey);
+				prove_pixels(ps, sx, sy, ex, ey, sq);
 			for (int by = sy; by <= ey; by += BLOCK)
 				for (int bx = sx; bx <= ex; bx += BLOCK) {
 					int fx = bx + BLOCK - 1 < ex ? bx + BLOCK - 1 : ex;
@@ -1107,9 +1151,11 @@ static void tile_pixels(pass *ps)
 					int32_t base = sn == a->pool.nodes ? snn : 0;
 					ps->bx1 = fx;
 					ps->by1 = fy;
-					use_pruned(ps, sn, so, snn, base, bx, by, fx, fy);
+					const sub_tree *bq = pyramid_square(ps, ps->wk->blk, BLOCK,
+					                                    bx, by);
+					use_square(ps, bq, sn, so, snn, base, bx, by, fx, fy);
 					if (!a->p.uniform && !region(ps, bx, by)->proved)
-						prove_pixels(ps, bx, by, fx, fy);
+						prove_pixels(ps, bx, by, fx, fy, bq);
 					bool all = block_keeps(ps, bx, by, fx, fy);
 					for (int y = by; y <= fy; y++)
 						for (int x = bx; x <= fx; x++) {

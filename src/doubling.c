@@ -413,7 +413,7 @@ static void prune_into(const tile_job *job, worker *wk, const node *pn,
 /* The pruned tree of the block holding tile point (x, y), pruned from its
  * sub-tile's when a point first asks for it: the blocks of a sub-tile
  * its proof settles whole never do. */
-static const sub_tree *region_of(const pyramid *py, int x, int y)
+static sub_tree *region_of(const pyramid *py, int x, int y)
 {
 	worker *wk = py->wk;
 	int bx = x / BLOCK * BLOCK, by = y / BLOCK * BLOCK;
@@ -424,8 +424,10 @@ static const sub_tree *region_of(const pyramid *py, int x, int y)
 		                             ((py->w + SUB_TILE - 1) / SUB_TILE) +
 		                             bx / SUB_TILE];
 		int x0 = py->x0 + bx, y0 = py->y0 + by;
-		prune_rect q = { x0, y0, fmin(x0 + BLOCK - 1, py->x0 + py->w - 1),
-		                 fmin(y0 + BLOCK - 1, py->y0 + py->h - 1) };
+		double m = tile_margin(py->job);
+		prune_rect q = { x0 - m, y0 - m,
+		                 fmin(x0 + BLOCK - 1, py->x0 + py->w - 1) + m,
+		                 fmin(y0 + BLOCK - 1, py->y0 + py->h - 1) + m };
 		prune_into(py->job, wk, p->nodes, p->orig, p->n, &q, &wk->pool_used, b);
 		count_tree(wk, 2, b->n);
 	}
@@ -948,27 +950,58 @@ static void fill_block(pyramid *py, int x0, int y0, int x1, int y1,
 		}
 }
 
-static bool certify_rect(pyramid *py, const sub_tree *t, int x0, int y0,
+/* A square's rectangle for its block proof: its pixels' rays, and with
+ * anti-aliasing the samples around them (its trees are pruned as
+ * wide). */
+static prune_rect widened(const pyramid *py, int x0, int y0, int x1, int y1,
+                          double m)
+{
+	prune_rect r = { py->x0 + x0 - m, py->y0 + y0 - m, py->x0 + x1 + m,
+	                 py->y0 + y1 + m };
+	return r;
+}
+
+/* Keeps a square's proof for the anti-aliasing pass (surf -1: all
+ * miss). */
+static void keep_proof(sub_tree *t, int32_t surf, int root, uint8_t side,
+                       int32_t owner)
+{
+	t->proved = true;
+	t->surf = surf;
+	t->root = (uint8_t)root;
+	t->side = side;
+	t->owner = owner;
+}
+
+/* The proof over the samples' footprint first; where it fails (a thin
+ * solid between the pixels' rays and the samples'), over the rays
+ * alone, which is all the pyramid needs. */
+static bool certify_rect(pyramid *py, sub_tree *t, int x0, int y0,
                          int x1, int y1, const int32_t *cs, const uint8_t *cside,
                          int nc)
 {
 	const tile_job *job = py->job;
 	if (t->n == 0 || t->n > CERTIFY_MAX_NODES)
 		return false;
-	prune_rect r = { py->x0 + x0, py->y0 + y0, py->x0 + x1, py->y0 + y1 };
-	for (int i = 0; i < nc; i++) {
-		/* a sphere or cylinder seen with the solid outside it: its far
-		 * wall, as a hole's */
-		int root = job->s->surf[cs[i]].kind != SURF_PLANE && cside[i] == 2;
-		uint8_t side;
-		int32_t owner;
-		prune_hits hits;
-		py->ls->block_tests++;
-		if (prune_certify_block_hits(job->s, job->prune, &job->cam, t->nodes,
-		                             t->n, py->wk->pscratch, cs[i], root, &r,
-		                             &side, &owner, &hits)) {
-			fill_block(py, x0, y0, x1, y1, cs[i], root, side, owner, &hits);
-			return true;
+	double m = tile_margin(job);
+	for (int wide = m > 0; wide >= 0; wide--) {
+		prune_rect r = widened(py, x0, y0, x1, y1, wide ? m : 0);
+		for (int i = 0; i < nc; i++) {
+			/* a sphere or cylinder seen with the solid outside it: its
+			 * far wall, as a hole's */
+			int root = job->s->surf[cs[i]].kind != SURF_PLANE && cside[i] == 2;
+			uint8_t side;
+			int32_t owner;
+			prune_hits hits;
+			py->ls->block_tests++;
+			if (prune_certify_block_hits(job->s, job->prune, &job->cam,
+			                             t->nodes, t->n, py->wk->pscratch, cs[i],
+			                             root, &r, &side, &owner, &hits)) {
+				fill_block(py, x0, y0, x1, y1, cs[i], root, side, owner, &hits);
+				if (wide)
+					keep_proof(t, cs[i], root, side, owner);
+				return true;
+			}
 		}
 	}
 	return false;
@@ -978,20 +1011,28 @@ static bool certify_rect(pyramid *py, const sub_tree *t, int x0, int y0,
  * ray (an empty tree is left to the levels, which pay nothing for it).
  * Beside a quadric's silhouette, where no plane, envelope or box keeps
  * the rays off, the proof by pieces of the rays' pyramid follows it. */
-static bool certify_miss_rect(pyramid *py, const sub_tree *t, int x0, int y0,
+static bool certify_miss_rect(pyramid *py, sub_tree *t, int x0, int y0,
                               int x1, int y1)
 {
 	const tile_job *job = py->job;
 	worker *wk = py->wk;
 	if (t->n == 0 || t->n > CERTIFY_MAX_NODES)
 		return false;
-	prune_rect r = { py->x0 + x0, py->y0 + y0, py->x0 + x1, py->y0 + y1 };
-	py->ls->block_tests++;
-	if (!prune_certify_block_miss(job->s, job->prune, &job->cam, t->nodes, t->n,
-	                              wk->pscratch, &r) &&
-	    !aa_miss_proved(wk->miss, job->s, job->prune, &job->cam, t->nodes, t->n,
-	                    &r))
-		return false;
+	double m = tile_margin(job);
+	int wide = m > 0;
+	for (;; wide--) {
+		prune_rect r = widened(py, x0, y0, x1, y1, wide ? m : 0);
+		py->ls->block_tests++;
+		if (prune_certify_block_miss(job->s, job->prune, &job->cam, t->nodes,
+		                             t->n, wk->pscratch, &r) ||
+		    aa_miss_proved(wk->miss, job->s, job->prune, &job->cam, t->nodes,
+		                   t->n, &r))
+			break;
+		if (!wide)
+			return false;
+	}
+	if (wide)
+		keep_proof(t, -1, 0, 0, -1);
 	/* store_miss over each run of a row not computed yet */
 	for (int y = y0; y <= y1; y++)
 		for (int x = x0; x <= x1;) {
@@ -1013,7 +1054,7 @@ static bool certify_miss_rect(pyramid *py, const sub_tree *t, int x0, int y0,
 /* A square's proof: one of the coarse points' surfaces, or, when they all
  * missed, background (where they saw something, a square that is not one
  * face is an edge, seldom all background). */
-static bool settle(pyramid *py, const sub_tree *t, int x0, int y0, int x1,
+static bool settle(pyramid *py, sub_tree *t, int x0, int y0, int x1,
                    int y1, const int32_t *cs, const uint8_t *cside, int nc)
 {
 	return nc ? certify_rect(py, t, x0, y0, x1, y1, cs, cside, nc)
@@ -1081,7 +1122,8 @@ static bool prune_tile(const tile_job *job, worker *wk, int x0, int y0, int w,
                        int h)
 {
 	const vc_scene *s = job->s;
-	prune_rect r = { x0, y0, x0 + w - 1, y0 + h - 1 };
+	double m = tile_margin(job);
+	prune_rect r = { x0 - m, y0 - m, x0 + w - 1 + m, y0 + h - 1 + m };
 	prune_tree(job->prune, s->nodes, NULL, s->nnodes, &r, wk->pscratch,
 	           &wk->ttree);
 	const ptree *t = &wk->ttree;
@@ -1094,15 +1136,18 @@ static bool prune_tile(const tile_job *job, worker *wk, int x0, int y0, int w,
 	int ks = (w + SUB_TILE - 1) / SUB_TILE, kb = (w + BLOCK - 1) / BLOCK;
 	for (int j = 0; j < ks * ((h + SUB_TILE - 1) / SUB_TILE); j++) {
 		int sx = x0 + j % ks * SUB_TILE, sy = y0 + j / ks * SUB_TILE;
-		prune_rect q = { sx, sy, fmin(sx + SUB_TILE - 1, x0 + w - 1),
-		                 fmin(sy + SUB_TILE - 1, y0 + h - 1) };
+		prune_rect q = { sx - m, sy - m, fmin(sx + SUB_TILE - 1, x0 + w - 1) + m,
+		                 fmin(sy + SUB_TILE - 1, y0 + h - 1) + m };
 		prune_into(job, wk, t->nodes, t->orig, t->n, &q, &wk->pool_used,
 		           &wk->sub[j]);
+		wk->sub[j].proved = false;
 		count_tree(wk, 1, wk->sub[j].n);
 	}
 	/* the blocks' when first asked for (region_of) */
-	for (int j = 0; j < kb * ((h + BLOCK - 1) / BLOCK); j++)
+	for (int j = 0; j < kb * ((h + BLOCK - 1) / BLOCK); j++) {
 		wk->blk[j].n = -1;
+		wk->blk[j].proved = false;
+	}
 	return true;
 }
 

@@ -14,11 +14,18 @@
 #define SUB_TILE 16
 #define BLOCK 4
 
-/* A sub-tile's pruned tree: a view into the tile's or the pool's nodes. */
+/* A sub-tile's pruned tree: a view into the tile's or the pool's nodes;
+ * and, when the anti-aliasing pass will want it, the pyramid's block
+ * proof of its square, over the footprint of its pixels' samples
+ * (aa_margin()): proved, with the surface (-1: all miss), its root, side
+ * and owner, as prune_certify_block gives them. */
 typedef struct sub_tree {
 	const node *nodes;
 	const int32_t *orig;
 	int32_t n;
+	bool proved;
+	uint8_t side, root;
+	int32_t surf, owner;
 } sub_tree;
 
 /* Per-thread state, allocated once per render. */
@@ -78,6 +85,17 @@ typedef struct tile_job {
 	aa_params aa;         /* the pass after the pyramid (aa.h) */
 	const volatile sig_atomic_t *stop;  /* vc_render_options.stop */
 } tile_job;
+
+/* How far past a square's pixels' rays the pyramid's trees and block
+ * proofs reach: as far as its anti-aliasing samples (aa_margin()), when
+ * the pyramid proves blocks and the pass below the pixel will want its
+ * proofs, so that it takes them as its own. */
+static inline double tile_margin(const tile_job *job)
+{
+	return job->certify && !job->policy && !job->aa.uniform
+	               ? aa_margin(&job->aa)
+	               : 0;
+}
 
 /* Where image pixel (x, y) is in job->fb. */
 static inline size_t tile_pixel(const tile_job *job, int x, int y)
