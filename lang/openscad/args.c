@@ -133,17 +133,6 @@ int osc_construct(const osc_node *nd)
 	return K_OTHER;
 }
 
-/* Constructs of the OpenSCAD language that its export writes as
- * multmatrix: seeing them means the file is a .scad source. */
-int osc_scad_transform(const osc_node *nd)
-{
-	static const char *const w[] = { "mirror", "rotate", "scale", "translate" };
-	for (size_t i = 0; i < sizeof w / sizeof w[0]; i++)
-		if (nd->len == strlen(w[i]) && memcmp(nd->name, w[i], nd->len) == 0)
-			return 1;
-	return 0;
-}
-
 /* A radius given as r (default 1) or as the diameter d, which wins, as in
  * OpenSCAD: sphere and circle.  Must be > 0. */
 vc_status osc_get_radius(osc_parser *P, const osc_node *nd, double *r)

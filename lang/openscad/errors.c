@@ -98,6 +98,17 @@ static void refusal_text(const osc_parser *P, const osc_refusal *r, char *buf,
 		snprintf(buf, size, "%s", shown);
 }
 
+/* Constructs of the OpenSCAD language that its export writes as
+ * multmatrix: seeing them means the file is a .scad source. */
+static int scad_transform(const osc_node *nd)
+{
+	static const char *const w[] = { "mirror", "rotate", "scale", "translate" };
+	for (size_t i = 0; i < sizeof w / sizeof w[0]; i++)
+		if (nd->len == strlen(w[i]) && memcmp(nd->name, w[i], nd->len) == 0)
+			return 1;
+	return 0;
+}
+
 /* At the end of the build: when they are skipped, each refused
  * construct through warn; otherwise one error at the first that names
  * every distinct one, with its count and the first place of each. */
@@ -152,5 +163,5 @@ vc_status osc_refusals(osc_parser *P)
 	}
 	const osc_node *first = &P->node[P->refused[0].ni];
 	return osc_error(P, VC_ERR_SYNTAX, first->line, first->col, "%s%s", msg,
-	                 osc_scad_transform(first) ? OSC_SCAD_HINT : "");
+	                 scad_transform(first) ? OSC_SCAD_HINT : "");
 }

@@ -327,8 +327,6 @@ vc_status osc_get_sizes(osc_parser *P, const osc_node *nd, int32_t vi, int n,
                         double *out, const char *what);
 /* The K_* of a node. */
 int osc_construct(const osc_node *nd);
-/* Whether the node is a transform of the .scad language (rotate...). */
-int osc_scad_transform(const osc_node *nd);
 
 /* ---- build.c ---------------------------------------------------------- */
 
