@@ -16,7 +16,6 @@
  * those libpng's simplified API writes: sRGB for 8-bit sRGB, gAMA 1.0
  * and cHRM for 16-bit linear.
  */
-#include <errno.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -512,130 +511,6 @@ static vc_status png_pend(png_state *p, const float *rgba, int rows)
 	return VC_OK;
 }
 
-/* A piece filtered by the caller, deflated and written on the queue's
- * thread; one of two, so that the caller fills one while the queue
- * deflates the other. */
-typedef struct png_job {
-	png_state *p;
-	png_piece pc;
-	uint8_t *raw, *z;      /* its filtered rows; its deflated bytes */
-	size_t cap;            /* of z */
-	long n;                /* its number in the queue; 0: never queued */
-	int err, errnum;       /* how it went (VC_OK or a vc_status), errno */
-} png_job;
-
-/* On the queue's thread, one piece after the other: after a failure the
- * later pieces are not written, and fail the same way. */
-static void png_job_run(void *ctx)
-{
-	png_job *j = ctx;
-	png_state *p = j->p;
-	if (p->qfailed == VC_OK) {
-		png_piece_run(p, &j->pc, NULL, p->ld[0]);
-		vc_status st = (vc_status)j->pc.err;
-		errno = 0;
-		if (st == VC_OK)
-			st = png_emit(p, &j->pc);
-		if (st != VC_OK) {
-			p->qfailed = st;
-			p->qerrno = errno;
-		}
-	}
-	j->err = p->qfailed;
-	j->errnum = p->qerrno;
-}
-
-/* Waits for j's piece; its status, with its errno on failure. */
-static vc_status png_job_wait(png_state *p, const png_job *j)
-{
-	thr_queue_wait(p->q, j->n);
-	if (j->n > 0 && j->err != VC_OK) {
-		errno = j->errnum;
-		return (vc_status)j->err;
-	}
-	return VC_OK;
-}
-
-/* Whether this call and the next go through the queue: rows given band by
- * band from inside a parallel region (a streamed render's row callback,
- * thr_writer() 1) while the writer was opened for several threads, so
- * that another core is free to deflate.  The pieces are those of the
- * calls on this thread, filtered the same way: the same bytes. */
-static int png_queue(png_state *p, int rows)
-{
-	if (p->queued != 0)
-		return p->queued > 0;
-	p->queued = -1;
-	if (p->y > 0 || p->npend > 0 || rows >= p->height || p->threads < 2 ||
-	    thr_writer() != 1)
-		return 0;
-	size_t wide = p->rowbytes + 1;
-	size_t most = wide * (size_t)(p->per < p->height ? p->per : p->height);
-	p->job = calloc(2, sizeof *p->job);
-	if (p->job == NULL)
-		return 0;
-	for (int i = 0; i < 2; i++) {
-		png_job *j = &p->job[i];
-		j->p = p;
-		j->cap = png_bound(p, most);
-		j->raw = malloc(most);
-		j->z = malloc(j->cap);
-		if (j->raw == NULL || j->z == NULL)
-			return 0;
-	}
-	if ((p->q = thr_queue_new()) == NULL)
-		return 0;
-	free(p->pend);
-	p->pend = p->job[0].raw;
-	p->fill = 0;
-	p->queued = 1;
-	return 1;
-}
-
-/* png_rows() through the queue: the rows filtered into the open piece,
- * each piece queued once full but the last, which the last call deflates
- * and writes itself. */
-static vc_status png_queued_rows(png_state *p, const float *rgba, int rows)
-{
-	size_t w4 = 4 * (size_t)p->width;
-	vc_status st = VC_OK;
-
-	while (rows > 0) {
-		int y = p->y + p->npend, left = png_left_in_piece(p, y);
-		int k = rows < left ? rows : left;
-		if ((st = png_pend(p, rgba, k)) != VC_OK || k < left)
-			return st;
-		rgba += (size_t)k * w4;
-		rows -= k;
-		png_job *j = &p->job[p->fill];
-		memset(&j->pc, 0, sizeof j->pc);
-		j->pc.raw = j->raw;
-		j->pc.rows = p->npend;
-		j->pc.last = y + k == p->height;
-		j->pc.z = j->z;
-		j->pc.cap = j->cap;
-		p->y = y + k;
-		p->npend = 0;
-		if (j->pc.last) {
-			/* the render is over, a core free: the last piece is
-			 * deflated here, beside the queue's piece before it
-			 * if that one is still at it, and written after it */
-			png_piece_run(p, &j->pc, NULL, p->ld[1]);
-			if ((st = png_job_wait(p, &p->job[p->fill ^ 1])) != VC_OK)
-				return st;
-			return j->pc.err != VC_OK ? (vc_status)j->pc.err
-			                          : png_emit(p, &j->pc);
-		}
-		j->n = thr_queue_push(p->q, png_job_run, j);
-		/* the other piece's rows are filled next, once it is out */
-		p->fill ^= 1;
-		if ((st = png_job_wait(p, &p->job[p->fill])) != VC_OK)
-			return st;
-		p->pend = p->job[p->fill].raw;
-	}
-	return st;
-}
-
 vc_status png_rows(png_state *p, const float *rgba, int rows)
 {
 	size_t w4 = 4 * (size_t)p->width;
@@ -645,8 +520,6 @@ vc_status png_rows(png_state *p, const float *rgba, int rows)
 	/* p->y counts the rows deflated; those of the open piece follow */
 	if (rows <= 0 || rows > p->height - p->y - p->npend)
 		return VC_ERR_MISUSE;
-	if (png_queue(p, rows))
-		return png_queued_rows(p, rgba, rows);
 	int y = p->y + p->npend;
 	/* the open piece, or a piece this call does not finish: filtered
 	 * into the state */
@@ -699,17 +572,6 @@ vc_status png_rows(png_state *p, const float *rgba, int rows)
 
 void png_end(png_state *p)
 {
-	/* the queue's pieces first: they use the compressor and the rows */
-	thr_queue_free(p->q);
-	p->q = NULL;
-	for (int i = 0; p->job != NULL && i < 2; i++) {
-		if (p->pend == p->job[i].raw)
-			p->pend = NULL;
-		free(p->job[i].raw);
-		free(p->job[i].z);
-	}
-	free(p->job);
-	p->job = NULL;
 	for (int i = 0; p->ld != NULL && i < p->threads; i++)
 		libdeflate_free_compressor(p->ld[i]);
 	free(p->ld);

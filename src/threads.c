@@ -6,12 +6,9 @@
  * OpenMP for n threads, n - 1 threads are created here first, held until
  * all exist, and released: the team is as large as the system allowed
  * just now.  Threads libgomp keeps from an earlier region count against
- * the limit too, so the probe errs on the safe side.  Also the writers'
- * threads: thr_run() for a picture's pieces at once, and a queue whose
- * thread of its own deflates a streamed PNG's pieces behind the render.
+ * the limit too, so the probe errs on the safe side.
  */
 #include <pthread.h>
-#include <stdlib.h>
 #include <sys/resource.h>
 
 #include <omp.h>
@@ -132,97 +129,4 @@ void thr_run(int threads, int n, void (*fn)(void *ctx, int i, int thread),
 	pool_work(&arg[0]);
 	for (int k = 0; k < made; k++)
 		pthread_join(t[k], NULL);
-}
-
-struct thr_queue {
-	pthread_mutex_t mu;
-	pthread_cond_t work;   /* a job pushed, or the end asked */
-	pthread_cond_t ran;    /* a job done */
-	pthread_t t;
-	struct {
-		void (*fn)(void *ctx);
-		void *ctx;
-	} job[THR_QUEUE_JOBS]; /* job n in job[n % THR_QUEUE_JOBS] */
-	long pushed, done;     /* jobs so far */
-	int end;
-};
-
-static void *queue_work(void *arg)
-{
-	thr_queue *q = arg;
-	pthread_mutex_lock(&q->mu);
-	for (;;) {
-		while (q->done == q->pushed && !q->end)
-			pthread_cond_wait(&q->work, &q->mu);
-		if (q->done == q->pushed)
-			break;
-		int k = (int)(q->done % THR_QUEUE_JOBS);
-		pthread_mutex_unlock(&q->mu);
-		q->job[k].fn(q->job[k].ctx);
-		pthread_mutex_lock(&q->mu);
-		q->done++;
-		pthread_cond_broadcast(&q->ran);
-	}
-	pthread_mutex_unlock(&q->mu);
-	return NULL;
-}
-
-thr_queue *thr_queue_new(void)
-{
-	thr_queue *q = calloc(1, sizeof *q);
-	if (q == NULL)
-		return NULL;
-	if (pthread_mutex_init(&q->mu, NULL) != 0)
-		goto no_mutex;
-	if (pthread_cond_init(&q->work, NULL) != 0)
-		goto no_work;
-	if (pthread_cond_init(&q->ran, NULL) != 0)
-		goto no_ran;
-	if (pthread_create(&q->t, NULL, queue_work, q) == 0)
-		return q;
-	pthread_cond_destroy(&q->ran);
-no_ran:
-	pthread_cond_destroy(&q->work);
-no_work:
-	pthread_mutex_destroy(&q->mu);
-no_mutex:
-	free(q);
-	return NULL;
-}
-
-long thr_queue_push(thr_queue *q, void (*fn)(void *ctx), void *ctx)
-{
-	pthread_mutex_lock(&q->mu);
-	while (q->pushed - q->done >= THR_QUEUE_JOBS)
-		pthread_cond_wait(&q->ran, &q->mu);
-	int k = (int)(q->pushed % THR_QUEUE_JOBS);
-	q->job[k].fn = fn;
-	q->job[k].ctx = ctx;
-	long n = ++q->pushed;
-	pthread_cond_signal(&q->work);
-	pthread_mutex_unlock(&q->mu);
-	return n;
-}
-
-void thr_queue_wait(thr_queue *q, long n)
-{
-	pthread_mutex_lock(&q->mu);
-	while (q->done < n)
-		pthread_cond_wait(&q->ran, &q->mu);
-	pthread_mutex_unlock(&q->mu);
-}
-
-void thr_queue_free(thr_queue *q)
-{
-	if (q == NULL)
-		return;
-	pthread_mutex_lock(&q->mu);
-	q->end = 1;
-	pthread_cond_signal(&q->work);
-	pthread_mutex_unlock(&q->mu);
-	pthread_join(q->t, NULL);
-	pthread_cond_destroy(&q->ran);
-	pthread_cond_destroy(&q->work);
-	pthread_mutex_destroy(&q->mu);
-	free(q);
 }

@@ -27,26 +27,4 @@ int thr_writer(void);
 void thr_run(int threads, int n, void (*fn)(void *ctx, int i, int thread),
              void *ctx);
 
-/* A thread of its own that runs jobs one after the other, in the order
- * they were pushed: a writer's compression behind a streamed render
- * (png.c), so that the render's thread that hands a band in goes back to
- * rendering instead of holding the band lock through a deflate.  At most
- * THR_QUEUE_JOBS jobs wait or run; a push waits while that many do. */
-#define THR_QUEUE_JOBS 4
-typedef struct thr_queue thr_queue;
-
-/* NULL when there is no memory or no thread for it: the caller then runs
- * its jobs itself. */
-thr_queue *thr_queue_new(void);
-
-/* Queues fn(ctx); returns the job's number, 1 for the first. */
-long thr_queue_push(thr_queue *q, void (*fn)(void *ctx), void *ctx);
-
-/* Waits until job n and every one before it have run (n <= 0: none);
- * whatever they wrote is then visible to the caller. */
-void thr_queue_wait(thr_queue *q, long n);
-
-/* Runs what is queued, ends the thread and frees q; NULL is a no-op. */
-void thr_queue_free(thr_queue *q);
-
 #endif

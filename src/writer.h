@@ -33,13 +33,6 @@ typedef struct png_state {
 	int npend;              /* rows in it */
 	struct png_srgb *srgb;  /* the 8-bit sRGB tables; NULL for 16-bit */
 	struct libdeflate_compressor **ld;  /* one a thread */
-	/* band by band from a render's threads: each piece deflated and
-	 * written on a thread of its own (png.c) */
-	int queued;             /* 1: so; -1: no thread for it; 0: not asked */
-	struct thr_queue *q;
-	struct png_job *job;    /* two: one filled here, one the queue's */
-	int fill;               /* the one filled here (p->pend is its rows) */
-	int qfailed, qerrno;    /* the queue's first failure, its errno */
 } png_state;
 
 /* Checks shape and flags as vc_write_png_check() does, and writes the
