@@ -178,8 +178,9 @@ int32_t csg_surface_cands(const vc_scene *s, csg_scratch *w, int32_t surf,
                           double tmax, cand *cands, int32_t n)
 {
 	double t[2];
+	int shape;
 	w->count.surface_tests++;
-	int k = quad_roots(&s->surf[surf], o, d, t);
+	int k = span_quad(s, &w->span, surf, o, d, t, &shape);
 	for (int i = 0; i < k; i++) {
 		/* a tangent ray's double root is one point */
 		if (i == 1 && t[1] == t[0])

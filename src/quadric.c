@@ -69,17 +69,25 @@ void quad_local(const surface *s, const double p[3], double q[3])
 	local_rel(s, x, q);
 }
 
-int quad_span(const surface *s, const double o[3], const double d[3],
-              double t[2], int *shape)
+void quad_origin(const surface *s, const double o[3], double lo[3])
 {
 	/* o - anchor is exact for an origin near the scene, and accurate to
 	 * its own size otherwise: the roots keep the digits of the distance
 	 * from the ray's origin, not of the distance from the world's */
 	double x[3];
 	v3_sub(x, o, s->o);
+	if (s->kind == SURF_PLANE)
+		lo[0] = s->rel[0] - v3_dot(s->n, x);
+	else
+		local_rel(s, x, lo);
+}
+
+int quad_span_from(const surface *s, const double lo[3], const double d[3],
+                   double t[2], int *shape)
+{
 	if (s->kind == SURF_PLANE) {
 		/* f = -num + t den along the ray */
-		double den = v3_dot(s->n, d), num = s->rel[0] - v3_dot(s->n, x);
+		double den = v3_dot(s->n, d), num = lo[0];
 		if (den == 0) {
 			*shape = isnan(num) ? QS_UNDEFINED : num >= 0 ? QS_ALL : QS_NONE;
 			return 0;
@@ -88,8 +96,7 @@ int quad_span(const surface *s, const double o[3], const double d[3],
 		*shape = isnan(t[0]) ? QS_UNDEFINED : den > 0 ? QS_BELOW : QS_ABOVE;
 		return 1;
 	}
-	double lo[3], ld[3];
-	local_rel(s, x, lo);
+	double ld[3];
 	m34_vector(ld, s->m, d);
 	/* b^2 - 4ac by Lagrange's identity, (lo.ld)^2 - (lo.lo)(ld.ld) =
 	 * -|lo x ld|^2 (with the cone's signs), from the components w_ij =
@@ -121,6 +128,14 @@ int quad_span(const surface *s, const double o[3], const double d[3],
 		break;
 	}
 	return solve_quadratic(a, b, c, disc, t, shape);
+}
+
+int quad_span(const surface *s, const double o[3], const double d[3],
+              double t[2], int *shape)
+{
+	double lo[3];
+	quad_origin(s, o, lo);
+	return quad_span_from(s, lo, d, t, shape);
 }
 
 int quad_roots(const surface *s, const double o[3], const double d[3],

@@ -22,6 +22,14 @@ enum quad_shape {
 int quad_span(const surface *s, const double o[3], const double d[3],
               double t[2], int *shape);
 
+/* quad_span in two steps, for rays that share their origin o (a
+ * render's primary rays): the terms of o alone, into lo (a plane's
+ * needs lo[0] only), then the roots along d from them, bit for bit
+ * quad_span's. */
+void quad_origin(const surface *s, const double o[3], double lo[3]);
+int quad_span_from(const surface *s, const double lo[3], const double d[3],
+                   double t[2], int *shape);
+
 /* f(p): <= 0 on the surface's solid side; a signed distance for planes. */
 double quad_eval(const surface *s, const double p[3]);
 

@@ -373,6 +373,8 @@ static vc_status tiles_setup(const vc_scene *s, const vc_render_options *opt,
 	job->s = s;
 	job->fb = &t->shape;
 	cam_setup(s, s->width, s->height, &job->cam);
+	for (int i = 0; i < threads; i++)
+		span_set_eye(s, &wk[i].w.span, job->cam.eye);
 	job->schedule = *sc;
 	job->policy = opt->policy;
 	job->policy_ctx = opt->policy_ctx;

@@ -47,12 +47,27 @@ vc_status span_scratch_init(const vc_scene *s, span_scratch *w)
 	w->root = vc__alloc(s, sizeof(span_root) * (size_t)s->nsurf);
 	w->stamp = vc__alloc(s, sizeof(uint32_t) * (size_t)s->nsurf);
 	w->frames = vc__alloc(s, sizeof(span_frame) * ((size_t)s->depth + 1));
-	if (!w->iv || !w->root || !w->stamp || !w->frames) {
+	w->at_eye = vc__alloc(s, sizeof(double[3]) * (size_t)s->nsurf);
+	w->eye_stamp = vc__alloc(s, sizeof(uint32_t) * (size_t)s->nsurf);
+	if (!w->iv || !w->root || !w->stamp || !w->frames || !w->at_eye ||
+	    !w->eye_stamp) {
 		span_scratch_free(s, w);
 		return VC_ERR_NOMEM;
 	}
 	memset(w->stamp, 0, sizeof(uint32_t) * (size_t)s->nsurf);
+	memset(w->eye_stamp, 0, sizeof(uint32_t) * (size_t)s->nsurf);
 	return VC_OK;
+}
+
+void span_set_eye(const vc_scene *s, span_scratch *w, const double eye[3])
+{
+	if (!w->cap)
+		return;
+	memcpy(w->eye, eye, sizeof w->eye);
+	if (++w->eye_epoch == 0) {
+		memset(w->eye_stamp, 0, sizeof(uint32_t) * (size_t)s->nsurf);
+		w->eye_epoch = 1;
+	}
 }
 
 void span_scratch_free(const vc_scene *s, span_scratch *w)
@@ -62,6 +77,8 @@ void span_scratch_free(const vc_scene *s, span_scratch *w)
 		vc__free(s, w->root, sizeof(span_root) * (size_t)s->nsurf);
 		vc__free(s, w->stamp, sizeof(uint32_t) * (size_t)s->nsurf);
 		vc__free(s, w->frames, sizeof(span_frame) * ((size_t)s->depth + 1));
+		vc__free(s, w->at_eye, sizeof(double[3]) * (size_t)s->nsurf);
+		vc__free(s, w->eye_stamp, sizeof(uint32_t) * (size_t)s->nsurf);
 	}
 	memset(w, 0, sizeof *w);
 }
@@ -174,7 +191,7 @@ static const span_root *roots_of(const vc_scene *s, span_scratch *w,
 		int shape;
 		w->stamp[sf] = w->ray;
 		(*tally->surface_tests)++;
-		r->n = (int8_t)quad_span(&s->surf[sf], o, d, r->t, &shape);
+		r->n = (int8_t)span_quad(s, w, sf, o, d, r->t, &shape);
 		r->shape = (int8_t)shape;
 	}
 	return r;

@@ -6,8 +6,10 @@
 #define VC_SPAN_H
 
 #include <math.h>
+#include <string.h>
 
 #include "internal.h"
+#include "quadric.h"
 #include "vec.h"
 
 /* One interval [lo, hi] of the ray in the solid; each end is a root of
@@ -43,6 +45,12 @@ typedef struct span_scratch {
 	uint32_t *stamp;
 	uint32_t ray;
 	span_frame *frames;
+	/* each surface's quad_origin terms of the eye, made when a ray from
+	 * it first meets the surface in this render (eye_stamp[sf] ==
+	 * eye_epoch; epoch 0: no eye) */
+	double eye[3];
+	double (*at_eye)[3];
+	uint32_t *eye_stamp, eye_epoch;
 } span_scratch;
 
 /* Whether the scene's trees are small enough for spans: the intervals a
@@ -50,6 +58,26 @@ typedef struct span_scratch {
 bool span_fits(const vc_scene *s);
 vc_status span_scratch_init(const vc_scene *s, span_scratch *w);
 void span_scratch_free(const vc_scene *s, span_scratch *w);
+
+/* The origin of this render's primary rays, whose roots then skip the
+ * origin's terms (nothing for a scratch without spans). */
+void span_set_eye(const vc_scene *s, span_scratch *w, const double eye[3]);
+
+/* quad_span of surface sf along o + t d: from the eye's terms when o is
+ * the eye, bit for bit. */
+static inline int span_quad(const vc_scene *s, span_scratch *w, int32_t sf,
+                            const double o[3], const double d[3],
+                            double t[2], int *shape)
+{
+	const surface *u = &s->surf[sf];
+	if (w->eye_epoch == 0 || memcmp(o, w->eye, sizeof w->eye) != 0)
+		return quad_span(u, o, d, t, shape);
+	if (w->eye_stamp[sf] != w->eye_epoch) {
+		w->eye_stamp[sf] = w->eye_epoch;
+		quad_origin(u, o, w->at_eye[sf]);
+	}
+	return quad_span_from(u, w->at_eye[sf], d, t, shape);
+}
 
 /* Whether the ray o + t d (d of unit length) meets envelope e, inflated
  * by tol, for some t in [tmin, tmax].  The distance of the centre from

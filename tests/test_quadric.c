@@ -753,6 +753,52 @@ static void test_gradient_outward(void **state)
 	assert_true(checked > 5000);
 }
 
+/* quad_origin then quad_span_from, the eye's terms kept for the render's
+ * primary rays (span_quad), give quad_span's roots and shape bit for bit:
+ * one origin (an eye, near or far) and many directions per random
+ * surface, some along the axes. */
+static void test_span_from_origin(void **state)
+{
+	(void)state;
+	uint64_t rng = 4242;
+	long roots = 0;
+	for (int it = 0; it < 300; it++) {
+		vc_scene *s = random_scene(&rng, it % K_COUNT);
+		double o[3], lo[3];
+		tu_unit(&rng, o);
+		v3_scale(o, o, pow(10, tu_uniform(&rng, 0, 6)));
+		for (int32_t sf = 0; sf < s->nsurf; sf++) {
+			const surface *u = &s->surf[sf];
+			quad_origin(u, o, lo);
+			for (int k = 0; k < 40; k++) {
+				double d[3], t0[2] = { 0, 0 }, t1[2] = { 0, 0 };
+				int sh0, sh1;
+				if (k < 3) {
+					v3_set(d, k == 0, k == 1, k == 2);
+				} else {
+					double c[3];
+					tu_unit(&rng, d);
+					/* most towards the primitive, as an eye's rays are */
+					v3_scale(c, o, -1);
+					v3_madd(d, c, tu_uniform(&rng, 0, 0.5) * v3_len(o), d);
+					v3_normalize(d);
+				}
+				int n0 = quad_span(u, o, d, t0, &sh0);
+				int n1 = quad_span_from(u, lo, d, t1, &sh1);
+				if (n0 != n1 || sh0 != sh1 ||
+				    memcmp(t0, t1, sizeof(double) * (size_t)n0) != 0)
+					fail_msg("kind %d: quad_span %d roots %.17g %.17g shape %d, "
+					         "from the origin's terms %d roots %.17g %.17g "
+					         "shape %d", u->kind, n0, t0[0], t0[1], sh0, n1,
+					         t1[0], t1[1], sh1);
+				roots += n0;
+			}
+		}
+		vc_scene_destroy(s);
+	}
+	assert_true(roots > 5000);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -771,6 +817,7 @@ int main(void)
 		cmocka_unit_test(test_random_box),
 		cmocka_unit_test(test_random_halfspace),
 		cmocka_unit_test(test_gradient_outward),
+		cmocka_unit_test(test_span_from_origin),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
