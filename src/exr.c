@@ -29,6 +29,7 @@
  * as exr_half() does (checked on all 2^32 floats); GCC and Clang compile
  * it for one function and tell at run time whether the processor has it. */
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#include <cpuid.h>
 #include <immintrin.h>
 #define EXR_F16C 1
 #endif
@@ -168,6 +169,22 @@ static uint16_t exr_half(float f)
 		return (uint16_t)(sign | q);
 	}
 }
+
+#ifdef EXR_F16C
+/* Whether the processor has F16C and the system saves the AVX state its
+ * VEX-encoded instructions use: CPUID's F16C, AVX and OSXSAVE bits and
+ * XCR0's SSE and AVX bits (Clang's __builtin_cpu_supports has no
+ * "f16c"). */
+static int cpu_f16c(void)
+{
+	unsigned a, b, c, d, lo, hi;
+	if (!__get_cpuid(1, &a, &b, &c, &d) || (c & 7u << 27) != 7u << 27)
+		return 0;
+	__asm__("xgetbv" : "=a"(lo), "=d"(hi) : "c"(0));
+	(void)hi;
+	return (lo & 6) == 6;
+}
+#endif
 
 #ifdef EXR_F16C
 /* n pixels of rgba as four planes of halves, little-endian, at r, g, b
@@ -936,7 +953,7 @@ static vc_status exr_alloc(struct exr_impl *e)
 		}
 	}
 #ifdef EXR_F16C
-	e->f16c = e->type[CH_R] == EXR_PIXEL_HALF && __builtin_cpu_supports("f16c");
+	e->f16c = e->type[CH_R] == EXR_PIXEL_HALF && cpu_f16c();
 #endif
 	e->threads = thr_writer();
 	size_t room = (size_t)exr_task_chunks(e) * exr_chunk_room(e);
