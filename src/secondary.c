@@ -186,30 +186,3 @@ uint64_t sec_add(const vc_scene *s, csg_scratch *w, shade_ctx *c,
 	saturate(rgb);
 	return (uint64_t)(uint32_t)(first[0] + 2) << 32 | (uint32_t)(first[1] + 2);
 }
-
-uint64_t sec_shade(const vc_scene *s, csg_scratch *w, shade_ctx *c,
-                   const csg_hit *hit, int32_t owner, const double p[3],
-                   const double n[3], const double d[3], float rgb[3])
-{
-	shade_pending pd;
-	float lo[3];
-	shade_defer(s, w, c, hit, owner, p, n, d, &pd, lo, rgb);
-	if (memcmp(lo, rgb, sizeof lo) == 0)
-		return sec_add(s, w, c, hit, owner, p, n, d, rgb);
-	static const float one[3] = { 1, 1, 1 };
-	const material *m = opt_material(s, owner);
-	int32_t first[2] = { -2, -2 };
-	tail tl;
-	tl.nadd = 0;
-	tl.sigma = NULL;
-	bool optics = (m->optics & (MAT_REFLECT | MAT_TRANSMIT)) != 0;
-	if (optics)
-		bounce(s, w, c, hit, m, p, n, d, 0, one, NULL, NULL, &tl, first);
-	/* saturation is the identity on a colour shade.c finished, so a
-	 * material without secondary rays gets shade_unasked's */
-	float hi[3];
-	memcpy(hi, rgb, sizeof hi);
-	resolve(s, w, c, &pd, &tl, lo, hi, rgb);
-	return optics ? (uint64_t)(uint32_t)(first[0] + 2) << 32 |
-	                (uint32_t)(first[1] + 2) : 0;
-}

@@ -17,14 +17,6 @@ uint64_t sec_add(const vc_scene *s, csg_scratch *w, shade_ctx *c,
                  const csg_hit *hit, int32_t owner, const double p[3],
                  const double n[3], const double d[3], float rgb[3]);
 
-/* shade_unasked's colour of a primary hit plus what sec_add adds, the
- * same floats and the same key, for a hit whose lights no one asks for:
- * its shadow rays are cast only while they can change the colour that
- * comes out with its secondary rays' light. */
-uint64_t sec_shade(const vc_scene *s, csg_scratch *w, shade_ctx *c,
-                   const csg_hit *hit, int32_t owner, const double p[3],
-                   const double n[3], const double d[3], float rgb[3]);
-
 /* The colour a secondary ray from p (a point on surface from) along unit
  * d brings, at depth rays from the primary hit, with weight wt (of its
  * path), through a medium absorbing sigma per unit (NULL: none); *first

@@ -191,7 +191,8 @@ static const span_root *roots_of(const vc_scene *s, span_scratch *w,
 		int shape;
 		w->stamp[sf] = w->ray;
 		(*tally->surface_tests)++;
-		r->n = (int8_t)span_quad(s, w, sf, o, d, r->t, &shape);
+		r->n = (int8_t)span_quad_from(s, w, sf, w->from_eye, o, d, r->t,
+		                              &shape);
 		r->shape = (int8_t)shape;
 	}
 	return r;
@@ -329,6 +330,7 @@ long span_list(const vc_scene *s, span_scratch *w, span_tally *tally,
 		memset(w->stamp, 0, sizeof(uint32_t) * (size_t)s->nsurf);
 		w->ray = 1;
 	}
+	w->from_eye = span_at_eye(w, o);
 	span_frame *st = w->frames;
 	int32_t sp = 0, n = root;
 	size_t top = 0, rb = 0, rc = 0;

@@ -51,6 +51,7 @@ typedef struct span_scratch {
 	double eye[3];
 	double (*at_eye)[3];
 	uint32_t *eye_stamp, eye_epoch;
+	bool from_eye;  /* span_list's ray starts at the eye */
 } span_scratch;
 
 /* Whether the scene's trees are small enough for spans: the intervals a
@@ -63,20 +64,34 @@ void span_scratch_free(const vc_scene *s, span_scratch *w);
  * origin's terms (nothing for a scratch without spans). */
 void span_set_eye(const vc_scene *s, span_scratch *w, const double eye[3]);
 
-/* quad_span of surface sf along o + t d: from the eye's terms when o is
- * the eye, bit for bit. */
-static inline int span_quad(const vc_scene *s, span_scratch *w, int32_t sf,
-                            const double o[3], const double d[3],
-                            double t[2], int *shape)
+/* Whether o is the eye span_set_eye gave. */
+static inline bool span_at_eye(const span_scratch *w, const double o[3])
+{
+	return w->eye_epoch != 0 && memcmp(o, w->eye, sizeof w->eye) == 0;
+}
+
+/* quad_span of surface sf along o + t d, from the eye's terms when
+ * from_eye (o is the eye: span_at_eye), bit for bit. */
+static inline int span_quad_from(const vc_scene *s, span_scratch *w,
+                                 int32_t sf, bool from_eye, const double o[3],
+                                 const double d[3], double t[2], int *shape)
 {
 	const surface *u = &s->surf[sf];
-	if (w->eye_epoch == 0 || memcmp(o, w->eye, sizeof w->eye) != 0)
+	if (!from_eye)
 		return quad_span(u, o, d, t, shape);
 	if (w->eye_stamp[sf] != w->eye_epoch) {
 		w->eye_stamp[sf] = w->eye_epoch;
 		quad_origin(u, o, w->at_eye[sf]);
 	}
 	return quad_span_from(u, w->at_eye[sf], d, t, shape);
+}
+
+/* The same for one surface of a ray: o compared with the eye here. */
+static inline int span_quad(const vc_scene *s, span_scratch *w, int32_t sf,
+                            const double o[3], const double d[3],
+                            double t[2], int *shape)
+{
+	return span_quad_from(s, w, sf, span_at_eye(w, o), o, d, t, shape);
 }
 
 /* Whether the ray o + t d (d of unit length) meets envelope e, inflated

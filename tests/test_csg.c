@@ -1178,6 +1178,58 @@ static void test_blocked_occluder(void **state)
 	release(&fx);
 }
 
+/* The first hits of rays from the eye, through a scratch that keeps the
+ * eye's terms of each surface (span_set_eye), equal a plain scratch's
+ * bit for bit: a difference of a sphere, a cylinder, a cone and a box on
+ * a floor, from one eye, then from a second (the terms of the first
+ * must not serve it), then from points that are not the eye. */
+static void test_eye_terms(void **state)
+{
+	(void)state;
+	static const char text[] =
+	    "object difference { union { sphere { center 0 0 0  radius 1 }\n"
+	    "  cone { from 0 0 0.5  to 0 0 2  radius 0.8 0.2 } }\n"
+	    "  cylinder { from 0 0 -2  to 0 0 2  radius 0.4 }\n"
+	    "  box { min 0.3 -2 -0.2  max 2 2 0.2 } }\n"
+	    "object plane { normal 0 0 1  offset -1 }\n";
+	vc_scene *s = vc_scene_new();
+	assert_int_equal(vc_scene_parse(s, text, sizeof text - 1, "eye"), VC_OK);
+	csg_scratch kept, plain;
+	assert_int_equal(csg_scratch_init(s, &kept), VC_OK);
+	assert_int_equal(csg_scratch_init(s, &plain), VC_OK);
+	assert_true(kept.span.cap > 0);
+	const double eyes[3][3] = { { 4, -6, 3 }, { -3, 5, 2.5 }, { 0, 0, 6 } };
+	uint64_t rng = 77;
+	long hits = 0;
+	for (int e = 0; e < 3; e++) {
+		if (e < 2)
+			span_set_eye(s, &kept.span, eyes[e]);
+		for (int k = 0; k < 3000; k++) {
+			double d[3], c[3];
+			tu_unit(&rng, c);
+			v3_scale(c, c, 0.9 * tu_rand(&rng));
+			v3_sub(d, c, eyes[e]);
+			v3_normalize(d);
+			csg_hit a, b;
+			bool ha = csg_first_hit_primary(s, &kept, eyes[e], d, s->tol,
+			                                INFINITY, false, &a);
+			bool hb = csg_first_hit_primary(s, &plain, eyes[e], d, s->tol,
+			                                INFINITY, false, &b);
+			assert_int_equal(ha, hb);
+			if (ha && (memcmp(&a.t, &b.t, sizeof a.t) != 0 ||
+			           a.surf != b.surf || a.side != b.side))
+				fail_msg("eye %d: t %.17g surface %d side %d, a plain scratch "
+				         "%.17g %d %d", e, a.t, (int)a.surf, a.side, b.t,
+				         (int)b.surf, b.side);
+			hits += ha;
+		}
+	}
+	assert_true(hits > 4000);
+	csg_scratch_free(s, &kept);
+	csg_scratch_free(s, &plain);
+	vc_scene_destroy(s);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -1192,6 +1244,7 @@ int main(void)
 		cmocka_unit_test(test_coincident_cylinders),
 		cmocka_unit_test(test_coincident_colours),
 		cmocka_unit_test(test_coincident_unpainted),
+		cmocka_unit_test(test_eye_terms),
 		cmocka_unit_test(test_first_hit_hollow),
 		cmocka_unit_test(test_first_hit_holes),
 		cmocka_unit_test(test_first_hit_inside),

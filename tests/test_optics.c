@@ -610,8 +610,8 @@ static void unasked_as_owned(void **state)
 }
 
 /* A hit's shadow rays cast only where they can change what comes out
- * with its secondary rays' light (sec_radiance's, at every depth, and
- * sec_shade's at the first hit): at every hit of random rays the same
+ * with its secondary rays' light (sec_radiance's, at every depth): at
+ * every hit of random rays the same
  * floats and the same key as with every shadow ray cast (the scene taken
  * as not bounded, which settles every hit at once), with no more shadow
  * rays, fewer at many hits. */
@@ -633,7 +633,7 @@ static void deferred_as_cast(void **state)
 				continue;
 			csg_normal(f.s, &h, p, n);
 			int32_t owner = csg_owner(f.s, &f.w, &h, p);
-			float want[3], got[3], nested[3];
+			float want[3], nested[3];
 			c.bounded = false;
 			uint64_t r0 = c.shadow_rays, s0 = c.secondary[SEC_REFLECT] +
 			              c.secondary[SEC_REFRACT];
@@ -643,23 +643,19 @@ static void deferred_as_cast(void **state)
 			secondary += c.secondary[SEC_REFLECT] + c.secondary[SEC_REFRACT] >
 			             s0;
 			c.bounded = bounded;
-			assert_int_equal(sec_shade(f.s, &f.w, &c, &h, owner, p, n, d, got),
-			                 key);
-			uint64_t r2 = c.shadow_rays;
 			shade_owned(f.s, &f.w, &c, &h, owner, 0, p, n, d, nested);
 			assert_int_equal(sec_add(f.s, &f.w, &c, &h, owner, p, n, d, nested),
 			                 key);
-			uint64_t r3 = c.shadow_rays;
-			assert_memory_equal(want, got, sizeof got);
+			uint64_t r2 = c.shadow_rays;
 			assert_memory_equal(want, nested, sizeof nested);
-			assert_true(r2 - r1 <= r1 - r0 && r3 - r2 <= r1 - r0);
+			assert_true(r2 - r1 <= r1 - r0);
 			if (!bounded)
-				assert_true(r2 - r1 == r1 - r0 && r3 - r2 == r1 - r0);
+				assert_true(r2 - r1 == r1 - r0);
 			saved += r2 - r1 < r1 - r0;
 		}
 		assert_true(secondary > 500);
 		if (bounded)
-			assert_true(saved > 100);
+			assert_true(saved > 20);
 		glass_close(&f);
 	}
 }

@@ -637,48 +637,6 @@ static void test_shadow(void **state)
 	vc_scene_destroy(s);
 }
 
-/* The primary rays' roots start from the eye's terms, kept per render
- * (span_set_eye): renders of one scene from eye A, then B, then A again
- * give A's bytes twice, and B's are those of a scene made with B. */
-static void test_eye_moves(void **state)
-{
-	(void)state;
-	static const char text[] =
-	    "camera { eye 4 -6 3  target 0 0 0  up 0 0 1  fov 40 }\n"
-	    "light { position 5 -5 8 }\n"
-	    "object difference { sphere { center 0 0 0  radius 1 }\n"
-	    "  cylinder { from 0 0 -2  to 0 0 2  radius 0.4 } }\n"
-	    "object plane { normal 0 0 1  offset -1 }\n";
-	const double at[3] = { 0, 0, 0 }, up[3] = { 0, 0, 1 };
-	const double eye[2][3] = { { 4, -6, 3 }, { -3, 5, 2.5 } };
-	vc_scene *s = vc_scene_new(), *fresh = vc_scene_new();
-	assert_int_equal(vc_scene_parse(s, text, sizeof text - 1, "a"), VC_OK);
-	assert_int_equal(vc_scene_parse(fresh, text, sizeof text - 1, "b"), VC_OK);
-	assert_int_equal(vc_set_image(s, 48, 36), VC_OK);
-	assert_int_equal(vc_set_image(fresh, 48, 36), VC_OK);
-	vc_framebuffer fb[4];
-	vc_render_options opt;
-	vc_render_options_default(&opt);
-	for (int k = 0; k < 3; k++) {
-		assert_int_equal(vc_set_camera(s, eye[k == 1], at, up, 40), VC_OK);
-		tu_fb_new(&fb[k], 48, 36);
-		assert_int_equal(vc_render(s, &opt, &fb[k], NULL), VC_OK);
-	}
-	assert_int_equal(vc_set_camera(fresh, eye[1], at, up, 40), VC_OK);
-	tu_fb_new(&fb[3], 48, 36);
-	assert_int_equal(vc_render(fresh, &opt, &fb[3], NULL), VC_OK);
-	size_t n = 48 * 36;
-	assert_memory_equal(fb[0].rgba, fb[2].rgba, sizeof(float) * 4 * n);
-	assert_memory_equal(fb[0].depth, fb[2].depth, sizeof(float) * n);
-	assert_memory_equal(fb[1].rgba, fb[3].rgba, sizeof(float) * 4 * n);
-	assert_memory_equal(fb[1].depth, fb[3].depth, sizeof(float) * n);
-	assert_memory_not_equal(fb[0].depth, fb[1].depth, sizeof(float) * n);
-	for (int k = 0; k < 4; k++)
-		tu_fb_free(&fb[k]);
-	vc_scene_destroy(s);
-	vc_scene_destroy(fresh);
-}
-
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -691,7 +649,6 @@ int main(void)
 		cmocka_unit_test(test_render_misuse),
 		cmocka_unit_test(test_lambert),
 		cmocka_unit_test(test_shadow),
-		cmocka_unit_test(test_eye_moves),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -210,28 +210,15 @@ static int parse_vec3(const char *s, double v[3])
 	return 1;
 }
 
-/* Z[,R,G,B]: the floor's height and colour (grey 0.8 without one). */
-static int parse_floor(const char *s, double v[4])
-{
-	char buf[256], *field[4];
-	int n = split_fields(s, buf, sizeof buf, field, 4);
-	if (n != 1 && n != 4)
-		return 0;
-	v[1] = v[2] = v[3] = 0.8;
-	for (int i = 0; i < n; i++)
-		if (!parse_double(field[i], &v[i]))
-			return 0;
-	return 1;
-}
-
-/* X,Y,Z[,R,G,B]: a light's position and colour (white without one). */
-static int parse_light(const char *s, double v[6])
+/* k numbers, then optionally a colour R,G,B (grey g without one): into
+ * v[0..k+3).  A light's X,Y,Z[,R,G,B], a floor's Z[,R,G,B]. */
+static int parse_with_colour(const char *s, double *v, int k, double g)
 {
 	char buf[256], *field[6];
-	int n = split_fields(s, buf, sizeof buf, field, 6);
-	if (n != 3 && n != 6)
+	int n = split_fields(s, buf, sizeof buf, field, k + 3);
+	if (n != k && n != k + 3)
 		return 0;
-	v[3] = v[4] = v[5] = 1;
+	v[k] = v[k + 1] = v[k + 2] = g;
 	for (int i = 0; i < n; i++)
 		if (!parse_double(field[i], &v[i]))
 			return 0;
@@ -427,12 +414,12 @@ int cli_parse_args(int argc, char **argv, options *o)
 			o->transparent = 1;
 			break;
 		case OPT_LIGHT:
-			if (o->nlights == 8 || !parse_light(optarg, o->light[o->nlights]))
+			if (o->nlights == 8 || !parse_with_colour(optarg, o->light[o->nlights], 3, 1))
 				return cli_usage_error("--light needs X,Y,Z or X,Y,Z,R,G,B (at most 8), not '%s'", optarg);
 			o->nlights++;
 			break;
 		case OPT_FLOOR:
-			if (!parse_floor(optarg, o->floor))
+			if (!parse_with_colour(optarg, o->floor, 1, 0.8))
 				return cli_usage_error("--floor needs Z or Z,R,G,B, not '%s'", optarg);
 			o->have_floor = 1;
 			break;

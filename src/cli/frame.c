@@ -31,8 +31,7 @@ static void *alloc_pixels(size_t bytes)
 #endif
 	/* Fault the pages in now, as a whole picture's are all written: the
 	 * render's clock then times tracing, not the kernel clearing the
-	 * picture's pages, as POV-Ray's Trace Time leaves out its image's
-	 * allocation (the command's wall time keeps both) */
+	 * picture's pages (the command's wall time keeps both) */
 #ifdef MADV_POPULATE_WRITE
 	if (madvise(p, rounded, MADV_POPULATE_WRITE) != 0)
 #endif
